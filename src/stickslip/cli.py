@@ -1,0 +1,105 @@
+"""Command-line interface: ``stickslip --help``."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+
+from . import __version__
+
+
+def _cmd_simulate(args):
+    from .simulate import simulate
+
+    traj = simulate(args.a, args.Omega, args.eta, args.t_end, x0=args.x0, v0=args.v0,
+                    transient=args.transient, root_tol=args.root_tol,
+                    max_events=args.max_events)
+    out = sys.stdout if args.events == "-" else open(args.events, "w", newline="")
+    try:
+        w = csv.writer(out)
+        w.writerow(["t", "x", "v", "kind"])
+        for e in traj.events:
+            w.writerow([repr(float(e["t"])), repr(float(e["x"])), repr(float(e["v"])),
+                        e["kind"]])
+    finally:
+        if out is not sys.stdout:
+            out.close()
+    fs = traj.final_state
+    print(f"{len(traj.events)} events written to {args.events}; final state at t={fs['t']:.6g}:"
+          f" x={fs['x']:.6g}, v={fs['v']:.6g} ({fs['phase']}"
+          f"{', sticks forever' if traj.stuck_forever else ''})", file=sys.stderr)
+    return 0
+
+
+def build_parser():
+    p = argparse.ArgumentParser(
+        prog="stickslip",
+        description=(
+            "Exact event-driven solver for a block on a spring dragged by dry friction over a "
+            "harmonically moving support (Barsotti, Bennati, Migliaccio, CivilEng 2024). "
+            "Everything is dimensionless: tau = omega t, lengths in x_s = F_s/k, velocities "
+            "in omega x_s; a = A/x_s, Omega = omega_b/omega, eta = F_k/F_s."),
+        epilog="Run 'stickslip COMMAND --help' for the options of a command.")
+    p.add_argument("--version", action="version", version=f"stickslip {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+
+    s = sub.add_parser("simulate", help="simulate one trajectory and write its events as CSV",
+                       description="Simulate from t=0 to --t-end and write every event "
+                                   "(stick_start, stick_end, reversal) as CSV with the "
+                                   "header t,x,v,kind.")
+    s.add_argument("--a", type=float, required=True, help="base amplitude a = A/x_s (>= 0)")
+    s.add_argument("--Omega", type=float, required=True,
+                   help="frequency ratio Omega = omega_b/omega (> 0)")
+    s.add_argument("--eta", type=float, required=True,
+                   help="friction ratio eta = F_k/F_s (0 <= eta <= 1)")
+    s.add_argument("--t-end", type=float, required=True, help="horizon in tau = omega t (> 0)")
+    s.add_argument("--x0", type=float, default=0.0, help="initial position (default 0)")
+    s.add_argument("--v0", type=float, default=0.0, help="initial velocity (default 0)")
+    s.add_argument("--transient", type=float, default=0.0,
+                   help="write only events at t >= TRANSIENT (default 0)")
+    s.add_argument("--root-tol", type=float, default=1e-13,
+                   help="tolerance of sliding end times (default 1e-13)")
+    s.add_argument("--max-events", type=int, default=50_000_000,
+                   help="event budget; the run fails clearly past it (default 5e7)")
+    s.add_argument("--events", required=True, metavar="FILE.csv",
+                   help="output CSV ('-' for standard output)")
+    s.set_defaults(func=_cmd_simulate)
+
+    v = sub.add_parser("verify", help="check an archive's checksums and datasets",
+                       description="Check the SHA-256 sums and the NetCDF schema of an "
+                                   "archive made by 'make archive'.")
+    v.add_argument("archive", help="path to the .tar.gz archive")
+    v.set_defaults(func=_cmd_verify)
+    return p
+
+
+def _cmd_verify(args):
+    from .archive import verify_archive
+
+    problems = verify_archive(args.archive)
+    if problems:
+        for msg in problems:
+            print(f"FAIL: {msg}", file=sys.stderr)
+        return 1
+    print(f"OK: {args.archive} verified", file=sys.stderr)
+    return 0
+
+
+def main(argv=None):
+    from .params import ParameterError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 0
+    try:
+        return args.func(args)
+    except ParameterError as exc:
+        print(f"stickslip: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,143 @@
+"""Parameter validation and the conversion between physical and dimensionless units.
+
+The core is dimensionless (paper, Sec. 2): time ``tau = omega t`` with
+``omega = sqrt(k/m)``, lengths in ``x_s = F_s / k``, velocities in
+``omega x_s``, and
+
+* ``a = A / x_s``        -- base amplitude, ``a >= 0``;
+* ``Omega = omega_b / omega`` -- frequency ratio, ``Omega > 0``;
+* ``eta = F_k / F_s``    -- kinetic/static friction ratio, ``0 <= eta <= 1``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "ParameterError",
+    "validate_model",
+    "validate_positive",
+    "PhysicalSystem",
+    "Scales",
+]
+
+
+class ParameterError(ValueError):
+    """A parameter lies outside the model; the message names it and the allowed range."""
+
+
+def _as_array(name, value):
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{name} must be a real number, got {value!r}") from exc
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(f"{name} must be finite, got {value!r}")
+    return arr
+
+
+def validate_model(a, Omega, eta):
+    """Check (a, Omega, eta) against the model's ranges; arrays are checked element-wise.
+
+    Raises
+    ------
+    ParameterError
+        Naming the first offending parameter and its allowed range.
+    """
+    a_ = _as_array("a", a)
+    om_ = _as_array("Omega", Omega)
+    eta_ = _as_array("eta", eta)
+    if np.any(a_ < 0):
+        raise ParameterError(f"a (dimensionless base amplitude A/x_s) must be >= 0, got {a!r}")
+    if np.any(om_ <= 0):
+        raise ParameterError(
+            f"Omega (frequency ratio omega_b/omega) must be > 0, got {Omega!r}")
+    if np.any((eta_ < 0) | (eta_ > 1)):
+        raise ParameterError(
+            f"eta (kinetic/static friction ratio F_k/F_s) must lie in [0, 1], got {eta!r}")
+    return a_, om_, eta_
+
+
+def validate_positive(name, value, *, allow_zero=False):
+    """A finite positive (or non-negative) scalar, else ParameterError."""
+    v = _as_array(name, value)
+    if v.ndim != 0:
+        raise ParameterError(f"{name} must be a scalar, got {value!r}")
+    v = float(v)
+    if allow_zero and v < 0:
+        raise ParameterError(f"{name} must be >= 0, got {value!r}")
+    if not allow_zero and v <= 0:
+        raise ParameterError(f"{name} must be > 0, got {value!r}")
+    return v
+
+
+def validate_finite(name, value):
+    """A finite scalar, else ParameterError."""
+    v = _as_array(name, value)
+    if v.ndim != 0:
+        raise ParameterError(f"{name} must be a scalar, got {value!r}")
+    return float(v)
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Scales that turn dimensionless results back into SI units."""
+
+    omega: float  #: natural angular frequency sqrt(k/m), rad/s
+    length: float  #: x_s = F_s / k, m
+    velocity: float  #: omega * x_s, m/s
+    time: float  #: 1 / omega, s (t = tau * time)
+    force: float  #: F_s, N
+
+
+@dataclass(frozen=True)
+class PhysicalSystem:
+    """The physical system of the paper's Fig. 4 (c = 0, support A fixed), in SI units.
+
+    Parameters
+    ----------
+    m : float
+        Mass of the block, kg (> 0).
+    k : float
+        Spring stiffness, N/m (> 0).
+    F_s : float
+        Static friction force, N (> 0).
+    F_k : float
+        Kinetic friction force, N (0 <= F_k <= F_s).
+    A : float
+        Amplitude of the support's motion, m (>= 0).
+    omega_b : float
+        Angular frequency of the support's motion, rad/s (> 0).
+    """
+
+    m: float
+    k: float
+    F_s: float
+    F_k: float
+    A: float
+    omega_b: float
+
+    def __post_init__(self):
+        for name in ("m", "k", "F_s", "omega_b"):
+            validate_positive(name, getattr(self, name))
+        validate_positive("A", self.A, allow_zero=True)
+        validate_positive("F_k", self.F_k, allow_zero=True)
+        if self.F_k > self.F_s:
+            raise ParameterError(
+                f"F_k must not exceed F_s (eta = F_k/F_s in [0, 1]); got F_k={self.F_k!r}, "
+                f"F_s={self.F_s!r}")
+
+    @property
+    def scales(self) -> Scales:
+        omega = math.sqrt(self.k / self.m)
+        x_s = self.F_s / self.k
+        return Scales(omega=omega, length=x_s, velocity=omega * x_s, time=1.0 / omega,
+                      force=self.F_s)
+
+    def dimensionless(self):
+        """Return ``(a, Omega, eta)``."""
+        sc = self.scales
+        return self.A / sc.length, self.omega_b / sc.omega, self.F_k / self.F_s
