@@ -42,8 +42,9 @@ PHASE_STICK = 0
 PHASE_SLIDE = 1
 
 # Fields of the final-state buffer.
-FINAL_T, FINAL_X, FINAL_V, FINAL_PHASE, FINAL_SIGN, FINAL_EVENTS, FINAL_EVALS = range(7)
-N_FINAL = 7
+(FINAL_T, FINAL_X, FINAL_V, FINAL_PHASE, FINAL_SIGN, FINAL_EVENTS, FINAL_EVALS,
+ FINAL_LAST_SLIDE_END_X, FINAL_LAST_SLIDE_END_CODE) = range(9)
+N_FINAL = 9
 
 
 @njit(cache=True)
@@ -134,8 +135,9 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
         Sorted sample times (absolute tau); length 0 when not requested.
     dense_buf : (q, 3) float64
         (x, v, sticking) at ``dense_t``.
-    final_buf : (7,) float64
-        Final t, x, v, phase, sliding sign, number of events, v_rel evaluations.
+    final_buf : (9,) float64
+        Final t, x, v, phase, sliding sign, number of events, v_rel
+        evaluations, and x and code of the last slide end (NaN, -1 if none).
 
     Returns
     -------
@@ -157,6 +159,8 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
     n_evals = 0
     # first stroboscopic period at or after the window start
     st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
+    last_se_x = math.nan
+    last_se_code = -1.0
 
     k = 0
     th = th_start
@@ -251,6 +255,9 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
                 code = EV_REVERSAL
         # ---- an event happened at (k, th) with state (x, v) ----
         n_events += 1
+        if code != EV_STICK_END:
+            last_se_x = x
+            last_se_code = code
         if k > k_rec or (k == k_rec and th >= th_rec):
             t_ev = ((k * TWO_PI - th_start) + th) / om
             if n_ev < ev_buf.shape[0]:
@@ -276,6 +283,8 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
     final_buf[FINAL_SIGN] = sig
     final_buf[FINAL_EVENTS] = n_events
     final_buf[FINAL_EVALS] = n_evals
+    final_buf[FINAL_LAST_SLIDE_END_X] = last_se_x
+    final_buf[FINAL_LAST_SLIDE_END_CODE] = last_se_code
     return status, n_ev, n_se, n_st, i_dense
 
 

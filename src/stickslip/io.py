@@ -1,0 +1,124 @@
+"""CF-conventions NetCDF output: provenance attributes, compression, atomic writes."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import PAPER_DOI, __version__
+
+__all__ = ["config_hash", "git_commit", "cf_attrs", "write_netcdf", "check_cf",
+           "open_checked", "CorruptDatasetError"]
+
+
+class CorruptDatasetError(RuntimeError):
+    """A NetCDF file is truncated, unreadable or lacks the attributes it must have."""
+
+
+def config_hash(obj) -> str:
+    """Stable short SHA-256 of a JSON-able object (a scene's resolved config)."""
+    text = json.dumps(obj, sort_keys=True, default=str, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def git_commit() -> str:
+    """Commit of the source tree, or 'unknown' outside a git checkout."""
+    try:
+        root = Path(__file__).resolve().parents[2]
+        out = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=12", "HEAD"],
+                             capture_output=True, text=True, timeout=5)
+        if out.returncode == 0:
+            dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain",
+                                    "--untracked-files=no"], capture_output=True, text=True,
+                                   timeout=5).stdout.strip()
+            return out.stdout.strip() + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return "unknown"
+
+
+def cf_attrs(title: str, *, scene: str | None = None, config=None, history: str | None = None):
+    """Global attributes required of every dataset the project writes."""
+    now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    attrs = {
+        "Conventions": "CF-1.10",
+        "title": title,
+        "institution": "stickslip",
+        "source": f"stickslip {__version__} (git {git_commit()})",
+        "history": f"{now} {history or 'created by stickslip'}",
+        "references": f"Barsotti, Bennati, Migliaccio (2024), CivilEng 5, 420-434, "
+                      f"doi:{PAPER_DOI}",
+        "comment": "All quantities are dimensionless: tau = omega t, lengths in x_s = F_s/k, "
+                   "velocities in omega x_s.",
+    }
+    if scene is not None:
+        attrs["scene"] = scene
+    if config is not None:
+        attrs["config_hash"] = config_hash(config)
+        attrs["config_json"] = json.dumps(config, sort_keys=True, default=str)
+    return attrs
+
+
+def check_cf(ds):
+    """Raise CorruptDatasetError unless ``ds`` carries the project's CF metadata."""
+    missing = [k for k in ("Conventions", "title", "source", "history", "references")
+               if k not in ds.attrs]
+    if missing:
+        raise CorruptDatasetError(f"missing global attributes {missing}")
+    for name, var in list(ds.data_vars.items()) + list(ds.coords.items()):
+        if var.dtype.kind in "fiu" and "flag_values" not in var.attrs:
+            if "units" not in var.attrs:
+                raise CorruptDatasetError(f"variable {name!r} has no 'units'")
+        if "long_name" not in var.attrs:
+            raise CorruptDatasetError(f"variable {name!r} has no 'long_name'")
+
+
+def write_netcdf(ds, path, *, complevel: int = 4):
+    """Write ``ds`` to ``path`` atomically (temporary file + rename), zlib-compressed.
+
+    A failed or interrupted write leaves no file at ``path`` (and never a
+    truncated one); an earlier complete file there stays untouched until the
+    new one is complete.
+    """
+    check_cf(ds)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    encoding = {}
+    for name, var in ds.variables.items():
+        if var.dtype.kind in "fiub" and var.ndim > 0:
+            enc = {"zlib": True, "complevel": complevel, "shuffle": True}
+            if var.dtype.kind == "f":
+                enc["_FillValue"] = np.nan if name not in ds.coords else None
+            encoding[name] = enc
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def open_checked(path, **kwargs):
+    """Open a NetCDF file the project wrote, failing clearly when it is corrupt."""
+    import xarray as xr
+
+    try:
+        ds = xr.open_dataset(path, engine="netcdf4", **kwargs)
+    except Exception as exc:  # netCDF4 raises OSError/RuntimeError/ValueError variously
+        raise CorruptDatasetError(f"{path}: cannot be read as NetCDF ({exc})") from exc
+    check_cf(ds)
+    return ds

@@ -1,0 +1,276 @@
+"""Publication figures of the paper, drawn from arrays / xarray objects (never from paths).
+
+Colours follow the paper: blue = sticking, pink = sliding cycle (Fig. 6),
+red = the block keeps sliding (Fig. 7-10), dashed green = the locus (22).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["STYLE", "fig05", "fig06", "bifurcation", "time_history", "phase_portrait",
+           "map_comparison", "save"]
+
+BLUE = "#1f5fbf"
+PINK = "#f4a6c6"
+RED = "#d62728"
+GREEN = "#2ca02c"
+GREY = "#bbbbbb"
+STYLE = {
+    "font.size": 9, "axes.labelsize": 10, "axes.titlesize": 10, "legend.fontsize": 8,
+    "xtick.direction": "in", "ytick.direction": "in", "figure.dpi": 150,
+    "savefig.bbox": "tight", "pdf.fonttype": 42,
+}
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    plt.rcParams.update(STYLE)
+    return plt
+
+
+def save(fig, stem):
+    """Write ``stem.png`` and ``stem.pdf``."""
+    from pathlib import Path
+
+    stem = Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(stem.with_suffix(".png"), dpi=200)
+    fig.savefig(stem.with_suffix(".pdf"))
+    _plt().close(fig)
+
+
+def fig05(ds):
+    """Fig. 5: sticking-duration regions in the (alpha, lambda) plane.
+
+    ``ds`` has ``region(lam, alpha)`` with CF flags (see ``scenes.stick_duration_map``).
+    """
+    plt = _plt()
+    from matplotlib.colors import ListedColormap
+
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    codes = ds["region"].values
+    al = ds["alpha"].values
+    lm = ds["lam"].values
+    # endless (white diamond), A1/A1' light, A2/A2' mid, A3/A3' light yellow, incompatible grey
+    cmap = ListedColormap(["#ffffff", "#fde9a0", "#f7cf57", "#fde9a0", "#fde9a0", "#f7cf57",
+                           "#fde9a0", "#e6e6e6"])
+    ax.pcolormesh(al, lm, codes, cmap=cmap, vmin=-0.5, vmax=7.5, shading="auto",
+                  rasterized=True)
+    aa = np.linspace(al.min(), al.max(), 400)
+    for s in (1, -1):
+        ax.plot(aa, s * (1 - np.abs(aa)), color="k", lw=0.8)
+        ax.plot(aa, s * (np.abs(aa) - 1), color="k", lw=0.6, ls=":")
+    ax.axhline(1, color="k", lw=0.8)
+    ax.axhline(-1, color="k", lw=0.8)
+    meanings = ds["region"].attrs["flag_meanings"].split()
+    values = ds["region"].attrs["flag_values"]
+    for v, name in zip(values, meanings):
+        mask = codes == v
+        if not mask.any() or name in ("incompatible",):
+            continue
+        ii, jj = np.nonzero(mask)
+        label = {"endless": "endless"}.get(name, name.replace("_prime", "′"))
+        ax.text(np.median(al[jj]), np.median(lm[ii]), label, ha="center", va="center",
+                fontsize=9)
+    ax.text(0.0, 0.5 * (1 + lm.max()), "incompatible with sticking", ha="center", fontsize=8)
+    ax.text(0.0, 0.5 * (-1 + lm.min()), "incompatible with sticking", ha="center", fontsize=8)
+    ax.set_xlabel(r"$\alpha = a(1-\Omega^2)$")
+    ax.set_ylabel(r"$\lambda = C/x_s$")
+    ax.set_title("Sticking duration: end by (8), (9) or the earlier of both")
+    return fig
+
+
+def fig06(ds):
+    """Fig. 6: partition of the a-Omega plane for each eta (log-log)."""
+    plt = _plt()
+    from matplotlib.colors import ListedColormap
+
+    etas = ds["eta"].values
+    fig, axes = plt.subplots(1, len(etas), figsize=(3.3 * len(etas), 3.2), sharey=True,
+                             squeeze=False)
+    om = ds["Omega"].values
+    a = ds["a"].values
+    for ax, eta in zip(axes[0], etas):
+        sub = ds.sel(eta=eta)
+        stick = sub["sticking_possible"].values.astype(float)
+        slide = sub["sliding_possible"].values.astype(float)
+        ax.pcolormesh(om, a, np.where(stick > 0, 1.0, np.nan), cmap=ListedColormap([BLUE]),
+                      shading="auto", alpha=0.75, rasterized=True)
+        ax.pcolormesh(om, a, np.where(slide > 0, 1.0, np.nan), cmap=ListedColormap([PINK]),
+                      shading="auto", alpha=0.75, rasterized=True)
+        loc = sub["locus_a"].values
+        m = om <= 1
+        ax.plot(om[m], loc[m], ls="--", color=GREEN, lw=1.2, label=r"$a\Omega^2 = c(\eta)$")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(om.min(), om.max())
+        ax.set_ylim(a.min(), a.max())
+        ax.set_title(rf"$\eta = {_frac(eta)}$")
+        ax.set_xlabel(r"$\Omega = \omega_b/\omega$")
+    axes[0][0].set_ylabel(r"$a = A/x_s$")
+    from matplotlib.patches import Patch
+
+    axes[0][-1].legend(handles=[Patch(color=BLUE, alpha=0.75, label="endless sticking (11)"),
+                                Patch(color=PINK, alpha=0.75, label="sliding cycle (17)"),
+                                plt.Line2D([], [], ls="--", color=GREEN, label="locus (22)")],
+                       loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def _frac(x):
+    from fractions import Fraction
+
+    f = Fraction(float(x)).limit_denominator(12)
+    return f"{f.numerator}/{f.denominator}" if f.denominator != 1 else f"{f.numerator}"
+
+
+def bifurcation(ds):
+    """Fig. 7-10: slide-end positions against the swept parameter.
+
+    ``ds`` has ``x_tilde(point, slide_end)`` and ``sticks(point, slide_end)``
+    and a coordinate named by ``ds.attrs['swept']`` along ``point``.
+    """
+    plt = _plt()
+    swept = ds.attrs["swept"]
+    p = ds[swept].values
+    x = ds["x_tilde"].values
+    st = ds["sticks"].values
+    pp = np.broadcast_to(p[:, None], x.shape)
+    ok = np.isfinite(x)
+    fig, ax = plt.subplots(figsize=(6.0, 3.6))
+    slide = ok & (st == 0)
+    stick = ok & (st == 1)
+    ax.scatter(pp[slide], x[slide], s=0.4, color=RED, lw=0, rasterized=True,
+               label="keeps sliding")
+    ax.scatter(pp[stick], x[stick], s=0.4, color=BLUE, lw=0, rasterized=True,
+               label="sticking starts")
+    sym = {"Omega": r"$\Omega$", "a": r"$a$"}[swept]
+    ax.set_xlabel(sym)
+    ax.set_ylabel(r"$\tilde{x}/x_s$")
+    if ds.attrs.get("log_x", 0):
+        ax.set_xscale("log")
+    sym_of = {"a": "a", "Omega": r"\Omega", "eta": r"\eta"}
+    fixed = ", ".join(
+        rf"${sym_of[k]} = {_frac(float(ds[k])) if k == 'eta' else format(float(ds[k]), 'g')}$"
+        for k in ("a", "Omega", "eta") if k != swept)
+    ax.set_title(f"Bifurcation diagram, {fixed}")
+    ax.legend(markerscale=12, loc="upper right")
+    ax.set_xlim(p.min(), p.max())
+    return fig
+
+
+def time_history(ds, last=60.0):
+    """Fig. 11/13/15: last ``last`` time units of position and velocity."""
+    plt = _plt()
+    t = ds["t"].values
+    m = t >= t.max() - last
+    fig, axes = plt.subplots(2, 1, figsize=(6.0, 4.0), sharex=True)
+    axes[0].plot(t[m], ds["x"].values[m], color="k", lw=1.0)
+    axes[1].plot(t[m], ds["v"].values[m], color="k", lw=1.0)
+    if "x_base" in ds:
+        axes[0].plot(t[m], ds["x_base"].values[m], color=GREY, lw=0.8, ls="--",
+                     label="support B")
+        axes[1].plot(t[m], ds["v_base"].values[m], color=GREY, lw=0.8, ls="--")
+        axes[0].legend(loc="upper right")
+    stick = ds["sticking"].values[m].astype(bool)
+    for ax in axes:
+        ymin, ymax = ax.get_ylim()
+        ax.fill_between(t[m], ymin, ymax, where=stick, color=BLUE, alpha=0.12, lw=0,
+                        label="sticking")
+        ax.set_ylim(ymin, ymax)
+    axes[0].set_ylabel(r"$x/x_s$")
+    axes[1].set_ylabel(r"$\dot{x}/(\omega x_s)$")
+    axes[1].set_xlabel(r"$\tau = \omega t$")
+    axes[0].set_title(_case_title(ds))
+    fig.tight_layout()
+    return fig
+
+
+def _case_title(ds):
+    return (rf"$a = {ds.attrs['a']:g}$, $\eta = {_frac(ds.attrs['eta'])}$, "
+            rf"$\Omega = {ds.attrs['Omega']:g}$")
+
+
+def phase_portrait(ds, last=60.0):
+    """Fig. 12/14/16: phase portrait of the whole run and a 3-D view of the last ``last``."""
+    plt = _plt()
+    t = ds["t"].values
+    x = ds["x"].values
+    v = ds["v"].values
+    fig = plt.figure(figsize=(7.6, 3.4))
+    ax = fig.add_subplot(1, 2, 1)
+    ax.plot(x, v, color="k", lw=0.3)
+    m = t >= t.max() - last
+    ax.plot(x[m], v[m], color=RED, lw=1.0, label=f"last {last:g}")
+    ax.set_xlabel(r"$x/x_s$")
+    ax.set_ylabel(r"$\dot{x}/(\omega x_s)$")
+    ax.legend(loc="upper right")
+    ax.set_title(_case_title(ds))
+    ax3 = fig.add_subplot(1, 2, 2, projection="3d")
+    ax3.plot(t[m], x[m], v[m], color=RED, lw=0.9)
+    ax3.set_xlabel(r"$\tau$")
+    ax3.set_ylabel(r"$x/x_s$")
+    ax3.set_zlabel(r"$\dot{x}/(\omega x_s)$")
+    fig.tight_layout()
+    return fig
+
+
+RESPONSE_COLOURS = {
+    "stick": BLUE, "slide": PINK, "stick-slip": "#ffd27f", "quasi-periodic": "#9edae5",
+    "chaotic": "#555555", "unsettled": "#ff7f0e",
+}
+
+
+def map_comparison(ds):
+    """Simulated long-term responses (pixels) with the analytic boundaries (lines).
+
+    ``ds`` has ``response(eta, a, Omega)`` with CF flags, plus ``sticking_possible``,
+    ``sliding_possible`` and ``locus_a``.
+    """
+    plt = _plt()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    etas = ds["eta"].values
+    fig, axes = plt.subplots(1, len(etas), figsize=(3.4 * len(etas), 3.4), sharey=True,
+                             squeeze=False)
+    om = ds["Omega"].values
+    a = ds["a"].values
+    meanings = ds["response"].attrs["flag_meanings"].split()
+    values = list(ds["response"].attrs["flag_values"])
+    colours = [RESPONSE_COLOURS.get(mn, "#000000") for mn in meanings]
+    cmap = ListedColormap(colours)
+    for ax, eta in zip(axes[0], etas):
+        sub = ds.sel(eta=eta)
+        r = sub["response"].transpose("a", "Omega").values
+        idx = np.searchsorted(values, r)
+        ax.pcolormesh(om, a, idx, cmap=cmap, vmin=-0.5, vmax=len(values) - 0.5,
+                      shading="auto", rasterized=True)
+        OM, AA = np.meshgrid(om, a)
+        ax.contour(OM, AA, sub["sticking_possible"].transpose("a", "Omega").values
+                   .astype(float), levels=[0.5], colors=[BLUE], linewidths=1.2)
+        ax.contour(OM, AA, sub["sliding_possible"].transpose("a", "Omega").values
+                   .astype(float), levels=[0.5], colors=["#c2185b"], linewidths=1.2)
+        m = om <= 1
+        ax.plot(om[m], sub["locus_a"].values[m], "--", color=GREEN, lw=1.2)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(om.min(), om.max())
+        ax.set_ylim(a.min(), a.max())
+        ax.set_title(rf"$\eta = {_frac(eta)}$")
+        ax.set_xlabel(r"$\Omega$")
+    axes[0][0].set_ylabel(r"$a$")
+    handles = [Patch(color=c, label=mn) for c, mn in zip(colours, meanings)]
+    handles += [plt.Line2D([], [], color=BLUE, label="(11) boundary"),
+                plt.Line2D([], [], color="#c2185b", label="(17) boundary"),
+                plt.Line2D([], [], color=GREEN, ls="--", label="locus (22)")]
+    fig.legend(handles=handles, loc="lower center", ncol=5, frameon=False,
+               bbox_to_anchor=(0.5, -0.08))
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,125 @@
+"""Batched parameter sweeps: many (a, Omega, eta) points in parallel, only the requested outputs.
+
+Each point runs ``n_transient + n_record`` forcing periods from the given
+initial state; what is stored is what a scene asks for:
+
+* ``slide_ends`` -- the x at the ends of sliding phases in the recorded
+  periods and whether sticking began there (bifurcation diagrams);
+* ``strobe`` -- stroboscopic samples (x, v) at a forcing phase, one per
+  recorded period (classification);
+* always the final state and the run status.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+from . import _engine as eng
+from .params import ParameterError, validate_model
+from .simulate import DEFAULT_ROOT_TOL, RUN_STATUS
+
+__all__ = ["run_sweep", "set_threads"]
+
+# Slide ends per recorded period kept per point.  The paper's workloads have
+# at most a few dozen; the default is generous and truncation is flagged.
+DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD = 64
+
+
+def set_threads(n: int | None):
+    """Set numba's thread count (clipped to what numba was started with)."""
+    import numba
+
+    if n is None:
+        return numba.get_num_threads()
+    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(n)
+    return n
+
+
+def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
+              outputs=("slide_ends",), strobe_phase=0.0, root_tol=DEFAULT_ROOT_TOL,
+              max_events_per_period=100_000,
+              max_slide_ends_per_period=DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD, threads=None):
+    """Run the compiled batch kernel over 1-D arrays of parameters.
+
+    Parameters
+    ----------
+    a, Omega, eta, x0, v0 : array_like
+        Broadcast to one 1-D array of points.
+    n_transient, n_record : int
+        Forcing periods before and during recording.
+    outputs : iterable of {"slide_ends", "strobe"}
+        What to store; the final state and status are always returned.
+    threads : int, optional
+        numba threads for this call.
+
+    Returns
+    -------
+    dict of numpy arrays
+        ``slide_x (n, m)``, ``slide_sticks (n, m)``, ``n_slide_ends (n,)``
+        (when requested), ``strobe_x, strobe_v (n, n_record)`` (when
+        requested), ``final (n, 7)``, ``status (n,)``.
+    """
+    a, Omega, eta, x0, v0 = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float))
+                                                  for v in (a, Omega, eta, x0, v0)))
+    validate_model(a, Omega, eta)
+    if not (np.all(np.isfinite(x0)) and np.all(np.isfinite(v0))):
+        raise ParameterError("x0 and v0 must be finite")
+    n_transient = int(n_transient)
+    n_record = int(n_record)
+    if n_transient < 0 or n_record < 1:
+        raise ParameterError(f"n_transient must be >= 0 and n_record >= 1, got "
+                             f"{n_transient}, {n_record}")
+    outs = set(outputs)
+    bad = outs - {"slide_ends", "strobe"}
+    if bad:
+        raise ParameterError(f"outputs: unknown {sorted(bad)}; allowed: slide_ends, strobe")
+    if not (0.0 <= strobe_phase < 2 * math.pi):
+        raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
+    n = a.size
+    m = n_record * max_slide_ends_per_period if "slide_ends" in outs else 0
+    p = n_record if "strobe" in outs else 0
+    se_buf = np.full((n, m, 3), np.nan)
+    st_buf = np.full((n, p, 2), np.nan)
+    final = np.zeros((n, eng.N_FINAL))
+    n_se = np.zeros(n, dtype=np.int64)
+    status = np.zeros(n, dtype=np.int64)
+    k_end = n_transient + n_record
+    max_events = max_events_per_period * k_end
+    old = None
+    if threads is not None:
+        import numba
+
+        old = numba.get_num_threads()
+        set_threads(threads)
+    try:
+        eng.run_batch(np.ascontiguousarray(a.ravel()), np.ascontiguousarray(Omega.ravel()),
+                      np.ascontiguousarray(eta.ravel()), np.ascontiguousarray(x0.ravel()),
+                      np.ascontiguousarray(v0.ravel()), k_end, 0.0, n_transient, 0.0,
+                      root_tol, max_events, se_buf, n_se, float(strobe_phase), st_buf, final,
+                      status)
+    finally:
+        if old is not None:
+            set_threads(old)
+    out = {"final": final, "status": status, "status_names": RUN_STATUS}
+    if "slide_ends" in outs:
+        out["n_slide_ends"] = n_se
+        out["slide_x"] = se_buf[:, :, 1]
+        out["slide_sticks"] = np.where(np.isnan(se_buf[:, :, 2]), -1,
+                                       se_buf[:, :, 2] == eng.EV_STICK_START).astype(np.int8)
+        out["slide_truncated"] = n_se > m
+    if "strobe" in outs:
+        out["strobe_x"] = st_buf[:, :, 0]
+        out["strobe_v"] = st_buf[:, :, 1]
+    return out
+
+
+def default_threads():
+    """Threads to use when the caller gives none: the job's allotment or all cores."""
+    for var in ("SNAKEMAKE_THREADS", "OMP_NUM_THREADS"):
+        if os.environ.get(var, "").isdigit():
+            return int(os.environ[var])
+    return os.cpu_count() or 1

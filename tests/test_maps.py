@@ -1,0 +1,216 @@
+"""Analytic maps (Sec. 2.3, 3.1-3.3) against closed values, definitions and the solver."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+from scipy.optimize import minimize_scalar
+
+from stickslip import maps, simulate
+
+
+def h_printed(Om, z):
+    """Eq. (20) exactly as printed (naive; fine away from z = 0, 1)."""
+    T = math.tan(math.pi / (2 * Om))
+    return Om / math.sin(math.pi * z) * (
+        T * (math.cos(math.pi * z / Om) - math.cos(math.pi * z)) - math.sin(math.pi * z / Om))
+
+
+@pytest.mark.parametrize("n", [2, 4, 10])
+def test_g_closed_values_where_tan_vanishes(n):
+    """Omega = 1/n with n even: tan(n pi / 2) = 0, h = -sin(n pi z) / (n sin(pi z)).
+
+    |sin(n x)| <= n |sin x| gives sup|h| = 1 (the limit z -> 0), so M = 1 and
+    g = M / Omega^2 = n^2.
+    """
+    Om = 1.0 / n
+    assert maps.tan_half_pi_over(Om) == 0.0
+    z = np.linspace(1e-4, 1 - 1e-4, 20001)
+    hz = maps.h(Om, z)
+    np.testing.assert_allclose(hz, -np.sin(n * np.pi * z) / (n * np.sin(np.pi * z)), atol=1e-12)
+    assert maps.M(Om) == pytest.approx(1.0, abs=1e-12)
+    assert maps.g(Om) == pytest.approx(n**2, rel=1e-12)
+
+
+@pytest.mark.parametrize("Om", [0.137, 0.29, 0.45, 0.62, 0.83, 1.3, 2.7])
+def test_M_matches_definition_to_1e10(Om):
+    """sup|h| by an independent dense scan of the printed formula plus bounded refinement."""
+    z = np.linspace(0.001, 0.999, 200001)
+    vals = np.abs([h_printed(Om, zz) for zz in z[::10]])
+    i = int(np.argmax(vals)) * 10
+    res = minimize_scalar(lambda zz: -abs(h_printed(Om, zz)),
+                          bounds=(z[max(i - 10, 0)], z[min(i + 10, len(z) - 1)]),
+                          method="bounded", options={"xatol": 1e-13})
+    expected = max(1.0, -res.fun)
+    assert maps.M(Om) == pytest.approx(expected, rel=1e-10)
+    T = math.tan(math.pi / (2 * Om))
+    assert maps.g(Om) == pytest.approx(math.sqrt(expected**2 / Om**4 + T**2 / Om**2), rel=1e-10)
+
+
+def test_some_M_exceeds_one():
+    """The sup term matters somewhere (else (19) would be trivial)."""
+    om = np.linspace(0.05, 3.0, 300)
+    assert np.any(maps.M(om) > 1.01)
+
+
+def test_h_limits_and_antisymmetry():
+    for Om in (0.13, 0.4, 0.77, 1.9):
+        assert maps.h(Om, 1e-9) == pytest.approx(-1.0, abs=1e-7)
+        assert maps.h(Om, 1 - 1e-9) == pytest.approx(1.0, abs=1e-7)
+        z = np.linspace(0.01, 0.49, 97)
+        np.testing.assert_allclose(maps.h(Om, 1 - z), -maps.h(Om, z), atol=1e-12)
+
+
+def test_paper_and_den_hartog_suprema_agree():
+    om = np.linspace(0.06, 3.0, 150)
+    np.testing.assert_allclose(maps.M(om), maps.M_signed(om), rtol=1e-12)
+    np.testing.assert_allclose(maps.g(om), maps.g_den_hartog(om), rtol=1e-12)
+
+
+@pytest.mark.parametrize("Om", [1.0, 1 / 3, 1 / 5, 1 / 7, 1 / 9])
+def test_g_is_inf_at_the_poles_never_nan(Om):
+    assert maps.g(Om) == math.inf
+    assert maps.M(Om) == math.inf
+    assert not maps.sliding_possible(1e6, Om, 1 / 3)
+    assert np.isnan(maps.phase_shift(10.0, Om, 1 / 3)[0])
+    # next to the pole: finite, huge, and the mask is still False for moderate a
+    for d in (1e-12, -1e-12, 1e-9):
+        gv = maps.g(Om + d)
+        assert math.isfinite(gv) and gv > 1e6
+        assert not maps.sliding_possible(100.0, Om + d, 1 / 3)
+
+
+def test_vectorised_equals_scalar():
+    om = np.array([0.11, 0.3, 0.5, 0.77, 1.0, 1.4])
+    a = np.array([0.5, 2.0, 10.0, 30.0, 3.0, 8.0])
+    for fun in (maps.M, maps.g, maps.tan_half_pi_over):
+        np.testing.assert_array_equal(fun(om), [fun(o) for o in om])
+    np.testing.assert_array_equal(maps.sliding_possible(a, om, 0.5),
+                                  [maps.sliding_possible(x, o, 0.5) for x, o in zip(a, om)])
+    grid_a, grid_om = np.meshgrid(a, om)
+    assert maps.response_regions(grid_a, grid_om, 0.5).shape == grid_a.shape
+
+
+def test_sticking_conditions():
+    assert maps.sticking_possible(10.0, 0.99)  # alpha = 0.199
+    assert not maps.sticking_possible(10.0, 0.6)
+    assert maps.sticking_stable(10.0, 0.99, 1 / 3)
+    assert not maps.sticking_stable(10.0, 0.99, 0.1)
+    assert maps.sticking_possible(1e9, 1.0)  # alpha = 0 exactly
+    assert maps.c_eta(1.0) == 1.0 and maps.c_eta(1 / 9) == 0.0
+
+
+@given(st.floats(0.1, 20), st.floats(0.05, 3.0), st.floats(0.0, 1.0))
+@settings(max_examples=200, deadline=None)
+def test_phase_shift_solves_eq16(a, Om, eta):
+    p1, p2 = maps.phase_shift(a, Om, eta)
+    T = maps.tan_half_pi_over(Om)
+    c = -eta * T / (a * Om)
+    if abs(c) <= 1:
+        for p in (p1, p2):
+            assert math.cos(p) == pytest.approx(c, abs=1e-12)
+            assert 0 <= p < 2 * math.pi
+        assert math.sin(p2) <= 1e-15
+    else:
+        assert math.isnan(p1) and math.isnan(p2)
+
+
+def test_stick_regions():
+    R = maps.STICK_REGIONS
+    inv = {v: k for k, v in R.items()}
+    assert maps.stick_region(0.5, 0.2) == inv["endless"]
+    assert maps.stick_region(0.0, 0.999) == inv["endless"]
+    assert maps.stick_region(1.5, -0.8) == inv["A1"]  # |1+lam|=0.2 < 1.5 <= |1-lam| = 1.8
+    assert maps.stick_region(2.5, 0.1) == inv["A2"]
+    assert maps.stick_region(1.5, 0.8) == inv["A3"]
+    assert maps.stick_region(-1.5, -0.8) == inv["A1_prime"]
+    assert maps.stick_region(-2.5, 0.1) == inv["A2_prime"]
+    assert maps.stick_region(0.3, 1.2) == inv["incompatible"]
+    # the diamond boundary |alpha| + |lam| = 1 is a tangential touch: still endless
+    assert maps.stick_region(0.5, 0.5) == inv["endless"]
+
+
+def test_stick_end_times_agree_with_solver():
+    """Fig. 5 durations = the solver's sticking phases, on random (alpha, lambda)."""
+    rng = np.random.default_rng(5)
+    n_checked = 0
+    for _ in range(60):
+        Om = rng.uniform(0.1, 2.0)
+        a = rng.uniform(0.2, 6.0)
+        lam = rng.uniform(-1, 1)
+        th0 = rng.uniform(0, 2 * np.pi)
+        al = float(maps.alpha(a, Om))
+        if abs(al * math.sin(th0) + lam) > 1:
+            assert np.isnan(maps.stick_end_time(al, lam, Om, th0))
+            continue
+        # start sticking: v_rel = 0 at base phase th0, offset lam
+        tr = simulate(a, Om, 0.5, 4 * math.pi / Om + 1, x0=a * math.sin(th0) + lam,
+                      v0=a * Om * math.cos(th0), phase0=th0)
+        dur = maps.stick_end_time(al, lam, Om, th0)
+        if math.isinf(dur):
+            assert tr.stuck_forever and len(tr.events) == 0
+            assert maps.stick_region(al, lam) == 0
+        else:
+            assert tr.events["kind"][0] == "stick_end"
+            assert tr.events["t"][0] == pytest.approx(dur, abs=1e-11)
+            assert maps.stick_region(al, lam) in (1, 2, 3, 4, 5, 6)
+        n_checked += 1
+    assert n_checked > 20
+
+
+@pytest.mark.parametrize("a,Om", [(10.0, 0.99), (3.0, 0.9), (0.5, 0.3), (1e3, 1.0)])
+def test_endless_sticking_is_real_inside_11(a, Om):
+    assert maps.sticking_possible(a, Om)
+    tr = simulate(a, Om, 1 / 3, 50 * 2 * math.pi / Om, x0=0.0, v0=a * Om)  # lam = 0
+    assert tr.stuck_forever and len(tr.events) == 0
+
+
+@pytest.mark.parametrize("a,Om", [(10.0, 0.6), (3.0, 0.5), (1.2, 0.3)])
+def test_endless_sticking_fails_outside_11(a, Om):
+    assert not maps.sticking_possible(a, Om)
+    tr = simulate(a, Om, 1 / 3, 50 * 2 * math.pi / Om, x0=0.0, v0=a * Om)
+    assert tr.events["kind"][0] == "stick_end"
+
+
+def _start_on_cycle(a, Om, eta, periods):
+    p1, p2 = maps.phase_shift(a, Om, eta)
+    return simulate(a, Om, eta, periods * 2 * math.pi / Om, x0=0.0,
+                    v0=a * Om * math.cos(p2), phase0=p2, start_sliding=-1)
+
+
+CYCLE_POINTS = [(0.6, 1 / 3), (0.45, 0.5), (0.8, 1.0), (1.6, 0.6), (0.27, 0.7), (2.5, 0.3)]
+
+
+@pytest.mark.parametrize("Om,eta", CYCLE_POINTS)
+def test_sliding_cycle_is_real_just_above_17(Om, eta):
+    a = float(eta * maps.g(Om)) * (1 + 1e-6)
+    tr = _start_on_cycle(a, Om, eta, 6.25)
+    ev = tr.events
+    T = 2 * math.pi / Om
+    assert set(ev["kind"]) == {"reversal"}
+    assert len(ev) == 12  # two per period
+    np.testing.assert_allclose(ev["x"], 0.0, atol=1e-8)
+    np.testing.assert_allclose(ev["t"], np.arange(1, 13) * T / 2, atol=1e-8)
+
+
+@pytest.mark.parametrize("Om,eta", CYCLE_POINTS)
+def test_sliding_cycle_breaks_just_below_17(Om, eta):
+    a = float(eta * maps.g(Om)) * (1 - 1e-3)
+    p1, p2 = maps.phase_shift(a, Om, eta)
+    if np.isnan(p2):
+        pytest.skip("no phase solves (16) here: the cycle cannot even start")
+    tr = _start_on_cycle(a, Om, eta, 1.25)
+    ev = tr.events
+    T = 2 * math.pi / Om
+    on_cycle = (len(ev) == 2 and set(ev["kind"]) == {"reversal"}
+                and np.allclose(ev["t"], [T / 2, T], atol=1e-6)
+                and np.allclose(ev["x"], 0.0, atol=1e-6))
+    assert not on_cycle
+
+
+def test_cycle_point_coverage():
+    """At least half of the 'just below' cases actually start on the would-be cycle."""
+    ok = [not np.isnan(maps.phase_shift(float(e * maps.g(o)) * (1 - 1e-3), o, e)[1])
+          for o, e in CYCLE_POINTS]
+    assert sum(ok) >= 3
