@@ -14,6 +14,7 @@ Quick start::
 __version__ = "0.1.0"
 PAPER_DOI = "10.3390/civileng5020021"
 
+from .classify import Classification, classify, classify_batch  # noqa: E402
 from .params import ParameterError, PhysicalSystem, Scales  # noqa: E402
 from .simulate import (  # noqa: E402
     EVENT_CODES,
@@ -27,6 +28,9 @@ from .simulate import (  # noqa: E402
 
 __all__ = [
     "__version__",
+    "Classification",
+    "classify",
+    "classify_batch",
     "PAPER_DOI",
     "EVENT_CODES",
     "EVENT_KINDS",

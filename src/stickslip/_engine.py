@@ -48,15 +48,40 @@ N_FINAL = 9
 
 
 @njit(cache=True)
+def _phase_flow(phase, s, J):
+    """Apply the fundamental matrix of a phase over local time ``s`` to J (in place).
+
+    Sliding: x'' + x = const, so (dx, dv) rotates: [[cos s, sin s], [-sin s, cos s]].
+    Sticking: dv = 0 (collapsed at the start) and dx is constant: [[1, s], [0, 1]].
+    """
+    if phase == PHASE_SLIDE:
+        c = math.cos(s)
+        sn = math.sin(s)
+        for j in range(2):
+            p = J[0, j]
+            q = J[1, j]
+            J[0, j] = c * p + sn * q
+            J[1, j] = -sn * p + c * q
+    else:
+        for j in range(2):
+            J[0, j] = J[0, j] + s * J[1, j]
+
+
+@njit(cache=True)
 def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
-                  st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf, i_dense):
+                  st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf, i_dense,
+                  jac_buf, J, s_anchor, cnt_buf, cnt):
     """Write stroboscopic and dense samples that fall inside one phase.
 
     The phase starts at forcing period ``k0``, phase ``th0`` (absolute time
     ``tau0``) and lasts ``s_len``.  Samples at its start belong to it; samples
     at its end belong to the next phase, except for the last phase, which
-    also owns its end point.
+    also owns its end point.  With tangent output requested, ``J`` (the
+    tangent map since the previous sample, advanced to local time
+    ``s_anchor``) is stored at each sample and restarted from the identity.
+    Returns the new sample counts and ``s_anchor``.
     """
+    want_jac = jac_buf.shape[0] > 0
     if st_buf.shape[0] > n_st:
         n = k0 if st_phase >= th0 else k0 + 1
         if n < st_k_first:
@@ -72,6 +97,22 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
                 xs, vs = slide_state(s, sig, x0, v0, eta)
                 st_buf[n_st, 0] = xs
                 st_buf[n_st, 1] = vs
+            if want_jac:
+                _phase_flow(phase, s - s_anchor, J)
+                s_anchor = s
+                for i in range(2):
+                    for j in range(2):
+                        jac_buf[n_st, i, j] = J[i, j]
+                # restart from the identity on the phase's state space: while
+                # sticking, v is slaved to the support, so only dx survives.
+                J[0, 0] = 1.0
+                J[0, 1] = 0.0
+                J[1, 0] = 0.0
+                J[1, 1] = 1.0 if phase == PHASE_SLIDE else 0.0
+            if cnt_buf.shape[0] > 0:
+                for i in range(3):
+                    cnt_buf[n_st, i] = cnt[i]
+                    cnt[i] = 0.0
             n_st += 1
             n += 1
     nd = dense_t.shape[0]
@@ -92,13 +133,13 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
             dense_buf[i_dense, 1] = vs
             dense_buf[i_dense, 2] = 0.0
         i_dense += 1
-    return n_st, i_dense
+    return n_st, i_dense, s_anchor
 
 
 @njit(cache=True)
 def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_rec,
               root_tol, max_events, ev_buf, se_buf, st_phase, st_buf, dense_t, dense_buf,
-              final_buf):
+              final_buf, jac_buf, cnt_buf):
     """Simulate one parameter point from tau = 0 to the horizon.
 
     Parameters
@@ -135,6 +176,15 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
         Sorted sample times (absolute tau); length 0 when not requested.
     dense_buf : (q, 3) float64
         (x, v, sticking) at ``dense_t``.
+    jac_buf : (p, 2, 2) float64
+        Tangent map (d(x, v) at sample i) / (d(x, v) at sample i - 1) of the
+        stroboscopic map, through the phases' fundamental matrices and the
+        events' saltation matrices; entry 0 maps from tau = 0 (or from the
+        first event in the window) and is not a period map.  Length 0 when
+        not requested.
+    cnt_buf : (p, 3) float64
+        Per recorded period (ending at sample i): stick starts, reversals and
+        time spent sticking.  Length 0 when not requested.
     final_buf : (9,) float64
         Final t, x, v, phase, sliding sign, number of events, v_rel
         evaluations, and x and code of the last slide end (NaN, -1 if none).
@@ -161,6 +211,9 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
     st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
     last_se_x = math.nan
     last_se_code = -1.0
+    want_jac = jac_buf.shape[0] > 0
+    J = np.eye(2)
+    cnt = np.zeros(3)
 
     k = 0
     th = th_start
@@ -185,7 +238,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
         sig = 1.0 if w > 0.0 else -1.0
 
     status = RUN_OK
+    s_anchor = 0.0
+    sig_old = 0.0
     while True:
+        s_anchor = 0.0
         tau0 = ((k * TWO_PI - th_start) + th) / om
         s_max = ((k_end - k) * TWO_PI + (th_end - th)) / om
         if s_max < 0.0:
@@ -195,9 +251,9 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
             dth, b = stick_end_phase(th, lam, alpha)
             s_len = dth / om
             if not (s_len < s_max):
-                n_st, i_dense = _sample_phase(phase, k, th, s_max, x, v, sig, lam, a, om,
+                n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_max, x, v, sig, lam, a, om,
                                               eta, True, st_phase, st_k_first, st_buf,
-                                              n_st, tau0, dense_t, dense_buf, i_dense)
+                                              n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
                 if dth == math.inf:
                     status = RUN_STUCK_FOREVER
                 th_f = th + om * s_max
@@ -205,9 +261,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
                 v = a_om * math.cos(th_f)
                 final_buf[FINAL_T] = tau0 + s_max
                 break
-            n_st, i_dense = _sample_phase(phase, k, th, s_len, x, v, sig, lam, a, om, eta,
+            n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_len, x, v, sig, lam, a, om, eta,
                                           False, st_phase, st_k_first, st_buf, n_st, tau0,
-                                          dense_t, dense_buf, i_dense)
+                                          dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+            cnt[2] += s_len
             dk, th = wrap_phase(th + dth)
             k += dk
             x = a * math.sin(th) + lam
@@ -215,13 +272,21 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
             sig = -b
             phase = PHASE_SLIDE
             code = EV_STICK_END
+            if want_jac:
+                _phase_flow(PHASE_STICK, s_len - s_anchor, J)
+                # saltation at |f_req| = 1: dv += -b (1 - eta) / (alpha Om cos th) * dx
+                rate = alpha * om * math.cos(th)
+                if rate != 0.0:
+                    kfac = -b * (1.0 - eta) / rate
+                    J[1, 0] += kfac * J[0, 0]
+                    J[1, 1] += kfac * J[0, 1]
         else:
             s_end, st, ne = slide_end_time(th, x, v, sig, a, om, eta, s_max, root_tol)
             n_evals += ne
             if st == SLIDE_HORIZON:
-                n_st, i_dense = _sample_phase(phase, k, th, s_max, x, v, sig, 0.0, a, om,
+                n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_max, x, v, sig, 0.0, a, om,
                                               eta, True, st_phase, st_k_first, st_buf,
-                                              n_st, tau0, dense_t, dense_buf, i_dense)
+                                              n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
                 x, v = slide_state(s_max, sig, x, v, eta)
                 final_buf[FINAL_T] = tau0 + s_max
                 break
@@ -229,10 +294,12 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
                 status = RUN_ROOT_BUDGET if st == SLIDE_BUDGET else RUN_DEGENERATE
                 final_buf[FINAL_T] = tau0
                 break
-            n_st, i_dense = _sample_phase(phase, k, th, s_end, x, v, sig, 0.0, a, om, eta,
+            n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_end, x, v, sig, 0.0, a, om, eta,
                                           False, st_phase, st_k_first, st_buf, n_st, tau0,
-                                          dense_t, dense_buf, i_dense)
+                                          dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
             x, v = slide_state(s_end, sig, x, v, eta)
+            if want_jac:
+                _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)
             dk, th = wrap_phase(th + om * s_end)
             k += dk
             # The event *is* v_rel = 0: put v on the support's velocity (the
@@ -244,15 +311,32 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
                 dth, b = stick_end_phase(th, lam, alpha)
                 if dth == 0.0:
                     # eta = 1 with f_req on +-1 moving outward: no sticking.
+                    sig_old = sig
                     sig = -b
                     code = EV_REVERSAL
                 else:
                     phase = PHASE_STICK
-                    sig = 0.0
                     code = EV_STICK_START
+                    if want_jac:
+                        # sliding -> sticking collapses the velocity perturbation
+                        J[1, 0] = 0.0
+                        J[1, 1] = 0.0
+                    sig = 0.0
             else:
+                sig_old = sig
                 sig = -1.0 if f_req > 0.0 else 1.0
                 code = EV_REVERSAL
+            if code == EV_REVERSAL and want_jac:
+                # saltation diag(1, z''+ / z''-) with z'' = -eta sig - f_req
+                zm = -eta * sig_old - f_req
+                zp = -eta * sig - f_req
+                if zm != 0.0:
+                    J[1, 0] *= zp / zm
+                    J[1, 1] *= zp / zm
+            if code == EV_STICK_START:
+                cnt[0] += 1.0
+            elif code == EV_REVERSAL:
+                cnt[1] += 1.0
         # ---- an event happened at (k, th) with state (x, v) ----
         n_events += 1
         if code != EV_STICK_END:
@@ -290,7 +374,7 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
 
 @njit(cache=True, parallel=True)
 def run_batch(a, om, eta, x0, v0, k_end, th_end, k_rec, th_rec, root_tol, max_events,
-              se_buf, n_se_out, st_phase, st_buf, final_buf, status_out):
+              se_buf, n_se_out, st_phase, st_buf, final_buf, status_out, jac_buf, cnt_buf):
     """Run many parameter points in parallel (one point per ``prange`` item).
 
     Slide ends go into ``se_buf[i]`` (``(n, m, 3)``, length 0 along ``m``
@@ -306,6 +390,6 @@ def run_batch(a, om, eta, x0, v0, k_end, th_end, k_rec, th_rec, root_tol, max_ev
         st, n_ev, n_se, n_st, n_d = run_point(
             a[i], om[i], eta[i], x0[i], v0[i], 0.0, 0.0, k_end, th_end, k_rec, th_rec, root_tol,
             max_events, empty_ev, se_buf[i], st_phase, st_buf[i], empty_t, empty_d,
-            final_buf[i])
+            final_buf[i], jac_buf[i], cnt_buf[i])
         n_se_out[i] = n_se
         status_out[i] = st

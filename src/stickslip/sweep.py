@@ -51,8 +51,11 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         Broadcast to one 1-D array of points.
     n_transient, n_record : int
         Forcing periods before and during recording.
-    outputs : iterable of {"slide_ends", "strobe"}
+    outputs : iterable of {"slide_ends", "strobe", "tangent", "counts"}
         What to store; the final state and status are always returned.
+        ``tangent`` adds the exact one-period Jacobians of the stroboscopic
+        map, ``counts`` the stick starts, reversals and sticking time per
+        recorded period (both imply the stroboscopic samples).
     threads : int, optional
         numba threads for this call.
 
@@ -74,14 +77,17 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         raise ParameterError(f"n_transient must be >= 0 and n_record >= 1, got "
                              f"{n_transient}, {n_record}")
     outs = set(outputs)
-    bad = outs - {"slide_ends", "strobe"}
+    bad = outs - {"slide_ends", "strobe", "tangent", "counts"}
     if bad:
-        raise ParameterError(f"outputs: unknown {sorted(bad)}; allowed: slide_ends, strobe")
+        raise ParameterError(f"outputs: unknown {sorted(bad)}; allowed: slide_ends, strobe, "
+                             f"tangent, counts")
     if not (0.0 <= strobe_phase < 2 * math.pi):
         raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
     n = a.size
     m = n_record * max_slide_ends_per_period if "slide_ends" in outs else 0
-    p = n_record if "strobe" in outs else 0
+    p = n_record if outs & {"strobe", "tangent", "counts"} else 0
+    jac_buf = np.zeros((n, p if "tangent" in outs else 0, 2, 2))
+    cnt_buf = np.zeros((n, p if "counts" in outs else 0, 3))
     se_buf = np.full((n, m, 3), np.nan)
     st_buf = np.full((n, p, 2), np.nan)
     final = np.zeros((n, eng.N_FINAL))
@@ -100,7 +106,7 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
                       np.ascontiguousarray(eta.ravel()), np.ascontiguousarray(x0.ravel()),
                       np.ascontiguousarray(v0.ravel()), k_end, 0.0, n_transient, 0.0,
                       root_tol, max_events, se_buf, n_se, float(strobe_phase), st_buf, final,
-                      status)
+                      status, jac_buf, cnt_buf)
     finally:
         if old is not None:
             set_threads(old)
@@ -111,9 +117,15 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         out["slide_sticks"] = np.where(np.isnan(se_buf[:, :, 2]), -1,
                                        se_buf[:, :, 2] == eng.EV_STICK_START).astype(np.int8)
         out["slide_truncated"] = n_se > m
-    if "strobe" in outs:
+    if outs & {"strobe", "tangent", "counts"}:
         out["strobe_x"] = st_buf[:, :, 0]
         out["strobe_v"] = st_buf[:, :, 1]
+    if "tangent" in outs:
+        out["jacobian"] = jac_buf
+    if "counts" in outs:
+        out["stick_starts"] = cnt_buf[:, :, 0]
+        out["reversals"] = cnt_buf[:, :, 1]
+        out["stick_time"] = cnt_buf[:, :, 2]
     return out
 
 

@@ -1,0 +1,149 @@
+"""Classification, exact Lyapunov exponents and monodromy, against finite differences."""
+
+import math
+
+import numpy as np
+import pytest
+
+from stickslip import classify, simulate
+from stickslip.classify import RESPONSES, classify_batch
+from stickslip.sweep import run_sweep
+
+A, ETA = 10.0, 1.0 / 3.0
+CHAOTIC_OMEGA = 0.118  # found by a scan (docs/physics.md): lambda ~ 0.22 per period
+GOLDEN = (math.sqrt(5) - 1) / 2
+
+
+@pytest.mark.parametrize("Om,label", [(0.09, "stick-slip"), (0.6, "slide"), (0.99, "stick")])
+def test_paper_cases(Om, label):
+    c = classify(A, Om, ETA)
+    assert c.response == label
+    assert c.converged
+    assert c.period == 1
+    if label == "slide":
+        assert c.n_stick_per_period == 0 and c.n_reversals_per_period == 2
+    if label == "stick-slip":
+        assert c.n_stick_per_period > 0
+
+
+def test_quasi_periodic_frictionless_golden_ratio():
+    c = classify(A, GOLDEN, 0.0, x0=1.0)
+    assert c.response == "quasi-periodic"
+    assert c.period == 0
+    assert abs(c.lyapunov) < 1e-9  # rotations and identity saltations: exactly neutral
+    # the points fill a circle: x^2 + v^2 = 1, all distinct
+    x, v = c.strobe.x.values, c.strobe.v.values
+    np.testing.assert_allclose(x**2 + v**2, 1.0, atol=1e-12)
+    assert c.n_distinct == len(x)
+    assert 0.8 < c.correlation_dimension < 1.2
+
+
+def test_chaotic_case():
+    c = classify(A, CHAOTIC_OMEGA, ETA, n_record=400)
+    assert c.response == "chaotic"
+    assert c.lyapunov > 0.1
+    assert c.n_distinct == 400
+    assert 0.5 < c.correlation_dimension < 1.5  # a strange attractor of the rank-1 map
+
+
+def _one_period(a, Om, eta, y, phase):
+    T = 2 * math.pi / Om
+    tr = simulate(a, Om, eta, T, x0=y[0], v0=y[1], phase0=phase, outputs=())
+    return np.array([tr.final_state["x"], tr.final_state["v"]])
+
+
+def _section_states(a, Om, eta, n_transient, n_record):
+    r = run_sweep(a, Om, eta, n_transient=n_transient, n_record=n_record,
+                  outputs=("tangent",))
+    P = np.stack([r["strobe_x"][0], r["strobe_v"][0]], axis=-1)
+    return P, r["jacobian"][0]
+
+
+@pytest.mark.parametrize("Om,eta", [(0.6, ETA), (0.09, ETA), (CHAOTIC_OMEGA, ETA), (0.3, 0.8),
+                                    (1.7, 0.5), (0.2, 1.0)])
+def test_period_jacobians_match_finite_differences(Om, eta):
+    """Saltation-matrix Jacobians of the stroboscopic map = central differences."""
+    P, J = _section_states(A, Om, eta, 50, 12)
+    checked = 0
+    for i in range(1, len(P)):
+        y = P[i - 1]
+        u = A * Om  # base velocity at phase 0
+        sliding = abs(y[1] - u) > 1e-6
+        h = 1e-6
+        cols = [0, 1] if sliding else [0]
+        for j in cols:
+            e = np.zeros(2)
+            e[j] = h
+            fd = (_one_period(A, Om, eta, y + e, 0.0) - _one_period(A, Om, eta, y - e, 0.0)) / (2 * h)
+            scale = 1 + np.abs(J[i][:, j]).max()
+            np.testing.assert_allclose(J[i][:, j], fd, atol=2e-5 * scale)
+            checked += 1
+        np.testing.assert_allclose(_one_period(A, Om, eta, y, 0.0), P[i], atol=1e-9)
+    assert checked >= 11
+
+
+def _fd_lyapunov(a, Om, eta, n_transient, n_periods, eps=1e-7):
+    """Benettin's method with two nearby trajectories and renormalisation."""
+    P, J = _section_states(a, Om, eta, n_transient, 2)
+    y = P[0]
+    d = np.array([0.8, 0.6])
+    total = 0.0
+    for _ in range(n_periods):
+        y1 = _one_period(a, Om, eta, y, 0.0)
+        y2 = _one_period(a, Om, eta, y + eps * d, 0.0)
+        dy = (y2 - y1) / eps
+        n = np.hypot(*dy)
+        total += math.log(n)
+        d = dy / n
+        y = y1
+    return total / n_periods, y
+
+
+@pytest.mark.parametrize("Om,eta", [(CHAOTIC_OMEGA, ETA), (0.6, ETA), (0.3, 0.8)])
+def test_lyapunov_matches_finite_differences(Om, eta):
+    """Exact exponent over the same periods = two-trajectory estimate, within 0.02/period."""
+    n = 150
+    lam_fd, _ = _fd_lyapunov(A, Om, eta, 300, n)
+    r = run_sweep(A, Om, eta, n_transient=300, n_record=n + 1, outputs=("tangent",))
+    from stickslip.classify import _lyapunov
+
+    lam_exact = float(_lyapunov(r["jacobian"][:, 1:])[0])
+    assert lam_exact == pytest.approx(lam_fd, abs=0.02)
+
+
+@pytest.mark.parametrize("Om", [0.09, 0.6, 0.3])
+def test_monodromy_multipliers_and_attraction(Om):
+    c = classify(A, Om, ETA)
+    assert c.period >= 1
+    mu = np.abs(c.multipliers)
+    assert mu.max() < 1  # attracting
+    # exponent of a periodic orbit = log of its largest multiplier per period
+    assert c.lyapunov == pytest.approx(math.log(mu.max()) / c.period, abs=1e-3)
+    # and a perturbed start does return to the orbit
+    x, v = c.strobe.x.values[-1], c.strobe.v.values[-1]
+    T = 2 * math.pi / Om
+    tr = simulate(A, Om, ETA, 200 * T, x0=x + 1e-4, v0=v, strobe_phase=0.0, outputs=("strobe",),
+                  transient=190 * T)
+    assert abs(tr.strobe.x.values[-1] - x) < 1e-6
+
+
+def test_batch_independent_of_chunking_and_threads():
+    om = np.linspace(0.08, 1.2, 24)
+    whole = classify_batch(A, om, ETA, n_transient=100, n_record=40, threads=2)
+    one = classify_batch(A, om, ETA, n_transient=100, n_record=40, threads=1)
+    parts = [classify_batch(A, om[i:i + 7], ETA, n_transient=100, n_record=40, threads=1)
+             for i in range(0, len(om), 7)]
+    for name in ("response", "period", "lyapunov", "n_distinct", "spread"):
+        np.testing.assert_array_equal(whole[name].values, one[name].values)
+        np.testing.assert_array_equal(whole[name].values,
+                                      np.concatenate([p[name].values for p in parts]))
+
+
+def test_batch_dataset_is_cf_labelled():
+    ds = classify_batch([10.0, 10.0], [0.6, 0.99], ETA, n_transient=100, n_record=20)
+    resp = ds["response"]
+    assert list(resp.attrs["flag_values"]) == sorted(RESPONSES)
+    assert resp.attrs["flag_meanings"].split() == [RESPONSES[k] for k in sorted(RESPONSES)]
+    assert [RESPONSES[int(v)] for v in resp.values] == ["slide", "stick"]
+    for name, var in ds.variables.items():
+        assert "long_name" in var.attrs, name
