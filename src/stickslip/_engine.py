@@ -43,8 +43,8 @@ PHASE_SLIDE = 1
 
 # Fields of the final-state buffer.
 (FINAL_T, FINAL_X, FINAL_V, FINAL_PHASE, FINAL_SIGN, FINAL_EVENTS, FINAL_EVALS,
- FINAL_LAST_SLIDE_END_X, FINAL_LAST_SLIDE_END_CODE) = range(9)
-N_FINAL = 9
+ FINAL_LAST_SLIDE_END_X, FINAL_LAST_SLIDE_END_CODE, FINAL_MAX_ABS_SLIDE_END_X) = range(10)
+N_FINAL = 10
 
 
 @njit(cache=True)
@@ -185,9 +185,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
     cnt_buf : (p, 3) float64
         Per recorded period (ending at sample i): stick starts, reversals and
         time spent sticking.  Length 0 when not requested.
-    final_buf : (9,) float64
+    final_buf : (10,) float64
         Final t, x, v, phase, sliding sign, number of events, v_rel
-        evaluations, and x and code of the last slide end (NaN, -1 if none).
+        evaluations, x and code of the last slide end (NaN, -1 if none), and
+        the largest |x| at a slide end inside the window (NaN if none).
 
     Returns
     -------
@@ -211,6 +212,7 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
     st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
     last_se_x = math.nan
     last_se_code = -1.0
+    max_abs_se = math.nan
     want_jac = jac_buf.shape[0] > 0
     J = np.eye(2)
     cnt = np.zeros(3)
@@ -351,6 +353,8 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
                 ev_buf[n_ev, 3] = code
             if ev_buf.shape[0] > 0:
                 n_ev += 1
+            if code != EV_STICK_END and not (abs(x) <= max_abs_se):
+                max_abs_se = abs(x)
             if code != EV_STICK_END and se_buf.shape[0] > 0:
                 if n_se < se_buf.shape[0]:
                     se_buf[n_se, 0] = t_ev
@@ -369,6 +373,7 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
     final_buf[FINAL_EVALS] = n_evals
     final_buf[FINAL_LAST_SLIDE_END_X] = last_se_x
     final_buf[FINAL_LAST_SLIDE_END_CODE] = last_se_code
+    final_buf[FINAL_MAX_ABS_SLIDE_END_X] = max_abs_se
     return status, n_ev, n_se, n_st, i_dense
 
 

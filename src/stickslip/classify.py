@@ -318,6 +318,9 @@ def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_tra
             "converged": ("point", out["converged"].astype(np.int8),
                           flag_attrs({0: "unsettled", 1: "settled"},
                                      "label unchanged from the second half of the record")),
+            "max_abs_slide_end_x": ("point", r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X],
+                                    {"long_name": "largest |x| where a sliding phase ended in "
+                                                  "the record (NaN: none)", "units": "1"}),
             "status": ("point", r["status"].astype(np.int8),
                        flag_attrs(RUN_STATUS, "outcome of the run")),
         },

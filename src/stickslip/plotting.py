@@ -274,3 +274,35 @@ def map_comparison(ds):
                bbox_to_anchor=(0.5, -0.08))
     fig.tight_layout()
     return fig
+
+
+def locus_fit(fit):
+    """Simulated lower boundary of sliding (points) and the fitted / paper's locus (22)."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(7.6, 3.2))
+    if fit is None:
+        for ax in axes:
+            ax.text(0.5, 0.5, "no locus study configured (locus_eta is empty)",
+                    ha="center", va="center", transform=ax.transAxes)
+        return fig
+    om = fit["Omega"].values
+    cmap = plt.get_cmap("viridis")
+    etas = fit["eta"].values
+    for i, eta in enumerate(etas):
+        col = cmap(i / max(len(etas) - 1, 1))
+        axes[0].plot(om, fit["a_min"].values[i], "o", ms=2.5, color=col,
+                     label=rf"$\eta={eta:.3g}$")
+        axes[0].plot(om, fit["c_fit"].values[i] / om**2, "-", color=col, lw=0.8)
+    axes[0].set_xscale("log")
+    axes[0].set_yscale("log")
+    axes[0].set_xlabel(r"$\Omega$")
+    axes[0].set_ylabel(r"lower boundary of simulated sliding, $a$")
+    axes[0].legend(fontsize=6, ncol=2)
+    axes[1].plot(etas, fit["c_fit"].values, "o-", color="k", label="fitted from simulations")
+    ee = np.linspace(0, 1, 50)
+    axes[1].plot(ee, 9 * ee / 8 - 1 / 8, "--", color=GREEN, label=r"paper: $9\eta/8 - 1/8$")
+    axes[1].set_xlabel(r"$\eta$")
+    axes[1].set_ylabel(r"$c(\eta)$ in $a\Omega^2 = c$")
+    axes[1].legend()
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,17 @@
+# Compile the numba kernels once, serially, before any parallel job can race on
+# the cache (concurrent first compilations into one cache are a known numba crash).
+
+
+rule warm_numba_cache:
+    output:
+        touch(f"{RESULTS}/.numba_warm"),
+    log:
+        f"{RESULTS}/logs/warm_numba_cache.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/warm_numba_cache.tsv"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=2000,
+    script:
+        "../scripts/warmup.py"
