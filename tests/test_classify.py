@@ -82,33 +82,39 @@ def test_period_jacobians_match_finite_differences(Om, eta):
     assert checked >= 11
 
 
-def _fd_lyapunov(a, Om, eta, n_transient, n_periods, eps=1e-7):
-    """Benettin's method with two nearby trajectories and renormalisation."""
-    P, J = _section_states(a, Om, eta, n_transient, 2)
-    y = P[0]
+def _fd_lyapunov(P, eps=1e-7, Om=None, eta=None):
+    """Two nearby trajectories, renormalised each period (Benettin), along the record P.
+
+    Each period restarts the reference from the recorded section point P[i], so the
+    finite-difference stretches are taken along the very orbit the exact exponent
+    uses (a chaotic orbit re-simulated from rounded states would drift to another
+    segment of the attractor within ~50 periods).
+    """
     d = np.array([0.8, 0.6])
-    total = 0.0
-    for _ in range(n_periods):
-        y1 = _one_period(a, Om, eta, y, 0.0)
-        y2 = _one_period(a, Om, eta, y + eps * d, 0.0)
+    logs = []
+    for i in range(len(P) - 1):
+        y = P[i]
+        y1 = _one_period(A, Om, eta, y, 0.0)
+        y2 = _one_period(A, Om, eta, y + eps * d, 0.0)
         dy = (y2 - y1) / eps
         n = np.hypot(*dy)
-        total += math.log(n)
+        logs.append(math.log(n))
         d = dy / n
-        y = y1
-    return total / n_periods, y
+    return float(np.mean(logs[1:]))
 
 
 @pytest.mark.parametrize("Om,eta", [(CHAOTIC_OMEGA, ETA), (0.6, ETA), (0.3, 0.8)])
 def test_lyapunov_matches_finite_differences(Om, eta):
-    """Exact exponent over the same periods = two-trajectory estimate, within 0.02/period."""
+    """Exact exponent over the same periods = two-trajectory estimate within 0.01/period."""
     n = 150
-    lam_fd, _ = _fd_lyapunov(A, Om, eta, 300, n)
     r = run_sweep(A, Om, eta, n_transient=300, n_record=n + 1, outputs=("tangent",))
+    P = np.stack([r["strobe_x"][0], r["strobe_v"][0]], axis=-1)
+    lam_fd = _fd_lyapunov(P, Om=Om, eta=eta)
     from stickslip.classify import _lyapunov
 
+    # the exact exponent over the same maps (P[1] -> P[2] ... ), warm-up on P[0] -> P[1]
     lam_exact = float(_lyapunov(r["jacobian"][:, 1:])[0])
-    assert lam_exact == pytest.approx(lam_fd, abs=0.02)
+    assert lam_exact == pytest.approx(lam_fd, abs=0.01)
 
 
 @pytest.mark.parametrize("Om", [0.09, 0.6, 0.3])
@@ -147,3 +153,14 @@ def test_batch_dataset_is_cf_labelled():
     assert [RESPONSES[int(v)] for v in resp.values] == ["slide", "stick"]
     for name, var in ds.variables.items():
         assert "long_name" in var.attrs, name
+
+
+def test_slowly_converging_cycle_is_labelled_by_its_limit_and_flagged():
+    """a = 50, Omega = 5: |multiplier| = 0.99947 per period; 500 periods do not settle it."""
+    short = classify(50.0, 5.0, ETA, n_transient=500, n_record=100)
+    assert short.response == "slide" and short.period == 1
+    assert not short.converged  # an extrapolation, and it says so
+    long = classify(50.0, 5.0, ETA, n_transient=50000, n_record=100)
+    assert long.response == "slide" and long.period == 1 and long.converged
+    assert long.lyapunov == pytest.approx(short.lyapunov, rel=1e-6)
+    assert np.abs(long.multipliers).max() == pytest.approx(math.exp(long.lyapunov), rel=1e-6)

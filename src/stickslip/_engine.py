@@ -82,14 +82,20 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
     Returns the new sample counts and ``s_anchor``.
     """
     want_jac = jac_buf.shape[0] > 0
+    # The last phase owns the horizon; a sample requested exactly at t_end can
+    # land a rounding error past it (tau0 + s_len and t_end come by different
+    # roundings), so it gets a few ulps of slack.
+    slack = 8.0 * 2.220446049250313e-16 * (abs(tau0) + s_len) if is_last else 0.0
     if st_buf.shape[0] > n_st:
         n = k0 if st_phase >= th0 else k0 + 1
         if n < st_k_first:
             n = st_k_first
         while n_st < st_buf.shape[0]:
             s = ((n - k0) * TWO_PI + st_phase - th0) / om
-            if s > s_len or (s == s_len and not is_last):
+            if s > s_len + slack or (s == s_len and not is_last):
                 break
+            if s > s_len:
+                s = s_len
             if phase == PHASE_STICK:
                 st_buf[n_st, 0] = a * math.sin(st_phase) + lam
                 st_buf[n_st, 1] = a * om * math.cos(st_phase)
@@ -118,8 +124,10 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
     nd = dense_t.shape[0]
     while i_dense < nd:
         s = dense_t[i_dense] - tau0
-        if s > s_len or (s == s_len and not is_last):
+        if s > s_len + slack or (s == s_len and not is_last):
             break
+        if s > s_len:
+            s = s_len
         if s < 0.0:
             s = 0.0  # rounding of tau0 for a sample on a phase boundary
         if phase == PHASE_STICK:

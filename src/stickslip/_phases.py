@@ -203,28 +203,41 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
     c1 = x0 + eta * sig
     sin_t0 = math.sin(theta0)
     cos_t0 = math.cos(theta0)
-    a_om = a * om
+    # v_rel exactly as the driver sees it: w0 = 0 exactly after an event.
+    w0 = v0 - (a * om) * cos_t0
+    # The zeros of v_rel do not depend on its scale: divide every velocity-like
+    # quantity by vscale = R + a Om + eta (an upper bound of |v_rel| + eta), so
+    # that tiny (1e-300) or huge (1e6) forcing neither underflows nor overflows.
+    vscale = math.hypot(c1, v0) + a * om + eta
+    n_eval = 0
+    if vscale == 0.0 or not math.isfinite(vscale):
+        return 0.0, SLIDE_DEGENERATE, n_eval
+    # (divide, not multiply by 1/vscale: that overflows for subnormal scales)
+    c1 /= vscale
+    w0 /= vscale
+    an = a / vscale
+    a_om = an * om
     a_om2 = a_om * om
     a_om3 = a_om2 * om
     u0 = a_om * cos_t0
-    w0 = v0 - u0
+    v0 = u0 + w0
     r = math.hypot(c1, v0)
     b2 = r + a_om3
     b3 = r + a_om3 * om
-    vscale = r + a_om + eta
-    # v_rel is a sum of O(vscale) terms: its rounding level is a few eps*vscale.
-    touch_tol = 64.0 * EPS * vscale
-    n_eval = 0
+    # v_rel is a sum of O(1) terms now: its rounding level is a few eps.
+    touch_tol = 64.0 * EPS
     if b2 == 0.0:
         # R = 0 and a = 0: the block rests at x = -eta*sig with v = 0, v_rel = 0.
         return 0.0, SLIDE_DEGENERATE, n_eval
 
     g = sig * w0
-    if g <= touch_tol:
-        # The phase starts at an event (v_rel = 0): leave zero by the lower
-        # bound from the first non-zero derivative of g at s = 0.
-        zpp = -eta * sig - (x0 - a_om2 * sin_t0)  # relative acceleration
-        zppp = -v0 + a_om3 * cos_t0  # its derivative
+    if g <= 0.0:
+        # The phase starts at an event (the driver puts v exactly on the
+        # support's velocity, so v_rel = 0 exactly): leave zero by the lower
+        # bound from the first non-zero derivative of g at s = 0.  A tiny but
+        # non-zero initial v_rel is a real velocity and takes the normal path.
+        zpp = -c1 + a_om2 * sin_t0  # relative acceleration -eta sig - f_req (scaled)
+        zppp = -v0 + a_om3 * cos_t0  # its derivative (scaled)
         d1 = sig * zpp
         d2 = sig * zppp
         if d1 < 0.0 and d1 > -touch_tol:

@@ -45,7 +45,6 @@ DEFAULTS = {
     "p_max": 50,
     "tol": 1e-7,  # period detection, relative to 1 + max|P|
     "lyap_tol": 0.02,  # per forcing period; the estimate's spread over 100 periods is ~1e-3
-    "settle_tol": 1e-3,  # relaxed period tolerance for orbits still converging
 }
 
 
@@ -109,6 +108,20 @@ def _period(P, scale, tol, p_max):
     return period
 
 
+def _count_distinct(P, res):
+    """Distinct (x, v) cells of size ``res`` per point, vectorised (lexsort per row)."""
+    with np.errstate(invalid="ignore"):
+        cx = np.floor(P[:, :, 0] / res[:, None])
+        cv = np.floor(P[:, :, 1] / res[:, None])
+    cx = np.nan_to_num(cx, nan=-1e300)
+    cv = np.nan_to_num(cv, nan=-1e300)
+    order = np.lexsort((cv, cx), axis=-1)
+    sx = np.take_along_axis(cx, order, axis=1)
+    sv = np.take_along_axis(cv, order, axis=1)
+    new = (sx[:, 1:] != sx[:, :-1]) | (sv[:, 1:] != sv[:, :-1])
+    return 1 + new.sum(axis=1)
+
+
 def _correlation_dimension(pts):
     """Grassberger-Procaccia slope of log C(r) against log r over the middle decades."""
     if len(pts) < 10:
@@ -129,8 +142,7 @@ def _correlation_dimension(pts):
     return float(np.polyfit(np.log(r[ok]), np.log(C[ok]), 1)[0])
 
 
-def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
-                    settle_tol=DEFAULTS["settle_tol"]):
+def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol):
     """Label each point from its stroboscopic record (vectorised over points).
 
     Parameters
@@ -147,14 +159,31 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     scale = 1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0)
     period = _period(P, scale, tol, p_max)
     lyap = _lyapunov(jac[:, 1:])
-    # Still converging (a contracting map, lambda clearly < 0, but the record
-    # not yet periodic to tol): look for the period on the last quarter with
-    # a relaxed tolerance.  Such points keep converged = False.
-    slow = (period == 0) & (lyap < -2.0 / N)
-    if slow.any():
-        q = max(N // 4, 4)
-        p_slow = _period(P[slow, -q:], scale[slow], settle_tol, min(p_max, q - 1))
-        period[np.flatnonzero(slow)] = p_slow
+    # Still converging: a contracting map (lambda < 0) whose exponent is the
+    # same on both halves of the record -- the signature of an orbit already
+    # near a periodic attractor (for a quasi-periodic or chaotic record the two
+    # halves fluctuate about their mean).  Take the first period whose recurrence
+    # distance shrinks at the rate the exponent predicts (within half of it):
+    # the smallest such p is the period of the limit.  The label is then an
+    # extrapolation to the limit: such points keep converged = False.
+    h = N // 2
+    lam1 = _lyapunov(jac[:, 1:h])
+    lam2 = _lyapunov(jac[:, h:])
+    steady = np.abs(lam1 - lam2) <= 0.05 * np.abs(lyap)
+    slow = (period == 0) & (lyap < 0) & (steady | (lyap < -2.0 / N))
+    q = max(N // 4, 2)
+    for i in np.flatnonzero(slow):
+        predicted = lyap[i] * (N - q)
+        for p in range(1, min(p_max, q - 1) + 1):
+            d = np.max(np.abs(P[i, p:] - P[i, :-p]), axis=1)
+            early, late = d[:q].max(), d[-q:].max()
+            if late <= tol * scale[i]:
+                period[i] = p  # settled after all at this period
+                break
+            if late < early and abs(math.log(late / early) - predicted) <= \
+                    0.5 * abs(predicted):
+                period[i] = p
+                break
     settling = slow & (period > 0)
     stuck = status == eng.RUN_STUCK_FOREVER
     failed = ~np.isin(status, [eng.RUN_OK, eng.RUN_STUCK_FOREVER])
@@ -180,7 +209,7 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     period[~periodic & ~stuck] = 0
     # Poincare statistics
     res = tol * scale
-    n_distinct = np.array([len(np.unique(np.floor(P[i] / res[i]), axis=0)) for i in range(n)])
+    n_distinct = _count_distinct(P, res)
     spread = np.nanmax(P, axis=1) - np.nanmin(P, axis=1)
     spread = np.nanmax(spread, axis=1)
     corr = np.full(n, np.nan)

@@ -165,8 +165,9 @@ def compute_chunk(config, scene, index, *, part="main", threads=1, log=None):
     if sl.start >= grid["a"].size:
         raise ConfigError(f"chunk {index} of {scene}/{part} is beyond the grid")
     sub = {k: v[sl] for k, v in grid.items()}
-    # progress in sub-batches (results do not depend on the sub-batch size)
-    step = max(8 * threads, 16)
+    # progress in sub-batches (results do not depend on the sub-batch size); large
+    # enough that one slow point does not leave the other threads idle for long
+    step = max(128 * threads, 256)
     pieces = []
     t0 = time.time()
     label = f"{scene}/{part} chunk {index}"

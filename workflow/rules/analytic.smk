@@ -8,6 +8,8 @@ rule analytic_data:
         f"{RESULTS}/logs/analytic/{{scene}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/analytic/{{scene}}.tsv"
+    conda:
+        "../../environment.yml"
     threads: 1
     resources:
         runtime=10,

@@ -61,3 +61,9 @@ def locus_figures():
         for name in scenes_of("map_comparison")
         for ext in ("png", "pdf")
     ]
+
+
+def locus_input(wc):
+    if "locus" in pipeline.sweep_parts(SCENES[wc.scene]):
+        return [f"{RESULTS}/data/sweeps/{wc.scene}_locus.nc"]
+    return []

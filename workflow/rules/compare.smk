@@ -1,12 +1,6 @@
 # Simulated responses against the analytic maps: confusion tables, hard checks, locus fit.
 
 
-def locus_input(wc):
-    if "locus" in pipeline.sweep_parts(SCENES[wc.scene]):
-        return [f"{RESULTS}/data/sweeps/{wc.scene}_locus.nc"]
-    return []
-
-
 rule compare_maps:
     input:
         grid=f"{RESULTS}/data/sweeps/{{scene}}.nc",
@@ -21,6 +15,8 @@ rule compare_maps:
         f"{RESULTS}/logs/compare/{{scene}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/compare/{{scene}}.tsv"
+    conda:
+        "../../environment.yml"
     threads: 1
     resources:
         runtime=10,

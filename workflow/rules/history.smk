@@ -10,6 +10,8 @@ rule history_data:
         f"{RESULTS}/logs/histories/{{case}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/histories/{{case}}.tsv"
+    conda:
+        "../../environment.yml"
     threads: 1
     resources:
         runtime=10,

@@ -11,6 +11,8 @@ rule plot_scene:
         f"{RESULTS}/logs/plot/{{scene}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/plot/{{scene}}.tsv"
+    conda:
+        "../../environment.yml"
     threads: 1
     resources:
         runtime=10,

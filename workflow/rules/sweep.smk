@@ -10,6 +10,8 @@ rule sweep_chunk:
         f"{RESULTS}/logs/chunks/{{scene}}/{{part}}_{{idx}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/chunks/{{scene}}/{{part}}_{{idx}}.tsv"
+    conda:
+        "../../environment.yml"
     threads: config.get("threads", 2)
     resources:
         runtime=60,
@@ -27,12 +29,14 @@ rule reduce_sweep:
         f"{RESULTS}/logs/reduce/{{scene}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/reduce/{{scene}}.tsv"
-    params:
-        part="main",
+    conda:
+        "../../environment.yml"
     threads: config.get("dask", {}).get("workers", 2)
     resources:
         runtime=30,
         mem_mb=4000,
+    params:
+        part="main",
     script:
         "../scripts/reduce.py"
 
@@ -46,11 +50,13 @@ rule reduce_locus:
         f"{RESULTS}/logs/reduce/{{scene}}_locus.log",
     benchmark:
         f"{RESULTS}/benchmarks/reduce/{{scene}}_locus.tsv"
-    params:
-        part="locus",
+    conda:
+        "../../environment.yml"
     threads: config.get("dask", {}).get("workers", 2)
     resources:
         runtime=30,
         mem_mb=4000,
+    params:
+        part="locus",
     script:
         "../scripts/reduce.py"

@@ -9,6 +9,8 @@ rule warm_numba_cache:
         f"{RESULTS}/logs/warm_numba_cache.log",
     benchmark:
         f"{RESULTS}/benchmarks/warm_numba_cache.tsv"
+    conda:
+        "../../environment.yml"
     threads: 1
     resources:
         runtime=30,

@@ -1,0 +1,176 @@
+"""The Snakemake pipeline end to end on the tiny test config, plus config validation."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from stickslip import io
+from stickslip.classify import RESPONSES
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def run_snakemake(args, cwd=ROOT, timeout=600, env=None):
+    e = dict(os.environ)
+    e.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache"))
+    e.update(env or {})
+    return subprocess.run(SNAKEMAKE + args, cwd=cwd, capture_output=True, text=True,
+                          timeout=timeout, env=e)
+
+
+def write_config(tmp_path, mutate=None, name="cfg.yaml", results=None):
+    cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    cfg["results"] = str(results or tmp_path / "results")
+    if mutate:
+        mutate(cfg)
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(cfg))
+    return p, cfg
+
+
+@pytest.fixture(scope="module")
+def pipeline_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("pipe")
+    cfg_path, cfg = write_config(tmp)
+    r = run_snakemake(["--configfile", str(cfg_path), "--cores", "2", "-q"])
+    assert r.returncode == 0, r.stderr[-4000:]
+    return Path(cfg["results"]), cfg
+
+
+BAD_CONFIGS = [
+    (lambda c: c["scenes"]["fig07"].update(eta=1.5), "eta"),
+    (lambda c: c["scenes"]["fig09"].update(Omega=-0.2), "Omega"),
+    (lambda c: c["scenes"]["fig07"].update(a=-1.0), "a"),
+    (lambda c: c["scenes"]["fig07"].update(range=[1.5, 0.05]), "range"),
+    (lambda c: c["scenes"].update(fig99={"kind": "bifurcation"}), "fig99"),
+    (lambda c: c["scenes"]["map_comparison"].update(Omega=[0.0, 1.0]), "Omega"),
+]
+
+
+@pytest.mark.parametrize("mutate,key", BAD_CONFIGS)
+def test_bad_config_fails_at_validation_naming_the_key(tmp_path, mutate, key):
+    cfg_path, cfg = write_config(tmp_path, mutate)
+    r = run_snakemake(["--configfile", str(cfg_path), "--cores", "1", "-n"])
+    assert r.returncode != 0
+    assert key in (r.stderr + r.stdout)
+    assert not Path(cfg["results"]).exists()  # nothing ran
+
+
+def test_lint_is_clean():
+    r = run_snakemake(["--lint", "--configfile", "config/test.yaml"])
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+
+
+def test_snakefmt_clean():
+    exe = shutil.which("snakefmt") or str(Path(sys.executable).parent / "snakefmt")
+    r = subprocess.run([exe, "--check", "Snakefile", "workflow/rules"], cwd=ROOT,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+
+
+def _all_nc(results):
+    return sorted(results.rglob("*.nc"))
+
+
+@pytest.mark.slow
+def test_every_dataset_is_cf_and_compressed(pipeline_run):
+    import netCDF4
+
+    results, _ = pipeline_run
+    files = _all_nc(results)
+    assert len(files) > 10
+    for f in files:
+        with io.open_checked(f) as ds:  # raises on missing CF metadata
+            assert ds.attrs["references"].endswith("doi:10.3390/civileng5020021")
+            assert ds.attrs["source"].startswith("stickslip ")
+        with netCDF4.Dataset(f) as nc:
+            # numeric arrays (netCDF4 cannot compress variable-length strings)
+            big = [v for v in nc.variables.values()
+                   if v.size > 1 and v.ndim > 0 and v.dtype != str]
+            assert big and all(v.filters()["zlib"] for v in big), f
+
+
+@pytest.mark.slow
+def test_figures_exist_for_every_scene(pipeline_run):
+    results, cfg = pipeline_run
+    for scene in cfg["scenes"]:
+        for ext in ("png", "pdf"):
+            p = results / "figures" / f"{scene}.{ext}"
+            assert p.stat().st_size > 5000, p
+    assert (results / "figures" / "map_comparison_locus_fit.png").exists()
+
+
+@pytest.mark.slow
+def test_bifurcation_dataset_invariants(pipeline_run):
+    results, cfg = pipeline_run
+    ds = io.open_checked(results / "data" / "sweeps" / "fig07.nc").load()
+    s = cfg["scenes"]["fig07"]
+    np.testing.assert_allclose(ds["Omega"].values, np.linspace(*s["range"], s["n"]))
+    assert float(ds["a"]) == s["a"] and float(ds["eta"]) == s["eta"]
+    st = ds["sticks"].values
+    assert set(np.unique(st)) <= {-1, 0, 1}
+    x = ds["x_tilde"].values
+    assert np.all(np.isfinite(x[st >= 0])) and np.all(np.isnan(x[st < 0]))
+    assert ds["sticks"].attrs["flag_meanings"] == "keeps_sliding sticking_starts"
+    # sticking starts where |f_req| = |x - a Om^2 sin| <= eta, so |x| <= eta + a Om^2
+    om = ds["Omega"].values[:, None] * np.ones_like(x)
+    assert np.all(np.abs(x[st == 1]) <= s["eta"] + s["a"] * om[st == 1] ** 2 + 1e-9)
+    # every recorded slide end is stored (no truncation); runs that stick forever
+    # before the window store their last stick position instead
+    n_se = ds["n_slide_ends"].values
+    stuck = ds["status"].values == 1
+    np.testing.assert_array_equal(n_se[~stuck], (st >= 0).sum(axis=1)[~stuck])
+    assert np.all((st >= 0).sum(axis=1)[stuck] == 1)
+
+
+@pytest.mark.slow
+def test_map_comparison_dataset_and_checks(pipeline_run):
+    results, cfg = pipeline_run
+    ds = io.open_checked(results / "data" / "sweeps" / "map_comparison.nc").load()
+    s = cfg["scenes"]["map_comparison"]
+    assert ds["response"].dims == ("eta", "a", "Omega")
+    assert ds.sizes["a"] == s["n_a"] and ds.sizes["Omega"] == s["n_Omega"]
+    assert ds["response"].attrs["flag_meanings"].split() == [RESPONSES[k] for k in
+                                                            sorted(RESPONSES)]
+    resp = ds["response"].values
+    assert np.all(np.isin(resp, list(RESPONSES)))
+    # hard physics check: no endless stick where (11) fails
+    assert not np.any((resp == 0) & (ds["sticking_possible"].values == 0))
+    tab = io.open_checked(results / "tables" / "map_comparison" / "comparison.nc").load()
+    assert int(tab["endless_stick_outside_11"].sum()) == 0
+    assert int(tab["symmetric_cycle_outside_17"].sum()) == 0
+    assert int(tab["count"].sum()) == resp.size
+    csv = (results / "tables" / "map_comparison" / "map_comparison_confusion.csv").read_text()
+    assert csv.splitlines()[0] == "eta,analytic_region,simulated_response,count"
+
+
+@pytest.mark.slow
+def test_time_history_dataset(pipeline_run):
+    results, cfg = pipeline_run
+    files = list((results / "data" / "histories").glob("*.nc"))
+    assert len(files) == 1  # fig11 and fig12 share one case
+    ds = io.open_checked(files[0]).load()
+    s = cfg["scenes"]["fig11"]
+    t = ds["t"].values
+    assert t[0] == 0 and t[-1] == pytest.approx(s["t_end"])
+    # while sticking the block moves with the support: v = v_base
+    st = ds["sticking"].values == 1
+    assert st.any()
+    np.testing.assert_allclose(ds["v"].values[st], ds["v_base"].values[st], atol=1e-12)
+
+
+@pytest.mark.slow
+def test_rerun_is_a_no_op(pipeline_run, tmp_path):
+    results, cfg = pipeline_run
+    cfg_path = tmp_path / "again.yaml"
+    cfg_path.write_text(yaml.safe_dump(cfg))
+    r = run_snakemake(["--configfile", str(cfg_path), "--cores", "1", "-n"])
+    assert r.returncode == 0
+    assert "Nothing to be done" in r.stdout + r.stderr
