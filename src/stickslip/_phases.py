@@ -396,5 +396,10 @@ def _refine(lo, hi, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om, root_t
         dx = dn
         if step <= root_tol or hi - lo <= root_tol or gn == 0.0:
             break
+        # At the rounding level of g the Newton target is the bracket end itself
+        # and the safeguard would fall back to bisection for ~30 steps: stop
+        # once g is noise and the Newton correction is below the tolerance.
+        if abs(gn) <= touch_tol and abs(gn) <= root_tol * abs(dn):
+            break
     # The zero lies in [lo, hi]; return the point with the smaller |g|.
     return x, n_eval
