@@ -15,6 +15,9 @@ if not config:
 validate(config, "workflow/schemas/config.schema.yaml")
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/warmup.smk"
 include: "workflow/rules/analytic.smk"
@@ -22,6 +25,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/history.smk"
 include: "workflow/rules/compare.smk"
 include: "workflow/rules/plot.smk"
+include: "workflow/rules/archive.smk"
 
 
 rule all:

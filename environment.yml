@@ -12,6 +12,7 @@ dependencies:
   - xarray=2026.9.0
   - netcdf4=1.7.5
   - dask=2026.11.0
+  - distributed=2026.11.0
   - matplotlib=3.11.2
   - snakemake=9.27.1
   - pyyaml=6.0.4

@@ -71,7 +71,29 @@ def build_parser():
                                    "archive made by 'make archive'.")
     v.add_argument("archive", help="path to the .tar.gz archive")
     v.set_defaults(func=_cmd_verify)
+
+    f = sub.add_parser("figures-from-archive",
+                       help="redraw every figure from an archive, without solving",
+                       description="Verify an archive, then redraw each scene's figure from "
+                                   "its archived NetCDF dataset only.")
+    f.add_argument("archive", help="path to the .tar.gz archive")
+    f.add_argument("--out", default="results/figures-from-archive",
+                   help="output folder (default results/figures-from-archive)")
+    f.set_defaults(func=_cmd_figures_from_archive)
     return p
+
+
+def _cmd_figures_from_archive(args):
+    from .archive import figures_from_archive
+    from .io import CorruptDatasetError
+
+    try:
+        made = figures_from_archive(args.archive, args.out)
+    except CorruptDatasetError as exc:
+        print(f"FAIL: {exc}", file=sys.stderr)
+        return 1
+    print(f"{len(made)} figures written to {args.out}", file=sys.stderr)
+    return 0
 
 
 def _cmd_verify(args):

@@ -15,7 +15,8 @@ import numpy as np
 from . import PAPER_DOI, __version__
 
 __all__ = ["config_hash", "git_commit", "cf_attrs", "write_netcdf", "check_cf",
-           "open_checked", "CorruptDatasetError"]
+           "open_checked", "verify_file", "quarantine_corrupt", "data_checksum",
+           "CorruptDatasetError"]
 
 
 class CorruptDatasetError(RuntimeError):
@@ -80,14 +81,33 @@ def check_cf(ds):
             raise CorruptDatasetError(f"variable {name!r} has no 'long_name'")
 
 
+def data_checksum(ds) -> str:
+    """SHA-256 of every variable's values (sorted by name), independent of the encoding."""
+    h = hashlib.sha256()
+    for name in sorted(ds.variables):
+        var = ds.variables[name]
+        vals = np.asarray(var.values)
+        h.update(name.encode())
+        h.update(str(vals.dtype).encode())
+        h.update(str(vals.shape).encode())
+        if vals.dtype.kind in "OUS":
+            h.update("\x1f".join(map(str, vals.ravel())).encode())
+        else:
+            h.update(np.ascontiguousarray(vals).tobytes())
+    return h.hexdigest()
+
+
 def write_netcdf(ds, path, *, complevel: int = 4):
     """Write ``ds`` to ``path`` atomically (temporary file + rename), zlib-compressed.
 
     A failed or interrupted write leaves no file at ``path`` (and never a
     truncated one); an earlier complete file there stays untouched until the
-    new one is complete.
+    new one is complete.  The file carries ``data_sha256``, a checksum of its
+    values, so later corruption is detected (:func:`verify_file`).
     """
     check_cf(ds)
+    ds = ds.copy()
+    ds.attrs["data_sha256"] = data_checksum(ds)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     encoding = {}
@@ -122,3 +142,36 @@ def open_checked(path, **kwargs):
         raise CorruptDatasetError(f"{path}: cannot be read as NetCDF ({exc})") from exc
     check_cf(ds)
     return ds
+
+
+def verify_file(path):
+    """Raise CorruptDatasetError unless ``path`` opens, has CF metadata and its checksum."""
+    with open_checked(path) as ds:
+        want = ds.attrs.get("data_sha256")
+        if want is None:
+            raise CorruptDatasetError(f"{path}: no data_sha256 attribute")
+        got = data_checksum(ds.load())
+        if got != want:
+            raise CorruptDatasetError(f"{path}: data checksum mismatch (file corrupted)")
+
+
+def quarantine_corrupt(paths, log=None):
+    """Move existing files that fail :func:`verify_file` aside (``*.corrupt``).
+
+    Called before the workflow builds its DAG, so a truncated or corrupted
+    chunk is recomputed instead of being combined.  Returns the moved paths.
+    """
+    moved = []
+    for p in paths:
+        p = Path(p)
+        if not p.exists():
+            continue
+        try:
+            verify_file(p)
+        except CorruptDatasetError as exc:
+            dest = p.with_name(p.name + ".corrupt")
+            os.replace(p, dest)
+            moved.append(str(p))
+            if log:
+                log(f"stickslip: {exc}; moved to {dest.name}, it will be recomputed")
+    return moved

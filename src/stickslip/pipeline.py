@@ -250,6 +250,12 @@ def reduce_chunks(config, scene, chunk_paths, *, part="main"):
     s = config["scenes"][scene]
     paths = sorted(str(p) for p in chunk_paths)
     for p in paths:
+        try:
+            io.verify_file(p)
+        except io.CorruptDatasetError:
+            # never combine a corrupt chunk: set it aside so a rerun recomputes it
+            io.quarantine_corrupt([p])
+            raise
         with io.open_checked(p) as d:
             if d.attrs.get("scene") != scene:
                 raise io.CorruptDatasetError(f"{p}: belongs to scene {d.attrs.get('scene')!r}")

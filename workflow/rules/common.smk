@@ -1,5 +1,6 @@
 # Helpers shared by the rules: paths, the scene catalogue and chunk lists.
 import os
+import sys
 
 from stickslip import pipeline
 
@@ -67,3 +68,60 @@ def locus_input(wc):
     if "locus" in pipeline.sweep_parts(SCENES[wc.scene]):
         return [f"{RESULTS}/data/sweeps/{wc.scene}_locus.nc"]
     return []
+
+
+def _quarantine_corrupt_chunks():
+    """Verify existing chunk files before the DAG is built; corrupt ones are redone."""
+    paths = []
+    for name in scenes_of(*pipeline.SWEEP_KINDS):
+        for part in pipeline.sweep_parts(SCENES[name]):
+            paths += chunk_files(name, part)
+    from stickslip.io import quarantine_corrupt
+
+    quarantine_corrupt(paths, log=lambda m: print(m, file=sys.stderr))
+
+
+_quarantine_corrupt_chunks()
+
+
+from stickslip.archive import archive_name
+
+ARCHIVE_NAME = archive_name(config)
+
+
+def scene_data_map():
+    """Scene -> the dataset files (relative to the results root) its figure reads."""
+    out = {}
+    for name, s in SCENES.items():
+        wc = type("WC", (), {"scene": name})
+        out[name] = [os.path.relpath(data_of(wc), RESULTS)]
+    return out
+
+
+CAPTIONS = {
+    "stick_map": "Fig. 5 (Sec. 2.3, eqs. 8-9): which equation ends a sticking phase "
+    "with offset lambda in the (alpha, lambda) plane; the central diamond "
+    "abs(alpha) + abs(lambda) <= 1 sticks for ever, abs(lambda) > 1 cannot stick.",
+    "reference_maps": "Fig. 6 (Sec. 3.3): partition of the a-Omega plane; blue where "
+    "endless sticking is possible (11), pink where the symmetric sliding cycle exists "
+    "(17)-(20), dashed green the locus a Omega^2 = c(eta) of eq. (22).",
+    "bifurcation": "Bifurcation diagram (Sec. 3.4): positions x/x_s where sliding "
+    "phases end in the recorded periods after the transient; blue where sticking "
+    "starts, red where the block keeps sliding; homogeneous initial conditions.",
+    "time_history": "Time history (Sec. 4): the last time units of position and "
+    "velocity, with the support's motion dashed and sticking phases shaded.",
+    "phase_portrait": "Phase portrait (Sec. 4): the whole run from t = 0 and a 3-D "
+    "view (t, x, v) of its last time units.",
+    "map_comparison": "Simulated long-term responses on the a-Omega grid for each eta "
+    "(pixels) with the analytic boundaries of (11) and (17) and the locus (22).",
+}
+
+
+def caption_of(scene):
+    s = SCENES[scene]
+    params = ", ".join(
+        f"{k} = {s[k]:g}" for k in ("a", "Omega", "eta") if isinstance(s.get(k), float)
+    )
+    return f"{scene}: {CAPTIONS[s['kind']]}" + (
+        f" Parameters: {params}." if params else ""
+    )

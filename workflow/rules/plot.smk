@@ -5,7 +5,12 @@ rule plot_scene:
     input:
         data_of,
     output:
-        png=f"{RESULTS}/figures/{{scene}}.png",
+        png=report(
+            f"{RESULTS}/figures/{{scene}}.png",
+            caption="../report/figure.rst",
+            category="Figures",
+            labels=lambda wc: {"scene": wc.scene},
+        ),
         pdf=f"{RESULTS}/figures/{{scene}}.pdf",
     log:
         f"{RESULTS}/logs/plot/{{scene}}.log",
@@ -17,5 +22,7 @@ rule plot_scene:
     resources:
         runtime=10,
         mem_mb=2000,
+    params:
+        caption=lambda wc: caption_of(wc.scene),
     script:
         "../scripts/plot.py"

@@ -1,0 +1,8 @@
+# Out-of-process execution on one machine through snakemake-executor-plugin-cluster-generic:
+# every job is handed to submit.sh, which starts it as a separate background process,
+# exactly as a batch system would.  Used by the test suite.
+executor: cluster-generic
+cluster-generic-submit-cmd: "workflow/profiles/local-cluster/submit.sh"
+jobs: 4
+latency-wait: 10
+rerun-incomplete: true
