@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from stickslip import io
-from stickslip.classify import RESPONSES
+from stickslip.classification import RESPONSES
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]

@@ -9,37 +9,35 @@ Quick start::
     from stickslip import simulate
     traj = simulate(10.0, 0.6, 1/3, t_end=1000.0)
     traj.events          # structured array: t, x, v, kind, code
+
+Names are imported lazily, so tools that only read or plot datasets (the
+plot rules, ``stickslip verify``) never load numba.
 """
 
 __version__ = "0.1.0"
 PAPER_DOI = "10.3390/civileng5020021"
 
-from .classify import Classification, classify, classify_batch  # noqa: E402
-from .params import ParameterError, PhysicalSystem, Scales  # noqa: E402
-from .simulate import (  # noqa: E402
-    EVENT_CODES,
-    EVENT_KINDS,
-    RUN_STATUS,
-    EventBudgetExceeded,
-    SimulationError,
-    Trajectory,
-    simulate,
-)
+_LAZY = {
+    "simulate": "trajectory", "Trajectory": "trajectory", "EVENT_KINDS": "trajectory",
+    "EVENT_CODES": "trajectory", "RUN_STATUS": "trajectory",
+    "EventBudgetExceeded": "trajectory", "SimulationError": "trajectory",
+    "classify": "classification", "classify_batch": "classification",
+    "Classification": "classification",
+    "ParameterError": "params", "PhysicalSystem": "params", "Scales": "params",
+}
 
-__all__ = [
-    "__version__",
-    "Classification",
-    "classify",
-    "classify_batch",
-    "PAPER_DOI",
-    "EVENT_CODES",
-    "EVENT_KINDS",
-    "RUN_STATUS",
-    "EventBudgetExceeded",
-    "ParameterError",
-    "PhysicalSystem",
-    "Scales",
-    "SimulationError",
-    "Trajectory",
-    "simulate",
-]
+__all__ = ["__version__", "PAPER_DOI", *sorted(_LAZY)]
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        obj = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = obj
+        return obj
+    raise AttributeError(f"module 'stickslip' has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

@@ -10,7 +10,7 @@ from . import __version__
 
 
 def _cmd_simulate(args):
-    from .simulate import simulate
+    from .trajectory import simulate
 
     traj = simulate(args.a, args.Omega, args.eta, args.t_end, x0=args.x0, v0=args.v0,
                     transient=args.transient, root_tol=args.root_tol,

@@ -26,7 +26,6 @@ from pathlib import Path
 import numpy as np
 
 from . import io, maps, plotting, scenes
-from .params import ParameterError
 
 __all__ = ["ConfigError", "check_config", "sweep_grid", "n_chunks", "compute_chunk",
            "reduce_chunks", "compute_analytic", "history_case", "compute_history",
@@ -156,7 +155,7 @@ def _progress(label, done, total, t0):
 
 def compute_chunk(config, scene, index, *, part="main", threads=1, log=None):
     """Run chunk ``index`` of a sweep scene; returns its CF Dataset (not yet written)."""
-    from .classify import classify_batch
+    from .classification import classify_batch
 
     s = config["scenes"][scene]
     grid = sweep_grid(s, part)
@@ -415,7 +414,7 @@ def compare_maps(ds, locus=None):
     """
     import xarray as xr
 
-    from .classify import RESPONSES
+    from .classification import RESPONSES
 
     resp = ds["response"].values
     region = ds["region"].values
@@ -544,4 +543,4 @@ def _atomic_text(path, text):
 
 def validate_scene_name(config, scene):
     if scene not in config["scenes"]:
-        raise ParameterError(f"unknown scene {scene!r}; configured: {sorted(config['scenes'])}")
+        raise ConfigError(f"unknown scene {scene!r}; configured: {sorted(config['scenes'])}")

@@ -13,8 +13,6 @@ import numpy as np
 import xarray as xr
 
 from . import maps
-from .simulate import simulate
-from .sweep import run_sweep
 
 __all__ = ["stick_duration_map", "reference_maps", "bifurcation_chunk", "time_history",
            "flag_attrs", "PARAM_ATTRS"]
@@ -98,6 +96,8 @@ def bifurcation_chunk(swept, values, fixed, *, n_transient, n_record, threads=No
     fixed : dict
         The other two of ``a``, ``Omega``, ``eta``.
     """
+    from .sweep import run_sweep
+
     values = np.asarray(values, dtype=float)
     p = {"a": fixed.get("a"), "Omega": fixed.get("Omega"), "eta": fixed["eta"]}
     p[swept] = values
@@ -115,7 +115,7 @@ def bifurcation_chunk(swept, values, fixed, *, n_transient, n_record, threads=No
     stuck = (res["status"] == eng.RUN_STUCK_FOREVER) & (n_se == 0)
     x[stuck, 0] = final[stuck, eng.FINAL_LAST_SLIDE_END_X]
     sticks[stuck, 0] = 1
-    from .simulate import RUN_STATUS
+    from .trajectory import RUN_STATUS
 
     coords = {swept: (swept, values, PARAM_ATTRS[swept]),
               "slide_end": ("slide_end", np.arange(width),
@@ -148,6 +148,8 @@ def bifurcation_chunk(swept, values, fixed, *, n_transient, n_record, threads=No
 
 def time_history(a, Omega, eta, *, t_end=1000.0, dt=0.05, x0=0.0, v0=0.0):
     """Dense closed-form samples for Fig. 11-16 (the whole run, 0 to ``t_end``)."""
+    from .trajectory import simulate
+
     tr = simulate(a, Omega, eta, t_end, x0=x0, v0=v0, dt=dt, outputs=("dense", "events"))
     d = tr.dense
     t = d["t"].values

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import _engine as eng
 from .params import ParameterError, validate_model
-from .simulate import DEFAULT_ROOT_TOL, RUN_STATUS
+from .trajectory import DEFAULT_ROOT_TOL, RUN_STATUS
 
 __all__ = ["run_sweep", "set_threads"]
 

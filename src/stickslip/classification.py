@@ -314,7 +314,7 @@ def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_tra
     out, P, r = _run_and_analyse(a_.ravel(), om_.ravel(), eta_.ravel(), x0, v0, n_transient,
                                  n_record, strobe_phase, tol, p_max, lyap_tol, threads,
                                  root_tol)
-    from .simulate import RUN_STATUS
+    from .trajectory import RUN_STATUS
 
     mult = np.abs(out["multipliers"])
     ds = xr.Dataset(

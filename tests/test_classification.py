@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import classify, simulate
-from stickslip.classify import RESPONSES, classify_batch
+from stickslip.classification import RESPONSES, classify_batch
 from stickslip.sweep import run_sweep
 
 A, ETA = 10.0, 1.0 / 3.0
@@ -110,7 +110,7 @@ def test_lyapunov_matches_finite_differences(Om, eta):
     r = run_sweep(A, Om, eta, n_transient=300, n_record=n + 1, outputs=("tangent",))
     P = np.stack([r["strobe_x"][0], r["strobe_v"][0]], axis=-1)
     lam_fd = _fd_lyapunov(P, Om=Om, eta=eta)
-    from stickslip.classify import _lyapunov
+    from stickslip.classification import _lyapunov
 
     # the exact exponent over the same maps (P[1] -> P[2] ... ), warm-up on P[0] -> P[1]
     lam_exact = float(_lyapunov(r["jacobian"][:, 1:])[0])

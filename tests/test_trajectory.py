@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import EVENT_KINDS, ParameterError, simulate
-from stickslip.simulate import EventBudgetExceeded
+from stickslip.trajectory import EventBudgetExceeded
 
 from conftest import base_velocity, f_req
 from reference import reference_events
