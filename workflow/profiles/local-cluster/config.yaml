@@ -5,4 +5,6 @@ executor: cluster-generic
 cluster-generic-submit-cmd: "workflow/profiles/local-cluster/submit.sh"
 jobs: 4
 latency-wait: 10
+max-status-checks-per-second: 10
+seconds-between-status-checks: 1
 rerun-incomplete: true
