@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 CORES  ?= all
 STAMP  := $(VENV)/.installed
 
-.PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive
+.PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive trade-study
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -43,3 +43,6 @@ clean-cache:
 
 clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
+
+trade-study: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default --configfile config/trade_study.yaml

@@ -25,6 +25,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/history.smk"
 include: "workflow/rules/compare.smk"
 include: "workflow/rules/plot.smk"
+include: "workflow/rules/study.smk"
 include: "workflow/rules/archive.smk"
 
 

@@ -27,3 +27,4 @@ scenes:
     locus_n_a: 10
     locus_n_Omega: 4
     locus_Omega: [0.2, 1.0]
+  trade_study: {kind: trade_study, quick: true, repeats: 1}

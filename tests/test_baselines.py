@@ -57,6 +57,5 @@ def test_switch_ivp_reports_chattering_instead_of_hanging():
     """DOP853 at rtol 1e-5 chatters between phases at Omega = 0.09: reported, bounded."""
     tr, samp, t_end = reference(0.09)
     r = switch_ivp(A, 0.09, ETA, t_end, method="DOP853", rtol=1e-5, sample_t=samp)
-    if not r.ok:
-        assert "Zeno" in r.message
-        assert len(r.events_t) < 2000
+    assert not r.ok and "Zeno" in r.message
+    assert len(r.events_t) < 2000

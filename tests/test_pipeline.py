@@ -174,3 +174,20 @@ def test_rerun_is_a_no_op(pipeline_run, tmp_path):
     r = run_snakemake(["--configfile", str(cfg_path), "--cores", "1", "-n"])
     assert r.returncode == 0
     assert "Nothing to be done" in r.stdout + r.stderr
+
+
+@pytest.mark.slow
+def test_trade_study_scene(pipeline_run):
+    """The quick trade study: the exact solver is the most accurate and the cheapest."""
+    results, _ = pipeline_run
+    ds = io.open_checked(results / "data" / "studies" / "trade_study.nc").load()
+    exact = ds["method"].values == "exact"
+    assert exact.any() and (~exact).any()
+    ok = ds["ok"].values == 1
+    assert ds["strobe_error"].values[exact].max() < 1e-10
+    assert ds["strobe_error"].values[exact].max() < ds["strobe_error"].values[~exact & ok].min()
+    assert ds["cpu_seconds"].values[exact].max() < ds["cpu_seconds"].values[~exact & ok].min()
+    assert 0 <= float(ds["labels_changed_when_transient_doubles"]) <= 1
+    csv = (results / "tables" / "trade_study" / "trade_study.csv").read_text().splitlines()
+    assert csv[0].startswith("case,method,setting,cpu_seconds")
+    assert len(csv) == ds.sizes["run"] + 1

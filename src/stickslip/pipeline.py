@@ -397,6 +397,8 @@ def plot_scene(config, scene, data_paths, out_stem):
         fig = plotting.phase_portrait(ds, last=s.get("last", 60.0))
     elif kind == "map_comparison":
         fig = plotting.map_comparison(ds)
+    elif kind == "trade_study":
+        fig = plotting.pareto(ds)
     else:
         raise ConfigError(f"scene {scene}: no figure for kind {kind!r}")
     plotting.save(fig, out_stem)

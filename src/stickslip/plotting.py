@@ -306,3 +306,41 @@ def locus_fit(fit):
     axes[1].legend()
     fig.tight_layout()
     return fig
+
+
+METHOD_STYLE = {
+    "exact": ("k", "o", "-"), "solve_ivp-RK45": ("#1f77b4", "s", "--"),
+    "solve_ivp-DOP853": ("#ff7f0e", "^", "--"), "solve_ivp-LSODA": ("#2ca02c", "v", "--"),
+    "moreau-jean": ("#9467bd", "D", ":"), "smoothed-radau": ("#8c564b", "x", "-."),
+}
+
+
+def pareto(ds):
+    """Error at the stroboscopic points against CPU seconds, one panel per case."""
+    plt = _plt()
+    cases = list(dict.fromkeys(ds["case"].values.tolist()))
+    n = len(cases)
+    cols = min(n, 3)
+    rows = int(np.ceil(n / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.0 * rows), squeeze=False)
+    for ax, case in zip(axes.ravel(), cases):
+        m_case = ds["case"].values == case
+        for method in dict.fromkeys(ds["method"].values.tolist()):
+            m = m_case & (ds["method"].values == method) & (ds["ok"].values == 1)
+            if not m.any():
+                continue
+            cpu = ds["cpu_seconds"].values[m]
+            err = np.maximum(ds["strobe_error"].values[m], 1e-16)
+            order = np.argsort(cpu)
+            c, mk, ls = METHOD_STYLE.get(method, ("grey", ".", "-"))
+            ax.plot(cpu[order], err[order], ls=ls, marker=mk, color=c, ms=4, label=method)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(case, fontsize=9)
+        ax.set_xlabel("CPU seconds (median)")
+        ax.set_ylabel(r"max $|x - x_{ref}|$ at $t = nT$")
+    for ax in axes.ravel()[n:]:
+        ax.axis("off")
+    axes.ravel()[0].legend(fontsize=6)
+    fig.tight_layout()
+    return fig

@@ -132,7 +132,7 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
              phase0=0.0, start_sliding=None, sample_times=None, dt=None,
              strobe_phase=None, outputs=None,
              root_tol=DEFAULT_ROOT_TOL, max_events=DEFAULT_MAX_EVENTS,
-             max_stored_events=10_000_000):
+             max_stored_events=10_000_000, as_xarray=True):
     """Simulate the block exactly from ``tau = 0`` to ``t_end``.
 
     Parameters
@@ -174,6 +174,9 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         Event budget for the whole run; past it :class:`EventBudgetExceeded`.
     max_stored_events : int
         Upper bound on stored events (memory guard).
+    as_xarray : bool
+        Return ``dense`` and ``strobe`` as ``xarray.Dataset`` (default) or, for
+        speed in tight loops, as dicts of numpy arrays with the same names.
 
     Returns
     -------
@@ -298,7 +301,15 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         se["x"] = se_buf[:n_se, 1]
         se["sticks"] = se_buf[:n_se, 2] == eng.EV_STICK_START
         traj.slide_ends = se
-    if "strobe" in outs or "dense" in outs:
+    if ("strobe" in outs or "dense" in outs) and not as_xarray:
+        if "strobe" in outs:
+            n_idx = st_first + np.arange(n_st)
+            traj.strobe = {"n": n_idx, "t": (2 * math.pi * n_idx + strobe_phase - phase0)
+                           / Omega, "x": st_buf[:n_st, 0], "v": st_buf[:n_st, 1]}
+        if "dense" in outs:
+            traj.dense = {"t": dense_t[:n_d], "x": dense_buf[:n_d, 0],
+                          "v": dense_buf[:n_d, 1], "sticking": dense_buf[:n_d, 2] > 0}
+    elif "strobe" in outs or "dense" in outs:
         import xarray as xr
 
         attrs = {"a": a, "Omega": Omega, "eta": eta}

@@ -39,14 +39,17 @@ def data_of(wildcards):
         return f"{RESULTS}/data/analytic/{wildcards.scene}.nc"
     if s["kind"] in ("time_history", "phase_portrait"):
         return f"{RESULTS}/data/histories/{pipeline.history_case(s)}.nc"
+    if s["kind"] == "trade_study":
+        return f"{RESULTS}/data/studies/{wildcards.scene}.nc"
     return f"{RESULTS}/data/sweeps/{wildcards.scene}.nc"
 
 
 def all_targets():
     out = []
     for name in SCENES:
-        if SCENES[name]["kind"] != "trade_study":
-            out += expand(f"{RESULTS}/figures/{name}.{{ext}}", ext=["png", "pdf"])
+        out += expand(f"{RESULTS}/figures/{name}.{{ext}}", ext=["png", "pdf"])
+    for name in scenes_of("trade_study"):
+        out.append(f"{RESULTS}/tables/{name}/trade_study.csv")
     for name in scenes_of("map_comparison"):
         out += [
             f"{RESULTS}/tables/{name}/map_comparison_confusion.csv",
@@ -112,6 +115,8 @@ CAPTIONS = {
     "velocity, with the support's motion dashed and sticking phases shaded.",
     "phase_portrait": "Phase portrait (Sec. 4): the whole run from t = 0 and a 3-D "
     "view (t, x, v) of its last time units.",
+    "trade_study": "Speed against accuracy: error at the stroboscopic points against "
+    "CPU time (log-log), one line per method, for each case.",
     "map_comparison": "Simulated long-term responses on the a-Omega grid for each eta "
     "(pixels) with the analytic boundaries of (11) and (17) and the locus (22).",
 }
