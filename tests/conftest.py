@@ -16,6 +16,21 @@ def base_velocity(a, Om, t, phase0=0.0):
     return a * Om * np.cos(Om * t + phase0)
 
 
+def assert_event_conditions(ev, a, Om, eta, scale, tol=1e-12):
+    """v_rel = 0 at every event; |f_req| <= eta at stick starts, > eta at reversals,
+    = 1 at stick ends; finite values; strictly increasing times."""
+    for name in ("t", "x", "v"):
+        assert np.all(np.isfinite(ev[name]))
+    assert np.all(np.diff(ev["t"]) > 0)
+    fr = f_req(a, Om, ev["x"], ev["t"])
+    np.testing.assert_allclose(ev["v"], base_velocity(a, Om, ev["t"]), atol=tol * scale)
+    k = ev["kind"]
+    assert np.all(np.abs(fr[k == "stick_start"]) <= eta + tol * scale)
+    assert np.all(np.abs(fr[k == "reversal"]) > eta - tol * scale)
+    np.testing.assert_allclose(np.abs(fr[k == "stick_end"]), 1.0, atol=1e-9 * scale)
+    return fr
+
+
 @pytest.fixture
 def paper():
     """The paper's Sec. 4 cases: a = 10, eta = 1/3."""

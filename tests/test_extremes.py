@@ -11,7 +11,7 @@ from scipy.optimize import minimize_scalar
 from stickslip import ParameterError, maps, simulate
 from stickslip.trajectory import EventBudgetExceeded
 
-from conftest import base_velocity, f_req
+from conftest import assert_event_conditions, f_req
 
 ETA = 1.0 / 3.0
 
@@ -19,17 +19,10 @@ ETA = 1.0 / 3.0
 def check_invariants(tr, a, Om, eta, rel=1e-10):
     """Event conditions, finiteness, monotone time and the energy balance of each phase."""
     ev = tr.events
-    for name in ("t", "x", "v"):
-        assert np.all(np.isfinite(ev[name]))
-    assert np.all(np.diff(ev["t"]) > 0)
     scale = 1.0 + a * (1 + Om**2) + np.max(np.abs(ev["x"]), initial=0) + \
         np.max(np.abs(ev["v"]), initial=0)
-    fr = f_req(a, Om, ev["x"], ev["t"])
-    np.testing.assert_allclose(ev["v"], base_velocity(a, Om, ev["t"]), atol=1e-11 * scale)
+    fr = assert_event_conditions(ev, a, Om, eta, scale, tol=1e-11)
     k = ev["kind"]
-    assert np.all(np.abs(fr[k == "stick_start"]) <= eta + 1e-11 * scale)
-    assert np.all(np.abs(fr[k == "reversal"]) > eta - 1e-11 * scale)
-    np.testing.assert_allclose(np.abs(fr[k == "stick_end"]), 1.0, atol=1e-9 * scale)
     E = 0.5 * (ev["x"] ** 2 + ev["v"] ** 2)
     for i in range(len(ev) - 1):
         if k[i] == "stick_start":

@@ -7,7 +7,7 @@ from hypothesis import given, settings, strategies as st
 
 from stickslip import simulate
 
-from conftest import base_velocity, f_req
+from conftest import assert_event_conditions
 
 params = st.tuples(
     st.floats(0.0, 20.0),  # a
@@ -27,15 +27,8 @@ def test_event_conditions(p):
     if len(ev) == 0:
         return
     scale = 1.0 + a + abs(x0) + abs(v0)
-    fr = f_req(a, Om, ev["x"], ev["t"])
-    # v_rel = 0 at every event (sliding ends and sticking ends alike)
-    np.testing.assert_allclose(ev["v"], base_velocity(a, Om, ev["t"]), atol=1e-12 * scale)
+    assert_event_conditions(ev, a, Om, eta, scale)
     k = ev["kind"]
-    assert np.all(np.abs(fr[k == "stick_start"]) <= eta + 1e-12 * scale)
-    assert np.all(np.abs(fr[k == "reversal"]) > eta - 1e-12 * scale)
-    np.testing.assert_allclose(np.abs(fr[k == "stick_end"]), 1.0, atol=1e-9 * scale)
-    assert np.all(np.diff(ev["t"]) > 0)
-    assert np.all(np.isfinite(ev["x"])) and np.all(np.isfinite(ev["v"]))
     # a stick_end always follows a stick_start (or the initial sticking phase)
     starts = np.flatnonzero(k == "stick_end")
     for i in starts:

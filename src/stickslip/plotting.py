@@ -79,6 +79,8 @@ def fig05(ds):
                 fontsize=9)
     ax.text(0.0, 0.5 * (1 + lm.max()), "incompatible with sticking", ha="center", fontsize=8)
     ax.text(0.0, 0.5 * (-1 + lm.min()), "incompatible with sticking", ha="center", fontsize=8)
+    ax.set_xlim(al.min(), al.max())
+    ax.set_ylim(lm.min(), lm.max())
     ax.set_xlabel(r"$\alpha = a(1-\Omega^2)$")
     ax.set_ylabel(r"$\lambda = C/x_s$")
     ax.set_title("Sticking duration: end by (8), (9) or the earlier of both")
