@@ -13,7 +13,6 @@ Medians over repeats; writes a Markdown report.
 from __future__ import annotations
 
 import argparse
-import math
 import platform
 import statistics
 import time

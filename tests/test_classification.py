@@ -74,7 +74,8 @@ def test_period_jacobians_match_finite_differences(Om, eta):
         for j in cols:
             e = np.zeros(2)
             e[j] = h
-            fd = (_one_period(A, Om, eta, y + e, 0.0) - _one_period(A, Om, eta, y - e, 0.0)) / (2 * h)
+            fd = (_one_period(A, Om, eta, y + e, 0.0)
+                  - _one_period(A, Om, eta, y - e, 0.0)) / (2 * h)
             scale = 1 + np.abs(J[i][:, j]).max()
             np.testing.assert_allclose(J[i][:, j], fd, atol=2e-5 * scale)
             checked += 1

@@ -38,3 +38,14 @@ def test_environment_yml_is_pinned_conda_forge():
     for dep in env["dependencies"]:
         if isinstance(dep, str) and dep != "pip":
             assert "=" in dep, f"{dep} is not pinned"
+
+
+def test_ruff_clean():
+    import shutil
+    import subprocess
+    import sys
+
+    exe = shutil.which("ruff") or str(Path(sys.executable).parent / "ruff")
+    r = subprocess.run([exe, "check", "src", "tests", "benchmarks", "workflow/scripts"],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout[-3000:]

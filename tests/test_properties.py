@@ -1,6 +1,5 @@
 """Property-based checks of the event conditions over (a, Omega, eta, x0, v0)."""
 
-import math
 
 import numpy as np
 from hypothesis import given, settings, strategies as st

@@ -38,7 +38,8 @@ def test_energy_balance_every_phase(a, Om, eta, x0, v0):
         e0, e1 = ev[i], ev[i + 1]
         scale = max(1.0, E[i], E[i + 1], a * a)
         if e0["kind"] == "stick_start":
-            # sticking: f = f_req = alpha sin(th) + lam, v = a Om cos(th): W = a[alpha s^2/2 + lam s]
+            # sticking: f = f_req = alpha sin(th) + lam, v = a Om cos(th),
+            # so W = a [alpha s^2 / 2 + lam s] between the two events
             lam = e0["x"] - a * math.sin(Om * e0["t"])
             alpha = a * (1 - Om**2)
             s0, s1 = math.sin(Om * e0["t"]), math.sin(Om * e1["t"])

@@ -13,13 +13,12 @@ import tarfile
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 import xarray as xr
 import yaml
 
 from stickslip import io, pipeline
-from stickslip.archive import figures_from_archive, make_archive, verify_archive
+from stickslip.archive import verify_archive
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP_FILES = ["data/sweeps/fig07.nc", "data/sweeps/map_comparison.nc",
@@ -84,7 +83,7 @@ def test_same_data_through_cluster_generic_executor(reference_run, tmp_path):
     """Every job submitted as a separate process through the cluster-generic plugin."""
     cfg, _ = reference_run
     other = small_config(tmp_path / "results", 60)
-    r = snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q")
+    snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q")
     logs = list((ROOT / ".snakemake" / "local-cluster").glob("*.out"))
     assert logs  # the submit script really ran the jobs
     assert_same_data(cfg["results"], other["results"])

@@ -261,9 +261,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
             dth, b = stick_end_phase(th, lam, alpha)
             s_len = dth / om
             if not (s_len < s_max):
-                n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_max, x, v, sig, lam, a, om,
-                                              eta, True, st_phase, st_k_first, st_buf,
-                                              n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+                n_st, i_dense, s_anchor = _sample_phase(
+                    phase, k, th, s_max, x, v, sig, lam, a, om, eta, True,
+                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
+                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
                 if dth == math.inf:
                     status = RUN_STUCK_FOREVER
                 th_f = th + om * s_max
@@ -271,9 +272,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
                 v = a_om * math.cos(th_f)
                 final_buf[FINAL_T] = tau0 + s_max
                 break
-            n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_len, x, v, sig, lam, a, om, eta,
-                                          False, st_phase, st_k_first, st_buf, n_st, tau0,
-                                          dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+            n_st, i_dense, s_anchor = _sample_phase(
+                    phase, k, th, s_len, x, v, sig, lam, a, om, eta, False,
+                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
+                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
             cnt[2] += s_len
             dk, th = wrap_phase(th + dth)
             k += dk
@@ -294,9 +296,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
             s_end, st, ne = slide_end_time(th, x, v, sig, a, om, eta, s_max, root_tol)
             n_evals += ne
             if st == SLIDE_HORIZON:
-                n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_max, x, v, sig, 0.0, a, om,
-                                              eta, True, st_phase, st_k_first, st_buf,
-                                              n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+                n_st, i_dense, s_anchor = _sample_phase(
+                    phase, k, th, s_max, x, v, sig, 0.0, a, om, eta, True,
+                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
+                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
                 x, v = slide_state(s_max, sig, x, v, eta)
                 final_buf[FINAL_T] = tau0 + s_max
                 break
@@ -304,9 +307,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
                 status = RUN_ROOT_BUDGET if st == SLIDE_BUDGET else RUN_DEGENERATE
                 final_buf[FINAL_T] = tau0
                 break
-            n_st, i_dense, s_anchor = _sample_phase(phase, k, th, s_end, x, v, sig, 0.0, a, om, eta,
-                                          False, st_phase, st_k_first, st_buf, n_st, tau0,
-                                          dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+            n_st, i_dense, s_anchor = _sample_phase(
+                    phase, k, th, s_end, x, v, sig, 0.0, a, om, eta, False,
+                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
+                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
             x, v = slide_state(s_end, sig, x, v, eta)
             if want_jac:
                 _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)

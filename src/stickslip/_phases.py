@@ -151,6 +151,13 @@ def _vrel_d1(s, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om):
 
 
 @njit(cache=True)
+def _g_d1(s, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om):
+    """g = sig * v_rel and g' at s (the search works on g > 0 inside the phase)."""
+    g, d = _vrel_d1(s, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+    return sig * g, sig * d
+
+
+@njit(cache=True)
 def _vrel_d2(s, c1, v0, a_om3, sin_t0, cos_t0, om):
     """Second derivative of v_rel in a sliding phase."""
     cs = math.cos(s)
@@ -263,10 +270,8 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
             return 0.0, SLIDE_DEGENERATE, n_eval
         if s >= s_max:
             return s_max, SLIDE_HORIZON, n_eval
-        g, d = _vrel_d1(s, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+        g, d = _g_d1(s, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
         n_eval += 1
-        g *= sig
-        d *= sig
         if g < lower:
             g = lower  # a proven lower bound is as good as the value for safe steps
     else:
@@ -314,10 +319,8 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
                         break
                     step = -dm / d2v
                     sm += step
-                    gm, dm = _vrel_d1(sm, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+                    gm, dm = _g_d1(sm, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
                     n_eval += 1
-                    gm *= sig
-                    dm *= sig
                     if abs(step) <= root_tol:
                         ok = True
                         break
@@ -340,10 +343,8 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
         s_new = s + t_lo
         if s_new >= s_max:
             return s_max, SLIDE_HORIZON, n_eval
-        g_new, d_new = _vrel_d1(s_new, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+        g_new, d_new = _g_d1(s_new, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
         n_eval += 1
-        g_new *= sig
-        d_new *= sig
         if g_new <= 0.0:
             # Only possible at (rounding distance of) a zero sitting exactly on the bound.
             if g_new > -touch_tol and d_new >= 0.0:
@@ -369,10 +370,8 @@ def _refine(lo, hi, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om, root_t
     """
     n_eval = 0
     x = lo
-    gx, dx = _vrel_d1(x, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+    gx, dx = _g_d1(x, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
     n_eval += 1
-    gx *= sig
-    dx *= sig
     if gx <= 0.0:
         return lo, n_eval
     for _ in range(MAX_REFINE_STEPS):
@@ -382,10 +381,8 @@ def _refine(lo, hi, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om, root_t
                 xn = 0.5 * (lo + hi)
         else:
             xn = 0.5 * (lo + hi)
-        gn, dn = _vrel_d1(xn, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+        gn, dn = _g_d1(xn, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
         n_eval += 1
-        gn *= sig
-        dn *= sig
         step = abs(xn - x)
         if gn > 0.0:
             lo = xn

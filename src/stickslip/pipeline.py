@@ -360,7 +360,7 @@ def history_case(s):
 
 def history_cases(config):
     out = {}
-    for name, s in config["scenes"].items():
+    for s in config["scenes"].values():
         if s["kind"] in HISTORY_KINDS:
             out.setdefault(history_case(s), s)
     return out

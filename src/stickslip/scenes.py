@@ -7,7 +7,6 @@ the global provenance attributes and writes it.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import xarray as xr

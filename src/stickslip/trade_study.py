@@ -117,7 +117,9 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
                     res = (ev["code"], ev["t"], ev["x"], tr.dense["x"], tr.n_vrel_evals,
                            tr.stuck_forever, True, "")
                 elif method.startswith("solve_ivp"):
-                    def run(val=val, m=method.split("-")[1]):
+                    integrator = method.split("-")[1]
+
+                    def run(val=val, m=integrator):
                         return switch_ivp(a, Om, eta, t_end, method=m, rtol=val, sample_t=samp)
                     r, cpu = _timed(run, repeats)
                     res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,

@@ -250,7 +250,8 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         dense_buf = np.zeros((dense_t.size, 3))
         final = np.zeros(eng.N_FINAL)
         status, n_ev, n_se, n_st, n_d = eng.run_point(
-            a, Omega, eta, x0, v0, phase0, sig_start, k_end, th_end, k_rec, th_rec, root_tol, int(max_events),
+            a, Omega, eta, x0, v0, phase0, sig_start, k_end, th_end, k_rec, th_rec, root_tol,
+            int(max_events),
             ev_buf, se_buf, strobe_phase, st_buf, dense_t, dense_buf, final,
             np.zeros((0, 2, 2)), np.zeros((0, 3)))
         if n_ev <= cap and n_se <= cap_se:
