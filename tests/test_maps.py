@@ -214,3 +214,14 @@ def test_cycle_point_coverage():
     ok = [not np.isnan(maps.phase_shift(float(e * maps.g(o)) * (1 - 1e-3), o, e)[1])
           for o, e in CYCLE_POINTS]
     assert sum(ok) >= 3
+
+
+@given(st.floats(0.01, 200), st.floats(0.05, 5.0), st.floats(0.01, 1.0))
+@settings(max_examples=300, deadline=None)
+def test_sliding_condition_implies_the_locus_bound(a, Om, eta):
+    """g >= M / Omega^2 >= 1 / Omega^2, so (17) implies a Omega^2 > eta: the exact locus
+    (22) is c(eta) = eta, which the paper's 9 eta/8 - 1/8 undercuts for eta < 1."""
+    assert maps.g(Om) >= 1 / Om**2 * (1 - 1e-12)
+    if maps.sliding_possible(a, Om, eta):
+        assert a * Om**2 > eta * (1 - 1e-12)
+    assert maps.c_eta(eta) <= eta + 1e-15

@@ -494,6 +494,10 @@ def locus_fit(ds):
         c_fit = np.exp(np.nanmean(np.log(prod), axis=1))
         spread = np.nanstd(np.log(prod), axis=1)
     n_cols = np.sum(np.isfinite(prod), axis=1)
+    # the tightest bound of the form a Omega^2 = c below the simulated sliding region
+    with np.errstate(invalid="ignore"):
+        c_env = np.nanmin(np.where(np.isfinite(prod), prod, np.nan), axis=1) \
+            if prod.size else np.full(etas.size, np.nan)
     c_paper = maps.c_eta(etas)
     with np.errstate(divide="ignore", invalid="ignore"):
         rel = np.where(c_paper > 0, (c_paper - c_fit) / c_fit, np.nan)
@@ -503,6 +507,9 @@ def locus_fit(ds):
          "c_fit": ("eta", c_fit, {"long_name": "fitted c in a Omega^2 = c", "units": "1"}),
          "c_fit_log_spread": ("eta", spread, {"long_name": "std of log(a_min Omega^2)",
                                               "units": "1"}),
+         "c_envelope": ("eta", c_env, {"long_name": "largest c with a Omega^2 = c below the "
+                                                    "simulated sliding region (tight lower "
+                                                    "bound)", "units": "1"}),
          "n_columns": ("eta", n_cols.astype(np.int32),
                        {"long_name": "Omega columns with a sliding boundary", "units": "1"}),
          "c_paper": ("eta", c_paper, {"long_name": "paper's c(eta) = 9 eta/8 - 1/8",
@@ -529,11 +536,12 @@ def tables_to_csv(tables, checks, fit, out_dir):
                                             for v in checks.data_vars))
     _atomic_text(out / "map_comparison_checks.csv", "\n".join(rows) + "\n")
     if fit is not None:
-        rows = ["eta,c_fit,c_fit_log_spread,n_columns,c_paper,relative_error"]
+        names = ("c_fit", "c_fit_log_spread", "c_envelope", "n_columns", "c_paper",
+                 "relative_error")
+        rows = ["eta," + ",".join(names)]
         for i, e in enumerate(fit["eta"].values):
-            rows.append(",".join(f"{float(fit[v].values[i]):.6g}" for v in
-                                 ("c_fit", "c_fit_log_spread", "n_columns", "c_paper",
-                                  "relative_error")).join([f"{e:.6g},", ""]))
+            rows.append(f"{e:.6g}," + ",".join(f"{float(fit[v].values[i]):.6g}"
+                                                 for v in names))
         _atomic_text(out / "locus_fit.csv", "\n".join(rows) + "\n")
 
 

@@ -300,7 +300,11 @@ def locus_fit(fit):
     axes[0].set_xlabel(r"$\Omega$")
     axes[0].set_ylabel(r"lower boundary of simulated sliding, $a$")
     axes[0].legend(fontsize=6, ncol=2)
-    axes[1].plot(etas, fit["c_fit"].values, "o-", color="k", label="fitted from simulations")
+    axes[1].plot(etas, fit["c_fit"].values, "o-", color="k",
+                 label="geometric mean of $a_{min}\\Omega^2$")
+    if "c_envelope" in fit:
+        axes[1].plot(etas, fit["c_envelope"].values, "s-", color="#c2185b",
+                     label="tight lower bound (min over $\\Omega$)")
     ee = np.linspace(0, 1, 50)
     axes[1].plot(ee, 9 * ee / 8 - 1 / 8, "--", color=GREEN, label=r"paper: $9\eta/8 - 1/8$")
     axes[1].set_xlabel(r"$\eta$")
