@@ -5,6 +5,14 @@ import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
+# CI runs the property tests with a fixed seed so a submission's result is
+# reproducible; locally they explore new examples on every run.
+from hypothesis import settings as _hyp_settings  # noqa: E402
+
+_hyp_settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    _hyp_settings.load_profile("ci")
+
 
 def f_req(a, Om, x, t, phase0=0.0):
     """Force needed to stick at (t, x): x_B'' + x (dimensionless)."""
