@@ -128,7 +128,12 @@ def fig06(ds):
 def _frac(x):
     from fractions import Fraction
 
+    short = f"{float(x):g}"
+    if len(short) <= 5:
+        return short  # 0.6, 0.09, 10: as the paper writes them
     f = Fraction(float(x)).limit_denominator(12)
+    if abs(float(f) - float(x)) > 1e-12 * max(1.0, abs(float(x))):
+        return f"{float(x):g}"  # not a simple fraction (e.g. 0.09): print the number
     return f"{f.numerator}/{f.denominator}" if f.denominator != 1 else f"{f.numerator}"
 
 
@@ -158,9 +163,8 @@ def bifurcation(ds):
     if ds.attrs.get("log_x", 0):
         ax.set_xscale("log")
     sym_of = {"a": "a", "Omega": r"\Omega", "eta": r"\eta"}
-    fixed = ", ".join(
-        rf"${sym_of[k]} = {_frac(float(ds[k])) if k == 'eta' else format(float(ds[k]), 'g')}$"
-        for k in ("a", "Omega", "eta") if k != swept)
+    fixed = ", ".join(rf"${sym_of[k]} = {_frac(float(ds[k]))}$"
+                      for k in ("a", "Omega", "eta") if k != swept)
     ax.set_title(f"Bifurcation diagram, {fixed}")
     ax.legend(markerscale=12, loc="upper right")
     ax.set_xlim(p.min(), p.max())
@@ -195,8 +199,8 @@ def time_history(ds, last=60.0):
 
 
 def _case_title(ds):
-    return (rf"$a = {ds.attrs['a']:g}$, $\eta = {_frac(ds.attrs['eta'])}$, "
-            rf"$\Omega = {ds.attrs['Omega']:g}$")
+    return (rf"$a = {_frac(ds.attrs['a'])}$, $\eta = {_frac(ds.attrs['eta'])}$, "
+            rf"$\Omega = {_frac(ds.attrs['Omega'])}$")
 
 
 def phase_portrait(ds, last=60.0):
