@@ -27,8 +27,6 @@ from numba import njit
 
 __all__ = ["BaselineResult", "switch_ivp", "moreau_jean", "smoothed_radau"]
 
-KIND_NAMES = ("stick_start", "stick_end", "reversal")
-
 
 @dataclass
 class BaselineResult:

@@ -549,8 +549,3 @@ def _atomic_text(path, text):
     tmp = Path(str(path) + ".tmp")
     tmp.write_text(text)
     os.replace(tmp, path)
-
-
-def validate_scene_name(config, scene):
-    if scene not in config["scenes"]:
-        raise ConfigError(f"unknown scene {scene!r}; configured: {sorted(config['scenes'])}")

@@ -87,17 +87,31 @@ def fig05(ds):
     return fig
 
 
-def fig06(ds):
-    """Fig. 6: partition of the a-Omega plane for each eta (log-log)."""
+def _eta_panels(ds, width, height):
+    """One log-log a-Omega panel per eta, sharing the a axis."""
     plt = _plt()
-    from matplotlib.colors import ListedColormap
-
     etas = ds["eta"].values
-    fig, axes = plt.subplots(1, len(etas), figsize=(3.3 * len(etas), 3.2), sharey=True,
+    fig, axes = plt.subplots(1, len(etas), figsize=(width * len(etas), height), sharey=True,
                              squeeze=False)
     om = ds["Omega"].values
     a = ds["a"].values
     for ax, eta in zip(axes[0], etas):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(om.min(), om.max())
+        ax.set_ylim(a.min(), a.max())
+        ax.set_title(rf"$\eta = {_frac(eta)}$")
+        ax.set_xlabel(r"$\Omega = \omega_b/\omega$")
+    axes[0][0].set_ylabel(r"$a = A/x_s$")
+    return plt, fig, axes[0], etas, om, a
+
+
+def fig06(ds):
+    """Fig. 6: partition of the a-Omega plane for each eta (log-log)."""
+    from matplotlib.colors import ListedColormap
+
+    plt, fig, axes, etas, om, a = _eta_panels(ds, 3.3, 3.2)
+    for ax, eta in zip(axes, etas):
         sub = ds.sel(eta=eta)
         stick = sub["sticking_possible"].values.astype(float)
         slide = sub["sliding_possible"].values.astype(float)
@@ -108,16 +122,9 @@ def fig06(ds):
         loc = sub["locus_a"].values
         m = om <= 1
         ax.plot(om[m], loc[m], ls="--", color=GREEN, lw=1.2, label=r"$a\Omega^2 = c(\eta)$")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlim(om.min(), om.max())
-        ax.set_ylim(a.min(), a.max())
-        ax.set_title(rf"$\eta = {_frac(eta)}$")
-        ax.set_xlabel(r"$\Omega = \omega_b/\omega$")
-    axes[0][0].set_ylabel(r"$a = A/x_s$")
     from matplotlib.patches import Patch
 
-    axes[0][-1].legend(handles=[Patch(color=BLUE, alpha=0.75, label="endless sticking (11)"),
+    axes[-1].legend(handles=[Patch(color=BLUE, alpha=0.75, label="endless sticking (11)"),
                                 Patch(color=PINK, alpha=0.75, label="sliding cycle (17)"),
                                 plt.Line2D([], [], ls="--", color=GREEN, label="locus (22)")],
                        loc="lower right")
@@ -239,20 +246,15 @@ def map_comparison(ds):
     ``ds`` has ``response(eta, a, Omega)`` with CF flags, plus ``sticking_possible``,
     ``sliding_possible`` and ``locus_a``.
     """
-    plt = _plt()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
-    etas = ds["eta"].values
-    fig, axes = plt.subplots(1, len(etas), figsize=(3.4 * len(etas), 3.4), sharey=True,
-                             squeeze=False)
-    om = ds["Omega"].values
-    a = ds["a"].values
+    plt, fig, axes, etas, om, a = _eta_panels(ds, 3.4, 3.4)
     meanings = ds["response"].attrs["flag_meanings"].split()
     values = list(ds["response"].attrs["flag_values"])
     colours = [RESPONSE_COLOURS.get(mn, "#000000") for mn in meanings]
     cmap = ListedColormap(colours)
-    for ax, eta in zip(axes[0], etas):
+    for ax, eta in zip(axes, etas):
         sub = ds.sel(eta=eta)
         r = sub["response"].transpose("a", "Omega").values
         idx = np.searchsorted(values, r)
@@ -265,13 +267,6 @@ def map_comparison(ds):
                    .astype(float), levels=[0.5], colors=["#c2185b"], linewidths=1.2)
         m = om <= 1
         ax.plot(om[m], sub["locus_a"].values[m], "--", color=GREEN, lw=1.2)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlim(om.min(), om.max())
-        ax.set_ylim(a.min(), a.max())
-        ax.set_title(rf"$\eta = {_frac(eta)}$")
-        ax.set_xlabel(r"$\Omega$")
-    axes[0][0].set_ylabel(r"$a$")
     handles = [Patch(color=c, label=mn) for c, mn in zip(colours, meanings)]
     handles += [plt.Line2D([], [], color=BLUE, label="(11) boundary"),
                 plt.Line2D([], [], color="#c2185b", label="(17) boundary"),

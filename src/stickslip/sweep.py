@@ -13,7 +13,6 @@ initial state; what is stored is what a scene asks for:
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 
@@ -127,11 +126,3 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         out["reversals"] = cnt_buf[:, :, 1]
         out["stick_time"] = cnt_buf[:, :, 2]
     return out
-
-
-def default_threads():
-    """Threads to use when the caller gives none: the job's allotment or all cores."""
-    for var in ("SNAKEMAKE_THREADS", "OMP_NUM_THREADS"):
-        if os.environ.get(var, "").isdigit():
-            return int(os.environ[var])
-    return os.cpu_count() or 1

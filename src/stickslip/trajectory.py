@@ -19,7 +19,6 @@ __all__ = [
     "SimulationError",
     "Trajectory",
     "simulate",
-    "forcing_horizon",
 ]
 
 #: Integer code -> name of an event kind (the ``code`` field of events).
@@ -67,11 +66,6 @@ def _split(theta):
         r -= 2 * math.pi
         k += 1
     return int(k), float(r)
-
-
-def forcing_horizon(theta):
-    """Split a total forcing phase ``Omega * t`` into (whole periods, phase in [0, 2 pi))."""
-    return _split(theta)
 
 
 @dataclass
