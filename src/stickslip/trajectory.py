@@ -57,14 +57,8 @@ class EventBudgetExceeded(SimulationError):
 
 
 def _split(theta):
-    k = math.floor(theta / (2 * math.pi))
-    r = theta - k * 2 * math.pi
-    if r < 0:
-        r += 2 * math.pi
-        k -= 1
-    if r >= 2 * math.pi:
-        r -= 2 * math.pi
-        k += 1
+    """(whole forcing periods, phase in [0, 2 pi)) of a total phase, as the kernel does."""
+    k, r = eng.wrap_phase(theta)
     return int(k), float(r)
 
 
@@ -220,22 +214,21 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
             raise ParameterError("sample_times must be sorted and lie in [0, t_end]")
     else:
         dense_t = np.empty(0)
+    k_end, th_end = _split(phase0 + Omega * t_end)
+    k_rec, th_rec = _split(phase0 + Omega * transient)
     if "strobe" in outs:
         if strobe_phase is None:
             strobe_phase = 0.0
         strobe_phase = validate_finite("strobe_phase", strobe_phase)
         if not (0.0 <= strobe_phase < 2 * math.pi):
             raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
-        k_rec0, th_rec0 = _split(phase0 + Omega * transient)
-        st_first = k_rec0 if strobe_phase >= th_rec0 else k_rec0 + 1
+        st_first = k_rec if strobe_phase >= th_rec else k_rec + 1
         st_last = int(math.floor((phase0 + Omega * t_end - strobe_phase) / (2 * math.pi)))
         st_buf = np.zeros((max(0, st_last - st_first + 1), 2))
     else:
         strobe_phase = 0.0
         st_buf = np.zeros((0, 2))
 
-    k_end, th_end = _split(phase0 + Omega * t_end)
-    k_rec, th_rec = _split(phase0 + Omega * transient)
     cap = 1024 if "events" in outs else 0
     cap_se = 1024 if "slide_ends" in outs else 0
     while True:
