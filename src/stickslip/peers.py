@@ -426,8 +426,9 @@ _LSODA = {}
 def _lsoda_kernel_fn():
     """Compile (once per process) the rhs cfunc and the numba driver loop.
 
-    Not cached on disk (``cache=False``): the driver calls numbalsoda's LSODA through
-    a function pointer into its shared library, which is only valid in this process.
+    The rhs and the event function are cached on disk; the driver is not: it calls
+    numbalsoda's LSODA through a ctypes pointer into its shared library, which numba
+    cannot pickle (it is compiled once per process, ~5-20 s).
     """
     if _LSODA:
         return _LSODA["rhs"], _LSODA["kernel"]
@@ -436,7 +437,7 @@ def _lsoda_kernel_fn():
 
     lsoda = nbl.lsoda
 
-    @cfunc(nbl.lsoda_sig)
+    @cfunc(nbl.lsoda_sig, cache=True)
     def rhs(t, u, du, p):
         # p = (a, Omega, eta, sticking, sig)
         if p[3] != 0.0:  # sticking: the block moves with the support (x' = u', v' = u'')
@@ -446,14 +447,14 @@ def _lsoda_kernel_fn():
             du[0] = u[1]
             du[1] = -u[0] - p[2] * p[4]
 
-    @njit
+    @njit(cache=True)
     def g_event(t, x, v, p):
         # crosses zero upwards at the event of the current mode
         if p[3] != 0.0:
             return abs(x - p[0] * p[1] * p[1] * math.sin(p[1] * t)) - 1.0
         return -p[4] * (v - p[0] * p[1] * math.cos(p[1] * t))
 
-    @njit
+    @njit  # not cache=True: it holds numbalsoda's ctypes pointer (cannot be pickled)
     def kernel(funcptr, a, Om, eta, t_end, T_s, n_samples, x0, v0, stick0, sig0, rtol, atol,
                cell, cells_per_call, max_calls, ev_buf, smp):
         p = np.empty(5)

@@ -317,6 +317,8 @@ METHOD_STYLE = {
     "exact": ("k", "o", "-"), "solve_ivp-RK45": ("#1f77b4", "s", "--"),
     "solve_ivp-DOP853": ("#ff7f0e", "^", "--"), "solve_ivp-LSODA": ("#2ca02c", "v", "--"),
     "moreau-jean": ("#9467bd", "D", ":"), "smoothed-radau": ("#8c564b", "x", "-."),
+    "pathsim-RKDP54": ("#e377c2", "P", "-."), "diffrax-Tsit5": ("#17becf", "*", "-."),
+    "numbalsoda-LSODA": ("#bcbd22", "h", "-."),
 }
 
 

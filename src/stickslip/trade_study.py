@@ -12,7 +12,12 @@ horizon; errors are measured against the exact solver at its tightest tolerance:
 
 Cost: CPU seconds (median of ``repeats`` with ``time.process_time``) and the
 method's own count (v_rel evaluations for the exact solver, RHS evaluations for
-``solve_ivp``, steps for Moreau-Jean).
+``solve_ivp``, steps for Moreau-Jean, PathSim and diffrax, LSODA calls for numbalsoda).
+
+The peers of :mod:`stickslip.peers` (PathSim, diffrax, numbalsoda) run when their
+packages are installed (``pip install 'stickslip[peers]'``) and are skipped, with a
+log line, when not.  For the compiled ones (diffrax, numbalsoda) the first call of
+each setting is timed separately (``compile_seconds``, wall clock) and not counted.
 """
 
 from __future__ import annotations
@@ -26,7 +31,8 @@ import numpy as np
 from .baselines import moreau_jean, smoothed_radau, switch_ivp
 from .trajectory import simulate
 
-__all__ = ["CASES", "run_trade_study", "speedups", "map_knobs"]
+__all__ = ["CASES", "run_trade_study", "speedups", "map_knobs", "pareto_check",
+           "peer_summary"]
 
 #: (name, a, Omega, eta, horizon in forcing periods or None for ~300 time units)
 CASES = [
@@ -46,6 +52,18 @@ DEFAULT_SETTINGS = {
     "solve_ivp-LSODA": [1e-3, 1e-6, 1e-9, 1e-12],
     "moreau-jean": [1e2, 1e3, 1e4, 1e5],  # steps per forcing period
     "smoothed-radau": [1e-1, 1e-2, 1e-3, 1e-4],  # eps (1e-6 is reported as too stiff)
+    # peers (stickslip.peers; skipped when the package is absent): rtol
+    "pathsim-RKDP54": [1e-3, 1e-6, 1e-9],  # pure-Python block diagram: ~2-15 s per run
+    "diffrax-Tsit5": [1e-3, 1e-6, 1e-9, 1e-12],
+    "numbalsoda-LSODA": [1e-3, 1e-6, 1e-9, 1e-12],
+}
+
+#: the peer methods of the settings tables: method -> (stickslip.peers function name,
+#: peer name in stickslip.peers.PEERS, compiled on first call)
+PEER_METHODS = {
+    "pathsim-RKDP54": ("pathsim_switch", "pathsim", False),
+    "diffrax-Tsit5": ("diffrax_switch", "diffrax", True),
+    "numbalsoda-LSODA": ("numbalsoda_switch", "numbalsoda", True),
 }
 QUICK_SETTINGS = {
     "exact": [1e-6, 1e-13],
@@ -95,7 +113,15 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
 
     cases = CASES if cases is None else cases
     settings = DEFAULT_SETTINGS if settings is None else settings
+    from . import peers
+
     rows = []
+    absent = {m for m in settings if m in PEER_METHODS
+              and not peers.peer_available(PEER_METHODS[m][1])}
+    for m in sorted(absent):
+        if log:
+            log(f"{m}: package {PEER_METHODS[m][1]!r} not installed, skipped "
+                "(pip install 'stickslip[peers]')")
     for name, a, Om, eta, periods in cases:
         T = 2 * math.pi / Om
         n_per = periods if periods else max(2, int(math.ceil(300.0 / T)))
@@ -107,8 +133,24 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
         ref_label = _label(ref["code"], ref["t"], t_end, T, ref_tr.stuck_forever) \
             if periods is None else ""
         for method, values in settings.items():
+            if method in absent:
+                continue
             for val in values:
-                if method == "exact":
+                compile_s = math.nan
+                if method in PEER_METHODS:
+                    fun_name, _, compiled = PEER_METHODS[method]
+                    peer_fun = getattr(peers, fun_name)
+
+                    def run(val=val, f=peer_fun):
+                        return f(a, Om, eta, t_end, rtol=val, sample_t=samp)
+                    if compiled:
+                        w0 = time.perf_counter()
+                        run()  # JIT compile (diffrax: per rtol and sample count)
+                        compile_s = time.perf_counter() - w0
+                    r, cpu = _timed(run, repeats if compiled else 1)
+                    res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
+                           r.final_sticking, r.ok, r.message)
+                elif method == "exact":
                     def run(val=val):
                         return simulate(a, Om, eta, t_end, sample_times=samp, root_tol=val,
                                         as_xarray=False)
@@ -151,7 +193,8 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
                                  slide_end_error=xe, strobe_error=st, event_mismatches=mism,
                                  label_correct=(lab == ref_label) if ref_label else None,
                                  ok=ok, message=msg, n_events=len(kinds),
-                                 ref_events=len(ref), horizon=t_end))
+                                 ref_events=len(ref), horizon=t_end,
+                                 compile_seconds=compile_s))
                 if log:
                     log(f"{name:20s} {method:18s} {val:8.0e} cpu={cpu:.2e}s "
                         f"strobe_err={st:.2e} match={match} {msg}")
@@ -194,14 +237,18 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
             "n_events": ("run", col("n_events", np.int64), {"long_name": "events found",
                                                             "units": "1"}),
             "horizon": ("run", col("horizon"), {"long_name": "horizon tau", "units": "1"}),
+            "compile_seconds": ("run", col("compile_seconds"),
+                                {"long_name": "wall time of the first (compiling) call, not "
+                                 "in cpu_seconds (NaN: not a compiled peer)", "units": "s"}),
         },
         coords={
             "run": ("run", np.arange(n), {"long_name": "run index", "units": "1"}),
             "case": ("run", np.array([r["case"] for r in rows]), {"long_name": "test case"}),
             "method": ("run", np.array([r["method"] for r in rows]), {"long_name": "method"}),
             "setting": ("run", col("setting"), {"long_name": "root_tol (exact), rtol "
-                                                "(solve_ivp), steps per period (Moreau-Jean) "
-                                                "or eps (smoothed)", "units": "1"}),
+                                                "(solve_ivp, peers), steps per period "
+                                                "(Moreau-Jean) or eps (smoothed)",
+                                                "units": "1"}),
         })
     ds["message"] = ("run", np.array([r["message"] for r in rows]),
                      {"long_name": "failure message (empty when fine)"})
@@ -230,6 +277,67 @@ def speedups(ds):
                     np.min(ex["cpu_seconds"].values[good]))
             out.append({"case": str(case), "method": m, "setting": float(sub["setting"].values[i]),
                         "strobe_error": err, "speedup": ratio})
+    return out
+
+
+def pareto_check(ds):
+    """Per case: is the exact solver on the Pareto front of (CPU seconds, strobe error)?
+
+    An exact run is dominated when another finished run is at most as slow and at most
+    as inaccurate, and strictly better in one (errors floored at 1e-16, the plot's floor).
+
+    Returns
+    -------
+    dict
+        case -> ``{"on_front": bool, "dominated_by": [(method, setting), ...]}`` where
+        ``dominated_by`` lists the runs dominating *every* exact run (empty when on
+        the front).
+    """
+    out = {}
+    for case in dict.fromkeys(ds["case"].values.tolist()):
+        m = (ds["case"].values == case) & (ds["ok"].values == 1)
+        cpu = ds["cpu_seconds"].values[m]
+        err = np.maximum(np.nan_to_num(ds["strobe_error"].values[m], nan=np.inf), 1e-16)
+        meth = ds["method"].values[m]
+        sett = ds["setting"].values[m]
+        ex = np.flatnonzero(meth == "exact")
+        dominators = None
+        for i in ex:
+            dom = {(str(meth[j]), float(sett[j])) for j in range(cpu.size)
+                   if meth[j] != "exact" and cpu[j] <= cpu[i] and err[j] <= err[i]
+                   and (cpu[j] < cpu[i] or err[j] < err[i])}
+            dominators = dom if dominators is None else dominators & dom
+        on = ex.size > 0 and not dominators
+        out[str(case)] = {"on_front": bool(on), "dominated_by": sorted(dominators or [])}
+    return out
+
+
+def peer_summary(ds, methods=None):
+    """Per case and method: the smallest speed ratio at equal or better accuracy.
+
+    For each run of ``methods`` (default: every non-exact method present) the ratio is
+    its CPU time over that of the cheapest exact run at least as accurate (as in
+    :func:`speedups`); the summary keeps the smallest ratio per (case, method), i.e.
+    the method's best showing, with its setting and error.
+
+    Returns
+    -------
+    list of dict
+        ``case, method, setting, strobe_error, speedup`` (``speedup`` NaN when no
+        run of the method finished).
+    """
+    rows = speedups(ds)
+    methods = sorted({r["method"] for r in rows}) if methods is None else list(methods)
+    out = []
+    for case in dict.fromkeys(ds["case"].values.tolist()):
+        for m in methods:
+            cand = [r for r in rows if r["case"] == case and r["method"] == m
+                    and np.isfinite(r["speedup"])]
+            if not cand:
+                out.append({"case": str(case), "method": m, "setting": math.nan,
+                            "strobe_error": math.nan, "speedup": math.nan})
+                continue
+            out.append(min(cand, key=lambda r: r["speedup"]))
     return out
 
 
@@ -279,7 +387,7 @@ def to_csv(ds, path):
     sp = {(r["case"], r["method"], r["setting"]): r["speedup"] for r in speedups(ds)}
     cols = ["case", "method", "setting", "cpu_seconds", "cost", "strobe_error",
             "event_time_error", "slide_end_error", "events_match", "label_correct", "ok",
-            "speedup_of_exact"]
+            "compile_seconds", "speedup_of_exact"]
     lines = [",".join(cols)]
     for i in range(ds.sizes["run"]):
         key = (str(ds["case"].values[i]), str(ds["method"].values[i]),
