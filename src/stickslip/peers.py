@@ -265,7 +265,7 @@ def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
         smp = jnp.full((max(n_samples, 1), 2), jnp.nan)
 
         def body(c):
-            t, x, v, sticking, sig, k, n_ev, n_seg, steps, ev_buf, smp, ok = c
+            t, x, v, sticking, sig, k, n_ev, n_seg, steps, ev_buf, smp, ok, code = c
             t1 = jnp.minimum((k + 1) * T_sample, t_end)
             sol = diffrax.diffeqsolve(term, solver, t, t1, None, jnp.stack([x, v]),
                                       args=(a, Om, eta, sticking, sig), event=event,
@@ -274,8 +274,10 @@ def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
             tn = sol.ts[-1]
             xn, vn = sol.ys[-1, 0], sol.ys[-1, 1]
             fired = sol.event_mask
-            ok = ok & ((sol.result == diffrax.RESULTS.successful)
-                       | (sol.result == diffrax.RESULTS.event_occurred))
+            seg_ok = ((sol.result == diffrax.RESULTS.successful)
+                      | (sol.result == diffrax.RESULTS.event_occurred))
+            code = jnp.where(ok & ~seg_ok, sol.result._value, code)
+            ok = ok & seg_ok
             f = xn - a * Om * Om * jnp.sin(Om * tn)
             ub = a * Om * jnp.cos(Om * tn)
             hold = (~sticking) & (jnp.abs(f) <= eta)  # modified Coulomb law
@@ -290,7 +292,7 @@ def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
                 jnp.stack([xn, vn])), smp)
             k = jnp.where(fired, k, k + 1)
             return (tn, xn, vn, new_sticking, new_sig, k, n_ev + fired.astype(int), n_seg + 1,
-                    steps + sol.stats["num_steps"], ev_buf, smp, ok)
+                    steps + sol.stats["num_steps"], ev_buf, smp, ok, code)
 
         def go(c):
             t, ok, n_seg = c[0], c[11], c[7]
@@ -298,12 +300,13 @@ def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
 
         c0 = (jnp.asarray(0.0), jnp.asarray(x0, float), jnp.asarray(v0, float),
               jnp.asarray(stick0), jnp.asarray(sig0, float), jnp.asarray(0),
-              jnp.asarray(0), jnp.asarray(0), jnp.asarray(0), ev_buf, smp, jnp.asarray(True))
+              jnp.asarray(0), jnp.asarray(0), jnp.asarray(0), ev_buf, smp, jnp.asarray(True),
+              jnp.asarray(0))
         c = jax.lax.while_loop(go, body, c0)
-        t, x, v, sticking, sig, k, n_ev, n_seg, steps, ev_buf, smp, ok = c
+        t, x, v, sticking, sig, k, n_ev, n_seg, steps, ev_buf, smp, ok, code = c
         ok = ok & (t >= t_end)
         return dict(t=t, x=x, v=v, sticking=sticking, n_events=n_ev, events=ev_buf,
-                    samples=smp, steps=steps, ok=ok, n_segments=n_seg)
+                    samples=smp, steps=steps, ok=ok, n_segments=n_seg, result=code)
 
     fns = (jax.jit(run), jax.jit(jax.vmap(run)))
     _DIFFRAX_CACHE[key] = fns
@@ -353,11 +356,20 @@ def diffrax_switch(a, Om, eta, t_end, *, rtol=1e-6, sample_t=None, x0=0.0, v0=0.
     out = {k: np.asarray(v) for k, v in out.items()}
     n_ev = int(out["n_events"])
     ok = bool(out["ok"])
-    msg = "" if ok else (f"stopped at t={float(out['t']):.6g} after "
-                         f"{int(out['n_segments'])} segments (bound or solver failure)")
+    msg = "" if ok else _diffrax_failure(out)
     return _result("diffrax-Tsit5", out["events"][:n_ev], sample_t,
                    out["samples"][:sample_t.size], int(out["steps"]), bool(out["sticking"]),
                    ok, msg)
+
+
+def _diffrax_failure(out):
+    import diffrax
+
+    code = int(out["result"])
+    msgs = diffrax.RESULTS._index_to_message
+    why = "segment bound reached" if code == 0 else \
+        (msgs[code].splitlines()[0] if code < len(msgs) else f"result {code}")
+    return f"stopped at t={float(out['t']):.6g} after {int(out['n_segments'])} segments: {why}"
 
 
 def _sample_spacing(sample_t, t_end):
@@ -389,7 +401,8 @@ def diffrax_sweep(a, Om, eta, *, n_periods, rtol=1e-8, max_segments=None, max_st
     Returns
     -------
     dict of numpy arrays
-        ``x, v, sticking, n_events, steps, ok`` per point.
+        ``x, v, sticking, n_events, steps, ok, t`` (time reached) and ``result``
+        (diffrax's result code of the failing segment, 0 when none failed) per point.
 
     Raises
     ------
@@ -413,7 +426,8 @@ def diffrax_sweep(a, Om, eta, *, n_periods, rtol=1e-8, max_segments=None, max_st
     # one segment per point (no samples): segments end at events only
     out = batch(a.ravel(), Om.ravel(), eta.ravel(), t_end, 2.0 * t_end, z, z,
                 np.zeros(n, bool), -np.ones(n))
-    return {k: np.asarray(out[k]) for k in ("x", "v", "sticking", "n_events", "steps", "ok")}
+    return {k: np.asarray(out[k]) for k in ("x", "v", "sticking", "n_events", "steps", "ok",
+                                            "t", "result")}
 
 
 # ---------------------------------------------------------------------------
@@ -488,7 +502,7 @@ def _lsoda_kernel_fn():
             ga = g_event(grid[0], y[0], y[1], p)
             for i in range(1, n + 1):
                 gb = g_event(grid[i], usol[i, 0], usol[i, 1], p)
-                if ga < 0.0 and gb >= 0.0:
+                if ga <= 0.0 and gb >= 0.0 and (ga < 0.0 or i == 1):
                     hit = i
                     break
                 ga = gb
@@ -506,6 +520,24 @@ def _lsoda_kernel_fn():
             fb = g_event(tb, usol[hit, 0], usol[hit, 1], p)
             yb = usol[hit].copy()
             t0, y0 = ta, ya.copy()
+            if fa >= 0.0:
+                # restart on an event (g = 0 there) and g >= 0 again at the first cell's
+                # end: a phase shorter than a cell.  Halve towards the start until g < 0
+                # to bracket its end (bounded; at the bound the event is taken at once).
+                tm = tb
+                for _ in range(50):
+                    tm = ta + 0.5 * (tm - ta)
+                    tt[0], tt[1] = ta, tm
+                    um, success = lsoda(funcptr, ya, tt, p, rtol, atol, 500000)
+                    calls += 1
+                    if not success:
+                        return n_ev, calls, t, y[0], y[1], p[3] != 0.0, False
+                    gm = g_event(tm, um[1, 0], um[1, 1], p)
+                    if gm < 0.0:
+                        ta, fa = tm, gm
+                        break
+                    tb, fb = tm, gm
+                    yb[0], yb[1] = um[1, 0], um[1, 1]
             side = 0
             xtol = max(atol, 4e-16 * max(1.0, abs(tb)))
             for _ in range(100):  # bounded: at the bound the bracket end is used
