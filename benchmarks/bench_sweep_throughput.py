@@ -43,7 +43,9 @@ def timed(fun, repeats):
     out = fun()
     first = time.perf_counter() - t0
     ts = []
-    for _ in range(repeats):
+    # at least `repeats`; calls under a second are repeated until 2 s are spent (at most
+    # 101): on a shared machine a millisecond call's median needs many samples
+    while len(ts) < repeats or (sum(ts) < 2.0 and len(ts) < 101):
         t0 = time.perf_counter()
         out = fun()
         ts.append(time.perf_counter() - t0)
@@ -153,7 +155,8 @@ def main(argv=None):
         "No accelerator was available to this task: diffrax ran on the CPU only.",
         "",
         "Grid: a in [0.1, 100] x Omega in [0.05, 10], log-spaced, eta = 1/3, from rest. "
-        f"Wall-clock median of {args.repeats} repeats after a first (compiling) call, "
+        f"Wall-clock median of >= {args.repeats} repeats (calls under a second: as many as "
+        "fit in 2 s, up to 101) after a first (compiling) call, "
         "whose time is the 'first call' column.",
         "",
     ]

@@ -7,7 +7,8 @@ Optional baselines for the trade study (install with ``pip install stickslip[pee
   position integrator either the block velocity or the support velocity; events
   switch it and turn the velocity integrator off while sticking);
 * :func:`diffrax_switch` -- diffrax ``diffeqsolve`` with a directional
-  ``diffrax.Event`` located by ``optimistix.Newton``, restarted after each event
+  ``diffrax.Event`` located by ``optimistix.Bisection`` (the documented
+  ``optimistix.Newton`` fails on this problem, see the code), restarted after each event
   inside a ``jax.lax.while_loop`` (so the whole run is one jitted function that
   ``jax.vmap`` batches over parameters: :func:`diffrax_sweep`);
 * :func:`numbalsoda_switch` -- numbalsoda's LSODA called from a numba-compiled
@@ -256,9 +257,15 @@ def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
     term = diffrax.ODETerm(field)
     solver = diffrax.Tsit5()
     controller = diffrax.PIDController(rtol=rtol, atol=rtol * 1e-3)
-    # Newton on the dense interpolant, to the time tolerance of the step control
-    event = diffrax.Event(cond, optx.Newton(rtol=rtol * 1e-3, atol=rtol * 1e-3),
-                          direction=True)
+    # Event time on the dense interpolant, bracketed by diffrax's (tprev, tnext): bisection.
+    # The documented optx.Newton stopped with "maximum number of steps in the nonlinear
+    # solver" at rtol 1e-3 and at eta = 1 (measured; docs/trade_study.md).  The time
+    # tolerance follows the step control, floored at 1e-12 (the ulp of t ~ 300 is 6e-14).
+    root_tol = max(rtol * 1e-3, 1e-12)
+    # (expand_if_necessary: under vmap the root find also runs, masked, on points without
+    # an event, whose interval holds no root; unexpanded, bisection raises there)
+    bisect = optx.Bisection(rtol=0.0, atol=root_tol, expand_if_necessary=True)
+    event = diffrax.Event(cond, bisect, direction=True)
 
     def run(a, Om, eta, t_end, T_sample, x0, v0, stick0, sig0):
         ev_buf = jnp.full((max_segments, 3), jnp.nan)
@@ -315,15 +322,15 @@ def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
 
 def diffrax_switch(a, Om, eta, t_end, *, rtol=1e-6, sample_t=None, x0=0.0, v0=0.0,
                    max_segments=20000, max_steps=100000):
-    """Switch model with diffrax (Tsit5, PID step control, ``diffrax.Event`` + Newton).
+    """Switch model with diffrax (Tsit5, PID step control, ``diffrax.Event`` + bisection).
 
     Parameters
     ----------
     a, Om, eta, t_end : float
         Model parameters and horizon (tau).
     rtol : float
-        Relative step tolerance; absolute ``rtol * 1e-3``; event root tolerance
-        ``rtol * 1e-3``.
+        Relative step tolerance; absolute ``rtol * 1e-3``; event time tolerance
+        ``max(rtol * 1e-3, 1e-12)``.
     sample_t : array_like, optional
         Equally spaced sample times ``k * dt`` (the run's segments end there).
     max_segments : int
