@@ -17,8 +17,9 @@ import pytest
 import xarray as xr
 import yaml
 
-from stickslip import io, pipeline
-from stickslip.archive import verify_archive
+from stickslip import io
+from stickslip.workflow import pipeline
+from stickslip.workflow.archive import archive_name, verify_archive
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP_FILES = ["data/sweeps/fig07.nc", "data/sweeps/map_comparison.nc",
@@ -36,7 +37,7 @@ def small_config(results, chunk_size):
     return cfg
 
 
-def snakemake(cfg, tmp, *extra, timeout=600, wait=True):
+def snakemake(cfg, tmp, *extra, timeout=600, wait=True, check=True):
     path = Path(tmp) / f"cfg-{time.monotonic_ns()}.yaml"
     path.write_text(yaml.safe_dump(cfg))
     env = dict(os.environ, NUMBA_CACHE_DIR=str(ROOT / ".numba_cache"))
@@ -46,7 +47,8 @@ def snakemake(cfg, tmp, *extra, timeout=600, wait=True):
                                 stderr=subprocess.STDOUT, text=True, start_new_session=True)
     r = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True,
                        timeout=timeout)
-    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    if check:
+        assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     return r
 
 
@@ -113,12 +115,19 @@ def test_corrupt_chunk_is_detected_and_recomputed(reference_run, tmp_path):
     files = sorted((res / "data/chunks/map_comparison").glob("main_*.nc"))
     with pytest.raises(io.CorruptDatasetError, match="main_0001"):
         pipeline.reduce_chunks(cfg2, "map_comparison", files, part="main")
-    # and the workflow recomputes it: restore the truncated file, drop the reduced
-    # output (as if the reduce had not run yet), rerun
+    # ... and sets it aside, so the next workflow run recomputes it (parsing the
+    # workflow never moves a file: the job that finds the corruption does)
+    assert not chunk.exists() and chunk.with_name(chunk.name + ".corrupt").exists()
+    chunk.with_name(chunk.name + ".corrupt").unlink()
     chunk.write_bytes(good[: len(good) // 2])
     for p in [res / "data/sweeps/map_comparison.nc", *res.glob("figures/map_comparison*"),
               *res.glob("tables/map_comparison/*")]:
         p.unlink()
+    snakemake(cfg2, tmp_path, "-n")  # a dry run (parsing) leaves the corrupt chunk alone
+    assert chunk.read_bytes() == good[: len(good) // 2]
+    failed = snakemake(cfg2, tmp_path, "--cores", "2", check=False)
+    assert failed.returncode != 0 and "main_0001.nc" in failed.stdout + failed.stderr
+    assert not chunk.exists()  # set aside by the reduce job
     r = snakemake(cfg2, tmp_path, "--cores", "2")
     assert "main_0001.nc" in r.stdout + r.stderr
     io.verify_file(chunk)
@@ -178,7 +187,7 @@ def test_archive_verify_and_figures_without_solver(reference_run, tmp_path):
     archives = list((res / "archive").glob("stickslip-*.tar.gz"))
     assert len(archives) == 1
     arc = archives[0]
-    assert arc.name.startswith(f"stickslip-0.1.0-{io.config_hash(cfg)}")
+    assert arc.name == f"{archive_name(cfg)}.tar.gz"
     assert verify_archive(arc) == []
     with tarfile.open(arc) as tar:
         names = [m.name.split("/", 1)[1] for m in tar.getmembers()]
@@ -193,7 +202,8 @@ def test_archive_verify_and_figures_without_solver(reference_run, tmp_path):
             "assert 'stickslip._engine' not in sys.modules and 'numba' not in sys.modules")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr[-2000:]
-    assert {p.name for p in out.glob("*.png")} == {f"{s}.png" for s in cfg["scenes"]}
+    assert {p.name for p in out.glob("*.png")} == {f"{s}.png" for s in cfg["scenes"]} | {
+        "map_comparison_locus_fit.png"}
     # tampering is caught and named
     bad = tmp_path / "bad.tar.gz"
     with tarfile.open(arc) as src, tarfile.open(bad, "w:gz") as dst:

@@ -84,7 +84,7 @@ def build_parser():
 
 
 def _cmd_figures_from_archive(args):
-    from .archive import figures_from_archive
+    from .workflow.archive import figures_from_archive
     from .io import CorruptDatasetError
 
     try:
@@ -97,7 +97,7 @@ def _cmd_figures_from_archive(args):
 
 
 def _cmd_verify(args):
-    from .archive import verify_archive
+    from .workflow.archive import verify_archive
 
     problems = verify_archive(args.archive)
     if problems:

@@ -13,7 +13,7 @@ import xarray as xr
 
 from . import maps
 
-__all__ = ["stick_duration_map", "reference_maps", "bifurcation_chunk", "time_history",
+__all__ = ["stick_duration_map", "reference_maps", "bifurcation_chunk", "history_dataset",
            "flag_attrs", "PARAM_ATTRS"]
 
 PARAM_ATTRS = {
@@ -145,8 +145,11 @@ def bifurcation_chunk(swept, values, fixed, *, n_transient, n_record, threads=No
     return ds
 
 
-def time_history(a, Omega, eta, *, t_end=1000.0, dt=0.05, x0=0.0, v0=0.0):
-    """Dense closed-form samples for Fig. 11-16 (the whole run, 0 to ``t_end``)."""
+def history_dataset(a, Omega, eta, *, t_end, dt, x0=0.0, v0=0.0):
+    """Dense closed-form samples for Fig. 11-16 (the whole run, 0 to ``t_end``, step ``dt``).
+
+    The scene's defaults for ``t_end`` and ``dt`` live in the registry of scene kinds.
+    """
     from .trajectory import simulate
 
     tr = simulate(a, Omega, eta, t_end, x0=x0, v0=v0, dt=dt, outputs=("dense", "events"))

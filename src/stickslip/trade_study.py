@@ -255,15 +255,13 @@ def map_knobs(*, eta=1 / 3, n_coarse=20, n_fine=40, n_transient=250, n_record=10
     def c_fit(n):
         a, om, AA, OM = grid(n)
         r = classify_batch(AA, OM, eta, n_transient=2 * n_transient, n_record=n_record)
+        from .comparison import sliding_boundary
+
         resp = r["response"].values.reshape(n, n)
-        vals = []
-        for j in np.flatnonzero(om <= 1):
-            col = resp[:, j] == 1
-            if col[-1]:
-                non = np.flatnonzero(~col)
-                k = non[-1] + 1 if non.size else 0
-                vals.append(a[k] * om[j] ** 2)
-        return float(np.exp(np.mean(np.log(vals)))) if vals else math.nan
+        keep = om <= 1
+        vals = sliding_boundary(resp[:, keep] == 1, a) * om[keep] ** 2
+        vals = vals[np.isfinite(vals)]
+        return float(np.exp(np.mean(np.log(vals)))) if vals.size else math.nan
 
     c1, c2 = c_fit(n_coarse), c_fit(n_fine)
     out["c_fit_coarse"] = c1

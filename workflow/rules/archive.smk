@@ -1,4 +1,5 @@
-# `make archive`: one file with the final datasets, config, environment, figures and sums.
+# `make archive`: one file with every scene's datasets, tables, figures, the resolved
+# config, the environment and SHA-256 sums.
 
 
 rule archive:
@@ -14,7 +15,5 @@ rule archive:
     resources:
         runtime=10,
         mem_mb=2000,
-    params:
-        scene_data=scene_data_map(),
     script:
         "../scripts/archive.py"

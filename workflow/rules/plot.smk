@@ -1,21 +1,23 @@
 # Figures are drawn from NetCDF only, so an archived dataset remakes them without solving.
 
 
-rule plot_scene:
+rule plot_figure:
     input:
-        data_of,
+        lambda wc: at_results(
+            PLAN.datasets[i].path for i in PLAN.figures[wc.figure].datasets
+        ),
     output:
         png=report(
-            f"{RESULTS}/figures/{{scene}}.png",
+            f"{RESULTS}/figures/{{figure}}.png",
             caption="../report/figure.rst",
             category="Figures",
-            labels=lambda wc: {"scene": wc.scene},
+            labels=lambda wc: {"figure": wc.figure},
         ),
-        pdf=f"{RESULTS}/figures/{{scene}}.pdf",
+        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
     log:
-        f"{RESULTS}/logs/plot/{{scene}}.log",
+        f"{RESULTS}/logs/plot/{{figure}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/plot/{{scene}}.tsv"
+        f"{RESULTS}/benchmarks/plot/{{figure}}.tsv"
     conda:
         "../../environment.yml"
     threads: 1
@@ -23,6 +25,7 @@ rule plot_scene:
         runtime=10,
         mem_mb=2000,
     params:
-        caption=lambda wc: caption_of(wc.scene),
+        settings=lambda wc: PLAN.figures[wc.figure].settings,
+        caption=lambda wc: PLAN.figures[wc.figure].caption,
     script:
         "../scripts/plot.py"

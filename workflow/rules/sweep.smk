@@ -1,4 +1,4 @@
-# Chunked sweeps: one job per chunk of (a, Omega, eta) points, then the reduce.
+# Chunked sweeps: one job per chunk of the flattened grid, then the reduce.
 
 
 rule sweep_chunk:
@@ -12,51 +12,35 @@ rule sweep_chunk:
         f"{RESULTS}/benchmarks/chunks/{{scene}}/{{part}}_{{idx}}.tsv"
     conda:
         "../../environment.yml"
-    threads: config.get("threads", 2)
+    threads: CFG["threads"]
     resources:
         runtime=60,
         mem_mb=2000,
+    params:
+        settings=lambda wc: chunk_dataset(wc).settings,
+        chunk_size=CFG["chunk_size"],
     script:
         "../scripts/sweep_chunk.py"
 
 
 rule reduce_sweep:
     input:
-        lambda wc: chunk_files(wc.scene, "main"),
+        lambda wc: at_results(PLAN.chunk_files(wc.swept)),
     output:
-        f"{RESULTS}/data/sweeps/{{scene}}.nc",
+        f"{RESULTS}/data/{{group}}/{{swept}}.nc",
     log:
-        f"{RESULTS}/logs/reduce/{{scene}}.log",
+        f"{RESULTS}/logs/reduce/{{group}}/{{swept}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/reduce/{{scene}}.tsv"
+        f"{RESULTS}/benchmarks/reduce/{{group}}/{{swept}}.tsv"
     conda:
         "../../environment.yml"
-    threads: config.get("dask", {}).get("workers", 2)
+    threads: CFG["dask"]["workers"]
     resources:
         runtime=30,
         mem_mb=4000,
     params:
-        part="main",
-    script:
-        "../scripts/reduce.py"
-
-
-rule reduce_locus:
-    input:
-        lambda wc: chunk_files(wc.scene, "locus"),
-    output:
-        f"{RESULTS}/data/sweeps/{{scene}}_locus.nc",
-    log:
-        f"{RESULTS}/logs/reduce/{{scene}}_locus.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/reduce/{{scene}}_locus.tsv"
-    conda:
-        "../../environment.yml"
-    threads: config.get("dask", {}).get("workers", 2)
-    resources:
-        runtime=30,
-        mem_mb=4000,
-    params:
-        part="locus",
+        scene=lambda wc: CHUNKED[wc.swept].scene,
+        part=lambda wc: CHUNKED[wc.swept].part,
+        settings=lambda wc: CHUNKED[wc.swept].settings,
     script:
         "../scripts/reduce.py"

@@ -1,5 +1,5 @@
 """Compile (or load from cache) every numba kernel once, before the parallel jobs."""
-from stickslip.workflow_support import run
+from stickslip.workflow.support import run
 
 
 def body(log):

@@ -8,7 +8,7 @@ Layout of ``stickslip-<version>-<confighash>.tar.gz``::
         config.yaml          the resolved configuration
         environment.yml      the conda environment of the project
         pip-freeze.txt       the Python packages of the run
-        data/...             final datasets (sweeps, analytic maps, histories)
+        data/...             every scene's datasets (sweeps, maps, histories, studies)
         tables/...           comparison tables
         figures/...          PNG and PDF figures
 """
@@ -27,26 +27,17 @@ from pathlib import Path
 
 import yaml
 
-from . import __version__
-from .io import CorruptDatasetError, config_hash, open_checked
+from .. import __version__
+from ..io import CorruptDatasetError, config_hash, open_checked
+from .registry import (KINDS, ConfigError, StaleDatasetError, check_settings_hash,
+                       resolve_config, settings_hash)
 
-__all__ = ["archive_name", "make_archive", "verify_archive", "figures_from_archive",
-           "REQUIRED_VARIABLES"]
-
-#: Variables each kind of scene dataset must carry (the archive schema).
-REQUIRED_VARIABLES = {
-    "stick_map": {"region"},
-    "reference_maps": {"sticking_possible", "sliding_possible", "region", "g", "locus_a"},
-    "bifurcation": {"x_tilde", "sticks", "n_slide_ends", "status"},
-    "time_history": {"x", "v", "sticking", "x_base", "v_base"},
-    "phase_portrait": {"x", "v", "sticking"},
-    "map_comparison": {"response", "period", "lyapunov", "sticking_possible",
-                       "sliding_possible", "region", "converged"},
-}
+__all__ = ["archive_name", "make_archive", "verify_archive", "figures_from_archive"]
 
 
 def archive_name(config) -> str:
-    return f"stickslip-{__version__}-{config_hash(config)}"
+    """``stickslip-<version>-<hash of the resolved config>`` (comments, order, defaults: same)."""
+    return f"stickslip-{__version__}-{config_hash(resolve_config(config))}"
 
 
 def _sha256(path):
@@ -66,42 +57,61 @@ def _pip_freeze():
         return f"# pip freeze failed: {exc}\n"
 
 
-def make_archive(config, scene_data, results_dir, out_path, *, environment_file=None):
-    """Bundle a run into one ``.tar.gz`` (written atomically).
+def make_archive(config, results_dir, out_path, *, environment_file=None):
+    """Bundle every scene's datasets, tables and figures into one ``.tar.gz`` (atomic).
 
     Parameters
     ----------
     config : dict
-        The resolved configuration.
-    scene_data : dict
-        Scene name -> list of its dataset paths (relative to ``results_dir``).
-    results_dir : path
-        Root of the results (``data/``, ``tables/``, ``figures/`` below it).
+        The configuration (resolved here; the archive stores the resolved one).
+    results_dir : path or None
+        Root of the results, ``data/``, ``tables/``, ``figures/`` below it (None: the
+        config's ``results``).
     out_path : path
         The archive to write.
+
+    Raises
+    ------
+    StaleDatasetError
+        If a dataset was computed from other settings than its scene's current ones.
+    FileNotFoundError
+        If a dataset, figure or table of the config is missing.
     """
-    results_dir = Path(results_dir)
+    from .pipeline import plan
+
+    p = plan(config)
+    config = p.config
+    results_dir = Path(config["results"] if results_dir is None else results_dir)
     out_path = Path(out_path)
     top = out_path.name.removesuffix(".tar.gz")
     files = {}
-    for sub in ("data/sweeps", "data/analytic", "data/histories", "tables", "figures"):
-        base = results_dir / sub
-        if base.exists():
-            for p in sorted(base.rglob("*")):
-                if p.is_file() and not p.name.endswith((".tmp", ".corrupt")):
-                    files[str(p.relative_to(results_dir))] = p
+    for d in p.datasets.values():
+        path = results_dir / d.path
+        with open_checked(path) as ds:
+            check_settings_hash(ds.attrs, d.scene, config["scenes"][d.scene], d.path)
+        files[d.path] = path
+    for rel in p.targets():
+        path = results_dir / rel
+        if path.is_dir():
+            for q in sorted(path.rglob("*")):
+                if q.is_file() and not q.name.endswith((".tmp", ".corrupt")):
+                    files[str(q.relative_to(results_dir))] = q
+        elif path.is_file():
+            files[rel] = path
+        else:
+            raise FileNotFoundError(f"{path}: missing (run the workflow first)")
     blobs = {
         "config.yaml": yaml.safe_dump(config, sort_keys=True).encode(),
         "pip-freeze.txt": _pip_freeze().encode(),
-        "manifest.json": json.dumps({
-            "version": __version__, "config_hash": config_hash(config),
-            "scenes": {k: {"kind": config["scenes"][k]["kind"], "data": v}
-                       for k, v in scene_data.items()}}, indent=2, sort_keys=True).encode(),
+        "manifest.json": json.dumps({"version": __version__,
+                                     "config_hash": config_hash(config),
+                                     "scenes": p.manifest()}, indent=2,
+                                    sort_keys=True).encode(),
     }
     if environment_file and Path(environment_file).exists():
         blobs["environment.yml"] = Path(environment_file).read_bytes()
     lines = [f"{hashlib.sha256(b).hexdigest()}  {name}" for name, b in sorted(blobs.items())]
-    lines += [f"{_sha256(p)}  {name}" for name, p in sorted(files.items())]
+    lines += [f"{_sha256(q)}  {name}" for name, q in sorted(files.items())]
     blobs["MANIFEST.sha256"] = ("\n".join(lines) + "\n").encode()
     out_path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{out_path.name}.", suffix=".tmp", dir=out_path.parent)
@@ -113,8 +123,8 @@ def make_archive(config, scene_data, results_dir, out_path, *, environment_file=
                 info.size = len(b)
                 info.mtime = 0
                 tar.addfile(info, _io.BytesIO(b))
-            for name, p in sorted(files.items()):
-                tar.add(p, arcname=f"{top}/{name}", recursive=False)
+            for name, q in sorted(files.items()):
+                tar.add(q, arcname=f"{top}/{name}", recursive=False)
         os.replace(tmp, out_path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -168,8 +178,21 @@ def verify_archive(archive):
         except (OSError, ValueError) as exc:
             problems.append(f"manifest.json unreadable ({exc})")
             return problems
+        try:
+            config = resolve_config(yaml.safe_load((root / "config.yaml").read_text()))
+        except (OSError, yaml.YAMLError, ConfigError) as exc:
+            problems.append(f"config.yaml unusable ({exc})")
+            return problems
         for scene, info in sorted(manifest.get("scenes", {}).items()):
-            need = REQUIRED_VARIABLES.get(info["kind"], set())
+            kind = KINDS.get(info.get("kind"))
+            if kind is None or scene not in config["scenes"]:
+                problems.append(f"scene {scene}: unknown kind {info.get('kind')!r} or not in "
+                                f"config.yaml")
+                continue
+            settings = config["scenes"][scene]
+            if info.get("settings_hash") != settings_hash(settings):
+                problems.append(f"scene {scene}: manifest's settings hash differs from "
+                                f"config.yaml's")
             for rel in info["data"]:
                 p = root / rel
                 if not p.exists():
@@ -177,18 +200,28 @@ def verify_archive(archive):
                     continue
                 try:
                     with open_checked(p) as ds:
-                        missing = need - set(ds.variables)
+                        missing = kind.required_variables - set(ds.variables)
                         if missing:
                             problems.append(f"scene {scene}: {rel} lacks variables "
                                             f"{sorted(missing)}")
-                except CorruptDatasetError as exc:
+                        check_settings_hash(ds.attrs, scene, settings, rel)
+                except (CorruptDatasetError, StaleDatasetError) as exc:
                     problems.append(f"scene {scene}: {exc}")
+            for rel in info.get("figures", []):
+                if not (root / rel).exists():
+                    problems.append(f"scene {scene}: figure {rel} missing")
     return problems
 
 
 def figures_from_archive(archive, out_dir):
-    """Redraw every figure from the archive's datasets alone (no solver runs)."""
-    from .pipeline import plot_scene
+    """Redraw every figure from the archive's datasets alone (no solver runs).
+
+    Raises
+    ------
+    CorruptDatasetError
+        If the archive fails :func:`verify_archive`.
+    """
+    from .pipeline import plan, plot_figure
 
     problems = verify_archive(archive)
     if problems:
@@ -198,9 +231,10 @@ def figures_from_archive(archive, out_dir):
     with tempfile.TemporaryDirectory() as tmp:
         root = _extract(archive, tmp)
         config = yaml.safe_load((root / "config.yaml").read_text())
-        manifest = json.loads((root / "manifest.json").read_text())
-        for scene, info in sorted(manifest["scenes"].items()):
-            stem = out_dir / scene
-            plot_scene(config, scene, [str(root / info["data"][0])], stem)
+        p = plan(config)
+        for fid, f in sorted(p.figures.items()):
+            stem = out_dir / fid
+            plot_figure(config, fid, [str(root / p.datasets[d].path) for d in f.datasets],
+                        stem)
             made.append(stem.with_suffix(".png"))
     return made

@@ -25,7 +25,7 @@ def setup(snakemake):
     log.addHandler(sh)
     threads = int(getattr(snakemake, "threads", 1) or 1)
     os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
-    from .sweep import set_threads
+    from ..sweep import set_threads
 
     used = set_threads(threads)
     log.info("rule %s: %d thread(s), numba cache %s", snakemake.rule, used,
@@ -41,3 +41,15 @@ def run(snakemake, body):
     except BaseException:
         log.exception("rule %s failed", snakemake.rule)
         raise
+
+
+def sized_dask(config, threads, log=None):
+    """A copy of ``config`` whose dask workers never exceed the job's ``threads``."""
+    cfg = dict(config)
+    dask_cfg = dict(cfg.get("dask") or {})
+    dask_cfg["workers"] = max(1, min(int(dask_cfg.get("workers", threads)), int(threads)))
+    cfg["dask"] = dask_cfg
+    if log is not None:
+        log.info("dask scheduler %s with %d workers", dask_cfg.get("scheduler", "threads"),
+                 dask_cfg["workers"])
+    return cfg

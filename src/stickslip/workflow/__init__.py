@@ -1,0 +1,8 @@
+"""Workflow-facing code: the registry of scene kinds, the pipeline steps, archives.
+
+* :mod:`.registry` -- every scene kind, its settings and defaults, the config schema;
+* :mod:`.pipeline` -- what the Snakemake rules do (compute, reduce, plot, tables);
+* :mod:`.sweeps` -- the general parameter sweep;
+* :mod:`.archive` -- archives, ``verify`` and figures from an archive;
+* :mod:`.support` -- logging and threads for the workflow scripts.
+"""

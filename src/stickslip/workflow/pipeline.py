@@ -1,0 +1,430 @@
+"""What the Snakemake rules do, as plain functions (the workflow scripts only adapt).
+
+Everything is driven by the registry of scene kinds
+(:mod:`stickslip.workflow.registry`): :func:`plan` lists the datasets, chunks,
+figures and tables a resolved config asks for; the functions below compute,
+reduce, draw and tabulate them.  Every dataset carries its scene's settings
+hash (``config_hash``) and every consumer checks it
+(:func:`~stickslip.workflow.registry.check_settings_hash`).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import io
+from .registry import (ConfigError, StaleDatasetError, check_settings_hash, data_settings,
+                       kind_of, resolve_config, scene_settings, settings_hash)
+
+__all__ = ["ConfigError", "StaleDatasetError", "resolve_config", "plan", "Plan",
+           "DatasetPlan", "FigurePlan", "compute_dataset", "compute_chunk", "reduce_chunks",
+           "plot_figure", "write_tables", "open_scene_dataset", "n_chunks", "chunk_slice"]
+
+
+# ---------------------------------------------------------------------------
+# the plan: every file a config asks for
+# ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class DatasetPlan:
+    id: str
+    scene: str
+    part: str
+    kind: str
+    path: str          # relative to the results root
+    chunked: bool
+    needs_solver: bool
+    settings: dict     # the data settings (what the dataset depends on), keys sorted
+    hash: str
+    n_points: int = 0
+
+
+@dataclass(frozen=True)
+class FigurePlan:
+    id: str
+    scene: str
+    suffix: str
+    datasets: tuple    # dataset ids, one per part the figure reads
+    parts: tuple
+    settings: dict     # the scene's full resolved settings
+    caption: str
+
+
+@dataclass(frozen=True)
+class TablePlan:
+    scene: str
+    datasets: tuple
+    parts: tuple
+    settings: dict
+    caption: str
+    path: str          # the tables folder, relative to the results root
+
+
+@dataclass(frozen=True)
+class Plan:
+    config: dict
+    datasets: dict
+    figures: dict
+    tables: dict
+
+    def chunk_files(self, dataset_id):
+        d = self.datasets[dataset_id]
+        n = n_chunks(self.config, d.n_points)
+        return [f"data/chunks/{d.scene}/{d.part}_{i:04d}.nc" for i in range(n)]
+
+    def scene_datasets(self, scene):
+        """``{part: dataset id}`` of a scene."""
+        return dataset_ids_of(self.config, scene)
+
+    def targets(self):
+        out = []
+        for f in self.figures.values():
+            out += [f"figures/{f.id}.png", f"figures/{f.id}.pdf"]
+        out += [t.path for t in self.tables.values()]
+        return out
+
+    def manifest(self):
+        """Scene -> kind, settings hash and dataset files (for the archive)."""
+        out = {}
+        for scene, s in self.config["scenes"].items():
+            out[scene] = {"kind": s["kind"], "settings_hash": settings_hash(s),
+                          "data": [self.datasets[i].path for i in
+                                   dataset_ids_of(self.config, scene).values()],
+                          "figures": [f"figures/{f.id}.png" for f in self.figures.values()
+                                      if f.scene == scene],
+                          "tables": [t.path for t in self.tables.values() if t.scene == scene]}
+        return out
+
+
+def dataset_ids_of(config, scene):
+    """``{part: dataset id}`` of one scene of a resolved config."""
+    s = config["scenes"][scene]
+    kind = kind_of(s)
+    return {p: kind.dataset_name(scene, s, p) for p in kind.parts(s)}
+
+
+def plan(config):
+    """Everything a config asks for: datasets (with their chunking), figures, tables.
+
+    ``config`` is resolved first (:func:`resolve_config`); nothing touches the disk.
+
+    Raises
+    ------
+    ConfigError
+        If the config is invalid, or two scenes share a dataset with different settings.
+    """
+    config = resolve_config(config)
+    datasets, figures, tables = {}, {}, {}
+    for scene, s in config["scenes"].items():
+        kind = kind_of(s)
+        ids = dataset_ids_of(config, scene)
+        for part, did in ids.items():
+            group = kind.group
+            d = DatasetPlan(id=did, scene=scene, part=part, kind=s["kind"],
+                            path=f"data/{group}/{did}.nc", chunked=kind.chunked,
+                            needs_solver=kind.needs_solver, settings=data_settings(s),
+                            hash=settings_hash(s),
+                            n_points=_n_points(kind, s, part) if kind.chunked else 0)
+            if did in datasets:
+                if datasets[did].hash != d.hash:
+                    raise ConfigError(f"config key scenes.{scene}: its dataset {did} is also "
+                                      f"written by scene {datasets[did].scene} with other "
+                                      f"settings")
+                continue
+            datasets[did] = d
+        for spec in kind.figures:
+            fid = f"{scene}{spec.suffix}"
+            parts = tuple(p for p in spec.parts(s) if p in ids)
+            figures[fid] = FigurePlan(id=fid, scene=scene, suffix=spec.suffix,
+                                      datasets=tuple(ids[p] for p in parts), parts=parts,
+                                      settings=s, caption=caption_of(scene, s, spec))
+        if kind.tables is not None:
+            parts = tuple(ids)
+            tables[scene] = TablePlan(scene=scene, datasets=tuple(ids[p] for p in parts),
+                                      parts=parts, settings=s,
+                                      caption=kind.tables_caption or kind.caption,
+                                      path=f"tables/{scene}")
+    return Plan(config=config, datasets=datasets, figures=figures, tables=tables)
+
+
+def _n_points(kind, settings, part):
+    grid = kind.grid(settings, part)
+    return int(next(iter(grid.values())).size) if grid else 0
+
+
+def caption_of(scene, settings, spec=None):
+    """A figure's caption: the kind's text and the scene's fixed parameters."""
+    kind = kind_of(settings)
+    text = (spec.caption if spec is not None and spec.caption else None) or kind.caption
+    params = ", ".join(f"{k} = {settings[k]:g}" for k in ("a", "Omega", "eta")
+                       if isinstance(settings.get(k), float))
+    return f"{scene}: {text}" + (f" Parameters: {params}." if params else "")
+
+
+# ---------------------------------------------------------------------------
+# single-job datasets
+# ---------------------------------------------------------------------------
+
+def _attrs(title, scene, settings, history):
+    attrs = io.cf_attrs(title, scene=scene, config=data_settings(settings), history=history)
+    attrs["scene_kind"] = settings["kind"]
+    return attrs
+
+
+def compute_dataset(config, scene, part="main", log=None):
+    """Compute a single-job dataset of a scene; returns its CF Dataset (not yet written).
+
+    Raises
+    ------
+    ConfigError
+        If the scene is unknown or its kind is chunked.
+    """
+    s = scene_settings(config, scene)
+    kind = kind_of(s)
+    if kind.chunked:
+        raise ConfigError(f"scene {scene}: kind {kind.name} is computed in chunks")
+    ds = kind.compute(scene, s, part, log or (lambda msg: None))
+    ds.attrs.update(_attrs(f"stickslip scene {scene}: {kind.name}", scene, s,
+                           f"compute {scene} ({part})"))
+    return ds
+
+
+# ---------------------------------------------------------------------------
+# chunked sweeps
+# ---------------------------------------------------------------------------
+
+def n_chunks(config, n_points):
+    return max(1, math.ceil(n_points / int(config.get("chunk_size", 250))))
+
+
+def chunk_slice(config, n_points, index):
+    cs = int(config.get("chunk_size", 250))
+    return slice(index * cs, min((index + 1) * cs, n_points))
+
+
+def _progress(label, done, total, t0, stream=None):
+    stream = stream or sys.stderr
+    if not stream.isatty():
+        return
+    frac = done / max(total, 1)
+    bar = "#" * int(30 * frac)
+    el = time.time() - t0
+    eta_s = el / frac - el if frac > 0 else float("nan")
+    stream.write(f"\r{label} [{bar:<30}] {done}/{total} points, {el:5.1f}s elapsed, "
+                 f"~{eta_s:5.1f}s left")
+    if done >= total:
+        stream.write("\n")
+    stream.flush()
+
+
+def compute_points(scene, settings, part, points, *, threads=1, first=0, label=None,
+                   progress=None):
+    """Run a chunked kind's ``compute_points`` over flat ``points`` in sub-batches.
+
+    Results do not depend on the sub-batch size; the sub-batches only feed the
+    progress bar.  Returns the Dataset along ``point`` (indices from ``first``).
+    """
+    import xarray as xr
+
+    kind = kind_of(settings)
+    n = int(next(iter(points.values())).size)
+    # large enough that one slow point does not leave the other threads idle for long
+    step = max(128 * (threads or 1), 256)
+    t0 = time.time()
+    pieces = []
+    for j in range(0, n, step):
+        sub = {k: v[j:j + step] for k, v in points.items()}
+        ds = kind.compute_points(scene, settings, part, sub, threads)
+        m = int(next(iter(sub.values())).size)
+        ds = ds.assign_coords(point=("point", np.arange(first + j, first + j + m),
+                                     {"long_name": "index of the point in the flattened "
+                                                   "grid", "units": "1"}))
+        pieces.append(ds)
+        (progress or _progress)(label or scene, min(j + step, n), n, t0)
+    if len(pieces) == 1:
+        return pieces[0]
+    return xr.concat(pieces, dim="point", join="outer", combine_attrs="override",
+                     fill_value=kind.extra.get("fill_values", {}))
+
+
+def compute_chunk(config, scene, index, *, part="main", threads=1, log=None):
+    """Run chunk ``index`` of a chunked scene; returns its CF Dataset (not yet written).
+
+    Raises
+    ------
+    ConfigError
+        If the scene is not chunked or ``index`` lies beyond its grid.
+    """
+    s = scene_settings(config, scene)
+    kind = kind_of(s)
+    if not kind.chunked:
+        raise ConfigError(f"scene {scene}: kind {kind.name} is not chunked")
+    grid = kind.grid(s, part)
+    n = int(next(iter(grid.values())).size)
+    sl = chunk_slice(config, n, index)
+    if sl.start >= n:
+        raise ConfigError(f"chunk {index} of {scene}/{part} is beyond the grid ({n} points)")
+    sub = {k: v[sl] for k, v in grid.items()}
+    t0 = time.time()
+    label = f"{scene}/{part} chunk {index}"
+    ds = compute_points(scene, s, part, sub, threads=threads, first=sl.start, label=label)
+    ds.attrs.update(_attrs(f"stickslip scene {scene}: {kind.name} chunk {index} ({part})",
+                           scene, s, f"compute_chunk {scene} {part} {index}"))
+    ds.attrs["chunk_index"] = index
+    ds.attrs["part"] = part
+    if log:
+        log(f"{label}: {sl.stop - sl.start} points in {time.time() - t0:.2f}s with "
+            f"{threads} threads")
+    return ds
+
+
+def dask_context(config):
+    """Context manager selecting the dask scheduler from ``config['dask']``."""
+    import contextlib
+
+    import dask
+
+    d = config.get("dask") or {}
+    sched = d.get("scheduler", "threads")
+    workers = int(d.get("workers", 2))
+    if sched in ("threads", "synchronous", "processes"):
+        return dask.config.set(scheduler=sched, num_workers=workers)
+    if sched == "local_cluster":
+        @contextlib.contextmanager
+        def cm():
+            from distributed import Client, LocalCluster
+
+            with LocalCluster(n_workers=workers, threads_per_worker=1, processes=False,
+                              dashboard_address=None) as cluster, Client(cluster) as client:
+                yield client
+        return cm()
+
+    @contextlib.contextmanager
+    def remote():
+        from distributed import Client
+
+        with Client(sched) as client:
+            yield client
+    return remote()
+
+
+def reduce_chunks(config, scene, chunk_paths, *, part="main", log=None):
+    """Combine a sweep's chunk files with ``open_mfdataset`` and build the scene dataset.
+
+    Every chunk is verified first (readable, CF attributes, checksum, its
+    scene and settings hash); a corrupt chunk is set aside (``*.corrupt``) so
+    that the next run recomputes it, and the reduce fails naming the file.
+
+    Raises
+    ------
+    stickslip.io.CorruptDatasetError
+        A chunk is corrupt, belongs to another scene or the chunks do not cover the grid.
+    StaleDatasetError
+        A chunk was computed from other settings than the scene's current ones.
+    """
+    import xarray as xr
+
+    s = scene_settings(config, scene)
+    kind = kind_of(s)
+    paths = sorted(str(p) for p in chunk_paths)
+    for p in paths:
+        try:
+            io.verify_file(p)
+        except io.CorruptDatasetError as exc:
+            # never combine a corrupt chunk: set it aside so the next run recomputes it
+            io.quarantine_corrupt([p], log=log)
+            raise io.CorruptDatasetError(f"{exc}; set aside as {Path(p).name}.corrupt, run "
+                                         f"the workflow again to recompute it") from exc
+        with io.open_checked(p) as d:
+            if d.attrs.get("scene") != scene:
+                raise io.CorruptDatasetError(f"{p}: belongs to scene {d.attrs.get('scene')!r}")
+            check_settings_hash(d.attrs, scene, s, p)
+    expected = _n_points(kind, s, part)
+    with dask_context(config):
+        ds = xr.open_mfdataset(paths, combine="nested", concat_dim="point", engine="netcdf4",
+                               data_vars="minimal", coords="minimal", compat="override",
+                               join="outer", combine_attrs="drop_conflicts",
+                               chunks={"point": int(config.get("chunk_size", 250))})
+        if ds.sizes["point"] != expected:
+            raise io.CorruptDatasetError(
+                f"{scene}/{part}: combined {ds.sizes['point']} points, expected {expected}")
+        if not np.array_equal(ds["point"].values, np.arange(expected)):
+            raise io.CorruptDatasetError(f"{scene}/{part}: the chunks do not cover the grid "
+                                         f"once each")
+        ds = kind.reduce(scene, s, part, ds)
+    for k in ("chunk_index", "part", "history", "title", "data_sha256"):
+        ds.attrs.pop(k, None)
+    ds.attrs.update(_attrs(f"stickslip scene {scene} ({part})", scene, s,
+                           f"reduce {len(paths)} chunks"))
+    return ds
+
+
+# ---------------------------------------------------------------------------
+# reading, figures and tables
+# ---------------------------------------------------------------------------
+
+def open_scene_dataset(path, scene, settings):
+    """Open and load a scene's dataset, refusing it unless its settings hash is current.
+
+    Raises
+    ------
+    stickslip.io.CorruptDatasetError
+        If the file cannot be read or lacks its CF metadata.
+    StaleDatasetError
+        If it was computed from other settings.
+    """
+    ds = io.open_checked(path)
+    try:
+        check_settings_hash(ds.attrs, scene, settings, str(path))
+        return ds.load()
+    finally:
+        ds.close()
+
+
+def plot_figure(config, figure, data_paths, out_stem):
+    """Draw one figure of a scene from its NetCDF file(s) only; writes PNG and PDF.
+
+    ``figure`` is a figure id (``scene`` or ``scene + suffix``); ``data_paths``
+    the datasets of its parts, in the order of :attr:`FigurePlan.parts`.
+
+    Raises
+    ------
+    ConfigError
+        If the figure is unknown; StaleDatasetError if a dataset is stale.
+    """
+    from .. import plotting
+
+    p = plan(config)
+    if figure not in p.figures:
+        raise ConfigError(f"no figure {figure!r}; the config draws {', '.join(p.figures)}")
+    f = p.figures[figure]
+    spec = next(x for x in kind_of(f.settings).figures if x.suffix == f.suffix)
+    datasets = {part: open_scene_dataset(path, f.scene, f.settings)
+                for part, path in zip(f.parts, data_paths)}
+    fig = spec.plot(datasets, f.settings)
+    plotting.save(fig, out_stem)
+
+
+def write_tables(config, scene, data_paths, out_dir, log=None):
+    """Write a scene's tables into ``out_dir`` from its datasets (one per part, in order).
+
+    Raises
+    ------
+    ConfigError
+        If the scene has no tables; StaleDatasetError if a dataset is stale.
+    """
+    p = plan(config)
+    if scene not in p.tables:
+        raise ConfigError(f"scene {scene}: its kind writes no tables")
+    t = p.tables[scene]
+    datasets = {part: open_scene_dataset(path, scene, t.settings)
+                for part, path in zip(t.parts, data_paths)}
+    Path(out_dir).mkdir(parents=True, exist_ok=True)
+    kind_of(t.settings).tables(scene, t.settings, datasets, Path(out_dir),
+                               log or (lambda msg: None))

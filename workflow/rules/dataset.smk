@@ -1,0 +1,24 @@
+# Datasets computed by one job each (analytic maps, time histories, studies).
+
+
+rule scene_dataset:
+    input:
+        lambda wc: warm_marker(SINGLE[wc.single]),
+    output:
+        f"{RESULTS}/data/{{group}}/{{single}}.nc",
+    log:
+        f"{RESULTS}/logs/{{group}}/{{single}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{group}}/{{single}}.tsv"
+    conda:
+        "../../environment.yml"
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    params:
+        scene=lambda wc: SINGLE[wc.single].scene,
+        part=lambda wc: SINGLE[wc.single].part,
+        settings=lambda wc: SINGLE[wc.single].settings,
+    script:
+        "../scripts/scene_dataset.py"
