@@ -5,7 +5,8 @@ BIN    := $(VENV)/bin
 CORES  ?= all
 STAMP  := $(VENV)/.installed
 
-.PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive trade-study
+.PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive trade-study \
+        study
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -43,6 +44,12 @@ clean-cache:
 
 clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
+
+# Your own study: any config (e.g. config/examples/response_cube.yaml), archive included.
+study: $(STAMP)
+	@test -n "$(CONFIG)" || { echo "usage: make study CONFIG=config/examples/response_cube.yaml"; exit 2; }
+	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default --configfile "$(CONFIG)"
+	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default --configfile "$(CONFIG)" archive
 
 trade-study: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default --configfile config/trade_study.yaml

@@ -22,7 +22,7 @@ _LAZY = {
     "EVENT_CODES": "trajectory", "RUN_STATUS": "trajectory",
     "EventBudgetExceeded": "trajectory", "SimulationError": "trajectory",
     "classify": "classification", "classify_batch": "classification",
-    "Classification": "classification",
+    "Classification": "classification", "classify_dataset": "relabel",
     "ParameterError": "params", "PhysicalSystem": "params", "Scales": "params",
 }
 

@@ -32,6 +32,48 @@ def _cmd_simulate(args):
     return 0
 
 
+def _cmd_classify(args):
+    import json
+    import math
+
+    from .classification import classify
+
+    kw = {k: getattr(args, k) for k in ("n_transient", "n_record", "tol", "lyap_tol")
+          if getattr(args, k) is not None}
+    c = classify(args.a, args.Omega, args.eta, x0=args.x0, v0=args.v0, **kw)
+    out = {"a": c.a, "Omega": c.Omega, "eta": c.eta, "response": c.response,
+           "period": c.period, "lyapunov": c.lyapunov, "converged": c.converged,
+           "n_stick_per_period": c.n_stick_per_period,
+           "n_reversals_per_period": c.n_reversals_per_period,
+           "max_multiplier": float(max(abs(m) for m in c.multipliers))
+           if c.period > 0 and all(math.isfinite(abs(m)) for m in c.multipliers) else None}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        per = f"period {c.period}" if c.period else "not periodic"
+        print(f"{c.response} ({per}), largest Lyapunov exponent {c.lyapunov:.4g} per forcing "
+              f"period{'' if c.converged else ', still settling'}")
+    return 0
+
+
+def _cmd_sweep(args):
+    import yaml
+
+    from .workflow.pipeline import run_scene
+    from .workflow.registry import ConfigError
+
+    try:
+        with open(args.config) as fh:
+            config = yaml.safe_load(fh)
+    except OSError as exc:
+        raise ConfigError(f"{args.config}: {exc.strerror}") from exc
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{args.config}: not valid YAML ({exc})") from exc
+    paths = run_scene(config, args.scene, args.out, threads=args.threads, progress=True)
+    print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
+    return 0
+
+
 def build_parser():
     p = argparse.ArgumentParser(
         prog="stickslip",
@@ -65,6 +107,37 @@ def build_parser():
     s.add_argument("--events", required=True, metavar="FILE.csv",
                    help="output CSV ('-' for standard output)")
     s.set_defaults(func=_cmd_simulate)
+
+    c = sub.add_parser("classify", help="classify the long-term response of one point",
+                       description="Run one point past its transient and print its long-term "
+                                   "response (stick, slide, stick-slip, quasi-periodic, "
+                                   "chaotic), period and largest Lyapunov exponent.")
+    c.add_argument("--a", type=float, required=True, help="base amplitude a = A/x_s (>= 0)")
+    c.add_argument("--Omega", type=float, required=True,
+                   help="frequency ratio Omega = omega_b/omega (> 0)")
+    c.add_argument("--eta", type=float, required=True,
+                   help="friction ratio eta = F_k/F_s (0 <= eta <= 1)")
+    c.add_argument("--x0", type=float, default=0.0, help="initial position (default 0)")
+    c.add_argument("--v0", type=float, default=0.0, help="initial velocity (default 0)")
+    c.add_argument("--n-transient", type=int, help="forcing periods discarded "
+                                                    "(classifier's default)")
+    c.add_argument("--n-record", type=int, help="forcing periods recorded (classifier's "
+                                                 "default)")
+    c.add_argument("--tol", type=float, help="period detection tolerance")
+    c.add_argument("--lyap-tol", type=float, help="|exponent| below this counts as 0")
+    c.add_argument("--json", action="store_true", help="print one JSON object")
+    c.set_defaults(func=_cmd_classify)
+
+    w = sub.add_parser("sweep", help="run one sweep scene of a config in-process",
+                       description="Run one chunked scene (kind sweep, bifurcation or "
+                                   "map_comparison) of a config through the workflow's code, "
+                                   "without Snakemake, and write its dataset.")
+    w.add_argument("config", help="the YAML config (as for make study)")
+    w.add_argument("--scene", required=True, help="the scene's name in the config")
+    w.add_argument("--out", required=True, metavar="FILE.nc", help="output NetCDF file")
+    w.add_argument("--threads", type=int, default=None,
+                   help="numba threads (default: the config's threads)")
+    w.set_defaults(func=_cmd_sweep)
 
     v = sub.add_parser("verify", help="check an archive's checksums and datasets",
                        description="Check the SHA-256 sums and the NetCDF schema of an "

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["STYLE", "fig05", "fig06", "bifurcation", "time_history", "phase_portrait",
-           "map_comparison", "save"]
+__all__ = ["STYLE", "fig05", "fig06", "bifurcation", "sweep_1d", "sweep_map", "sweep_figure",
+           "time_history", "phase_portrait", "map_comparison", "locus_fit", "pareto", "save"]
 
 BLUE = "#1f5fbf"
 PINK = "#f4a6c6"
@@ -144,38 +144,203 @@ def _frac(x):
     return f"{f.numerator}/{f.denominator}" if f.denominator != 1 else f"{f.numerator}"
 
 
-def bifurcation(ds):
-    """Fig. 7-10: slide-end positions against the swept parameter.
+SYMBOLS = {"a": r"$a$", "Omega": r"$\Omega$", "eta": r"$\eta$", "x0": r"$x_0/x_s$",
+           "v0": r"$v_0/(\omega x_s)$", "phase0": r"$\varphi_0$", "zeta": r"$\zeta$",
+           "a_A": r"$a_A$", "Omega_A": r"$\Omega_A$", "phi_A": r"$\varphi_A$"}
+#: which swept parameter goes on the x axis of a map first, then y, then facets
+AXIS_PREFERENCE = ("Omega", "x0", "a", "v0", "eta", "phase0", "zeta", "a_A", "Omega_A",
+                   "phi_A")
+SLIDE_END_STYLE = {  # kind -> (colour, marker, size, label)
+    "keeps_sliding": (RED, ".", 0.4, "keeps sliding"),
+    "sticking_starts": (BLUE, ".", 0.4, "sticking starts"),
+    "sticks_for_ever": ("k", "x", 9.0, r"sticks for ever at $\tilde{x}$"),
+}
 
-    ``ds`` has ``x_tilde(point, slide_end)`` and ``sticks(point, slide_end)``
-    and a coordinate named by ``ds.attrs['swept']`` along ``point``.
+
+def _swept(ds):
+    return ds.attrs["swept"].split()
+
+
+def _fixed_title(ds, swept):
+    sym = {"a": "a", "Omega": r"\Omega", "eta": r"\eta", "x0": "x_0", "v0": "v_0"}
+    parts = [rf"${sym.get(k, k)} = {_frac(float(ds[k]))}$" for k in ("a", "Omega", "eta", "x0",
+                                                                     "v0")
+             if k in ds.coords and ds[k].ndim == 0 and k not in swept
+             and (k in ("a", "Omega", "eta") or float(ds[k]) != 0)]
+    return ", ".join(parts)
+
+
+def _flag_meanings(var):
+    return dict(zip((int(v) for v in var.attrs["flag_values"]),
+                    var.attrs["flag_meanings"].split()))
+
+
+def _response_strip(ax, p, ds, log_x):
+    """The classified response along the swept axis, one coloured cell per point."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    flags = _flag_meanings(ds["response"])
+    codes = sorted(flags)
+    colours = [RESPONSE_COLOURS.get(flags[c], "#000000") for c in codes]
+    idx = np.searchsorted(codes, ds["response"].values)
+    edges = _edges(p, log_x)
+    ax.pcolormesh(edges, [0, 1], idx[None, :], cmap=ListedColormap(colours), vmin=-0.5,
+                  vmax=len(codes) - 0.5, rasterized=True)
+    ax.set_yticks([])
+    ax.set_ylabel("response", rotation=0, ha="right", va="center")
+    present = sorted(set(ds["response"].values.tolist()))
+    ax.legend(handles=[Patch(color=colours[codes.index(c)], label=flags[c]) for c in present],
+              loc="upper left", bbox_to_anchor=(1.0, 1.3), fontsize=7, frameon=False)
+
+
+def _edges(p, log_x):
+    if p.size == 1:
+        return np.array([p[0] * 0.99, p[0] * 1.01]) if p[0] else np.array([-0.5, 0.5])
+    if log_x:
+        lp = np.log(p)
+        mid = 0.5 * (lp[1:] + lp[:-1])
+        return np.exp(np.concatenate([[2 * lp[0] - mid[0]], mid, [2 * lp[-1] - mid[-1]]]))
+    mid = 0.5 * (p[1:] + p[:-1])
+    return np.concatenate([[2 * p[0] - mid[0]], mid, [2 * p[-1] - mid[-1]]])
+
+
+def sweep_1d(ds, variable=None):
+    """A 1-D sweep: the bifurcation-style diagram, the response strip, the largest exponent.
+
+    The top panel shows the slide ends (``slide_end_x``; runs that stick for
+    ever get their own marker), else the stroboscopic positions
+    (``poincare_x``), else ``variable``; below it a strip of the classified
+    ``response`` and the largest Lyapunov exponent along the swept axis.
     """
     plt = _plt()
-    swept = ds.attrs["swept"]
+    (swept,) = _swept(ds)
     p = ds[swept].values
-    x = ds["x_tilde"].values
-    st = ds["sticks"].values
-    pp = np.broadcast_to(p[:, None], x.shape)
-    ok = np.isfinite(x)
-    fig, ax = plt.subplots(figsize=(6.0, 3.6))
-    slide = ok & (st == 0)
-    stick = ok & (st == 1)
-    ax.scatter(pp[slide], x[slide], s=0.4, color=RED, lw=0, rasterized=True,
-               label="keeps sliding")
-    ax.scatter(pp[stick], x[stick], s=0.4, color=BLUE, lw=0, rasterized=True,
-               label="sticking starts")
-    sym = {"Omega": r"$\Omega$", "a": r"$a$"}[swept]
-    ax.set_xlabel(sym)
-    ax.set_ylabel(r"$\tilde{x}/x_s$")
-    if ds.attrs.get("log_x", 0):
-        ax.set_xscale("log")
-    sym_of = {"a": "a", "Omega": r"\Omega", "eta": r"\eta"}
-    fixed = ", ".join(rf"${sym_of[k]} = {_frac(float(ds[k]))}$"
-                      for k in ("a", "Omega", "eta") if k != swept)
-    ax.set_title(f"Bifurcation diagram, {fixed}")
-    ax.legend(markerscale=12, loc="upper right")
-    ax.set_xlim(p.min(), p.max())
+    log_x = swept in ds.attrs.get("log_axes", "").split()
+    fig, axes = plt.subplots(3, 1, figsize=(6.4, 4.8), sharex=True,
+                             gridspec_kw={"height_ratios": [5, 0.45, 1.6], "hspace": 0.08})
+    ax = axes[0]
+    if variable is None and "slide_end_x" in ds:
+        x = ds["slide_end_x"].values
+        kind = ds["slide_end_kind"].values
+        pp = np.broadcast_to(p[:, None], x.shape)
+        flags = _flag_meanings(ds["slide_end_kind"])
+        dot = float(np.clip(400.0 / max(p.size, 1), 0.4, 4.0))  # 0.4 at the paper's 1000
+        for code, name in sorted(flags.items()):
+            if name not in SLIDE_END_STYLE:
+                continue  # empty slots
+            m = np.isfinite(x) & (kind == code)
+            colour, marker, size, label = SLIDE_END_STYLE[name]
+            size = dot if marker == "." else size
+            if m.any():
+                ax.scatter(pp[m], x[m], s=size, color=colour, marker=marker,
+                           lw=0.6 if marker == "x" else 0, rasterized=True, label=label)
+        ax.set_ylabel(r"$\tilde{x}/x_s$")
+        ax.legend(markerscale=1.0, loc="upper right", handler_map=None, scatterpoints=1,
+                  fontsize=7)
+        for h in ax.get_legend().legend_handles:
+            h.set_sizes([12.0])
+    elif variable is None and "poincare_x" in ds:
+        x = ds["poincare_x"].values
+        pp = np.broadcast_to(p[:, None], x.shape)
+        ax.scatter(pp, x, s=0.4, color="k", lw=0, rasterized=True)
+        ax.set_ylabel(r"$x/x_s$ at $t = nT$")
+    else:
+        name = variable or next(v for v in ds.data_vars if ds[v].dims == (swept,)
+                                and v not in ("response", "lyapunov", "status"))
+        ax.plot(p, ds[name].values, ".", ms=2, color="k")
+        ax.set_ylabel(ds[name].attrs.get("long_name", name), fontsize=7)
+    _response_strip(axes[1], p, ds, log_x)
+    lam = ds["lyapunov"].values
+    axes[2].plot(p, lam, color="k", lw=0.8)
+    axes[2].axhline(0.0, color=GREY, lw=0.6)
+    axes[2].set_ylabel(r"$\lambda_{max}$")
+    axes[2].set_xlabel(SYMBOLS.get(swept, swept))
+    if log_x:
+        axes[2].set_xscale("log")
+    axes[2].set_xlim(p.min(), p.max()) if p.size > 1 else None
+    title = _fixed_title(ds, [swept])
+    ax.set_title(f"Bifurcation diagram, {title}" if title else "Bifurcation diagram")
     return fig
+
+
+def bifurcation(ds):
+    """Fig. 7-10: slide-end positions against the swept parameter, with the response strip
+    and the largest Lyapunov exponent below (see :func:`sweep_1d`)."""
+    return sweep_1d(ds)
+
+
+def sweep_map(ds, x=None, y=None, facet=None, variable=None):
+    """A 2-D or 3-D sweep: a map of ``variable`` over (x, y), one panel per facet value.
+
+    Categorical variables (CF flags) get one colour per meaning and a legend,
+    others a colour bar.  Defaults: ``variable`` is ``response`` when stored;
+    the axes follow :data:`AXIS_PREFERENCE`.
+    """
+    plt = _plt()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    swept = _swept(ds)
+    order = sorted(swept, key=AXIS_PREFERENCE.index)
+    x = x or next(d for d in order if d not in (y, facet))
+    y = y or next(d for d in order if d not in (x, facet))
+    rest = [d for d in swept if d not in (x, y)]
+    facet = facet or (rest[0] if rest else None)
+    if variable is None:
+        cands = [v for v in ds.data_vars if set(ds[v].dims) == set(swept) and v != "status"]
+        variable = "response" if "response" in ds else (cands[0] if cands else "status")
+    var = ds[variable]
+    logs = ds.attrs.get("log_axes", "").split()
+    fvals = ds[facet].values if facet else [None]
+    fig, axes = plt.subplots(1, len(fvals), figsize=(3.4 * len(fvals) + 0.8, 3.4),
+                             sharey=True, squeeze=False)
+    categorical = "flag_values" in var.attrs
+    if categorical:
+        flags = _flag_meanings(var)
+        codes = sorted(flags)
+        colours = [RESPONSE_COLOURS.get(flags[c], plt.get_cmap("tab10")(i % 10))
+                   for i, c in enumerate(codes)]
+        cmap = ListedColormap(colours)
+    mesh = None
+    for ax, fv in zip(axes[0], fvals):
+        sub = var.sel({facet: fv}) if facet else var
+        vals = sub.transpose(y, x).values
+        xs, ys = ds[x].values, ds[y].values
+        if categorical:
+            mesh = ax.pcolormesh(_edges(xs, x in logs), _edges(ys, y in logs),
+                                 np.searchsorted(codes, vals), cmap=cmap, vmin=-0.5,
+                                 vmax=len(codes) - 0.5, rasterized=True)
+        else:
+            mesh = ax.pcolormesh(_edges(xs, x in logs), _edges(ys, y in logs), vals,
+                                 cmap="viridis", rasterized=True)
+        if x in logs:
+            ax.set_xscale("log")
+        if y in logs:
+            ax.set_yscale("log")
+        ax.set_xlabel(SYMBOLS.get(x, x))
+        if facet:
+            ax.set_title(f"{SYMBOLS.get(facet, facet)} = {_frac(fv)}")
+    axes[0][0].set_ylabel(SYMBOLS.get(y, y))
+    if categorical:
+        present = sorted(set(np.unique(var.values).tolist()) & set(codes))
+        fig.legend(handles=[Patch(color=colours[codes.index(c)], label=flags[c])
+                            for c in present], loc="lower center", ncol=6, frameon=False,
+                   bbox_to_anchor=(0.5, -0.1))
+    else:
+        fig.colorbar(mesh, ax=axes[0].tolist(), label=var.attrs.get("long_name", variable))
+    title = _fixed_title(ds, swept)
+    fig.suptitle(f"{var.attrs.get('long_name', variable)}" + (f", {title}" if title else ""),
+                 fontsize=9)
+    return fig
+
+
+def sweep_figure(ds, x=None, y=None, facet=None, variable=None):
+    """The default figure of a sweep: :func:`sweep_1d` for one swept parameter, else
+    :func:`sweep_map`."""
+    if len(_swept(ds)) == 1:
+        return sweep_1d(ds, variable=variable)
+    return sweep_map(ds, x=x, y=y, facet=facet, variable=variable)
 
 
 def time_history(ds, last=60.0):

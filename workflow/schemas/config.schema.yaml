@@ -59,6 +59,7 @@ properties:
           - phase_portrait
           - reference_maps
           - stick_map
+          - sweep
           - time_history
           - trade_study
       allOf:
@@ -95,6 +96,12 @@ properties:
       - if:
           properties:
             kind:
+              const: sweep
+        then:
+          $ref: '#/$defs/sweep'
+      - if:
+          properties:
+            kind:
               const: time_history
         then:
           $ref: '#/$defs/time_history'
@@ -108,7 +115,8 @@ $defs:
   bifurcation:
     type: object
     additionalProperties: false
-    description: 'Fig. 7-10: slide-end positions against a or Omega'
+    description: 'Fig. 7-10: slide-end positions against a or Omega (a 1-D sweep with slide_end_x, response,
+      lyapunov)'
     required:
     - kind
     - swept
@@ -155,7 +163,7 @@ $defs:
         default: 500
       n_record:
         type: integer
-        minimum: 1
+        minimum: 8
         maximum: 1000000
         default: 100
   map_comparison:
@@ -383,6 +391,525 @@ $defs:
         maximum: 100000
         default: 301
         description: grid size
+  sweep:
+    type: object
+    additionalProperties: false
+    description: a grid over a, Omega, eta, x0, v0, ... with chosen outputs
+    required:
+    - kind
+    - grid
+    properties:
+      kind:
+        const: sweep
+      grid:
+        type: object
+        additionalProperties: false
+        required:
+        - a
+        - Omega
+        - eta
+        description: 'one number, a list, {lin: [lo, hi], n: N} or {log: [lo, hi], n: N} per parameter'
+        properties:
+          eta:
+            oneOf:
+            - type: number
+              minimum: 0
+              maximum: 1
+            - type: array
+              minItems: 1
+              items:
+                type: number
+                minimum: 0
+                maximum: 1
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                    maximum: 1
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                    maximum: 1
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          a:
+            oneOf:
+            - type: number
+              minimum: 0
+            - type: array
+              minItems: 1
+              items:
+                type: number
+                minimum: 0
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          Omega:
+            oneOf:
+            - type: number
+              exclusiveMinimum: 0
+            - type: array
+              minItems: 1
+              items:
+                type: number
+                exclusiveMinimum: 0
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    exclusiveMinimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    exclusiveMinimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          x0:
+            oneOf:
+            - type: number
+            - type: array
+              minItems: 1
+              items:
+                type: number
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          v0:
+            oneOf:
+            - type: number
+            - type: array
+              minItems: 1
+              items:
+                type: number
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          phase0:
+            oneOf:
+            - type: number
+              minimum: 0
+              exclusiveMaximum: 6.283185307179586
+            - type: array
+              minItems: 1
+              items:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 6.283185307179586
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 6.283185307179586
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                    exclusiveMaximum: 6.283185307179586
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          zeta:
+            oneOf:
+            - type: number
+              minimum: 0
+            - type: array
+              minItems: 1
+              items:
+                type: number
+                minimum: 0
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          a_A:
+            oneOf:
+            - type: number
+              minimum: 0
+            - type: array
+              minItems: 1
+              items:
+                type: number
+                minimum: 0
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    minimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          Omega_A:
+            oneOf:
+            - type: number
+              exclusiveMinimum: 0
+            - type: array
+              minItems: 1
+              items:
+                type: number
+                exclusiveMinimum: 0
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    exclusiveMinimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                    exclusiveMinimum: 0
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+          phi_A:
+            oneOf:
+            - type: number
+            - type: array
+              minItems: 1
+              items:
+                type: number
+            - type: object
+              additionalProperties: false
+              required:
+              - lin
+              - n
+              properties:
+                lin:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+            - type: object
+              additionalProperties: false
+              required:
+              - log
+              - n
+              properties:
+                log:
+                  type: array
+                  minItems: 2
+                  maxItems: 2
+                  items:
+                    type: number
+                n:
+                  type: integer
+                  minimum: 1
+                  maximum: 10000000
+      outputs:
+        type: array
+        uniqueItems: true
+        minItems: 1
+        items:
+          enum:
+          - analytic
+          - converged
+          - lyapunov
+          - max_abs_slide_end_x
+          - multipliers
+          - n_reversals_per_period
+          - n_stick_per_period
+          - period
+          - poincare
+          - poincare_statistics
+          - response
+          - slide_end_x
+          - stick_fraction
+        default:
+        - response
+        - period
+        - lyapunov
+        description: per-point outputs (1-D sweeps add response, lyapunov)
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 500
+        description: forcing periods discarded
+      n_record:
+        type: integer
+        minimum: 1
+        maximum: 1000000
+        default: 100
+        description: forcing periods recorded
+      strobe_phase:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 6.283185307179586
+        default: 0.0
+        description: forcing phase of the Poincare section
+      tol:
+        type: number
+        exclusiveMinimum: 0
+        description: period detection tolerance (classifier's default if absent)
+      lyap_tol:
+        type: number
+        exclusiveMinimum: 0
+        description: '|exponent| below this counts as 0 (classifier''s default)'
+      p_max:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        description: longest period looked for (classifier's default)
+      max_slide_ends_per_period:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        description: slide ends stored per recorded period (kernel's default if absent)
+      plot:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: what the figure draws (figure only)
+        properties:
+          x:
+            type: string
+          y:
+            type: string
+          facet:
+            type: string
+          variable:
+            type: string
   time_history:
     type: object
     additionalProperties: false

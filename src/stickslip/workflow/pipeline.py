@@ -24,7 +24,8 @@ from .registry import (ConfigError, StaleDatasetError, check_settings_hash, data
 
 __all__ = ["ConfigError", "StaleDatasetError", "resolve_config", "plan", "Plan",
            "DatasetPlan", "FigurePlan", "compute_dataset", "compute_chunk", "reduce_chunks",
-           "plot_figure", "write_tables", "open_scene_dataset", "n_chunks", "chunk_slice"]
+           "plot_figure", "write_tables", "open_scene_dataset", "n_chunks", "chunk_slice",
+           "run_scene"]
 
 
 # ---------------------------------------------------------------------------
@@ -208,9 +209,9 @@ def chunk_slice(config, n_points, index):
     return slice(index * cs, min((index + 1) * cs, n_points))
 
 
-def _progress(label, done, total, t0, stream=None):
+def _progress(label, done, total, t0, stream=None, force=False):
     stream = stream or sys.stderr
-    if not stream.isatty():
+    if not (force or stream.isatty()):
         return
     frac = done / max(total, 1)
     bar = "#" * int(30 * frac)
@@ -253,7 +254,7 @@ def compute_points(scene, settings, part, points, *, threads=1, first=0, label=N
                      fill_value=kind.extra.get("fill_values", {}))
 
 
-def compute_chunk(config, scene, index, *, part="main", threads=1, log=None):
+def compute_chunk(config, scene, index, *, part="main", threads=1, log=None, progress=None):
     """Run chunk ``index`` of a chunked scene; returns its CF Dataset (not yet written).
 
     Raises
@@ -273,7 +274,8 @@ def compute_chunk(config, scene, index, *, part="main", threads=1, log=None):
     sub = {k: v[sl] for k, v in grid.items()}
     t0 = time.time()
     label = f"{scene}/{part} chunk {index}"
-    ds = compute_points(scene, s, part, sub, threads=threads, first=sl.start, label=label)
+    ds = compute_points(scene, s, part, sub, threads=threads, first=sl.start, label=label,
+                        progress=progress)
     ds.attrs.update(_attrs(f"stickslip scene {scene}: {kind.name} chunk {index} ({part})",
                            scene, s, f"compute_chunk {scene} {part} {index}"))
     ds.attrs["chunk_index"] = index
@@ -428,3 +430,63 @@ def write_tables(config, scene, data_paths, out_dir, log=None):
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     kind_of(t.settings).tables(scene, t.settings, datasets, Path(out_dir),
                                log or (lambda msg: None))
+
+
+def run_scene(config, scene, out, *, threads=None, progress=False):
+    """Run one chunked scene in-process through the workflow's own steps; write its dataset.
+
+    Each chunk is computed by :func:`compute_chunk` and written as the workflow
+    writes it, then :func:`reduce_chunks` combines them, so the file is the one
+    ``snakemake`` would make.  Scenes with several parts (a ``map_comparison``
+    with a locus study) write ``out`` for the main part and ``<stem>_<part>.nc``
+    for the others.  Everything is validated before any work starts.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+
+    Raises
+    ------
+    ConfigError
+        If the config is invalid, the scene unknown or not a chunked (sweep) kind.
+    """
+    import tempfile
+
+    p = plan(config)
+    config = p.config
+    if scene not in config["scenes"]:
+        raise ConfigError(f"--scene {scene}: no such scene; the config has "
+                          f"{', '.join(sorted(config['scenes']))}")
+    ids = p.scene_datasets(scene)
+    if not all(p.datasets[i].chunked for i in ids.values()):
+        raise ConfigError(f"--scene {scene}: kind {config['scenes'][scene]['kind']} is not a "
+                          f"sweep (use snakemake for it)")
+    out = Path(out)
+    if out.suffix != ".nc":
+        raise ConfigError(f"--out {out}: must end in .nc")
+    threads = int(threads or config["threads"])
+    total = sum(p.datasets[i].n_points for i in ids.values())
+    t0 = time.time()
+    done = [0]
+
+    def bar(label, k, n, _t0):
+        if progress:
+            _progress(f"{scene}", done[0] + k, total, t0, force=True)
+
+    written = []
+    with tempfile.TemporaryDirectory(prefix=".stickslip-", dir=out.parent if
+                                     out.parent.exists() else None) as tmp:
+        for part, did in ids.items():
+            paths = []
+            for i, rel in enumerate(p.chunk_files(did)):
+                ds = compute_chunk(config, scene, i, part=part, threads=threads, progress=bar)
+                done[0] += ds.sizes["point"]
+                path = Path(tmp) / rel
+                io.write_netcdf(ds, path)
+                paths.append(path)
+            red = reduce_chunks(config, scene, paths, part=part)
+            target = out if part == "main" else out.with_name(f"{out.stem}_{part}.nc")
+            io.write_netcdf(red, target)
+            written.append(target)
+    return written

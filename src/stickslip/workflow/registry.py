@@ -39,8 +39,15 @@ __all__ = ["ConfigError", "StaleDatasetError", "SceneKind", "FigureSpec", "KINDS
 SCENE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
-class ConfigError(ValueError):
-    """A config value is outside what the model or the pipeline allows (names the key)."""
+from ..params import ParameterError  # noqa: E402  (light: numpy only)
+
+
+class ConfigError(ParameterError):
+    """A config value is outside what the model or the pipeline allows (names the key).
+
+    A :class:`~stickslip.params.ParameterError` (so a ``ValueError``): the command
+    line reports it in one line.
+    """
 
 
 class StaleDatasetError(ConfigError):
@@ -186,6 +193,17 @@ def _validate(instance, schema, prefix):
             key = ".".join(x for x in (key, extra[0] if extra else "") if x)
             allowed = ", ".join(sorted(e.schema.get("properties", {})))
             raise ConfigError(f"config key {key}: unknown setting; allowed: {allowed}")
+        if e.validator == "oneOf":
+            inst = e.instance
+            branch = [c for c in e.context if isinstance(inst, dict) and any(
+                k in e.schema["oneOf"][c.relative_schema_path[0]].get("required", ())
+                for k in inst if k != "n")]
+            if branch:
+                c = branch[0]
+                raise ConfigError(f"config key {_path(prefix, c)}: {c.message}")
+            raise ConfigError(f"config key {key}: must be one number, a list of numbers, "
+                              f"{{lin: [low, high], n: N}} or {{log: [low, high], n: N}}; "
+                              f"got {inst!r}")
         raise ConfigError(f"config key {key or '(top level)'}: {e.message}")
 
 
@@ -423,35 +441,69 @@ register(SceneKind(
     figures=(FigureSpec(plot=_plot_fig06),)))
 
 
-# --- bifurcation (Fig. 7-10) -----------------------------------------------
+# --- sweep: the general parameter study -------------------------------------
 
-def _bifurcation_grid(s, part):
-    import numpy as np
+def _sweep_grid(s, part):
+    from . import sweeps
 
-    vals = np.linspace(*s["range"], int(s["n"]))
-    out = {k: np.full(vals.size, float(s[k])) for k in ("a", "Omega", "eta") if k in s}
-    out[s["swept"]] = vals
-    return out
+    return sweeps.flat_grid(s, part)
 
 
-def _bifurcation_points(scene, s, part, points, threads):
-    from .. import scenes
+def _sweep_points(scene, s, part, points, threads):
+    from . import sweeps
 
-    sw = s["swept"]
-    fixed = {k: float(points[k][0]) for k in ("a", "Omega", "eta") if k != sw}
-    ds = scenes.bifurcation_chunk(sw, points[sw], fixed, n_transient=s["n_transient"],
-                                  n_record=s["n_record"], threads=threads)
-    return ds.rename_dims({sw: "point"})
+    return sweeps.compute_points(scene, s, part, points, threads)
 
 
-def _bifurcation_reduce(scene, s, part, ds):
-    import numpy as np
+def _sweep_reduce(scene, s, part, ds):
+    from . import sweeps
 
-    sw = s["swept"]
-    ds = ds.load().swap_dims({"point": sw}).drop_vars("point")
-    ds["sticks"] = ds["sticks"].fillna(-1).astype(np.int8)
-    ds.attrs = {"swept": sw, "n_transient": s["n_transient"], "n_record": s["n_record"]}
-    return ds
+    return sweeps.reduce_points(scene, s, part, ds)
+
+
+def _sweep_check(key, s):
+    from . import sweeps
+
+    sweeps.check_sweep(key, s)
+
+
+def _plot_sweep(datasets, s):
+    from .. import plotting
+
+    return plotting.sweep_figure(_one(datasets), **(s.get("plot") or {}))
+
+
+_SWEEP_CAPTION = ("Parameter sweep: a 1-D sweep draws the bifurcation-style diagram (slide "
+                  "ends: red keeps sliding, blue sticking starts, black crosses sticks for "
+                  "ever) above a strip of the classified response and the largest Lyapunov "
+                  "exponent; a 2-D sweep draws a map of the chosen variable, a third swept "
+                  "parameter becomes facets.")
+
+
+def _register_sweep():
+    from . import sweeps
+
+    register(SceneKind(
+        name="sweep", description="a grid over a, Omega, eta, x0, v0, ... with chosen outputs",
+        settings=sweeps.sweep_schema(), required=("grid",), optional=sweeps.SWEEP_OPTIONAL,
+        group="sweeps", plot_keys=("plot",), caption=_SWEEP_CAPTION,
+        required_variables=frozenset({"status"}),
+        grid=_sweep_grid, compute_points=_sweep_points, reduce=_sweep_reduce,
+        check=_sweep_check, figures=(FigureSpec(plot=_plot_sweep),)))
+
+
+_register_sweep()
+
+
+# --- bifurcation (Fig. 7-10): a 1-D sweep ---------------------------------------
+
+def _bifurcation_as_sweep(s):
+    """The sweep a bifurcation scene is: its swept parameter over ``range``, ``n`` values."""
+    grid = {k: s[k] for k in ("a", "Omega", "eta") if k in s}
+    grid[s["swept"]] = {"lin": list(s["range"]), "n": s["n"]}
+    return {"kind": "sweep", "grid": grid, "outputs": ["slide_end_x", "response", "lyapunov"],
+            "n_transient": s["n_transient"], "n_record": s["n_record"], "strobe_phase": 0.0,
+            "plot": {}}
 
 
 def _bifurcation_check(key, s):
@@ -460,6 +512,7 @@ def _bifurcation_check(key, s):
     _need(sw not in s, f"{key}.{sw}", "the swept parameter must not also be fixed")
     _need(other in s, f"{key}.{other}", f"required when swept is {sw!r}")
     _check_pair(f"{key}.range", s["range"], lo=0, lo_open=sw == "Omega")
+    _sweep_check(key, _bifurcation_as_sweep(s))
 
 
 def _plot_bifurcation(datasets, s):
@@ -469,20 +522,27 @@ def _plot_bifurcation(datasets, s):
 
 
 register(SceneKind(
-    name="bifurcation", description="Fig. 7-10: slide-end positions against a or Omega",
+    name="bifurcation", description="Fig. 7-10: slide-end positions against a or Omega "
+                                    "(a 1-D sweep with slide_end_x, response, lyapunov)",
     settings={"swept": {"enum": ["a", "Omega"], "description": "the swept parameter"},
               "range": _pair("range of the swept parameter"),
               "n": {"type": "integer", "minimum": 1, "maximum": 10000000,
                     "description": "values of the swept parameter"},
               "a": _A, "Omega": _OMEGA, "eta": _ETA,
               "n_transient": {**_PERIODS, "default": 500},
-              "n_record": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 100}},
+              "n_record": {"type": "integer", "minimum": 8, "maximum": 1000000, "default": 100}},
     required=("swept", "range", "n", "eta"), optional=("a", "Omega"), group="sweeps",
     caption="Bifurcation diagram (Sec. 3.4): positions x/x_s where sliding phases end in the "
             "recorded periods after the transient; blue where sticking starts, red where the "
-            "block keeps sliding; homogeneous initial conditions.",
-    required_variables=frozenset({"x_tilde", "sticks", "n_slide_ends", "status"}),
-    grid=_bifurcation_grid, compute_points=_bifurcation_points, reduce=_bifurcation_reduce,
+            "block keeps sliding, black crosses where it sticks for ever; homogeneous initial "
+            "conditions. Below: the classified long-term response and the largest Lyapunov "
+            "exponent of each point, so chaos shows where it is and nowhere else.",
+    required_variables=frozenset({"slide_end_x", "slide_end_kind", "n_slide_ends", "status",
+                                  "response", "lyapunov"}),
+    grid=lambda s, part: _sweep_grid(_bifurcation_as_sweep(s), part),
+    compute_points=lambda scene, s, part, points, threads: _sweep_points(
+        scene, _bifurcation_as_sweep(s), part, points, threads),
+    reduce=lambda scene, s, part, ds: _sweep_reduce(scene, _bifurcation_as_sweep(s), part, ds),
     check=_bifurcation_check, figures=(FigureSpec(plot=_plot_bifurcation),)))
 
 
@@ -556,33 +616,35 @@ def _map_comparison_parts(s):
     return ("main", "locus") if s["locus_eta"] else ("main",)
 
 
-def _map_comparison_grid(s, part):
-    import numpy as np
+#: what the classified maps store: every classifier output and the analytic maps
+_MAP_OUTPUTS = ["response", "period", "lyapunov", "converged", "n_stick_per_period",
+                "n_reversals_per_period", "multipliers", "poincare_statistics",
+                "max_abs_slide_end_x", "analytic"]
 
+
+def _map_comparison_as_sweep(s, part):
+    """The (eta, a, Omega) sweep of one part (``main`` or the ``locus`` study)."""
     if part == "main":
-        a = np.geomspace(*s["a"], s["n_a"])
-        om = np.geomspace(*s["Omega"], s["n_Omega"])
-        etas = np.asarray(s["eta"], dtype=float)
+        grid = {"eta": list(s["eta"]), "a": {"log": list(s["a"]), "n": s["n_a"]},
+                "Omega": {"log": list(s["Omega"]), "n": s["n_Omega"]}}
     else:
-        a = np.geomspace(*s["a"], s["locus_n_a"])
-        om = np.geomspace(*s["locus_Omega"], s["locus_n_Omega"])
-        etas = np.asarray(s["locus_eta"], dtype=float)
-    E, AA, OM = np.meshgrid(etas, a, om, indexing="ij")
-    return {"a": AA.ravel(), "Omega": OM.ravel(), "eta": E.ravel()}
+        grid = {"eta": list(s["locus_eta"]), "a": {"log": list(s["a"]), "n": s["locus_n_a"]},
+                "Omega": {"log": list(s["locus_Omega"]), "n": s["locus_n_Omega"]}}
+    return {"kind": "sweep", "grid": grid, "outputs": list(_MAP_OUTPUTS),
+            "n_transient": s["n_transient"], "n_record": s["n_record"], "strobe_phase": 0.0,
+            "plot": {}}
+
+
+def _map_comparison_grid(s, part):
+    return _sweep_grid(_map_comparison_as_sweep(s, part), part)
 
 
 def _map_comparison_points(scene, s, part, points, threads):
-    from ..classification import classify_batch
-
-    return classify_batch(points["a"], points["Omega"], points["eta"],
-                          n_transient=s["n_transient"], n_record=s["n_record"],
-                          threads=threads)
+    return _sweep_points(scene, _map_comparison_as_sweep(s, part), part, points, threads)
 
 
 def _map_comparison_reduce(scene, s, part, ds):
-    from . import sweeps
-
-    return sweeps.map_grid_from_points(ds, _map_comparison_grid(s, part))
+    return _sweep_reduce(scene, _map_comparison_as_sweep(s, part), part, ds)
 
 
 def _map_comparison_check(key, s):
