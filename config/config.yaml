@@ -3,7 +3,7 @@
 # Validated by workflow/schemas/config.schema.yaml before any job runs.
 
 results: results            # output root
-chunk_size: 2500            # parameter points per chunk job (the batching knob on clusters)
+chunk_size: 5000            # parameter points per chunk job (the batching knob on clusters)
 threads: 2                  # threads per compute job (numba); never more than --cores
 numba_cache_dir: .numba_cache
 dask:

@@ -114,20 +114,26 @@ def test_bifurcation_dataset_invariants(pipeline_run):
     s = cfg["scenes"]["fig07"]
     np.testing.assert_allclose(ds["Omega"].values, np.linspace(*s["range"], s["n"]))
     assert float(ds["a"]) == s["a"] and float(ds["eta"]) == s["eta"]
-    st = ds["sticks"].values
-    assert set(np.unique(st)) <= {-1, 0, 1}
-    x = ds["x_tilde"].values
-    assert np.all(np.isfinite(x[st >= 0])) and np.all(np.isnan(x[st < 0]))
-    assert ds["sticks"].attrs["flag_meanings"] == "keeps_sliding sticking_starts"
+    kind = ds["slide_end_kind"].values
+    assert set(np.unique(kind)) <= {-1, 0, 1, 2}
+    x = ds["slide_end_x"].values
+    assert np.all(np.isfinite(x[kind >= 0])) and np.all(np.isnan(x[kind < 0]))
+    assert ds["slide_end_kind"].attrs["flag_meanings"] == (
+        "no_slide_end keeps_sliding sticking_starts sticks_for_ever")
     # sticking starts where |f_req| = |x - a Om^2 sin| <= eta, so |x| <= eta + a Om^2
     om = ds["Omega"].values[:, None] * np.ones_like(x)
-    assert np.all(np.abs(x[st == 1]) <= s["eta"] + s["a"] * om[st == 1] ** 2 + 1e-9)
-    # every recorded slide end is stored (no truncation); runs that stick forever
-    # before the window store their last stick position instead
+    st = kind == 1
+    assert np.all(np.abs(x[st]) <= s["eta"] + s["a"] * om[st] ** 2 + 1e-9)
+    # every recorded slide end is stored (no truncation); runs that stick for ever
+    # before the window store where they stuck, with their own kind, and only those
     n_se = ds["n_slide_ends"].values
-    stuck = ds["status"].values == 1
-    np.testing.assert_array_equal(n_se[~stuck], (st >= 0).sum(axis=1)[~stuck])
-    assert np.all((st >= 0).sum(axis=1)[stuck] == 1)
+    stuck = (ds["status"].values == 1) & (n_se == 0)
+    np.testing.assert_array_equal(n_se[~stuck], (kind >= 0).sum(axis=1)[~stuck])
+    assert np.all(kind[stuck, 0] == 2) and np.all(kind[stuck, 1:] == -1)
+    assert not np.any(kind[~stuck] == 2)
+    # the companion strips: the classified response and the exponent along Omega
+    assert ds["response"].dims == ("Omega",) and ds["lyapunov"].dims == ("Omega",)
+    np.testing.assert_array_equal(ds["response"].values[stuck], 0)  # "stick"
 
 
 @pytest.mark.slow
@@ -191,3 +197,42 @@ def test_trade_study_scene(pipeline_run):
     csv = (results / "tables" / "trade_study" / "trade_study.csv").read_text().splitlines()
     assert csv[0].startswith("case,method,setting,cpu_seconds")
     assert len(csv) == ds.sizes["run"] + 1
+
+
+@pytest.mark.slow
+def test_archive_of_the_test_config_verifies(pipeline_run, tmp_path):
+    from stickslip.workflow.archive import archive_name, verify_archive
+
+    results, cfg = pipeline_run
+    cfg_path = tmp_path / "again.yaml"
+    cfg_path.write_text(yaml.safe_dump(cfg))
+    r = run_snakemake(["--configfile", str(cfg_path), "--cores", "1", "archive"])
+    assert r.returncode == 0, r.stderr[-3000:]
+    arc = results / "archive" / f"{archive_name(cfg)}.tar.gz"
+    assert verify_archive(arc) == []  # the trade study's dataset is in it too
+
+
+@pytest.mark.parametrize("config", ["config/config.yaml", "config/trade_study.yaml",
+                                    *sorted(str(p.relative_to(ROOT)) for p in
+                                            (ROOT / "config/examples").glob("*.yaml"))])
+def test_archive_of_every_config_holds_every_scene(config, tmp_path):
+    """A dry listing: the archive job of each shipped config depends on every scene's
+    datasets, figures and tables (what make_archive bundles and verify checks)."""
+    from stickslip.workflow.pipeline import plan
+
+    cfg = yaml.safe_load((ROOT / config).read_text())
+    cfg["results"] = str(tmp_path / "results")
+    p = plan(cfg)
+    manifest = p.manifest()
+    assert set(manifest) == set(cfg["scenes"])
+    for scene, info in manifest.items():
+        assert info["data"] and info["figures"], scene
+    cfg_path = tmp_path / "cfg.yaml"
+    cfg_path.write_text(yaml.safe_dump(cfg))
+    r = run_snakemake(["--configfile", str(cfg_path), "-n", "--cores", "1", "archive"])
+    assert r.returncode == 0, r.stderr[-3000:]
+    text = r.stdout + r.stderr
+    assert "rule archive:" in text
+    for d in p.datasets.values():
+        assert d.path in text, d.path
+    assert not (tmp_path / "results").exists()

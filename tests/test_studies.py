@@ -24,7 +24,7 @@ STUDY = """\
 # a study of my own: a closed-form map and three sweeps
 results: {results}
 threads: 1
-chunk_size: 4
+chunk_size: 8
 scenes:
   map_a:           # the first map
     kind: stick_map
@@ -109,8 +109,8 @@ def test_comment_and_key_order_changes_rerun_nothing(study):
 def test_one_setting_of_one_scene_reruns_that_scene_only(study):
     assert planned(_edited(study, "map", "n_lam: 11", "n_lam: 13")) == {
         "map_a.nc", "map_a.png", "map_a.pdf"}
-    assert planned(_edited(study, "line", "n_transient: 30\n  cube", "n_transient: 31\n  cube")
-                   ) == {"main_0000.nc", "main_0001.nc", "line.nc", "line.png", "line.pdf"}
+    assert planned(_edited(study, "line", "[slide_end_x]", "[slide_end_x, period]")) == {
+        "main_0000.nc", "line.nc", "line.png", "line.pdf"}
 
 
 def test_plot_only_setting_reruns_the_figure_only(study):

@@ -18,7 +18,7 @@ def run(grid, outputs, **kw):
                             "n_transient": kw.pop("n_transient", 40),
                             "n_record": kw.pop("n_record", 16), **kw}}}
     s = scene_settings(cfg, "s")
-    ds = pipeline.compute_points("s", s, "main", sweeps.flat_grid(s), threads=1)
+    ds = pipeline.run_points("s", s, "main", sweeps.flat_grid(s), threads=1)
     return sweeps.reduce_points("s", s, "main", ds)
 
 
@@ -171,7 +171,7 @@ def test_extended_parameters_are_refused_until_the_solver_takes_them():
     for name in sweeps.EXTENDED:
         cfg = {"scenes": {"s": {"kind": "sweep",
                                 "grid": {"a": 1.0, "Omega": [0.5], "eta": 0.5, name: 0.1}}}}
-        if sweeps._supported(name):
+        if sweeps._supported(name, ("classify_batch",)):  # the default outputs classify
             scene_settings(cfg, "s")  # accepted once classify_batch/run_sweep take it
         else:
             with pytest.raises(ConfigError, match=f"grid.{name}"):

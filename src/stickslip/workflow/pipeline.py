@@ -25,7 +25,7 @@ from .registry import (ConfigError, StaleDatasetError, check_settings_hash, data
 __all__ = ["ConfigError", "StaleDatasetError", "resolve_config", "plan", "Plan",
            "DatasetPlan", "FigurePlan", "compute_dataset", "compute_chunk", "reduce_chunks",
            "plot_figure", "write_tables", "open_scene_dataset", "n_chunks", "chunk_slice",
-           "run_scene"]
+           "run_points", "run_scene"]
 
 
 # ---------------------------------------------------------------------------
@@ -224,7 +224,7 @@ def _progress(label, done, total, t0, stream=None, force=False):
     stream.flush()
 
 
-def compute_points(scene, settings, part, points, *, threads=1, first=0, label=None,
+def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
                    progress=None):
     """Run a chunked kind's ``compute_points`` over flat ``points`` in sub-batches.
 
@@ -274,7 +274,7 @@ def compute_chunk(config, scene, index, *, part="main", threads=1, log=None, pro
     sub = {k: v[sl] for k, v in grid.items()}
     t0 = time.time()
     label = f"{scene}/{part} chunk {index}"
-    ds = compute_points(scene, s, part, sub, threads=threads, first=sl.start, label=label,
+    ds = run_points(scene, s, part, sub, threads=threads, first=sl.start, label=label,
                         progress=progress)
     ds.attrs.update(_attrs(f"stickslip scene {scene}: {kind.name} chunk {index} ({part})",
                            scene, s, f"compute_chunk {scene} {part} {index}"))

@@ -283,14 +283,21 @@ def effective_outputs(s):
     return [o for o in OUTPUTS if o in outs]  # table order
 
 
-def _supported(name):
-    """Whether the installed solver accepts ``name`` as a keyword (both entry points)."""
+def _entry_points(outs):
+    """The solver functions a sweep with these outputs calls."""
+    needs = {n for o in outs for n in OUTPUTS[o].needs}
+    return (("classify_batch",) if "classify" in needs else ()) + (
+        ("run_sweep",) if needs & {"slide_ends", "strobe", "counts"} else ())
+
+
+def _supported(name, entry_points=("classify_batch", "run_sweep")):
+    """Whether the installed solver's entry points accept ``name`` as a keyword."""
     import inspect
 
-    from ..classification import classify_batch
-    from ..sweep import run_sweep
+    from .. import classification, sweep
 
-    return all(name in inspect.signature(f).parameters for f in (classify_batch, run_sweep))
+    funcs = {"classify_batch": classification.classify_batch, "run_sweep": sweep.run_sweep}
+    return all(name in inspect.signature(funcs[f]).parameters for f in entry_points)
 
 
 def check_sweep(key, s):
@@ -326,8 +333,10 @@ def check_sweep(key, s):
             need(np.all((vals >= 0) & (vals < 2 * math.pi)), k,
                  f"must lie in [0, 2 pi), got {spec}")
         if name in EXTENDED:
-            need(_supported(name), k, f"this version of the solver does not accept {name!r} "
-                                      f"(classify_batch/run_sweep have no such keyword)")
+            used = _entry_points(effective_outputs(s))
+            need(_supported(name, used), k,
+                 f"this version of the solver does not accept {name!r} (no such keyword in "
+                 f"{' / '.join(used)})")
     dims = swept_dims(s)
     need(len(dims) >= 1, "grid", "at least one parameter must be swept (a list or a range)")
     need(len(dims) <= 3, "grid", f"at most 3 parameters can be swept (x, y and facets of the "
@@ -467,28 +476,35 @@ def reduce_points(scene, s, part, ds):
 
 
 def _on_grid(res, names):
-    """Full arrays of the named parameters over the swept dims among them (canonical order)."""
+    """Open-mesh arrays of the named parameters over the swept dims among them.
+
+    Each array varies along its own axis only (``np.ix_``), so functions that
+    broadcast evaluate per-axis work (such as ``g(Omega)``) once per value.
+    """
     dims = tuple(d for d in SWEEPABLE if d in names and d in res.dims)
-    mesh = np.meshgrid(*(res[d].values for d in dims), indexing="ij") if dims else []
-    vals = dict(zip(dims, mesh))
+    mesh = dict(zip(dims, np.ix_(*(res[d].values for d in dims)))) if dims else {}
     shape = tuple(res.sizes[d] for d in dims)
-    out = [vals[k] if k in vals else np.full(shape, float(res[k])) for k in names]
-    return dims, out
+    out = [mesh[k] if k in mesh else np.full((1,) * len(dims), float(res[k])) for k in names]
+    return dims, shape, out
 
 
 def _add_analytic(res, flag_attrs):
     from .. import maps
 
     bool_flags = {0: "false", 1: "true"}
-    dims, (a, om, eta) = _on_grid(res, ("a", "Omega", "eta"))
-    res["sticking_possible"] = (dims, maps.sticking_possible(a, om).astype(np.int8),
+    dims, shape, (a, om, eta) = _on_grid(res, ("a", "Omega", "eta"))
+
+    def full(v):
+        return np.broadcast_to(v, shape).astype(np.int8)
+
+    res["sticking_possible"] = (dims, full(maps.sticking_possible(a, om)),
                                 flag_attrs(bool_flags, "endless sticking possible (11)"))
-    res["sticking_stable"] = (dims, maps.sticking_stable(a, om, eta).astype(np.int8),
+    res["sticking_stable"] = (dims, full(maps.sticking_stable(a, om, eta)),
                               flag_attrs(bool_flags, "endless sticking stable (12)"))
-    res["sliding_possible"] = (dims, maps.sliding_possible(a, om, eta).astype(np.int8),
+    res["sliding_possible"] = (dims, full(maps.sliding_possible(a, om, eta)),
                                flag_attrs(bool_flags, "symmetric sliding cycle possible (17)"))
-    res["region"] = (dims, maps.response_regions(a, om, eta).astype(np.int8),
+    res["region"] = (dims, full(maps.response_regions(a, om, eta)),
                      flag_attrs(maps.ANALYTIC_REGIONS, "analytic region of Fig. 6"))
-    ldims, (om2, eta2) = _on_grid(res, ("Omega", "eta"))
-    res["locus_a"] = (ldims, maps.locus_a(om2, eta2),
+    ldims, lshape, (om2, eta2) = _on_grid(res, ("Omega", "eta"))
+    res["locus_a"] = (ldims, np.broadcast_to(maps.locus_a(om2, eta2), lshape).copy(),
                       {"long_name": "a on the locus (22) with the paper's c(eta)", "units": "1"})
