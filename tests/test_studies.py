@@ -166,3 +166,48 @@ def test_parsing_never_moves_writes_or_deletes(tmp_path):
         snakemake(cfg, *extra)
         assert sorted(p.relative_to(results) for p in results.rglob("*")) == before, extra
         assert chunk.read_bytes() == b"not a NetCDF file"
+
+
+def test_archive_refuses_and_verify_flags_data_of_other_settings(study, tmp_path):
+    import hashlib
+    import io as _io
+    import tarfile
+
+    from stickslip.workflow.archive import make_archive
+    from stickslip.workflow.registry import StaleDatasetError
+
+    _, results, cfg = study
+    config = yaml.safe_load(cfg.read_text())
+    config["scenes"]["map_a"]["n_lam"] = 12  # the data on disk were made with 11
+    with pytest.raises(StaleDatasetError, match="scene map_a"):
+        make_archive(config, results, tmp_path / "stale.tar.gz")
+    assert not (tmp_path / "stale.tar.gz").exists()
+    # an archive whose config.yaml was edited (sums made to match) fails verify by hash
+    arc = next((results / "archive").glob("*.tar.gz"))
+    bad = tmp_path / "edited.tar.gz"
+    with tarfile.open(arc) as src:
+        members = [(m, src.extractfile(m).read() if m.isfile() else None)
+                   for m in src.getmembers()]
+    blobs = {m.name: b for m, b in members}
+    top = members[0][0].name.split("/")[0]
+    conf = yaml.safe_load(blobs[f"{top}/config.yaml"])
+    conf["scenes"]["map_a"]["n_lam"] = 12
+    blobs[f"{top}/config.yaml"] = yaml.safe_dump(conf).encode()
+    lines = []
+    for line in blobs[f"{top}/MANIFEST.sha256"].decode().splitlines():
+        digest, name = line.split("  ", 1)
+        if name == "config.yaml":
+            digest = hashlib.sha256(blobs[f"{top}/config.yaml"]).hexdigest()
+        lines.append(f"{digest}  {name}")
+    blobs[f"{top}/MANIFEST.sha256"] = ("\n".join(lines) + "\n").encode()
+    with tarfile.open(bad, "w:gz") as dst:
+        for m, _ in members:
+            data = blobs[m.name]
+            if data is None:
+                dst.addfile(m)
+                continue
+            m.size = len(data)
+            dst.addfile(m, _io.BytesIO(data))
+    problems = verify_archive(bad)
+    assert any(p.startswith("scene map_a:") and "settings hash" in p for p in problems)
+    assert not any(p.startswith("scene cube:") for p in problems)
