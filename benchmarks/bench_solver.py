@@ -23,24 +23,24 @@ import numpy as np
 from numba import njit
 
 from stickslip import _engine as eng
-from stickslip._phases import _vrel_d1
+from stickslip._phases import SlidePhase, slide_point
 
 
 @njit(cache=True)
-def _vrel_loop(n, c1, w0, u0, v0, a_om, a_om2, st, ct, om):
+def _vrel_loop(n, ph):
     acc = 0.0
     s = 0.0
     for _ in range(n):
         s += 1e-3  # a new argument each time: nothing can be hoisted
-        g, d = _vrel_d1(s, c1, w0, u0, v0, a_om, a_om2, st, ct, om)
-        acc += g + d
+        p = slide_point(s, ph)
+        acc += p.g + p.d1
     return acc
 
 
 def time_vrel(repeats):
     n = 2_000_000
-    args = (n, 0.3, 0.0, 5.0, 5.0, 6.0, 3.6, 0.2, 0.98, 0.6)
-    _vrel_loop(1000, *args[1:])
+    args = (n, SlidePhase(1.0, 0.3, 0.0, 5.0, 5.0, 6.0, 3.6, 2.16, 0.2, 0.98, 0.6))
+    _vrel_loop(1000, args[1])
     out = []
     for _ in range(repeats):
         t = time.perf_counter()
@@ -50,18 +50,13 @@ def time_vrel(repeats):
 
 
 def time_run(a, om, eta, periods, repeats):
-    k_end = periods
     buf = np.zeros(eng.N_FINAL)
-    e0 = np.zeros((0, 4))
-    e1 = np.zeros((0, 3))
-    e2 = np.zeros((0, 2))
-    t0 = np.zeros(0)
-    j0 = np.zeros((0, 2, 2))
-    c0 = np.zeros((0, 3))
+    out = eng.Outputs(np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((0, 2)), np.zeros(0),
+                      np.zeros((0, 3)), np.zeros((0, 2, 2)), np.zeros((0, 3)), buf)
+    win = eng.Window(periods, 0.0, 0, 0.0, 0.0)
 
     def once():
-        return eng.run_point(a, om, eta, 0.0, 0.0, 0.0, 0.0, k_end, 0.0, 0, 0.0, 1e-13,
-                             10**9, e0, e1, 0.0, e2, t0, e1, buf, j0, c0)
+        return eng.run_point(a, om, eta, 0.0, 0.0, 0.0, 0.0, win, 1e-13, 10**9, 0, out)
 
     once()
     times = []

@@ -4,11 +4,14 @@ Time is carried as (whole forcing periods ``k``, reduced phase ``theta``) and
 each phase works in its own local time, so a run of 10**6 forcing periods keeps
 event times and states as accurate as the first period.
 
-Every output goes into a caller-preallocated buffer; a buffer of length 0
-means "not requested" and costs nothing but a comparison.
+Every output goes into a caller-preallocated buffer, bundled in
+:data:`Outputs`; a buffer of length 0 means "not requested" and costs nothing
+but a comparison.  The event and slide-end buffers may grow inside the kernel
+(doubling, up to ``max_store`` rows), so one pass serves any number of events.
 """
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit, prange
@@ -21,6 +24,7 @@ from ._phases import (
     TWO_PI,
     slide_end_time,
     slide_state,
+    slide_state_trig,
     stick_end_phase,
     wrap_phase,
 )
@@ -46,31 +50,78 @@ PHASE_SLIDE = 1
  FINAL_LAST_SLIDE_END_X, FINAL_LAST_SLIDE_END_CODE, FINAL_MAX_ABS_SLIDE_END_X) = range(10)
 N_FINAL = 10
 
+#: The horizon and the recording window of a run.  ``k_*`` are whole forcing
+#: periods, ``th_*`` phases in [0, 2 pi), both counted from forcing phase 0
+#: (so ``k = 0, th = th_start`` is tau = 0); ``st_phase`` is the forcing phase
+#: of the stroboscopic section.
+Window = namedtuple("Window", ["k_end", "th_end", "k_rec", "th_rec", "st_phase"])
+
+#: The output buffers of a run (float64 arrays; length 0 = not requested):
+#:
+#: * ``events (n, 4)``: (t, x, v, code) of the events in the window;
+#: * ``slide_ends (m, 3)``: (t, x, code) of the slide ends in the window;
+#: * ``strobe (p, 2)``: stroboscopic samples (x, v) from the window start;
+#: * ``dense_t (q,)`` sorted absolute sample times and ``dense (q, 3)`` the
+#:   (x, v, sticking) there;
+#: * ``jacobian (p, 2, 2)``: tangent map (d(x, v) at sample i) / (d(x, v) at
+#:   sample i - 1) of the stroboscopic map, through the phases' fundamental
+#:   matrices and the events' saltation matrices; entry 0 maps from tau = 0 (or
+#:   from the first event in the window) and is not a period map;
+#: * ``counts (p, 3)``: per recorded period (ending at sample i) stick starts,
+#:   reversals and time spent sticking;
+#: * ``final (10,)``: final t, x, v, phase, sliding sign, number of events,
+#:   v_rel evaluations, x and code of the last slide end (NaN, -1 if none), and
+#:   the largest |x| at a slide end inside the window (NaN if none).
+Outputs = namedtuple("Outputs", ["events", "slide_ends", "strobe", "dense_t", "dense",
+                                 "jacobian", "counts", "final"])
+
+#: Model constants shared by every phase of a run.
+Model = namedtuple("Model", ["a", "om", "eta", "alpha", "a_om", "a_om2"])
+
 
 @njit(cache=True)
-def _phase_flow(phase, s, J):
+def _phase_flow_trig(phase, s, sin_s, cos_s, J):
     """Apply the fundamental matrix of a phase over local time ``s`` to J (in place).
 
-    Sliding: x'' + x = const, so (dx, dv) rotates: [[cos s, sin s], [-sin s, cos s]].
-    Sticking: dv = 0 (collapsed at the start) and dx is constant: [[1, s], [0, 1]].
+    Sliding: x'' + x = const, so (dx, dv) rotates: [[cos s, sin s], [-sin s, cos s]]
+    (``sin_s, cos_s`` given).  Sticking: dv = 0 (collapsed at the start) and dx
+    is constant: [[1, s], [0, 1]].
     """
     if phase == PHASE_SLIDE:
-        c = math.cos(s)
-        sn = math.sin(s)
         for j in range(2):
             p = J[0, j]
             q = J[1, j]
-            J[0, j] = c * p + sn * q
-            J[1, j] = -sn * p + c * q
+            J[0, j] = cos_s * p + sin_s * q
+            J[1, j] = -sin_s * p + cos_s * q
     else:
         for j in range(2):
             J[0, j] = J[0, j] + s * J[1, j]
 
 
 @njit(cache=True)
-def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
-                  st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf, i_dense,
-                  jac_buf, J, s_anchor, cnt_buf, cnt):
+def _phase_flow(phase, s, J):
+    """:func:`_phase_flow_trig` with fresh trig of ``s``."""
+    _phase_flow_trig(phase, s, math.sin(s), math.cos(s), J)
+
+
+@njit(cache=True)
+def _grow(buf, n, max_store):
+    """``buf`` with room for row ``n``: doubled (at most ``max_store`` rows) when full.
+
+    A buffer of length 0 (not requested) never grows; past ``max_store`` rows
+    the caller keeps counting without storing.
+    """
+    cap = buf.shape[0]
+    if n < cap or cap == 0 or cap >= max_store:
+        return buf
+    new = np.empty((min(2 * cap, max_store), buf.shape[1]))
+    new[:cap] = buf
+    return new
+
+
+@njit(cache=True)
+def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, out,
+                  st_k_first, n_st, tau0, i_dense, J, s_anchor, cnt):
     """Write stroboscopic and dense samples that fall inside one phase.
 
     The phase starts at forcing period ``k0``, phase ``th0`` (absolute time
@@ -81,12 +132,18 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
     ``s_anchor``) is stored at each sample and restarted from the identity.
     Returns the new sample counts and ``s_anchor``.
     """
+    a = md.a
+    om = md.om
+    st_buf = out.strobe
+    jac_buf = out.jacobian
+    cnt_buf = out.counts
     want_jac = jac_buf.shape[0] > 0
     # The last phase owns the horizon; a sample requested exactly at t_end can
     # land a rounding error past it (tau0 + s_len and t_end come by different
     # roundings), so it gets a few ulps of slack.
     slack = 8.0 * 2.220446049250313e-16 * (abs(tau0) + s_len) if is_last else 0.0
     if st_buf.shape[0] > n_st:
+        st_phase = win.st_phase
         n = k0 if st_phase >= th0 else k0 + 1
         if n < st_k_first:
             n = st_k_first
@@ -100,7 +157,7 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
                 st_buf[n_st, 0] = a * math.sin(st_phase) + lam
                 st_buf[n_st, 1] = a * om * math.cos(st_phase)
             else:
-                xs, vs = slide_state(s, sig, x0, v0, eta)
+                xs, vs = slide_state(s, sig, x0, v0, md.eta)
                 st_buf[n_st, 0] = xs
                 st_buf[n_st, 1] = vs
             if want_jac:
@@ -121,6 +178,8 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
                     cnt[i] = 0.0
             n_st += 1
             n += 1
+    dense_t = out.dense_t
+    dense_buf = out.dense
     nd = dense_t.shape[0]
     while i_dense < nd:
         s = dense_t[i_dense] - tau0
@@ -136,7 +195,7 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
             dense_buf[i_dense, 1] = a * om * math.cos(th)
             dense_buf[i_dense, 2] = 1.0
         else:
-            xs, vs = slide_state(s, sig, x0, v0, eta)
+            xs, vs = slide_state(s, sig, x0, v0, md.eta)
             dense_buf[i_dense, 0] = xs
             dense_buf[i_dense, 1] = vs
             dense_buf[i_dense, 2] = 0.0
@@ -145,9 +204,48 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, a, om, eta, is_last,
 
 
 @njit(cache=True)
-def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_rec,
-              root_tol, max_events, ev_buf, se_buf, st_phase, st_buf, dense_t, dense_buf,
-              final_buf, jac_buf, cnt_buf):
+def _start_phase(md, x0, v0, th_start, sin_t, cos_t, sig_start):
+    """Phase and sliding sign at tau = 0 from v_rel(0) and f_req(0).
+
+    Default rule: stick iff v_rel = 0 and |f_req| <= 1 (and the sticking phase
+    lasts); ``sig_start = +-1`` starts sliding in that direction when v_rel = 0.
+    """
+    w = v0 - md.a_om * cos_t
+    f0 = x0 - md.a_om2 * sin_t
+    if w == 0.0 and sig_start != 0.0:
+        return PHASE_SLIDE, sig_start
+    if w == 0.0 and abs(f0) <= 1.0:
+        dth, b, _, _ = stick_end_phase(th_start, sin_t, cos_t, x0 - md.a * sin_t, md.alpha)
+        if dth == 0.0:
+            return PHASE_SLIDE, -b  # on |f_req| = 1 moving outward: sliding starts at once
+        return PHASE_STICK, 0.0
+    if w == 0.0:
+        return PHASE_SLIDE, -1.0 if f0 > 0.0 else 1.0
+    return PHASE_SLIDE, 1.0 if w > 0.0 else -1.0
+
+
+@njit(cache=True)
+def _slide_end_event(md, th, sin_th, cos_th, x, sig, touch):
+    """Classify the end of a sliding phase at phase ``th`` (v_rel = 0 there).
+
+    Returns the event code, the new sliding sign (0 while sticking) and the
+    closed-form end of the sticking phase it starts (advance, boundary, sin
+    and cos of the end phase; unused otherwise).
+    """
+    f_req = x - md.a_om2 * sin_th
+    if touch or abs(f_req) <= md.eta:
+        lam = x - md.a * sin_th
+        dth, b, s_e, c_e = stick_end_phase(th, sin_th, cos_th, lam, md.alpha)
+        if dth == 0.0:
+            # eta = 1 with f_req on +-1 moving outward: no sticking.
+            return EV_REVERSAL, -b, dth, b, s_e, c_e
+        return EV_STICK_START, 0.0, dth, b, s_e, c_e
+    return EV_REVERSAL, -1.0 if f_req > 0.0 else 1.0, 0.0, 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events, max_store,
+              out):
     """Simulate one parameter point from tau = 0 to the horizon.
 
     Parameters
@@ -162,41 +260,18 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
         0 for the default start rule (stick iff v_rel = 0 and |f_req| <= 1);
         +1/-1 to start sliding in that direction when v_rel(0) = 0, as a
         state reached at the end of a sliding phase would.
-    k_end, th_end : int, float
-        Horizon as whole forcing periods plus a phase in [0, 2 pi), counted
-        from forcing phase 0 (so ``k = 0, th = th_start`` is tau = 0).
-    k_rec, th_rec : int, float
-        Start of the recording window, same representation.  Events, slide
-        ends and stroboscopic samples before it are not stored.
+    win : Window
+        Horizon and recording window; events, slide ends and stroboscopic
+        samples before ``(k_rec, th_rec)`` are not stored.
     root_tol : float
         Tolerance of sliding end times (phase-local time).
     max_events : int
         Event budget; the run stops with RUN_EVENT_BUDGET past it.
-    ev_buf : (n, 4) float64
-        Events (t, x, v, code) in the window; length 0 when not requested.
-    se_buf : (m, 3) float64
-        Slide ends (t, x, code) in the window; length 0 when not requested.
-    st_phase : float
-        Forcing phase of the stroboscopic section, in [0, 2 pi).
-    st_buf : (p, 2) float64
-        Stroboscopic samples (x, v), at most p of them, from the window start.
-    dense_t : (q,) float64
-        Sorted sample times (absolute tau); length 0 when not requested.
-    dense_buf : (q, 3) float64
-        (x, v, sticking) at ``dense_t``.
-    jac_buf : (p, 2, 2) float64
-        Tangent map (d(x, v) at sample i) / (d(x, v) at sample i - 1) of the
-        stroboscopic map, through the phases' fundamental matrices and the
-        events' saltation matrices; entry 0 maps from tau = 0 (or from the
-        first event in the window) and is not a period map.  Length 0 when
-        not requested.
-    cnt_buf : (p, 3) float64
-        Per recorded period (ending at sample i): stick starts, reversals and
-        time spent sticking.  Length 0 when not requested.
-    final_buf : (10,) float64
-        Final t, x, v, phase, sliding sign, number of events, v_rel
-        evaluations, x and code of the last slide end (NaN, -1 if none), and
-        the largest |x| at a slide end inside the window (NaN if none).
+    max_store : int
+        Largest number of rows the event and slide-end buffers may grow to
+        (their initial length when it is not larger: no growth).
+    out : Outputs
+        The output buffers.
 
     Returns
     -------
@@ -206,151 +281,156 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
         Entries written into each buffer (``n_ev`` and ``n_se`` count all
         events in the window even past the buffer's length, so a caller can
         tell truncation from completion).
+    events, slide_ends : ndarray
+        The event and slide-end buffers (``out``'s, or grown copies).
     """
-    alpha = a * (1.0 - om * om)
-    a_om = a * om
-    a_om2 = a_om * om
+    md = Model(a, om, eta, a * (1.0 - om * om), a * om, a * om * om)
+    a_om = md.a_om
+    alpha = md.alpha
+    ev_buf = out.events
+    se_buf = out.slide_ends
+    final_buf = out.final
     n_ev = 0
     n_se = 0
     n_st = 0
     i_dense = 0
     n_events = 0
     n_evals = 0
+    k_end = win.k_end
+    th_end = win.th_end
+    k_rec = win.k_rec
+    th_rec = win.th_rec
     # first stroboscopic period at or after the window start
-    st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
+    st_k_first = k_rec if win.st_phase >= th_rec else k_rec + 1
     last_se_x = math.nan
     last_se_code = -1.0
     max_abs_se = math.nan
-    want_jac = jac_buf.shape[0] > 0
+    want_jac = out.jacobian.shape[0] > 0
+    want_samples = out.strobe.shape[0] > 0 or out.dense_t.shape[0] > 0
     J = np.eye(2)
     cnt = np.zeros(3)
 
     k = 0
     th = th_start
+    # sin and cos of th travel with it: every phase end delivers them from
+    # its closed form or root search, so the driver calls no fresh trig.
+    sin_th = math.sin(th_start)
+    cos_th = math.cos(th_start)
     x = x0
     v = v0
-    # initial phase from v_rel(0) and f_req(0) = x0 - a om^2 sin(th_start)
-    w = v0 - a_om * math.cos(th_start)
-    f0 = x0 - a_om2 * math.sin(th_start)
-    sig = 0.0
-    phase = PHASE_SLIDE
-    if w == 0.0 and sig_start != 0.0:
-        sig = sig_start
-    elif w == 0.0 and abs(f0) <= 1.0:
-        dth, b = stick_end_phase(th_start, x0 - a * math.sin(th_start), alpha)
-        if dth == 0.0:
-            sig = -b  # on |f_req| = 1 moving outward: sliding starts at once
-        else:
-            phase = PHASE_STICK
-    elif w == 0.0:
-        sig = -1.0 if f0 > 0.0 else 1.0
-    else:
-        sig = 1.0 if w > 0.0 else -1.0
+    phase, sig = _start_phase(md, x0, v0, th_start, sin_th, cos_th, sig_start)
+    # a sticking phase entered from a slide end reuses the closed-form end
+    # found while classifying that event
+    stick_known = False
+    dth = 0.0
+    b = 0.0
+    s_e = 0.0
+    c_e = 0.0
 
     status = RUN_OK
     s_anchor = 0.0
-    sig_old = 0.0
+    tau0 = 0.0
     while True:
         s_anchor = 0.0
-        tau0 = ((k * TWO_PI - th_start) + th) / om
         s_max = ((k_end - k) * TWO_PI + (th_end - th)) / om
         if s_max < 0.0:
             s_max = 0.0
+        if want_samples:
+            tau0 = ((k * TWO_PI - th_start) + th) / om
         if phase == PHASE_STICK:
-            lam = x - a * math.sin(th)
-            dth, b = stick_end_phase(th, lam, alpha)
+            lam = x - md.a * sin_th
+            if not stick_known:
+                dth, b, s_e, c_e = stick_end_phase(th, sin_th, cos_th, lam, alpha)
+            stick_known = False
             s_len = dth / om
             if not (s_len < s_max):
-                n_st, i_dense, s_anchor = _sample_phase(
-                    phase, k, th, s_max, x, v, sig, lam, a, om, eta, True,
-                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
-                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+                if want_samples:
+                    n_st, i_dense, s_anchor = _sample_phase(
+                        phase, k, th, s_max, x, v, sig, lam, md, True, win, out, st_k_first,
+                        n_st, tau0, i_dense, J, 0.0, cnt)
                 if dth == math.inf:
                     status = RUN_STUCK_FOREVER
                 th_f = th + om * s_max
-                x = a * math.sin(th_f) + lam
+                x = md.a * math.sin(th_f) + lam
                 v = a_om * math.cos(th_f)
-                final_buf[FINAL_T] = tau0 + s_max
+                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
                 break
-            n_st, i_dense, s_anchor = _sample_phase(
-                    phase, k, th, s_len, x, v, sig, lam, a, om, eta, False,
-                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
-                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+            if want_samples:
+                n_st, i_dense, s_anchor = _sample_phase(
+                    phase, k, th, s_len, x, v, sig, lam, md, False, win, out, st_k_first,
+                    n_st, tau0, i_dense, J, 0.0, cnt)
             cnt[2] += s_len
             dk, th = wrap_phase(th + dth)
             k += dk
-            x = a * math.sin(th) + lam
-            v = a_om * math.cos(th)
+            sin_th = s_e
+            cos_th = c_e
+            x = md.a * sin_th + lam
+            v = a_om * cos_th
             sig = -b
             phase = PHASE_SLIDE
             code = EV_STICK_END
             if want_jac:
                 _phase_flow(PHASE_STICK, s_len - s_anchor, J)
                 # saltation at |f_req| = 1: dv += -b (1 - eta) / (alpha Om cos th) * dx
-                rate = alpha * om * math.cos(th)
+                rate = alpha * om * cos_th
                 if rate != 0.0:
                     kfac = -b * (1.0 - eta) / rate
                     J[1, 0] += kfac * J[0, 0]
                     J[1, 1] += kfac * J[0, 1]
         else:
-            s_end, st, ne = slide_end_time(th, x, v, sig, a, om, eta, s_max, root_tol)
+            s_end, st, ne, sin_s, cos_s, sin_e, cos_e = slide_end_time(
+                sin_th, cos_th, x, v, sig, a, om, eta, s_max, root_tol)
             n_evals += ne
             if st == SLIDE_HORIZON:
-                n_st, i_dense, s_anchor = _sample_phase(
-                    phase, k, th, s_max, x, v, sig, 0.0, a, om, eta, True,
-                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
-                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
+                if want_samples:
+                    n_st, i_dense, s_anchor = _sample_phase(
+                        phase, k, th, s_max, x, v, sig, 0.0, md, True, win, out, st_k_first,
+                        n_st, tau0, i_dense, J, 0.0, cnt)
                 x, v = slide_state(s_max, sig, x, v, eta)
-                final_buf[FINAL_T] = tau0 + s_max
+                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
                 break
             if st == SLIDE_BUDGET or st == SLIDE_DEGENERATE:
                 status = RUN_ROOT_BUDGET if st == SLIDE_BUDGET else RUN_DEGENERATE
-                final_buf[FINAL_T] = tau0
+                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
                 break
-            n_st, i_dense, s_anchor = _sample_phase(
-                    phase, k, th, s_end, x, v, sig, 0.0, a, om, eta, False,
-                    st_phase, st_k_first, st_buf, n_st, tau0, dense_t, dense_buf,
-                    i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
-            x, v = slide_state(s_end, sig, x, v, eta)
+            if want_samples:
+                n_st, i_dense, s_anchor = _sample_phase(
+                    phase, k, th, s_end, x, v, sig, 0.0, md, False, win, out, st_k_first,
+                    n_st, tau0, i_dense, J, 0.0, cnt)
+            x, v = slide_state_trig(sin_s, cos_s, sig, x, v, eta)
             if want_jac:
-                _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)
+                if s_anchor == 0.0:
+                    _phase_flow_trig(PHASE_SLIDE, s_end, sin_s, cos_s, J)
+                else:
+                    _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)
             dk, th = wrap_phase(th + om * s_end)
             k += dk
+            sin_th = sin_e
+            cos_th = cos_e
             # The event *is* v_rel = 0: put v on the support's velocity (the
             # difference is below root_tol * |v_rel'|).
-            v = a_om * math.cos(th)
-            f_req = x - a_om2 * math.sin(th)
-            if st == SLIDE_TOUCH or abs(f_req) <= eta:
-                lam = x - a * math.sin(th)
-                dth, b = stick_end_phase(th, lam, alpha)
-                if dth == 0.0:
-                    # eta = 1 with f_req on +-1 moving outward: no sticking.
-                    sig_old = sig
-                    sig = -b
-                    code = EV_REVERSAL
-                else:
-                    phase = PHASE_STICK
-                    code = EV_STICK_START
-                    if want_jac:
-                        # sliding -> sticking collapses the velocity perturbation
-                        J[1, 0] = 0.0
-                        J[1, 1] = 0.0
-                    sig = 0.0
-            else:
-                sig_old = sig
-                sig = -1.0 if f_req > 0.0 else 1.0
-                code = EV_REVERSAL
-            if code == EV_REVERSAL and want_jac:
-                # saltation diag(1, z''+ / z''-) with z'' = -eta sig - f_req
-                zm = -eta * sig_old - f_req
-                zp = -eta * sig - f_req
-                if zm != 0.0:
-                    J[1, 0] *= zp / zm
-                    J[1, 1] *= zp / zm
+            v = a_om * cos_th
+            sig_old = sig
+            code, sig, dth, b, s_e, c_e = _slide_end_event(md, th, sin_th, cos_th, x, sig,
+                                                           st == SLIDE_TOUCH)
             if code == EV_STICK_START:
+                phase = PHASE_STICK
+                stick_known = True
                 cnt[0] += 1.0
-            elif code == EV_REVERSAL:
+                if want_jac:
+                    # sliding -> sticking collapses the velocity perturbation
+                    J[1, 0] = 0.0
+                    J[1, 1] = 0.0
+            else:
                 cnt[1] += 1.0
+                if want_jac:
+                    # saltation diag(1, z''+ / z''-) with z'' = -eta sig - f_req
+                    f_req = x - md.a_om2 * sin_th
+                    zm = -eta * sig_old - f_req
+                    zp = -eta * sig - f_req
+                    if zm != 0.0:
+                        J[1, 0] *= zp / zm
+                        J[1, 1] *= zp / zm
         # ---- an event happened at (k, th) with state (x, v) ----
         n_events += 1
         if code != EV_STICK_END:
@@ -358,21 +438,24 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
             last_se_code = code
         if k > k_rec or (k == k_rec and th >= th_rec):
             t_ev = ((k * TWO_PI - th_start) + th) / om
-            if n_ev < ev_buf.shape[0]:
-                ev_buf[n_ev, 0] = t_ev
-                ev_buf[n_ev, 1] = x
-                ev_buf[n_ev, 2] = v
-                ev_buf[n_ev, 3] = code
             if ev_buf.shape[0] > 0:
+                ev_buf = _grow(ev_buf, n_ev, max_store)
+                if n_ev < ev_buf.shape[0]:
+                    ev_buf[n_ev, 0] = t_ev
+                    ev_buf[n_ev, 1] = x
+                    ev_buf[n_ev, 2] = v
+                    ev_buf[n_ev, 3] = code
                 n_ev += 1
-            if code != EV_STICK_END and not (abs(x) <= max_abs_se):
-                max_abs_se = abs(x)
-            if code != EV_STICK_END and se_buf.shape[0] > 0:
-                if n_se < se_buf.shape[0]:
-                    se_buf[n_se, 0] = t_ev
-                    se_buf[n_se, 1] = x
-                    se_buf[n_se, 2] = code
-                n_se += 1
+            if code != EV_STICK_END:
+                if not (abs(x) <= max_abs_se):
+                    max_abs_se = abs(x)
+                if se_buf.shape[0] > 0:
+                    se_buf = _grow(se_buf, n_se, max_store)
+                    if n_se < se_buf.shape[0]:
+                        se_buf[n_se, 0] = t_ev
+                        se_buf[n_se, 1] = x
+                        se_buf[n_se, 2] = code
+                    n_se += 1
         if n_events >= max_events:
             status = RUN_EVENT_BUDGET
             final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
@@ -386,7 +469,7 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, k_end, th_end, k_rec, th_
     final_buf[FINAL_LAST_SLIDE_END_X] = last_se_x
     final_buf[FINAL_LAST_SLIDE_END_CODE] = last_se_code
     final_buf[FINAL_MAX_ABS_SLIDE_END_X] = max_abs_se
-    return status, n_ev, n_se, n_st, i_dense
+    return status, n_ev, n_se, n_st, i_dense, ev_buf, se_buf
 
 
 @njit(cache=True, parallel=True)
@@ -397,16 +480,18 @@ def run_batch(a, om, eta, x0, v0, k_end, th_end, k_rec, th_rec, root_tol, max_ev
     Slide ends go into ``se_buf[i]`` (``(n, m, 3)``, length 0 along ``m``
     when not requested), stroboscopic samples into ``st_buf[i]`` (``(n, p, 2)``),
     the final state into ``final_buf[i]``.  Each point writes only its own
-    rows, so the result does not depend on the number of threads.
+    rows (the buffers never grow here: truncation is flagged by ``n_se_out``),
+    so the result does not depend on the number of threads.
     """
     n = a.shape[0]
+    win = Window(k_end, th_end, k_rec, th_rec, st_phase)
     empty_ev = np.empty((0, 4))
     empty_t = np.empty(0)
     empty_d = np.empty((0, 3))
     for i in prange(n):
-        st, n_ev, n_se, n_st, n_d = run_point(
-            a[i], om[i], eta[i], x0[i], v0[i], 0.0, 0.0, k_end, th_end, k_rec, th_rec, root_tol,
-            max_events, empty_ev, se_buf[i], st_phase, st_buf[i], empty_t, empty_d,
-            final_buf[i], jac_buf[i], cnt_buf[i])
+        out = Outputs(empty_ev, se_buf[i], st_buf[i], empty_t, empty_d, jac_buf[i],
+                      cnt_buf[i], final_buf[i])
+        st, n_ev, n_se, n_st, n_d, _, _ = run_point(
+            a[i], om[i], eta[i], x0[i], v0[i], 0.0, 0.0, win, root_tol, max_events, 0, out)
         n_se_out[i] = n_se
         status_out[i] = st

@@ -20,6 +20,7 @@ accuracy does not decay with the length of a run.
 """
 
 import math
+from collections import namedtuple
 
 from numba import njit
 
@@ -60,7 +61,7 @@ def wrap_phase(theta):
 
 
 @njit(cache=True)
-def stick_end_phase(theta0, lam, alpha):
+def stick_end_phase(theta0, sin_t0, cos_t0, lam, alpha):
     """Forcing-phase advance until a sticking phase started at ``theta0`` ends.
 
     Solves ``alpha sin(theta) + lam = b`` for ``b = +1`` (paper eq. 9) and
@@ -78,96 +79,162 @@ def stick_end_phase(theta0, lam, alpha):
         sticking phase has zero length.
     boundary : float
         +1 or -1, the value of ``f_req`` at the end (0 when endless).
+    sin_end, cos_end : float
+        sin and cos of the forcing phase at the end, from the closed form
+        (``sin = (b - lam) / alpha`` exactly, ``cos`` of the outward sign), so
+        the driver needs no fresh trig there; ``sin_t0, cos_t0`` (the given
+        sin and cos of ``theta0``) when the advance is 0 or endless.
     """
     best = math.inf
     boundary = 0.0
+    sin_end = sin_t0
+    cos_end = cos_t0
     if alpha == 0.0:
-        return best, boundary
-    f0 = alpha * math.sin(theta0) + lam
-    df0 = alpha * math.cos(theta0)
+        return best, boundary, sin_end, cos_end
+    f0 = alpha * sin_t0 + lam
+    df0 = alpha * cos_t0
     for b in (1.0, -1.0):
         # Already on (or, by rounding, a hair past) the boundary and moving
         # outward: the phase cannot last.  4 eps covers the rounding of f0.
         if b * f0 >= 1.0 - 4.0 * EPS * (1.0 + abs(alpha)) and b * df0 > 0.0:
-            return 0.0, b
+            return 0.0, b, sin_t0, cos_t0
         c = (b - lam) / alpha
         if not (abs(c) < 1.0):
             continue
         asn = math.asin(c)
-        # outward crossing needs cos(theta) with the sign of b * alpha
+        # outward crossing needs cos(theta) with the sign of b * alpha;
+        # (1 - c)(1 + c) keeps cos accurate where c is close to +-1.
+        cos_c = math.sqrt((1.0 - c) * (1.0 + c))
         if b * alpha > 0.0:
             theta_c = asn
         else:
             theta_c = math.pi - asn
+            cos_c = -cos_c
         d = theta_c - theta0
         d = d - TWO_PI * math.floor(d / TWO_PI)
         if d >= TWO_PI:
             d -= TWO_PI
         # A crossing a hair *before* theta0 (rounding of asin) shows up as
         # d close to 2 pi; the true advance is then ~0, not a whole period.
-        if d > TWO_PI - 1e-9 and abs(b - f0) < 1e-9:
+        at_start = d > TWO_PI - 1e-9 and abs(b - f0) < 1e-9
+        if at_start:
             d = 0.0
         if d < best:
             best = d
             boundary = b
-    return best, boundary
+            sin_end = sin_t0 if at_start else c
+            cos_end = cos_t0 if at_start else cos_c
+    return best, boundary, sin_end, cos_end
 
 
 @njit(cache=True)
 def slide_state(s, sig, x0, v0, eta):
     """Position and velocity ``s`` time units into a sliding phase (eq. 7)."""
-    c1 = x0 + eta * sig
-    cs = math.cos(s)
-    sn = math.sin(s)
-    x = -eta * sig + c1 * cs + v0 * sn
-    v = -c1 * sn + v0 * cs
-    return x, v
+    return slide_state_trig(math.sin(s), math.cos(s), sig, x0, v0, eta)
 
 
 @njit(cache=True)
-def _vrel_d1(s, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om):
-    """v_rel(s) and v_rel'(s) in a sliding phase, free of cancellation at s -> 0.
+def slide_state_trig(sin_s, cos_s, sig, x0, v0, eta):
+    """:func:`slide_state` from ``sin s`` and ``cos s`` already at hand."""
+    c1 = x0 + eta * sig
+    x = -eta * sig + c1 * cos_s + v0 * sin_s
+    v = -c1 * sin_s + v0 * cos_s
+    return x, v
+
+
+# Coefficients of one sliding phase, every velocity-like one divided by the
+# phase's velocity scale (see slide_end_time), and the trig of its start phase.
+SlidePhase = namedtuple(
+    "SlidePhase", ["sig", "c1", "w0", "u0", "v0", "a_om", "a_om2", "a_om3", "sin_t0", "cos_t0",
+                   "om"])
+# One evaluated point of a sliding phase: local time, g = sig * v_rel (scaled)
+# and its first two derivatives, and the trig of s and of theta0 + Omega s
+# that produced them (reused for the state at the end of the phase).
+SlidePoint = namedtuple(
+    "SlidePoint", ["s", "g", "d1", "d2", "sin_s", "cos_s", "sin_th", "cos_th"])
+
+
+@njit(cache=True)
+def slide_phase(sin_t0, cos_t0, x0, v0, sig, a, om, eta, vscale):
+    """The coefficient bundle of a sliding phase started at (x0, v0), phase theta0."""
+    c1 = (x0 + eta * sig) / vscale
+    # v_rel exactly as the driver sees it: w0 = 0 exactly after an event.
+    w0 = (v0 - (a * om) * cos_t0) / vscale
+    an = a / vscale
+    a_om = an * om
+    a_om2 = a_om * om
+    u0 = a_om * cos_t0
+    return SlidePhase(sig, c1, w0, u0, u0 + w0, a_om, a_om2, a_om2 * om, sin_t0, cos_t0, om)
+
+
+@njit(cache=True)
+def slide_point(s, ph):
+    """g = sig v_rel, g' and g'' at local time ``s``, free of cancellation at s -> 0.
 
     ``v_rel = -c1 sin s + w0 cos s - 2 u0 sin^2(s/2) + 2 a Om sin(th0 + Om s/2) sin(Om s/2)``
     is the exact identity of ``-c1 sin s + v0 cos s - a Om cos(th0 + Om s)`` with
     ``v0 = u0 + w0``; every term is O(s), so the tiny values just after an
-    event keep their relative accuracy.  Two sin/cos pairs per call.
+    event keep their relative accuracy.  Two sin/cos pairs per call, shared by
+    the three values (g'' comes for free: it is what makes the refinement cubic).
     """
     hs = 0.5 * s
     sh = math.sin(hs)
     ch = math.cos(hs)
-    hw = 0.5 * om * s
+    hw = 0.5 * ph.om * s
     sw = math.sin(hw)
     cw = math.cos(hw)
     sin_s = 2.0 * sh * ch
     cos_s = 1.0 - 2.0 * sh * sh
-    sin_mid = sin_t0 * cw + cos_t0 * sw
-    vrel = -c1 * sin_s + w0 * cos_s - 2.0 * u0 * sh * sh + 2.0 * a_om * sin_mid * sw
+    sin_mid = ph.sin_t0 * cw + ph.cos_t0 * sw
+    vrel = -ph.c1 * sin_s + ph.w0 * cos_s - 2.0 * ph.u0 * sh * sh + 2.0 * ph.a_om * sin_mid * sw
     sin_w = 2.0 * sw * cw
     cos_w = 1.0 - 2.0 * sw * sw
-    sin_th = sin_t0 * cos_w + cos_t0 * sin_w
-    dvrel = -c1 * cos_s - v0 * sin_s + a_om2 * sin_th
-    return vrel, dvrel
+    sin_th = ph.sin_t0 * cos_w + ph.cos_t0 * sin_w
+    cos_th = ph.cos_t0 * cos_w - ph.sin_t0 * sin_w
+    d1 = -ph.c1 * cos_s - ph.v0 * sin_s + ph.a_om2 * sin_th
+    d2 = ph.c1 * sin_s - ph.v0 * cos_s + ph.a_om3 * cos_th
+    sg = ph.sig
+    return SlidePoint(s, sg * vrel, sg * d1, sg * d2, sin_s, cos_s, sin_th, cos_th)
 
 
 @njit(cache=True)
-def _g_d1(s, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om):
-    """g = sig * v_rel and g' at s (the search works on g > 0 inside the phase)."""
-    g, d = _vrel_d1(s, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
-    return sig * g, sig * d
+def _with(pt, g, d1):
+    """``pt`` with g and g' replaced (a proven bound, or a clipped slope)."""
+    return SlidePoint(pt.s, g, d1, pt.d2, pt.sin_s, pt.cos_s, pt.sin_th, pt.cos_th)
 
 
 @njit(cache=True)
-def _vrel_d2(s, c1, v0, a_om3, sin_t0, cos_t0, om):
-    """Second derivative of v_rel in a sliding phase."""
-    cs = math.cos(s)
-    sn = math.sin(s)
-    cth = cos_t0 * math.cos(om * s) - sin_t0 * math.sin(om * s)
-    return c1 * sn - v0 * cs + a_om3 * cth
+def _rotate(pt, t, om):
+    """Trig at ``pt.s + t`` by angle addition, for |t|, |om t| <= 1e-3.
+
+    Short Taylor series of sin t and cos t: the first omitted terms, t^7/7! and
+    t^6/6!, are below 2e-21 there, far under the rounding of the sums.
+    """
+    t2 = t * t
+    st = t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0))
+    ct = 1.0 - 0.5 * t2 * (1.0 - t2 / 12.0)
+    w = om * t
+    w2 = w * w
+    sw = w * (1.0 - w2 / 6.0 * (1.0 - w2 / 20.0))
+    cw = 1.0 - 0.5 * w2 * (1.0 - w2 / 12.0)
+    return (pt.sin_s * ct + pt.cos_s * st, pt.cos_s * ct - pt.sin_s * st,
+            pt.sin_th * cw + pt.cos_th * sw, pt.cos_th * cw - pt.sin_th * sw)
 
 
 @njit(cache=True)
-def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
+def _end(s, status, n_eval, pt):
+    """Result tuple of :func:`slide_end_time` at an evaluated point."""
+    return s, status, n_eval, pt.sin_s, pt.cos_s, pt.sin_th, pt.cos_th
+
+
+@njit(cache=True)
+def _end_no_trig(s, status, n_eval):
+    """Result tuple where the driver needs no trig (horizon, failures)."""
+    return s, status, n_eval, math.nan, math.nan, math.nan, math.nan
+
+
+@njit(cache=True)
+def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
     """First zero of v_rel after the start of a sliding phase.
 
     Root isolation by *safe steps*: with ``g = sig * v_rel > 0`` and
@@ -175,8 +242,8 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
     ``g(s + t) >= g + g' t - B2 t^2 / 2`` is positive up to its first root, so a
     step to that root never jumps over a zero of v_rel.  When the companion
     upper bound ``g + g' t + B2 t^2 / 2`` reaches zero, a zero is bracketed
-    between the two roots and is refined by safeguarded Newton to
-    ``root_tol``.  Near a tangential touch the safe steps shrink; the touch
+    between the two roots and is refined (:func:`_refine`) to ``root_tol``.
+    Near a tangential touch the safe steps shrink; the touch
     is then decided by locating the minimum of g and comparing it with the
     rounding level of v_rel (``64 eps`` times its scale): a minimum at or below it
     *is* a zero (the block reaches the support's velocity), above it the
@@ -184,8 +251,8 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
 
     Parameters
     ----------
-    theta0 : float
-        Forcing phase at the start, in [0, 2 pi).
+    sin_t0, cos_t0 : float
+        sin and cos of the forcing phase at the start.
     x0, v0 : float
         State at the start.
     sig : float
@@ -206,45 +273,36 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
         ``SLIDE_TOUCH``, ``SLIDE_DEGENERATE``.
     n_eval : int
         Evaluations of v_rel used (for the benchmark's cost model).
+    sin_s, cos_s, sin_th, cos_th : float
+        sin and cos of ``s_end`` and of the forcing phase there (for the
+        state at the end; NaN for the horizon and the failures).
     """
-    c1 = x0 + eta * sig
-    sin_t0 = math.sin(theta0)
-    cos_t0 = math.cos(theta0)
-    # v_rel exactly as the driver sees it: w0 = 0 exactly after an event.
-    w0 = v0 - (a * om) * cos_t0
     # The zeros of v_rel do not depend on its scale: divide every velocity-like
     # quantity by vscale = R + a Om + eta (an upper bound of |v_rel| + eta), so
     # that tiny (1e-300) or huge (1e6) forcing neither underflows nor overflows.
-    vscale = math.hypot(c1, v0) + a * om + eta
+    # (divide, not multiply by 1/vscale: that overflows for subnormal scales)
+    vscale = math.hypot(x0 + eta * sig, v0) + a * om + eta
     n_eval = 0
     if vscale == 0.0 or not math.isfinite(vscale):
-        return 0.0, SLIDE_DEGENERATE, n_eval
-    # (divide, not multiply by 1/vscale: that overflows for subnormal scales)
-    c1 /= vscale
-    w0 /= vscale
-    an = a / vscale
-    a_om = an * om
-    a_om2 = a_om * om
-    a_om3 = a_om2 * om
-    u0 = a_om * cos_t0
-    v0 = u0 + w0
-    r = math.hypot(c1, v0)
-    b2 = r + a_om3
-    b3 = r + a_om3 * om
+        return _end_no_trig(0.0, SLIDE_DEGENERATE, n_eval)
+    ph = slide_phase(sin_t0, cos_t0, x0, v0, sig, a, om, eta, vscale)
+    r = math.hypot(ph.c1, ph.v0)
+    b2 = r + ph.a_om3
+    b3 = r + ph.a_om3 * om
     # v_rel is a sum of O(1) terms now: its rounding level is a few eps.
     touch_tol = 64.0 * EPS
     if b2 == 0.0:
         # R = 0 and a = 0: the block rests at x = -eta*sig with v = 0, v_rel = 0.
-        return 0.0, SLIDE_DEGENERATE, n_eval
+        return _end_no_trig(0.0, SLIDE_DEGENERATE, n_eval)
 
-    g = sig * w0
+    g = sig * ph.w0
     if g <= 0.0:
         # The phase starts at an event (the driver puts v exactly on the
         # support's velocity, so v_rel = 0 exactly): leave zero by the lower
         # bound from the first non-zero derivative of g at s = 0.  A tiny but
         # non-zero initial v_rel is a real velocity and takes the normal path.
-        zpp = -c1 + a_om2 * sin_t0  # relative acceleration -eta sig - f_req (scaled)
-        zppp = -v0 + a_om3 * cos_t0  # its derivative (scaled)
+        zpp = -ph.c1 + ph.a_om2 * sin_t0  # relative acceleration -eta sig - f_req (scaled)
+        zppp = -ph.v0 + ph.a_om3 * cos_t0  # its derivative (scaled)
         d1 = sig * zpp
         d2 = sig * zppp
         if d1 < 0.0 and d1 > -touch_tol:
@@ -252,7 +310,9 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
         if d1 < 0.0:
             # The relative acceleration opposes sig: v_rel (at most touch_tol
             # away from zero) returns to zero at once, at s ~ g / |d1|.
-            return g / -d1, SLIDE_ROOT, n_eval
+            s = g / -d1
+            n_eval += 1
+            return _end(s, SLIDE_ROOT, n_eval, slide_point(s, ph))
         s = 0.0
         lower = 0.0
         if d1 > 0.0:
@@ -267,27 +327,27 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
                 s = s2
                 lower = low2
         if lower <= 0.0 or not (s > 0.0):
-            return 0.0, SLIDE_DEGENERATE, n_eval
+            return _end_no_trig(0.0, SLIDE_DEGENERATE, n_eval)
         if s >= s_max:
-            return s_max, SLIDE_HORIZON, n_eval
-        g, d = _g_d1(s, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+            return _end_no_trig(s_max, SLIDE_HORIZON, n_eval)
+        pt = slide_point(s, ph)
         n_eval += 1
-        if g < lower:
-            g = lower  # a proven lower bound is as good as the value for safe steps
+        if pt.g < lower:
+            # a proven lower bound is as good as the value for safe steps
+            pt = _with(pt, lower, pt.d1)
     else:
-        s = 0.0
-        vr, d = _vrel_d1(0.0, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+        pt = slide_point(0.0, ph)
         n_eval += 1
-        d *= sig
 
     # Below this step the approach is tangential (grazing): the cubic Taylor
     # term over such a step, B3 * step^3 / 6, is far below touch_tol.
     step_floor = 1e-6 / max(1.0, om)
     inv_b2 = 1.0 / b2
     for _ in range(MAX_SAFE_STEPS):
+        s = pt.s
         # Work with g/B2 and g'/B2 (time units): no under/overflow at any scale.
-        gn = g * inv_b2
-        dn = d * inv_b2
+        gn = pt.g * inv_b2
+        dn = pt.d1 * inv_b2
         sq = math.sqrt(dn * dn + 2.0 * gn)
         if dn >= 0.0:
             t_lo = dn + sq
@@ -299,104 +359,110 @@ def slide_end_time(theta0, x0, v0, sig, a, om, eta, s_max, root_tol):
                 t_hi = 2.0 * gn / (-dn + math.sqrt(disc))
                 lo = s + t_lo
                 if lo >= s_max:
-                    return s_max, SLIDE_HORIZON, n_eval
-                hi = s + t_hi
-                root, ne = _refine(lo, hi, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0,
-                                   cos_t0, om, root_tol, touch_tol)
+                    return _end_no_trig(s_max, SLIDE_HORIZON, n_eval)
+                root, ne, tr = _refine(pt, lo, s + t_hi, ph, b3, root_tol, touch_tol)
                 n_eval += ne
                 if root > s_max:
-                    return s_max, SLIDE_HORIZON, n_eval
-                return root, SLIDE_ROOT, n_eval
+                    return _end_no_trig(s_max, SLIDE_HORIZON, n_eval)
+                return root, SLIDE_ROOT, n_eval, tr[0], tr[1], tr[2], tr[3]
             if t_lo < step_floor:
-                # Tangential approach: find the minimum of g (Newton on g').
-                sm = s
-                dm = d
+                # Tangential approach: find the minimum of g (Newton on g',
+                # g'' from the same evaluation).
+                pm = pt
                 ok = False
                 for _k in range(60):
-                    d2v = sig * _vrel_d2(sm, c1, v0, a_om3, sin_t0, cos_t0, om)
-                    n_eval += 1
-                    if not (d2v > 0.0):
+                    if not (pm.d2 > 0.0):
                         break
-                    step = -dm / d2v
-                    sm += step
-                    gm, dm = _g_d1(sm, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+                    step = -pm.d1 / pm.d2
+                    pm = slide_point(pm.s + step, ph)
                     n_eval += 1
                     if abs(step) <= root_tol:
                         ok = True
                         break
-                if ok and sm >= s:
-                    if sm >= s_max:
-                        return s_max, SLIDE_HORIZON, n_eval
-                    if gm <= touch_tol:
-                        if gm < 0.0:
+                if ok and pm.s >= s:
+                    if pm.s >= s_max:
+                        return _end_no_trig(s_max, SLIDE_HORIZON, n_eval)
+                    if pm.g <= touch_tol:
+                        if pm.g < 0.0:
                             # two close transversal zeros: take the first
-                            root, ne = _refine(s, sm, sig, c1, w0, u0, v0, a_om, a_om2,
-                                               sin_t0, cos_t0, om, root_tol, touch_tol)
+                            root, ne, tr = _refine(pt, s, pm.s, ph, b3, root_tol, touch_tol)
                             n_eval += ne
-                            return root, SLIDE_ROOT, n_eval
-                        return sm, SLIDE_TOUCH, n_eval
+                            return root, SLIDE_ROOT, n_eval, tr[0], tr[1], tr[2], tr[3]
+                        return _end(pm.s, SLIDE_TOUCH, n_eval, pm)
                     # A genuine near miss: continue from the minimum.
-                    s = sm
-                    g = gm
-                    d = 0.0 if dm < 0.0 else dm
+                    pt = _with(pm, pm.g, 0.0 if pm.d1 < 0.0 else pm.d1)
                     continue
         s_new = s + t_lo
         if s_new >= s_max:
-            return s_max, SLIDE_HORIZON, n_eval
-        g_new, d_new = _g_d1(s_new, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+            return _end_no_trig(s_max, SLIDE_HORIZON, n_eval)
+        pn = slide_point(s_new, ph)
         n_eval += 1
-        if g_new <= 0.0:
+        if pn.g <= 0.0:
             # Only possible at (rounding distance of) a zero sitting exactly on the bound.
-            if g_new > -touch_tol and d_new >= 0.0:
-                return s_new, SLIDE_TOUCH, n_eval
-            root, ne = _refine(s, s_new, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0,
-                               cos_t0, om, root_tol, touch_tol)
+            if pn.g > -touch_tol and pn.d1 >= 0.0:
+                return _end(s_new, SLIDE_TOUCH, n_eval, pn)
+            root, ne, tr = _refine(pt, s, s_new, ph, b3, root_tol, touch_tol)
             n_eval += ne
-            return root, SLIDE_ROOT, n_eval
-        s = s_new
-        g = g_new
-        d = d_new
-    return s, SLIDE_BUDGET, n_eval
+            return root, SLIDE_ROOT, n_eval, tr[0], tr[1], tr[2], tr[3]
+        pt = pn
+    return _end_no_trig(pt.s, SLIDE_BUDGET, n_eval)
 
 
 @njit(cache=True)
-def _refine(lo, hi, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om, root_tol,
-            touch_tol):
-    """Safeguarded Newton on g = sig * v_rel in a bracket with g(lo) > 0 >= g(hi).
+def _refine(pt, lo, hi, ph, b3, root_tol, touch_tol):
+    """Zero of g = sig * v_rel in a bracket with g(lo) >= 0 >= g(hi).
 
-    Newton from the left end converges quadratically; any iterate leaving the
-    bracket is replaced by bisection, so the bracket shrinks every step.
-    Returns the zero to ``root_tol`` and the number of evaluations.
+    Starts from the evaluated point ``pt`` (g > 0, at or before ``lo``).  Each
+    step goes to the descending root of the local quadratic model
+    ``q(t) = g + g' t + g'' t^2 / 2`` (cubic convergence; g'' is free); Newton
+    when q has no such root, bisection for any iterate outside the bracket,
+    so the bracket shrinks every step.
+
+    Certificate instead of a confirming evaluation: with ``|g'''| <= B3``,
+    ``|g(x + u) - q(u)| <= B3 |u|^3 / 6``, so g changes sign within ``e`` of the
+    model root ``x + t`` as soon as ``|q'(t)| e > |g''| e^2 / 2 + B3 (|t| + e)^3 / 6``
+    plus the rounding of g.  With ``e = root_tol / 2`` that point is returned
+    unevaluated, its trig by a short rotation from ``x``.
+
+    Returns the zero to ``root_tol``, the number of evaluations and the trig
+    (sin s, cos s, sin th, cos th) at the zero.
     """
     n_eval = 0
-    x = lo
-    gx, dx = _g_d1(x, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
-    n_eval += 1
-    if gx <= 0.0:
-        return lo, n_eval
+    om = ph.om
+    e = 0.5 * root_tol
+    noise = 0.25 * touch_tol  # rounding of g (a sum of O(1) terms)
+    x = pt
     for _ in range(MAX_REFINE_STEPS):
-        if dx < 0.0:
-            xn = x - gx / dx
-            if not (xn > lo and xn < hi):
-                xn = 0.5 * (lo + hi)
-        else:
+        xn = math.nan
+        if x.d1 < 0.0:
+            disc = x.d1 * x.d1 - 2.0 * x.g * x.d2
+            if disc >= 0.0:
+                m = math.sqrt(disc)  # |q'| at the model root
+                t = 2.0 * x.g / (m - x.d1)
+                xn = x.s + t
+                at = abs(t)
+                if lo <= xn <= hi and at <= 1e-3 and abs(om * t) <= 1e-3:
+                    c = at + e
+                    if m * e > 0.5 * abs(x.d2) * e * e + b3 * c * c * c / 6.0 + noise:
+                        return xn, n_eval, _rotate(x, t, om)
+            if not (lo < xn < hi):
+                xn = x.s - x.g / x.d1
+        if not (lo < xn < hi):
             xn = 0.5 * (lo + hi)
-        gn, dn = _g_d1(xn, sig, c1, w0, u0, v0, a_om, a_om2, sin_t0, cos_t0, om)
+        new = slide_point(xn, ph)
         n_eval += 1
-        step = abs(xn - x)
-        if gn > 0.0:
+        step = abs(xn - x.s)
+        if new.g > 0.0:
             lo = xn
         else:
             hi = xn
-        x = xn
-        gx = gn
-        dx = dn
-        if step <= root_tol or hi - lo <= root_tol or gn == 0.0:
+        x = new
+        if step <= root_tol or hi - lo <= root_tol or new.g == 0.0:
             break
-        # At the rounding level of g the Newton target is the bracket end itself
+        # At the rounding level of g the model target is the bracket end itself
         # and the safeguard would fall back to bisection for ~30 steps: stop
         # once g is noise and the Newton correction is below the tolerance.
-        if abs(gn) <= touch_tol and abs(gn) <= root_tol * abs(dn):
+        if abs(new.g) <= touch_tol and abs(new.g) <= root_tol * abs(new.d1):
             break
-    # The zero lies in [lo, hi]; return the point with the smaller |g|.
-    return x, n_eval
+    # The zero lies in [lo, hi]; x is the last iterate.
+    return x.s, n_eval, (x.sin_s, x.cos_s, x.sin_th, x.cos_th)

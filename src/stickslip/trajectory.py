@@ -188,6 +188,8 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         raise ParameterError(f"root_tol must lie in [1e-16, 1e-2], got {root_tol}")
     if int(max_events) < 1:
         raise ParameterError(f"max_events must be >= 1, got {max_events}")
+    if int(max_stored_events) < 1:
+        raise ParameterError(f"max_stored_events must be >= 1, got {max_stored_events}")
     if dt is not None and sample_times is not None:
         raise ParameterError("give either sample_times or dt, not both")
     if dt is not None:
@@ -229,27 +231,23 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         strobe_phase = 0.0
         st_buf = np.zeros((0, 2))
 
-    cap = 1024 if "events" in outs else 0
-    cap_se = 1024 if "slide_ends" in outs else 0
-    while True:
-        ev_buf = np.zeros((cap, 4))
-        se_buf = np.zeros((cap_se, 3))
-        dense_buf = np.zeros((dense_t.size, 3))
-        final = np.zeros(eng.N_FINAL)
-        status, n_ev, n_se, n_st, n_d = eng.run_point(
-            a, Omega, eta, x0, v0, phase0, sig_start, k_end, th_end, k_rec, th_rec, root_tol,
-            int(max_events),
-            ev_buf, se_buf, strobe_phase, st_buf, dense_t, dense_buf, final,
-            np.zeros((0, 2, 2)), np.zeros((0, 3)))
-        if n_ev <= cap and n_se <= cap_se:
-            break
-        # Too many events for the buffers: rerun with room for all (deterministic).
-        if max(n_ev, n_se) > max_stored_events:
-            raise SimulationError(
-                f"{max(n_ev, n_se)} events in the window exceed max_stored_events="
-                f"{max_stored_events}; shorten the window (transient) or raise the limit")
-        cap = n_ev if cap else 0
-        cap_se = n_se if cap_se else 0
+    # One pass: the event buffers start small and double inside the kernel (at
+    # most max_stored_events rows, past which events are counted, not stored).
+    max_store = int(max_stored_events)
+    cap = min(1024, max_store) if "events" in outs else 0
+    cap_se = min(1024, max_store) if "slide_ends" in outs else 0
+    dense_buf = np.zeros((dense_t.size, 3))
+    final = np.zeros(eng.N_FINAL)
+    out = eng.Outputs(np.zeros((cap, 4)), np.zeros((cap_se, 3)), st_buf, dense_t, dense_buf,
+                      np.zeros((0, 2, 2)), np.zeros((0, 3)), final)
+    window = eng.Window(k_end, th_end, k_rec, th_rec, strobe_phase)
+    status, n_ev, n_se, n_st, n_d, ev_buf, se_buf = eng.run_point(
+        a, Omega, eta, x0, v0, phase0, sig_start, window, root_tol, int(max_events), max_store,
+        out)
+    if max(n_ev, n_se) > max_store:
+        raise SimulationError(
+            f"{max(n_ev, n_se)} events in the window exceed max_stored_events="
+            f"{max_stored_events}; shorten the window (transient) or raise the limit")
 
     where = f"(a={a}, Omega={Omega}, eta={eta}, stopped at t={final[eng.FINAL_T]:.6g})"
     if status == eng.RUN_EVENT_BUDGET:
