@@ -120,8 +120,9 @@ def _grow(buf, n, max_store):
 
 
 @njit(cache=True)
-def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, out,
-                  st_k_first, n_st, tau0, i_dense, J, s_anchor, cnt):
+def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, st_k_first,
+                  tau0, n_st, i_dense, s_anchor, st_buf, dense_t, dense_buf, jac_buf, cnt_buf,
+                  J, cnt):
     """Write stroboscopic and dense samples that fall inside one phase.
 
     The phase starts at forcing period ``k0``, phase ``th0`` (absolute time
@@ -130,18 +131,22 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, out
     also owns its end point.  With tangent output requested, ``J`` (the
     tangent map since the previous sample, advanced to local time
     ``s_anchor``) is stored at each sample and restarted from the identity.
-    Returns the new sample counts and ``s_anchor``.
+    Returns the new sample counts, ``s_anchor`` and the absolute time of the
+    next pending sample (``inf`` when none is left), so the driver calls this
+    only for phases that hold a sample.
+
+    The buffers come as arguments, not in the :data:`Outputs` bundle: numba
+    lends arguments to a callee, while every array taken out of a bundle is
+    reference-counted (an atomic operation) on each call.
     """
     a = md.a
     om = md.om
-    st_buf = out.strobe
-    jac_buf = out.jacobian
-    cnt_buf = out.counts
     want_jac = jac_buf.shape[0] > 0
     # The last phase owns the horizon; a sample requested exactly at t_end can
     # land a rounding error past it (tau0 + s_len and t_end come by different
     # roundings), so it gets a few ulps of slack.
     slack = 8.0 * 2.220446049250313e-16 * (abs(tau0) + s_len) if is_last else 0.0
+    t_next = math.inf
     if st_buf.shape[0] > n_st:
         st_phase = win.st_phase
         n = k0 if st_phase >= th0 else k0 + 1
@@ -150,6 +155,7 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, out
         while n_st < st_buf.shape[0]:
             s = ((n - k0) * TWO_PI + st_phase - th0) / om
             if s > s_len + slack or (s == s_len and not is_last):
+                t_next = tau0 + s
                 break
             if s > s_len:
                 s = s_len
@@ -178,12 +184,11 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, out
                     cnt[i] = 0.0
             n_st += 1
             n += 1
-    dense_t = out.dense_t
-    dense_buf = out.dense
     nd = dense_t.shape[0]
     while i_dense < nd:
         s = dense_t[i_dense] - tau0
         if s > s_len + slack or (s == s_len and not is_last):
+            t_next = min(t_next, dense_t[i_dense])
             break
         if s > s_len:
             s = s_len
@@ -200,7 +205,17 @@ def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, out
             dense_buf[i_dense, 1] = vs
             dense_buf[i_dense, 2] = 0.0
         i_dense += 1
-    return n_st, i_dense, s_anchor
+    return n_st, i_dense, s_anchor, t_next
+
+
+@njit(cache=True)
+def _sample_due(tau0, s_len, t_next):
+    """Whether the phase [tau0, tau0 + s_len] may hold the next sample at ``t_next``.
+
+    Generous (1e-9 relative) against the different roundings of the two
+    times: :func:`_sample_phase` makes the exact decision.
+    """
+    return t_next <= tau0 + s_len + 1e-9 * (1.0 + abs(tau0) + s_len)
 
 
 @njit(cache=True)
@@ -305,8 +320,16 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     last_se_x = math.nan
     last_se_code = -1.0
     max_abs_se = math.nan
-    want_jac = out.jacobian.shape[0] > 0
-    want_samples = out.strobe.shape[0] > 0 or out.dense_t.shape[0] > 0
+    # bound once, never reassigned inside the event loop (a loop-carried array
+    # variable costs atomic reference counting on every iteration)
+    st_buf = out.strobe
+    dense_t = out.dense_t
+    dense_buf = out.dense
+    jac_buf = out.jacobian
+    cnt_buf = out.counts
+    want_jac = jac_buf.shape[0] > 0
+    want_times = ev_buf.shape[0] > 0 or se_buf.shape[0] > 0  # event times stored
+    want_samples = st_buf.shape[0] > 0 or dense_t.shape[0] > 0
     J = np.eye(2)
     cnt = np.zeros(3)
 
@@ -330,136 +353,154 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     status = RUN_OK
     s_anchor = 0.0
     tau0 = 0.0
-    while True:
-        s_anchor = 0.0
-        s_max = ((k_end - k) * TWO_PI + (th_end - th)) / om
-        if s_max < 0.0:
-            s_max = 0.0
-        if want_samples:
-            tau0 = ((k * TWO_PI - th_start) + th) / om
-        if phase == PHASE_STICK:
-            lam = x - md.a * sin_th
-            if not stick_known:
-                dth, b, s_e, c_e = stick_end_phase(th, sin_th, cos_th, lam, alpha)
-            stick_known = False
-            s_len = dth / om
-            if not (s_len < s_max):
-                if want_samples:
-                    n_st, i_dense, s_anchor = _sample_phase(
-                        phase, k, th, s_max, x, v, sig, lam, md, True, win, out, st_k_first,
-                        n_st, tau0, i_dense, J, 0.0, cnt)
-                if dth == math.inf:
-                    status = RUN_STUCK_FOREVER
-                th_f = th + om * s_max
-                x = md.a * math.sin(th_f) + lam
-                v = a_om * math.cos(th_f)
-                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
-                break
+    t_next = -math.inf  # absolute time of the next pending sample
+    done = False
+    while not done:
+        # ev_buf and se_buf are reassigned out here only: an array variable
+        # reassigned inside the event loop would be reference-counted (an
+        # atomic operation) on every event.  The inner loop leaves to grow a
+        # full buffer before the next event, and at the end of the run.
+        ev_buf = _grow(ev_buf, n_ev, max_store)
+        se_buf = _grow(se_buf, n_se, max_store)
+        # the row count at which to grow (-1: never; not requested, or at most)
+        ev_cap = ev_buf.shape[0] if 0 < ev_buf.shape[0] < max_store else -1
+        se_cap = se_buf.shape[0] if 0 < se_buf.shape[0] < max_store else -1
+        while True:
+            if n_ev == ev_cap or n_se == se_cap:
+                break  # room for one more event first
+            s_anchor = 0.0
+            s_max = ((k_end - k) * TWO_PI + (th_end - th)) / om
+            if s_max < 0.0:
+                s_max = 0.0
             if want_samples:
-                n_st, i_dense, s_anchor = _sample_phase(
-                    phase, k, th, s_len, x, v, sig, lam, md, False, win, out, st_k_first,
-                    n_st, tau0, i_dense, J, 0.0, cnt)
-            cnt[2] += s_len
-            dk, th = wrap_phase(th + dth)
-            k += dk
-            sin_th = s_e
-            cos_th = c_e
-            x = md.a * sin_th + lam
-            v = a_om * cos_th
-            sig = -b
-            phase = PHASE_SLIDE
-            code = EV_STICK_END
-            if want_jac:
-                _phase_flow(PHASE_STICK, s_len - s_anchor, J)
-                # saltation at |f_req| = 1: dv += -b (1 - eta) / (alpha Om cos th) * dx
-                rate = alpha * om * cos_th
-                if rate != 0.0:
-                    kfac = -b * (1.0 - eta) / rate
-                    J[1, 0] += kfac * J[0, 0]
-                    J[1, 1] += kfac * J[0, 1]
-        else:
-            s_end, st, ne, sin_s, cos_s, sin_e, cos_e = slide_end_time(
-                sin_th, cos_th, x, v, sig, a, om, eta, s_max, root_tol)
-            n_evals += ne
-            if st == SLIDE_HORIZON:
-                if want_samples:
-                    n_st, i_dense, s_anchor = _sample_phase(
-                        phase, k, th, s_max, x, v, sig, 0.0, md, True, win, out, st_k_first,
-                        n_st, tau0, i_dense, J, 0.0, cnt)
-                x, v = slide_state(s_max, sig, x, v, eta)
-                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
-                break
-            if st == SLIDE_BUDGET or st == SLIDE_DEGENERATE:
-                status = RUN_ROOT_BUDGET if st == SLIDE_BUDGET else RUN_DEGENERATE
-                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
-                break
-            if want_samples:
-                n_st, i_dense, s_anchor = _sample_phase(
-                    phase, k, th, s_end, x, v, sig, 0.0, md, False, win, out, st_k_first,
-                    n_st, tau0, i_dense, J, 0.0, cnt)
-            x, v = slide_state_trig(sin_s, cos_s, sig, x, v, eta)
-            if want_jac:
-                if s_anchor == 0.0:
-                    _phase_flow_trig(PHASE_SLIDE, s_end, sin_s, cos_s, J)
-                else:
-                    _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)
-            dk, th = wrap_phase(th + om * s_end)
-            k += dk
-            sin_th = sin_e
-            cos_th = cos_e
-            # The event *is* v_rel = 0: put v on the support's velocity (the
-            # difference is below root_tol * |v_rel'|).
-            v = a_om * cos_th
-            sig_old = sig
-            code, sig, dth, b, s_e, c_e = _slide_end_event(md, th, sin_th, cos_th, x, sig,
-                                                           st == SLIDE_TOUCH)
-            if code == EV_STICK_START:
-                phase = PHASE_STICK
-                stick_known = True
-                cnt[0] += 1.0
+                tau0 = ((k * TWO_PI - th_start) + th) / om
+            if phase == PHASE_STICK:
+                lam = x - md.a * sin_th
+                if not stick_known:
+                    dth, b, s_e, c_e = stick_end_phase(th, sin_th, cos_th, lam, alpha)
+                stick_known = False
+                s_len = dth / om
+                if not (s_len < s_max):
+                    if want_samples:
+                        n_st, i_dense, s_anchor, t_next = _sample_phase(
+                            phase, k, th, s_max, x, v, sig, lam, md, True, win, st_k_first,
+                            tau0, n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf,
+                            cnt_buf, J, cnt)
+                    if dth == math.inf:
+                        status = RUN_STUCK_FOREVER
+                    th_f = th + om * s_max
+                    x = md.a * math.sin(th_f) + lam
+                    v = a_om * math.cos(th_f)
+                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
+                    done = True
+                    break
+                if want_samples and _sample_due(tau0, s_len, t_next):
+                    n_st, i_dense, s_anchor, t_next = _sample_phase(
+                        phase, k, th, s_len, x, v, sig, lam, md, False, win, st_k_first, tau0,
+                        n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf, cnt_buf, J, cnt)
+                cnt[2] += s_len
+                dk, th = wrap_phase(th + dth)
+                k += dk
+                sin_th = s_e
+                cos_th = c_e
+                x = md.a * sin_th + lam
+                v = a_om * cos_th
+                sig = -b
+                phase = PHASE_SLIDE
+                code = EV_STICK_END
                 if want_jac:
-                    # sliding -> sticking collapses the velocity perturbation
-                    J[1, 0] = 0.0
-                    J[1, 1] = 0.0
+                    _phase_flow(PHASE_STICK, s_len - s_anchor, J)
+                    # saltation at |f_req| = 1: dv += -b (1 - eta) / (alpha Om cos th) * dx
+                    rate = alpha * om * cos_th
+                    if rate != 0.0:
+                        kfac = -b * (1.0 - eta) / rate
+                        J[1, 0] += kfac * J[0, 0]
+                        J[1, 1] += kfac * J[0, 1]
             else:
-                cnt[1] += 1.0
+                s_end, st, ne, sin_s, cos_s, sin_e, cos_e = slide_end_time(
+                    sin_th, cos_th, x, v, sig, a, om, eta, s_max, root_tol)
+                n_evals += ne
+                if st == SLIDE_HORIZON:
+                    if want_samples:
+                        n_st, i_dense, s_anchor, t_next = _sample_phase(
+                            phase, k, th, s_max, x, v, sig, 0.0, md, True, win, st_k_first,
+                            tau0, n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf,
+                            cnt_buf, J, cnt)
+                    x, v = slide_state(s_max, sig, x, v, eta)
+                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
+                    done = True
+                    break
+                if st == SLIDE_BUDGET or st == SLIDE_DEGENERATE:
+                    status = RUN_ROOT_BUDGET if st == SLIDE_BUDGET else RUN_DEGENERATE
+                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
+                    done = True
+                    break
+                if want_samples and _sample_due(tau0, s_end, t_next):
+                    n_st, i_dense, s_anchor, t_next = _sample_phase(
+                        phase, k, th, s_end, x, v, sig, 0.0, md, False, win, st_k_first, tau0,
+                        n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf, cnt_buf, J, cnt)
+                x, v = slide_state_trig(sin_s, cos_s, sig, x, v, eta)
                 if want_jac:
-                    # saltation diag(1, z''+ / z''-) with z'' = -eta sig - f_req
-                    f_req = x - md.a_om2 * sin_th
-                    zm = -eta * sig_old - f_req
-                    zp = -eta * sig - f_req
-                    if zm != 0.0:
-                        J[1, 0] *= zp / zm
-                        J[1, 1] *= zp / zm
-        # ---- an event happened at (k, th) with state (x, v) ----
-        n_events += 1
-        if code != EV_STICK_END:
-            last_se_x = x
-            last_se_code = code
-        if k > k_rec or (k == k_rec and th >= th_rec):
-            t_ev = ((k * TWO_PI - th_start) + th) / om
-            if ev_buf.shape[0] > 0:
-                ev_buf = _grow(ev_buf, n_ev, max_store)
-                if n_ev < ev_buf.shape[0]:
-                    ev_buf[n_ev, 0] = t_ev
-                    ev_buf[n_ev, 1] = x
-                    ev_buf[n_ev, 2] = v
-                    ev_buf[n_ev, 3] = code
-                n_ev += 1
+                    if s_anchor == 0.0:
+                        _phase_flow_trig(PHASE_SLIDE, s_end, sin_s, cos_s, J)
+                    else:
+                        _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)
+                dk, th = wrap_phase(th + om * s_end)
+                k += dk
+                sin_th = sin_e
+                cos_th = cos_e
+                # The event *is* v_rel = 0: put v on the support's velocity (the
+                # difference is below root_tol * |v_rel'|).
+                v = a_om * cos_th
+                sig_old = sig
+                code, sig, dth, b, s_e, c_e = _slide_end_event(md, th, sin_th, cos_th, x, sig,
+                                                               st == SLIDE_TOUCH)
+                if code == EV_STICK_START:
+                    phase = PHASE_STICK
+                    stick_known = True
+                    cnt[0] += 1.0
+                    if want_jac:
+                        # sliding -> sticking collapses the velocity perturbation
+                        J[1, 0] = 0.0
+                        J[1, 1] = 0.0
+                else:
+                    cnt[1] += 1.0
+                    if want_jac:
+                        # saltation diag(1, z''+ / z''-) with z'' = -eta sig - f_req
+                        f_req = x - md.a_om2 * sin_th
+                        zm = -eta * sig_old - f_req
+                        zp = -eta * sig - f_req
+                        if zm != 0.0:
+                            J[1, 0] *= zp / zm
+                            J[1, 1] *= zp / zm
+            # ---- an event happened at (k, th) with state (x, v) ----
+            n_events += 1
             if code != EV_STICK_END:
-                if not (abs(x) <= max_abs_se):
-                    max_abs_se = abs(x)
-                if se_buf.shape[0] > 0:
-                    se_buf = _grow(se_buf, n_se, max_store)
-                    if n_se < se_buf.shape[0]:
-                        se_buf[n_se, 0] = t_ev
-                        se_buf[n_se, 1] = x
-                        se_buf[n_se, 2] = code
-                    n_se += 1
-        if n_events >= max_events:
-            status = RUN_EVENT_BUDGET
-            final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
-            break
+                last_se_x = x
+                last_se_code = code
+            if k > k_rec or (k == k_rec and th >= th_rec):
+                t_ev = ((k * TWO_PI - th_start) + th) / om if want_times else 0.0
+                if ev_buf.shape[0] > 0:
+                    if n_ev < ev_buf.shape[0]:
+                        ev_buf[n_ev, 0] = t_ev
+                        ev_buf[n_ev, 1] = x
+                        ev_buf[n_ev, 2] = v
+                        ev_buf[n_ev, 3] = code
+                    n_ev += 1
+                if code != EV_STICK_END:
+                    if not (abs(x) <= max_abs_se):
+                        max_abs_se = abs(x)
+                    if se_buf.shape[0] > 0:
+                        if n_se < se_buf.shape[0]:
+                            se_buf[n_se, 0] = t_ev
+                            se_buf[n_se, 1] = x
+                            se_buf[n_se, 2] = code
+                        n_se += 1
+            if n_events >= max_events:
+                status = RUN_EVENT_BUDGET
+                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
+                done = True
+                break
     final_buf[FINAL_X] = x
     final_buf[FINAL_V] = v
     final_buf[FINAL_PHASE] = phase

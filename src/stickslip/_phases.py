@@ -25,6 +25,11 @@ from collections import namedtuple
 from numba import njit
 
 TWO_PI = 2.0 * math.pi
+INV_TWO_PI = 1.0 / TWO_PI
+# constant reciprocals: a division by a literal is a real (slow) division
+ONE_SIXTH = 1.0 / 6.0
+ONE_THIRD = 1.0 / 3.0
+ONE_24TH = 1.0 / 24.0
 EPS = 2.220446049250313e-16
 
 # Outcome of the sliding-end search.
@@ -43,14 +48,16 @@ MAX_SAFE_STEPS = 200000
 # convergence needs ~4; bisection fallback halves the bracket, so 200 always
 # reaches the tolerance from any bracket shorter than 2**150.
 MAX_REFINE_STEPS = 200
+# A curvature-aware safe step may reach this multiple of the B2 safe step.
+STEP_STRETCH = 4.0
 
 
 @njit(cache=True, fastmath=False)
 def wrap_phase(theta):
     """Reduce a forcing phase to [0, 2 pi); returns (whole periods, reduced phase)."""
-    n = math.floor(theta / TWO_PI)
+    n = math.floor(theta * INV_TWO_PI)
     r = theta - n * TWO_PI
-    # floor of a rounded quotient can leave r a hair outside [0, 2 pi).
+    # floor of a rounded product can leave r a hair outside [0, 2 pi).
     if r >= TWO_PI:
         r -= TWO_PI
         n += 1
@@ -151,16 +158,32 @@ SlidePhase = namedtuple(
 # and its first two derivatives, and the trig of s and of theta0 + Omega s
 # that produced them (reused for the state at the end of the phase).
 SlidePoint = namedtuple(
-    "SlidePoint", ["s", "g", "d1", "d2", "sin_s", "cos_s", "sin_th", "cos_th"])
+    "SlidePoint", ["s", "g", "d1", "d2", "d3", "sin_s", "cos_s", "sin_th", "cos_th"])
+
+
+@njit(cache=True)
+def _norm(p, q):
+    """hypot(p, q): a plain square root unless p^2 + q^2 under- or overflows."""
+    n2 = p * p + q * q
+    if 1e-290 < n2 < 1e290:
+        return math.sqrt(n2)
+    return math.hypot(p, q)
 
 
 @njit(cache=True)
 def slide_phase(sin_t0, cos_t0, x0, v0, sig, a, om, eta, vscale):
     """The coefficient bundle of a sliding phase started at (x0, v0), phase theta0."""
-    c1 = (x0 + eta * sig) / vscale
-    # v_rel exactly as the driver sees it: w0 = 0 exactly after an event.
-    w0 = (v0 - (a * om) * cos_t0) / vscale
-    an = a / vscale
+    # one division, unless 1 / vscale would overflow (subnormal scales)
+    if vscale > 1e-290:
+        inv = 1.0 / vscale
+        c1 = (x0 + eta * sig) * inv
+        # v_rel exactly as the driver sees it: w0 = 0 exactly after an event.
+        w0 = (v0 - (a * om) * cos_t0) * inv
+        an = a * inv
+    else:
+        c1 = (x0 + eta * sig) / vscale
+        w0 = (v0 - (a * om) * cos_t0) / vscale
+        an = a / vscale
     a_om = an * om
     a_om2 = a_om * om
     u0 = a_om * cos_t0
@@ -177,6 +200,7 @@ def slide_point(s, ph):
     event keep their relative accuracy.  Two sin/cos pairs per call, shared by
     the three values (g'' comes for free: it is what makes the refinement cubic).
     """
+    # sin and cos of one argument: LLVM fuses each pair into one libm sincos
     hs = 0.5 * s
     sh = math.sin(hs)
     ch = math.cos(hs)
@@ -193,14 +217,15 @@ def slide_point(s, ph):
     cos_th = ph.cos_t0 * cos_w - ph.sin_t0 * sin_w
     d1 = -ph.c1 * cos_s - ph.v0 * sin_s + ph.a_om2 * sin_th
     d2 = ph.c1 * sin_s - ph.v0 * cos_s + ph.a_om3 * cos_th
+    d3 = ph.c1 * cos_s + ph.v0 * sin_s - ph.a_om3 * ph.om * sin_th
     sg = ph.sig
-    return SlidePoint(s, sg * vrel, sg * d1, sg * d2, sin_s, cos_s, sin_th, cos_th)
+    return SlidePoint(s, sg * vrel, sg * d1, sg * d2, sg * d3, sin_s, cos_s, sin_th, cos_th)
 
 
 @njit(cache=True)
 def _with(pt, g, d1):
     """``pt`` with g and g' replaced (a proven bound, or a clipped slope)."""
-    return SlidePoint(pt.s, g, d1, pt.d2, pt.sin_s, pt.cos_s, pt.sin_th, pt.cos_th)
+    return SlidePoint(pt.s, g, d1, pt.d2, pt.d3, pt.sin_s, pt.cos_s, pt.sin_th, pt.cos_th)
 
 
 @njit(cache=True)
@@ -211,14 +236,30 @@ def _rotate(pt, t, om):
     t^6/6!, are below 2e-21 there, far under the rounding of the sums.
     """
     t2 = t * t
-    st = t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0))
-    ct = 1.0 - 0.5 * t2 * (1.0 - t2 / 12.0)
+    st = t * (1.0 - t2 * ONE_SIXTH * (1.0 - t2 * 0.05))
+    ct = 1.0 - 0.5 * t2 * (1.0 - t2 * (ONE_SIXTH * 0.5))
     w = om * t
     w2 = w * w
-    sw = w * (1.0 - w2 / 6.0 * (1.0 - w2 / 20.0))
-    cw = 1.0 - 0.5 * w2 * (1.0 - w2 / 12.0)
+    sw = w * (1.0 - w2 * ONE_SIXTH * (1.0 - w2 * 0.05))
+    cw = 1.0 - 0.5 * w2 * (1.0 - w2 * (ONE_SIXTH * 0.5))
     return (pt.sin_s * ct + pt.cos_s * st, pt.cos_s * ct - pt.sin_s * st,
             pt.sin_th * cw + pt.cos_th * sw, pt.cos_th * cw - pt.sin_th * sw)
+
+
+@njit(cache=True)
+def _first_root(g, d, c):
+    """First positive root of ``g + d t + c t^2 / 2`` for g > 0 (``inf`` if none).
+
+    Written without cancellation, as the safe steps are.
+    """
+    if d < 0.0:
+        disc = d * d - 2.0 * g * c
+        if disc < 0.0:
+            return math.inf
+        return 2.0 * g / (math.sqrt(disc) - d)
+    if c < 0.0:
+        return (d + math.sqrt(d * d - 2.0 * g * c)) / -c
+    return math.inf
 
 
 @njit(cache=True)
@@ -281,20 +322,22 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
     # quantity by vscale = R + a Om + eta (an upper bound of |v_rel| + eta), so
     # that tiny (1e-300) or huge (1e6) forcing neither underflows nor overflows.
     # (divide, not multiply by 1/vscale: that overflows for subnormal scales)
-    vscale = math.hypot(x0 + eta * sig, v0) + a * om + eta
+    vscale = _norm(x0 + eta * sig, v0) + a * om + eta
     n_eval = 0
     if vscale == 0.0 or not math.isfinite(vscale):
         return _end_no_trig(0.0, SLIDE_DEGENERATE, n_eval)
     ph = slide_phase(sin_t0, cos_t0, x0, v0, sig, a, om, eta, vscale)
-    r = math.hypot(ph.c1, ph.v0)
+    r = _norm(ph.c1, ph.v0)
     b2 = r + ph.a_om3
     b3 = r + ph.a_om3 * om
+    b4 = r + ph.a_om3 * om * om  # bound of |g''''|, for the refinement's certificate
     # v_rel is a sum of O(1) terms now: its rounding level is a few eps.
     touch_tol = 64.0 * EPS
     if b2 == 0.0:
         # R = 0 and a = 0: the block rests at x = -eta*sig with v = 0, v_rel = 0.
         return _end_no_trig(0.0, SLIDE_DEGENERATE, n_eval)
 
+    inv_b2 = 1.0 / b2
     g = sig * ph.w0
     if g <= 0.0:
         # The phase starts at an event (the driver puts v exactly on the
@@ -317,7 +360,7 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
         lower = 0.0
         if d1 > 0.0:
             # g(s) >= d1 s - B2 s^2/2, largest margin at s = d1 / B2
-            s = d1 / b2
+            s = d1 * inv_b2
             lower = 0.5 * d1 * s
         if d1 >= 0.0 and d2 > 0.0:
             # g(s) >= d1 s + d2 s^2/2 - B3 s^3/6 = s (d1 + d2 s / 4) at s = 1.5 d2 / B3
@@ -342,7 +385,6 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
     # Below this step the approach is tangential (grazing): the cubic Taylor
     # term over such a step, B3 * step^3 / 6, is far below touch_tol.
     step_floor = 1e-6 / max(1.0, om)
-    inv_b2 = 1.0 / b2
     for _ in range(MAX_SAFE_STEPS):
         s = pt.s
         # Work with g/B2 and g'/B2 (time units): no under/overflow at any scale.
@@ -353,6 +395,17 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
             t_lo = dn + sq
         else:
             t_lo = 2.0 * gn / (sq - dn)
+        # A longer safe step from the curvature at hand: for 0 <= t <= T,
+        # g(s + t) >= g + g' t + (g'' - B3 T / 3) t^2 / 2 (Taylor, |g'''| <= B3),
+        # so the first root of that quadratic, capped at T, is safe too.  It
+        # pays where g is small and convex (near misses), where the B2 step crawls.
+        t_cap = STEP_STRETCH * t_lo
+        curv = pt.d2 - b3 * t_cap * ONE_THIRD
+        if curv > -b2:  # else the B2 step is the better bound
+            t_c = _first_root(gn, dn, curv * inv_b2)
+            if t_c > t_lo:
+                t_lo = min(t_c, t_cap)
+        if dn < 0.0:
             disc = dn * dn - 2.0 * gn
             if disc >= 0.0:
                 # g + d t + B2 t^2/2 <= 0 at t_hi: a zero lies in [t_lo, t_hi].
@@ -360,7 +413,7 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
                 lo = s + t_lo
                 if lo >= s_max:
                     return _end_no_trig(s_max, SLIDE_HORIZON, n_eval)
-                root, ne, tr = _refine(pt, lo, s + t_hi, ph, b3, root_tol, touch_tol)
+                root, ne, tr = _refine(pt, lo, s + t_hi, ph, b4, root_tol, touch_tol)
                 n_eval += ne
                 if root > s_max:
                     return _end_no_trig(s_max, SLIDE_HORIZON, n_eval)
@@ -385,7 +438,7 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
                     if pm.g <= touch_tol:
                         if pm.g < 0.0:
                             # two close transversal zeros: take the first
-                            root, ne, tr = _refine(pt, s, pm.s, ph, b3, root_tol, touch_tol)
+                            root, ne, tr = _refine(pt, s, pm.s, ph, b4, root_tol, touch_tol)
                             n_eval += ne
                             return root, SLIDE_ROOT, n_eval, tr[0], tr[1], tr[2], tr[3]
                         return _end(pm.s, SLIDE_TOUCH, n_eval, pm)
@@ -401,7 +454,7 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
             # Only possible at (rounding distance of) a zero sitting exactly on the bound.
             if pn.g > -touch_tol and pn.d1 >= 0.0:
                 return _end(s_new, SLIDE_TOUCH, n_eval, pn)
-            root, ne, tr = _refine(pt, s, s_new, ph, b3, root_tol, touch_tol)
+            root, ne, tr = _refine(pt, s, s_new, ph, b4, root_tol, touch_tol)
             n_eval += ne
             return root, SLIDE_ROOT, n_eval, tr[0], tr[1], tr[2], tr[3]
         pt = pn
@@ -409,18 +462,20 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
 
 
 @njit(cache=True)
-def _refine(pt, lo, hi, ph, b3, root_tol, touch_tol):
+def _refine(pt, lo, hi, ph, b4, root_tol, touch_tol):
     """Zero of g = sig * v_rel in a bracket with g(lo) >= 0 >= g(hi).
 
     Starts from the evaluated point ``pt`` (g > 0, at or before ``lo``).  Each
-    step goes to the descending root of the local quadratic model
-    ``q(t) = g + g' t + g'' t^2 / 2`` (cubic convergence; g'' is free); Newton
-    when q has no such root, bisection for any iterate outside the bracket,
-    so the bracket shrinks every step.
+    step goes to the descending root of the local cubic Taylor model
+    ``P(t) = g + g' t + g'' t^2 / 2 + g''' t^3 / 6`` (the derivatives come free
+    with g), found as the root of its quadratic part plus one Newton correction
+    on P; Newton on g when the quadratic has no such root, bisection for any
+    iterate outside the bracket, so the bracket shrinks every step.
 
-    Certificate instead of a confirming evaluation: with ``|g'''| <= B3``,
-    ``|g(x + u) - q(u)| <= B3 |u|^3 / 6``, so g changes sign within ``e`` of the
-    model root ``x + t`` as soon as ``|q'(t)| e > |g''| e^2 / 2 + B3 (|t| + e)^3 / 6``
+    Certificate instead of a confirming evaluation: with ``|g''''| <= B4``,
+    ``|g(x + u) - P(u)| <= B4 u^4 / 24``, so g changes sign within ``e`` of the
+    model root ``x + t`` as soon as
+    ``|P'(t)| e > |P(t)| + (|g''| + |g'''| c) e^2 / 2 + B4 c^4 / 24`` (``c = |t| + e``)
     plus the rounding of g.  With ``e = root_tol / 2`` that point is returned
     unevaluated, its trig by a short rotation from ``x``.
 
@@ -437,13 +492,23 @@ def _refine(pt, lo, hi, ph, b3, root_tol, touch_tol):
         if x.d1 < 0.0:
             disc = x.d1 * x.d1 - 2.0 * x.g * x.d2
             if disc >= 0.0:
-                m = math.sqrt(disc)  # |q'| at the model root
-                t = 2.0 * x.g / (m - x.d1)
+                t = 2.0 * x.g / (math.sqrt(disc) - x.d1)
+                # one Newton correction on the cubic model
+                h3 = x.d3 * ONE_SIXTH
+                p = x.g + t * (x.d1 + t * (0.5 * x.d2 + t * h3))
+                dp = x.d1 + t * (x.d2 + 3.0 * h3 * t)
+                if dp < 0.0:
+                    t -= p / dp
+                    p = x.g + t * (x.d1 + t * (0.5 * x.d2 + t * h3))
+                    dp = x.d1 + t * (x.d2 + 3.0 * h3 * t)
                 xn = x.s + t
                 at = abs(t)
-                if lo <= xn <= hi and at <= 1e-3 and abs(om * t) <= 1e-3:
+                if lo <= xn <= hi and dp < 0.0 and at <= 1e-3 and abs(om * t) <= 1e-3:
                     c = at + e
-                    if m * e > 0.5 * abs(x.d2) * e * e + b3 * c * c * c / 6.0 + noise:
+                    c2 = c * c
+                    bound = (abs(p) + 0.5 * (abs(x.d2) + abs(x.d3) * c) * e * e
+                             + b4 * c2 * c2 * ONE_24TH + noise)
+                    if -dp * e > bound:
                         return xn, n_eval, _rotate(x, t, om)
             if not (lo < xn < hi):
                 xn = x.s - x.g / x.d1
