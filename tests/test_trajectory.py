@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import EVENT_KINDS, ParameterError, simulate
-from stickslip.trajectory import EventBudgetExceeded
+from stickslip.trajectory import EventBudgetExceeded, SimulationError
 
 from conftest import base_velocity, f_req
 from reference import reference_events
@@ -269,3 +269,39 @@ def test_initial_state_rules():
     # v_rel(0) = 0, |f_req| > 1: slides towards -sgn(f_req), first event a turn
     tr = simulate(0.0, 1.0, 0.5, 10.0, x0=3.0)
     assert tr.events["x"][0] == pytest.approx(-3.0 + 2 * 0.5)
+
+
+def test_simulate_runs_the_kernel_once_for_any_number_of_events(monkeypatch):
+    """Event buffers grow inside the kernel: one pass, every event kept, none altered."""
+    from stickslip import _engine
+
+    calls = []
+    kernel = _engine.run_point
+
+    def counting(*args):
+        calls.append(1)
+        return kernel(*args)
+
+    monkeypatch.setattr(_engine, "run_point", counting)
+    a, Om, eta = 10.0, 0.6, 1 / 3
+    T = 2 * math.pi / Om
+    tr = simulate(a, Om, eta, 1500 * T, outputs=("events", "slide_ends"))
+    assert calls == [1]
+    # ~3000 events: the 1024-row start had to double twice
+    assert len(tr.events) == tr.n_events > 2048
+    assert np.all(np.diff(tr.events["t"]) > 0)
+    turns = tr.events[tr.events["kind"] != "stick_end"]
+    np.testing.assert_array_equal(tr.slide_ends["t"], turns["t"])
+    # the recording window only changes what is stored: the tail is bit-identical
+    tail = simulate(a, Om, eta, 1500 * T, transient=1000 * T).events
+    np.testing.assert_array_equal(tr.events[-len(tail):], tail)
+    assert len(calls) == 2
+
+
+def test_max_stored_events_is_a_clear_error():
+    with pytest.raises(SimulationError, match="max_stored_events=100"):
+        simulate(10.0, 0.6, 1 / 3, 2000.0, max_stored_events=100)
+    # what is not stored is not limited
+    assert simulate(10.0, 0.6, 1 / 3, 2000.0, max_stored_events=100, outputs=()).n_events > 100
+    with pytest.raises(ParameterError, match="max_stored_events"):
+        simulate(10.0, 0.6, 1 / 3, 20.0, max_stored_events=0)
