@@ -1,20 +1,35 @@
 """Solver benchmark on the paper's workloads (not a test; run with `make benchmark`).
 
-Measures, after JIT warm-up, on one thread:
+Measures, after JIT warm-up, on one thread, before and after in the same run:
 
-* events per second for a = 10, eta = 1/3, Omega in {0.09, 0.6}, 2000 forcing periods;
-* the cost of one evaluation of v_rel (and its slope) in the same process, so the
-  cost per event can be quoted as a multiple of it;
-* v_rel evaluations per event spent by the sliding-end search.
+* the kernel's time per event for a = 10, eta = 1/3, Omega in {0.09, 0.6},
+  2000 forcing periods from rest, final state only; and with tangent
+  propagation (one-period Jacobians and stroboscopic samples every period);
+* v_rel evaluations per event spent by the sliding-end search;
+* ``simulate()`` (events stored) per event, against the kernel's own time;
+* the cost of one evaluation of v_rel and its derivatives.
 
-Medians over repeats; writes a Markdown report.
+"Before" is the package at git revision ``--baseline`` (extracted from git
+into a temporary directory and imported as ``stickslip_before``), so both
+are timed interleaved, in one process, under the same machine load.  Times
+are thread CPU time (``time.thread_time``): on a shared machine it is less
+disturbed by other processes than wall time.  Medians over repeats; writes a
+Markdown report.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
+import io
+import math
+import os
 import platform
 import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
 import time
 from pathlib import Path
 
@@ -22,8 +37,13 @@ import numba
 import numpy as np
 from numba import njit
 
+import stickslip
 from stickslip import _engine as eng
+from stickslip import simulate
 from stickslip._phases import SlidePhase, slide_point
+
+ROOT = Path(__file__).resolve().parents[1]
+A, ETA = 10.0, 1 / 3
 
 
 @njit(cache=True)
@@ -39,74 +59,157 @@ def _vrel_loop(n, ph):
 
 def time_vrel(repeats):
     n = 2_000_000
-    args = (n, SlidePhase(1.0, 0.3, 0.0, 5.0, 5.0, 6.0, 3.6, 2.16, 0.2, 0.98, 0.6))
-    _vrel_loop(1000, args[1])
+    ph = SlidePhase(1.0, 0.3, 0.0, 5.0, 5.0, 6.0, 3.6, 2.16, math.sin(0.2), math.cos(0.2), 0.6)
+    _vrel_loop(1000, ph)
     out = []
     for _ in range(repeats):
-        t = time.perf_counter()
-        _vrel_loop(*args)
-        out.append((time.perf_counter() - t) / n)
+        t = time.thread_time()
+        _vrel_loop(n, ph)
+        out.append((time.thread_time() - t) / n)
     return statistics.median(out)
 
 
-def time_run(a, om, eta, periods, repeats):
-    buf = np.zeros(eng.N_FINAL)
-    out = eng.Outputs(np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((0, 2)), np.zeros(0),
-                      np.zeros((0, 3)), np.zeros((0, 2, 2)), np.zeros((0, 3)), buf)
+def load_baseline(rev):
+    """The package at git revision ``rev`` as module ``stickslip_before`` (or None)."""
+    try:
+        blob = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src/stickslip"],
+                              capture_output=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    tmp = Path(tempfile.mkdtemp(prefix="stickslip_before_"))
+    with tarfile.open(fileobj=io.BytesIO(blob)) as tar:
+        tar.extractall(tmp, filter="data")
+    (tmp / "src" / "stickslip").rename(tmp / "stickslip_before")
+    sys.path.insert(0, str(tmp))
+    return importlib.import_module("stickslip_before")
+
+
+def kernel_call_new(om, periods, tangent):
+    p = periods if tangent else 0
+    final = np.zeros(eng.N_FINAL)
+    out = eng.Outputs(np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((p, 2)), np.zeros(0),
+                      np.zeros((0, 3)), np.zeros((p, 2, 2)), np.zeros((0, 3)), final)
     win = eng.Window(periods, 0.0, 0, 0.0, 0.0)
 
     def once():
-        return eng.run_point(a, om, eta, 0.0, 0.0, 0.0, 0.0, win, 1e-13, 10**9, 0, out)
+        eng.run_point(A, om, ETA, 0.0, 0.0, 0.0, 0.0, win, 1e-13, 10**9, 0, out)
+    return once, final
 
-    once()
-    times = []
+
+def kernel_call_old(old, om, periods, tangent):
+    p = periods if tangent else 0
+    final = np.zeros(old.N_FINAL)
+    e0, e1, t0 = np.zeros((0, 4)), np.zeros((0, 3)), np.zeros(0)
+    st, jac, cnt = np.zeros((p, 2)), np.zeros((p, 2, 2)), np.zeros((0, 3))
+
+    def once():
+        old.run_point(A, om, ETA, 0.0, 0.0, 0.0, 0.0, periods, 0.0, 0, 0.0, 1e-13, 10**9, e0,
+                      e1, 0.0, st, t0, e1, final, jac, cnt)
+    return once, final
+
+
+def median_times(calls, repeats):
+    """Interleaved repeats of every call; median thread CPU time of each."""
+    for f in calls.values():
+        f()  # JIT warm-up / cache load
+    times = {k: [] for k in calls}
     for _ in range(repeats):
-        t = time.perf_counter()
-        once()
-        times.append(time.perf_counter() - t)
-    n_ev = int(buf[eng.FINAL_EVENTS])
-    n_eval = int(buf[eng.FINAL_EVALS])
-    return statistics.median(times), n_ev, n_eval
+        for k, f in calls.items():
+            t = time.thread_time()
+            f()
+            times[k].append(time.thread_time() - t)
+    return {k: statistics.median(v) for k, v in times.items()}
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--report", default="benchmarks/REPORT-solver.md")
-    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--periods", type=int, default=2000)
+    p.add_argument("--baseline", default="f7f7e63",
+                   help="git revision timed as 'before' (default: version 0.1's kernels)")
     args = p.parse_args(argv)
     numba.set_num_threads(1)
+    old_pkg = load_baseline(args.baseline)
+    old_eng = importlib.import_module("stickslip_before._engine") if old_pkg else None
+    T = 2 * math.pi
+    calls, finals = {}, {}
+    for om in (0.09, 0.6):
+        for tangent in (False, True):
+            calls["new", om, tangent], finals["new", om, tangent] = kernel_call_new(
+                om, args.periods, tangent)
+            if old_eng is not None:
+                calls["old", om, tangent], finals["old", om, tangent] = kernel_call_old(
+                    old_eng, om, args.periods, tangent)
+        t_end = args.periods * T / om
+        calls["api", om, False] = lambda t_end=t_end, om=om: simulate(A, om, ETA, t_end)
+        if old_pkg is not None:
+            calls["api_old", om, False] = (
+                lambda t_end=t_end, om=om: old_pkg.simulate(A, om, ETA, t_end))
+    load = os.getloadavg()[0]
+    med = median_times(calls, args.repeats)
     t_vrel = time_vrel(args.repeats)
     rows = []
     for om in (0.09, 0.6):
-        t, n_ev, n_eval = time_run(10.0, om, 1 / 3, args.periods, args.repeats)
-        per_ev = t / n_ev
-        rows.append((om, n_ev, t, n_ev / t, per_ev * 1e9, per_ev / t_vrel, n_eval / n_ev))
+        f = finals["new", om, False]
+        n_ev = int(f[eng.FINAL_EVENTS])
+        evals = f[eng.FINAL_EVALS] / n_ev
+        row = {"om": om, "events": n_ev, "evals": evals}
+        for who in ("old", "new"):
+            for tangent in (False, True):
+                if (who, om, tangent) in med:
+                    row[who, tangent] = med[who, om, tangent] / n_ev * 1e9
+        row["api"] = med["api", om, False] / n_ev * 1e9
+        if ("api_old", om, False) in med:
+            row["api_old"] = med["api_old", om, False] / n_ev * 1e9
+            fo = finals["old", om, False]
+            row["evals_old"] = fo[old_eng.FINAL_EVALS] / int(fo[old_eng.FINAL_EVENTS])
+            row["dx"] = max(abs(fo[old_eng.FINAL_X] - f[eng.FINAL_X]),
+                            abs(fo[old_eng.FINAL_V] - f[eng.FINAL_V]))
+        rows.append(row)
+
+    def cell(r, key, fmt="{:.0f}"):
+        return fmt.format(r[key]) if key in r else "-"
+
     lines = [
         "# Solver benchmark (paper's workloads)",
         "",
         f"Machine: {platform.machine()}, {platform.processor() or 'unknown CPU'}, "
-        f"Python {platform.python_version()}, numba {numba.__version__}; one thread; "
-        f"median of {args.repeats} repeats after JIT warm-up; {args.periods} forcing periods "
-        "from x0 = v0 = 0; only the final state is stored (no per-event output).",
+        f"{os.cpu_count()} cores shared with other jobs (load average {load:.1f} at the "
+        f"start); Python {platform.python_version()}, numba {numba.__version__}, stickslip "
+        f"{stickslip.__version__}. One thread; thread CPU time, median of {args.repeats} "
+        f"interleaved repeats after JIT warm-up; {args.periods} forcing periods from "
+        f"x0 = v0 = 0 at a = 10, eta = 1/3. *Before* = git revision `{args.baseline}` "
+        "(version 0.1's kernels), timed in the same process.",
         "",
-        f"One evaluation of v_rel and its slope (the search's unit of work): "
-        f"**{t_vrel * 1e9:.1f} ns** (same run).",
-        "",
-        "| Omega | events | time (s) | events/s | ns/event | cost per event (v_rel evals) "
-        "| v_rel evals per event (search) |",
-        "|---|---|---|---|---|---|---|",
+        "| Omega | events | kernel ns/event before | after | after/before "
+        "| v_rel evals/event before | after | with tangent ns/event before | after "
+        "| tangent/final (after) | simulate() ns/event before | after "
+        "| simulate()/kernel (after) | final state max diff |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for om, n_ev, t, rate, ns, mult, evals in rows:
-        lines.append(f"| {om} | {n_ev} | {t:.4f} | {rate:.3g} | {ns:.0f} | {mult:.1f} | "
-                     f"{evals:.1f} |")
+    for r in rows:
+        ratio = (f"{r['new', False] / r['old', False]:.2f}" if ("old", False) in r else "-")
+        lines.append(
+            f"| {r['om']} | {r['events']} | {cell(r, ('old', False))} | "
+            f"**{cell(r, ('new', False))}** | {ratio} | {cell(r, 'evals_old', '{:.1f}')} | "
+            f"{r['evals']:.1f} | {cell(r, ('old', True))} | {cell(r, ('new', True))} | "
+            f"{r['new', True] / r['new', False]:.2f} | {cell(r, 'api_old')} | "
+            f"{r['api']:.0f} | {r['api'] / r['new', False]:.2f} | "
+            f"{cell(r, 'dx', '{:.1e}')} |")
     lines += [
         "",
-        "Targets (issue 2): <= 500 ns per event (>= 2e6 events/s per core), <= 25 v_rel "
-        "evaluations per event; aim <= 200 ns.",
+        f"One evaluation of v_rel with its first three derivatives (the search's unit of "
+        f"work, after): **{t_vrel * 1e9:.1f} ns** (same run).",
+        "",
+        "Targets (issue 12): kernel <= 250 ns per event (aim 200) on a quiet core; with "
+        "tangent <= 1.3x that; simulate() <= 1.15x the kernel's time per event. On this "
+        "shared machine the absolute times are inflated by the other jobs (compare the "
+        "'before' column with the 394-451 ns measured for the same kernels on a quiet "
+        "machine); the ratios in one run are the robust figures.",
         "",
         f"Command: `python benchmarks/bench_solver.py --repeats {args.repeats} "
-        f"--periods {args.periods}`",
+        f"--periods {args.periods} --baseline {args.baseline}`",
     ]
     text = "\n".join(lines) + "\n"
     Path(args.report).write_text(text)

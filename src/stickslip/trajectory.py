@@ -231,14 +231,17 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         strobe_phase = 0.0
         st_buf = np.zeros((0, 2))
 
-    # One pass: the event buffers start small and double inside the kernel (at
-    # most max_stored_events rows, past which events are counted, not stored).
+    # One pass: the event buffers start at a guess (16 events per recorded
+    # forcing period; np.empty only reserves, pages are touched when written)
+    # and double inside the kernel when full, up to max_stored_events rows,
+    # past which events are counted, not stored.
     max_store = int(max_stored_events)
-    cap = min(1024, max_store) if "events" in outs else 0
-    cap_se = min(1024, max_store) if "slide_ends" in outs else 0
+    guess = int(min(max_store, 1024 + 16 * (Omega * (t_end - transient) / (2 * math.pi) + 1)))
+    cap = guess if "events" in outs else 0
+    cap_se = guess if "slide_ends" in outs else 0
     dense_buf = np.zeros((dense_t.size, 3))
     final = np.zeros(eng.N_FINAL)
-    out = eng.Outputs(np.zeros((cap, 4)), np.zeros((cap_se, 3)), st_buf, dense_t, dense_buf,
+    out = eng.Outputs(np.empty((cap, 4)), np.empty((cap_se, 3)), st_buf, dense_t, dense_buf,
                       np.zeros((0, 2, 2)), np.zeros((0, 3)), final)
     window = eng.Window(k_end, th_end, k_rec, th_rec, strobe_phase)
     status, n_ev, n_se, n_st, n_d, ev_buf, se_buf = eng.run_point(
