@@ -287,7 +287,6 @@ def test_simulate_runs_the_kernel_once_for_any_number_of_events(monkeypatch):
     T = 2 * math.pi / Om
     tr = simulate(a, Om, eta, 1500 * T, outputs=("events", "slide_ends"))
     assert calls == [1]
-    # ~3000 events: the 1024-row start had to double twice
     assert len(tr.events) == tr.n_events > 2048
     assert np.all(np.diff(tr.events["t"]) > 0)
     turns = tr.events[tr.events["kind"] != "stick_end"]
@@ -305,3 +304,28 @@ def test_max_stored_events_is_a_clear_error():
     assert simulate(10.0, 0.6, 1 / 3, 2000.0, max_stored_events=100, outputs=()).n_events > 100
     with pytest.raises(ParameterError, match="max_stored_events"):
         simulate(10.0, 0.6, 1 / 3, 20.0, max_stored_events=0)
+
+
+def test_kernel_event_buffers_grow_without_changing_a_bit():
+    """From 8 rows, doubling inside the kernel, against a buffer large enough at once."""
+    from stickslip import _engine as eng
+
+    def run(cap, max_store):
+        out = eng.Outputs(np.zeros((cap, 4)), np.zeros((cap, 3)), np.zeros((0, 2)),
+                          np.zeros(0), np.zeros((0, 3)), np.zeros((0, 2, 2)),
+                          np.zeros((0, 3)), np.zeros(eng.N_FINAL))
+        win = eng.Window(300, 0.0, 20, 1.0, 0.0)
+        return eng.run_point(10.0, 0.09, 1 / 3, 0.0, 0.0, 0.0, 0.0, win, 1e-13, 10**7,
+                             max_store, out), out
+
+    (st, n_ev, n_se, *_, ev, se), out = run(8, 10**6)
+    (st2, n_ev2, n_se2, *_, ev2, se2), out2 = run(20000, 0)
+    assert st == st2 == eng.RUN_OK and n_ev == n_ev2 > 1000 and n_se == n_se2
+    assert ev.shape[0] >= n_ev and ev is not out.events  # grown: a new buffer
+    np.testing.assert_array_equal(ev[:n_ev], ev2[:n_ev])
+    np.testing.assert_array_equal(se[:n_se], se2[:n_se])
+    np.testing.assert_array_equal(out.final, out2.final)
+    # capped growth: counts go on, rows stop at max_store
+    (st3, n_ev3, *_, ev3, _), _ = run(8, 100)
+    assert n_ev3 == n_ev and ev3.shape[0] == 100
+    np.testing.assert_array_equal(ev3, ev2[:100])
