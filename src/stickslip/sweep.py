@@ -94,18 +94,21 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
     status = np.zeros(n, dtype=np.int64)
     k_end = n_transient + n_record
     max_events = max_events_per_period * k_end
+    import numba
+
     old = None
     if threads is not None:
-        import numba
-
         old = numba.get_num_threads()
         set_threads(threads)
     try:
-        eng.run_batch(np.ascontiguousarray(a.ravel()), np.ascontiguousarray(Omega.ravel()),
-                      np.ascontiguousarray(eta.ravel()), np.ascontiguousarray(x0.ravel()),
-                      np.ascontiguousarray(v0.ravel()), k_end, 0.0, n_transient, 0.0,
-                      root_tol, max_events, se_buf, n_se, float(strobe_phase), st_buf, final,
-                      status, jac_buf, cnt_buf)
+        # chunks of one point taken by whichever thread is free: points differ
+        # in cost (events per period), a static split would leave a thread idle
+        with numba.parallel_chunksize(1):
+            eng.run_batch(np.ascontiguousarray(a.ravel()), np.ascontiguousarray(Omega.ravel()),
+                          np.ascontiguousarray(eta.ravel()), np.ascontiguousarray(x0.ravel()),
+                          np.ascontiguousarray(v0.ravel()), k_end, 0.0, n_transient, 0.0,
+                          root_tol, max_events, se_buf, n_se, float(strobe_phase), st_buf, final,
+                          status, jac_buf, cnt_buf)
     finally:
         if old is not None:
             set_threads(old)
