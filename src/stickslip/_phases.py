@@ -48,8 +48,10 @@ MAX_SAFE_STEPS = 200000
 # convergence needs ~4; bisection fallback halves the bracket, so 200 always
 # reaches the tolerance from any bracket shorter than 2**150.
 MAX_REFINE_STEPS = 200
-# A curvature-aware safe step may reach this multiple of the B2 safe step.
-STEP_STRETCH = 4.0
+# A curvature-aware safe step may reach this multiple of the B2 safe step
+# (2 measured best on the paper workloads: 4.2 v_rel evaluations per event at
+# Omega = 0.09, against 4.4 at 1.5, 3 and 4, 4.6 at 8; 4.0 at Omega = 0.6 for all).
+STEP_STRETCH = 2.0
 
 
 @njit(cache=True, fastmath=False)
