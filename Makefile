@@ -39,7 +39,7 @@ lint: $(STAMP)
 
 clean-cache:
 	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
-	rm -rf .numba_cache
+	rm -rf .numba_cache src/stickslip/__pycache__/numba
 
 clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake

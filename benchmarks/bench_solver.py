@@ -44,6 +44,7 @@ from stickslip._phases import SlidePhase, slide_point
 
 ROOT = Path(__file__).resolve().parents[1]
 A, ETA = 10.0, 1 / 3
+NOTES = Path(__file__).with_name("REPORT-solver-notes.md")
 
 
 @njit(cache=True)
@@ -211,6 +212,8 @@ def main(argv=None):
         f"Command: `python benchmarks/bench_solver.py --repeats {args.repeats} "
         f"--periods {args.periods} --baseline {args.baseline}`",
     ]
+    if NOTES.exists():
+        lines.append(NOTES.read_text().rstrip())
     text = "\n".join(lines) + "\n"
     Path(args.report).write_text(text)
     print(text)
