@@ -91,3 +91,28 @@ def reference_events(a, Om, eta, t_end, x0=0.0, v0=0.0, h=2e-3, xtol=1e-14):
             sig = -math.copysign(1.0, fr)
             events.append((t, x, v, "reversal"))
     return events, False
+
+
+def stick_end_by_root(alpha, lam, Om, th0, h=1e-3, xtol=1e-15):
+    """Duration (tau) of sticking from forcing phase th0: the first theta > th0 where
+    |f_req| = |alpha sin(theta) + lam| exceeds 1, by a grid scan plus brentq on f_req.
+
+    Returns math.inf when f_req stays in [-1, 1] over a whole forcing period (it is
+    periodic, so it then stays forever) and math.nan when sticking is impossible at th0.
+    """
+
+    def over(th):
+        return abs(alpha * math.sin(th) + lam) - 1.0
+
+    if over(th0) > 0:
+        return math.nan
+    th = th0
+    while th < th0 + 2 * math.pi + h:
+        th2 = th + h
+        if over(th2) > 0:
+            b = 1.0 if alpha * math.sin(th2) + lam > 0 else -1.0
+            root = brentq(lambda t: alpha * math.sin(t) + lam - b, th, th2, xtol=xtol,
+                          rtol=1e-15)
+            return (root - th0) / Om
+        th = th2
+    return math.inf

@@ -12,6 +12,7 @@ from stickslip import ParameterError, maps, simulate
 from stickslip.trajectory import EventBudgetExceeded
 
 from conftest import assert_event_conditions, f_req
+from reference import stick_end_by_root
 
 ETA = 1.0 / 3.0
 
@@ -211,13 +212,18 @@ def test_initial_state_on_the_static_boundary():
     assert tr2.events["t"][0] == pytest.approx(maps.stick_end_time(al, 1.0, Om2), abs=1e-11)
 
 
-def test_initial_state_on_the_kinetic_boundary():
-    """|f_req(0)| = eta with v_rel = 0 starts sticking (the start rule uses 1, not eta)."""
+def test_initial_state_between_the_kinetic_and_static_bounds():
+    """eta < |f_req(0)| <= 1 with v_rel = 0 starts sticking: the start rule uses the static
+    bound 1, not eta (x0 = eta would satisfy both rules and tell them apart by nothing)."""
     a, Om = 3.0, 0.5
-    tr = simulate(a, Om, ETA, 100.0, x0=ETA, v0=a * Om)
+    x0 = (1 + ETA) / 2  # f_req(0) = x0 at phase 0
+    tr = simulate(a, Om, ETA, 100.0, x0=x0, v0=a * Om)
     al = a * (1 - Om**2)
     assert tr.events["kind"][0] == "stick_end"
-    assert tr.events["t"][0] == pytest.approx(maps.stick_end_time(al, ETA, Om), abs=1e-11)
+    assert tr.events["t"][0] == pytest.approx(stick_end_by_root(al, x0, Om, 0.0), abs=1e-11)
+    # and just outside the static bound it slides at once
+    tr = simulate(a, Om, ETA, 100.0, x0=1 + 1e-9, v0=a * Om)
+    assert tr.events["kind"][0] != "stick_end"
 
 
 @pytest.mark.parametrize("args,name", [

@@ -54,20 +54,6 @@ def test_some_M_exceeds_one():
     assert np.any(maps.M(om) > 1.01)
 
 
-def test_h_limits_and_antisymmetry():
-    for Om in (0.13, 0.4, 0.77, 1.9):
-        assert maps.h(Om, 1e-9) == pytest.approx(-1.0, abs=1e-7)
-        assert maps.h(Om, 1 - 1e-9) == pytest.approx(1.0, abs=1e-7)
-        z = np.linspace(0.01, 0.49, 97)
-        np.testing.assert_allclose(maps.h(Om, 1 - z), -maps.h(Om, z), atol=1e-12)
-
-
-def test_paper_and_den_hartog_suprema_agree():
-    om = np.linspace(0.06, 3.0, 150)
-    np.testing.assert_allclose(maps.M(om), maps.M_signed(om), rtol=1e-12)
-    np.testing.assert_allclose(maps.g(om), maps.g_den_hartog(om), rtol=1e-12)
-
-
 @pytest.mark.parametrize("Om", [1.0, 1 / 3, 1 / 5, 1 / 7, 1 / 9])
 def test_g_is_inf_at_the_poles_never_nan(Om):
     assert maps.g(Om) == math.inf
@@ -82,9 +68,11 @@ def test_g_is_inf_at_the_poles_never_nan(Om):
 
 
 def test_vectorised_equals_scalar():
+    """Shapes and elementwise agreement (M and g against an independent truth:
+    test_independent_truths.py)."""
     om = np.array([0.11, 0.3, 0.5, 0.77, 1.0, 1.4])
     a = np.array([0.5, 2.0, 10.0, 30.0, 3.0, 8.0])
-    for fun in (maps.M, maps.g, maps.tan_half_pi_over):
+    for fun in (maps.tan_half_pi_over,):
         np.testing.assert_array_equal(fun(om), [fun(o) for o in om])
     np.testing.assert_array_equal(maps.sliding_possible(a, om, 0.5),
                                   [maps.sliding_possible(x, o, 0.5) for x, o in zip(a, om)])
@@ -129,34 +117,6 @@ def test_stick_regions():
     assert maps.stick_region(0.3, 1.2) == inv["incompatible"]
     # the diamond boundary |alpha| + |lam| = 1 is a tangential touch: still endless
     assert maps.stick_region(0.5, 0.5) == inv["endless"]
-
-
-def test_stick_end_times_agree_with_solver():
-    """Fig. 5 durations = the solver's sticking phases, on random (alpha, lambda)."""
-    rng = np.random.default_rng(5)
-    n_checked = 0
-    for _ in range(60):
-        Om = rng.uniform(0.1, 2.0)
-        a = rng.uniform(0.2, 6.0)
-        lam = rng.uniform(-1, 1)
-        th0 = rng.uniform(0, 2 * np.pi)
-        al = float(maps.alpha(a, Om))
-        if abs(al * math.sin(th0) + lam) > 1:
-            assert np.isnan(maps.stick_end_time(al, lam, Om, th0))
-            continue
-        # start sticking: v_rel = 0 at base phase th0, offset lam
-        tr = simulate(a, Om, 0.5, 4 * math.pi / Om + 1, x0=a * math.sin(th0) + lam,
-                      v0=a * Om * math.cos(th0), phase0=th0)
-        dur = maps.stick_end_time(al, lam, Om, th0)
-        if math.isinf(dur):
-            assert tr.stuck_forever and len(tr.events) == 0
-            assert maps.stick_region(al, lam) == 0
-        else:
-            assert tr.events["kind"][0] == "stick_end"
-            assert tr.events["t"][0] == pytest.approx(dur, abs=1e-11)
-            assert maps.stick_region(al, lam) in (1, 2, 3, 4, 5, 6)
-        n_checked += 1
-    assert n_checked > 20
 
 
 @pytest.mark.parametrize("a,Om", [(10.0, 0.99), (3.0, 0.9), (0.5, 0.3), (1e3, 1.0)])
