@@ -46,3 +46,8 @@ clean:
 
 trade-study: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default --configfile config/trade_study.yaml
+
+# On demand, not in CI: small deliberate code changes, each must make the tests fail.
+.PHONY: mutation-check
+mutation-check: $(STAMP)
+	$(BIN)/python benchmarks/mutation_check.py --report benchmarks/REPORT-mutation.md

@@ -36,10 +36,10 @@ def small_config(results, chunk_size):
     return cfg
 
 
-def snakemake(cfg, tmp, *extra, timeout=600, wait=True):
+def snakemake(cfg, tmp, *extra, timeout=600, wait=True, env_extra=None):
     path = Path(tmp) / f"cfg-{time.monotonic_ns()}.yaml"
     path.write_text(yaml.safe_dump(cfg))
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(ROOT / ".numba_cache"))
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(ROOT / ".numba_cache"), **(env_extra or {}))
     cmd = [sys.executable, "-m", "snakemake", "--configfile", str(path), *extra]
     if not wait:
         return subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE,
@@ -83,9 +83,12 @@ def test_same_data_through_cluster_generic_executor(reference_run, tmp_path):
     """Every job submitted as a separate process through the cluster-generic plugin."""
     cfg, _ = reference_run
     other = small_config(tmp_path / "results", 60)
-    snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q")
-    logs = list((ROOT / ".snakemake" / "local-cluster").glob("*.out"))
-    assert logs  # the submit script really ran the jobs
+    log_dir = tmp_path / "submit-logs"  # fresh: only this run's jobs can have written here
+    snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q",
+              env_extra={"STICKSLIP_SUBMIT_LOG_DIR": str(log_dir)})
+    logs = list(log_dir.glob("*.out"))
+    # the submit script really ran the jobs: one log per submitted job, chunks among them
+    assert len(logs) >= 5 and any("sweep_chunk" in p.name for p in logs)
     assert_same_data(cfg["results"], other["results"])
 
 
@@ -107,15 +110,14 @@ def test_corrupt_chunk_is_detected_and_recomputed(reference_run, tmp_path):
     shutil.copytree(cfg["results"], res)
     cfg2 = dict(cfg, results=str(res))
     chunk = res / "data/chunks/map_comparison/main_0001.nc"
-    good = chunk.read_bytes()
-    chunk.write_bytes(good[: len(good) // 2])  # truncated
+    _change_values_keep_checksum(chunk)  # still readable, old data_sha256 attribute
+    io.open_checked(chunk).close()
     # the reduce refuses it, naming the file
     files = sorted((res / "data/chunks/map_comparison").glob("main_*.nc"))
     with pytest.raises(io.CorruptDatasetError, match="main_0001"):
         pipeline.reduce_chunks(cfg2, "map_comparison", files, part="main")
-    # and the workflow recomputes it: restore the truncated file, drop the reduced
+    # and the workflow recomputes it: the changed file is still there; drop the reduced
     # output (as if the reduce had not run yet), rerun
-    chunk.write_bytes(good[: len(good) // 2])
     for p in [res / "data/sweeps/map_comparison.nc", *res.glob("figures/map_comparison*"),
               *res.glob("tables/map_comparison/*")]:
         p.unlink()
@@ -125,9 +127,43 @@ def test_corrupt_chunk_is_detected_and_recomputed(reference_run, tmp_path):
     assert_same_data(cfg["results"], res)
 
 
-def _pids_of(pattern):
-    out = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True)
-    return [int(p) for p in out.stdout.split()]
+def _change_values_keep_checksum(path):
+    import netCDF4
+
+    with netCDF4.Dataset(path, "a") as nc:
+        name = next(n for n, v in nc.variables.items()
+                    if v.dtype.kind == "f" and v.ndim == 1 and v.size > 1)
+        vals = nc[name][:]
+        nc[name][0] = (vals[0] if vals[0] == vals[0] else 0.0) + 1.0
+        assert "data_sha256" in nc.ncattrs()
+
+
+def _descendants_running(root_pid, needle):
+    """PIDs of processes below ``root_pid`` (a process this test started) whose command
+    line contains ``needle``: the parent links are followed from ``root_pid`` down, so
+    nothing another user or test started is ever chosen."""
+    children = {}
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            stat = (d / "stat").read_text()
+            ppid = int(stat.rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        children.setdefault(ppid, []).append(int(d.name))
+    found, todo = [], [root_pid]
+    while todo:
+        pid = todo.pop()
+        for child in children.get(pid, []):
+            todo.append(child)
+            try:
+                cmd = (Path("/proc") / str(child) / "cmdline").read_bytes()
+            except OSError:
+                continue
+            if needle.encode() in cmd:
+                found.append(child)
+    return found
 
 
 def test_interrupted_run_resumes_with_only_missing_chunks(reference_run, tmp_path):
@@ -143,7 +179,7 @@ def test_interrupted_run_resumes_with_only_missing_chunks(reference_run, tmp_pat
     # SIGKILL a running job, then SIGTERM Snakemake itself
     victims = []
     while time.time() < deadline and not victims:
-        victims = [p for p in _pids_of("sweep_chunk.py") if p != os.getpid()]
+        victims = _descendants_running(proc.pid, "sweep_chunk.py")
         time.sleep(0.05)
     assert victims, "no running chunk job to kill"
     for pid in victims:

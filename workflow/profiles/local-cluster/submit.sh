@@ -3,7 +3,9 @@
 # and print a job id (its PID) as a real submit command would.
 set -euo pipefail
 jobscript="${@: -1}"
-mkdir -p .snakemake/local-cluster
-log=".snakemake/local-cluster/$(basename "$jobscript").out"
+# STICKSLIP_SUBMIT_LOG_DIR: where the job logs go (the tests give each run a fresh one)
+log_dir="${STICKSLIP_SUBMIT_LOG_DIR:-.snakemake/local-cluster}"
+mkdir -p "$log_dir"
+log="$log_dir/$(basename "$jobscript").out"
 nohup bash "$jobscript" >"$log" 2>&1 </dev/null &
 echo "$!"

@@ -1,0 +1,359 @@
+"""Mutation check: does the test suite catch small deliberate changes to the code?
+
+Each mutation is (file, exact old text, new text) plus the tests that should catch it.
+The tracked (and untracked, not ignored) files of the checkout are copied once to a
+temporary directory; each mutation is applied there alone, the listed tests run with
+``pytest -x``, and the file is restored.  The real checkout is never modified.
+
+Outcomes: ``caught`` (the tests fail), ``SURVIVED`` (they pass: a missing test),
+``STALE`` (the old text is no longer in the file: update the list), ``AMBIGUOUS`` (the old
+text occurs more than once), ``NO TESTS`` (the selection collected nothing).  Exit status
+0 only when every mutation is caught.
+
+A target ``def:NAME`` is the file under ``src/`` that defines ``def NAME(`` (for code that
+moves between modules, e.g. the workflow reduce).  Kernel files (numba ``@njit``) run with
+an empty numba cache, so every compiled function is rebuilt from the mutated source (the
+on-disk cache does not track edits to functions called from other modules).
+
+Usage: python benchmarks/mutation_check.py [--only ID ...] [--report FILE] [--list]
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+T = "tests/"
+TRUTHS = T + "test_independent_truths.py::"
+
+# (id, target, old, new, tests, what)
+MUTATIONS = [
+    # --- kernels -----------------------------------------------------------------------
+    ("K01", "src/stickslip/_engine.py",
+     "st_buf[n_st, 0] = a * math.sin(st_phase) + lam",
+     "st_buf[n_st, 0] = a * math.cos(st_phase) + lam",
+     [TRUTHS + "test_strobe_samples_inside_sticking_phases"],
+     "strobe sample while sticking: a sin -> a cos"),
+    ("K02", "src/stickslip/_engine.py",
+     "st_buf[n_st, 1] = a * om * math.cos(st_phase)",
+     "st_buf[n_st, 1] = a * om * math.sin(st_phase)",
+     [TRUTHS + "test_strobe_samples_inside_sticking_phases"],
+     "strobe velocity while sticking: cos -> sin"),
+    ("K03", "src/stickslip/_engine.py",
+     "J[1, 1] = 1.0 if phase == PHASE_SLIDE else 0.0",
+     "J[1, 1] = 1.0",
+     [TRUTHS + "test_tangent_map_restarted_inside_sticking"],
+     "tangent map restarted inside a sticking phase keeps dv"),
+    ("K04", "src/stickslip/_engine.py",
+     "kfac = -b * (1.0 - eta) / rate",
+     "kfac = b * (1.0 - eta) / rate",
+     [T + "test_classification.py::test_period_jacobians_match_finite_differences"],
+     "stick-end saltation: sign of the dv/dx term"),
+    ("K05", "src/stickslip/_engine.py",
+     "zp = -eta * sig - f_req",
+     "zp = eta * sig - f_req",
+     [T + "test_classification.py::test_period_jacobians_match_finite_differences"],
+     "reversal saltation: z''+ with the wrong friction sign"),
+    ("K06", "src/stickslip/_engine.py",
+     "J[1, 0] = 0.0\n                        J[1, 1] = 0.0",
+     "pass",
+     [T + "test_classification.py::test_period_jacobians_match_finite_differences"],
+     "stick start no longer collapses the velocity perturbation"),
+    ("K07", "src/stickslip/_engine.py",
+     "elif w == 0.0 and abs(f0) <= 1.0:",
+     "elif w == 0.0 and abs(f0) <= eta:",
+     [T + "test_extremes.py::test_initial_state_between_the_kinetic_and_static_bounds"],
+     "start rule uses the kinetic bound eta instead of 1"),
+    ("K08", "src/stickslip/_engine.py",
+     "if st == SLIDE_TOUCH or abs(f_req) <= eta:",
+     "if st == SLIDE_TOUCH or abs(f_req) <= 1.0:",
+     [T + "test_trajectory.py::test_against_independent_reference"],
+     "sticking starts with the static bound 1 instead of eta"),
+    ("K09", "src/stickslip/_engine.py",
+     "cnt[0] += 1.0",
+     "cnt[0] += 2.0",
+     [T + "test_periods.py"],
+     "stick starts counted twice"),
+    ("K10", "src/stickslip/_phases.py",
+     "theta_c = math.pi - asn",
+     "theta_c = math.pi + asn",
+     [TRUTHS + "test_stick_end_against_root_search_on_f_req"],
+     "end of sticking: wrong arcsin branch"),
+    ("K11", "src/stickslip/_phases.py",
+     "x = -eta * sig + c1 * cs + v0 * sn",
+     "x = eta * sig + c1 * cs + v0 * sn",
+     [T + "test_trajectory.py::test_against_independent_reference"],
+     "sliding closed form: friction offset sign"),
+    # --- classification ----------------------------------------------------------------
+    ("C01", "src/stickslip/classification.py",
+     "for p in range(1, min(p_max, N - 1) + 1):",
+     "for p in range(1, 2):",
+     [T + "test_periods.py"],
+     "period detector tries only p = 1"),
+    ("C02", "src/stickslip/classification.py",
+     "period[hit] = p",
+     "period[hit] = 1",
+     [T + "test_periods.py"],
+     "every period reported as 1"),
+    ("C03", "src/stickslip/classification.py",
+     'resp[failed] = RESPONSE_CODES["undetermined"]',
+     "resp[failed] = resp[failed]",
+     [TRUTHS + "test_event_budget_run_is_undetermined",
+      TRUTHS + "test_failed_status_overrides_a_periodic_looking_record"],
+     "the undetermined label removed"),
+    ("C04", "src/stickslip/classification.py",
+     'resp[lyap > lyap_tol] = RESPONSE_CODES["chaotic"]',
+     'resp[lyap < lyap_tol] = RESPONSE_CODES["chaotic"]',
+     [T + "test_classification.py::test_quasi_periodic_frictionless_golden_ratio",
+      T + "test_classification.py::test_chaotic_case"],
+     "chaos threshold inverted"),
+    ("C05", "src/stickslip/classification.py",
+     "n_stick[i] = int(round(counts[i, N - p:, 0].sum()))",
+     "n_stick[i] = int(round(counts[i, N - p:, 1].sum()))",
+     [T + "test_periods.py", T + "test_classification.py::test_paper_cases"],
+     "stick phases per period read from the reversal counts"),
+    ("C06", "src/stickslip/classification.py",
+     "total += np.log(norm)",
+     "total += np.log(norm) / 2",
+     [T + "test_classification.py::test_lyapunov_matches_finite_differences"],
+     "Lyapunov exponent halved"),
+    ("C07", "src/stickslip/classification.py",
+     'resp[periodic & (n_stick == 0)] = RESPONSE_CODES["slide"]',
+     'resp[periodic & (n_stick == 0)] = RESPONSE_CODES["stick-slip"]',
+     [T + "test_classification.py::test_paper_cases"],
+     "pure sliding cycles labelled stick-slip"),
+    # --- analytic maps -----------------------------------------------------------------
+    ("M01", "src/stickslip/maps.py",
+     "code = np.where(sp & sl, 4, np.where(sl, 3,",
+     "code = np.where(sp & sl, 3, np.where(sl, 4,",
+     [TRUTHS + "test_fig6_partition_against_conditions_11_12_17"],
+     "Fig. 6 partition: two region codes swapped"),
+    ("M02", "src/stickslip/maps.py",
+     "return np.abs(alpha(a, Omega)) <= np.asarray(eta, dtype=float)",
+     "return np.abs(alpha(a, Omega)) <= 2 * np.asarray(eta, dtype=float)",
+     [TRUTHS + "test_fig6_partition_against_conditions_11_12_17"],
+     "condition (12) with 2 eta"),
+    ("M03", "src/stickslip/maps.py",
+     "val = np.where(upper, -_h_near_zero(",
+     "val = np.where(upper, _h_near_zero(",
+     [TRUTHS + "test_h_against_printed_h_in_high_precision",
+      TRUTHS + "test_M_and_g_against_printed_h_in_high_precision"],
+     "h: reflection for z > 1/2 without its sign"),
+    ("M04", "src/stickslip/maps.py",
+     "f = -f if signed else np.abs(f)",
+     "f = f if signed else np.abs(f)",
+     [TRUTHS + "test_M_and_g_against_printed_h_in_high_precision"],
+     "Den Hartog's supremum of h instead of -h"),
+    ("M05", "src/stickslip/maps.py",
+     "np.asarray(T) ** 2 / om**2)",
+     "np.asarray(T) ** 2 / om**3)",
+     [TRUTHS + "test_M_and_g_against_printed_h_in_high_precision"],
+     "g (18): wrong power of Omega in the T term"),
+    ("M06", "src/stickslip/maps.py",
+     "theta_c = np.where(b * al > 0, asn, np.pi - asn)",
+     "theta_c = np.where(b * al > 0, asn, np.pi + asn)",
+     [TRUTHS + "test_stick_end_against_root_search_on_f_req"],
+     "Fig. 5 durations: wrong arcsin branch"),
+    ("M07", "src/stickslip/maps.py",
+     "up = np.abs(1.0 - lm) < np.abs(al)",
+     "up = np.abs(1.0 - lm) <= np.abs(al)",
+     [T + "test_maps.py::test_stick_regions"],
+     "Fig. 5 regions: a tangential touch ends sticking"),
+    # --- io ----------------------------------------------------------------------------
+    ("I01", "src/stickslip/io.py",
+     "if got != want:",
+     "if got != want and False:",
+     [T + "test_integrity.py"],
+     "value checksum never compared"),
+    ("I02", "src/stickslip/io.py",
+     "h.update(np.ascontiguousarray(vals).tobytes())",
+     "h.update(np.ascontiguousarray(vals).tobytes()[:8])",
+     [T + "test_integrity.py"],
+     "checksum covers only the first value of each variable"),
+    ("I03", "src/stickslip/io.py",
+     'ds.to_netcdf(tmp, engine="netcdf4"',
+     'ds.to_netcdf(path, engine="netcdf4"',
+     [T + "test_integrity.py"],
+     "write no longer atomic (straight to the final name)"),
+    ("I04", "src/stickslip/io.py",
+     "os.unlink(tmp)\n        except FileNotFoundError:",
+     "pass\n        except FileNotFoundError:",
+     [T + "test_integrity.py"],
+     "a failed write leaves its temporary file behind"),
+    # --- workflow reduce (located by function name: the module moves) -----------------
+    ("W01", "def:reduce_chunks",
+     "io.verify_file(p)\n        except io.CorruptDatasetError:",
+     "pass\n        except io.CorruptDatasetError:",
+     [T + "test_reduce.py"],
+     "reduce_chunks combines chunks without verifying them"),
+    ("W02", "def:reduce_chunks",
+     "io.quarantine_corrupt([p])\n            raise",
+     "raise",
+     [T + "test_reduce.py"],
+     "reduce_chunks leaves a corrupt chunk in place"),
+    ("W03", "def:_grid_from_points",
+     "sticking_possible=sp.astype(np.int8), sticking_stable=ss.astype(np.int8)",
+     "sticking_possible=ss.astype(np.int8), sticking_stable=sp.astype(np.int8)",
+     [T + "test_reduce.py"],
+     "reduced grid: analytic flags (11) and (12) swapped"),
+]
+
+
+def _source_files(root):
+    out = subprocess.run(["git", "-C", str(root), "ls-files", "-z", "--cached", "--others",
+                          "--exclude-standard"], capture_output=True, check=True).stdout
+    return [p for p in out.decode().split("\0") if p and not p.startswith(".venv")]
+
+
+def _copy_tree(root, dest):
+    for rel in _source_files(root):
+        src = root / rel
+        if not src.exists() and not src.is_symlink():
+            continue  # deleted in the work tree
+        dst = dest / rel
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        if src.is_symlink():
+            os.symlink(os.readlink(src), dst)
+        elif src.is_file():
+            shutil.copy2(src, dst)
+
+
+def _resolve(root, target):
+    if not target.startswith("def:"):
+        return target
+    name = target[4:]
+    pat = re.compile(rf"^def {re.escape(name)}\(", re.M)
+    hits = [str(p.relative_to(root)) for p in sorted((root / "src").rglob("*.py"))
+            if pat.search(p.read_text())]
+    return hits[0] if len(hits) == 1 else None
+
+
+def _pytest(copy, tests, cache_dir, timeout):
+    env = dict(os.environ, PYTHONPATH=str(copy / "src"), NUMBA_CACHE_DIR=str(cache_dir),
+               MPLBACKEND="Agg")
+    env.pop("CI", None)
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider",
+           "--no-header", *tests]
+    t0 = time.time()
+    try:
+        r = subprocess.run(cmd, cwd=copy, env=env, capture_output=True, text=True,
+                           timeout=timeout)
+        rc, tail = r.returncode, (r.stdout + r.stderr).strip().splitlines()[-1:]
+    except subprocess.TimeoutExpired:
+        rc, tail = "timeout", ["timed out"]
+    return rc, (tail[0] if tail else ""), time.time() - t0
+
+
+def _outcome(rc):
+    if rc == 0:
+        return "SURVIVED"
+    if rc == 5:
+        return "NO TESTS"
+    if rc == 1:
+        return "caught"
+    return f"caught (rc={rc})"
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--only", nargs="*", default=None, help="mutation ids to run")
+    p.add_argument("--report", default=None, help="write a Markdown report here")
+    p.add_argument("--list", action="store_true", help="check the list only (STALE etc.)")
+    p.add_argument("--timeout", type=float, default=1200.0, help="seconds per mutation")
+    a = p.parse_args(argv)
+    muts = [m for m in MUTATIONS if a.only is None or m[0] in a.only]
+    ids = [m[0] for m in MUTATIONS]
+    assert len(set(ids)) == len(ids), "duplicate mutation ids"
+
+    # the list against the real checkout (read only)
+    plan = []
+    for mid, target, old, new, tests, what in muts:
+        rel = _resolve(ROOT, target)
+        if rel is None or not (ROOT / rel).exists():
+            plan.append((mid, target, None, old, new, tests, what, "STALE"))
+            continue
+        n = (ROOT / rel).read_text().count(old)
+        state = "ok" if n == 1 else ("STALE" if n == 0 else "AMBIGUOUS")
+        plan.append((mid, target, rel, old, new, tests, what, state))
+    if a.list:
+        for mid, target, rel, *_, what, state in plan:
+            print(f"{mid}  {state:9s} {rel or target}: {what}")
+        return 0 if all(s[-1] == "ok" for s in plan) else 1
+
+    results = []
+    with tempfile.TemporaryDirectory(prefix="stickslip-mutants-") as tmp:
+        copy = Path(tmp) / "repo"
+        _copy_tree(ROOT, copy)
+        env = dict(os.environ, PYTHONPATH=str(copy / "src"))
+        where = subprocess.run([sys.executable, "-c", "import stickslip; print(stickslip."
+                                "__file__)"], cwd=copy, env=env, capture_output=True,
+                               text=True).stdout.strip()
+        if not where.startswith(str(copy)):
+            sys.exit(f"mutation_check: the copy's sources are not the ones imported ({where})")
+        warm = Path(tmp) / "numba-warm"
+        all_tests = sorted({t for m in plan if m[-1] == "ok" for t in m[5]})
+        print(f"baseline: {len(all_tests)} test selections, unmutated ...", flush=True)
+        rc, tail, sec = _pytest(copy, all_tests, warm, a.timeout)
+        print(f"baseline: rc={rc} ({tail}) in {sec:.0f}s", flush=True)
+        if rc != 0:
+            sys.exit("mutation_check: the unmutated selections do not pass; nothing to check")
+        for mid, target, rel, old, new, tests, what, state in plan:
+            if state != "ok":
+                results.append((mid, rel or target, what, tests, state, 0.0, ""))
+                print(f"{mid} {state}: {what}", flush=True)
+                continue
+            path = copy / rel
+            text = path.read_text()
+            path.write_text(text.replace(old, new, 1))
+            kernel = "@njit" in text
+            cache = Path(tmp) / f"numba-{mid}" if kernel else warm
+            try:
+                rc, tail, sec = _pytest(copy, tests, cache, a.timeout)
+            finally:
+                shutil.copy2(ROOT / rel, path)  # restore bytes and mtime
+                if kernel:
+                    shutil.rmtree(cache, ignore_errors=True)
+            out = _outcome(rc)
+            results.append((mid, rel, what, tests, out, sec, tail))
+            print(f"{mid} {out:10s} {sec:6.1f}s  {what}  [{tail}]", flush=True)
+
+    caught = sum(r[4].startswith("caught") for r in results)
+    print(f"\n{caught}/{len(results)} mutations caught")
+    if a.report:
+        commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"],
+                                capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain",
+                                "--untracked-files=no"], capture_output=True,
+                               text=True).stdout.strip()
+        now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+        lines = ["# Mutation check", "",
+                 f"{now}, git {commit}{'-dirty' if dirty else ''}; {platform.machine()}, "
+                 f"Python {platform.python_version()}.  Command: `make mutation-check` "
+                 "(`python benchmarks/mutation_check.py --report "
+                 "benchmarks/REPORT-mutation.md`).", "",
+                 "Each change is applied alone to a temporary copy of the checkout and the "
+                 "listed tests run with `pytest -x`; *caught* means they failed.  Seconds "
+                 "include numba recompiling the kernels for kernel changes (empty cache) "
+                 "on a shared 2-core machine.", "",
+                 f"**{caught} of {len(results)} caught.**", "",
+                 "| id | file | change | tests | result | s |", "|---|---|---|---|---|---|"]
+        for mid, rel, what, tests, out, sec, _ in results:
+            names = ", ".join(t.replace("tests/", "") for t in tests)
+            lines.append(f"| {mid} | {rel} | {what} | {names} | {out} | {sec:.0f} |")
+        Path(a.report).write_text("\n".join(lines) + "\n")
+    return 0 if caught == len(results) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
