@@ -292,6 +292,7 @@ def main(argv=None):
         return 0 if all(s[-1] == "ok" for s in plan) else 1
 
     results = []
+    t_start = time.time()
     with tempfile.TemporaryDirectory(prefix="stickslip-mutants-") as tmp:
         copy = Path(tmp) / "repo"
         _copy_tree(ROOT, copy)
@@ -305,7 +306,8 @@ def main(argv=None):
         all_tests = sorted({t for m in plan if m[-1] == "ok" for t in m[5]})
         print(f"baseline: {len(all_tests)} test selections, unmutated ...", flush=True)
         rc, tail, sec = _pytest(copy, all_tests, warm, a.timeout)
-        print(f"baseline: rc={rc} ({tail}) in {sec:.0f}s", flush=True)
+        baseline = f"{tail} in {sec:.0f}s"
+        print(f"baseline: rc={rc} ({baseline})", flush=True)
         if rc != 0:
             sys.exit("mutation_check: the unmutated selections do not pass; nothing to check")
         for mid, target, rel, old, new, tests, what, state in plan:
@@ -346,6 +348,8 @@ def main(argv=None):
                  "listed tests run with `pytest -x`; *caught* means they failed.  Seconds "
                  "include numba recompiling the kernels for kernel changes (empty cache) "
                  "on a shared 2-core machine.", "",
+                 f"Baseline, every selection unmutated: {baseline}.  Whole check: "
+                 f"{(time.time() - t_start) / 60:.0f} min.", "",
                  f"**{caught} of {len(results)} caught.**", "",
                  "| id | file | change | tests | result | s |", "|---|---|---|---|---|---|"]
         for mid, rel, what, tests, out, sec, _ in results:
