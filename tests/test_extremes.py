@@ -209,7 +209,7 @@ def test_initial_state_on_the_static_boundary():
     tr2 = simulate(a2, Om2, ETA, 100.0, x0=1.0, v0=a2 * Om2)
     assert tr2.events["kind"][0] == "stick_end"
     al = a2 * (1 - Om2**2)
-    assert tr2.events["t"][0] == pytest.approx(maps.stick_end_time(al, 1.0, Om2), abs=1e-11)
+    assert tr2.events["t"][0] == pytest.approx(stick_end_by_root(al, 1.0, Om2, 0.0), abs=1e-11)
 
 
 def test_initial_state_between_the_kinetic_and_static_bounds():
