@@ -13,10 +13,7 @@ import pytest
 from stickslip import io, maps
 from stickslip.classification import classify_batch
 
-try:  # the workflow modules live in a subpackage from 0.2 on
-    from stickslip.workflow import pipeline
-except ImportError:  # pragma: no cover - layout of 0.1
-    from stickslip import pipeline
+from stickslip.workflow import pipeline
 
 SCENE = {"kind": "map_comparison", "a": [0.5, 50.0], "Omega": [0.1, 2.0], "n_a": 4,
          "n_Omega": 3, "eta": [1 / 3, 1.0], "n_transient": 40, "n_record": 16}
@@ -26,7 +23,9 @@ SCENE = {"kind": "map_comparison", "a": [0.5, 50.0], "Omega": [0.1, 2.0], "n_a":
 def chunks(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("chunks")
     cfg = {"chunk_size": 7, "scenes": {"mc": dict(SCENE)}}
-    n = pipeline.n_chunks(cfg, "mc")
+    (dataset,) = pipeline.plan(cfg).datasets.values()
+    assert dataset.n_points == 24
+    n = pipeline.n_chunks(cfg, dataset.n_points)
     assert n == 4  # 24 points in chunks of 7: the last one is short
     paths = []
     for i in range(n):
