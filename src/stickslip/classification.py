@@ -246,7 +246,8 @@ def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
     return full, P, r
 
 
-def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient"],
+def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0,
+             n_transient=DEFAULTS["n_transient"],
              n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
              p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], root_tol=None):
     """Classify the long-term response of one parameter point.
@@ -268,11 +269,23 @@ def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient
     lyap_tol : float
         ``|lambda|`` below this (per forcing period) counts as zero.
 
+    zeta, a_A, Omega_A, phi_A : float
+        Extended model (dashpot, moving spring support; :mod:`stickslip.damped`);
+        ``zeta != 0`` or ``a_A != 0`` runs the extended kernel.
+
     Returns
     -------
     Classification
     """
     import xarray as xr
+
+    if zeta != 0 or a_A != 0:
+        from .damped import classify_extended
+
+        return classify_extended(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A,
+                                 phi_A=phi_A, x0=x0, v0=v0, n_transient=n_transient,
+                                 n_record=n_record, strobe_phase=strobe_phase, tol=tol,
+                                 p_max=p_max, lyap_tol=lyap_tol, root_tol=root_tol)
 
     out, P, r = _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
                                  tol, p_max, lyap_tol, 1, root_tol)
@@ -295,7 +308,8 @@ def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient
         converged=bool(out["converged"][0]), strobe=strobe)
 
 
-def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient"],
+def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
+                   v0=0.0, n_transient=DEFAULTS["n_transient"],
                    n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
                    p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], threads=None,
                    root_tol=None):
@@ -304,8 +318,20 @@ def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_tra
     ``response`` is an integer variable with CF ``flag_values``/``flag_meanings``;
     ``a``, ``Omega``, ``eta`` are coordinates along ``point``.  The result is
     the same whatever the number of threads (each point is independent).
+    ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` (broadcast with the others): any
+    non-zero ``zeta`` or ``a_A`` runs the extended model for the whole batch
+    (:func:`stickslip.damped.classify_batch_extended`, which adds them as
+    coordinates).
     """
     import xarray as xr
+
+    if np.any(np.asarray(zeta) != 0) or np.any(np.asarray(a_A) != 0):
+        from .damped import classify_batch_extended
+
+        return classify_batch_extended(
+            a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A, x0=x0, v0=v0,
+            n_transient=n_transient, n_record=n_record, strobe_phase=strobe_phase, tol=tol,
+            p_max=p_max, lyap_tol=lyap_tol, threads=threads, root_tol=root_tol)
 
     from .scenes import PARAM_ATTRS, flag_attrs
 

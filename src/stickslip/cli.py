@@ -14,7 +14,8 @@ def _cmd_simulate(args):
 
     traj = simulate(args.a, args.Omega, args.eta, args.t_end, x0=args.x0, v0=args.v0,
                     transient=args.transient, root_tol=args.root_tol,
-                    max_events=args.max_events)
+                    max_events=args.max_events, zeta=args.zeta, a_A=args.a_A,
+                    Omega_A=args.Omega_A, phi_A=args.phi_A)
     out = sys.stdout if args.events == "-" else open(args.events, "w", newline="")
     try:
         w = csv.writer(out)
@@ -62,6 +63,14 @@ def build_parser():
                    help="tolerance of sliding end times (default 1e-13)")
     s.add_argument("--max-events", type=int, default=50_000_000,
                    help="event budget; the run fails clearly past it (default 5e7)")
+    s.add_argument("--zeta", type=float, default=0.0,
+                   help="dashpot damping ratio c/(2 sqrt(k m)) (>= 0, default 0)")
+    s.add_argument("--a-A", dest="a_A", type=float, default=0.0,
+                   help="amplitude of the spring support A, A_A/x_s (>= 0, default 0)")
+    s.add_argument("--Omega-A", dest="Omega_A", type=float, default=None,
+                   help="frequency ratio of the spring support (> 0, default Omega)")
+    s.add_argument("--phi-A", dest="phi_A", type=float, default=0.0,
+                   help="phase of the spring support at t=0 in [0, 2 pi) (default 0)")
     s.add_argument("--events", required=True, metavar="FILE.csv",
                    help="output CSV ('-' for standard output)")
     s.set_defaults(func=_cmd_simulate)

@@ -20,6 +20,7 @@ __all__ = [
     "ParameterError",
     "validate_model",
     "validate_positive",
+    "validate_extended",
     "PhysicalSystem",
     "Scales",
 ]
@@ -59,6 +60,42 @@ def validate_model(a, Omega, eta):
         raise ParameterError(
             f"eta (kinetic/static friction ratio F_k/F_s) must lie in [0, 1], got {eta!r}")
     return a_, om_, eta_
+
+
+def validate_extended(zeta, a_A, Omega_A, phi_A):
+    """Check the extended model's parameters (dashpot and moving spring support).
+
+    ``zeta >= 0`` (damping ratio c / (2 sqrt(k m))), ``a_A >= 0`` (amplitude of the
+    spring support A in x_s), ``Omega_A > 0`` (its frequency ratio), ``phi_A`` in
+    ``[0, 2 pi)`` (its phase at tau = 0); all finite.  Arrays are checked
+    element-wise.  Within 1e-6 of the undamped resonance of the spring support
+    (``zeta = 0``, ``Omega_A = 1``, ``a_A > 0``) the closed form of the forced
+    response loses more than ~1e-10 of its accuracy, so it is refused there.
+
+    Raises
+    ------
+    ParameterError
+        Naming the first offending parameter and its allowed range.
+    """
+    z = _as_array("zeta", zeta)
+    aa = _as_array("a_A", a_A)
+    oa = _as_array("Omega_A", Omega_A)
+    ph = _as_array("phi_A", phi_A)
+    if np.any(z < 0):
+        raise ParameterError(f"zeta (damping ratio c/(2 sqrt(k m))) must be >= 0, got {zeta!r}")
+    if np.any(aa < 0):
+        raise ParameterError(f"a_A (spring support amplitude A_A/x_s) must be >= 0, got {a_A!r}")
+    if np.any(oa <= 0):
+        raise ParameterError(
+            f"Omega_A (spring support frequency ratio omega_A/omega) must be > 0, got {Omega_A!r}")
+    if np.any((ph < 0) | (ph >= 2 * math.pi)):
+        raise ParameterError(f"phi_A (spring support phase) must lie in [0, 2 pi), got {phi_A!r}")
+    z, aa, oa = np.broadcast_arrays(z, aa, oa)
+    if np.any((z == 0) & (aa > 0) & (np.abs((1 - oa) * (1 + oa)) < 1e-6)):
+        raise ParameterError(
+            f"Omega_A must stay 1e-6 away from 1 (undamped resonance of the spring support) "
+            f"when zeta = 0 and a_A > 0, got Omega_A={Omega_A!r}")
+    return z, aa, oa, ph
 
 
 def validate_positive(name, value, *, allow_zero=False):

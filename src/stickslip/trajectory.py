@@ -8,7 +8,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _engine as eng
-from .params import ParameterError, validate_finite, validate_model, validate_positive
+from .params import (
+    ParameterError,
+    validate_extended,
+    validate_finite,
+    validate_model,
+    validate_positive,
+)
 
 __all__ = [
     "EVENT_KINDS",
@@ -116,7 +122,8 @@ def _check_outputs(outputs):
     return outs
 
 
-def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
+def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
+             x0=0.0, v0=0.0, transient=0.0,
              phase0=0.0, start_sliding=None, sample_times=None, dt=None,
              strobe_phase=None, outputs=None,
              root_tol=DEFAULT_ROOT_TOL, max_events=DEFAULT_MAX_EVENTS,
@@ -166,11 +173,34 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         Return ``dense`` and ``strobe`` as ``xarray.Dataset`` (default) or, for
         speed in tight loops, as dicts of numpy arrays with the same names.
 
+    zeta, a_A, Omega_A, phi_A : float
+        Extended model of the paper's eq. (1) (see :mod:`stickslip.damped`):
+        dashpot ratio ``zeta >= 0`` and spring support ``x_A = a_A sin(Omega_A tau +
+        phi_A)`` (``Omega_A`` defaults to ``Omega``).  Any ``zeta != 0`` or
+        ``a_A != 0`` runs the extended kernel; the defaults run this one.
+
     Returns
     -------
     Trajectory
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message), before any work.
+    EventBudgetExceeded, SimulationError
+        The run could not reach ``t_end``.
     """
+    if zeta != 0 or a_A != 0:
+        from .damped import simulate_extended
+
+        return simulate_extended(
+            a, Omega, eta, t_end, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A, x0=x0,
+            v0=v0, transient=transient, phase0=phase0, start_sliding=start_sliding,
+            sample_times=sample_times, dt=dt, strobe_phase=strobe_phase, outputs=outputs,
+            root_tol=root_tol, max_events=max_events, max_stored_events=max_stored_events,
+            as_xarray=as_xarray)
     a, Omega, eta = (float(v) for v in validate_model(a, Omega, eta))
+    validate_extended(zeta, a_A, Omega if Omega_A is None else Omega_A, phi_A)
     t_end = validate_positive("t_end", t_end)
     transient = validate_positive("transient", transient, allow_zero=True)
     if transient > t_end:

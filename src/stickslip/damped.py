@@ -1,0 +1,489 @@
+"""The extended model of the paper's equation (1): a dashpot and a moving spring support.
+
+Dimensionless (``docs/physics.md``, "Beyond the paper")::
+
+    x'' + 2 zeta (x' - x_A') + (x - x_A) = f,   x_A = a_A sin(Omega_A tau + phi_A),
+
+with the base ``x_B = a sin(Omega tau + phase0)`` and the modified Coulomb law
+unchanged.  ``zeta = 0, a_A = 0`` is the paper's model: :func:`stickslip.simulate`
+and :func:`stickslip.classify` then run today's kernels and only dispatch here
+otherwise.  The compiled kernel (``_damped_engine``) is imported -- and compiled on
+first use -- only by the functions of this module.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .params import (
+    ParameterError,
+    validate_extended,
+    validate_finite,
+    validate_model,
+    validate_positive,
+)
+
+__all__ = ["simulate_extended", "run_sweep_extended", "classify_extended",
+           "classify_batch_extended", "extended_attrs"]
+
+
+def _kernel():
+    from . import _damped_engine
+
+    return _damped_engine
+
+
+def _omega_a(Omega, Omega_A):
+    return Omega if Omega_A is None else Omega_A
+
+
+def extended_attrs(zeta, a_A, Omega_A, phi_A):
+    """Dataset attributes that record the extended model's parameters."""
+    return {"zeta": float(zeta), "a_A": float(a_A), "Omega_A": float(Omega_A),
+            "phi_A": float(phi_A)}
+
+
+def simulate_extended(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
+                      x0=0.0, v0=0.0, transient=0.0, phase0=0.0, start_sliding=None,
+                      sample_times=None, dt=None, strobe_phase=None, outputs=None,
+                      root_tol=None, max_events=None, max_stored_events=10_000_000,
+                      as_xarray=True):
+    """Simulate the extended model exactly from ``tau = 0`` to ``t_end``.
+
+    Parameters
+    ----------
+    a, Omega, eta, t_end, x0, v0, transient, phase0, start_sliding, sample_times, dt,
+    strobe_phase, outputs, root_tol, max_events, max_stored_events, as_xarray
+        As in :func:`stickslip.simulate`.
+    zeta : float
+        Damping ratio ``c / (2 sqrt(k m))`` of the dashpot beside the spring, ``>= 0``.
+    a_A : float
+        Amplitude of the spring support A in ``x_s``, ``>= 0``.
+    Omega_A : float, optional
+        Its frequency ratio ``omega_A / omega`` (``> 0``; default ``Omega``).
+    phi_A : float
+        Its phase at ``tau = 0``, in ``[0, 2 pi)``.
+
+    Returns
+    -------
+    Trajectory
+        The type :func:`stickslip.simulate` returns; ``attrs`` holds the extended
+        parameters.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message), before any work.
+    EventBudgetExceeded, SimulationError
+        The run could not reach ``t_end`` (see the message).
+    """
+    from . import _engine as eng
+    from . import trajectory as tj
+
+    root_tol = tj.DEFAULT_ROOT_TOL if root_tol is None else root_tol
+    max_events = tj.DEFAULT_MAX_EVENTS if max_events is None else max_events
+    a, Omega, eta = (float(v) for v in validate_model(a, Omega, eta))
+    Omega_A = _omega_a(Omega, Omega_A)
+    zeta, a_A, Omega_A, phi_A = (float(v) for v in validate_extended(zeta, a_A, Omega_A,
+                                                                      phi_A))
+    t_end = validate_positive("t_end", t_end)
+    transient = validate_positive("transient", transient, allow_zero=True)
+    if transient > t_end:
+        raise ParameterError(f"transient must lie in [0, t_end={t_end}], got {transient}")
+    phase0 = validate_finite("phase0", phase0)
+    if not (0.0 <= phase0 < 2 * math.pi):
+        raise ParameterError(f"phase0 must lie in [0, 2 pi), got {phase0}")
+    if start_sliding not in (None, 1, -1):
+        raise ParameterError(f"start_sliding must be None, +1 or -1, got {start_sliding!r}")
+    sig_start = 0.0 if start_sliding is None else float(start_sliding)
+    x0 = validate_finite("x0", x0)
+    v0 = validate_finite("v0", v0)
+    root_tol = validate_positive("root_tol", root_tol)
+    if not (1e-16 <= root_tol <= 1e-2):
+        raise ParameterError(f"root_tol must lie in [1e-16, 1e-2], got {root_tol}")
+    if int(max_events) < 1:
+        raise ParameterError(f"max_events must be >= 1, got {max_events}")
+    if dt is not None and sample_times is not None:
+        raise ParameterError("give either sample_times or dt, not both")
+    if dt is not None:
+        dt = validate_positive("dt", dt)
+        n = int(math.floor((t_end - transient) / dt + 1e-9)) + 1
+        if n > 50_000_000:
+            raise ParameterError(f"dt={dt} asks for {n} samples; the limit is 5e7")
+        sample_times = transient + dt * np.arange(n)
+    if outputs is None:
+        outputs = {"events"}
+        if sample_times is not None:
+            outputs.add("dense")
+        if strobe_phase is not None:
+            outputs.add("strobe")
+    outs = set(outputs)
+    if outs - tj.OUTPUTS:
+        raise ParameterError(f"outputs: unknown {sorted(outs - tj.OUTPUTS)}; allowed: "
+                             f"{sorted(tj.OUTPUTS)}")
+    if "dense" in outs:
+        if sample_times is None:
+            raise ParameterError("outputs contains 'dense': give sample_times or dt")
+        dense_t = np.asarray(sample_times, dtype=np.float64)
+        if dense_t.ndim != 1 or not np.all(np.isfinite(dense_t)):
+            raise ParameterError("sample_times must be a 1-D array of finite times")
+        if dense_t.size and (dense_t[0] < 0 or dense_t[-1] > t_end
+                             or np.any(np.diff(dense_t) < 0)):
+            raise ParameterError("sample_times must be sorted and lie in [0, t_end]")
+    else:
+        dense_t = np.empty(0)
+    k_end, th_end = tj._split(phase0 + Omega * t_end)
+    k_rec, th_rec = tj._split(phase0 + Omega * transient)
+    if "strobe" in outs:
+        strobe_phase = validate_finite("strobe_phase",
+                                       0.0 if strobe_phase is None else strobe_phase)
+        if not (0.0 <= strobe_phase < 2 * math.pi):
+            raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
+        st_first = k_rec if strobe_phase >= th_rec else k_rec + 1
+        st_last = int(math.floor((phase0 + Omega * t_end - strobe_phase) / (2 * math.pi)))
+        st_buf = np.zeros((max(0, st_last - st_first + 1), 2))
+    else:
+        strobe_phase = 0.0
+        st_buf = np.zeros((0, 2))
+
+    kern = _kernel()
+    cap = 1024 if "events" in outs else 0
+    cap_se = 1024 if "slide_ends" in outs else 0
+    while True:
+        ev_buf = np.zeros((cap, 4))
+        se_buf = np.zeros((cap_se, 3))
+        dense_buf = np.zeros((dense_t.size, 3))
+        final = np.zeros(eng.N_FINAL)
+        status, n_ev, n_se, n_st, n_d = kern.run_point_ext(
+            a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0, sig_start, k_end, th_end,
+            k_rec, th_rec, root_tol, int(max_events), ev_buf, se_buf, strobe_phase, st_buf,
+            dense_t, dense_buf, final, np.zeros((0, 2, 2)), np.zeros((0, 3)))
+        if n_ev <= cap and n_se <= cap_se:
+            break
+        if max(n_ev, n_se) > max_stored_events:
+            raise tj.SimulationError(
+                f"{max(n_ev, n_se)} events in the window exceed max_stored_events="
+                f"{max_stored_events}; shorten the window (transient) or raise the limit")
+        cap = n_ev if cap else 0
+        cap_se = n_se if cap_se else 0
+
+    where = (f"(a={a}, Omega={Omega}, eta={eta}, zeta={zeta}, a_A={a_A}, Omega_A={Omega_A}, "
+             f"stopped at t={final[eng.FINAL_T]:.6g})")
+    if status == eng.RUN_EVENT_BUDGET:
+        raise tj.EventBudgetExceeded(
+            f"event budget max_events={max_events} spent before t_end={t_end} {where}")
+    if status == eng.RUN_DEGENERATE:
+        raise tj.SimulationError(
+            f"v_rel stays identically zero while sliding is required, or a sticking phase "
+            f"touches |f_req| = 1 to higher order (degenerate) {where}")
+
+    events = np.zeros(n_ev, dtype=tj.EVENT_DTYPE)
+    events["t"] = ev_buf[:n_ev, 0]
+    events["x"] = ev_buf[:n_ev, 1]
+    events["v"] = ev_buf[:n_ev, 2]
+    codes = ev_buf[:n_ev, 3].astype(np.int8)
+    events["code"] = codes
+    names = np.array([tj.EVENT_KINDS[i] for i in range(3)])
+    events["kind"] = names[codes] if n_ev else names[:0]
+    final_state = {
+        "t": float(final[eng.FINAL_T]), "x": float(final[eng.FINAL_X]),
+        "v": float(final[eng.FINAL_V]),
+        "phase": "stick" if final[eng.FINAL_PHASE] == eng.PHASE_STICK else "slide",
+        "sign": float(final[eng.FINAL_SIGN]),
+    }
+    ext = extended_attrs(zeta, a_A, Omega_A, phi_A)
+    traj = tj.Trajectory(
+        a=a, Omega=Omega, eta=eta, t_end=t_end, transient=transient, events=events,
+        stuck_forever=status == eng.RUN_STUCK_FOREVER, final_state=final_state,
+        status=tj.RUN_STATUS[status], n_events=int(final[eng.FINAL_EVENTS]),
+        n_vrel_evals=int(final[eng.FINAL_EVALS]), attrs=dict(ext))
+    if "slide_ends" in outs:
+        se = np.zeros(n_se, dtype=[("t", "f8"), ("x", "f8"), ("sticks", "?")])
+        se["t"] = se_buf[:n_se, 0]
+        se["x"] = se_buf[:n_se, 1]
+        se["sticks"] = se_buf[:n_se, 2] == eng.EV_STICK_START
+        traj.slide_ends = se
+    strobe = dense = None
+    if "strobe" in outs:
+        n_idx = st_first + np.arange(n_st)
+        strobe = {"n": n_idx, "t": (2 * math.pi * n_idx + strobe_phase - phase0) / Omega,
+                  "x": st_buf[:n_st, 0], "v": st_buf[:n_st, 1]}
+    if "dense" in outs:
+        dense = {"t": dense_t[:n_d], "x": dense_buf[:n_d, 0], "v": dense_buf[:n_d, 1],
+                 "sticking": dense_buf[:n_d, 2] > 0}
+    if as_xarray and (strobe is not None or dense is not None):
+        import xarray as xr
+
+        attrs = {"a": a, "Omega": Omega, "eta": eta, **ext}
+        if strobe is not None:
+            strobe = xr.Dataset(
+                {"x": ("n", strobe["x"], {"long_name": "position at the section",
+                                          "units": "1"}),
+                 "v": ("n", strobe["v"], {"long_name": "velocity at the section",
+                                          "units": "1"})},
+                coords={"n": ("n", strobe["n"], {"long_name": "forcing period index",
+                                                 "units": "1"}),
+                        "t": ("n", strobe["t"], {"long_name": "dimensionless time",
+                                                 "units": "1"})},
+                attrs={**attrs, "strobe_phase": strobe_phase})
+        if dense is not None:
+            dense = xr.Dataset(
+                {"x": ("t", dense["x"], {"long_name": "position x/x_s", "units": "1"}),
+                 "v": ("t", dense["v"], {"long_name": "velocity v/(omega x_s)",
+                                         "units": "1"}),
+                 "sticking": ("t", dense["sticking"],
+                              {"long_name": "block sticks to the support"})},
+                coords={"t": ("t", dense["t"], {"long_name": "dimensionless time tau",
+                                                "units": "1"})},
+                attrs=attrs)
+    traj.strobe = strobe
+    traj.dense = dense
+    return traj
+
+
+def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.0,
+                       Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0, outputs=("slide_ends",),
+                       strobe_phase=0.0, root_tol=None, max_events_per_period=100_000,
+                       max_slide_ends_per_period=None, threads=None):
+    """:func:`stickslip.sweep.run_sweep` for the extended model (same outputs).
+
+    ``zeta``, ``a_A``, ``Omega_A`` (default: ``Omega`` of each point) and ``phi_A``
+    broadcast with the other parameters.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message).
+    """
+    from . import _engine as eng
+    from . import sweep as sw
+    from .trajectory import DEFAULT_ROOT_TOL, RUN_STATUS
+
+    root_tol = DEFAULT_ROOT_TOL if root_tol is None else root_tol
+    if max_slide_ends_per_period is None:
+        max_slide_ends_per_period = sw.DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD
+    if Omega_A is None:
+        Omega_A = Omega
+    arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
+                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0)))
+    a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0 = (np.ascontiguousarray(v.ravel())
+                                                        for v in arrs)
+    validate_model(a, Omega, eta)
+    validate_extended(zeta, a_A, Omega_A, phi_A)
+    if not (np.all(np.isfinite(x0)) and np.all(np.isfinite(v0))):
+        raise ParameterError("x0 and v0 must be finite")
+    n_transient = int(n_transient)
+    n_record = int(n_record)
+    if n_transient < 0 or n_record < 1:
+        raise ParameterError(f"n_transient must be >= 0 and n_record >= 1, got "
+                             f"{n_transient}, {n_record}")
+    outs = set(outputs)
+    bad = outs - {"slide_ends", "strobe", "tangent", "counts"}
+    if bad:
+        raise ParameterError(f"outputs: unknown {sorted(bad)}; allowed: slide_ends, strobe, "
+                             f"tangent, counts")
+    if not (0.0 <= strobe_phase < 2 * math.pi):
+        raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
+    n = a.size
+    m = n_record * max_slide_ends_per_period if "slide_ends" in outs else 0
+    p = n_record if outs & {"strobe", "tangent", "counts"} else 0
+    jac_buf = np.zeros((n, p if "tangent" in outs else 0, 2, 2))
+    cnt_buf = np.zeros((n, p if "counts" in outs else 0, 3))
+    se_buf = np.full((n, m, 3), np.nan)
+    st_buf = np.full((n, p, 2), np.nan)
+    final = np.zeros((n, eng.N_FINAL))
+    n_se = np.zeros(n, dtype=np.int64)
+    status = np.zeros(n, dtype=np.int64)
+    k_end = n_transient + n_record
+    old = None
+    if threads is not None:
+        import numba
+
+        old = numba.get_num_threads()
+        sw.set_threads(threads)
+    try:
+        _kernel().run_batch_ext(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, k_end, 0.0,
+                                n_transient, 0.0, root_tol, max_events_per_period * k_end,
+                                se_buf, n_se, float(strobe_phase), st_buf, final, status,
+                                jac_buf, cnt_buf)
+    finally:
+        if old is not None:
+            sw.set_threads(old)
+    out = {"final": final, "status": status, "status_names": RUN_STATUS}
+    if "slide_ends" in outs:
+        out["n_slide_ends"] = n_se
+        out["slide_x"] = se_buf[:, :, 1]
+        out["slide_sticks"] = np.where(np.isnan(se_buf[:, :, 2]), -1,
+                                       se_buf[:, :, 2] == eng.EV_STICK_START).astype(np.int8)
+        out["slide_truncated"] = n_se > m
+    if outs & {"strobe", "tangent", "counts"}:
+        out["strobe_x"] = st_buf[:, :, 0]
+        out["strobe_v"] = st_buf[:, :, 1]
+    if "tangent" in outs:
+        out["jacobian"] = jac_buf
+    if "counts" in outs:
+        out["stick_starts"] = cnt_buf[:, :, 0]
+        out["reversals"] = cnt_buf[:, :, 1]
+        out["stick_time"] = cnt_buf[:, :, 2]
+    return out
+
+
+def _analyse(a, Omega, eta, ext, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,
+             lyap_tol, threads, root_tol):
+    """Extended sweep + ``classification.analyse_records`` (full record and its second half)."""
+    from .classification import analyse_records
+
+    if n_record < 8:
+        raise ParameterError(f"n_record must be >= 8 for a meaningful record, got {n_record}")
+    if p_max < 1:
+        raise ParameterError(f"p_max must be >= 1, got {p_max}")
+    p_max = min(int(p_max), n_record // 2)
+    r = run_sweep_extended(a, Omega, eta, n_transient=n_transient, n_record=n_record, x0=x0,
+                           v0=v0, outputs=("tangent", "counts"), strobe_phase=strobe_phase,
+                           threads=threads, root_tol=root_tol, **ext)
+    P = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
+    counts = np.stack([r["stick_starts"], r["reversals"], r["stick_time"]], axis=-1)
+    om = np.broadcast_to(np.asarray(Omega, dtype=float), r["status"].shape)
+    full = analyse_records(P, r["jacobian"], counts, r["status"], Omega=om, tol=tol,
+                           p_max=p_max, lyap_tol=lyap_tol)
+    h = n_record // 2
+    half = analyse_records(P[:, h:], r["jacobian"][:, h:], counts[:, h:], r["status"],
+                           Omega=om, tol=tol, p_max=min(p_max, h - 1), lyap_tol=lyap_tol)
+    full["converged"] = (full["response"] == half["response"]) & ~full["settling"]
+    return full, P, r
+
+
+def _defaults():
+    from .classification import DEFAULTS
+
+    return DEFAULTS
+
+
+def classify_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
+                      v0=0.0, n_transient=None, n_record=None, strobe_phase=0.0, tol=None,
+                      p_max=None, lyap_tol=None, root_tol=None):
+    """:func:`stickslip.classify` for the extended model (same result type).
+
+    Keywords left at None take the defaults of :mod:`stickslip.classification`.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message).
+    """
+    import xarray as xr
+
+    from .classification import RESPONSES, Classification
+
+    d = _defaults()
+    n_transient = d["n_transient"] if n_transient is None else n_transient
+    n_record = d["n_record"] if n_record is None else n_record
+    tol = d["tol"] if tol is None else tol
+    p_max = d["p_max"] if p_max is None else p_max
+    lyap_tol = d["lyap_tol"] if lyap_tol is None else lyap_tol
+    ext = {"zeta": zeta, "a_A": a_A, "Omega_A": Omega_A, "phi_A": phi_A}
+    out, P, r = _analyse(a, Omega, eta, ext, x0, v0, n_transient, n_record, strobe_phase, tol,
+                         p_max, lyap_tol, 1, root_tol)
+    T = 2 * math.pi / float(Omega)
+    n_idx = n_transient + np.arange(n_record)
+    strobe = xr.Dataset({"x": ("n", P[0, :, 0], {"units": "1", "long_name": "position"}),
+                         "v": ("n", P[0, :, 1], {"units": "1", "long_name": "velocity"})},
+                        coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase)
+                                                  / float(Omega))})
+    return Classification(
+        a=float(a), Omega=float(Omega), eta=float(eta),
+        response=RESPONSES[int(out["response"][0])], period=int(out["period"][0]),
+        lyapunov=float(out["lyapunov"][0]), lyapunov_per_time=float(out["lyapunov"][0]) / T,
+        n_stick_per_period=int(out["n_stick_per_period"][0]),
+        n_reversals_per_period=int(out["n_reversals_per_period"][0]),
+        multipliers=out["multipliers"][0], n_distinct=int(out["n_distinct"][0]),
+        spread=float(out["spread"][0]),
+        correlation_dimension=float(out["correlation_dimension"][0]),
+        converged=bool(out["converged"][0]), strobe=strobe)
+
+
+def classify_batch_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
+                            x0=0.0, v0=0.0, n_transient=None, n_record=None, strobe_phase=0.0,
+                            tol=None, p_max=None, lyap_tol=None, threads=None, root_tol=None):
+    """:func:`stickslip.classify_batch` for the extended model (same Dataset layout).
+
+    ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` broadcast with ``a``, ``Omega``,
+    ``eta`` and are coordinates along ``point`` as well.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message).
+    """
+    import xarray as xr
+
+    from . import _engine as eng
+    from .classification import RESPONSES, _max_or_nan
+    from .scenes import PARAM_ATTRS, flag_attrs
+    from .trajectory import RUN_STATUS
+
+    d = _defaults()
+    n_transient = d["n_transient"] if n_transient is None else n_transient
+    n_record = d["n_record"] if n_record is None else n_record
+    tol = d["tol"] if tol is None else tol
+    p_max = d["p_max"] if p_max is None else p_max
+    lyap_tol = d["lyap_tol"] if lyap_tol is None else lyap_tol
+    if Omega_A is None:
+        Omega_A = Omega
+    cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
+                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A)))
+    a_, om_, eta_, z_, aa_, oa_, ph_ = (c.ravel() for c in cols)
+    ext = {"zeta": z_, "a_A": aa_, "Omega_A": oa_, "phi_A": ph_}
+    out, P, r = _analyse(a_, om_, eta_, ext, x0, v0, n_transient, n_record, strobe_phase, tol,
+                         p_max, lyap_tol, threads, root_tol)
+    mult = np.abs(out["multipliers"])
+
+    def var(values, long_name, dtype=None):
+        v = values if dtype is None else values.astype(dtype)
+        return ("point", v, {"long_name": long_name, "units": "1"})
+
+    ds = xr.Dataset(
+        {
+            "response": ("point", out["response"], flag_attrs(RESPONSES, "long-term response")),
+            "period": var(out["period"], "period in forcing periods (0: not periodic)",
+                          np.int32),
+            "lyapunov": var(out["lyapunov"], "largest Lyapunov exponent of the stroboscopic "
+                                             "map (per forcing period)"),
+            "n_stick_per_period": var(out["n_stick_per_period"],
+                                      "stick phases per orbit period", np.int32),
+            "n_reversals_per_period": var(out["n_reversals_per_period"],
+                                          "reversals per orbit period", np.int32),
+            "max_multiplier": var(_max_or_nan(mult),
+                                  "largest |Floquet multiplier| (periodic only)"),
+            "n_distinct": var(out["n_distinct"], "distinct Poincare points at resolution tol",
+                              np.int32),
+            "spread": var(out["spread"], "extent of the Poincare points"),
+            "correlation_dimension": var(out["correlation_dimension"],
+                                         "correlation dimension of the Poincare points"),
+            "converged": ("point", out["converged"].astype(np.int8),
+                          flag_attrs({0: "unsettled", 1: "settled"},
+                                     "label unchanged from the second half of the record")),
+            "max_abs_slide_end_x": var(r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X],
+                                       "largest |x| where a sliding phase ended in the record "
+                                       "(NaN: none)"),
+            "status": ("point", r["status"].astype(np.int8),
+                       flag_attrs(RUN_STATUS, "outcome of the run")),
+        },
+        coords={"point": ("point", np.arange(a_.size), {"long_name": "point index",
+                                                         "units": "1"}),
+                "a": ("point", a_, PARAM_ATTRS["a"]),
+                "Omega": ("point", om_, PARAM_ATTRS["Omega"]),
+                "eta": ("point", eta_, PARAM_ATTRS["eta"]),
+                "zeta": ("point", z_, {"long_name": "damping ratio c/(2 sqrt(k m))",
+                                       "units": "1"}),
+                "a_A": ("point", aa_, {"long_name": "spring support amplitude A_A/x_s",
+                                       "units": "1"}),
+                "Omega_A": ("point", oa_, {"long_name": "spring support frequency ratio "
+                                                        "omega_A/omega", "units": "1"}),
+                "phi_A": ("point", ph_, {"long_name": "spring support phase at tau = 0",
+                                         "units": "rad"})},
+        attrs={"n_transient": n_transient, "n_record": n_record, "strobe_phase": strobe_phase,
+               "tol": tol, "p_max": p_max, "lyap_tol": lyap_tol})
+    return ds
