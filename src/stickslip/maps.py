@@ -48,6 +48,10 @@ __all__ = [
     "locus_a",
     "response_regions",
     "ANALYTIC_REGIONS",
+    "viscous_cycle_state",
+    "viscous_cycle_phase",
+    "g_viscous",
+    "sliding_possible_viscous",
 ]
 
 
@@ -348,3 +352,175 @@ def response_regions(a, Omega, eta, *, criterion="paper"):
     sl = sliding_possible(a_, om, eta, criterion=criterion)
     code = np.where(sp & sl, 4, np.where(sl, 3, np.where(ss, 2, np.where(sp, 1, 0))))
     return code.astype(np.int8)
+
+
+# ---------------------------------------------------------------------------
+# Beyond the paper: Den Hartog's combined Coulomb + viscous non-stop boundary
+# ---------------------------------------------------------------------------
+#
+# With a dashpot zeta beside the spring and A fixed, sliding obeys
+# x'' + 2 zeta x' + x = -eta sig: a free damped oscillation about -eta sig
+# (docs/physics.md, "Den Hartog's non-stop boundary with viscous damping").  The
+# symmetric cycle slides a half period P = pi/Omega each way; antisymmetry and the
+# damped propagator Phi(P) give the reversal state (X, V0) = eta (Phi + I)^-1
+# (Phi - I) e1, and it exists iff a Omega |sin phi| > eta M_zeta with
+# M_zeta = sup over [0, P] of H(tau) = (v(tau) - V0 cos(Omega tau)) / (eta sin(Omega tau)),
+# i.e. a > eta g_zeta(Omega), g_zeta = sqrt(M_zeta^2 + (V0/eta)^2) / Omega.
+
+def _propagator_np(s, zeta):
+    """Entries (m00, m01, m10, m11) of the damped propagator of y'' + 2 zeta y' + y = 0."""
+    s = np.asarray(s, dtype=float)
+    q = (1.0 - zeta) * (1.0 + zeta)
+    rt = math.sqrt(abs(q))
+    if q > 0:
+        cc = np.cos(rt * s)
+        ss = np.sin(rt * s) / rt
+        e = np.exp(-zeta * s)
+        c, sS = e * cc, e * ss
+    elif q == 0:
+        e = np.exp(-zeta * s)
+        c, sS = e, e * s
+    else:
+        # e^{-zeta s} cosh / sinh through the two decay rates (no overflow)
+        e1 = np.exp(-s / (zeta + rt))
+        e2 = np.exp(-(zeta + rt) * s)
+        c = 0.5 * (e1 + e2)
+        small = rt * s < 1.0
+        sS = np.where(small, np.exp(-zeta * s) * np.sinh(np.where(small, rt * s, 0.0)) / rt,
+                      0.5 * (e1 - e2) / rt)
+    return c + zeta * sS, sS, -sS, c - zeta * sS
+
+
+def _viscous_cycle_unit(om, zeta):
+    """(X/eta, V0/eta) at the reversal of the symmetric cycle (sliding backwards after it)."""
+    P = math.pi / om
+    m00, m01, m10, m11 = (float(v) for v in _propagator_np(P, zeta))
+    a00, a01, a10, a11 = m00 + 1.0, m01, m10, m11 + 1.0
+    det = a00 * a11 - a01 * a10
+    if zeta == 0.0:
+        T = float(tan_half_pi_over(om))  # exact next to the poles Omega = 1/(2n+1)
+        if not math.isfinite(T):
+            return math.inf, math.inf
+        return 0.0, -T
+    if det == 0.0:
+        return math.inf, math.inf
+    r0, r1 = m00 - 1.0, m10
+    return (a11 * r0 - a01 * r1) / det, (-a10 * r0 + a00 * r1) / det
+
+
+def _viscous_H(om, zeta, xh, vh, tau):
+    m00, m01, m10, m11 = _propagator_np(tau, zeta)
+    v = m10 * (xh - 1.0) + m11 * vh  # velocity of x = eta + Phi (X - eta, V0), per eta
+    return (v - vh * np.cos(om * tau)) / np.sin(om * tau)
+
+
+@lru_cache(maxsize=65536)
+def _g_viscous_scalar(om, zeta):
+    xh, vh = _viscous_cycle_unit(om, zeta)
+    if not (math.isfinite(xh) and math.isfinite(vh)):
+        return math.inf
+    P = math.pi / om
+    # the end-point limits of H (l'Hopital): the relative acceleration at the reversal
+    h0 = (1.0 - xh - 2.0 * zeta * vh) / om
+    h1 = -(1.0 + xh + 2.0 * zeta * vh) / om
+    n = int(max(4000, 400.0 / om))
+    tau = P * (np.arange(n) + 0.5) / n
+    f = _viscous_H(om, zeta, xh, vh, tau)
+    best = max(h0, h1, float(np.max(f)))
+    idx = np.flatnonzero((f[1:-1] >= f[:-2]) & (f[1:-1] >= f[2:])) + 1
+    for i in idx[f[idx] >= best - 0.05 * abs(best) - 1e-12]:
+        lo, hi = max(tau[i] - P / n, 1e-12 * P), min(tau[i] + P / n, P * (1 - 1e-12))
+        _, val = _golden_max(lambda t: -float(_viscous_H(om, zeta, xh, vh, t)), lo, hi,
+                             tol=1e-15 * P)
+        best = max(best, -val)
+    return math.sqrt(max(best, 0.0) ** 2 + vh * vh) / om
+
+
+def _check_zeta(zeta):
+    z = float(zeta)
+    if not (math.isfinite(z) and z >= 0.0):
+        from .params import ParameterError
+
+        raise ParameterError(f"zeta (damping ratio) must be finite and >= 0, got {zeta!r}")
+    return z
+
+
+def viscous_cycle_state(Omega, eta, zeta):
+    """State ``(x, v)`` at the reversal of the symmetric non-stop cycle with a dashpot.
+
+    The block then slides backwards for a half period ``pi / Omega``: with the
+    damped propagator ``Phi`` over it, ``(x, v) = eta (Phi + I)^-1 (Phi - I) e1``
+    (``zeta = 0``: ``(0, -eta tan(pi / (2 Omega)))``, the paper's (16)).  ``inf``
+    where no such cycle exists (``zeta = 0``, ``Omega = 1/(2n+1)``).
+
+    Raises
+    ------
+    ParameterError
+        ``zeta`` negative or not finite.
+    """
+    z = _check_zeta(zeta)
+    om, eta_ = np.broadcast_arrays(np.asarray(Omega, dtype=float), np.asarray(eta, float))
+    xs = np.empty(om.shape)
+    vs = np.empty(om.shape)
+    for i in np.ndindex(om.shape):
+        xh, vh = _viscous_cycle_unit(float(om[i]), z)
+        xs[i], vs[i] = eta_[i] * xh, eta_[i] * vh
+    if xs.ndim == 0:
+        return float(xs), float(vs)
+    return xs, vs
+
+
+def viscous_cycle_phase(a, Omega, eta, zeta):
+    """Base phase ``phi`` at the reversal of the cycle (``x_B = a sin(Omega tau + phi)``).
+
+    ``a Omega cos(phi) = V0`` with ``sin(phi) < 0`` (the root at which the block
+    reverses without sticking); NaN where ``|V0| >= a Omega``.
+
+    Raises
+    ------
+    ParameterError
+        ``zeta`` negative or not finite.
+    """
+    _, v0 = viscous_cycle_state(Omega, eta, zeta)
+    a_ = np.asarray(a, dtype=float)
+    om = np.asarray(Omega, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c = np.asarray(v0) / (a_ * om)
+        ok = np.isfinite(c) & (np.abs(c) < 1.0)
+        phi = np.where(ok, 2 * np.pi - np.arccos(np.clip(c, -1, 1)), np.nan)
+    return phi[()] if phi.ndim == 0 else phi
+
+
+def g_viscous(Omega, zeta):
+    """Den Hartog's non-stop boundary with a dashpot: the cycle exists iff ``a > eta g``.
+
+    ``g_zeta(Omega) = sqrt(M^2 + (V0/eta)^2) / Omega`` with ``M`` the supremum of
+    ``H`` over the closed half period (its end values are the relative
+    accelerations at the reversals).  At ``zeta = 0`` this is
+    :func:`g_den_hartog` (``M = M_signed / Omega``); damping removes the poles
+    at ``Omega = 1/(2n+1)``.
+
+    Raises
+    ------
+    ParameterError
+        ``zeta`` negative or not finite.
+    """
+    z = _check_zeta(zeta)
+    return _vectorise(lambda v: _g_viscous_scalar(v, z), Omega)
+
+
+def sliding_possible_viscous(a, Omega, eta, zeta):
+    """Den Hartog's combined Coulomb + viscous non-stop condition, ``a > eta g_zeta(Omega)``.
+
+    Raises
+    ------
+    ParameterError
+        ``zeta`` negative or not finite.
+    """
+    a_ = np.asarray(a, dtype=float)
+    eta_ = np.asarray(eta, dtype=float)
+    gv = g_viscous(Omega, zeta)
+    with np.errstate(invalid="ignore"):
+        bound = np.where(eta_ == 0.0, 0.0, eta_ * gv)
+    out = a_ > bound
+    return out[()] if np.ndim(out) == 0 else out
