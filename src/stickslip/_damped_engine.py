@@ -50,6 +50,9 @@ ST_FOUND = 0
 ST_HORIZON = 1
 ST_CONTINUE = 2
 ST_DEGENERATE = 3
+# Windows of one two-frequency sticking search (each half the shorter forcing period);
+# past them the driver continues the same phase, counting against max_events.
+MAX_STICK_WINDOWS = 4096
 
 
 @njit(cache=True)
@@ -280,24 +283,37 @@ def stick_end(md, th0, ps0, lam, s_max, root_tol, cf):
     if reach <= 1.0:
         # |f_req| <= |lam| + both amplitudes <= 1: at most a touch, never a crossing
         return math.inf, 0.0, ST_HORIZON, 0
-    r1, st1, n1 = dp.first_zero(cf, s_max, root_tol, False)
-    if st1 == dp.Z_DEGENERATE:
-        return r1, 0.0, ST_DEGENERATE, n1
-    hz = r1 if (st1 == dp.Z_ROOT or st1 == dp.Z_BUDGET) else s_max
-    _stick_signal(md, th0, ps0, lam, -1.0, cf)
-    r2, st2, n2 = dp.first_zero(cf, hz, root_tol, False)
-    ne = n1 + n2
-    if st2 == dp.Z_DEGENERATE:
-        return r2, 0.0, ST_DEGENERATE, ne
-    if st2 == dp.Z_ROOT and (r2 < hz or st1 != dp.Z_ROOT):
-        return r2, -1.0, ST_FOUND, ne
-    if st2 == dp.Z_BUDGET:
-        return r2, 0.0, ST_CONTINUE, ne
-    if st1 == dp.Z_ROOT:
-        return r1, 1.0, ST_FOUND, ne
-    if st1 == dp.Z_BUDGET:
-        return r1, 0.0, ST_CONTINUE, ne
-    return s_max, 0.0, ST_HORIZON, ne
+    cf2 = np.empty(dp.N_CF)
+    cf2[:] = cf[:]
+    _stick_signal(md, th0, ps0, lam, -1.0, cf2)
+    # Search both boundaries window by window (half the shorter forcing period), so
+    # that neither search runs far past the other's crossing.
+    win = math.pi / max(om, md[MD_OMA])
+    s_lo = 0.0
+    ne = 0
+    for _ in range(MAX_STICK_WINDOWS):
+        hz = min(s_lo + win, s_max)
+        r1, st1, n1 = dp.first_zero(cf, s_lo, hz, root_tol, False)
+        ne += n1
+        if st1 == dp.Z_DEGENERATE:
+            return r1, 0.0, ST_DEGENERATE, ne
+        h2 = r1 if (st1 == dp.Z_ROOT or st1 == dp.Z_BUDGET) else hz
+        r2, st2, n2 = dp.first_zero(cf2, s_lo, h2, root_tol, False)
+        ne += n2
+        if st2 == dp.Z_DEGENERATE:
+            return r2, 0.0, ST_DEGENERATE, ne
+        if st2 == dp.Z_ROOT and (r2 < h2 or st1 != dp.Z_ROOT):
+            return r2, -1.0, ST_FOUND, ne
+        if st2 == dp.Z_BUDGET:
+            return r2, 0.0, ST_CONTINUE, ne
+        if st1 == dp.Z_ROOT:
+            return r1, 1.0, ST_FOUND, ne
+        if st1 == dp.Z_BUDGET:
+            return r1, 0.0, ST_CONTINUE, ne
+        if hz >= s_max:
+            return s_max, 0.0, ST_HORIZON, ne
+        s_lo = hz
+    return s_lo, 0.0, ST_CONTINUE, ne  # window budget: the driver continues the phase
 
 
 @njit(cache=True)
@@ -505,7 +521,7 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
         else:
             cst, y0, y1, ok = slide_setup(md, x, v, th, psi0, sig, cf)
             if ok:
-                s_end, st, ne = dp.first_zero(cf, s_max, root_tol, True)
+                s_end, st, ne = dp.first_zero(cf, 0.0, s_max, root_tol, True)
             else:
                 s_end, st, ne = 0.0, dp.Z_DEGENERATE, 0
             n_evals += ne

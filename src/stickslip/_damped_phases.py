@@ -211,8 +211,11 @@ def _leave_zero(d1, d2, b2, b3):
 
 
 @njit(cache=True)
-def first_zero(cf, s_max, root_tol, touch_ends):
-    """First zero of a signal ``g`` (``g >= 0`` inside the phase) in ``(0, s_max]``.
+def first_zero(cf, s0, s_max, root_tol, touch_ends):
+    """First zero of a signal ``g`` (``g >= 0`` inside the phase) in ``(s0, s_max]``.
+
+    ``s0 = 0`` is the start of the phase (which may sit on ``g = 0``); ``s0 > 0``
+    resumes a search that certified ``g > 0`` on ``[0, s0]``.
 
     Never skips a zero: from a point with value ``g > 0``, slope ``g'`` and
     ``|g''| <= B2`` (``B2 = K3 R + sum w_k^2 amp_k``, refreshed at every step since
@@ -242,12 +245,14 @@ def first_zero(cf, s_max, root_tol, touch_ends):
     if cf[CF_HOM] != 0.0:
         wmax = max(wmax, 1.0 + cf[CF_ZETA])
     step_floor = 1e-6 / wmax
-    g, d, dd, r = signal(0.0, cf)
+    g, d, dd, r = signal(s0, cf)
     n_eval = 1
     b2, b3 = _bounds(cf, r)
     if b2 == 0.0:
-        return 0.0, Z_DEGENERATE, n_eval
-    s = 0.0
+        return s0, Z_DEGENERATE, n_eval
+    s = s0
+    if s0 > 0.0 and g <= 0.0:
+        return s0, Z_ROOT, n_eval  # only at a zero exactly on the previous horizon
     if g <= 0.0:
         # the phase starts on g = 0 (an event): leave by the first non-zero derivative
         if d < 0.0 and d > -touch_tol:

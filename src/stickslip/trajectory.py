@@ -200,7 +200,8 @@ def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0
             root_tol=root_tol, max_events=max_events, max_stored_events=max_stored_events,
             as_xarray=as_xarray)
     a, Omega, eta = (float(v) for v in validate_model(a, Omega, eta))
-    validate_extended(zeta, a_A, Omega if Omega_A is None else Omega_A, phi_A)
+    if Omega_A is not None or phi_A != 0:  # unused here, but refused if out of range
+        validate_extended(zeta, a_A, Omega if Omega_A is None else Omega_A, phi_A)
     t_end = validate_positive("t_end", t_end)
     transient = validate_positive("transient", transient, allow_zero=True)
     if transient > t_end:

@@ -1,0 +1,164 @@
+"""Cost per event of the extended kernel (dashpot + moving spring support) next to today's.
+
+Not a test; run on demand (``python benchmarks/bench_damped.py``).  One thread, after
+JIT warm-up, a = 10, eta = 1/3, Omega in {0.09, 0.6}; in the same process, interleaved
+repeats of:
+
+* today's kernel ``_engine.run_point`` called directly;
+* ``stickslip.simulate`` with zeta = 0, a_A = 0 (the dispatch must run today's kernel),
+  next to ``simulate`` as it was before the extension (``--before-rev``, loaded from
+  git into the same process);
+* the extended kernel ``_damped_engine.run_point_ext`` at zeta = 0, a_A = 0 (the
+  price of its generality), zeta = 0.05, zeta = 0.05 with a_A = 1 at Omega_A = Omega
+  (one frequency: arcsin), and a_A = 1 at Omega_A = sqrt(2) Omega (two frequencies:
+  safe-step search of the sticking end).
+
+Medians over repeats; writes a Markdown report.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from stickslip import _damped_engine as dx
+from stickslip import _engine as eng
+from stickslip import simulate
+
+E0, E1, E2 = np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((0, 2))
+T0, J0, C0 = np.zeros(0), np.zeros((0, 2, 2)), np.zeros((0, 3))
+
+
+def _today(a, om, eta, k_end, buf):
+    return lambda: eng.run_point(a, om, eta, 0.0, 0.0, 0.0, 0.0, k_end, 0.0, 0, 0.0, 1e-13,
+                                 10**9, E0, E1, 0.0, E2, T0, E1, buf, J0, C0)
+
+
+def _ext(a, om, eta, zeta, a_A, om_A, k_end, buf):
+    return lambda: dx.run_point_ext(a, om, eta, zeta, a_A, om_A, 0.0, 0.0, 0.0, 0.0, 0.0,
+                                    k_end, 0.0, 0, 0.0, 1e-13, 10**9, E0, E1, 0.0, E2, T0, E1,
+                                    buf, J0, C0)
+
+
+def _simulate(a, om, eta, k_end, buf, **kw):
+    t_end = 2 * math.pi * k_end / om
+
+    def run():
+        tr = simulate(a, om, eta, t_end, outputs=(), **kw)
+        buf[eng.FINAL_EVENTS] = tr.n_events
+        buf[eng.FINAL_EVALS] = tr.n_vrel_evals
+
+    return run
+
+
+def _simulate_before(rev):
+    """``simulate`` as it was at git revision ``rev`` (before the dispatch), same package."""
+    import importlib.util
+    import subprocess
+
+    src = subprocess.run(["git", "show", f"{rev}:src/stickslip/trajectory.py"], check=True,
+                         capture_output=True, text=True).stdout
+    spec = importlib.util.spec_from_loader("stickslip._trajectory_before", loader=None)
+    mod = importlib.util.module_from_spec(spec)
+    mod.__package__ = "stickslip"
+    sys.modules[spec.name] = mod  # dataclasses look their module up there
+    exec(compile(src, f"{rev}:trajectory.py", "exec"), mod.__dict__)
+    return mod.simulate
+
+
+def _simulate_with(fun, a, om, eta, k_end, buf):
+    t_end = 2 * math.pi * k_end / om
+
+    def run():
+        tr = fun(a, om, eta, t_end, outputs=())
+        buf[eng.FINAL_EVENTS] = tr.n_events
+        buf[eng.FINAL_EVALS] = tr.n_vrel_evals
+
+    return run
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--report", default="benchmarks/REPORT-damped.md")
+    p.add_argument("--repeats", type=int, default=9)
+    p.add_argument("--periods", type=int, default=2000)
+    p.add_argument("--before-rev", default="f7f7e63",
+                   help="git revision whose simulate (no dispatch) is timed alongside")
+    args = p.parse_args(argv)
+    before = _simulate_before(args.before_rev)
+    numba.set_num_threads(1)
+    a, eta = 10.0, 1 / 3
+    rows = []
+    for om in (0.09, 0.6):
+        cases = {}
+        bufs = {}
+
+        def add(name, make, **kw):
+            bufs[name] = np.zeros(eng.N_FINAL)
+            cases[name] = make(bufs[name], **kw)
+
+        add("today: _engine.run_point", lambda b: _today(a, om, eta, args.periods, b))
+        add("simulate(zeta=0, a_A=0)", lambda b: _simulate(a, om, eta, args.periods, b))
+        add(f"simulate before the extension ({args.before_rev})",
+            lambda b: _simulate_with(before, a, om, eta, args.periods, b))
+        add("extended kernel, zeta=0, a_A=0",
+            lambda b: _ext(a, om, eta, 0.0, 0.0, om, args.periods, b))
+        add("extended, zeta=0.05", lambda b: _ext(a, om, eta, 0.05, 0.0, om, args.periods, b))
+        add("extended, zeta=0.05, a_A=1, Omega_A=Omega",
+            lambda b: _ext(a, om, eta, 0.05, 1.0, om, args.periods, b))
+        add("extended, zeta=0.05, a_A=1, Omega_A=sqrt(2) Omega",
+            lambda b: _ext(a, om, eta, 0.05, 1.0, math.sqrt(2) * om, args.periods, b))
+        times = {k: [] for k in cases}
+        for f in cases.values():
+            f()  # warm-up (JIT)
+        for _ in range(args.repeats):  # interleaved: drifts of a shared machine hit all alike
+            for k, f in cases.items():
+                t = time.perf_counter()
+                f()
+                times[k].append(time.perf_counter() - t)
+        base = None
+        for k in cases:
+            med = statistics.median(times[k])
+            n_ev = int(bufs[k][eng.FINAL_EVENTS])
+            ns = med / n_ev * 1e9
+            if base is None:
+                base = ns
+            rows.append((om, k, n_ev, ns, ns / base, bufs[k][eng.FINAL_EVALS] / n_ev))
+    lines = [
+        "# Extended kernel (dashpot + moving spring support): cost per event",
+        "",
+        f"Machine: {platform.machine()}, {platform.processor() or 'unknown CPU'}, "
+        f"Python {platform.python_version()}, numba {numba.__version__}; one thread; "
+        f"median of {args.repeats} interleaved repeats after JIT warm-up; a = 10, eta = 1/3, "
+        f"{args.periods} forcing periods from x0 = v0 = 0; only the final state is stored.",
+        "",
+        "| Omega | run | events | ns/event | ratio to today's kernel | evaluations per event |",
+        "|---|---|---|---|---|---|",
+    ]
+    for om, k, n_ev, ns, ratio, ev in rows:
+        lines.append(f"| {om} | {k} | {n_ev} | {ns:.0f} | {ratio:.2f} | {ev:.1f} |")
+    lines += [
+        "",
+        "`simulate(zeta=0, a_A=0)` dispatches to today's kernel (`_engine.run_point`); its "
+        "ratio includes the Python wrapper (validation, buffers), the same as before the "
+        "extension. Evaluations: v_rel (sliding) and 1 - b f_req (two-frequency sticking) "
+        "signal evaluations of the searches.",
+        "",
+        f"Command: `python benchmarks/bench_damped.py --repeats {args.repeats} "
+        f"--periods {args.periods}`",
+    ]
+    text = "\n".join(lines) + "\n"
+    Path(args.report).write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
