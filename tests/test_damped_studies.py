@@ -1,0 +1,44 @@
+"""Datasets, table and figures of the extended-model studies (tiny grids)."""
+
+import numpy as np
+
+from stickslip import damped_studies as dstud
+from stickslip.classification import RESPONSE_CODES
+from stickslip.plotting import save
+
+
+def _cf_complete(ds):
+    for name, var in {**ds.data_vars, **ds.coords}.items():
+        assert "long_name" in var.attrs, name
+        assert "units" in var.attrs or "flag_values" in var.attrs, name
+
+
+def test_viscous_maps_table_and_figure(tmp_path):
+    ds = dstud.viscous_response_maps(a_range=(0.5, 20), Omega_range=(0.3, 1.5), n_a=5,
+                                     n_Omega=4, zetas=(0.0, 0.2), n_transient=100,
+                                     n_record=40, threads=1)
+    _cf_complete(ds)
+    assert ds.response.shape == (2, 5, 4)
+    # the prediction is the boundary on the grid, and the table lists exactly the mismatches
+    np.testing.assert_array_equal(ds.nonstop_predicted.values == 1,
+                                  ds.a.values[None, :, None] > ds.a_boundary.values[:, None, :])
+    df = dstud.den_hartog_disagreements(ds)
+    slide = ds.response.values == RESPONSE_CODES["slide"]
+    assert len(df) == int((slide != (ds.nonstop_predicted.values == 1)).sum())
+    summ = dstud.den_hartog_summary(ds)
+    assert list(summ.points) == [20, 20]
+    assert summ.slide_below_boundary.sum() + summ.not_slide_above_boundary.sum() == len(df)
+    save(dstud.plot_viscous_maps(ds), tmp_path / "maps")
+    assert (tmp_path / "maps.png").stat().st_size > 0
+
+
+def test_spring_support_study_and_figure(tmp_path):
+    st = dstud.spring_support_study(a_A=[0.0, 2.0], Omega_A=[0.6, 0.6 * np.sqrt(2), 1.2],
+                                    n_transient=60, n_record=20, threads=1)
+    _cf_complete(st)
+    # a_A = 0 is the paper's sliding cycle at a = 10, Omega = 0.6, whatever Omega_A
+    assert np.all(st.response.values[0] == RESPONSE_CODES["slide"])
+    assert np.all(st.stick_fraction.values[0] == 0)
+    assert np.all((st.stick_fraction.values >= 0) & (st.stick_fraction.values <= 1))
+    save(dstud.plot_spring_support_study(st), tmp_path / "spring")
+    assert (tmp_path / "spring.png").stat().st_size > 0
