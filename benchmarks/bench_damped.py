@@ -88,8 +88,9 @@ def _simulate_with(fun, a, om, eta, k_end, buf):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--report", default="benchmarks/REPORT-damped.md")
-    p.add_argument("--repeats", type=int, default=9)
-    p.add_argument("--periods", type=int, default=2000)
+    p.add_argument("--repeats", type=int, default=15)
+    p.add_argument("--periods", type=int, default=10000)
+    p.add_argument("--note", default="", help="a sentence about the machine's load")
     p.add_argument("--before-rev", default="f7f7e63",
                    help="git revision whose simulate (no dispatch) is timed alongside")
     args = p.parse_args(argv)
@@ -129,9 +130,11 @@ def main(argv=None):
             med = statistics.median(times[k])
             n_ev = int(bufs[k][eng.FINAL_EVENTS])
             ns = med / n_ev * 1e9
+            ns_min = min(times[k]) / n_ev * 1e9
             if base is None:
-                base = ns
-            rows.append((om, k, n_ev, ns, ns / base, bufs[k][eng.FINAL_EVALS] / n_ev))
+                base = (ns, ns_min)
+            rows.append((om, k, n_ev, ns, ns / base[0], ns_min / base[1],
+                         bufs[k][eng.FINAL_EVALS] / n_ev))
     lines = [
         "# Extended kernel (dashpot + moving spring support): cost per event",
         "",
@@ -140,11 +143,14 @@ def main(argv=None):
         f"median of {args.repeats} interleaved repeats after JIT warm-up; a = 10, eta = 1/3, "
         f"{args.periods} forcing periods from x0 = v0 = 0; only the final state is stored.",
         "",
-        "| Omega | run | events | ns/event | ratio to today's kernel | evaluations per event |",
-        "|---|---|---|---|---|---|",
+        *([args.note, ""] if args.note else []),
+        "| Omega | run | events | ns/event (median) | ratio to today's kernel (median) "
+        "| ratio (fastest repeat) | evaluations per event |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for om, k, n_ev, ns, ratio, ev in rows:
-        lines.append(f"| {om} | {k} | {n_ev} | {ns:.0f} | {ratio:.2f} | {ev:.1f} |")
+    for om, k, n_ev, ns, ratio, ratio_min, ev in rows:
+        lines.append(f"| {om} | {k} | {n_ev} | {ns:.0f} | {ratio:.2f} | {ratio_min:.2f} | "
+                     f"{ev:.1f} |")
     lines += [
         "",
         "`simulate(zeta=0, a_A=0)` dispatches to today's kernel (`_engine.run_point`); its "
