@@ -262,3 +262,35 @@ def test_long_horizon_periods_plus_phase():
     assert full.status == "ok" and full.n_events >= 2 * n - 2
     assert abs(rest.final_state["x"] - full.final_state["x"]) < 1e-8
     assert abs(rest.final_state["v"] - full.final_state["v"]) < 1e-8
+
+
+def test_overdamped_creep_reaches_the_horizon():
+    """zeta = 5, A and B at rest, released at x0 = 3: the block creeps towards x = eta.
+
+    v_rel never returns to zero: the run ends at the horizon, sliding, on the closed
+    form of the over-damped free motion (40-digit reference).
+    """
+    zeta, eta, x0, t_end = 5.0, 1 / 3, 3.0, 100.0
+    tr = simulate(0.0, 0.5, eta, t_end, zeta=zeta, x0=x0)
+    assert tr.status == "ok" and len(tr.events) == 0 and tr.n_events == 0
+    assert tr.final_state["phase"] == "slide" and tr.final_state["sign"] == -1.0
+    mpmath.mp.dps = 40
+    k = mpmath.sqrt(mpmath.mpf(zeta) ** 2 - 1)
+    t = mpmath.mpf(t_end)
+    y = mpmath.e ** (-zeta * t) * (mpmath.cosh(k * t) + zeta / k * mpmath.sinh(k * t))
+    assert tr.final_state["x"] == pytest.approx(float(eta + (x0 - eta) * y), rel=1e-12)
+
+
+def test_step_budget_continues_the_phase():
+    """Past 1e5 safe steps (t ~ 4500 of the creep) the driver continues the same phase.
+
+    By then x - eta is far below one ulp of x, so the restarted phase sees x = eta
+    exactly, v_rel reaches zero at the rounding level and the block sticks at x = eta
+    (|f_req| = eta): the physical limit, reached with a clear outcome, and the
+    continuation is counted in n_events.
+    """
+    tr = simulate(0.0, 0.5, 1 / 3, 6000.0, zeta=5.0, x0=3.0)
+    assert tr.status == "stuck_forever"
+    assert tr.n_events == len(tr.events) + 1  # one continuation, one stick start
+    assert list(tr.events["kind"]) == ["stick_start"] and tr.events["t"][0] > 4000
+    assert tr.final_state["x"] == 1 / 3

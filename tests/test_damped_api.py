@@ -66,3 +66,16 @@ def test_cli_flags_pass_through(tmp_path, capsys):
                "--zeta", "-1", "--events", str(out)])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and "zeta" in err[0]
+
+
+def test_paper_model_never_loads_the_extended_kernel():
+    """zeta = 0, a_A = 0 runs today's kernels; the extended one is imported only on demand."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from stickslip import simulate, classify; "
+            "simulate(10, 0.6, 1/3, 50.0); classify(10, 0.6, 1/3, n_transient=5, n_record=8); "
+            "assert 'stickslip._damped_engine' not in sys.modules; "
+            "simulate(10, 0.6, 1/3, 50.0, zeta=0.1); "
+            "assert 'stickslip._damped_engine' in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
