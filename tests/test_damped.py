@@ -294,3 +294,76 @@ def test_step_budget_continues_the_phase():
     assert tr.n_events == len(tr.events) + 1  # one continuation, one stick start
     assert list(tr.events["kind"]) == ["stick_start"] and tr.events["t"][0] > 4000
     assert tr.final_state["x"] == 1 / 3
+
+
+def _slide_signal(base):
+    """A sliding signal: damped free velocity (zeta = 0.3) plus two harmonics."""
+    from stickslip import _damped_phases as dp
+
+    zeta = 0.3
+    cf = np.zeros(N_CF)
+    q = (1 - zeta) * (1 + zeta)
+    k3, k4 = dp.deriv_coeffs(zeta)
+    harm = [(0.7, 0.3, 0.1), (1.3, -0.2, 0.05)]
+    vals = {dp.CF_ZETA: zeta, dp.CF_BASE: base, dp.CF_SGN: 1.0, dp.CF_Y0: 0.4,
+            dp.CF_Y1: -0.2, dp.CF_Q: q, dp.CF_RT: math.sqrt(q), dp.CF_K3: k3, dp.CF_K4: k4,
+            dp.CF_HOM: 1.0, dp.CF_W1: 0.7, dp.CF_P1: 0.3, dp.CF_Q1: 0.1, dp.CF_W2: 1.3,
+            dp.CF_P2: -0.2, dp.CF_Q2: 0.05,
+            dp.CF_B2H: sum(w**2 * math.hypot(p, qq) for w, p, qq in harm),
+            dp.CF_B3H: sum(w**3 * math.hypot(p, qq) for w, p, qq in harm)}
+    for i, v in vals.items():
+        cf[i] = v
+    return cf, zeta, harm
+
+
+@pytest.mark.parametrize("delta", [1e-9, -1e-9, 1e-6, -1e-6])
+def test_sliding_grazing_decided(delta):
+    """The minimum of a damped two-harmonic v_rel put at +-1e-9, +-1e-6 (40-digit reference).
+
+    Above zero the phase goes on to the horizon; below, the first zero is the
+    crossing just before the minimum.
+    """
+    from stickslip._damped_phases import Z_HORIZON, Z_ROOT, first_zero
+
+    _, zeta, harm = _slide_signal(0.0)
+    mpmath.mp.dps = 40
+    A = mpmath.matrix([[0, 1], [-1, -2 * mpmath.mpf(zeta)]])
+
+    def incr(s, k=0):  # k-th derivative of y'(s) - y'(0) + harmonic increments
+        s = mpmath.mpf(s)
+        yv = A**k * mpmath.expm(A * s) * mpmath.matrix([0.4, -0.2])
+        out = yv[1] + (mpmath.mpf(0.2) if k == 0 else 0)
+        for w, p, qq in harm:
+            ph = w * s + k * mpmath.pi / 2  # d^k/ds^k sin(ws) = w^k sin(ws + k pi/2)
+            out += w**k * (p * mpmath.sin(ph) + qq * mpmath.cos(ph)) - (qq if k == 0 else 0)
+        return out
+
+    wd = math.sqrt(1 - zeta**2)
+
+    def incr_float(s):  # the same in float64, textbook form, for the scan only
+        # y = e^{-zeta s}(y0 cos wd s + (y1 + zeta y0)/wd sin wd s), differentiated
+        c0, c1 = 0.4, (-0.2 + zeta * 0.4) / wd
+        e = math.exp(-zeta * s)
+        yp = e * ((-zeta * c0 + wd * c1) * math.cos(wd * s)
+                  + (-zeta * c1 - wd * c0) * math.sin(wd * s))
+        return yp + 0.2 + sum(p * math.sin(w * s) + qq * (math.cos(w * s) - 1)
+                              for w, p, qq in harm)
+
+    grid = np.linspace(0.0, 12.0, 1201)
+    vals = np.array([incr_float(s) for s in grid])
+    i = int(np.argmin(vals))
+    s_min = mpmath.mpf(grid[i])
+    for _ in range(6):  # Newton on the first derivative from 0.01 away: 40 digits
+        s_min -= incr(s_min, 1) / incr(s_min, 2)
+    g_min = incr(s_min)
+    s_min = float(s_min)
+    assert vals.min() < 0 and 0.5 < s_min < 11.5
+    cf, _, _ = _slide_signal(float(-g_min + delta))
+    s, st, _ = first_zero(cf, 0.0, 12.0, 1e-13, True)
+    if delta > 0:
+        assert st == Z_HORIZON and s == 12.0
+    else:
+        assert st == Z_ROOT
+        curv = float(incr(s_min, 2))
+        expect = s_min - math.sqrt(2 * -delta / curv)
+        assert abs(s - expect) <= 1e-3 * math.sqrt(-delta) + 1e-9
