@@ -4,20 +4,24 @@ import numpy as np
 
 from stickslip import damped_studies as dstud
 from stickslip.classification import RESPONSE_CODES
+from stickslip.io import cf_attrs, verify_file, write_netcdf
 from stickslip.plotting import save
 
 
-def _cf_complete(ds):
+def _cf_complete(ds, path):
     for name, var in {**ds.data_vars, **ds.coords}.items():
         assert "long_name" in var.attrs, name
         assert "units" in var.attrs or "flag_values" in var.attrs, name
+    ds = ds.assign_attrs(cf_attrs("extended-model study (test)"))
+    write_netcdf(ds, path)  # the project's writer checks CF metadata itself
+    verify_file(path)  # raises unless it reads back with its checksum
 
 
 def test_viscous_maps_table_and_figure(tmp_path):
     ds = dstud.viscous_response_maps(a_range=(0.5, 20), Omega_range=(0.3, 1.5), n_a=5,
                                      n_Omega=4, zetas=(0.0, 0.2), n_transient=100,
                                      n_record=40, threads=1)
-    _cf_complete(ds)
+    _cf_complete(ds, tmp_path / "maps.nc")
     assert ds.response.shape == (2, 5, 4)
     # the prediction is the boundary on the grid, and the table lists exactly the mismatches
     np.testing.assert_array_equal(ds.nonstop_predicted.values == 1,
@@ -35,7 +39,7 @@ def test_viscous_maps_table_and_figure(tmp_path):
 def test_spring_support_study_and_figure(tmp_path):
     st = dstud.spring_support_study(a_A=[0.0, 2.0], Omega_A=[0.6, 0.6 * np.sqrt(2), 1.2],
                                     n_transient=60, n_record=20, threads=1)
-    _cf_complete(st)
+    _cf_complete(st, tmp_path / "spring.nc")
     # a_A = 0 is the paper's sliding cycle at a = 10, Omega = 0.6, whatever Omega_A
     assert np.all(st.response.values[0] == RESPONSE_CODES["slide"])
     assert np.all(st.stick_fraction.values[0] == 0)
