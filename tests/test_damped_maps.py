@@ -58,3 +58,26 @@ def test_bad_zeta_is_refused():
     for z in (-0.1, math.nan, math.inf):
         with pytest.raises(ParameterError, match="zeta"):
             maps.g_viscous(0.6, z)
+
+
+def test_long_horizon_on_the_exact_viscous_cycle():
+    """10^5 forcing periods on Den Hartog's damped cycle: the last events sit at n P, x = +-X.
+
+    Time is carried as periods + phase, so the 2e5-th event time is as accurate as the
+    first (checked to 1e-8 absolute at tau ~ 1e6).
+    """
+    om, zeta = 0.6, 0.05
+    g = maps.g_viscous(om, zeta)
+    a = 1.5 * ETA * g
+    X, V = maps.viscous_cycle_state(om, ETA, zeta)
+    phi = maps.viscous_cycle_phase(a, om, ETA, zeta)
+    P = math.pi / om
+    n = 100_000
+    tr = simulate(a, om, ETA, 2 * n * P + 1e-6, zeta=zeta, x0=X, v0=V, phase0=phi,
+                  start_sliding=-1, transient=(2 * n - 4) * P - 1e-6)
+    ev = tr.events
+    assert tr.n_events == 2 * n + 1 and len(ev) == 5
+    assert all(ev["kind"] == "reversal")
+    k = np.rint(ev["t"] / P)
+    np.testing.assert_allclose(ev["t"], k * P, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(ev["x"], X * (-1.0) ** k, rtol=0, atol=1e-8)
