@@ -46,3 +46,17 @@ def test_spring_support_study_and_figure(tmp_path):
     assert np.all((st.stick_fraction.values >= 0) & (st.stick_fraction.values <= 1))
     save(dstud.plot_spring_support_study(st), tmp_path / "spring")
     assert (tmp_path / "spring.png").stat().st_size > 0
+
+
+def test_spring_support_bifurcation(tmp_path):
+    ds = dstud.spring_support_bifurcation([0.0, 1.5, 3.0], n_transient=60, n_record=10,
+                                          threads=1)
+    _cf_complete(ds, tmp_path / "bif.nc")
+    # a_A = 0: the paper's symmetric cycle (reversals at x = 0, approached as the
+    # cycle attracts), two slide ends per period
+    assert ds.n_slide_ends.values[0] == 20
+    np.testing.assert_allclose(ds.x_tilde.values[0, :20], 0.0, atol=1e-3)
+    assert np.all(ds.sticks.values[0, :20] == 0)
+    assert np.all(ds.status.values == 0)
+    save(dstud.plot_spring_support_bifurcation(ds), tmp_path / "bif")
+    assert (tmp_path / "bif.png").stat().st_size > 0

@@ -7,7 +7,10 @@
   the boundary disagree (a table), and :func:`den_hartog_summary` (counts per zeta);
 * :func:`spring_support_study` -- the response at a = 10, eta = 1/3 over the spring
   support's amplitude a_A and frequency Omega_A (Omega_A != Omega);
-* :func:`plot_viscous_maps`, :func:`plot_spring_support_study` -- their figures.
+* :func:`spring_support_bifurcation` -- slide-end positions against a_A (a
+  bifurcation diagram of the spring support's amplitude at fixed Omega_A);
+* :func:`plot_viscous_maps`, :func:`plot_spring_support_study`,
+  :func:`plot_spring_support_bifurcation` -- their figures.
 
 Every dataset carries CF metadata (``units``, ``long_name``, flags).
 """
@@ -20,7 +23,8 @@ import xarray as xr
 from . import maps
 
 __all__ = ["viscous_response_maps", "den_hartog_disagreements", "den_hartog_summary",
-           "spring_support_study", "plot_viscous_maps", "plot_spring_support_study"]
+           "spring_support_study", "spring_support_bifurcation", "plot_viscous_maps",
+           "plot_spring_support_study", "plot_spring_support_bifurcation"]
 
 _EXT_ATTRS = {
     "zeta": {"long_name": "damping ratio c/(2 sqrt(k m))", "units": "1"},
@@ -170,7 +174,7 @@ def spring_support_study(a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0, a_A=None, Omega
         The base forcing (the paper's a = 10, eta = 1/3) and the dashpot.
     a_A, Omega_A : array_like, optional
         Grid of the spring support's amplitude (default 0 ... 8, 33 values) and
-        frequency ratio (default 0.1 ... 2, 39 log-spaced values).
+        frequency ratio (default 0.1 ... 2, 39 log-spaced values and ``Omega``).
 
     Returns
     -------
@@ -189,7 +193,7 @@ def spring_support_study(a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0, a_A=None, Omega
     from .scenes import flag_attrs
 
     a_A = np.linspace(0.0, 8.0, 33) if a_A is None else np.asarray(a_A, dtype=float)
-    Omega_A = (np.geomspace(0.1, 2.0, 39) if Omega_A is None
+    Omega_A = (np.unique(np.r_[np.geomspace(0.1, 2.0, 39), Omega]) if Omega_A is None
                else np.asarray(Omega_A, dtype=float))
     OA, AA = np.meshgrid(Omega_A, a_A)
     shape = AA.shape
@@ -225,6 +229,65 @@ def spring_support_study(a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0, a_A=None, Omega
                 "Omega_A": ("Omega_A", Omega_A, _EXT_ATTRS["Omega_A"])},
         attrs={"a": float(a), "Omega": float(Omega), "eta": float(eta), "zeta": float(zeta),
                "n_transient": n_transient, "n_record": n_record})
+
+
+def spring_support_bifurcation(a_A=None, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0,
+                               Omega_A=0.85, phi_A=0.0, n_transient=300, n_record=60,
+                               threads=None, max_slide_ends_per_period=64):
+    """Slide-end positions of the recorded periods against the spring support's amplitude.
+
+    The layout of :func:`stickslip.scenes.bifurcation_chunk` with ``a_A`` swept:
+    ``x_tilde(a_A, slide_end)``, ``sticks(a_A, slide_end)`` (flags, -1 fill),
+    ``n_slide_ends(a_A)``, ``status(a_A)``.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range.
+    """
+    from . import _engine as eng
+    from .damped import run_sweep_extended
+    from .scenes import PARAM_ATTRS, flag_attrs
+    from .trajectory import RUN_STATUS
+
+    a_A = np.linspace(0.0, 6.0, 241) if a_A is None else np.asarray(a_A, dtype=float)
+    res = run_sweep_extended(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A,
+                             n_transient=n_transient, n_record=n_record,
+                             outputs=("slide_ends",), threads=threads,
+                             max_slide_ends_per_period=max_slide_ends_per_period)
+    n_se = res["n_slide_ends"]
+    width = int(min(max(n_se.max(initial=0), 1), res["slide_x"].shape[1]))
+    x = res["slide_x"][:, :width]
+    sticks = res["slide_sticks"][:, :width]
+    stuck = (res["status"] == eng.RUN_STUCK_FOREVER) & (n_se == 0)
+    x[stuck, 0] = res["final"][stuck, eng.FINAL_LAST_SLIDE_END_X]
+    sticks[stuck, 0] = 1
+    ds = xr.Dataset(
+        {
+            "x_tilde": (("a_A", "slide_end"), x,
+                        {"long_name": "position x/x_s where a sliding phase ends (v_rel = 0)",
+                         "units": "1"}),
+            "sticks": (("a_A", "slide_end"), sticks,
+                       flag_attrs({0: "keeps_sliding", 1: "sticking_starts"},
+                                  "outcome at the slide end")),
+            "n_slide_ends": ("a_A", n_se.astype(np.int32),
+                             {"long_name": "slide ends in the recorded periods", "units": "1"}),
+            "status": ("a_A", res["status"].astype(np.int8),
+                       flag_attrs(RUN_STATUS, "outcome of the run")),
+        },
+        coords={"a_A": ("a_A", a_A, _EXT_ATTRS["a_A"]),
+                "slide_end": ("slide_end", np.arange(width),
+                              {"long_name": "index of a slide end in the recorded periods",
+                               "units": "1"}),
+                "a": ((), float(a), PARAM_ATTRS["a"]),
+                "Omega": ((), float(Omega), PARAM_ATTRS["Omega"]),
+                "eta": ((), float(eta), PARAM_ATTRS["eta"]),
+                "zeta": ((), float(zeta), _EXT_ATTRS["zeta"]),
+                "Omega_A": ((), float(Omega_A), _EXT_ATTRS["Omega_A"])},
+        attrs={"swept": "a_A", "n_transient": n_transient, "n_record": n_record,
+               "phi_A": float(phi_A), "truncated_points": int(res["slide_truncated"].sum())})
+    ds["sticks"].encoding["_FillValue"] = np.int8(-1)
+    return ds
 
 
 _RESPONSE_COLOURS = ["#1f5fbf", "#f4a6c6", "#ffd27f", "#9edae5", "#d62728", "#7f7f7f"]
@@ -291,4 +354,28 @@ def plot_spring_support_study(ds):
     axes[0].set_ylabel(r"$a_A$")
     fig.suptitle(rf"a = {ds.attrs['a']:g}, $\Omega$ = {ds.attrs['Omega']:g}, "
                  rf"$\eta$ = {ds.attrs['eta']:.3g}, $\zeta$ = {ds.attrs['zeta']:g}", fontsize=9)
+    return fig
+
+
+def plot_spring_support_bifurcation(ds):
+    """Slide-end positions against a_A: red keeps sliding, blue sticking starts."""
+    from .plotting import BLUE, RED, _plt
+
+    plt = _plt()
+    p = ds.a_A.values
+    x = ds.x_tilde.values
+    st = ds.sticks.values
+    pp = np.broadcast_to(p[:, None], x.shape)
+    ok = np.isfinite(x)
+    fig, ax = plt.subplots(figsize=(6.0, 3.6))
+    for mask, colour, label in ((ok & (st == 0), RED, "keeps sliding"),
+                                (ok & (st == 1), BLUE, "sticking starts")):
+        ax.scatter(pp[mask], x[mask], s=0.6, color=colour, lw=0, rasterized=True, label=label)
+    ax.set_xlabel(r"$a_A$")
+    ax.set_ylabel(r"$\tilde{x}/x_s$")
+    ax.set_title(rf"a = {float(ds.a):g}, $\Omega$ = {float(ds.Omega):g}, "
+                 rf"$\eta$ = {float(ds.eta):.3g}, $\zeta$ = {float(ds.zeta):g}, "
+                 rf"$\Omega_A$ = {float(ds.Omega_A):g}", fontsize=9)
+    ax.legend(markerscale=10, loc="upper left")
+    ax.set_xlim(p.min(), p.max())
     return fig
