@@ -22,7 +22,8 @@ import xarray as xr
 
 from . import maps
 
-__all__ = ["viscous_response_maps", "den_hartog_disagreements", "den_hartog_summary",
+__all__ = ["viscous_response_maps", "classify_viscous_points", "viscous_maps_from_points",
+           "den_hartog_disagreements", "den_hartog_summary",
            "spring_support_study", "spring_support_bifurcation", "plot_viscous_maps",
            "plot_spring_support_study", "plot_spring_support_bifurcation"]
 
@@ -64,26 +65,77 @@ def viscous_response_maps(a_range=(0.3, 30.0), Omega_range=(0.1, 2.0), n_a=40, n
     ParameterError
         A parameter outside its range.
     """
-    from .classification import RESPONSES, classify_batch
-    from .scenes import PARAM_ATTRS, flag_attrs
-
     a = np.geomspace(*a_range, n_a)
     om = np.geomspace(*Omega_range, n_Omega)
     zetas = np.asarray(zetas, dtype=float)
-    OM, AA = np.meshgrid(om, a)
-    resp = np.empty((zetas.size, n_a, n_Omega), dtype=np.int8)
-    nst = np.empty((zetas.size, n_a, n_Omega), dtype=np.int32)
-    pred = np.empty((zetas.size, n_a, n_Omega), dtype=np.int8)
-    bound = np.empty((zetas.size, n_Omega))
-    om_fine = np.geomspace(*Omega_range, 400)  # the boundary drawn finer than the grid
-    bound_fine = np.stack([eta * maps.g_viscous(om_fine, z) for z in zetas])
-    for i, z in enumerate(zetas):
-        ds = classify_batch(AA.ravel(), OM.ravel(), eta, zeta=z, n_transient=n_transient,
+    Z, AA, OM = np.meshgrid(zetas, a, om, indexing="ij")
+    ds = classify_viscous_points(AA.ravel(), OM.ravel(), eta, Z.ravel(),
+                                 n_transient=n_transient, n_record=n_record, threads=threads)
+    return viscous_maps_from_points(ds, zetas, a, om, eta, Omega_range=Omega_range)
+
+
+_POINT_VARIABLES = ("response", "period", "lyapunov", "n_stick_per_period", "converged",
+                    "status")
+
+
+def classify_viscous_points(a, Omega, eta, zeta, *, n_transient, n_record, threads=None):
+    """Classify flat points (A fixed), one batch per value of zeta (zeta = 0: today's kernel).
+
+    Returns a Dataset along ``point`` with ``response``, ``period``, ``lyapunov``,
+    ``n_stick_per_period``, ``converged``, ``status`` and the coordinates ``a``,
+    ``Omega``, ``zeta`` -- the same variables whatever the zetas of the batch, so
+    chunks combine.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range.
+    """
+    from .classification import classify_batch
+
+    a, Omega, zeta = (np.asarray(v, dtype=float).ravel() for v in (a, Omega, zeta))
+    out = {}
+    attrs = {}
+    for z in np.unique(zeta):
+        idx = np.flatnonzero(zeta == z)
+        ds = classify_batch(a[idx], Omega[idx], eta, zeta=float(z), n_transient=n_transient,
                             n_record=n_record, threads=threads)
-        resp[i] = ds.response.values.reshape(n_a, n_Omega)
-        nst[i] = ds.n_stick_per_period.values.reshape(n_a, n_Omega)
-        bound[i] = eta * maps.g_viscous(om, z)
-        pred[i] = (AA > bound[i][None, :]).astype(np.int8)
+        for name in _POINT_VARIABLES:
+            if name not in out:
+                out[name] = np.zeros(a.size, dtype=ds[name].dtype)
+                attrs[name] = dict(ds[name].attrs)
+            out[name][idx] = ds[name].values
+    from .scenes import PARAM_ATTRS
+
+    return xr.Dataset({k: ("point", v, attrs[k]) for k, v in out.items()},
+                      coords={"a": ("point", a, PARAM_ATTRS["a"]),
+                              "Omega": ("point", Omega, PARAM_ATTRS["Omega"]),
+                              "zeta": ("point", zeta, _EXT_ATTRS["zeta"])},
+                      attrs={"eta": float(eta), "n_transient": n_transient,
+                             "n_record": n_record})
+
+
+def viscous_maps_from_points(ds, zetas, a, Omega, eta, *, Omega_range=None):
+    """Reshape a classified flat ``point`` dataset to (zeta, a, Omega) and add the boundary.
+
+    ``ds`` holds the points of ``meshgrid(zetas, a, Omega, indexing="ij")`` in that
+    order (``response``, ``n_stick_per_period`` at least); the result is the dataset of
+    :func:`viscous_response_maps`.
+    """
+    from .classification import RESPONSES
+    from .scenes import PARAM_ATTRS, flag_attrs
+
+    zetas = np.asarray(zetas, dtype=float)
+    a = np.asarray(a, dtype=float)
+    om = np.asarray(Omega, dtype=float)
+    shape = (zetas.size, a.size, om.size)
+    resp = np.asarray(ds["response"].values, dtype=np.int8).reshape(shape)
+    nst = np.asarray(ds["n_stick_per_period"].values, dtype=np.int32).reshape(shape)
+    bound = np.stack([eta * maps.g_viscous(om, z) for z in zetas])
+    pred = (a[None, :, None] > bound[:, None, :]).astype(np.int8)
+    lo, hi = Omega_range if Omega_range is not None else (om.min(), om.max())
+    om_fine = np.geomspace(lo, hi, 400)  # the boundary drawn finer than the grid
+    bound_fine = np.stack([eta * maps.g_viscous(om_fine, z) for z in zetas])
     return xr.Dataset(
         {
             "response": (("zeta", "a", "Omega"), resp,
@@ -105,7 +157,8 @@ def viscous_response_maps(a_range=(0.3, 30.0), Omega_range=(0.1, 2.0), n_a=40, n
         coords={"zeta": ("zeta", zetas, _EXT_ATTRS["zeta"]), "a": ("a", a, PARAM_ATTRS["a"]),
                 "Omega": ("Omega", om, PARAM_ATTRS["Omega"]),
                 "Omega_fine": ("Omega_fine", om_fine, PARAM_ATTRS["Omega"])},
-        attrs={"eta": float(eta), "n_transient": n_transient, "n_record": n_record})
+        attrs={"eta": float(eta), **{k: ds.attrs[k] for k in ("n_transient", "n_record")
+                                     if k in ds.attrs}})
 
 
 def den_hartog_disagreements(ds):
