@@ -55,9 +55,12 @@ properties:
         kind:
           enum:
           - bifurcation
+          - den_hartog_viscous
           - map_comparison
           - phase_portrait
           - reference_maps
+          - spring_support
+          - spring_support_bifurcation
           - stick_map
           - time_history
           - trade_study
@@ -68,6 +71,12 @@ properties:
               const: bifurcation
         then:
           $ref: '#/$defs/bifurcation'
+      - if:
+          properties:
+            kind:
+              const: den_hartog_viscous
+        then:
+          $ref: '#/$defs/den_hartog_viscous'
       - if:
           properties:
             kind:
@@ -86,6 +95,18 @@ properties:
               const: reference_maps
         then:
           $ref: '#/$defs/reference_maps'
+      - if:
+          properties:
+            kind:
+              const: spring_support
+        then:
+          $ref: '#/$defs/spring_support'
+      - if:
+          properties:
+            kind:
+              const: spring_support_bifurcation
+        then:
+          $ref: '#/$defs/spring_support_bifurcation'
       - if:
           properties:
             kind:
@@ -158,6 +179,73 @@ $defs:
         minimum: 1
         maximum: 1000000
         default: 100
+  den_hartog_viscous:
+    type: object
+    additionalProperties: false
+    description: responses over (a, Omega) for several dashpot ratios zeta with Den Hartog's combined
+      Coulomb + viscous non-stop boundary
+    required:
+    - kind
+    - a
+    - Omega
+    - eta
+    - zeta
+    properties:
+      kind:
+        const: den_hartog_viscous
+      a:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: a > 0 (log axis)
+        description: a range (log axis)
+      Omega:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: Omega = omega_b/omega, > 0
+        description: Omega range (log axis)
+      n_a:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 60
+        description: grid size
+      n_Omega:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 60
+        description: grid size
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+      zeta:
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+          description: dashpot ratio zeta = c/(2 sqrt(km))
+        description: dashpot ratios, one panel each
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 500
+      n_record:
+        type: integer
+        minimum: 16
+        maximum: 1000000
+        default: 200
   map_comparison:
     type: object
     additionalProperties: false
@@ -342,6 +430,142 @@ $defs:
           maximum: 1
           description: eta = F_k/F_s in [0, 1]
         description: eta values, one panel each
+  spring_support:
+    type: object
+    additionalProperties: false
+    description: long-term response against the spring support's amplitude a_A and frequency Omega_A (x_A
+      = a_A sin(Omega_A tau))
+    required:
+    - kind
+    properties:
+      kind:
+        const: spring_support
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+        default: 10.0
+      Omega:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+        default: 0.6
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+        default: 0.3333333333333333
+      zeta:
+        type: number
+        minimum: 0
+        description: dashpot ratio zeta = c/(2 sqrt(km))
+        default: 0.0
+      a_A:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: a_A range (linear axis)
+        default:
+        - 0.0
+        - 8.0
+      n_a_A:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 33
+        description: grid size
+      Omega_A:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: Omega = omega_b/omega, > 0
+        description: Omega_A range (log axis; Omega is added)
+        default:
+        - 0.1
+        - 2.0
+      n_Omega_A:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 39
+        description: grid size
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 300
+      n_record:
+        type: integer
+        minimum: 16
+        maximum: 1000000
+        default: 100
+  spring_support_bifurcation:
+    type: object
+    additionalProperties: false
+    description: slide-end positions against the spring support's amplitude a_A
+    required:
+    - kind
+    properties:
+      kind:
+        const: spring_support_bifurcation
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+        default: 10.0
+      Omega:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+        default: 0.6
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+        default: 0.3333333333333333
+      zeta:
+        type: number
+        minimum: 0
+        description: dashpot ratio zeta = c/(2 sqrt(km))
+        default: 0.0
+      Omega_A:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+        default: 0.85
+      a_A:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: a_A range
+        default:
+        - 0.0
+        - 6.0
+      n:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 241
+        description: grid size
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 300
+      n_record:
+        type: integer
+        minimum: 1
+        maximum: 1000000
+        default: 60
   stick_map:
     type: object
     additionalProperties: false

@@ -15,6 +15,11 @@ def body(log):
 
     bifurcation_chunk("Omega", [0.6, 0.3], {"a": 10.0, "eta": 1 / 3}, n_transient=2,
                       n_record=2, threads=1)
+    extended = {"den_hartog_viscous", "spring_support", "spring_support_bifurcation"}
+    if extended & {s.get("kind") for s in snakemake.config["scenes"].values()}:  # noqa: F821
+        # the extended model's kernels, compiled only when a scene asks for them
+        simulate(10.0, 0.6, 1 / 3, 50.0, zeta=0.1, a_A=1.0, Omega_A=0.7, dt=1.0)
+        classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1)
     log.info("numba kernels ready in %.1fs", time.time() - t0)
 
 
