@@ -79,3 +79,22 @@ def test_paper_model_never_loads_the_extended_kernel():
             "simulate(10, 0.6, 1/3, 50.0, zeta=0.1); "
             "assert 'stickslip._damped_engine' in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_general_sweep_kind_takes_the_extended_parameters():
+    """The registry's ``sweep`` kind passes zeta / a_A / Omega_A to the solver as keywords."""
+    from stickslip.damped import run_sweep_extended
+    from stickslip.workflow import sweeps
+    from stickslip.workflow.registry import scene_settings
+
+    cfg = {"scenes": {"s": {"kind": "sweep", "n_transient": 20, "n_record": 8,
+                            "outputs": ["response", "slide_end_x", "stick_fraction"],
+                            "grid": {"a": 10.0, "Omega": 0.6, "eta": 1 / 3, "zeta": 0.05,
+                                     "a_A": [0.0, 2.0], "Omega_A": 0.85}}}}
+    s = scene_settings(cfg, "s")
+    ds = sweeps.compute_points("s", s, "main", sweeps.flat_grid(s), 1)
+    ref = run_sweep_extended(10.0, 0.6, 1 / 3, zeta=0.05, a_A=[0.0, 2.0], Omega_A=0.85,
+                             n_transient=20, n_record=8, outputs=("slide_ends",))
+    for i in range(2):
+        n = int(ref["n_slide_ends"][i])
+        np.testing.assert_array_equal(ds.slide_end_x.values[i, :n], ref["slide_x"][i, :n])

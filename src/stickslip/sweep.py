@@ -41,7 +41,8 @@ def set_threads(n: int | None):
 def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
               outputs=("slide_ends",), strobe_phase=0.0, root_tol=DEFAULT_ROOT_TOL,
               max_events_per_period=100_000,
-              max_slide_ends_per_period=DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD, threads=None):
+              max_slide_ends_per_period=DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD, threads=None,
+              zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0):
     """Run the compiled batch kernel over 1-D arrays of parameters.
 
     Parameters
@@ -58,6 +59,11 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
     threads : int, optional
         numba threads for this call.
 
+    zeta, a_A, Omega_A, phi_A : array_like
+        The extended model (dashpot, moving spring support; broadcast with the
+        others): any non-zero ``zeta`` or ``a_A`` runs
+        :func:`stickslip.damped.run_sweep_extended` (same outputs).
+
     Returns
     -------
     dict of numpy arrays
@@ -65,6 +71,15 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         (when requested), ``strobe_x, strobe_v (n, n_record)`` (when
         requested), ``final (n, 7)``, ``status (n,)``.
     """
+    if np.any(np.asarray(zeta) != 0) or np.any(np.asarray(a_A) != 0):
+        from .damped import run_sweep_extended
+
+        return run_sweep_extended(
+            a, Omega, eta, n_transient=n_transient, n_record=n_record, zeta=zeta, a_A=a_A,
+            Omega_A=Omega_A, phi_A=phi_A, x0=x0, v0=v0, outputs=outputs,
+            strobe_phase=strobe_phase, root_tol=root_tol,
+            max_events_per_period=max_events_per_period,
+            max_slide_ends_per_period=max_slide_ends_per_period, threads=threads)
     a, Omega, eta, x0, v0 = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float))
                                                   for v in (a, Omega, eta, x0, v0)))
     validate_model(a, Omega, eta)

@@ -1024,10 +1024,14 @@ $defs:
           phi_A:
             oneOf:
             - type: number
+              minimum: 0
+              exclusiveMaximum: 6.283185307179586
             - type: array
               minItems: 1
               items:
                 type: number
+                minimum: 0
+                exclusiveMaximum: 6.283185307179586
             - type: object
               additionalProperties: false
               required:
@@ -1040,6 +1044,8 @@ $defs:
                   maxItems: 2
                   items:
                     type: number
+                    minimum: 0
+                    exclusiveMaximum: 6.283185307179586
                 n:
                   type: integer
                   minimum: 1
@@ -1056,6 +1062,8 @@ $defs:
                   maxItems: 2
                   items:
                     type: number
+                    minimum: 0
+                    exclusiveMaximum: 6.283185307179586
                 n:
                   type: integer
                   minimum: 1

@@ -40,17 +40,17 @@ SWEEPABLE = {
            0.0),
     "phase0": ({"type": "number", "minimum": 0, "exclusiveMaximum": 2 * math.pi},
                {"long_name": "forcing phase at tau = 0", "units": "rad"}, None),
-    # the extended model (viscous damping and a second support harmonic)
+    # the extended model of eq. (1): a dashpot and the moving spring support A
     "zeta": ({"type": "number", "minimum": 0},
-             {"long_name": "viscous damping ratio", "units": "1"}, None),
+             {"long_name": "damping ratio c/(2 sqrt(k m))", "units": "1"}, None),
     "a_A": ({"type": "number", "minimum": 0},
-            {"long_name": "amplitude of the second support harmonic / x_s", "units": "1"},
+            {"long_name": "spring support amplitude A_A/x_s", "units": "1"},
             None),
     "Omega_A": ({"type": "number", "exclusiveMinimum": 0},
-                {"long_name": "frequency ratio of the second support harmonic",
+                {"long_name": "spring support frequency ratio omega_A/omega",
                  "units": "1"}, None),
-    "phi_A": ({"type": "number"},
-              {"long_name": "phase of the second support harmonic", "units": "rad"}, None),
+    "phi_A": ({"type": "number", "minimum": 0, "exclusiveMaximum": 2 * math.pi},
+              {"long_name": "spring support phase at tau = 0", "units": "rad"}, None),
 }
 #: Passed to the solver as keywords only when the grid names them, so the base
 #: model's kernels are the only ones compiled unless these are asked for.
