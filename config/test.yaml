@@ -29,5 +29,3 @@ scenes:
     locus_Omega: [0.2, 1.0]
   trade_study: {kind: trade_study, quick: true, repeats: 1}
   den_hartog_viscous: {kind: den_hartog_viscous, a: [0.5, 20.0], Omega: [0.3, 1.5], n_a: 4, n_Omega: 3, eta: 0.3333333333333333, zeta: [0.0, 0.2], n_transient: 40, n_record: 16}
-  spring_support: {kind: spring_support, a_A: [0.0, 2.0], n_a_A: 2, Omega_A: [0.5, 1.5], n_Omega_A: 2, n_transient: 30, n_record: 16}
-  spring_support_bifurcation: {kind: spring_support_bifurcation, a_A: [0.0, 2.0], n: 4, n_transient: 30, n_record: 8}

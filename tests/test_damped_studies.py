@@ -1,11 +1,14 @@
 """Datasets, table and figures of the extended-model studies (tiny grids)."""
 
 import numpy as np
+import pytest
+from xarray import open_dataset
 
 from stickslip import damped_studies as dstud
 from stickslip.classification import RESPONSE_CODES
 from stickslip.io import cf_attrs, verify_file, write_netcdf
 from stickslip.plotting import save
+from stickslip.workflow.registry import ConfigError
 
 
 def _cf_complete(ds, path):
@@ -60,3 +63,30 @@ def test_spring_support_bifurcation(tmp_path):
     assert np.all(ds.status.values == 0)
     save(dstud.plot_spring_support_bifurcation(ds), tmp_path / "bif")
     assert (tmp_path / "bif.png").stat().st_size > 0
+
+
+def test_spring_support_scenes_through_the_registry(tmp_path):
+    """The two spring-support kinds compute, write (CF, settings hash) and draw in-process.
+
+    (config/test.yaml runs den_hartog_viscous through Snakemake; these two run here,
+    without a process per job.)
+    """
+    from stickslip.workflow import pipeline
+
+    cfg = {"scenes": {
+        "spring": {"kind": "spring_support", "a_A": [0.0, 2.0], "n_a_A": 2,
+                   "Omega_A": [0.5, 1.5], "n_Omega_A": 2, "n_transient": 30, "n_record": 16},
+        "spring_bif": {"kind": "spring_support_bifurcation", "a_A": [0.0, 2.0], "n": 3,
+                       "n_transient": 30, "n_record": 8}}}
+    for scene in cfg["scenes"]:
+        ds = pipeline.compute_dataset(cfg, scene)
+        path = tmp_path / f"{scene}.nc"
+        write_netcdf(ds, path)
+        pipeline.plot_figure(cfg, scene, [str(path)], tmp_path / scene)
+        assert (tmp_path / f"{scene}.png").stat().st_size > 0
+    # Omega_A = Omega (0.6) is added to the grid, and zeta = 0 refuses Omega_A near 1
+    with open_dataset(tmp_path / "spring.nc") as ds:
+        assert 0.6 in ds.Omega_A.values
+    bad = {"scenes": {"s": {"kind": "spring_support_bifurcation", "Omega_A": 1.0}}}
+    with pytest.raises(ConfigError, match="Omega_A"):
+        pipeline.plan(bad)
