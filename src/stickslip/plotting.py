@@ -45,14 +45,51 @@ def save(fig, stem):
 
 
 def fig05(ds):
-    """Fig. 5: sticking-duration regions in the (alpha, lambda) plane.
+    """Fig. 5: sticking duration (colour) beside the region map in the (alpha, lambda) plane.
 
-    ``ds`` has ``region(lam, alpha)`` with CF flags (see ``scenes.stick_duration_map``).
+    ``ds`` has ``duration(lam, alpha)`` (forcing periods, phases started at the
+    forcing phase ``ds.attrs['start_phase']``) and ``region(lam, alpha)`` with CF
+    flags (see ``scenes.stick_duration_map``).
     """
     plt = _plt()
+    fig, (ax_d, ax_r) = plt.subplots(1, 2, figsize=(10.0, 4.0), sharey=True)
+    al = ds["alpha"].values
+    lm = ds["lam"].values
+    dur = ds["duration"].values
+    top = float(np.nanmax(dur)) if np.isfinite(dur).any() else 1.0
+    im = ax_d.pcolormesh(al, lm, dur, cmap="viridis", vmin=0.0, vmax=top, shading="auto",
+                         rasterized=True)
+    codes = ds["region"].values
+    ax_d.contourf(al, lm, (codes == 0).astype(float), levels=[0.5, 1.5], colors=["#ffffff"])
+    ax_d.contourf(al, lm, (codes == 7).astype(float), levels=[0.5, 1.5], colors=["#e6e6e6"])
+    ax_d.text(0.0, 0.0, "endless", ha="center", va="center", fontsize=9)
+    fig.colorbar(im, ax=ax_d, label="duration (forcing periods)")
+    th0 = float(ds.attrs.get("start_phase", 0.0))
+    ax_d.set_title(rf"Sticking duration, start at $\Omega\tau_0 = {th0:g}$ ($x_B = 0$)")
+    _stick_region_panel(ax_r, ds)
+    for ax in (ax_d, ax_r):
+        _diamond(ax, al)
+        ax.set_xlim(al.min(), al.max())
+        ax.set_ylim(lm.min(), lm.max())
+        ax.set_xlabel(r"$\alpha = a(1-\Omega^2)$")
+    ax_d.set_ylabel(r"$\lambda = C/x_s$")
+    fig.tight_layout()
+    return fig
+
+
+def _diamond(ax, al):
+    aa = np.linspace(al.min(), al.max(), 400)
+    for s in (1, -1):
+        ax.plot(aa, s * (1 - np.abs(aa)), color="k", lw=0.8)
+        ax.plot(aa, s * (np.abs(aa) - 1), color="k", lw=0.6, ls=":")
+    ax.axhline(1, color="k", lw=0.8)
+    ax.axhline(-1, color="k", lw=0.8)
+
+
+def _stick_region_panel(ax, ds):
+    """The reference map of Fig. 5: which equation ends the phase."""
     from matplotlib.colors import ListedColormap
 
-    fig, ax = plt.subplots(figsize=(5.2, 4.0))
     codes = ds["region"].values
     al = ds["alpha"].values
     lm = ds["lam"].values
@@ -61,12 +98,6 @@ def fig05(ds):
                            "#fde9a0", "#e6e6e6"])
     ax.pcolormesh(al, lm, codes, cmap=cmap, vmin=-0.5, vmax=7.5, shading="auto",
                   rasterized=True)
-    aa = np.linspace(al.min(), al.max(), 400)
-    for s in (1, -1):
-        ax.plot(aa, s * (1 - np.abs(aa)), color="k", lw=0.8)
-        ax.plot(aa, s * (np.abs(aa) - 1), color="k", lw=0.6, ls=":")
-    ax.axhline(1, color="k", lw=0.8)
-    ax.axhline(-1, color="k", lw=0.8)
     meanings = ds["region"].attrs["flag_meanings"].split()
     values = ds["region"].attrs["flag_values"]
     for v, name in zip(values, meanings):
@@ -79,12 +110,7 @@ def fig05(ds):
                 fontsize=9)
     ax.text(0.0, 0.5 * (1 + lm.max()), "incompatible with sticking", ha="center", fontsize=8)
     ax.text(0.0, 0.5 * (-1 + lm.min()), "incompatible with sticking", ha="center", fontsize=8)
-    ax.set_xlim(al.min(), al.max())
-    ax.set_ylim(lm.min(), lm.max())
-    ax.set_xlabel(r"$\alpha = a(1-\Omega^2)$")
-    ax.set_ylabel(r"$\lambda = C/x_s$")
-    ax.set_title("Sticking duration: end by (8), (9) or the earlier of both")
-    return fig
+    ax.set_title("End by (8), (9) or the earlier of both")
 
 
 def _eta_panels(ds, width, height):

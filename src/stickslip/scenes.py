@@ -13,8 +13,8 @@ import xarray as xr
 
 from . import maps
 
-__all__ = ["stick_duration_map", "reference_maps", "bifurcation_chunk", "time_history",
-           "flag_attrs", "PARAM_ATTRS"]
+__all__ = ["stick_duration_map", "STICK_START_PHASE", "reference_maps", "bifurcation_chunk",
+           "time_history", "flag_attrs", "PARAM_ATTRS"]
 
 PARAM_ATTRS = {
     "a": {"long_name": "dimensionless base amplitude A/x_s", "units": "1"},
@@ -37,19 +37,54 @@ def _bool_var(dims, values, long_name):
     return (dims, np.asarray(values).astype(np.int8), flag_attrs(BOOL_FLAGS, long_name))
 
 
+#: Forcing phase at which the sticking phases of Fig. 5 begin (see stick_duration_map).
+STICK_START_PHASE = 0.0
+
+
 def stick_duration_map(alpha_range=(-3.0, 3.0), lam_range=(-1.5, 1.5), n_alpha=601,
                        n_lam=301):
-    """Fig. 5 data: region codes over the (alpha, lambda) plane."""
+    """Fig. 5 data: sticking duration and region codes over the (alpha, lambda) plane.
+
+    The duration assumes the sticking phase begins at forcing phase
+    ``theta0 = 0`` (:data:`STICK_START_PHASE`), where the support passes its
+    centre (x_B = 0) moving forwards.  That is the paper's own reading of
+    lambda: "C denotes the block position at the beginning of this phase" and
+    ``x = x_B + C``, so x_B = 0 at the start; the force needed there is
+    ``f_req = lambda``, which makes the start compatible exactly for
+    ``|lambda| <= 1`` -- the lateral unshaded bands of the figure.  A start at
+    ``theta0 = pi`` (x_B = 0 moving backwards) is the mirror image
+    ``alpha -> -alpha``.  In forcing phase the duration depends on
+    (alpha, lambda) only; it is stored in forcing periods (divide by Omega
+    and multiply by 2 pi for tau).
+
+    Raises
+    ------
+    ValueError
+        If a range is not increasing or a grid has fewer than 2 points.
+    """
+    for name, rng, n in (("alpha_range", alpha_range, n_alpha), ("lam_range", lam_range, n_lam)):
+        if not (float(rng[0]) < float(rng[1])) or int(n) < 2:
+            raise ValueError(f"{name} must be increasing and its grid >= 2 points, got "
+                             f"{rng}, {n}")
     al = np.linspace(*alpha_range, n_alpha)
     lm = np.linspace(*lam_range, n_lam)
     AL, LM = np.meshgrid(al, lm)
     region = maps.stick_region(AL, LM)
+    # with Omega = 1 the closed form returns the duration in forcing phase
+    phase = maps.stick_end_time(AL, LM, 1.0, STICK_START_PHASE)
+    periods = np.where(np.isfinite(phase), phase / (2.0 * np.pi), np.nan)
     return xr.Dataset(
         {"region": (("lam", "alpha"), region,
-                    flag_attrs(maps.STICK_REGIONS, "equation ending a sticking phase"))},
+                    flag_attrs(maps.STICK_REGIONS, "equation ending a sticking phase")),
+         "duration": (("lam", "alpha"), periods,
+                      {"long_name": "sticking phase duration started at forcing phase 0",
+                       "units": "forcing periods",
+                       "comment": "NaN where sticking never ends (region endless) or cannot "
+                                  "start (incompatible); tau = 2 pi duration / Omega"})},
         coords={"alpha": ("alpha", al, {"long_name": "force amplitude a(1-Omega^2)",
                                         "units": "1"}),
-                "lam": ("lam", lm, {"long_name": "sticking offset C/x_s", "units": "1"})})
+                "lam": ("lam", lm, {"long_name": "sticking offset C/x_s", "units": "1"})},
+        attrs={"start_phase": STICK_START_PHASE})
 
 
 def reference_maps(a_range, Omega_range, n_a, n_Omega, etas):
