@@ -169,8 +169,8 @@ def test_cycle_helpers_reject_bad_input():
 
 def test_ledger_stick_counts_match_independent_runs(ledger):
     assert _value(ledger, "c11_necessary", "endless sticking where (11) fails") == 0
-    assert _value(ledger, "c12_stable", "fraction sticking for ever again where (12)") == 1.0
-    assert _value(ledger, "c12_stable", "fraction sticking for ever again where (11)") < 1.0
+    assert _value(ledger, "c12_stable", "(12) holds, kick 1e-3") == 1.0
+    assert _value(ledger, "c12_stable", "(11) holds, (12) fails") < 1.0
     # independent: outside (11) no start sticks for ever; a kicked endless stick inside
     # (12) sticks for ever again
     rng = np.random.default_rng(7)
@@ -185,6 +185,17 @@ def test_ledger_stick_counts_match_independent_runs(ledger):
         tr = simulate(a12, om, ETA, 100 * 2 * np.pi / om, x0=lam, v0=a12 * om + 0.1,
                       outputs=())
         assert tr.stuck_forever
+
+
+def test_finite_kick_at_eta_1_leaves_endless_sticking_for_stick_slip():
+    """The refinement of (12): at eta = 1 a kick of 0.1 can end in a stick-slip cycle."""
+    a, om, lam = 5.143689909377219, 0.9, 0.01863203733220027  # |alpha| = 0.977 <= eta = 1
+    assert maps.sticking_stable(a, om, 1.0) and abs(maps.alpha(a, om)) + abs(lam) <= 1
+    tr = simulate(a, om, 1.0, 3000 * 2 * np.pi / om, x0=lam, v0=a * om + 0.1, outputs=())
+    assert not tr.stuck_forever
+    assert tr.n_events > 5000  # one stick start and one stick end per period, to the end
+    tr = simulate(a, om, 1.0, 300 * 2 * np.pi / om, x0=lam, v0=a * om + 1e-3, outputs=())
+    assert tr.stuck_forever  # the small kick sticks for ever again
 
 
 def test_ledger_sweeps_match_classify(ledger):

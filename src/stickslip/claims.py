@@ -463,16 +463,27 @@ def _stick_checks(L, s, rng):
         lam = rng.uniform(-1.0, 1.0, n) * (1.0 - alpha_abs)
         kick = rng.choice([1e-3, -1e-3, 1e-1, -1e-1], n)
         keep = alpha_abs > lo * e  # (11) but not (12) needs |alpha| > eta
-        return stuck(aa, o, e, lam, aa * o + kick), keep
+        return stuck(aa, o, e, lam, aa * o + kick), keep, np.abs(kick), e
 
-    in12, _ = kicked(0.05, 0.999)
-    out12, keep = kicked(1.001, 1.0 / min(etas.min(), 0.999))
+    in12, _, kick12, eta12 = kicked(0.05, 0.999)
+    out12, keep, _, _ = kicked(1.001, 1.0 / min(etas.min(), 0.999))
+    small = kick12 < 1e-2
     L.add("c12_stable", "kicked endless-sticking states per region", n)
-    f12 = L.add("c12_stable", "fraction sticking for ever again where (12) holds",
-                in12.mean())
-    L.add("c12_stable", "fraction sticking for ever again where (11) holds but (12) fails",
+    f_small = L.add("c12_stable", "(12) holds, kick 1e-3: fraction sticking for ever again",
+                    in12[small].mean() if small.any() else math.nan)
+    f_big = L.add("c12_stable", "(12) holds, kick 0.1: fraction sticking for ever again",
+                  in12[~small].mean() if (~small).any() else math.nan)
+    lt1 = eta12 < 1.0
+    L.add("c12_stable", "(12) holds, eta < 1, any kick: fraction sticking for ever again",
+          in12[lt1].mean() if lt1.any() else math.nan)
+    L.add("c12_stable", "(11) holds, (12) fails, any kick: fraction sticking for ever again",
           out12[keep].mean() if keep.any() else math.nan)
-    L.decide("c12_stable", "confirmed" if f12 == 1.0 else "not_reproduced")
+    if f_small == 1.0 and f_big == 1.0:
+        L.decide("c12_stable", "confirmed")
+    elif f_small == 1.0:
+        L.decide("c12_stable", "refined")  # stable to small kicks, not to finite ones
+    else:
+        L.decide("c12_stable", "not_reproduced")
 
 
 def _grid(range_, n):
@@ -706,6 +717,9 @@ def _omega_sweeps(L, s):
           "boundary", max(d_slide, default=math.nan))
     L.add("critical_Omega", "max distance of a (17) boundary from the nearest slide "
           "transition", max(d_b17, default=math.nan))
+    slow = sum(int(np.sum((r == R["quasi-periodic"]) & (lam < 0))) for r, lam in zip(resp, lyap))
+    L.add("critical_Omega", "sweep points 'quasi-periodic' with exponent < 0 (still settling)",
+          slow)
     L.add("critical_Omega", "max distance of a stick transition from a (11)/(12) boundary",
           max(d_stick, default=math.nan))
     if far == 0 and miss == 0:
@@ -736,8 +750,14 @@ def _chaos_below_fifth(L, s):
     L.add("chaos_below_fifth", "largest chaotic Omega", of[chaotic].max() if chaotic.any()
           else math.nan)
     L.add("chaos_below_fifth", "Omega values scanned", of.size)
+    L.add("chaos_below_fifth", "separate chaotic windows on the grid",
+          int(np.sum(np.diff(np.concatenate(([0], chaotic.astype(int)))) == 1)))
+    slow = (r5 == R["quasi-periodic"]) & (ds["lyapunov"].values < 0)
+    L.add("chaos_below_fifth", "fraction 'quasi-periodic' with exponent < 0 (still settling)",
+          slow.mean())
     L.decide("chaos_below_fifth", "confirmed" if fc >= 0.5 else
              ("refined" if fc > 0 else "not_reproduced"))
+    return of, r5, ds["lyapunov"].values
 
 
 
@@ -764,6 +784,7 @@ def _irregular_near_1(L, s):
           else math.nan)
     L.decide("irregular_near_1", "confirmed" if fi >= 0.1 else
              ("refined" if fi > 0 else "not_reproduced"))
+    return o1, r1, ds["lyapunov"].values
 
 
 def _a_sweeps(L, s):
@@ -893,8 +914,8 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     _locus(L, s)
     done("Fig. 6, (22)")
     om, etas_o, resp_o, lyap_o, bounds, trans = _omega_sweeps(L, s)
-    _chaos_below_fifth(L, s)
-    _irregular_near_1(L, s)
+    fifth = _chaos_below_fifth(L, s)
+    near1 = _irregular_near_1(L, s)
     done("Figs. 7-8")
     a, etas_a, resp_a, lyap_a = _a_sweeps(L, s)
     _sec4(L, s)
@@ -942,6 +963,16 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
             "a_sweep_lyapunov": (("sweep_eta", "a_sweep"), lyap_a,
                                  {"long_name": "largest Lyapunov exponent at Omega = 1/3 "
                                                "(per forcing period)", **one}),
+            "fifth_response": ("fifth_sweep", fifth[1].astype(np.int8),
+                               flag_attrs(RESPONSES, "long-term response at a = 10, eta = 1/3")),
+            "fifth_lyapunov": ("fifth_sweep", fifth[2],
+                               {"long_name": "largest Lyapunov exponent at a = 10, eta = 1/3 "
+                                             "(per forcing period)", **one}),
+            "near1_response": ("near1_sweep", near1[1].astype(np.int8),
+                               flag_attrs(RESPONSES, "long-term response at a = 10, eta = 1")),
+            "near1_lyapunov": ("near1_sweep", near1[2],
+                               {"long_name": "largest Lyapunov exponent at a = 10, eta = 1 "
+                                             "(per forcing period)", **one}),
             "boundary_eta": ("boundary", np.array([b[0] for b in bounds]),
                              {"long_name": "eta of the analytic boundary", **one}),
             "boundary_condition": ("boundary", [b[1] for b in bounds],
@@ -968,6 +999,8 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
             "sweep_eta": ("sweep_eta", np.asarray(etas_o, dtype=float), PARAM_ATTRS["eta"]),
             "omega_sweep": ("omega_sweep", om, PARAM_ATTRS["Omega"]),
             "a_sweep": ("a_sweep", a, PARAM_ATTRS["a"]),
+            "fifth_sweep": ("fifth_sweep", fifth[0], PARAM_ATTRS["Omega"]),
+            "near1_sweep": ("near1_sweep", near1[0], PARAM_ATTRS["Omega"]),
         },
         attrs={"ledger_settings": repr(s), "seed": int(seed),
                "seconds": round(time.time() - t0, 1)})
