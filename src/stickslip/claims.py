@@ -42,6 +42,9 @@ LEDGER_SETTINGS = {
     "quick": {
         "etas": [1.0 / 3.0, 1.0],
         "n_transient": 300, "n_record": 60,
+        # sweeps: unsettled or contracting 'quasi-periodic' points are rerun this many
+        # times longer
+        "settle_factor": 10,
         # Sec. 2.3 / Fig. 5: (alpha, lambda) points checked against the solver
         "fig5_points": 6,
         # (11) and (12): random points near the sticking boundaries
@@ -64,7 +67,7 @@ LEDGER_SETTINGS = {
     },
     "full": {
         "etas": [1.0 / 3.0, 2.0 / 3.0, 1.0],
-        "n_transient": 500, "n_record": 200,
+        "n_transient": 500, "n_record": 200, "settle_factor": 10,
         "fig5_points": 24,
         "stick_points": 2000, "stick_periods": 300,
         "cycle_n_a": 40, "cycle_n_Omega": 60, "cycle_periods": 100,
@@ -386,6 +389,32 @@ def _classify(a, Omega, eta, s, *, n_record=None):
                           n_record=int(n_record or s["n_record"]), threads=1)
 
 
+def _classify_settled(a, Omega, eta, s):
+    """Classify, then rerun with ``settle_factor`` times the transient the points whose
+    record had not settled (``converged = 0``) or that look quasi-periodic while
+    contracting (exponent < 0): slow transients, not irregular motion, until shown
+    otherwise.  ``rerun`` marks them (their numbers are the rerun's)."""
+    from .classification import classify_batch
+
+    ds = _classify(a, Omega, eta, s)
+    R = _codes()
+    redo = (ds["converged"].values == 0) | ((ds["response"].values == R["quasi-periodic"])
+                                            & (ds["lyapunov"].values < 0))
+    ds["rerun"] = ("point", redo.astype(np.int8), {"long_name": "rerun with a longer transient",
+                                                   "units": "1"})
+    if redo.any():
+        idx = np.flatnonzero(redo)
+        a_, om_, eta_ = (np.broadcast_to(np.asarray(v, dtype=float), redo.shape)[idx]
+                         for v in (a, Omega, eta))
+        again = classify_batch(a_, om_, eta_, threads=1, n_record=int(s["n_record"]),
+                               n_transient=int(s["n_transient"]) * int(s["settle_factor"]))
+        for name in ("response", "lyapunov", "converged", "period"):
+            vals = ds[name].values.copy()
+            vals[idx] = again[name].values
+            ds[name] = ("point", vals, ds[name].attrs)
+    return ds
+
+
 def _fig5_check(L, s, rng):
     """Durations of (8)/(9) against the solver's sticking phases started at theta0 = 0."""
     from .trajectory import simulate
@@ -677,12 +706,13 @@ def _omega_sweeps(L, s):
     R = _codes()
     om = np.linspace(*s["omega_range"], int(s["omega_n"]))
     etas = [e for e in (1.0 / 3.0, 1.0)]
-    resp, lyap, bounds, trans = [], [], [], []
+    resp, lyap, rerun, bounds, trans = [], [], [], [], []
     step = om[1] - om[0]
     for eta in etas:
-        ds = _classify(A_PAPER, om, eta, s)
+        ds = _classify_settled(A_PAPER, om, eta, s)
         resp.append(ds["response"].values)
         lyap.append(ds["lyapunov"].values)
+        rerun.append(ds["rerun"].values)
         b17 = sliding_boundaries_along_Omega(A_PAPER, eta, s["omega_range"],
                                              int(s["boundary_n"]))
         b11 = np.sqrt([1.0 - 1.0 / A_PAPER, 1.0 + 1.0 / A_PAPER])
@@ -718,7 +748,8 @@ def _omega_sweeps(L, s):
     L.add("critical_Omega", "max distance of a (17) boundary from the nearest slide "
           "transition", max(d_b17, default=math.nan))
     slow = sum(int(np.sum((r == R["quasi-periodic"]) & (lam < 0))) for r, lam in zip(resp, lyap))
-    L.add("critical_Omega", "sweep points 'quasi-periodic' with exponent < 0 (still settling)",
+    L.add("critical_Omega", "sweep points rerun with a longer transient", np.sum(rerun))
+    L.add("critical_Omega", "sweep points still 'quasi-periodic' with exponent < 0 after it",
           slow)
     L.add("critical_Omega", "max distance of a stick transition from a (11)/(12) boundary",
           max(d_stick, default=math.nan))
@@ -729,14 +760,14 @@ def _omega_sweeps(L, s):
     else:
         L.decide("critical_Omega", "not_reproduced")
 
-    return om, etas, np.array(resp), np.array(lyap), bounds, trans
+    return om, etas, np.array(resp), np.array(lyap), np.array(rerun), bounds, trans
 
 
 def _chaos_below_fifth(L, s):
     """Fig. 7: how much of Omega in [0.05, 0.2] (a = 10, eta = 1/3) is chaotic."""
     R = _codes()
     of = np.linspace(*s["fifth_range"], int(s["fifth_n"]))
-    ds = _classify(A_PAPER, of, 1.0 / 3.0, s)
+    ds = _classify_settled(A_PAPER, of, 1.0 / 3.0, s)
     r5 = ds["response"].values
     chaotic = r5 == R["chaotic"]
     fc = L.add("chaos_below_fifth", "fraction of Omega in [0.05, 0.2] classified chaotic",
@@ -753,11 +784,12 @@ def _chaos_below_fifth(L, s):
     L.add("chaos_below_fifth", "separate chaotic windows on the grid",
           int(np.sum(np.diff(np.concatenate(([0], chaotic.astype(int)))) == 1)))
     slow = (r5 == R["quasi-periodic"]) & (ds["lyapunov"].values < 0)
-    L.add("chaos_below_fifth", "fraction 'quasi-periodic' with exponent < 0 (still settling)",
+    L.add("chaos_below_fifth", "points rerun with a longer transient", ds["rerun"].values.sum())
+    L.add("chaos_below_fifth", "fraction still 'quasi-periodic' with exponent < 0 after it",
           slow.mean())
     L.decide("chaos_below_fifth", "confirmed" if fc >= 0.5 else
              ("refined" if fc > 0 else "not_reproduced"))
-    return of, r5, ds["lyapunov"].values
+    return of, r5, ds["lyapunov"].values, ds["rerun"].values
 
 
 
@@ -765,12 +797,13 @@ def _irregular_near_1(L, s):
     """Fig. 8: irregular motion near Omega = 1 at a = 10, eta = 1?"""
     R = _codes()
     o1 = np.linspace(*s["near1_range"], int(s["near1_n"]))
-    ds = _classify(A_PAPER, o1, 1.0, s)
+    ds = _classify_settled(A_PAPER, o1, 1.0, s)
     r1 = ds["response"].values
     irr = _irregular(ds)
     fi = L.add("irregular_near_1", "fraction of Omega in [0.9, 1.1] chaotic or "
                "quasi-periodic (settled records)", irr.mean())
-    L.add("irregular_near_1", "fraction whose record had not settled",
+    L.add("irregular_near_1", "points rerun with a longer transient", ds["rerun"].values.sum())
+    L.add("irregular_near_1", "fraction whose record had not settled after it",
           np.mean(ds["converged"].values == 0))
     L.add("irregular_near_1", "fraction endless stick", np.mean(r1 == R["stick"]))
     L.add("irregular_near_1", "fraction periodic stick-slip", np.mean(r1 == R["stick-slip"]))
@@ -784,7 +817,7 @@ def _irregular_near_1(L, s):
           else math.nan)
     L.decide("irregular_near_1", "confirmed" if fi >= 0.1 else
              ("refined" if fi > 0 else "not_reproduced"))
-    return o1, r1, ds["lyapunov"].values
+    return o1, r1, ds["lyapunov"].values, ds["rerun"].values
 
 
 def _a_sweeps(L, s):
@@ -795,14 +828,15 @@ def _a_sweeps(L, s):
     a = _grid(s["a_range"], s["a_n"])
     etas = [1.0 / 3.0, 1.0]
     a11 = 1.0 / (1.0 - OMEGA_FIG9**2)
-    resp, lyap = [], []
+    resp, lyap, rerun = [], [], []
     frac_paper, onsets, n_chaos, lmax, unconv = [], [], 0, -math.inf, 0
     for eta in etas:
-        ds = _classify(a, OMEGA_FIG9, eta, s)
+        ds = _classify_settled(a, OMEGA_FIG9, eta, s)
         r = ds["response"].values
         lam = ds["lyapunov"].values
         resp.append(r)
         lyap.append(lam)
+        rerun.append(ds["rerun"].values)
         m = (a > a11) & (a <= 20.0)
         frac_paper.append(np.mean(r[m] == R["stick-slip"]) if m.any() else math.nan)
         slide = r == R["slide"]
@@ -825,12 +859,13 @@ def _a_sweeps(L, s):
     nc = L.add("chaos_with_a", "points classified chaotic (eta = 1/3 and 1)", n_chaos)
     lm = L.add("chaos_with_a", "largest Lyapunov exponent along a of the runs that do not "
                "stick for ever (per forcing period)", lmax)
-    L.add("chaos_with_a", "points whose label was still settling", unconv)
+    L.add("chaos_with_a", "points rerun with a longer transient", np.sum(rerun))
+    L.add("chaos_with_a", "points whose label was still settling after it", unconv)
     if nc == 0 and lm <= DEFAULTS["lyap_tol"]:
         L.decide("chaos_with_a", "not_reproduced")
     else:
         L.decide("chaos_with_a", "confirmed" if nc >= 0.2 * a.size else "refined")
-    return a, etas, np.array(resp), np.array(lyap)
+    return a, etas, np.array(resp), np.array(lyap), np.array(rerun)
 
 
 SEC4_CASES = ((0.09, "stick-slip"), (0.6, "slide"), (0.99, "stick"))
@@ -861,6 +896,10 @@ def _fmt(v):
     if v == int(v) and abs(v) < 1e9:
         return str(int(v))
     return f"{v:.4g}"
+
+
+_RERUN_ATTRS = {"long_name": "classified again with settle_factor times the transient",
+                "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "no yes"}
 
 
 def compute_ledger(settings="quick", *, seed=20240503, log=None):
@@ -913,11 +952,11 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     _predictor(L, s)
     _locus(L, s)
     done("Fig. 6, (22)")
-    om, etas_o, resp_o, lyap_o, bounds, trans = _omega_sweeps(L, s)
+    om, etas_o, resp_o, lyap_o, rerun_o, bounds, trans = _omega_sweeps(L, s)
     fifth = _chaos_below_fifth(L, s)
     near1 = _irregular_near_1(L, s)
     done("Figs. 7-8")
-    a, etas_a, resp_a, lyap_a = _a_sweeps(L, s)
+    a, etas_a, resp_a, lyap_a, rerun_a = _a_sweeps(L, s)
     _sec4(L, s)
     done("Figs. 9-16")
 
@@ -963,6 +1002,11 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
             "a_sweep_lyapunov": (("sweep_eta", "a_sweep"), lyap_a,
                                  {"long_name": "largest Lyapunov exponent at Omega = 1/3 "
                                                "(per forcing period)", **one}),
+            "omega_sweep_rerun": (("sweep_eta", "omega_sweep"), rerun_o.astype(np.int8),
+                                  _RERUN_ATTRS),
+            "a_sweep_rerun": (("sweep_eta", "a_sweep"), rerun_a.astype(np.int8), _RERUN_ATTRS),
+            "fifth_rerun": ("fifth_sweep", fifth[3].astype(np.int8), _RERUN_ATTRS),
+            "near1_rerun": ("near1_sweep", near1[3].astype(np.int8), _RERUN_ATTRS),
             "fifth_response": ("fifth_sweep", fifth[1].astype(np.int8),
                                flag_attrs(RESPONSES, "long-term response at a = 10, eta = 1/3")),
             "fifth_lyapunov": ("fifth_sweep", fifth[2],
