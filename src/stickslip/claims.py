@@ -1132,9 +1132,11 @@ def plot_ledger(ds):
             idx = np.searchsorted(values, ds[rname].values[j])
             ax.pcolormesh(_edges(x, xlog), [-1.05, -0.85], idx[None, :], cmap=cmap, vmin=-0.5,
                           vmax=len(values) - 0.5, shading="auto", rasterized=True)
-            ax.plot(x, np.clip(lam, -0.8, 1.0), color="k", lw=0.8)
+            # endless sticking has no exponent worth drawing (the map is constant)
+            moving = ds[rname].values[j] != _codes()["stick"]
+            ax.plot(x, np.where(moving, np.clip(lam, -0.8, 0.5), np.nan), color="k", lw=0.8)
             ax.axhline(0.0, color=GREY_LINE, lw=0.6)
-            ax.set_ylim(-1.05, 1.0)
+            ax.set_ylim(-1.05, 0.5)
             ax.set_ylabel(r"largest exponent $\lambda$ (clipped at $-0.8$)")
             if xlog:
                 ax.set_xscale("log")
