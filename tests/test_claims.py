@@ -308,8 +308,10 @@ def test_ledger_table_csv_and_netcdf(ledger, tmp_path):
     for c, line in zip(claims.CLAIMS, lines[2:]):
         assert line.startswith(f"| {c} |")
         assert _verdict(ledger, c).replace("_", " ") in line
-    csv = claims.ledger_csv(ledger).strip().splitlines()
+    csv_path, md_path = claims.write_ledger_tables(ledger, tmp_path / "tables")
+    csv = csv_path.read_text().strip().splitlines()
     assert len(csv) == 1 + ledger.sizes["evidence_row"]
+    assert md_path.read_text() == table
     ds = ledger.copy()
     ds.attrs.update(io.cf_attrs("claims ledger test"))
     io.write_netcdf(ds, tmp_path / "claims.nc")

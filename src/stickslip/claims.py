@@ -28,11 +28,12 @@ import numpy as np
 
 from . import _engine as eng
 from . import maps
+from .params import ParameterError
 
 __all__ = ["LEDGER_SETTINGS", "VERDICTS", "CLAIMS", "sliding_cycle_start",
            "sliding_cycle_multipliers", "floquet_max", "simulated_contraction",
            "sliding_boundaries_along_Omega", "response_transitions", "compute_ledger",
-           "ledger_table", "ledger_csv", "plot_ledger"]
+           "ledger_table", "ledger_csv", "write_ledger_tables", "plot_ledger"]
 
 VERDICTS = {0: "confirmed", 1: "refined", 2: "not_reproduced"}
 VERDICT_CODES = {v: k for k, v in VERDICTS.items()}
@@ -304,11 +305,11 @@ def simulated_contraction(a, Omega, eta, *, n_periods=200, delta=1e-6):
 def _check_model(a, Omega, eta):
     a_, om_, eta_ = (np.asarray(v, dtype=float) for v in (a, Omega, eta))
     if not np.all(np.isfinite(a_) & (a_ > 0)):
-        raise ValueError("a must be finite and > 0 for the sliding cycle")
+        raise ParameterError("a must be finite and > 0 for the sliding cycle")
     if not np.all(np.isfinite(om_) & (om_ > 0)):
-        raise ValueError("Omega must be finite and > 0")
+        raise ParameterError("Omega must be finite and > 0")
     if not np.all((eta_ >= 0) & (eta_ <= 1)):
-        raise ValueError("eta must lie in [0, 1]")
+        raise ParameterError("eta must lie in [0, 1]")
 
 
 # ---------------------------------------------------------------------------
@@ -1064,6 +1065,31 @@ def ledger_table(ds):
                f"`{ds['test'].values[i]}`"]
         lines.append("| " + " | ".join(r.replace("|", "\\|") for r in row) + " |")
     return "\n".join(lines) + "\n"
+
+
+def write_ledger_tables(ds, out_dir):
+    """Write ``claims.csv`` and ``claims.md`` (the markdown table) into ``out_dir``, atomically.
+
+    Returns the two paths.
+
+    Raises
+    ------
+    OSError
+        If ``out_dir`` cannot be created or written.
+    """
+    import os
+    from pathlib import Path
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, text in (("claims.csv", ledger_csv(ds)), ("claims.md", ledger_table(ds))):
+        path = out / name
+        tmp = out / f".{name}.tmp"
+        tmp.write_text(text)
+        os.replace(tmp, path)
+        paths.append(path)
+    return paths
 
 
 def ledger_csv(ds):
