@@ -351,9 +351,17 @@ def response_transitions(values, response):
     """Midpoints between neighbouring grid values whose response codes differ.
 
     Returns ``(where, before, after)`` arrays.
+
+    Raises
+    ------
+    ValueError
+        If ``values`` and ``response`` are not 1-D arrays of the same length.
     """
     values = np.asarray(values, dtype=float)
     response = np.asarray(response)
+    if values.ndim != 1 or values.shape != response.shape:
+        raise ValueError(f"values and response must be 1-D of the same length, got "
+                         f"{values.shape} and {response.shape}")
     idx = np.flatnonzero(response[1:] != response[:-1])
     return 0.5 * (values[idx] + values[idx + 1]), response[idx], response[idx + 1]
 
@@ -1053,7 +1061,13 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
 
 
 def ledger_table(ds):
-    """Markdown table of the ledger: claim, section, verdict, evidence, figure, test."""
+    """Markdown table of the ledger: claim, section, verdict, evidence, figure, test.
+
+    Raises
+    ------
+    KeyError
+        If ``ds`` is not a ledger dataset (see :func:`compute_ledger`).
+    """
     verdicts = dict(zip(ds["verdict"].attrs["flag_values"].tolist(),
                         ds["verdict"].attrs["flag_meanings"].split()))
     lines = ["| claim | Sec. | statement | verdict | evidence (computed) | figure | test |",
@@ -1093,7 +1107,13 @@ def write_ledger_tables(ds, out_dir):
 
 
 def ledger_csv(ds):
-    """CSV of the ledger, one row per evidence value: claim, section, verdict, quantity, value."""
+    """CSV of the ledger, one row per evidence value: claim, section, verdict, quantity, value.
+
+    Raises
+    ------
+    KeyError
+        If ``ds`` is not a ledger dataset (see :func:`compute_ledger`).
+    """
     import csv
     import io as _io
 
@@ -1118,6 +1138,11 @@ def plot_ledger(ds):
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    KeyError
+        If ``ds`` is not a ledger dataset (see :func:`compute_ledger`).
     """
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
