@@ -308,7 +308,12 @@ def test_ledger_table_csv_and_netcdf(ledger, tmp_path):
     for c, line in zip(claims.CLAIMS, lines[2:]):
         assert line.startswith(f"| {c} |")
         assert _verdict(ledger, c).replace("_", " ") in line
-    csv_path, md_path = claims.write_ledger_tables(ledger, tmp_path / "tables")
+    csv_path, md_path, b_path = claims.write_ledger_tables(ledger, tmp_path / "tables")
+    rows = b_path.read_text().strip().splitlines()[1:]
+    assert len(rows) == ledger.sizes["boundary"]
+    for row in rows:  # the distance column is |boundary - nearest transition|
+        f = row.split(",")
+        assert abs(abs(float(f[2]) - float(f[3])) - float(f[5])) < 2e-6
     csv = csv_path.read_text().strip().splitlines()
     assert len(csv) == 1 + ledger.sizes["evidence_row"]
     assert md_path.read_text() == table

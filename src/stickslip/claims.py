@@ -33,7 +33,8 @@ from .params import ParameterError
 __all__ = ["LEDGER_SETTINGS", "VERDICTS", "CLAIMS", "sliding_cycle_start",
            "sliding_cycle_multipliers", "floquet_max", "simulated_contraction",
            "sliding_boundaries_along_Omega", "response_transitions", "compute_ledger",
-           "ledger_table", "ledger_csv", "write_ledger_tables", "plot_ledger"]
+           "ledger_table", "ledger_csv", "boundary_csv", "write_ledger_tables",
+           "plot_ledger"]
 
 VERDICTS = {0: "confirmed", 1: "refined", 2: "not_reproduced"}
 VERDICT_CODES = {v: k for k, v in VERDICTS.items()}
@@ -1082,9 +1083,10 @@ def ledger_table(ds):
 
 
 def write_ledger_tables(ds, out_dir):
-    """Write ``claims.csv`` and ``claims.md`` (the markdown table) into ``out_dir``, atomically.
+    """Write ``claims.csv``, ``claims.md`` (the markdown table) and ``claims_boundaries.csv``
+    (:func:`boundary_csv`) into ``out_dir``, atomically.
 
-    Returns the two paths.
+    Returns the three paths.
 
     Raises
     ------
@@ -1097,13 +1099,48 @@ def write_ledger_tables(ds, out_dir):
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    for name, text in (("claims.csv", ledger_csv(ds)), ("claims.md", ledger_table(ds))):
+    for name, text in (("claims.csv", ledger_csv(ds)), ("claims.md", ledger_table(ds)),
+                       ("claims_boundaries.csv", boundary_csv(ds))):
         path = out / name
         tmp = out / f".{name}.tmp"
         tmp.write_text(text)
         os.replace(tmp, path)
         paths.append(path)
     return paths
+
+
+def boundary_csv(ds):
+    """CSV of the Figs. 7-8 comparison: each analytic boundary at a = 10 and the nearest
+    simulated change of response type (eta, condition, Omega, nearest, change, distance).
+
+    Raises
+    ------
+    KeyError
+        If ``ds`` is not a ledger dataset (see :func:`compute_ledger`).
+    """
+    import csv
+    import io as _io
+
+    from .classification import RESPONSES
+
+    buf = _io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["eta", "condition", "Omega_boundary", "Omega_nearest_transition",
+                "transition", "distance"])
+    te = ds["transition_eta"].values
+    tw = ds["transition_Omega"].values
+    for e, cond, om in zip(ds["boundary_eta"].values, ds["boundary_condition"].values,
+                           ds["boundary_Omega"].values):
+        m = np.flatnonzero(np.isclose(te, e))
+        if m.size:
+            k = m[np.argmin(np.abs(tw[m] - om))]
+            change = (f"{RESPONSES[int(ds['transition_before'].values[k])]} -> "
+                      f"{RESPONSES[int(ds['transition_after'].values[k])]}")
+            w.writerow([f"{e:.6g}", str(cond), f"{om:.6f}", f"{tw[k]:.6f}", change,
+                        f"{abs(tw[k] - om):.6f}"])
+        else:
+            w.writerow([f"{e:.6g}", str(cond), f"{om:.6f}", "", "", ""])
+    return buf.getvalue()
 
 
 def ledger_csv(ds):
