@@ -102,8 +102,10 @@ def scene_data_map():
 
 
 CAPTIONS = {
-    "stick_map": "Fig. 5 (Sec. 2.3, eqs. 8-9): which equation ends a sticking phase "
-    "with offset lambda in the (alpha, lambda) plane; the central diamond "
+    "stick_map": "Fig. 5 (Sec. 2.3, eqs. 8-9): left, the duration (in forcing periods) "
+    "of a sticking phase with offset lambda that begins at forcing phase 0 (support at "
+    "its centre, x_B = 0, as the paper's lambda = C/x_s implies); right, which equation "
+    "ends it in the (alpha, lambda) plane; the central diamond "
     "abs(alpha) + abs(lambda) <= 1 sticks for ever, abs(lambda) > 1 cannot stick.",
     "reference_maps": "Fig. 6 (Sec. 3.3): partition of the a-Omega plane; blue where "
     "endless sticking is possible (11), pink where the symmetric sliding cycle exists "
