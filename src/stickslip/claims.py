@@ -254,7 +254,7 @@ def floquet_max(a, Omega, eta):
     return np.where(exists & np.isfinite(out), out, np.nan)
 
 
-def simulated_contraction(a, Omega, eta, *, n_periods=200, delta=1e-6):
+def simulated_contraction(a, Omega, eta, *, n_periods=200, delta=1e-5):
     """Contraction factor per forcing period of a perturbation of the cycle, simulated.
 
     Starts the exact solver at the cycle's state at forcing phase 0 plus
@@ -594,29 +594,36 @@ def _floquet(L, s, rng):
     L.add("cycle_stability", "min max|mu| there (1: neutral, a family of cycles)",
           np.min(fmap[at_even]) if at_even.any() else math.nan)
     # checks at sample points inside the region: kernel monodromy and simulated decay
-    ie, ia, io = np.nonzero(inside & (fmap > 0.05) & (fmap < 0.9995))
+    # (|mu| >= 0.1: a 1e-5 perturbation stays above the 1e-11 floor for >= 6 periods)
+    ie, ia, io = np.nonzero(inside & (fmap > 0.1) & (fmap < 0.9995))
     pick = rng.choice(ie.size, size=min(int(s["contraction_points"]), ie.size), replace=False)
     pa, po, pe = fa[ia[pick]], fo[io[pick]], etas[ie[pick]]
     mu = fmap[ie[pick], ia[pick], io[pick]]
-    x0, v0 = sliding_cycle_start(pa, po, pe)
-    ker = classify_batch(pa, po, pe, x0=x0, v0=v0, n_transient=0, n_record=40, threads=1)
-    kerr = np.nanmax(np.abs(ker["max_multiplier"].values - mu) / mu)
-    rate, stayed = simulated_contraction(pa, po, pe, n_periods=int(s["contraction_periods"]))
-    rerr = np.nanmax(np.abs(np.log(rate) / np.log(mu) - 1.0))
+    if pick.size:
+        x0, v0 = sliding_cycle_start(pa, po, pe)
+        ker = classify_batch(pa, po, pe, x0=x0, v0=v0, n_transient=0, n_record=40,
+                             threads=1)["max_multiplier"].values
+        kerr = float(np.max(np.abs(ker - mu) / mu))  # NaN (no period found) fails below
+        rate, stayed = simulated_contraction(pa, po, pe,
+                                             n_periods=int(s["contraction_periods"]))
+        rerr = float(np.max(np.abs(np.log(rate) / np.log(mu) - 1.0)))
+    else:  # no sample point: nothing checked, which the verdict reports
+        ker, rate, stayed = np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool)
+        kerr = rerr = math.nan
     L.add("cycle_stability", "sample points checked", pick.size)
     k = L.add("cycle_stability", "max relative difference, closed form vs kernel monodromy",
               kerr)
     e = L.add("cycle_stability", "max relative difference of log max|mu|, closed form vs "
               "simulated contraction", rerr)
     L.add("cycle_stability", "sample runs that stayed on the sliding cycle", stayed.sum())
-    checked = k < 1e-6 and e < 0.05 and stayed.all()
+    checked = pick.size > 0 and k < 1e-6 and e < 0.05 and stayed.all()
     if not checked:
         L.decide("cycle_stability", "not_reproduced")
     else:
         # all inside the unit circle off Omega = 1/(2n): linearly stable wherever it exists
         L.decide("cycle_stability", "refined" if top < 1.0 else "confirmed")
     samples = {"check_a": pa, "check_Omega": po, "check_eta": pe, "check_mu": mu,
-               "check_mu_kernel": ker["max_multiplier"].values, "check_rate": rate}
+               "check_mu_kernel": ker, "check_rate": rate}
     return fa, fo, fmap, samples
 
 
@@ -715,7 +722,7 @@ def _omega_sweeps(L, s):
     """Figs. 7-8 at a = 10: responses along Omega, transitions next to (11)/(12)/(17)."""
     R = _codes()
     om = np.linspace(*s["omega_range"], int(s["omega_n"]))
-    etas = [e for e in (1.0 / 3.0, 1.0)]
+    etas = [1.0 / 3.0, 1.0]  # those of Figs. 7 and 8
     resp, lyap, rerun, bounds, trans = [], [], [], [], []
     step = om[1] - om[0]
     for eta in etas:
