@@ -80,3 +80,8 @@ scenes:
     locus_n_a: 120
     locus_n_Omega: 60
     locus_Omega: [0.1, 1.0]
+  # every claim of Sec. 3-5 with its computed evidence and verdict (docs/claims.md);
+  # "full" takes ~2.5 min on 2 cores
+  claims:
+    kind: claims_ledger
+    level: full

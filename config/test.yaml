@@ -28,3 +28,4 @@ scenes:
     locus_n_Omega: 4
     locus_Omega: [0.2, 1.0]
   trade_study: {kind: trade_study, quick: true, repeats: 1}
+  claims: {kind: claims_ledger, level: quick}
