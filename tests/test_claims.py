@@ -285,7 +285,7 @@ def test_ledger_predictor_matches_classify(ledger):
 
 
 def test_ledger_locus_numbers(ledger):
-    om = np.linspace(0.1, 1.0, 181)
+    om = np.linspace(0.1, 1.0, claims.LEDGER_SETTINGS["quick"]["locus_g_n"])
     assert _value(ledger, "locus_22", "min over Omega in [0.1, 1]") == \
         pytest.approx(np.nanmin(om**2 * maps.g(om)))
     assert _value(ledger, "locus_22", "min over Omega in [0.1, 1]") >= 1.0 - 1e-12

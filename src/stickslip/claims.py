@@ -51,15 +51,16 @@ LEDGER_SETTINGS = {
         "fig5_points": 6,
         # (11) and (12): random points near the sticking boundaries
         "stick_points": 200, "stick_periods": 150,
-        # (16)-(17): grid on which the analytic cycle is started
-        "cycle_n_a": 10, "cycle_n_Omega": 12, "cycle_periods": 40,
+        # (16)-(17): grid on which the analytic cycle is started; Omega values where
+        # sup|h| and sup(-h) are compared
+        "cycle_n_a": 10, "cycle_n_Omega": 12, "cycle_periods": 40, "h_check_n": 25,
         # stability: Floquet map grid and the simulated checks
         "floquet_n_a": 24, "floquet_n_Omega": 30, "contraction_points": 6,
         "contraction_periods": 120,
         # Fig. 6 as a predictor: classified grid
         "predictor_n_a": 8, "predictor_n_Omega": 8,
-        # (22): columns scanned in a
-        "locus_n_Omega": 3, "locus_n_a": 10,
+        # (22): Omega values of min Omega^2 g, and columns scanned in a
+        "locus_g_n": 61, "locus_n_Omega": 3, "locus_n_a": 10,
         # Figs. 7-8: Omega sweeps at a = 10
         "omega_n": 40, "omega_range": [0.05, 1.5], "boundary_n": 150,
         # chaos below 1/5 (eta = 1/3) and near Omega = 1 (eta = 1)
@@ -72,11 +73,11 @@ LEDGER_SETTINGS = {
         "n_transient": 500, "n_record": 200, "settle_factor": 10,
         "fig5_points": 24,
         "stick_points": 2000, "stick_periods": 300,
-        "cycle_n_a": 40, "cycle_n_Omega": 60, "cycle_periods": 100,
+        "cycle_n_a": 40, "cycle_n_Omega": 60, "cycle_periods": 100, "h_check_n": 97,
         "floquet_n_a": 120, "floquet_n_Omega": 160, "contraction_points": 24,
         "contraction_periods": 300,
         "predictor_n_a": 40, "predictor_n_Omega": 40,
-        "locus_n_Omega": 12, "locus_n_a": 40,
+        "locus_g_n": 181, "locus_n_Omega": 12, "locus_n_a": 40,
         "omega_n": 1000, "omega_range": [0.05, 1.5], "boundary_n": 1500,
         "fifth_n": 300, "fifth_range": [0.05, 0.2], "near1_n": 201, "near1_range": [0.9, 1.1],
         "a_n": 600, "a_range": [0.1, 300.0],
@@ -320,9 +321,10 @@ def _check_model(a, Omega, eta):
 def sliding_boundaries_along_Omega(a, eta, Omega_range, n=1500, *, iterations=40):
     """Omega where (17) ``a > eta g(Omega)`` changes truth along [Omega_lo, Omega_hi].
 
-    Sign changes on an ``n``-point grid, each refined by ``iterations``
-    bisection steps (2^-40 of a grid step).  An interval narrower than the
-    grid step may be missed; the grid is the caller's resolution.
+    Sign changes on an ``n``-point grid, each refined by Brent's method on
+    ``a - eta g(Omega)`` (to 1e-14), or by ``iterations`` bisection steps when a
+    grid end sits on a pole of g.  An interval narrower than the grid step may
+    be missed; the grid is the caller's resolution.
 
     Raises
     ------
@@ -333,11 +335,24 @@ def sliding_boundaries_along_Omega(a, eta, Omega_range, n=1500, *, iterations=40
     if not (0 < lo < hi) or int(n) < 2:
         raise ValueError(f"Omega_range must be increasing and > 0 and n >= 2, got "
                          f"{Omega_range}, {n}")
+    from scipy.optimize import brentq
+
     om = np.linspace(lo, hi, int(n))
     sl = np.asarray(maps.sliding_possible(a, om, eta))
     out = []
+
+    def margin(o):  # a - eta g(Omega): continuous between the poles of g
+        return float(a) - float(eta) * float(maps.g(o))
+
     for i in np.flatnonzero(sl[1:] != sl[:-1]):
-        left, right, s_left = om[i], om[i + 1], bool(sl[i])
+        left, right = om[i], om[i + 1]
+        fl, fr = margin(left), margin(right)
+        if np.isfinite(fl) and np.isfinite(fr) and fl * fr < 0:
+            # Brent's method: ~10 evaluations of g instead of ``iterations``
+            out.append(brentq(margin, left, right, xtol=1e-14, rtol=4 * np.finfo(float).eps,
+                              maxiter=200))
+            continue
+        s_left = bool(sl[i])  # a pole of g at an end: bisection on the truth value
         for _ in range(int(iterations)):
             mid = 0.5 * (left + right)
             if bool(maps.sliding_possible(a, mid, eta)) == s_left:
@@ -559,7 +574,7 @@ def _cycle_checks(L, s):
                  "(1e-7, no stick, 2 reversals/period)", n_in_ok / max(n_in, 1))
     L.add("c17_cycle", "grid points where (16) has a root but (17) fails", n_out)
     bad = L.add("c17_cycle", "of these, started cycles that repeat (must be 0)", n_out_ok)
-    om = np.linspace(0.1, 3.0, 97)
+    om = np.linspace(0.1, 3.0, int(s["h_check_n"]))
     dM = L.add("c17_cycle", "max |sup|h| - sup(-h)| over Omega in [0.1, 3] (paper's M vs "
                "Den Hartog's)", np.nanmax(np.abs(np.where(np.isfinite(maps.M(om)),
                                                             maps.M(om) - maps.M_signed(om),
@@ -673,7 +688,7 @@ def _predictor(L, s):
 def _locus(L, s):
     """(22): exact bound aOmega^2 = eta of (17), and the simulated lower edge of sliding."""
     R = _codes()
-    om = np.linspace(0.1, 1.0, 181)
+    om = np.linspace(0.1, 1.0, int(s["locus_g_n"]))
     gmin = L.add("locus_22", "min over Omega in [0.1, 1] of Omega^2 g(Omega) ((17) implies "
                  "a Omega^2 > eta times this)", np.nanmin(om**2 * maps.g(om)))
     cols = np.linspace(0.15, 0.95, int(s["locus_n_Omega"]))
