@@ -115,3 +115,8 @@ scenes:
     n: 241
     n_transient: 300
     n_record: 60
+  # every claim of Sec. 3-5 with its computed evidence and verdict (docs/claims.md);
+  # "full" takes ~2.5 min on 2 cores
+  claims:
+    kind: claims_ledger
+    level: full

@@ -55,6 +55,7 @@ properties:
         kind:
           enum:
           - bifurcation
+          - claims_ledger
           - den_hartog_viscous
           - map_comparison
           - phase_portrait
@@ -72,6 +73,12 @@ properties:
               const: bifurcation
         then:
           $ref: '#/$defs/bifurcation'
+      - if:
+          properties:
+            kind:
+              const: claims_ledger
+        then:
+          $ref: '#/$defs/claims_ledger'
       - if:
           properties:
             kind:
@@ -187,6 +194,26 @@ $defs:
         minimum: 8
         maximum: 1000000
         default: 100
+  claims_ledger:
+    type: object
+    additionalProperties: false
+    description: every claim of the paper's Sec. 3-5 with its computed evidence and verdict
+    required:
+    - kind
+    properties:
+      kind:
+        const: claims_ledger
+      level:
+        enum:
+        - quick
+        - full
+        default: full
+        description: 'claims.LEDGER_SETTINGS: quick (tests) or full (paper)'
+      seed:
+        type: integer
+        minimum: 0
+        default: 20240503
+        description: seed of the random sample points
   den_hartog_viscous:
     type: object
     additionalProperties: false
@@ -577,7 +604,7 @@ $defs:
   stick_map:
     type: object
     additionalProperties: false
-    description: 'Fig. 5: the sticking-duration regions in (alpha, lambda)'
+    description: 'Fig. 5: sticking durations and the regions of (8)/(9) in (alpha, lambda)'
     required:
     - kind
     properties:

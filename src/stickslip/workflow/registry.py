@@ -391,15 +391,18 @@ def _plot_fig05(datasets, s):
 
 
 register(SceneKind(
-    name="stick_map", description="Fig. 5: the sticking-duration regions in (alpha, lambda)",
+    name="stick_map",
+    description="Fig. 5: sticking durations and the regions of (8)/(9) in (alpha, lambda)",
     settings={"alpha": _pair("alpha = a(1 - Omega^2) range", [-3.0, 3.0]),
               "lam": _pair("sticking offset lambda = C/x_s range", [-1.5, 1.5]),
               "n_alpha": _n(601), "n_lam": _n(301)},
     group="analytic", needs_solver=False,
-    caption="Fig. 5 (Sec. 2.3, eqs. 8-9): which equation ends a sticking phase with offset "
-            "lambda in the (alpha, lambda) plane; the central diamond abs(alpha) + "
+    caption="Fig. 5 (Sec. 2.3, eqs. 8-9): left, the duration (in forcing periods) of a "
+            "sticking phase with offset lambda that begins at forcing phase 0 (the support at "
+            "its centre, x_B = 0, as the paper's lambda = C/x_s implies); right, which "
+            "equation ends it in the (alpha, lambda) plane; the central diamond abs(alpha) + "
             "abs(lambda) <= 1 sticks for ever, abs(lambda) > 1 cannot stick.",
-    required_variables=frozenset({"region"}),
+    required_variables=frozenset({"region", "duration"}),
     compute=_stick_map_compute, check=_stick_map_check,
     figures=(FigureSpec(plot=_plot_fig05),)))
 
@@ -953,6 +956,48 @@ register(SceneKind(
     required_variables=frozenset({"x_tilde", "sticks", "n_slide_ends", "status"}),
     compute=_spring_bifurcation_compute, check=_spring_bifurcation_check,
     figures=(FigureSpec(plot=_plot_spring_bifurcation),)))
+# --- claims_ledger -------------------------------------------------------------
+
+def _claims_compute(scene, s, part, log):
+    from .. import claims
+
+    return claims.compute_ledger(s["level"], seed=s["seed"], log=log)
+
+
+def _claims_tables(scene, s, datasets, out_dir, log):
+    from .. import claims
+
+    for path in claims.write_ledger_tables(datasets["main"], out_dir):
+        log(f"wrote {path}")
+
+
+def _plot_claims(datasets, s):
+    from .. import claims
+
+    return claims.plot_ledger(_one(datasets))
+
+
+register(SceneKind(
+    name="claims_ledger",
+    description="every claim of the paper's Sec. 3-5 with its computed evidence and verdict",
+    settings={"level": {"enum": ["quick", "full"], "default": "full",
+                        "description": "claims.LEDGER_SETTINGS: quick (tests) or full (paper)"},
+              "seed": {"type": "integer", "minimum": 0, "default": 20240503,
+                       "description": "seed of the random sample points"}},
+    group="studies",
+    caption="Claims ledger (docs/claims.md): (a) largest Floquet multiplier modulus of the "
+            "symmetric sliding cycle over the region of (17), with the simulated check "
+            "points; (b) classified response and largest Lyapunov exponent along Omega at "
+            "a = 10 with the (11), (12), (17) boundaries; (c) the same along a at "
+            "Omega = 1/3, to large a.",
+    tables_caption="Every claim of Sec. 3-5 with its verdict (confirmed / refined / not "
+                   "reproduced) derived from the computed evidence (claims.csv, claims.md), "
+                   "and the analytic boundaries at a = 10 next to the simulated changes of "
+                   "response (claims_boundaries.csv).",
+    required_variables=frozenset({"verdict", "evidence_value", "floquet_max",
+                                  "omega_sweep_response", "a_sweep_lyapunov"}),
+    compute=_claims_compute, tables=_claims_tables,
+    figures=(FigureSpec(plot=_plot_claims),)))
 
 
 def schema_yaml():
