@@ -125,3 +125,43 @@ def test_rotation_series_match_libm():
         th = 0.2 + 0.6 * (1.3 + t)
         assert abs(s - math.sin(1.3 + t)) <= 4e-16 and abs(c - math.cos(1.3 + t)) <= 4e-16
         assert abs(st - math.sin(th)) <= 8e-16 and abs(ct - math.cos(th)) <= 8e-16
+
+
+def test_shallow_crossings_first_of_two_close_zeros():
+    """v_rel dips 1e-6 below zero: two zeros ~3e-3 apart with slopes ~1e-3 there.  The
+    first is returned, to root_tol or to its conditioning (a zero where |v_rel'| is
+    small is known only to ~ rounding of v_rel / |v_rel'|, for any method)."""
+    rng = np.random.default_rng(21)
+    checked = 0
+    while checked < 40:
+        a, om, eta = rng.uniform(1.0, 10.0), rng.uniform(0.1, 1.5), rng.uniform(0.2, 0.9)
+        th0, s_star = rng.uniform(0.0, 2 * math.pi), rng.uniform(1.0, 3.0)
+        dip = 1e-6 * a * om
+        # v_rel(s*) = -dip and v_rel'(s*) = 0: two linear equations for (c1, v0)
+        th = th0 + om * s_star
+        m = np.array([[-math.sin(s_star), math.cos(s_star)],
+                      [-math.cos(s_star), -math.sin(s_star)]])
+        c1, v0 = np.linalg.solve(m, [a * om * math.cos(th) - dip,
+                                     -a * om * om * math.sin(th)])
+        sig = 1.0
+        x0 = c1 - eta * sig
+        s = np.linspace(0.0, s_star, 4001)
+        if np.any(textbook_vrel(s[:-400], th0, x0, v0, sig, a, om, eta) <= 0.0):
+            continue  # an earlier zero: not the constructed dip
+        if textbook_vrel(s_star + 1.0, th0, x0, v0, sig, a, om, eta) <= 0.0:
+            continue  # v_rel'' <= 0 at s*: not a dip
+        ref = first_zero(th0, x0, v0, sig, a, om, eta, 0.0, s_star + 1e-9, h=2e-4)
+        assert ref is not None and ref < s_star
+        s_end, status, *_ = ph.slide_end_time(math.sin(th0), math.cos(th0), x0, v0, sig, a,
+                                              om, eta, 40.0, ROOT_TOL)
+        assert status == ph.SLIDE_ROOT
+        vscale = abs(c1) + abs(v0) + a * om + eta
+        h = 1e-7
+        slope = abs(textbook_vrel(ref + h, th0, x0, v0, sig, a, om, eta)
+                    - textbook_vrel(ref - h, th0, x0, v0, sig, a, om, eta)) / (2 * h)
+        conditioning = 256 * 2.2e-16 * vscale / slope
+        assert abs(s_end - ref) <= ROOT_TOL + conditioning
+        assert conditioning < 1e-9  # still a sharp check
+        second = s_star + (s_star - ref)
+        assert abs(s_end - second) > 1e-3  # the first zero, not the second
+        checked += 1
