@@ -69,3 +69,17 @@ def test_edited_kernel_in_another_module_is_not_served_stale(tmp_path):
     after, dir2 = _run(root, cache)
     assert dir2 != dir1
     assert after == before + 1.0
+
+
+def test_cache_base_set_after_importing_the_package_is_honoured(tmp_path):
+    """The workflow imports stickslip, then sets NUMBA_CACHE_DIR: the kernels key from it."""
+    code = ("import os, stickslip, stickslip.workflow; "
+            f"os.environ.setdefault('NUMBA_CACHE_DIR', {str(tmp_path)!r}); "
+            "import numba; from stickslip import _engine; "
+            "print(os.environ['NUMBA_CACHE_DIR']); print(numba.config.CACHE_DIR)")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("NUMBA_CACHE_DIR", _kernel_cache.BASE_VAR)}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True).stdout.split()
+    expected = str(tmp_path / ("kernels-" + _kernel_cache.source_key()))
+    assert out == [expected, expected]

@@ -14,14 +14,8 @@ Names are imported lazily, so tools that only read or plot datasets (the
 plot rules, ``stickslip verify``) never load numba.
 """
 
-from . import _kernel_cache
-
 __version__ = "0.1.0"
 PAPER_DOI = "10.3390/civileng5020021"
-
-# Before any kernel module loads: numba's cache directory is named after a hash
-# of the kernels' sources, so an edited kernel is never served from a stale cache.
-_kernel_cache.configure()
 
 _LAZY = {
     "simulate": "trajectory", "Trajectory": "trajectory", "EVENT_KINDS": "trajectory",

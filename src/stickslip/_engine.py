@@ -14,9 +14,15 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from numba import njit, prange
+from ._kernel_cache import configure as _configure_cache
 
-from ._phases import (
+# numba's cache directory, named after a hash of the kernels' sources, is set
+# before numba loads (an edited kernel is never served from a stale cache)
+_configure_cache()
+
+from numba import njit, prange  # noqa: E402
+
+from ._phases import (  # noqa: E402
     SLIDE_BUDGET,
     SLIDE_DEGENERATE,
     SLIDE_HORIZON,

@@ -13,8 +13,11 @@ not writable); the cache lives in ``<base>/kernels-<hash>``.  The base is kept
 in ``STICKSLIP_NUMBA_CACHE_BASE`` so that child processes key their own cache
 from the same base instead of nesting.
 
-This module never imports numba: it only sets the environment before numba
-is imported (and numba's config too when numba is already loaded).
+Every kernel module calls :func:`configure` before importing numba (not
+``import stickslip`` itself: the workflow sets ``NUMBA_CACHE_DIR`` after
+importing the package, and plotting never loads the kernels).  This module
+never imports numba: it sets the environment for numba's import, and numba's
+config too when numba is already loaded.
 """
 
 from __future__ import annotations
@@ -58,7 +61,7 @@ def _default_base() -> str:
 def configure() -> str:
     """Point numba's cache at ``<base>/kernels-<source_key()>``; returns that path.
 
-    Idempotent; called on ``import stickslip`` before any kernel module loads.
+    Idempotent; called by every kernel module before it imports numba.
     """
     global _configured
     if _configured is not None:

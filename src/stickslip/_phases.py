@@ -22,7 +22,13 @@ accuracy does not decay with the length of a run.
 import math
 from collections import namedtuple
 
-from numba import njit
+from ._kernel_cache import configure as _configure_cache
+
+# numba's cache directory, named after a hash of the kernels' sources, is set
+# before numba loads (an edited kernel is never served from a stale cache)
+_configure_cache()
+
+from numba import njit  # noqa: E402
 
 TWO_PI = 2.0 * math.pi
 INV_TWO_PI = 1.0 / TWO_PI

@@ -23,7 +23,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from ._kernel_cache import configure as _configure_cache
+
+# numba's cache directory, named after a hash of the kernels' sources, is set
+# before numba loads (an edited kernel is never served from a stale cache)
+_configure_cache()
+
+from numba import njit  # noqa: E402
 
 __all__ = ["BaselineResult", "switch_ivp", "moreau_jean", "smoothed_radau"]
 
