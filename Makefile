@@ -40,7 +40,7 @@ lint: $(STAMP)
 
 clean-cache:
 	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
-	rm -rf .numba_cache
+	rm -rf .numba_cache src/stickslip/__pycache__/numba
 
 clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
@@ -53,3 +53,8 @@ study: $(STAMP)
 
 trade-study: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default --configfile config/trade_study.yaml
+
+# On demand, not in CI: small deliberate code changes, each must make the tests fail.
+.PHONY: mutation-check
+mutation-check: $(STAMP)
+	$(BIN)/python benchmarks/mutation_check.py --report benchmarks/REPORT-mutation.md

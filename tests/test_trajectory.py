@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import EVENT_KINDS, ParameterError, simulate
-from stickslip.trajectory import EventBudgetExceeded
+from stickslip.trajectory import EventBudgetExceeded, SimulationError
 
 from conftest import base_velocity, f_req
 from reference import reference_events
@@ -269,3 +269,63 @@ def test_initial_state_rules():
     # v_rel(0) = 0, |f_req| > 1: slides towards -sgn(f_req), first event a turn
     tr = simulate(0.0, 1.0, 0.5, 10.0, x0=3.0)
     assert tr.events["x"][0] == pytest.approx(-3.0 + 2 * 0.5)
+
+
+def test_simulate_runs_the_kernel_once_for_any_number_of_events(monkeypatch):
+    """Event buffers grow inside the kernel: one pass, every event kept, none altered."""
+    from stickslip import _engine
+
+    calls = []
+    kernel = _engine.run_point
+
+    def counting(*args):
+        calls.append(1)
+        return kernel(*args)
+
+    monkeypatch.setattr(_engine, "run_point", counting)
+    a, Om, eta = 10.0, 0.6, 1 / 3
+    T = 2 * math.pi / Om
+    tr = simulate(a, Om, eta, 1500 * T, outputs=("events", "slide_ends"))
+    assert calls == [1]
+    assert len(tr.events) == tr.n_events > 2048
+    assert np.all(np.diff(tr.events["t"]) > 0)
+    turns = tr.events[tr.events["kind"] != "stick_end"]
+    np.testing.assert_array_equal(tr.slide_ends["t"], turns["t"])
+    # the recording window only changes what is stored: the tail is bit-identical
+    tail = simulate(a, Om, eta, 1500 * T, transient=1000 * T).events
+    np.testing.assert_array_equal(tr.events[-len(tail):], tail)
+    assert len(calls) == 2
+
+
+def test_max_stored_events_is_a_clear_error():
+    with pytest.raises(SimulationError, match="max_stored_events=100"):
+        simulate(10.0, 0.6, 1 / 3, 2000.0, max_stored_events=100)
+    # what is not stored is not limited
+    assert simulate(10.0, 0.6, 1 / 3, 2000.0, max_stored_events=100, outputs=()).n_events > 100
+    with pytest.raises(ParameterError, match="max_stored_events"):
+        simulate(10.0, 0.6, 1 / 3, 20.0, max_stored_events=0)
+
+
+def test_kernel_event_buffers_grow_without_changing_a_bit():
+    """From 8 rows, doubling inside the kernel, against a buffer large enough at once."""
+    from stickslip import _engine as eng
+
+    def run(cap, max_store):
+        out = eng.Outputs(np.zeros((cap, 4)), np.zeros((cap, 3)), np.zeros((0, 2)),
+                          np.zeros(0), np.zeros((0, 3)), np.zeros((0, 2, 2)),
+                          np.zeros((0, 3)), np.zeros(eng.N_FINAL))
+        win = eng.Window(300, 0.0, 20, 1.0, 0.0)
+        return eng.run_point(10.0, 0.09, 1 / 3, 0.0, 0.0, 0.0, 0.0, win, 1e-13, 10**7,
+                             max_store, out), out
+
+    (st, n_ev, n_se, *_, ev, se), out = run(8, 10**6)
+    (st2, n_ev2, n_se2, *_, ev2, se2), out2 = run(20000, 0)
+    assert st == st2 == eng.RUN_OK and n_ev == n_ev2 > 1000 and n_se == n_se2
+    assert ev.shape[0] >= n_ev and ev is not out.events  # grown: a new buffer
+    np.testing.assert_array_equal(ev[:n_ev], ev2[:n_ev])
+    np.testing.assert_array_equal(se[:n_se], se2[:n_se])
+    np.testing.assert_array_equal(out.final, out2.final)
+    # capped growth: counts go on, rows stop at max_store
+    (st3, n_ev3, *_, ev3, _), _ = run(8, 100)
+    assert n_ev3 == n_ev and ev3.shape[0] == 100
+    np.testing.assert_array_equal(ev3, ev2[:100])

@@ -391,15 +391,18 @@ def _plot_fig05(datasets, s):
 
 
 register(SceneKind(
-    name="stick_map", description="Fig. 5: the sticking-duration regions in (alpha, lambda)",
+    name="stick_map",
+    description="Fig. 5: sticking durations and the regions of (8)/(9) in (alpha, lambda)",
     settings={"alpha": _pair("alpha = a(1 - Omega^2) range", [-3.0, 3.0]),
               "lam": _pair("sticking offset lambda = C/x_s range", [-1.5, 1.5]),
               "n_alpha": _n(601), "n_lam": _n(301)},
     group="analytic", needs_solver=False,
-    caption="Fig. 5 (Sec. 2.3, eqs. 8-9): which equation ends a sticking phase with offset "
-            "lambda in the (alpha, lambda) plane; the central diamond abs(alpha) + "
+    caption="Fig. 5 (Sec. 2.3, eqs. 8-9): left, the duration (in forcing periods) of a "
+            "sticking phase with offset lambda that begins at forcing phase 0 (the support at "
+            "its centre, x_B = 0, as the paper's lambda = C/x_s implies); right, which "
+            "equation ends it in the (alpha, lambda) plane; the central diamond abs(alpha) + "
             "abs(lambda) <= 1 sticks for ever, abs(lambda) > 1 cannot stick.",
-    required_variables=frozenset({"region"}),
+    required_variables=frozenset({"region", "duration"}),
     compute=_stick_map_compute, check=_stick_map_check,
     figures=(FigureSpec(plot=_plot_fig05),)))
 
@@ -763,6 +766,238 @@ register(SceneKind(
     required_variables=frozenset({"method", "case", "cpu_seconds", "strobe_error", "ok"}),
     compute=_trade_study_compute, tables=_trade_study_tables,
     figures=(FigureSpec(plot=_plot_pareto),)))
+
+
+# --- beyond the paper: dashpot and moving spring support (eq. 1) ---------------
+
+_ZETA = {"type": "number", "minimum": 0, "description": "dashpot ratio zeta = c/(2 sqrt(km))"}
+
+
+def _den_hartog_grid(s, part):
+    import numpy as np
+
+    Z, AA, OM = np.meshgrid(np.asarray(s["zeta"], dtype=float), np.geomspace(*s["a"], s["n_a"]),
+                            np.geomspace(*s["Omega"], s["n_Omega"]), indexing="ij")
+    return {"a": AA.ravel(), "Omega": OM.ravel(), "zeta": Z.ravel()}
+
+
+def _den_hartog_points(scene, s, part, points, threads):
+    from ..damped_studies import classify_viscous_points
+
+    return classify_viscous_points(points["a"], points["Omega"], s["eta"], points["zeta"],
+                                   n_transient=s["n_transient"], n_record=s["n_record"],
+                                   threads=threads)
+
+
+def _den_hartog_reduce(scene, s, part, ds):
+    import numpy as np
+
+    from ..damped_studies import viscous_maps_from_points
+
+    ds = ds.load()
+    ds.attrs.update({"n_transient": s["n_transient"], "n_record": s["n_record"]})
+    return viscous_maps_from_points(ds, np.asarray(s["zeta"], dtype=float),
+                                    np.geomspace(*s["a"], s["n_a"]),
+                                    np.geomspace(*s["Omega"], s["n_Omega"]), s["eta"],
+                                    Omega_range=tuple(s["Omega"]))
+
+
+def _den_hartog_check(key, s):
+    _check_pair(f"{key}.a", s["a"], lo=0, lo_open=True)
+    _check_pair(f"{key}.Omega", s["Omega"], lo=0, lo_open=True)
+
+
+def _plot_den_hartog(datasets, s):
+    from ..damped_studies import plot_viscous_maps
+
+    return plot_viscous_maps(_one(datasets))
+
+
+def _den_hartog_tables(scene, s, datasets, out_dir, log):
+    from ..damped_studies import den_hartog_disagreements, den_hartog_summary
+
+    summary = den_hartog_summary(datasets["main"])
+    summary.to_csv(out_dir / "den_hartog_summary.csv", index=False)
+    den_hartog_disagreements(datasets["main"]).to_csv(out_dir / "den_hartog_disagreements.csv",
+                                                      index=False)
+    for row in summary.to_dict("records"):
+        log(f"{row}")
+
+
+register(SceneKind(
+    name="den_hartog_viscous",
+    description="responses over (a, Omega) for several dashpot ratios zeta with Den Hartog's "
+                "combined Coulomb + viscous non-stop boundary",
+    settings={"a": _pair("a range (log axis)", item=_A_POS),
+              "Omega": _pair("Omega range (log axis)", item=_OMEGA),
+              "n_a": _n(60), "n_Omega": _n(60), "eta": _ETA,
+              "zeta": {"type": "array", "minItems": 1, "items": _ZETA,
+                       "description": "dashpot ratios, one panel each"},
+              "n_transient": {**_PERIODS, "default": 500},
+              "n_record": {"type": "integer", "minimum": 16, "maximum": 1000000,
+                           "default": 200}},
+    required=("a", "Omega", "eta", "zeta"), group="sweeps",
+    caption="Beyond the paper (eq. 1 with a dashpot, A fixed): simulated long-term responses "
+            "from rest over (a, Omega) for each damping ratio zeta, with Den Hartog's "
+            "combined Coulomb + viscous non-stop boundary a = eta g_zeta(Omega) (black; "
+            "docs/physics.md) drawn over them.",
+    tables_caption="Points where the simulation and Den Hartog's non-stop boundary disagree: "
+                   "counts per zeta (summary) and the list (sliding below the boundary, or "
+                   "not ending on the cycle above it).",
+    required_variables=frozenset({"response", "nonstop_predicted", "a_boundary"}),
+    grid=_den_hartog_grid, compute_points=_den_hartog_points, reduce=_den_hartog_reduce,
+    check=_den_hartog_check, tables=_den_hartog_tables,
+    figures=(FigureSpec(plot=_plot_den_hartog),)))
+
+
+_SPRING_BASE = {"a": {**_A, "default": 10.0}, "Omega": {**_OMEGA, "default": 0.6},
+                "eta": {**_ETA, "default": 0.3333333333333333},
+                "zeta": {**_ZETA, "default": 0.0}}
+
+
+def _no_undamped_resonance(key, s, omega_a):
+    import numpy as np
+
+    if s["zeta"] == 0:
+        oa = np.atleast_1d(np.asarray(omega_a, dtype=float))
+        _need(np.all(np.abs((1 - oa) * (1 + oa)) >= 1e-6), key,
+              "with zeta = 0 Omega_A must stay 1e-6 away from 1 (undamped resonance of the "
+              "spring support)")
+
+
+def _spring_grid_omega_a(s):
+    import numpy as np
+
+    return np.unique(np.r_[np.geomspace(*s["Omega_A"], s["n_Omega_A"]), s["Omega"]])
+
+
+def _spring_compute(scene, s, part, log):
+    import numpy as np
+
+    from .. import damped_studies
+
+    return damped_studies.spring_support_study(
+        a=s["a"], Omega=s["Omega"], eta=s["eta"], zeta=s["zeta"],
+        a_A=np.linspace(*s["a_A"], s["n_a_A"]), Omega_A=_spring_grid_omega_a(s),
+        n_transient=s["n_transient"], n_record=s["n_record"], threads=None)
+
+
+def _spring_check(key, s):
+    _check_pair(f"{key}.a_A", s["a_A"], lo=0)
+    _check_pair(f"{key}.Omega_A", s["Omega_A"], lo=0, lo_open=True)
+    _no_undamped_resonance(f"{key}.Omega_A", s, _spring_grid_omega_a(s))
+
+
+def _plot_spring(datasets, s):
+    from ..damped_studies import plot_spring_support_study
+
+    return plot_spring_support_study(_one(datasets))
+
+
+register(SceneKind(
+    name="spring_support",
+    description="long-term response against the spring support's amplitude a_A and "
+                "frequency Omega_A (x_A = a_A sin(Omega_A tau))",
+    settings={**_SPRING_BASE,
+              "a_A": _pair("a_A range (linear axis)", [0.0, 8.0]), "n_a_A": _n(33),
+              "Omega_A": _pair("Omega_A range (log axis; Omega is added)", [0.1, 2.0],
+                               item=_OMEGA),
+              "n_Omega_A": _n(39),
+              "n_transient": {**_PERIODS, "default": 300},
+              "n_record": {"type": "integer", "minimum": 16, "maximum": 1000000,
+                           "default": 100}},
+    group="studies",
+    caption="Beyond the paper (eq. 1 with a moving spring support): long-term response from "
+            "rest at a = 10, Omega = 0.6, eta = 1/3 against the amplitude a_A and frequency "
+            "Omega_A of the spring support (dashed: Omega_A = Omega); right, the fraction of "
+            "time spent sticking. Incommensurate Omega_A gives attracting two-frequency "
+            "(quasi-periodic) responses.",
+    required_variables=frozenset({"response", "lyapunov", "stick_fraction"}),
+    compute=_spring_compute, check=_spring_check,
+    figures=(FigureSpec(plot=_plot_spring),)))
+
+
+def _spring_bifurcation_compute(scene, s, part, log):
+    import numpy as np
+
+    from .. import damped_studies
+
+    return damped_studies.spring_support_bifurcation(
+        np.linspace(*s["a_A"], s["n"]), a=s["a"], Omega=s["Omega"], eta=s["eta"],
+        zeta=s["zeta"], Omega_A=s["Omega_A"], n_transient=s["n_transient"],
+        n_record=s["n_record"], threads=None)
+
+
+def _spring_bifurcation_check(key, s):
+    _check_pair(f"{key}.a_A", s["a_A"], lo=0)
+    _no_undamped_resonance(f"{key}.Omega_A", s, s["Omega_A"])
+
+
+def _plot_spring_bifurcation(datasets, s):
+    from ..damped_studies import plot_spring_support_bifurcation
+
+    return plot_spring_support_bifurcation(_one(datasets))
+
+
+register(SceneKind(
+    name="spring_support_bifurcation",
+    description="slide-end positions against the spring support's amplitude a_A",
+    settings={**_SPRING_BASE,
+              "Omega_A": {**_OMEGA, "default": 0.85},
+              "a_A": _pair("a_A range", [0.0, 6.0]), "n": _n(241),
+              "n_transient": {**_PERIODS, "default": 300},
+              "n_record": {"type": "integer", "minimum": 1, "maximum": 1000000,
+                           "default": 60}},
+    group="studies",
+    caption="Beyond the paper (eq. 1 with a moving spring support): slide-end positions in "
+            "the recorded periods against the spring support's amplitude a_A at fixed "
+            "Omega_A (red: keeps sliding, blue: sticking starts), a = 10, Omega = 0.6, "
+            "eta = 1/3, from rest.",
+    required_variables=frozenset({"x_tilde", "sticks", "n_slide_ends", "status"}),
+    compute=_spring_bifurcation_compute, check=_spring_bifurcation_check,
+    figures=(FigureSpec(plot=_plot_spring_bifurcation),)))
+# --- claims_ledger -------------------------------------------------------------
+
+def _claims_compute(scene, s, part, log):
+    from .. import claims
+
+    return claims.compute_ledger(s["level"], seed=s["seed"], log=log)
+
+
+def _claims_tables(scene, s, datasets, out_dir, log):
+    from .. import claims
+
+    for path in claims.write_ledger_tables(datasets["main"], out_dir):
+        log(f"wrote {path}")
+
+
+def _plot_claims(datasets, s):
+    from .. import claims
+
+    return claims.plot_ledger(_one(datasets))
+
+
+register(SceneKind(
+    name="claims_ledger",
+    description="every claim of the paper's Sec. 3-5 with its computed evidence and verdict",
+    settings={"level": {"enum": ["quick", "full"], "default": "full",
+                        "description": "claims.LEDGER_SETTINGS: quick (tests) or full (paper)"},
+              "seed": {"type": "integer", "minimum": 0, "default": 20240503,
+                       "description": "seed of the random sample points"}},
+    group="studies",
+    caption="Claims ledger (docs/claims.md): (a) largest Floquet multiplier modulus of the "
+            "symmetric sliding cycle over the region of (17), with the simulated check "
+            "points; (b) classified response and largest Lyapunov exponent along Omega at "
+            "a = 10 with the (11), (12), (17) boundaries; (c) the same along a at "
+            "Omega = 1/3, to large a.",
+    tables_caption="Every claim of Sec. 3-5 with its verdict (confirmed / refined / not "
+                   "reproduced) derived from the computed evidence (claims.csv, claims.md), "
+                   "and the analytic boundaries at a = 10 next to the simulated changes of "
+                   "response (claims_boundaries.csv).",
+    required_variables=frozenset({"verdict", "evidence_value", "floquet_max",
+                                  "omega_sweep_response", "a_sweep_lyapunov"}),
+    compute=_claims_compute, tables=_claims_tables,
+    figures=(FigureSpec(plot=_plot_claims),)))
 
 
 def schema_yaml():
