@@ -158,9 +158,11 @@ def test_batch_dataset_is_cf_labelled():
 
 def test_slowly_converging_cycle_is_labelled_by_its_limit_and_flagged():
     """a = 50, Omega = 5: |multiplier| = 0.99947 per period; 500 periods do not settle it."""
-    short = classify(50.0, 5.0, ETA, n_transient=500, n_record=100)
+    # a budget of exactly the first run: no extension, no Newton
+    short = classify(50.0, 5.0, ETA, n_transient=500, n_record=100, max_periods=600)
     assert short.response == "slide" and short.period == 1
     assert not short.converged  # an extrapolation, and it says so
+    assert short.settled_by == "unsettled" and short.periods_simulated == 600
     long = classify(50.0, 5.0, ETA, n_transient=50000, n_record=100)
     assert long.response == "slide" and long.period == 1 and long.converged
     assert long.lyapunov == pytest.approx(short.lyapunov, rel=1e-6)

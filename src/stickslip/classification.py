@@ -32,12 +32,17 @@ from . import _engine as eng
 from .params import ParameterError
 from .sweep import run_sweep
 
-__all__ = ["RESPONSES", "RESPONSE_CODES", "Classification", "classify", "classify_batch",
-           "analyse_records"]
+__all__ = ["RESPONSES", "RESPONSE_CODES", "SETTLED_BY", "SETTLED_CODES", "Classification",
+           "classify", "classify_batch", "analyse_records"]
 
 RESPONSES = {0: "stick", 1: "slide", 2: "stick-slip", 3: "quasi-periodic", 4: "chaotic",
              5: "undetermined"}
 RESPONSE_CODES = {v: k for k, v in RESPONSES.items()}
+
+#: How a point's response was settled (``converged`` is true for codes 1-4).
+SETTLED_BY = {0: "unsettled", 1: "stuck_forever", 2: "recurrence", 3: "newton", 4: "exponents",
+              5: "run_failed"}
+SETTLED_CODES = {v: k for k, v in SETTLED_BY.items()}
 
 DEFAULTS = {
     "n_transient": 500,
@@ -45,6 +50,13 @@ DEFAULTS = {
     "p_max": 50,
     "tol": 1e-7,  # period detection, relative to 1 + max|P|
     "lyap_tol": 0.02,  # per forcing period; the estimate's spread over 100 periods is ~1e-3
+    # adaptive settling (per point): budget of forcing periods and events, Newton
+    # iterations per attempt, and the agreement of the exponents of independent
+    # record segments (relative; lyap_tol absolute)
+    "max_periods": 10_000,
+    "max_events": 5_000_000,
+    "newton_iters": 8,
+    "exp_rtol": 0.25,
 }
 
 
@@ -65,8 +77,11 @@ class Classification:
     n_distinct: int  #: distinct Poincare points at resolution ``tol`` * scale
     spread: float  #: largest extent of the Poincare points along x or v
     correlation_dimension: float  #: Grassberger-Procaccia estimate (NaN when periodic)
-    converged: bool  #: the label is the same from the second half of the record
+    converged: bool  #: the response is settled (``settled_by`` is not unsettled/run_failed)
     strobe: object = field(repr=False, default=None)
+    periods_simulated: int = 0  #: forcing periods simulated in all, Newton runs included
+    settled_by: str = "unsettled"  #: one of :data:`SETTLED_BY`
+    events_simulated: int = 0  #: events in all the runs
 
 
 def _lyapunov(jac, start=(0.8, 0.6)):
@@ -222,43 +237,359 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol):
             "spread": spread, "correlation_dimension": corr, "settling": settling}
 
 
-def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,
-                     lyap_tol, threads, root_tol):
+def _continuation(r, a, Omega):
+    """Initial states that continue each run exactly from its horizon (forcing phase 0).
+
+    A run ending in a sticking phase has ``v = a Omega cos(theta_f)`` with
+    ``theta_f`` a whole number of periods up to rounding; putting ``v = a Omega``
+    exactly makes the restart's ``v_rel(0) = 0`` and its start rule sticks again
+    (``|f_req(0)| = |x| <= 1`` on a sticking state), as the run would have gone on.
+    A run ending while sliding at exactly ``v_rel = 0`` (measure zero) would be
+    restarted by the start rule, not in its sliding direction: its velocity is
+    moved by one ulp in the sliding direction (``run_sweep`` has no
+    ``start_sliding``).
+    """
+    fin = r["final"]
+    x = fin[:, eng.FINAL_X].copy()
+    v = fin[:, eng.FINAL_V].copy()
+    a_om = a * Omega
+    stick = fin[:, eng.FINAL_PHASE] == eng.PHASE_STICK
+    v[stick] = a_om[stick]
+    on = ~stick & (v - a_om * math.cos(0.0) == 0.0)
+    v[on] = np.nextafter(v[on], v[on] + fin[on, eng.FINAL_SIGN])
+    return x, v
+
+
+def _records(r):
+    P = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
+    counts = np.stack([r["stick_starts"], r["reversals"], r["stick_time"]], axis=-1)
+    return P, r["jacobian"], counts
+
+
+def _late_recurrence(P, p, q):
+    """max over the last ``q`` samples of |P[n + p] - P[n]| (inf-norm), per point."""
+    return np.max(np.abs(P[:, -q:] - P[:, -q - p:-p]), axis=(1, 2))
+
+
+def _candidate_period(P, scale, p_max):
+    """Period for Newton's method: the smallest p whose late recurrence is within 2.5x the best.
+
+    (For a slowly contracting period-p orbit the late recurrence distances at
+    multiples of p grow about linearly with the multiple, so the best is at p or
+    a small multiple of it; the divisor check after Newton finds the minimal one.)
+    """
+    n, N = P.shape[:2]
+    q = max(N // 4, 2)
+    top = min(p_max, N - q - 1)
+    if top < 1:
+        return np.zeros(n, dtype=np.int64)
+    d = np.stack([_late_recurrence(P, p, q) for p in range(1, top + 1)], axis=1)
+    d = np.where(np.isfinite(d), d, np.inf)
+    best = d.min(axis=1)
+    ok = d <= 2.5 * best[:, None]
+    cand = 1 + np.argmax(ok, axis=1)
+    cand[~np.isfinite(best) | (best > 0.5 * scale)] = 0  # nowhere near periodic
+    return cand
+
+
+def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
+    """Analyse one record and say which points it settles, and how.
+
+    Returns the :func:`analyse_records` dict plus ``settled_by`` (codes of
+    :data:`SETTLED_BY`; 0 where the record settles nothing), ``candidate``
+    (period to try Newton's method with; 0 for none) and ``scale``.
+    """
+    n, N = P.shape[:2]
+    out = analyse_records(P, jac, counts, status, Omega=Omega, tol=tol, p_max=p_max,
+                          lyap_tol=lyap_tol)
+    scale = 1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0)
+    code = np.zeros(n, dtype=np.int8)
+    resp = out["response"]
+    periodic = (out["period"] > 0) & ~out["settling"]
+    code[periodic & np.isin(resp, [RESPONSE_CODES["slide"], RESPONSE_CODES["stick-slip"]])] = \
+        SETTLED_CODES["recurrence"]
+    # independent segments: the exponents of the two halves of the record agree
+    # within exp_rtol (relative) or lyap_tol (absolute), and say the same thing
+    h = N // 2
+    lam1 = _lyapunov(jac[:, 1:h])
+    lam2 = _lyapunov(jac[:, h:])
+    agree = np.abs(lam1 - lam2) <= np.maximum(exp_rtol * np.abs(out["lyapunov"]), lyap_tol)
+    chaos = (resp == RESPONSE_CODES["chaotic"]) & (lam1 > lyap_tol) & (lam2 > lyap_tol)
+    # quasi-periodic only when not contracting steadily: a record whose exponent
+    # is negative on both halves may be a slow approach to a periodic orbit
+    neutral = ((resp == RESPONSE_CODES["quasi-periodic"]) & (np.abs(lam1) <= lyap_tol)
+               & (np.abs(lam2) <= lyap_tol) & ~((lam1 < 0) & (lam2 < 0)))
+    code[(chaos | neutral) & agree & (out["period"] == 0)] = SETTLED_CODES["exponents"]
+    code[status == eng.RUN_STUCK_FOREVER] = SETTLED_CODES["stuck_forever"]
+    code[~np.isin(status, [eng.RUN_OK, eng.RUN_STUCK_FOREVER])] = SETTLED_CODES["run_failed"]
+    cand = np.where(out["settling"], out["period"], 0)
+    fill = (cand == 0) & (code == 0) & (out["lyapunov"] <= lyap_tol)
+    if fill.any():
+        cand[fill] = _candidate_period(P[fill], scale[fill], p_max)
+    cand[code != 0] = 0
+    out.update(settled_by=code, candidate=cand, scale=scale)
+    return out
+
+
+def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
+    """Locate period-``p`` orbits of the phase-0 stroboscopic map by Newton's method.
+
+    Each iteration runs ``p`` periods (plus the one the kernel needs to close
+    the last Jacobian) from the current guess and solves
+    ``(M - I) d = -(F^p(y) - y)`` with the exact monodromy ``M``.  Accepted
+    when the residual is within ``tol * scale``, every multiplier has
+    ``|mu| < 1``, the per-period event counts (stick starts, reversals) are
+    the same along every iterate and along the trajectory's own next ``p``
+    periods -- the Jacobians were all computed on one smooth branch of the
+    piecewise-smooth map -- and the trajectory's own step agrees with the
+    linearisation at the orbit (``|e1 - M e0| <= (1 - |mu|max) |e0| / 2``).
+
+    Returns a dict of per-point arrays (``ok``, the minimal period, counts,
+    multipliers, the located state, periods and events used, and the state
+    the trajectory reached after its first run -- its exact continuation).
+    """
+    n = a.size
+    res = {"ok": np.zeros(n, bool), "period": np.zeros(n, np.int64),
+           "n_stick": np.zeros(n, np.int64), "n_rev": np.zeros(n, np.int64),
+           "mult": np.full((n, 2), np.nan, complex), "x": np.full(n, np.nan),
+           "v": np.full(n, np.nan), "periods": np.zeros(n, np.int64),
+           "events": np.zeros(n, np.int64), "next_x": x.copy(), "next_v": v.copy(),
+           "next_status": np.zeros(n, np.int64), "next_final": None}
+    y = np.stack([x, v], axis=-1)
+    alive = np.ones(n, bool)
+    seq0 = None
+    for it in range(iters):
+        idx = np.flatnonzero(alive)
+        if idx.size == 0:
+            break
+        r = run_sweep(a[idx], Omega[idx], eta[idx], x0=y[idx, 0], v0=y[idx, 1], n_transient=0,
+                      n_record=p + 1, outputs=("tangent", "counts"), strobe_phase=0.0,
+                      threads=threads, **kw)
+        res["periods"][idx] += p + 1
+        res["events"][idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
+        S = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
+        seq = np.stack([r["stick_starts"][:, 1:], r["reversals"][:, 1:]], axis=-1)
+        if it == 0:
+            seq0 = seq
+            y_start, y_next = y.copy(), S[:, p].copy()  # the trajectory: S_K, S_{K+p}
+            nx, nv = _continuation(r, a[idx], Omega[idx])
+            res["next_x"][idx], res["next_v"][idx] = nx, nv
+            res["next_status"][idx] = r["status"]
+            res["next_final"] = r["final"]
+        good = r["status"] == eng.RUN_OK
+        if it:
+            good &= np.all(seq == seq0[idx], axis=(1, 2))
+        M = np.tile(np.eye(2), (idx.size, 1, 1))
+        for j in range(1, p + 1):
+            M = np.einsum("nij,njk->nik", r["jacobian"][:, j], M)
+        resid = S[:, p] - S[:, 0]
+        done = good & (np.max(np.abs(resid), axis=1) <= tol * scale[idx])
+        for k in np.flatnonzero(done):
+            i = idx[k]
+            pm = p
+            for d in range(1, p):
+                if p % d == 0 and np.max(np.abs(S[k, d] - S[k, 0])) <= tol * scale[i]:
+                    pm = d
+                    break
+            Mm = np.eye(2)
+            for j in range(1, pm + 1):
+                Mm = r["jacobian"][k, j] @ Mm
+            mu = np.linalg.eigvals(Mm)
+            # the trajectory is in the orbit's linear neighbourhood: its own next
+            # p periods move its distance to the orbit as the monodromy predicts,
+            # to within half the contraction margin (a neutral or non-smooth
+            # neighbourhood, as at some eta = 1 stick-slip orbits, fails this)
+            e0 = y_start[i] - S[k, 0]
+            e1 = y_next[i] - S[k, 0]
+            mu_p = np.abs(np.linalg.eigvals(M[k])).max()
+            size = np.max(np.abs(e0))
+            linear = (size <= tol * scale[i]
+                      or np.max(np.abs(e1 - M[k] @ e0)) <= 0.5 * (1.0 - mu_p) * size)
+            if linear and np.all(np.isfinite(mu)) and np.abs(mu).max() < 1.0:
+                res["ok"][i] = True
+                res["period"][i] = pm
+                res["n_stick"][i] = int(round(seq[k, :pm, 0].sum()))
+                res["n_rev"][i] = int(round(seq[k, :pm, 1].sum()))
+                res["mult"][i] = mu
+                res["x"][i], res["v"][i] = S[k, 0]
+        alive[idx[done | ~good]] = False
+        step = idx[~done & good]
+        if step.size == 0:
+            continue
+        k_step = np.flatnonzero(~done & good)
+        A_ = M[k_step] - np.eye(2)
+        det = A_[:, 0, 0] * A_[:, 1, 1] - A_[:, 0, 1] * A_[:, 1, 0]
+        sing = ~(np.abs(det) > 1e-14)
+        alive[step[sing]] = False
+        k_step, step = k_step[~sing], step[~sing]
+        dy = np.linalg.solve(A_[~sing], -resid[k_step][:, :, None])[:, :, 0]
+        y[step] = y[step] + dy
+    return res
+
+
+_KEYS_FLOAT = ("lyapunov", "spread", "correlation_dimension")
+_KEYS_INT = ("response", "period", "n_stick_per_period", "n_reversals_per_period",
+             "n_distinct")
+
+
+def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, p_max,
+            lyap_tol, threads, root_tol, max_periods, max_events, newton_iters, exp_rtol):
+    """Adaptive settling of every point (see the module docs); returns (out, P, final, status).
+
+    The first run is ``n_transient + n_record`` periods; a point its record does
+    not settle is continued exactly in blocks of ``n_record`` periods, with a
+    Newton attempt on the stroboscopic map before each block, until it settles
+    or the next step would exceed ``max_periods`` or ``max_events``.
+    """
     if n_record < 8:
         raise ParameterError(f"n_record must be >= 8 for a meaningful record, got {n_record}")
     if p_max < 1:
         raise ParameterError(f"p_max must be >= 1, got {p_max}")
+    if max_periods is None or max_periods < 0:
+        raise ParameterError(f"max_periods must be an integer >= 0, got {max_periods}")
+    # n_transient is the minimum transient: the first run is never cut short
+    max_periods = max(int(max_periods), n_transient + n_record)
+    if max_events is not None and max_events < 1:
+        raise ParameterError(f"max_events must be >= 1, got {max_events}")
+    if newton_iters < 0:
+        raise ParameterError(f"newton_iters must be >= 0, got {newton_iters}")
     # a period must repeat at least twice inside the record to be seen
     p_max = min(int(p_max), n_record // 2)
     kw = {} if root_tol is None else {"root_tol": root_tol}
-    r = run_sweep(a, Omega, eta, x0=x0, v0=v0, n_transient=n_transient, n_record=n_record,
-                  outputs=("tangent", "counts"), strobe_phase=strobe_phase, threads=threads,
-                  **kw)
-    P = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
-    counts = np.stack([r["stick_starts"], r["reversals"], r["stick_time"]], axis=-1)
-    om = np.broadcast_to(np.asarray(Omega, dtype=float), r["status"].shape)
-    full = analyse_records(P, r["jacobian"], counts, r["status"], Omega=om, tol=tol,
-                           p_max=p_max, lyap_tol=lyap_tol)
-    h = n_record // 2
-    half = analyse_records(P[:, h:], r["jacobian"][:, h:], counts[:, h:], r["status"],
-                           Omega=om, tol=tol, p_max=min(p_max, h - 1), lyap_tol=lyap_tol)
-    full["converged"] = (full["response"] == half["response"]) & ~full["settling"]
-    return full, P, r
+    a, Omega, eta, x0, v0 = (np.ascontiguousarray(q, dtype=float).ravel().copy() for q in
+                             np.broadcast_arrays(a, Omega, eta, x0, v0))
+    n = a.size
+
+    def run(idx, x, v, n_tr):
+        return run_sweep(a[idx], Omega[idx], eta[idx], x0=x, v0=v, n_transient=n_tr,
+                         n_record=n_record, outputs=("tangent", "counts"),
+                         strobe_phase=strobe_phase, threads=threads, **kw)
+
+    r = run(np.arange(n), x0, v0, n_transient)
+    P, jac, counts = _records(r)
+    out = _assess(P, jac, counts, r["status"], Omega, tol, p_max, lyap_tol, exp_rtol)
+    out["multipliers"] = out["multipliers"].copy()
+    final, status = r["final"].copy(), r["status"].copy()
+    periods = np.full(n, n_transient + n_record, dtype=np.int64)
+    record_end = periods.copy()  # period at which the stored record ends
+    events = final[:, eng.FINAL_EVENTS].astype(np.int64)
+    x, v = _continuation(r, a, Omega)
+    settled = out["settled_by"].copy()
+    cand = out["candidate"].copy()
+    checked = np.zeros(n, bool)  # recurrences at p > 1 already checked at p's divisors
+    ev_cap = np.inf if max_events is None else max_events
+    # every pass either settles a point or spends n_record periods of its budget
+    for _ in range(max_periods // n_record + 1):
+        pending = (settled == 0) & (events < ev_cap)
+        # Newton on the stroboscopic map where the record suggests a period
+        # Newton at each divisor of the candidate period, smallest first: a
+        # slowly contracting orbit whose multipliers rotate by 2 pi / p recurs
+        # best after p periods, but F^p - I is then nearly singular while F - I
+        # is not
+        # ... and a recurrence at p > 1 is checked the same way at the proper
+        # divisors of p: near a period-1 focus whose multipliers turn by about
+        # k/p of a turn, F^p nearly fixes the approach and the recurrence test
+        # alone would report period p
+        recur = (settled == SETTLED_CODES["recurrence"]) & (out["period"] > 1) & ~checked
+        cand[recur] = out["period"][recur]
+        checked |= recur
+        pending = pending | recur
+        tries = [(int(c), d) for c in np.unique(cand[pending & (cand > 0)])
+                 for d in range(1, int(c) + 1) if c % d == 0]
+        for c, p in tries:
+            idx = np.flatnonzero(pending & (cand == c)
+                                 & ((settled == 0) | (recur & (p < c)))
+                                 & (periods + newton_iters * (p + 1) <= max_periods))
+            if idx.size == 0 or newton_iters == 0:
+                continue
+            nr = _newton(a[idx], Omega[idx], eta[idx], x[idx], v[idx], p, out["scale"][idx],
+                         tol=tol, iters=newton_iters, threads=threads, kw=kw)
+            periods[idx] += nr["periods"]
+            events[idx] += nr["events"]
+            x[idx], v[idx] = nr["next_x"], nr["next_v"]
+            final[idx] = nr["next_final"]
+            status[idx] = nr["next_status"]
+            ok = nr["ok"]
+            i = idx[ok]
+            settled[i] = SETTLED_CODES["newton"]
+            out["period"][i] = nr["period"][ok]
+            out["n_stick_per_period"][i] = nr["n_stick"][ok]
+            out["n_reversals_per_period"][i] = nr["n_rev"][ok]
+            out["multipliers"][i] = nr["mult"][ok]
+            out["response"][i] = np.where(nr["n_stick"][ok] > 0, RESPONSE_CODES["stick-slip"],
+                                          RESPONSE_CODES["slide"])
+            with np.errstate(divide="ignore"):
+                out["lyapunov"][i] = np.log(np.abs(nr["mult"][ok]).max(axis=1)) / nr["period"][ok]
+            out["correlation_dimension"][i] = np.nan
+            # the continuation run itself may have ended the motion
+            bad = ~ok & (nr["next_status"] != eng.RUN_OK) & ~recur[idx]
+            settled[idx[bad]] = np.where(nr["next_status"][bad] == eng.RUN_STUCK_FOREVER,
+                                         SETTLED_CODES["stuck_forever"],
+                                         SETTLED_CODES["run_failed"])
+        cand[recur] = 0
+        pending = (settled == 0) & (events < ev_cap) & (periods + n_record <= max_periods)
+        idx = np.flatnonzero(pending)
+        if idx.size == 0:
+            break
+        r = run(idx, x[idx], v[idx], 0)
+        Pb, jb, cb = _records(r)
+        ob = _assess(Pb, jb, cb, r["status"], Omega[idx], tol, p_max, lyap_tol, exp_rtol)
+        periods[idx] += n_record
+        record_end[idx] = periods[idx]
+        events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
+        final[idx], status[idx] = r["final"], r["status"]
+        x[idx], v[idx] = _continuation(r, a[idx], Omega[idx])
+        P[idx] = Pb
+        for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale",
+                    "n_stick_per_period"):
+            out[key][idx] = ob[key]
+        out["lyapunov_per_time"][idx] = ob["lyapunov_per_time"]
+        settled[idx] = ob["settled_by"]
+        cand[idx] = ob["candidate"]
+    stuck = settled == SETTLED_CODES["stuck_forever"]
+    out["response"][stuck] = RESPONSE_CODES["stick"]
+    out["period"][stuck] = 1
+    out["response"][settled == SETTLED_CODES["run_failed"]] = RESPONSE_CODES["undetermined"]
+    T = 2 * np.pi / Omega
+    out["lyapunov_per_time"] = out["lyapunov"] / T
+    out["settled_by"] = settled
+    out["converged"] = np.isin(settled, [SETTLED_CODES[k] for k in
+                                         ("stuck_forever", "recurrence", "newton", "exponents")])
+    out["periods_simulated"] = periods
+    out["events_simulated"] = events
+    out["record_end"] = record_end
+    return out, P, final, status
+
+
+def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,
+                     lyap_tol, threads, root_tol, **settle):
+    """Settle and label every point; returns ``(out, P, r)`` with ``r`` holding the
+    final state and status of each point's last run (see :func:`_settle`)."""
+    opts = {k: settle.get(k, DEFAULTS[k]) for k in ("max_periods", "max_events",
+                                                    "newton_iters", "exp_rtol")}
+    out, P, final, status = _settle(a, Omega, eta, x0, v0, n_transient=n_transient,
+                                    n_record=n_record, strobe_phase=strobe_phase, tol=tol,
+                                    p_max=p_max, lyap_tol=lyap_tol, threads=threads,
+                                    root_tol=root_tol, **opts)
+    return out, P, {"final": final, "status": status}
 
 
 def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient"],
              n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
-             p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], root_tol=None):
-    """Classify the long-term response of one parameter point.
+             p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], root_tol=None,
+             max_periods=DEFAULTS["max_periods"], max_events=DEFAULTS["max_events"],
+             newton_iters=DEFAULTS["newton_iters"], exp_rtol=DEFAULTS["exp_rtol"]):
+    """Classify the long-term response of one parameter point, settled adaptively.
 
     Parameters
     ----------
     a, Omega, eta : float
         Model parameters.
     x0, v0 : float
-        Initial state (the paper: 0, 0).
+        Initial state at forcing phase 0 (the paper: 0, 0).
     n_transient, n_record : int
-        Forcing periods discarded, then recorded at the section.
+        Minimum forcing periods discarded, then recorded at the section (also
+        the length of each further block).
     strobe_phase : float
         Forcing phase of the Poincare section, in [0, 2 pi).
     tol : float
@@ -267,17 +598,38 @@ def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient
         Longest period looked for (capped at ``n_record // 2``).
     lyap_tol : float
         ``|lambda|`` below this (per forcing period) counts as zero.
+    max_periods : int
+        Budget of forcing periods per point, Newton runs included (at least
+        ``n_transient + n_record``, which is the first run; equal to it means no
+        extension).  A point not settled within it keeps ``converged = False``.
+    max_events : int or None
+        Budget of events per point (None: no limit besides the kernel's).
+    newton_iters : int
+        Newton iterations per attempt on the stroboscopic map (0: none).
+    exp_rtol : float
+        Relative agreement of the exponents of the two halves of a record that
+        settles a non-periodic response (``lyap_tol`` is the absolute floor).
 
     Returns
     -------
     Classification
+        ``strobe`` holds the last record; ``settled_by`` says how the response
+        was settled (see :data:`SETTLED_BY`).
+
+    Raises
+    ------
+    ParameterError
+        Parameters outside the model, or a record/budget setting out of range.
     """
     import xarray as xr
 
     out, P, r = _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
-                                 tol, p_max, lyap_tol, 1, root_tol)
+                                 tol, p_max, lyap_tol, 1, root_tol, max_periods=max_periods,
+                                 max_events=max_events, newton_iters=newton_iters,
+                                 exp_rtol=exp_rtol)
     T = 2 * math.pi / float(Omega)
-    n_idx = n_transient + np.arange(n_record)
+    n_end = int(out["periods_simulated"][0])
+    n_idx = int(out["record_end"][0]) - n_record + np.arange(n_record)
     strobe = xr.Dataset({"x": ("n", P[0, :, 0], {"units": "1", "long_name": "position"}),
                          "v": ("n", P[0, :, 1], {"units": "1", "long_name": "velocity"})},
                         coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase)
@@ -292,28 +644,42 @@ def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient
         multipliers=out["multipliers"][0], n_distinct=int(out["n_distinct"][0]),
         spread=float(out["spread"][0]),
         correlation_dimension=float(out["correlation_dimension"][0]),
-        converged=bool(out["converged"][0]), strobe=strobe)
+        converged=bool(out["converged"][0]), strobe=strobe,
+        periods_simulated=n_end, settled_by=SETTLED_BY[int(out["settled_by"][0])],
+        events_simulated=int(out["events_simulated"][0]))
 
 
 def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient"],
                    n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
                    p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], threads=None,
-                   root_tol=None):
+                   root_tol=None, max_periods=DEFAULTS["max_periods"],
+                   max_events=DEFAULTS["max_events"], newton_iters=DEFAULTS["newton_iters"],
+                   exp_rtol=DEFAULTS["exp_rtol"]):
     """Classify many points at once; returns an ``xarray.Dataset`` along ``point``.
 
-    ``response`` is an integer variable with CF ``flag_values``/``flag_meanings``;
-    ``a``, ``Omega``, ``eta`` are coordinates along ``point``.  The result is
-    the same whatever the number of threads (each point is independent).
+    ``a``, ``Omega``, ``eta``, ``x0``, ``v0`` broadcast to one set of points.
+    ``response`` and ``settled_by`` are integer variables with CF
+    ``flag_values``/``flag_meanings``; ``a``, ``Omega``, ``eta`` (and ``x0``,
+    ``v0``) are coordinates along ``point``.  The result is the same whatever
+    the number of threads (each point is independent).  Parameters as in
+    :func:`classify`, plus ``threads`` (numba threads).
+
+    Raises
+    ------
+    ParameterError
+        As :func:`classify`.
     """
     import xarray as xr
 
     from .scenes import PARAM_ATTRS, flag_attrs
 
-    a_, om_, eta_ = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float))
-                                          for v in (a, Omega, eta)))
-    out, P, r = _run_and_analyse(a_.ravel(), om_.ravel(), eta_.ravel(), x0, v0, n_transient,
-                                 n_record, strobe_phase, tol, p_max, lyap_tol, threads,
-                                 root_tol)
+    a_, om_, eta_, x0_, v0_ = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (a, Omega, eta, x0, v0)))
+    out, P, r = _run_and_analyse(a_.ravel(), om_.ravel(), eta_.ravel(), x0_.ravel(),
+                                 v0_.ravel(), n_transient, n_record, strobe_phase, tol, p_max,
+                                 lyap_tol, threads, root_tol, max_periods=max_periods,
+                                 max_events=max_events, newton_iters=newton_iters,
+                                 exp_rtol=exp_rtol)
     from .trajectory import RUN_STATUS
 
     mult = np.abs(out["multipliers"])
@@ -346,12 +712,19 @@ def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_tra
                                                     "points", "units": "1"}),
             "converged": ("point", out["converged"].astype(np.int8),
                           flag_attrs({0: "unsettled", 1: "settled"},
-                                     "label unchanged from the second half of the record")),
+                                     "response settled within the budget")),
+            "settled_by": ("point", out["settled_by"].astype(np.int8),
+                           flag_attrs(SETTLED_BY, "how the long-term response was settled")),
+            "periods_simulated": ("point", out["periods_simulated"].astype(np.int32),
+                                  {"long_name": "forcing periods simulated (Newton runs "
+                                                "included)", "units": "1"}),
+            "events_simulated": ("point", out["events_simulated"].astype(np.int64),
+                                 {"long_name": "events simulated", "units": "1"}),
             "max_abs_slide_end_x": ("point", r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X],
                                     {"long_name": "largest |x| where a sliding phase ended in "
-                                                  "the record (NaN: none)", "units": "1"}),
+                                                  "the last record (NaN: none)", "units": "1"}),
             "status": ("point", r["status"].astype(np.int8),
-                       flag_attrs(RUN_STATUS, "outcome of the run")),
+                       flag_attrs(RUN_STATUS, "outcome of the last run")),
         },
         coords={"point": ("point", np.arange(a_.size), {"long_name": "point index",
                                                          "units": "1"}),
@@ -359,7 +732,16 @@ def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_tra
                 "Omega": ("point", om_.ravel(), PARAM_ATTRS["Omega"]),
                 "eta": ("point", eta_.ravel(), PARAM_ATTRS["eta"])},
         attrs={"n_transient": n_transient, "n_record": n_record, "strobe_phase": strobe_phase,
-               "tol": tol, "p_max": p_max, "lyap_tol": lyap_tol})
+               "tol": tol, "p_max": p_max, "lyap_tol": lyap_tol,
+               "max_periods": int(max_periods),
+               "max_events": -1 if max_events is None else int(max_events),
+               "newton_iters": int(newton_iters), "exp_rtol": float(exp_rtol)})
+    if np.ndim(x0) or np.ndim(v0):
+        ds = ds.assign_coords(
+            x0=("point", x0_.ravel(), {"long_name": "initial position at forcing phase 0",
+                                       "units": "1"}),
+            v0=("point", v0_.ravel(), {"long_name": "initial velocity at forcing phase 0",
+                                       "units": "1"}))
     return ds
 
 
