@@ -167,3 +167,60 @@ def test_slowly_converging_cycle_is_labelled_by_its_limit_and_flagged():
     assert long.response == "slide" and long.period == 1 and long.converged
     assert long.lyapunov == pytest.approx(short.lyapunov, rel=1e-6)
     assert np.abs(long.multipliers).max() == pytest.approx(math.exp(long.lyapunov), rel=1e-6)
+
+
+# --- adaptive settling (issue 11) ---------------------------------------------------------
+
+def test_newton_settles_a_slow_cycle_within_budget():
+    """a = 50, Omega = 5: Newton on the stroboscopic map locates the cycle 50000 periods give."""
+    c = classify(50.0, 5.0, ETA, n_transient=500, n_record=100)
+    assert c.converged and c.settled_by == "newton"
+    assert c.periods_simulated < 700  # instead of the ~40000 a recurrence needs
+    assert c.response == "slide" and c.period == 1 and c.n_reversals_per_period == 2
+    long = classify(50.0, 5.0, ETA, n_transient=50000, n_record=100, max_periods=0)
+    assert long.settled_by == "recurrence"
+    np.testing.assert_allclose(np.sort(np.abs(c.multipliers)), np.sort(np.abs(long.multipliers)),
+                               rtol=1e-6)
+    assert c.lyapunov == pytest.approx(math.log(np.abs(long.multipliers).max()), rel=1e-6)
+
+
+def test_slow_focus_is_not_reported_with_a_long_period():
+    """A period-1 orbit whose multipliers turn ~1/9 of a turn per period recurs best after 9
+    periods while still approaching it; 3000 fixed periods show it is period 1."""
+    a, om = 0.40158139581211516, 9.048661450902344
+    c = classify(a, om, ETA, n_transient=500, n_record=100)
+    assert c.converged and c.period == 1 and c.response == "slide"
+    ref = classify(a, om, ETA, n_transient=3000, n_record=200, max_periods=0)
+    assert ref.settled_by == "recurrence" and ref.period == 1
+    np.testing.assert_allclose(np.abs(c.multipliers), np.abs(ref.multipliers), rtol=1e-6)
+
+
+@pytest.mark.parametrize("a,Om,eta", [(50.0, 5.0, ETA), (0.9574852126495772, 1.4000987918611172,
+                                                           1.0)])
+def test_blocks_continue_the_trajectory_exactly(a, Om, eta):
+    """Extension blocks (sliding or sticking at their ends) reproduce one long run."""
+    c = classify(a, Om, eta, n_transient=100, n_record=50, newton_iters=0, max_periods=1000)
+    end = int(c.strobe.n.values[-1]) + 1
+    assert end > 150  # it did extend
+    r = run_sweep(a, Om, eta, n_transient=end - 50, n_record=50, outputs=("strobe",))
+    np.testing.assert_allclose(c.strobe.x.values, r["strobe_x"][0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(c.strobe.v.values, r["strobe_v"][0], rtol=0, atol=1e-9)
+
+
+def test_budget_exhaustion_stays_unsettled():
+    c = classify(50.0, 5.0, ETA, n_transient=100, n_record=50, newton_iters=0, max_periods=400)
+    assert not c.converged and c.settled_by == "unsettled"
+    assert c.periods_simulated <= 400
+    ds = classify_batch([50.0, 10.0], [5.0, 0.6], ETA, n_transient=100, n_record=50,
+                        newton_iters=0, max_periods=400)
+    assert ds["converged"].values.tolist() == [0, 1]
+    assert ds["settled_by"].attrs["flag_meanings"].split()[int(ds["settled_by"][0])] == \
+        "unsettled"
+    assert int(ds["periods_simulated"][0]) <= 400 and int(ds["periods_simulated"][1]) == 150
+
+
+def test_non_periodic_responses_settle_by_agreeing_exponents():
+    c = classify(A, CHAOTIC_OMEGA, ETA, n_record=200)
+    assert c.response == "chaotic" and c.converged and c.settled_by == "exponents"
+    q = classify(A, GOLDEN, 0.0, x0=1.0)
+    assert q.response == "quasi-periodic" and q.settled_by == "exponents"

@@ -91,24 +91,33 @@ def _lyapunov(jac, start=(0.8, 0.6)):
     vector is annihilated, which only a rank-0 map can do).
     """
     n, N = jac.shape[:2]
-    vec = np.tile(np.asarray(start, dtype=float), (n, 1))
+    v0 = np.full(n, float(start[0]))
+    v1 = np.full(n, float(start[1]))
     # one uncounted warm-up step puts the vector on the map's range (a period
     # that ends sticking projects out dv; that projection is not a stretch)
     if N > 1:
-        vec = np.einsum("nij,nj->ni", jac[:, 0], vec)
-        norm = np.hypot(vec[:, 0], vec[:, 1])
-        vec = np.where(norm[:, None] > 0, vec / np.where(norm > 0, norm, 1.0)[:, None],
-                       np.asarray(start, dtype=float))
+        J = jac[:, 0]
+        w0 = J[:, 0, 0] * v0 + J[:, 0, 1] * v1
+        w1 = J[:, 1, 0] * v0 + J[:, 1, 1] * v1
+        norm = np.hypot(w0, w1)
+        ok = norm > 0
+        safe = np.where(ok, norm, 1.0)
+        v0 = np.where(ok, w0 / safe, v0)
+        v1 = np.where(ok, w1 / safe, v1)
         jac = jac[:, 1:]
         N -= 1
     total = np.zeros(n)
-    for i in range(N):
-        vec = np.einsum("nij,nj->ni", jac[:, i], vec)
-        norm = np.hypot(vec[:, 0], vec[:, 1])
-        with np.errstate(divide="ignore"):
+    # plain arithmetic on the four entries (an einsum per step costs more than the step)
+    j00, j01, j10, j11 = (np.ascontiguousarray(jac[:, :, i, k]) for i in (0, 1) for k in (0, 1))
+    with np.errstate(divide="ignore"):
+        for i in range(N):
+            w0 = j00[:, i] * v0 + j01[:, i] * v1
+            w1 = j10[:, i] * v0 + j11[:, i] * v1
+            norm = np.hypot(w0, w1)
             total += np.log(norm)
-        safe = np.where(norm > 0, norm, 1.0)
-        vec = vec / safe[:, None]
+            safe = np.where(norm > 0, norm, 1.0)
+            v0 = w0 / safe
+            v1 = w1 / safe
     return total / max(N, 1)
 
 
@@ -157,7 +166,8 @@ def _correlation_dimension(pts):
     return float(np.polyfit(np.log(r[ok]), np.log(C[ok]), 1)[0])
 
 
-def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol):
+def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
+                    correlation=True):
     """Label each point from its stroboscopic record (vectorised over points).
 
     Parameters
@@ -205,14 +215,14 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol):
     n_stick = np.zeros(n, dtype=np.int64)
     n_rev = np.zeros(n, dtype=np.int64)
     mult = np.full((n, 2), np.nan, dtype=complex)
-    for i in np.flatnonzero(period > 0):
-        p = period[i]
-        n_stick[i] = int(round(counts[i, N - p:, 0].sum()))
-        n_rev[i] = int(round(counts[i, N - p:, 1].sum()))
-        M = np.eye(2)
+    for p in np.unique(period[period > 0]):
+        idx = np.flatnonzero(period == p)
+        n_stick[idx] = np.rint(counts[idx, N - p:, 0].sum(axis=1)).astype(np.int64)
+        n_rev[idx] = np.rint(counts[idx, N - p:, 1].sum(axis=1)).astype(np.int64)
+        M = np.tile(np.eye(2), (idx.size, 1, 1))
         for j in range(N - p, N):
-            M = jac[i, j] @ M
-        mult[i] = np.linalg.eigvals(M)
+            M = np.matmul(jac[idx, j], M)
+        mult[idx] = np.linalg.eigvals(M)
     resp = np.full(n, RESPONSE_CODES["quasi-periodic"], dtype=np.int8)
     resp[lyap > lyap_tol] = RESPONSE_CODES["chaotic"]
     periodic = period > 0
@@ -228,13 +238,15 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol):
     spread = np.nanmax(P, axis=1) - np.nanmin(P, axis=1)
     spread = np.nanmax(spread, axis=1)
     corr = np.full(n, np.nan)
-    for i in np.flatnonzero(~periodic & ~stuck & ~failed):
-        corr[i] = _correlation_dimension(P[i])
+    if correlation:
+        for i in np.flatnonzero(~periodic & ~stuck & ~failed):
+            corr[i] = _correlation_dimension(P[i])
     T = 2 * np.pi / np.asarray(Omega, dtype=float)
     return {"response": resp, "period": period, "lyapunov": lyap,
             "lyapunov_per_time": lyap / T, "n_stick_per_period": n_stick,
             "n_reversals_per_period": n_rev, "multipliers": mult, "n_distinct": n_distinct,
-            "spread": spread, "correlation_dimension": corr, "settling": settling}
+            "spread": spread, "correlation_dimension": corr, "settling": settling,
+            "lyapunov_first_half": lam1, "lyapunov_second_half": lam2}
 
 
 def _continuation(r, a, Omega):
@@ -271,6 +283,20 @@ def _late_recurrence(P, p, q):
     return np.max(np.abs(P[:, -q:] - P[:, -q - p:-p]), axis=(1, 2))
 
 
+def _recurrence_shrinks(P, p, scale, tol):
+    """Whether |P[n + p] - P[n]| is smaller over the last quarter of the record than over
+    the first (by 0.1 %), or already within ``10 tol scale``: the record approaches
+    a period-p orbit rather than running on another one (on a periodic record the
+    two maxima agree to the tolerance)."""
+    n, N = P.shape[:2]
+    q = max(N // 4, 2)
+    if N - p < 2 * q:
+        return np.zeros(n, bool)
+    d = np.max(np.abs(P[:, p:] - P[:, :-p]), axis=2)
+    early, late = d[:, :q].max(axis=1), d[:, -q:].max(axis=1)
+    return (late < (1.0 - 1e-3) * early) | (late <= 10.0 * tol * scale)
+
+
 def _candidate_period(P, scale, p_max):
     """Period for Newton's method: the smallest p whose late recurrence is within 2.5x the best.
 
@@ -301,7 +327,7 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
     """
     n, N = P.shape[:2]
     out = analyse_records(P, jac, counts, status, Omega=Omega, tol=tol, p_max=p_max,
-                          lyap_tol=lyap_tol)
+                          lyap_tol=lyap_tol, correlation=False)
     scale = 1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0)
     code = np.zeros(n, dtype=np.int8)
     resp = out["response"]
@@ -310,9 +336,7 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
         SETTLED_CODES["recurrence"]
     # independent segments: the exponents of the two halves of the record agree
     # within exp_rtol (relative) or lyap_tol (absolute), and say the same thing
-    h = N // 2
-    lam1 = _lyapunov(jac[:, 1:h])
-    lam2 = _lyapunov(jac[:, h:])
+    lam1, lam2 = out["lyapunov_first_half"], out["lyapunov_second_half"]
     agree = np.abs(lam1 - lam2) <= np.maximum(exp_rtol * np.abs(out["lyapunov"]), lyap_tol)
     chaos = (resp == RESPONSE_CODES["chaotic"]) & (lam1 > lyap_tol) & (lam2 > lyap_tol)
     # quasi-periodic only when not contracting steadily: a record whose exponent
@@ -326,6 +350,9 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
     fill = (cand == 0) & (code == 0) & (out["lyapunov"] <= lyap_tol)
     if fill.any():
         cand[fill] = _candidate_period(P[fill], scale[fill], p_max)
+        for p in np.unique(cand[fill & (cand > 0)]):
+            sel = np.flatnonzero(fill & (cand == p))
+            cand[sel[~_recurrence_shrinks(P[sel], p, scale[sel], tol)]] = 0
     cand[code != 0] = 0
     out.update(settled_by=code, candidate=cand, scale=scale)
     return out
@@ -357,6 +384,7 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
            "next_status": np.zeros(n, np.int64), "next_final": None}
     y = np.stack([x, v], axis=-1)
     alive = np.ones(n, bool)
+    last_resid = np.full(n, np.inf)
     seq0 = None
     for it in range(iters):
         idx = np.flatnonzero(alive)
@@ -383,7 +411,13 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
         for j in range(1, p + 1):
             M = np.einsum("nij,njk->nik", r["jacobian"][:, j], M)
         resid = S[:, p] - S[:, 0]
-        done = good & (np.max(np.abs(resid), axis=1) <= tol * scale[idx])
+        rnorm = np.max(np.abs(resid), axis=1)
+        done = good & (rnorm <= tol * scale[idx])
+        # Newton that does not shrink the residual after its first step is off
+        # the fixed point's basin of quadratic convergence: give up early
+        if it >= 2:
+            good &= rnorm < last_resid[idx]
+        last_resid[idx] = rnorm
         for k in np.flatnonzero(done):
             i = idx[k]
             pm = p
@@ -427,6 +461,9 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
     return res
 
 
+NEWTON_ROUNDS = 1  # Newton attempts per record (each at every divisor of the candidate)
+BLOCK_GROWTH = 8  # the longest extension block, in records
+
 _KEYS_FLOAT = ("lyapunov", "spread", "correlation_dimension")
 _KEYS_INT = ("response", "period", "n_stick_per_period", "n_reversals_per_period",
              "n_distinct")
@@ -460,9 +497,9 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
                              np.broadcast_arrays(a, Omega, eta, x0, v0))
     n = a.size
 
-    def run(idx, x, v, n_tr):
+    def run(idx, x, v, n_tr, length=n_record):
         return run_sweep(a[idx], Omega[idx], eta[idx], x0=x, v0=v, n_transient=n_tr,
-                         n_record=n_record, outputs=("tangent", "counts"),
+                         n_record=length, outputs=("tangent", "counts"),
                          strobe_phase=strobe_phase, threads=threads, **kw)
 
     r = run(np.arange(n), x0, v0, n_transient)
@@ -476,11 +513,13 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     x, v = _continuation(r, a, Omega)
     settled = out["settled_by"].copy()
     cand = out["candidate"].copy()
+    orbit_x, orbit_v = np.full(n, np.nan), np.full(n, np.nan)  # located orbits (phase 0)
     checked = np.zeros(n, bool)  # recurrences at p > 1 already checked at p's divisors
     ev_cap = np.inf if max_events is None else max_events
-    # every pass either settles a point or spends n_record periods of its budget
-    for _ in range(max_periods // n_record + 1):
-        pending = (settled == 0) & (events < ev_cap)
+    newton_rounds = np.zeros(n, np.int64)
+    # every pass either settles a point or spends at least n_record periods of its budget
+    for k_pass in range(max_periods // n_record + 1):
+        pending = (settled == 0) & (events < ev_cap) & (newton_rounds < NEWTON_ROUNDS)
         # Newton on the stroboscopic map where the record suggests a period
         # Newton at each divisor of the candidate period, smallest first: a
         # slowly contracting orbit whose multipliers rotate by 2 pi / p recurs
@@ -500,6 +539,13 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
             idx = np.flatnonzero(pending & (cand == c)
                                  & ((settled == 0) | (recur & (p < c)))
                                  & (periods + newton_iters * (p + 1) <= max_periods))
+            # a recurrence at c is checked at its divisor p only where the record
+            # is still approaching a period-p orbit (a true period-c orbit is not)
+            rec = recur[idx]
+            if rec.any():
+                keep = ~rec
+                keep[rec] = _recurrence_shrinks(P[idx[rec]], p, out["scale"][idx[rec]], tol)
+                idx = idx[keep]
             if idx.size == 0 or newton_iters == 0:
                 continue
             nr = _newton(a[idx], Omega[idx], eta[idx], x[idx], v[idx], p, out["scale"][idx],
@@ -512,6 +558,7 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
             ok = nr["ok"]
             i = idx[ok]
             settled[i] = SETTLED_CODES["newton"]
+            orbit_x[i], orbit_v[i] = nr["x"][ok], nr["v"][ok]
             out["period"][i] = nr["period"][ok]
             out["n_stick_per_period"][i] = nr["n_stick"][ok]
             out["n_reversals_per_period"][i] = nr["n_rev"][ok]
@@ -527,25 +574,39 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
                                          SETTLED_CODES["stuck_forever"],
                                          SETTLED_CODES["run_failed"])
         cand[recur] = 0
+        newton_rounds[pending & (cand > 0)] += 1
         pending = (settled == 0) & (events < ev_cap) & (periods + n_record <= max_periods)
-        idx = np.flatnonzero(pending)
-        if idx.size == 0:
+        if not pending.any():
             break
-        r = run(idx, x[idx], v[idx], 0)
-        Pb, jb, cb = _records(r)
-        ob = _assess(Pb, jb, cb, r["status"], Omega[idx], tol, p_max, lyap_tol, exp_rtol)
-        periods[idx] += n_record
-        record_end[idx] = periods[idx]
-        events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
-        final[idx], status[idx] = r["final"], r["status"]
-        x[idx], v[idx] = _continuation(r, a[idx], Omega[idx])
-        P[idx] = Pb
-        for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale",
-                    "n_stick_per_period"):
-            out[key][idx] = ob[key]
-        out["lyapunov_per_time"][idx] = ob["lyapunov_per_time"]
-        settled[idx] = ob["settled_by"]
-        cand[idx] = ob["candidate"]
+        # blocks grow (up to BLOCK_GROWTH records) so that a point that needs
+        # thousands of periods costs a few passes, not hundreds
+        length = n_record * min(2 ** k_pass, BLOCK_GROWTH)
+        full = pending & (periods + length <= max_periods)
+        for idx, L in ((np.flatnonzero(full), length),
+                       (np.flatnonzero(pending & ~full), n_record)):
+            if idx.size == 0:
+                continue
+            r = run(idx, x[idx], v[idx], 0, L)
+            Pb, jb, cb = _records(r)
+            ob = _assess(Pb, jb, cb, r["status"], Omega[idx], tol, p_max, lyap_tol, exp_rtol)
+            periods[idx] += L
+            record_end[idx] = periods[idx]
+            events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
+            final[idx], status[idx] = r["final"], r["status"]
+            x[idx], v[idx] = _continuation(r, a[idx], Omega[idx])
+            P[idx] = Pb[:, -n_record:]
+            for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale"):
+                out[key][idx] = ob[key]
+            settled[idx] = ob["settled_by"]
+            cand[idx] = ob["candidate"]
+            newton_rounds[idx] = 0  # a new record: Newton may try again from it
+    # correlation dimension of the stored record, for the non-periodic responses
+    corr = np.full(n, np.nan)
+    for i in np.flatnonzero(np.isin(out["response"], [RESPONSE_CODES["quasi-periodic"],
+                                                      RESPONSE_CODES["chaotic"]])
+                            & (settled != SETTLED_CODES["run_failed"])):
+        corr[i] = _correlation_dimension(P[i])
+    out["correlation_dimension"] = corr
     stuck = settled == SETTLED_CODES["stuck_forever"]
     out["response"][stuck] = RESPONSE_CODES["stick"]
     out["period"][stuck] = 1
@@ -558,6 +619,7 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     out["periods_simulated"] = periods
     out["events_simulated"] = events
     out["record_end"] = record_end
+    out["orbit_x"], out["orbit_v"] = orbit_x, orbit_v
     return out, P, final, status
 
 

@@ -1,0 +1,88 @@
+"""Adaptive settling against the fixed 500 + 100 periods, on the default map_comparison grid.
+
+Runs main's classification (loaded from ``git show main:...`` into this process,
+so both use the same compiled kernels) and the adaptive one on the same
+points, interleaved, and prints unsettled counts per eta and the medians of
+the wall times.  ``--stride 4`` (default) takes every 4th a and Omega of the
+160 x 160 grid; ``--stride 1`` is the full grid.
+
+    PYTHONPATH=src python benchmarks/bench_settling.py [--stride 4] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def load_main_classification():
+    src = subprocess.run(["git", "show", "main:src/stickslip/classification.py"],
+                         check=True, capture_output=True, text=True).stdout
+    spec = importlib.util.spec_from_loader("stickslip._classification_main", loader=None)
+    mod = importlib.util.module_from_spec(spec)
+    mod.__package__ = "stickslip"
+    sys.modules[spec.name] = mod
+    exec(compile(src, "main:classification.py", "exec"), mod.__dict__)
+    return mod
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--stride", type=int, default=4)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--n-transient", type=int, default=500)
+    ap.add_argument("--n-record", type=int, default=100)
+    args = ap.parse_args()
+    from stickslip import classification as new
+
+    old = load_main_classification()
+    a = np.geomspace(0.1, 100.0, 160)[::args.stride]
+    om = np.geomspace(0.05, 10.0, 160)[::args.stride]
+    etas = np.array([1 / 3, 2 / 3, 1.0])
+    E, AA, OM = np.meshgrid(etas, a, om, indexing="ij")
+    kw = dict(n_transient=args.n_transient, n_record=args.n_record, threads=args.threads)
+    # warm both (compiles or loads the cache)
+    old.classify_batch([10.0], [0.6], 1 / 3, n_transient=2, n_record=16, threads=1)
+    new.classify_batch([10.0], [0.6], 1 / 3, n_transient=2, n_record=16, threads=1)
+    times = {"old": [], "new": []}
+    res = {}
+    for _ in range(args.repeats):
+        for name, mod in (("old", old), ("new", new)):
+            t = time.perf_counter()
+            res[name] = mod.classify_batch(AA.ravel(), OM.ravel(), E.ravel(), **kw)
+            times[name].append(time.perf_counter() - t)
+    n_eta = a.size * om.size
+    print(f"grid: {a.size} x {om.size} per eta (stride {args.stride}), "
+          f"n_transient={args.n_transient}, n_record={args.n_record}, threads={args.threads}, "
+          f"{args.repeats} repeats interleaved")
+    for name in ("old", "new"):
+        ds = res[name]
+        uns = (ds["converged"].values.reshape(3, -1) == 0).sum(axis=1)
+        print(f"{name}: median {np.median(times[name]):.2f} s (all: "
+              f"{', '.join(f'{t:.2f}' for t in times[name])}); unsettled per eta "
+              f"{list(map(int, uns))} of {n_eta} = "
+              f"{', '.join(f'{100 * u / n_eta:.2f} %' for u in uns)}")
+    ds = res["new"]
+    sb = ds["settled_by"].values.reshape(3, -1)
+    for i, e in enumerate(etas):
+        counts = {new.SETTLED_BY[k]: int(v) for k, v in enumerate(np.bincount(sb[i],
+                                                                              minlength=6))}
+        print(f"new, eta={e:.4g}: {counts}; mean periods simulated "
+              f"{ds['periods_simulated'].values.reshape(3, -1)[i].mean():.1f}")
+    o, nw = res["old"], res["new"]
+    both = (o["converged"].values == 1) & (nw["converged"].values == 1)
+    print(f"labels differing where both settled: "
+          f"{int((o['response'].values[both] != nw['response'].values[both]).sum())} of "
+          f"{int(both.sum())}; periods differing: "
+          f"{int((o['period'].values[both] != nw['period'].values[both]).sum())}")
+    print(f"ratio new/old (median times): {np.median(times['new']) / np.median(times['old']):.2f}")
+
+
+if __name__ == "__main__":
+    main()
