@@ -38,6 +38,9 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--n-transient", type=int, default=500)
     ap.add_argument("--n-record", type=int, default=100)
+    ap.add_argument("--new-min-transient", type=int, default=100,
+                    help="also run the adaptive settling with this minimum transient "
+                         "(0: skip)")
     args = ap.parse_args()
     from stickslip import classification as new
 
@@ -50,38 +53,51 @@ def main():
     # warm both (compiles or loads the cache)
     old.classify_batch([10.0], [0.6], 1 / 3, n_transient=2, n_record=16, threads=1)
     new.classify_batch([10.0], [0.6], 1 / 3, n_transient=2, n_record=16, threads=1)
-    times = {"old": [], "new": []}
+    runs = [("old", old, kw), ("new", new, kw)]
+    if args.new_min_transient:
+        runs.append((f"new_min{args.new_min_transient}", new,
+                     {**kw, "n_transient": args.new_min_transient}))
+    times = {name: [] for name, _, _ in runs}
     res = {}
     for _ in range(args.repeats):
-        for name, mod in (("old", old), ("new", new)):
+        for name, mod, k in runs:
             t = time.perf_counter()
-            res[name] = mod.classify_batch(AA.ravel(), OM.ravel(), E.ravel(), **kw)
+            res[name] = mod.classify_batch(AA.ravel(), OM.ravel(), E.ravel(), **k)
             times[name].append(time.perf_counter() - t)
     n_eta = a.size * om.size
     print(f"grid: {a.size} x {om.size} per eta (stride {args.stride}), "
           f"n_transient={args.n_transient}, n_record={args.n_record}, threads={args.threads}, "
           f"{args.repeats} repeats interleaved")
-    for name in ("old", "new"):
+    for name in times:
         ds = res[name]
         uns = (ds["converged"].values.reshape(3, -1) == 0).sum(axis=1)
         print(f"{name}: median {np.median(times[name]):.2f} s (all: "
               f"{', '.join(f'{t:.2f}' for t in times[name])}); unsettled per eta "
               f"{list(map(int, uns))} of {n_eta} = "
               f"{', '.join(f'{100 * u / n_eta:.2f} %' for u in uns)}")
-    ds = res["new"]
-    sb = ds["settled_by"].values.reshape(3, -1)
-    for i, e in enumerate(etas):
-        counts = {new.SETTLED_BY[k]: int(v) for k, v in enumerate(np.bincount(sb[i],
-                                                                              minlength=6))}
-        print(f"new, eta={e:.4g}: {counts}; mean periods simulated "
-              f"{ds['periods_simulated'].values.reshape(3, -1)[i].mean():.1f}")
-    o, nw = res["old"], res["new"]
-    both = (o["converged"].values == 1) & (nw["converged"].values == 1)
-    print(f"labels differing where both settled: "
-          f"{int((o['response'].values[both] != nw['response'].values[both]).sum())} of "
-          f"{int(both.sum())}; periods differing: "
-          f"{int((o['period'].values[both] != nw['period'].values[both]).sum())}")
-    print(f"ratio new/old (median times): {np.median(times['new']) / np.median(times['old']):.2f}")
+    for name in [n for n in times if n != "old"]:
+        ds = res[name]
+        sb = ds["settled_by"].values.reshape(3, -1)
+        for i, e in enumerate(etas):
+            counts = {new.SETTLED_BY[k]: int(v)
+                      for k, v in enumerate(np.bincount(sb[i], minlength=6))}
+            print(f"{name}, eta={e:.4g}: {counts}; mean periods simulated "
+                  f"{ds['periods_simulated'].values.reshape(3, -1)[i].mean():.1f}")
+        o = res["old"]
+        both = (o["converged"].values == 1) & (ds["converged"].values == 1)
+        print(f"{name} vs old, where both settled: labels differ at "
+              f"{int((o['response'].values[both] != ds['response'].values[both]).sum())} of "
+              f"{int(both.sum())} points, periods at "
+              f"{int((o['period'].values[both] != ds['period'].values[both]).sum())}")
+        if name != "new":
+            n2 = res["new"]
+            both = (n2["converged"].values == 1) & (ds["converged"].values == 1)
+            print(f"{name} vs new, where both settled: labels differ at "
+                  f"{int((n2['response'].values[both] != ds['response'].values[both]).sum())}"
+                  f" of {int(both.sum())} points, periods at "
+                  f"{int((n2['period'].values[both] != ds['period'].values[both]).sum())}")
+        print(f"ratio {name}/old (median times): "
+              f"{np.median(times[name]) / np.median(times['old']):.2f}")
 
 
 if __name__ == "__main__":

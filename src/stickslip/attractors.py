@@ -25,7 +25,8 @@ import math
 
 import numpy as np
 
-from .classification import (DEFAULTS, RESPONSE_CODES, RESPONSES, SETTLED_BY, _run_and_analyse)
+from .classification import (DEFAULTS, RESPONSE_CODES, RESPONSES, SETTLED_BY, _run_and_analyse,
+                             _threads_for)
 from .params import ParameterError
 from .sweep import run_sweep
 
@@ -92,7 +93,8 @@ def _orbit_points(a, Omega, eta, out, P, threads):
         x = np.where(np.isfinite(out["orbit_x"][idx]), out["orbit_x"][idx], P[idx, -1, 0])
         v = np.where(np.isfinite(out["orbit_v"][idx]), out["orbit_v"][idx], P[idx, -1, 1])
         r = run_sweep(a[idx], Omega[idx], eta[idx], x0=x, v0=v, n_transient=0,
-                      n_record=int(p), outputs=("strobe",), threads=threads)
+                      n_record=int(p), outputs=("strobe",),
+                      threads=_threads_for(idx.size, int(p), threads))
         for k, i in enumerate(idx):
             pts[i] = np.stack([r["strobe_x"][k], r["strobe_v"][k]], axis=-1)
     return pts

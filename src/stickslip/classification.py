@@ -358,6 +358,12 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
     return out
 
 
+def _threads_for(n_points, n_periods, threads):
+    """One thread for small runs: waking a thread pool costs ~30 ms on a busy machine,
+    more than a few thousand point-periods of work (results do not depend on it)."""
+    return 1 if n_points * n_periods < 20_000 else threads
+
+
 def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
     """Locate period-``p`` orbits of the phase-0 stroboscopic map by Newton's method.
 
@@ -392,7 +398,7 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
             break
         r = run_sweep(a[idx], Omega[idx], eta[idx], x0=y[idx, 0], v0=y[idx, 1], n_transient=0,
                       n_record=p + 1, outputs=("tangent", "counts"), strobe_phase=0.0,
-                      threads=threads, **kw)
+                      threads=_threads_for(idx.size, p + 1, threads), **kw)
         res["periods"][idx] += p + 1
         res["events"][idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
         S = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
@@ -500,7 +506,8 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     def run(idx, x, v, n_tr, length=n_record):
         return run_sweep(a[idx], Omega[idx], eta[idx], x0=x, v0=v, n_transient=n_tr,
                          n_record=length, outputs=("tangent", "counts"),
-                         strobe_phase=strobe_phase, threads=threads, **kw)
+                         strobe_phase=strobe_phase,
+                         threads=_threads_for(len(idx), n_tr + length, threads), **kw)
 
     r = run(np.arange(n), x0, v0, n_transient)
     P, jac, counts = _records(r)
