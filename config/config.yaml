@@ -73,8 +73,12 @@ scenes:
     n_a: 160
     n_Omega: 160
     eta: [0.3333333333333333, 0.6666666666666666, 1.0]
-    n_transient: 500
+    # adaptive settling: at least n_transient + n_record periods, then blocks (and
+    # Newton on the stroboscopic map) up to max_periods / max_events per point
+    n_transient: 100
     n_record: 100
+    max_periods: 10000
+    max_events: 5000000
     # the locus study: finer eta values, Omega <= 1, lower boundary of simulated sliding
     locus_eta: [0.2, 0.3333333333333333, 0.45, 0.5555555555555556, 0.6666666666666666, 0.7777777777777778, 0.8888888888888888, 1.0]
     locus_n_a: 120

@@ -23,6 +23,7 @@ scenes:
     eta: [0.3333333333333333, 1.0]
     n_transient: 60
     n_record: 20
+    max_periods: 400
     locus_eta: [0.3333333333333333, 1.0]
     locus_n_a: 10
     locus_n_Omega: 4

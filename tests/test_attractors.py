@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import classify, io, maps, simulate
-from stickslip.attractors import (attractors, count_attractors, overlap_comparison,
+from stickslip.basins import (attractors, count_attractors, overlap_comparison,
                                   symmetric_cycle_state)
 from stickslip.params import ParameterError
 

@@ -23,6 +23,8 @@ _LAZY = {
     "EventBudgetExceeded": "trajectory", "SimulationError": "trajectory",
     "classify": "classification", "classify_batch": "classification",
     "Classification": "classification",
+    "attractors": "basins", "count_attractors": "basins", "attractor_count_map": "basins",
+    "overlap_comparison": "basins",
     "ParameterError": "params", "PhysicalSystem": "params", "Scales": "params",
 }
 

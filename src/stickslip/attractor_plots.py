@@ -1,6 +1,6 @@
 """Figures of coexisting attractors: basins of one point, attractor counts over the plane.
 
-Drawn from the datasets of :mod:`stickslip.attractors` only (never from paths);
+Drawn from the datasets of :mod:`stickslip.basins` only (never from paths);
 colours follow :mod:`stickslip.plotting`.
 """
 
@@ -16,7 +16,7 @@ __all__ = ["basins_figure", "attractor_count_figure"]
 def basins_figure(ds):
     """Basin map over the start grid (x0, v0) with each attractor's representative state.
 
-    ``ds`` is what :func:`stickslip.attractors.attractors` returns.
+    ``ds`` is what :func:`stickslip.attractors` returns.
     """
     plt = _plt()
     from matplotlib.colors import ListedColormap
@@ -55,7 +55,7 @@ def basins_figure(ds):
 def attractor_count_figure(ds):
     """Number of coexisting attractors per (a, Omega), one panel per eta, with the overlap.
 
-    ``ds`` is what :func:`stickslip.attractors.attractor_count_map` returns; the
+    ``ds`` is what :func:`stickslip.basins.attractor_count_map` returns; the
     analytic overlap ((11) and (17) at once) is outlined in black, the
     endless-sticking boundary (11) in blue.
     """

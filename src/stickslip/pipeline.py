@@ -182,7 +182,9 @@ def compute_chunk(config, scene, index, *, part="main", threads=1, log=None):
         else:
             ds = classify_batch(part_p["a"], part_p["Omega"], part_p["eta"],
                                 n_transient=int(s.get("n_transient", 500)),
-                                n_record=int(s.get("n_record", 100)), threads=threads)
+                                n_record=int(s.get("n_record", 100)), threads=threads,
+                                **{k: int(s[k]) for k in ("max_periods", "max_events")
+                                   if k in s})
             ds = ds.assign_coords(point=("point", np.arange(sl.start + j, sl.start + j
                                                             + part_p["a"].size),
                                          ds["point"].attrs))
@@ -457,8 +459,8 @@ def compare_maps(ds, locus=None):
                               {"long_name": "simulated symmetric two-reversal cycles",
                                "units": "1"}),
          "unsettled_points": ("eta", unsettled.sum(axis=(1, 2)),
-                              {"long_name": "points whose label changed within the record",
-                               "units": "1"})},
+                              {"long_name": "points not settled within the periods/events "
+                                            "budget", "units": "1"})},
         coords={"eta": ("eta", etas, scenes.PARAM_ATTRS["eta"])})
     fit = None
     if locus is not None:

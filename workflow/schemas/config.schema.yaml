@@ -108,6 +108,8 @@ $defs:
       eta: {type: array, minItems: 1, items: {$ref: "#/$defs/eta"}}
       n_transient: {$ref: "#/$defs/periods", default: 500}
       n_record: {type: integer, minimum: 16, maximum: 1000000, default: 100}
+      max_periods: {$ref: "#/$defs/periods", default: 10000}
+      max_events: {type: integer, minimum: 1, maximum: 1000000000000, default: 5000000}
       locus_eta: {type: array, items: {$ref: "#/$defs/eta"}, default: []}
       locus_n_a: {type: integer, minimum: 2, maximum: 100000, default: 120}
       locus_n_Omega: {type: integer, minimum: 1, maximum: 100000, default: 60}
