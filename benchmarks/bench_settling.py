@@ -58,12 +58,14 @@ def main():
         runs.append((f"new_min{args.new_min_transient}", new,
                      {**kw, "n_transient": args.new_min_transient}))
     times = {name: [] for name, _, _ in runs}
+    cpu = {name: [] for name, _, _ in runs}
     res = {}
     for _ in range(args.repeats):
         for name, mod, k in runs:
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             res[name] = mod.classify_batch(AA.ravel(), OM.ravel(), E.ravel(), **k)
             times[name].append(time.perf_counter() - t)
+            cpu[name].append(time.process_time() - c)
     n_eta = a.size * om.size
     print(f"grid: {a.size} x {om.size} per eta (stride {args.stride}), "
           f"n_transient={args.n_transient}, n_record={args.n_record}, threads={args.threads}, "
@@ -71,8 +73,10 @@ def main():
     for name in times:
         ds = res[name]
         uns = (ds["converged"].values.reshape(3, -1) == 0).sum(axis=1)
-        print(f"{name}: median {np.median(times[name]):.2f} s (all: "
-              f"{', '.join(f'{t:.2f}' for t in times[name])}); unsettled per eta "
+        print(f"{name}: median wall {np.median(times[name]):.2f} s (all: "
+              f"{', '.join(f'{t:.2f}' for t in times[name])}), median CPU "
+              f"{np.median(cpu[name]):.2f} s (all: "
+              f"{', '.join(f'{t:.2f}' for t in cpu[name])}); unsettled per eta "
               f"{list(map(int, uns))} of {n_eta} = "
               f"{', '.join(f'{100 * u / n_eta:.2f} %' for u in uns)}")
     for name in [n for n in times if n != "old"]:
@@ -96,8 +100,11 @@ def main():
                   f"{int((n2['response'].values[both] != ds['response'].values[both]).sum())}"
                   f" of {int(both.sum())} points, periods at "
                   f"{int((n2['period'].values[both] != ds['period'].values[both]).sum())}")
-        print(f"ratio {name}/old (median times): "
-              f"{np.median(times[name]) / np.median(times['old']):.2f}")
+        wall = np.median(times[name]) / np.median(times["old"])
+        c = np.median(cpu[name]) / np.median(cpu["old"])
+        per = ds["periods_simulated"].values.mean() / (args.n_transient + args.n_record)
+        print(f"ratio {name}/old: median wall {wall:.2f}, median CPU {c:.2f}, periods "
+              f"simulated {per:.3f}")
 
 
 if __name__ == "__main__":

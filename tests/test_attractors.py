@@ -123,3 +123,17 @@ def test_bad_starts_are_rejected_before_any_work():
         attractors(*UNIQUE, ics=([0.0], [[1.0, 2.0]]))
     with pytest.raises(ParameterError, match="no symmetric cycle"):
         symmetric_cycle_state(0.1, 0.8, 1.0)
+
+
+def test_one_orbit_whatever_the_forcing_phase_of_the_start():
+    """The cycle of (16) started a quarter and half a period on is still one attractor."""
+    a, om, eta = UNIQUE
+    xc, vc = symmetric_cycle_state(a, om, eta)
+    starts = [[xc, vc, 0.0]]
+    for phase in (0.5 * math.pi, math.pi):
+        tr = simulate(a, om, eta, phase / om, x0=xc, v0=vc, outputs=())
+        starts.append([tr.final_state["x"], tr.final_state["v"], phase])
+    assert abs(starts[2][0] + xc) < 1e-9  # half a period on: the mirror state (-x, -v)
+    ds = attractors(a, om, eta, starts=starts, **FAST)
+    assert ds.sizes["attractor"] == 1 and ds["basin"].values.tolist() == [0, 0, 0]
+    assert float(ds["attractor_x"][0]) == pytest.approx(xc, abs=1e-6)

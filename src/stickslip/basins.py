@@ -81,6 +81,29 @@ def _ic_grid(ics):
     return xs, vs
 
 
+def _to_phase_zero(a, Omega, eta, x0, v0, phase0):
+    """States at the next forcing phase 0 of starts given at forcing phase ``phase0``.
+
+    Each start runs exactly (``simulate``) until ``tau = (2 pi - phase0) / Omega``;
+    a state that ends sticking gets ``v = a Omega`` exactly and one that ends
+    sliding at ``v_rel = 0`` is moved one ulp in its sliding direction, so the
+    phase-0 run continues it (see ``classification._continuation``).
+    """
+    from .trajectory import simulate
+
+    x, v = x0.copy(), v0.copy()
+    for i in np.flatnonzero(phase0 > 0):
+        tr = simulate(a[i], Omega[i], eta[i], (2 * math.pi - phase0[i]) / Omega[i], x0=x0[i],
+                      v0=v0[i], phase0=phase0[i], outputs=())
+        fs = tr.final_state
+        x[i], v[i] = fs["x"], fs["v"]
+        if tr.stuck_forever or fs["phase"] == "stick":
+            v[i] = a[i] * Omega[i]
+        elif v[i] - a[i] * Omega[i] == 0.0:
+            v[i] = np.nextafter(v[i], v[i] + fs["sign"])
+    return x, v
+
+
 def _orbit_points(a, Omega, eta, out, P, threads):
     """The p stroboscopic points (phase 0) of each periodic settled start's orbit."""
     n = out["response"].size
@@ -166,9 +189,10 @@ def attractors(a, Omega, eta, *, ics=None, starts=None,
     ics : (array_like, array_like), optional
         Initial positions and velocities at forcing phase 0; their grid
         (all pairs) is settled.  Default: 9 x 9 over [-4, 4]^2.
-    starts : (n, 2) array_like, optional
-        Explicit starts (x0, v0) at forcing phase 0 instead of a grid; the
-        basin is then along ``start``.
+    starts : (n, 2) or (n, 3) array_like, optional
+        Explicit starts (x0, v0) at forcing phase 0, or (x0, v0, phase) at a
+        forcing phase in [0, 2 pi), instead of a grid; the basin is then along
+        ``start`` (``x0``, ``v0`` as given).
     match_tol : float
         Two periodic orbits are one when their stroboscopic point sets agree
         within ``match_tol * (1 + max|P|)``.
@@ -223,14 +247,21 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
 
     from .scenes import BOOL_FLAGS, PARAM_ATTRS, flag_attrs
 
+    phases = None
     if starts is not None:
         st = np.asarray(starts, dtype=float)
-        if st.ndim != 2 or st.shape[1] != 2 or st.shape[0] < 1 or not np.all(np.isfinite(st)):
-            raise ParameterError("starts must be a finite (n, 2) array of (x0, v0)")
+        if st.ndim != 2 or st.shape[1] not in (2, 3) or st.shape[0] < 1 \
+                or not np.all(np.isfinite(st)):
+            raise ParameterError("starts must be a finite (n, 2) array of (x0, v0) or (n, 3) "
+                                 "of (x0, v0, forcing phase)")
         if ics is not None:
             raise ParameterError("give ics (a grid) or starts (explicit), not both")
         xs, vs = st[:, 0], st[:, 1]
         X, V = xs, vs
+        if st.shape[1] == 3:
+            phases = st[:, 2]
+            if np.any((phases < 0) | (phases >= 2 * math.pi)):
+                raise ParameterError("the forcing phase of each start must lie in [0, 2 pi)")
     else:
         xs, vs = _ic_grid(ics)
         V, X = np.meshgrid(vs, xs, indexing="ij")
@@ -242,6 +273,8 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
     E = np.repeat(eta_, n_ic)
     X0 = np.tile(X.ravel(), n_pt)
     V0 = np.tile(V.ravel(), n_pt)
+    if phases is not None:
+        X0, V0 = _to_phase_zero(A, OM, E, X0, V0, np.tile(phases, n_pt))
     out, P, r = _settle_starts(A, OM, E, X0, V0, dict(settle), threads)
     pts = _orbit_points(A, OM, E, out, P, threads)
     n_att = np.zeros(n_pt, dtype=np.int32)

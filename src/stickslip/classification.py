@@ -607,6 +607,16 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
             settled[idx] = ob["settled_by"]
             cand[idx] = ob["candidate"]
             newton_rounds[idx] = 0  # a new record: Newton may try again from it
+    # slide ends of the located orbits (the record before Newton was still converging)
+    located = np.flatnonzero(settled == SETTLED_CODES["newton"])
+    for p in np.unique(out["period"][located]):
+        idx = located[out["period"][located] == p]
+        r = run_sweep(a[idx], Omega[idx], eta[idx], x0=orbit_x[idx], v0=orbit_v[idx],
+                      n_transient=0, n_record=int(p), outputs=("slide_ends",),
+                      threads=_threads_for(idx.size, int(p), threads), **kw)
+        final[idx, eng.FINAL_MAX_ABS_SLIDE_END_X] = r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X]
+        periods[idx] += int(p)
+        events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
     # correlation dimension of the stored record, for the non-periodic responses
     corr = np.full(n, np.nan)
     for i in np.flatnonzero(np.isin(out["response"], [RESPONSE_CODES["quasi-periodic"],
