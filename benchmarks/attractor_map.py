@@ -58,8 +58,8 @@ def main():
           f"responses {ds['attractor_response'].values.tolist()}, periods "
           f"{ds['attractor_period'].values.tolist()}, x {np.round(ds['attractor_x'].values, 5)}")
     ds.attrs.update(io.cf_attrs("stickslip basins (5, 0.9, 1)"))
-    io.write_netcdf(ds, out / "basins_a5_Omega0.9_eta1.nc")
-    save(basins_figure(ds), out / "basins_a5_Omega0.9_eta1")
+    io.write_netcdf(ds, out / "basins_a5_Omega09_eta1.nc")
+    save(basins_figure(ds), out / "basins_a5_Omega09_eta1")
 
 
 if __name__ == "__main__":

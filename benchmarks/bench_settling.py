@@ -36,6 +36,9 @@ def main():
     ap.add_argument("--stride", type=int, default=4)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--show", type=int, default=0, help="list up to this many label changes")
+    ap.add_argument("--skip-new", action="store_true",
+                    help="run only old and the new minimum-transient variant")
     ap.add_argument("--n-transient", type=int, default=500)
     ap.add_argument("--n-record", type=int, default=100)
     ap.add_argument("--new-min-transient", type=int, default=100,
@@ -53,7 +56,7 @@ def main():
     # warm both (compiles or loads the cache)
     old.classify_batch([10.0], [0.6], 1 / 3, n_transient=2, n_record=16, threads=1)
     new.classify_batch([10.0], [0.6], 1 / 3, n_transient=2, n_record=16, threads=1)
-    runs = [("old", old, kw), ("new", new, kw)]
+    runs = [("old", old, kw)] + ([] if args.skip_new else [("new", new, kw)])
     if args.new_min_transient:
         runs.append((f"new_min{args.new_min_transient}", new,
                      {**kw, "n_transient": args.new_min_transient}))
@@ -93,7 +96,14 @@ def main():
               f"{int((o['response'].values[both] != ds['response'].values[both]).sum())} of "
               f"{int(both.sum())} points, periods at "
               f"{int((o['period'].values[both] != ds['period'].values[both]).sum())}")
-        if name != "new":
+        differ = np.flatnonzero(both & (o["response"].values != ds["response"].values))
+        for j in differ[:args.show]:
+            print(f"  a={float(ds['a'][j]):.6g} Omega={float(ds['Omega'][j]):.6g} "
+                  f"eta={float(ds['eta'][j]):.4g}: old {new.RESPONSES[int(o['response'][j])]} "
+                  f"p{int(o['period'][j])}, {name} {new.RESPONSES[int(ds['response'][j])]} "
+                  f"p{int(ds['period'][j])} ({new.SETTLED_BY[int(ds['settled_by'][j])]}, "
+                  f"{int(ds['periods_simulated'][j])} periods)")
+        if name != "new" and "new" in res:
             n2 = res["new"]
             both = (n2["converged"].values == 1) & (ds["converged"].values == 1)
             print(f"{name} vs new, where both settled: labels differ at "

@@ -137,3 +137,24 @@ def test_one_orbit_whatever_the_forcing_phase_of_the_start():
     ds = attractors(a, om, eta, starts=starts, **FAST)
     assert ds.sizes["attractor"] == 1 and ds["basin"].values.tolist() == [0, 0, 0]
     assert float(ds["attractor_x"][0]) == pytest.approx(xc, abs=1e-6)
+
+
+def test_figures_show_every_attractor_and_count():
+    import xarray as xr
+
+    from stickslip.attractor_plots import attractor_count_figure, basins_figure
+
+    ds = attractors(*BISTABLE, starts=[[0.2, BISTABLE[0] * BISTABLE[1]],
+                                       list(symmetric_cycle_state(*BISTABLE))], **FAST)
+    fig = basins_figure(ds)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels == ["stick (1 starts)", "slide, period 1 (1 starts)"]
+    a = np.array([1.0, 10.0])
+    om = np.array([0.5, 2.0])
+    cm = xr.Dataset({"n_attractors": (("eta", "a", "Omega"), np.array([[[1, 2], [3, 7]]])),
+                     "overlap": (("eta", "a", "Omega"), np.zeros((1, 2, 2), np.int8))},
+                    coords={"eta": [1 / 3], "a": a, "Omega": om})
+    fig = attractor_count_figure(cm)
+    assert len(fig.axes) == 1
+    shown = fig.axes[0].collections[0].get_array()
+    assert np.asarray(shown).ravel().tolist() == [1, 2, 3, 4]  # 7 shows as ">= 4"

@@ -182,6 +182,9 @@ def test_newton_settles_a_slow_cycle_within_budget():
     np.testing.assert_allclose(np.sort(np.abs(c.multipliers)), np.sort(np.abs(long.multipliers)),
                                rtol=1e-6)
     assert c.lyapunov == pytest.approx(math.log(np.abs(long.multipliers).max()), rel=1e-6)
+    # the located orbit is the symmetric cycle: its reversals are at x = 0
+    ds = classify_batch(50.0, 5.0, ETA, n_transient=500, n_record=100)
+    assert ds["settled_by"].values[0] == 3 and float(ds["max_abs_slide_end_x"][0]) < 1e-6
 
 
 def test_slow_focus_is_not_reported_with_a_long_period():

@@ -30,8 +30,12 @@ def basins_figure(ds):
     cmap = ListedColormap(colours)
     fig, ax = plt.subplots(figsize=(4.6, 4.0))
     basin = ds["basin"].values.astype(float)
-    ax.pcolormesh(ds["x0"].values, ds["v0"].values, basin + 1, cmap=cmap, vmin=-0.5,
-                  vmax=n + 0.5, shading="auto", rasterized=True)
+    if basin.ndim == 2:  # a grid of starts
+        ax.pcolormesh(ds["x0"].values, ds["v0"].values, basin + 1, cmap=cmap, vmin=-0.5,
+                      vmax=n + 0.5, shading="auto", rasterized=True)
+    else:  # explicit starts
+        ax.scatter(ds["x0"].values, ds["v0"].values, c=basin + 1, cmap=cmap, vmin=-0.5,
+                   vmax=n + 0.5, s=25, edgecolors="k", linewidths=0.5)
     handles = []
     for k in range(n):
         lab = RESPONSES[int(ds["attractor_response"].values[k])]
@@ -43,7 +47,8 @@ def basins_figure(ds):
                 mec="k", mfc=colours[k + 1])
     if np.any(basin < 0):
         handles.append(Patch(facecolor="#ffffff", edgecolor="k", label="unsettled"))
-    ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.9)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7,
+              ncol=2, frameon=False)
     ax.set_xlabel(r"$x_0/x_s$ (forcing phase 0)")
     ax.set_ylabel(r"$\dot{x}_0/(\omega x_s)$")
     ax.set_title(rf"basins: $a = {float(ds['a']):g}$, $\Omega = {float(ds['Omega']):g}$, "
@@ -65,22 +70,22 @@ def attractor_count_figure(ds):
     from . import maps
 
     plt, fig, axes, etas, om, a = _eta_panels(ds, 3.4, 3.4)
-    top = int(max(3, ds["n_attractors"].max()))
-    colours = ["#eeeeee", RESPONSE_COLOURS["stick-slip"], "#d62728", "#6a1b9a"]
-    colours += ["#000000"] * (top + 1 - len(colours))
-    cmap = ListedColormap(colours[:top + 1])
+    # 0 (no start settled), 1, 2, 3 and >= 4 attractors
+    colours = ["#eeeeee", RESPONSE_COLOURS["stick-slip"], "#d62728", "#6a1b9a", "#000000"]
+    top = len(colours) - 1
+    cmap = ListedColormap(colours)
     OM, AA = np.meshgrid(om, a)
     for ax, eta in zip(axes, etas):
         sub = ds.sel(eta=eta)
-        cnt = sub["n_attractors"].transpose("a", "Omega").values
+        cnt = np.minimum(sub["n_attractors"].transpose("a", "Omega").values, top)
         ax.pcolormesh(om, a, cnt, cmap=cmap, vmin=-0.5, vmax=top + 0.5, shading="auto",
                       rasterized=True)
         ax.contour(OM, AA, sub["overlap"].transpose("a", "Omega").values.astype(float),
                    levels=[0.5], colors=["k"], linewidths=1.2)
         ax.contour(OM, AA, maps.sticking_possible(AA, OM).astype(float), levels=[0.5],
                    colors=[BLUE], linewidths=0.8, linestyles=":")
-    handles = [Patch(color=colours[k], label=f"{k} attractor{'s' if k != 1 else ''}")
-               for k in range(top + 1)]
+    names = ["0 (unsettled)", "1 attractor", "2 attractors", "3 attractors", ">= 4"]
+    handles = [Patch(color=c, label=lab) for c, lab in zip(colours, names)]
     handles += [plt.Line2D([], [], color="k", label="analytic overlap (11)+(17)"),
                 plt.Line2D([], [], color=BLUE, ls=":", label="(11) boundary")]
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False,
