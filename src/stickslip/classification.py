@@ -519,6 +519,21 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     events = final[:, eng.FINAL_EVENTS].astype(np.int64)
     x, v = _continuation(r, a, Omega)
     settled = out["settled_by"].copy()
+    # a non-periodic response is settled by exponents only when two successive records
+    # (independent segments of the trajectory) also agree with each other
+    prev_lyap = np.full(n, np.nan)
+
+    def confirm_exponents(idx, code, lyap):
+        ex = code == SETTLED_CODES["exponents"]
+        lp = prev_lyap[idx]
+        same = (np.abs(lyap - lp) <= np.maximum(exp_rtol * np.abs(lyap), lyap_tol)) \
+            & ((lyap > lyap_tol) == (lp > lyap_tol))
+        code = code.copy()
+        code[ex & ~same] = 0
+        prev_lyap[idx] = np.where(ex, lyap, np.nan)
+        return code
+
+    settled = confirm_exponents(np.arange(n), settled, out["lyapunov"])
     cand = out["candidate"].copy()
     orbit_x, orbit_v = np.full(n, np.nan), np.full(n, np.nan)  # located orbits (phase 0)
     checked = np.zeros(n, bool)  # recurrences at p > 1 already checked at p's divisors
@@ -604,7 +619,7 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
             P[idx] = Pb[:, -n_record:]
             for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale"):
                 out[key][idx] = ob[key]
-            settled[idx] = ob["settled_by"]
+            settled[idx] = confirm_exponents(idx, ob["settled_by"], ob["lyapunov"])
             cand[idx] = ob["candidate"]
             newton_rounds[idx] = 0  # a new record: Newton may try again from it
     # slide ends of the located orbits (the record before Newton was still converging)
@@ -617,6 +632,10 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
         final[idx, eng.FINAL_MAX_ABS_SLIDE_END_X] = r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X]
         periods[idx] += int(p)
         events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
+    # Poincare statistics of the stored record (the last n_record samples)
+    res = tol * (1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0))
+    out["n_distinct"] = _count_distinct(P, res)
+    out["spread"] = np.nanmax(np.nanmax(P, axis=1) - np.nanmin(P, axis=1), axis=1)
     # correlation dimension of the stored record, for the non-periodic responses
     corr = np.full(n, np.nan)
     for i in np.flatnonzero(np.isin(out["response"], [RESPONSE_CODES["quasi-periodic"],
