@@ -14,15 +14,21 @@ Names are imported lazily, so tools that only read or plot datasets (the
 plot rules, ``stickslip verify``) never load numba.
 """
 
+from . import _kernel_cache
+
 __version__ = "0.1.0"
 PAPER_DOI = "10.3390/civileng5020021"
+
+# Before any kernel module loads: numba's cache directory is named after a hash
+# of the kernels' sources, so an edited kernel is never served from a stale cache.
+_kernel_cache.configure()
 
 _LAZY = {
     "simulate": "trajectory", "Trajectory": "trajectory", "EVENT_KINDS": "trajectory",
     "EVENT_CODES": "trajectory", "RUN_STATUS": "trajectory",
     "EventBudgetExceeded": "trajectory", "SimulationError": "trajectory",
     "classify": "classification", "classify_batch": "classification",
-    "Classification": "classification",
+    "Classification": "classification", "classify_dataset": "relabel",
     "attractors": "basins", "count_attractors": "basins", "attractor_count_map": "basins",
     "overlap_comparison": "basins",
     "ParameterError": "params", "PhysicalSystem": "params", "Scales": "params",

@@ -672,7 +672,8 @@ def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
     return out, P, {"final": final, "status": status}
 
 
-def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient"],
+def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0,
+             n_transient=DEFAULTS["n_transient"],
              n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
              p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], root_tol=None,
              max_periods=DEFAULTS["max_periods"], max_events=DEFAULTS["max_events"],
@@ -708,6 +709,11 @@ def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient
         Relative agreement of the exponents of the two halves of a record that
         settles a non-periodic response (``lyap_tol`` is the absolute floor).
 
+    zeta, a_A, Omega_A, phi_A : float
+        Extended model (dashpot, moving spring support; :mod:`stickslip.damped`);
+        ``zeta != 0`` or ``a_A != 0`` runs the extended kernel (one fixed
+        record, no adaptive settling: the settling keywords are ignored there).
+
     Returns
     -------
     Classification
@@ -720,6 +726,14 @@ def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient
         Parameters outside the model, or a record/budget setting out of range.
     """
     import xarray as xr
+
+    if zeta != 0 or a_A != 0:
+        from .damped import classify_extended
+
+        return classify_extended(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A,
+                                 phi_A=phi_A, x0=x0, v0=v0, n_transient=n_transient,
+                                 n_record=n_record, strobe_phase=strobe_phase, tol=tol,
+                                 p_max=p_max, lyap_tol=lyap_tol, root_tol=root_tol)
 
     out, P, r = _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
                                  tol, p_max, lyap_tol, 1, root_tol, max_periods=max_periods,
@@ -747,7 +761,8 @@ def classify(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient
         events_simulated=int(out["events_simulated"][0]))
 
 
-def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_transient"],
+def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
+                   v0=0.0, n_transient=DEFAULTS["n_transient"],
                    n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
                    p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], threads=None,
                    root_tol=None, max_periods=DEFAULTS["max_periods"],
@@ -761,6 +776,10 @@ def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_tra
     ``v0``) are coordinates along ``point``.  The result is the same whatever
     the number of threads (each point is independent).  Parameters as in
     :func:`classify`, plus ``threads`` (numba threads).
+    ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` (broadcast with the others): any
+    non-zero ``zeta`` or ``a_A`` runs the extended model for the whole batch
+    (:func:`stickslip.damped.classify_batch_extended`, which adds them as
+    coordinates; it classifies one fixed record, without adaptive settling).
 
     Raises
     ------
@@ -768,6 +787,14 @@ def classify_batch(a, Omega, eta, *, x0=0.0, v0=0.0, n_transient=DEFAULTS["n_tra
         As :func:`classify`.
     """
     import xarray as xr
+
+    if np.any(np.asarray(zeta) != 0) or np.any(np.asarray(a_A) != 0):
+        from .damped import classify_batch_extended
+
+        return classify_batch_extended(
+            a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A, x0=x0, v0=v0,
+            n_transient=n_transient, n_record=n_record, strobe_phase=strobe_phase, tol=tol,
+            p_max=p_max, lyap_tol=lyap_tol, threads=threads, root_tol=root_tol)
 
     from .scenes import PARAM_ATTRS, flag_attrs
 

@@ -8,7 +8,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _engine as eng
-from .params import ParameterError, validate_finite, validate_model, validate_positive
+from .params import (
+    ParameterError,
+    validate_extended,
+    validate_finite,
+    validate_model,
+    validate_positive,
+)
 
 __all__ = [
     "EVENT_KINDS",
@@ -116,7 +122,8 @@ def _check_outputs(outputs):
     return outs
 
 
-def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
+def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
+             x0=0.0, v0=0.0, transient=0.0,
              phase0=0.0, start_sliding=None, sample_times=None, dt=None,
              strobe_phase=None, outputs=None,
              root_tol=DEFAULT_ROOT_TOL, max_events=DEFAULT_MAX_EVENTS,
@@ -166,11 +173,35 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         Return ``dense`` and ``strobe`` as ``xarray.Dataset`` (default) or, for
         speed in tight loops, as dicts of numpy arrays with the same names.
 
+    zeta, a_A, Omega_A, phi_A : float
+        Extended model of the paper's eq. (1) (see :mod:`stickslip.damped`):
+        dashpot ratio ``zeta >= 0`` and spring support ``x_A = a_A sin(Omega_A tau +
+        phi_A)`` (``Omega_A`` defaults to ``Omega``).  Any ``zeta != 0`` or
+        ``a_A != 0`` runs the extended kernel; the defaults run this one.
+
     Returns
     -------
     Trajectory
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message), before any work.
+    EventBudgetExceeded, SimulationError
+        The run could not reach ``t_end``.
     """
+    if zeta != 0 or a_A != 0:
+        from .damped import simulate_extended
+
+        return simulate_extended(
+            a, Omega, eta, t_end, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A, x0=x0,
+            v0=v0, transient=transient, phase0=phase0, start_sliding=start_sliding,
+            sample_times=sample_times, dt=dt, strobe_phase=strobe_phase, outputs=outputs,
+            root_tol=root_tol, max_events=max_events, max_stored_events=max_stored_events,
+            as_xarray=as_xarray)
     a, Omega, eta = (float(v) for v in validate_model(a, Omega, eta))
+    if Omega_A is not None or phi_A != 0:  # unused here, but refused if out of range
+        validate_extended(zeta, a_A, Omega if Omega_A is None else Omega_A, phi_A)
     t_end = validate_positive("t_end", t_end)
     transient = validate_positive("transient", transient, allow_zero=True)
     if transient > t_end:
@@ -188,6 +219,8 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         raise ParameterError(f"root_tol must lie in [1e-16, 1e-2], got {root_tol}")
     if int(max_events) < 1:
         raise ParameterError(f"max_events must be >= 1, got {max_events}")
+    if int(max_stored_events) < 1:
+        raise ParameterError(f"max_stored_events must be >= 1, got {max_stored_events}")
     if dt is not None and sample_times is not None:
         raise ParameterError("give either sample_times or dt, not both")
     if dt is not None:
@@ -229,27 +262,26 @@ def simulate(a, Omega, eta, t_end, *, x0=0.0, v0=0.0, transient=0.0,
         strobe_phase = 0.0
         st_buf = np.zeros((0, 2))
 
-    cap = 1024 if "events" in outs else 0
-    cap_se = 1024 if "slide_ends" in outs else 0
-    while True:
-        ev_buf = np.zeros((cap, 4))
-        se_buf = np.zeros((cap_se, 3))
-        dense_buf = np.zeros((dense_t.size, 3))
-        final = np.zeros(eng.N_FINAL)
-        status, n_ev, n_se, n_st, n_d = eng.run_point(
-            a, Omega, eta, x0, v0, phase0, sig_start, k_end, th_end, k_rec, th_rec, root_tol,
-            int(max_events),
-            ev_buf, se_buf, strobe_phase, st_buf, dense_t, dense_buf, final,
-            np.zeros((0, 2, 2)), np.zeros((0, 3)))
-        if n_ev <= cap and n_se <= cap_se:
-            break
-        # Too many events for the buffers: rerun with room for all (deterministic).
-        if max(n_ev, n_se) > max_stored_events:
-            raise SimulationError(
-                f"{max(n_ev, n_se)} events in the window exceed max_stored_events="
-                f"{max_stored_events}; shorten the window (transient) or raise the limit")
-        cap = n_ev if cap else 0
-        cap_se = n_se if cap_se else 0
+    # One pass: the event buffers start at a guess (16 events per recorded
+    # forcing period; np.empty only reserves, pages are touched when written)
+    # and double inside the kernel when full, up to max_stored_events rows,
+    # past which events are counted, not stored.
+    max_store = int(max_stored_events)
+    guess = int(min(max_store, 1024 + 16 * (Omega * (t_end - transient) / (2 * math.pi) + 1)))
+    cap = guess if "events" in outs else 0
+    cap_se = guess if "slide_ends" in outs else 0
+    dense_buf = np.zeros((dense_t.size, 3))
+    final = np.zeros(eng.N_FINAL)
+    out = eng.Outputs(np.empty((cap, 4)), np.empty((cap_se, 3)), st_buf, dense_t, dense_buf,
+                      np.zeros((0, 2, 2)), np.zeros((0, 3)), final)
+    window = eng.Window(k_end, th_end, k_rec, th_rec, strobe_phase)
+    status, n_ev, n_se, n_st, n_d, ev_buf, se_buf = eng.run_point(
+        a, Omega, eta, x0, v0, phase0, sig_start, window, root_tol, int(max_events), max_store,
+        out)
+    if max(n_ev, n_se) > max_store:
+        raise SimulationError(
+            f"{max(n_ev, n_se)} events in the window exceed max_stored_events="
+            f"{max_stored_events}; shorten the window (transient) or raise the limit")
 
     where = f"(a={a}, Omega={Omega}, eta={eta}, stopped at t={final[eng.FINAL_T]:.6g})"
     if status == eng.RUN_EVENT_BUDGET:
