@@ -335,12 +335,25 @@ $defs:
         type: integer
         minimum: 0
         maximum: 10000000
-        default: 500
+        default: 100
+        description: minimum transient (forcing periods)
       n_record:
         type: integer
         minimum: 16
         maximum: 1000000
         default: 100
+      max_periods:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 10000
+        description: budget of forcing periods per point (adaptive settling)
+      max_events:
+        type: integer
+        minimum: 1
+        maximum: 1000000000000
+        default: 5000000
+        description: budget of events per point (adaptive settling)
       locus_eta:
         type: array
         items:
@@ -1109,9 +1122,11 @@ $defs:
           - n_reversals_per_period
           - n_stick_per_period
           - period
+          - periods_simulated
           - poincare
           - poincare_statistics
           - response
+          - settled_by
           - slide_end_x
           - stick_fraction
         default:
@@ -1150,6 +1165,17 @@ $defs:
         minimum: 1
         maximum: 100000
         description: longest period looked for (classifier's default)
+      max_periods:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        description: 'budget of forcing periods per point for the adaptive settling (classifier''s default
+          if absent; n_transient + n_record: no extension)'
+      max_events:
+        type: integer
+        minimum: 1
+        maximum: 1000000000000
+        description: budget of events per point for the adaptive settling (classifier's default if absent)
       max_slide_ends_per_period:
         type: integer
         minimum: 1

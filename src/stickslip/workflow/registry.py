@@ -620,9 +620,9 @@ def _map_comparison_parts(s):
 
 
 #: what the classified maps store: every classifier output and the analytic maps
-_MAP_OUTPUTS = ["response", "period", "lyapunov", "converged", "n_stick_per_period",
-                "n_reversals_per_period", "multipliers", "poincare_statistics",
-                "max_abs_slide_end_x", "analytic"]
+_MAP_OUTPUTS = ["response", "period", "lyapunov", "converged", "settled_by",
+                "periods_simulated", "n_stick_per_period", "n_reversals_per_period",
+                "multipliers", "poincare_statistics", "max_abs_slide_end_x", "analytic"]
 
 
 def _map_comparison_as_sweep(s, part):
@@ -635,7 +635,7 @@ def _map_comparison_as_sweep(s, part):
                 "Omega": {"log": list(s["locus_Omega"]), "n": s["locus_n_Omega"]}}
     return {"kind": "sweep", "grid": grid, "outputs": list(_MAP_OUTPUTS),
             "n_transient": s["n_transient"], "n_record": s["n_record"], "strobe_phase": 0.0,
-            "plot": {}}
+            "max_periods": s["max_periods"], "max_events": s["max_events"], "plot": {}}
 
 
 def _map_comparison_grid(s, part):
@@ -692,9 +692,16 @@ register(SceneKind(
               "Omega": _pair("Omega range (log axis)", item=_OMEGA),
               "n_a": _n(160), "n_Omega": _n(160),
               "eta": {"type": "array", "minItems": 1, "items": _ETA},
-              "n_transient": {**_PERIODS, "default": 500},
+              "n_transient": {**_PERIODS, "default": 100,
+                              "description": "minimum transient (forcing periods)"},
               "n_record": {"type": "integer", "minimum": 16, "maximum": 1000000,
                            "default": 100},
+              "max_periods": {**_PERIODS, "default": 10000,
+                              "description": "budget of forcing periods per point (adaptive "
+                                             "settling)"},
+              "max_events": {"type": "integer", "minimum": 1, "maximum": 1000000000000,
+                             "default": 5000000,
+                             "description": "budget of events per point (adaptive settling)"},
               "locus_eta": {"type": "array", "items": _ETA, "default": [],
                             "description": "eta values of the locus study (none: no study)"},
               "locus_n_a": _n(120), "locus_n_Omega": _n(60, lo=1),

@@ -147,7 +147,12 @@ OUTPUTS = {o.name: o for o in (
     Output("lyapunov", ("classify",), ("lyapunov",),
            "largest Lyapunov exponent of the stroboscopic map, per forcing period"),
     Output("converged", ("classify",), ("converged",),
-           "the label is the same from the second half of the record"),
+           "the response is settled within the periods/events budget"),
+    Output("settled_by", ("classify",), ("settled_by",),
+           "how the response was settled (CF flags: unsettled, stuck_forever, recurrence, "
+           "newton, exponents, run_failed)"),
+    Output("periods_simulated", ("classify",), ("periods_simulated", "events_simulated"),
+           "forcing periods and events the adaptive settling simulated"),
     Output("n_stick_per_period", ("classify",), ("n_stick_per_period",),
            "stick phases per orbit period (periodic only)"),
     Output("n_reversals_per_period", ("classify",), ("n_reversals_per_period",),
@@ -219,6 +224,13 @@ def sweep_schema():
                      "description": "|exponent| below this counts as 0 (classifier's default)"},
         "p_max": {"type": "integer", "minimum": 1, "maximum": 100000,
                   "description": "longest period looked for (classifier's default)"},
+        "max_periods": {"type": "integer", "minimum": 0, "maximum": 10000000,
+                        "description": "budget of forcing periods per point for the "
+                                       "adaptive settling (classifier's default if absent; "
+                                       "n_transient + n_record: no extension)"},
+        "max_events": {"type": "integer", "minimum": 1, "maximum": 1000000000000,
+                       "description": "budget of events per point for the adaptive settling "
+                                      "(classifier's default if absent)"},
         "max_slide_ends_per_period": {"type": "integer", "minimum": 1, "maximum": 100000,
                                       "description": "slide ends stored per recorded period "
                                                      "(kernel's default if absent)"},
@@ -230,8 +242,9 @@ def sweep_schema():
     }
 
 
-SWEEP_OPTIONAL = ("tol", "lyap_tol", "p_max", "max_slide_ends_per_period")
-CLASSIFY_KEYS = ("tol", "lyap_tol", "p_max")
+SWEEP_OPTIONAL = ("tol", "lyap_tol", "p_max", "max_slide_ends_per_period", "max_periods",
+                  "max_events")
+CLASSIFY_KEYS = ("tol", "lyap_tol", "p_max", "max_periods", "max_events")
 
 
 def _axis(spec):
