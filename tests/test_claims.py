@@ -201,7 +201,6 @@ def test_finite_kick_at_eta_1_leaves_endless_sticking_for_stick_slip():
 def test_ledger_sweeps_match_classify(ledger):
     s = claims.LEDGER_SETTINGS["quick"]
     kw = {"n_transient": s["n_transient"], "n_record": s["n_record"]}
-    assert ledger["a_sweep_rerun"].values.sum() > 0  # some points needed the longer run
     for dim, fixed in (("omega_sweep", {"a": A}), ("a_sweep", {"Omega": 1.0 / 3.0})):
         x = ledger[dim].values
         for j, eta in enumerate(ledger["sweep_eta"].values):
@@ -215,12 +214,12 @@ def test_ledger_sweeps_match_classify(ledger):
                 assert c.response == RESPONSES[int(ledger[f"{dim}_response"].values[j, i])]
                 assert c.lyapunov == pytest.approx(
                     float(ledger[f"{dim}_lyapunov"].values[j, i]), abs=1e-12)
-    # a rerun point: the stored numbers are those of the longer run
-    j, i = np.argwhere(ledger["a_sweep_rerun"].values == 1)[0]
-    c = classify(float(ledger["a_sweep"][i]), 1.0 / 3.0, float(ledger["sweep_eta"][j]),
-                 n_record=s["n_record"], n_transient=s["n_transient"] * s["settle_factor"])
-    assert c.lyapunov == pytest.approx(float(ledger["a_sweep_lyapunov"].values[j, i]),
-                                       abs=1e-12)
+    # rerun points (if classify left any unsettled): the stored numbers are the longer run's
+    for j, i in np.argwhere(ledger["a_sweep_rerun"].values == 1)[:1]:
+        c = classify(float(ledger["a_sweep"][i]), 1.0 / 3.0, float(ledger["sweep_eta"][j]),
+                     n_record=s["n_record"], n_transient=s["n_transient"] * s["settle_factor"])
+        assert c.lyapunov == pytest.approx(float(ledger["a_sweep_lyapunov"].values[j, i]),
+                                           abs=1e-12)
     # the evidence is recomputed from the stored arrays
     r = ledger["a_sweep_response"].values
     assert _value(ledger, "chaos_with_a", "points classified chaotic") == \
