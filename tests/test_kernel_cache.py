@@ -83,3 +83,14 @@ def test_cache_base_set_after_importing_the_package_is_honoured(tmp_path):
                          text=True, check=True).stdout.split()
     expected = str(tmp_path / ("kernels-" + _kernel_cache.source_key()))
     assert out == [expected, expected]
+
+
+def test_every_kernel_module_keys_the_cache_before_numba_loads():
+    """A kernel module that imported numba first could cache its kernels unkeyed."""
+    for path in _kernel_cache.kernel_sources():
+        src = path.read_text()
+        key = src.find("_configure_cache()")
+        assert key >= 0, f"{path.name} does not call _kernel_cache.configure"
+        first_numba = min(i for i in (src.find("from numba"), src.find("import numba"))
+                          if i >= 0)
+        assert key < first_numba, f"{path.name} imports numba before keying the cache"

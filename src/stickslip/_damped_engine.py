@@ -14,10 +14,16 @@ exactly and everything has one frequency.
 import math
 
 import numpy as np
-from numba import njit, prange
+from ._kernel_cache import configure as _configure_cache
 
-from . import _damped_phases as dp
-from ._engine import (
+# numba's cache directory, named after a hash of the kernels' sources, is set
+# before numba loads (an edited kernel is never served from a stale cache)
+_configure_cache()
+
+from numba import njit, prange  # noqa: E402
+
+from . import _damped_phases as dp  # noqa: E402
+from ._engine import (  # noqa: E402
     EV_REVERSAL,
     EV_STICK_END,
     EV_STICK_START,
@@ -38,7 +44,7 @@ from ._engine import (
     RUN_OK,
     RUN_STUCK_FOREVER,
 )
-from ._phases import TWO_PI, stick_end_phase, wrap_phase
+from ._phases import TWO_PI, stick_end_phase, wrap_phase  # noqa: E402
 
 # Layout of the model array built by make_model.
 (MD_A, MD_OM, MD_ETA, MD_ZETA, MD_AA, MD_OMA, MD_PR, MD_PI, MD_Q, MD_RT, MD_K3, MD_K4,
@@ -271,10 +277,11 @@ def stick_end(md, th0, ps0, lam, s_max, root_tol, cf):
         ps_ = md[MD_PS]
         qs_ = md[MD_QS]
         if qs_ == 0.0:
-            dth, b = stick_end_phase(th0, lam, ps_)
+            dth, b, _, _ = stick_end_phase(th0, math.sin(th0), math.cos(th0), lam, ps_)
         else:
             _, th2 = wrap_phase(th0 + math.atan2(qs_, ps_))
-            dth, b = stick_end_phase(th2, lam, math.hypot(ps_, qs_))
+            dth, b, _, _ = stick_end_phase(th2, math.sin(th2), math.cos(th2), lam,
+                                           math.hypot(ps_, qs_))
         s_len = dth / om
         if s_len < s_max:
             return s_len, b, ST_FOUND, 0

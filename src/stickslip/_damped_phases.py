@@ -28,7 +28,13 @@ in a float64 array (layout ``CF_*``), scaled to O(1) by the caller.
 
 import math
 
-from numba import njit
+from ._kernel_cache import configure as _configure_cache
+
+# numba's cache directory, named after a hash of the kernels' sources, is set
+# before numba loads (an edited kernel is never served from a stale cache)
+_configure_cache()
+
+from numba import njit  # noqa: E402
 
 EPS = 2.220446049250313e-16
 
