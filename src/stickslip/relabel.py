@@ -14,7 +14,10 @@ stored ``lyapunov`` when there is one, and ``undetermined`` otherwise; and the
 classifier's extrapolation of slowly converging orbits (which uses the
 exponent) is not done.  Everywhere else -- endless sticking, periodic sliding
 and stick-slip orbits, their period, the distinct Poincare points, the spread
-and the correlation dimension -- the labels are the classifier's (tested).
+and the correlation dimension -- the labels are the classifier's (tested) when
+the classifier saw the same record (``max_periods = n_transient + n_record``);
+points that its adaptive settling labelled only after simulating beyond the
+stored record can differ.
 """
 
 from __future__ import annotations
