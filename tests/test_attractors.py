@@ -158,3 +158,25 @@ def test_figures_show_every_attractor_and_count():
     assert len(fig.axes) == 1
     shown = fig.axes[0].collections[0].get_array()
     assert np.asarray(shown).ravel().tolist() == [1, 2, 3, 4]  # 7 shows as ">= 4"
+
+
+def test_scene_kinds_compute_basins_and_the_overlap_table(tmp_path):
+    from stickslip.workflow import registry
+
+    cfg = registry.resolve_config({"scenes": {
+        "b": {"kind": "basins", "a": BISTABLE[0], "Omega": BISTABLE[1], "eta": BISTABLE[2],
+              "starts": 3},
+        "m": {"kind": "attractor_map", "a": [1.5, 10.0], "Omega": [0.6, 0.8], "n_a": 2,
+              "n_Omega": 2, "eta": [1 / 3], "starts": 3}}})
+    kinds = registry.KINDS
+    ds = kinds["basins"].compute("b", cfg["scenes"]["b"], "main", lambda msg: None)
+    assert ds.sizes["attractor"] == 2 and ds["basin"].shape == (3, 3)
+    m = kinds["attractor_map"].compute("m", cfg["scenes"]["m"], "main", lambda msg: None)
+    kinds["attractor_map"].tables("m", cfg["scenes"]["m"], {"main": m}, tmp_path,
+                                  lambda msg: None)
+    rows = (tmp_path / "m_overlap.csv").read_text().splitlines()
+    assert rows[0].split(",")[:3] == ["eta", "overlap_points", "overlap_bistable"]
+    # (1.5, 0.8) is in the overlap and bistable; (10, 0.6) is outside with one attractor
+    assert int(m["overlap"].sel(a=1.5, Omega=0.8).squeeze()) == 1
+    assert int(m["n_attractors"].sel(a=1.5, Omega=0.8).squeeze()) == 2
+    assert int(m["n_attractors"].sel(a=10.0, Omega=0.6).squeeze()) == 1

@@ -54,6 +54,8 @@ properties:
       properties:
         kind:
           enum:
+          - attractor_map
+          - basins
           - bifurcation
           - claims_ledger
           - den_hartog_viscous
@@ -67,6 +69,18 @@ properties:
           - time_history
           - trade_study
       allOf:
+      - if:
+          properties:
+            kind:
+              const: attractor_map
+        then:
+          $ref: '#/$defs/attractor_map'
+      - if:
+          properties:
+            kind:
+              const: basins
+        then:
+          $ref: '#/$defs/basins'
       - if:
           properties:
             kind:
@@ -140,6 +154,153 @@ properties:
         then:
           $ref: '#/$defs/trade_study'
 $defs:
+  attractor_map:
+    type: object
+    additionalProperties: false
+    description: number of coexisting attractors over the Fig. 6 plane, against the overlap
+    required:
+    - kind
+    properties:
+      kind:
+        const: attractor_map
+      a:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: a > 0 (log axis)
+        description: a range (log axis)
+        default:
+        - 0.1
+        - 100.0
+      Omega:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: Omega = omega_b/omega, > 0
+        description: Omega range (log axis)
+        default:
+        - 0.05
+        - 10.0
+      n_a:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 40
+        description: grid size
+      n_Omega:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 40
+        description: grid size
+      eta:
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: eta = F_k/F_s in [0, 1]
+        default:
+        - 0.3333333333333333
+        - 1.0
+      starts:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 4
+        description: starts per axis
+      start_range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: x0 and v0 range of the start grid
+        default:
+        - -4.0
+        - 4.0
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 100
+        description: minimum transient
+      n_record:
+        type: integer
+        minimum: 16
+        maximum: 1000000
+        default: 100
+      max_periods:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 5000
+        description: budget of forcing periods per start
+  basins:
+    type: object
+    additionalProperties: false
+    description: coexisting attractors of one point and their basins
+    required:
+    - kind
+    - a
+    - Omega
+    - eta
+    properties:
+      kind:
+        const: basins
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+      Omega:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+      starts:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 9
+        description: starts per axis on the (x0, v0) grid at forcing phase 0
+      start_range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: x0 and v0 range of the start grid
+        default:
+        - -4.0
+        - 4.0
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 100
+        description: minimum transient
+      n_record:
+        type: integer
+        minimum: 16
+        maximum: 1000000
+        default: 100
+      max_periods:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 5000
+        description: budget of forcing periods per start
   bifurcation:
     type: object
     additionalProperties: false
