@@ -89,7 +89,8 @@ def test_classify_dataset_relabels_lazily_as_the_classifier_does(tmp_path):
     ds = run({"a": {"log": [0.5, 30.0], "n": 5}, "Omega": {"log": [0.08, 2.0], "n": 6},
               "eta": [1 / 3, 1.0]},
              ["response", "period", "n_stick_per_period", "poincare_statistics", "converged",
-              "poincare", "lyapunov"], n_transient=100, n_record=40)
+              "poincare", "lyapunov"], n_transient=100, n_record=40,
+             max_periods=140)  # the classifier's record is the stored one (no extension)
     ds.attrs.update(io.cf_attrs("test"))
     io.write_netcdf(ds.drop_vars("lyapunov"), tmp_path / "s.nc")
     lazy = xr.open_dataset(tmp_path / "s.nc", chunks={})  # chunked on disk: dask arrays
