@@ -84,41 +84,6 @@ scenes:
     locus_n_a: 120
     locus_n_Omega: 60
     locus_Omega: [0.1, 1.0]
-  # beyond the paper (eq. 1): the dashpot, with Den Hartog's combined Coulomb + viscous
-  # non-stop boundary, and the moving spring support (docs/physics.md)
-  den_hartog_viscous:
-    kind: den_hartog_viscous
-    a: [0.3, 30.0]
-    Omega: [0.1, 2.0]
-    n_a: 60
-    n_Omega: 60
-    eta: 0.3333333333333333
-    zeta: [0.0, 0.05, 0.2]
-    n_transient: 500
-    n_record: 200
-  spring_support:
-    kind: spring_support
-    a: 10.0
-    Omega: 0.6
-    eta: 0.3333333333333333
-    zeta: 0.0
-    a_A: [0.0, 8.0]
-    n_a_A: 33
-    Omega_A: [0.1, 2.0]
-    n_Omega_A: 39
-    n_transient: 300
-    n_record: 100
-  spring_support_bifurcation:
-    kind: spring_support_bifurcation
-    a: 10.0
-    Omega: 0.6
-    eta: 0.3333333333333333
-    zeta: 0.0
-    Omega_A: 0.85
-    a_A: [0.0, 6.0]
-    n: 241
-    n_transient: 300
-    n_record: 60
   # every claim of Sec. 3-5 with its computed evidence and verdict (docs/claims.md);
   # "full" takes ~2.5 min on 2 cores
   claims:
