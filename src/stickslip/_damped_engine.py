@@ -271,10 +271,11 @@ def stick_end(md, th0, ps0, lam, s_max, root_tol, cf):
         ps_ = md[MD_PS]
         qs_ = md[MD_QS]
         if qs_ == 0.0:
-            dth, b = stick_end_phase(th0, lam, ps_)
+            dth, b, _, _ = stick_end_phase(th0, math.sin(th0), math.cos(th0), lam, ps_)
         else:
             _, th2 = wrap_phase(th0 + math.atan2(qs_, ps_))
-            dth, b = stick_end_phase(th2, lam, math.hypot(ps_, qs_))
+            dth, b, _, _ = stick_end_phase(th2, math.sin(th2), math.cos(th2), lam,
+                                           math.hypot(ps_, qs_))
         s_len = dth / om
         if s_len < s_max:
             return s_len, b, ST_FOUND, 0
