@@ -4,11 +4,10 @@ Not a test; run on demand (``python benchmarks/bench_damped.py``).  One thread, 
 JIT warm-up, a = 10, eta = 1/3, Omega in {0.09, 0.6}; in the same process, interleaved
 repeats of:
 
-* today's kernel ``_engine.run_point`` called directly;
-* ``stickslip.simulate`` with zeta = 0, a_A = 0 (the dispatch must run today's kernel),
-  next to ``simulate`` as it was before the extension (``--before-rev``, loaded from
-  git into the same process);
-* the extended kernel ``_damped_engine.run_point_ext`` at zeta = 0, a_A = 0 (the
+* ``stickslip.simulate`` with zeta = 0, a_A = 0 (the dispatch runs today's kernel),
+  optionally next to ``simulate`` as it was at ``--before-rev`` (loaded from git into
+  the same process; its kernel call must match today's kernel);
+* the extended kernel (``stickslip.damped.simulate_extended``) at zeta = 0, a_A = 0 (the
   price of its generality), zeta = 0.05, zeta = 0.05 with a_A = 1 at Omega_A = Omega
   (one frequency: arcsin), and a_A = 1 at Omega_A = sqrt(2) Omega (two frequencies:
   safe-step search of the sticking end).
@@ -29,23 +28,14 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from stickslip import _damped_engine as dx
 from stickslip import _engine as eng
 from stickslip import simulate
 
-E0, E1, E2 = np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((0, 2))
-T0, J0, C0 = np.zeros(0), np.zeros((0, 2, 2)), np.zeros((0, 3))
-
-
-def _today(a, om, eta, k_end, buf):
-    return lambda: eng.run_point(a, om, eta, 0.0, 0.0, 0.0, 0.0, k_end, 0.0, 0, 0.0, 1e-13,
-                                 10**9, E0, E1, 0.0, E2, T0, E1, buf, J0, C0)
-
-
 def _ext(a, om, eta, zeta, a_A, om_A, k_end, buf):
-    return lambda: dx.run_point_ext(a, om, eta, zeta, a_A, om_A, 0.0, 0.0, 0.0, 0.0, 0.0,
-                                    k_end, 0.0, 0, 0.0, 1e-13, 10**9, E0, E1, 0.0, E2, T0, E1,
-                                    buf, J0, C0)
+    from stickslip.damped import simulate_extended
+
+    return _simulate_with(lambda *args, **kw: simulate_extended(
+        *args, zeta=zeta, a_A=a_A, Omega_A=om_A, **kw), a, om, eta, k_end, buf)
 
 
 def _simulate(a, om, eta, k_end, buf, **kw):
@@ -91,10 +81,12 @@ def main(argv=None):
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--periods", type=int, default=10000)
     p.add_argument("--note", default="", help="a sentence about the machine's load")
-    p.add_argument("--before-rev", default="f7f7e63",
-                   help="git revision whose simulate (no dispatch) is timed alongside")
+    p.add_argument("--before-rev", default="",
+                   help="git revision whose simulate (no dispatch) is timed alongside; its "
+                        "kernel call must match today's kernel (f7f7e63 did until the "
+                        "kernel rewrite that followed)")
     args = p.parse_args(argv)
-    before = _simulate_before(args.before_rev)
+    before = _simulate_before(args.before_rev) if args.before_rev else None
     numba.set_num_threads(1)
     a, eta = 10.0, 1 / 3
     rows = []
@@ -106,10 +98,10 @@ def main(argv=None):
             bufs[name] = np.zeros(eng.N_FINAL)
             cases[name] = make(bufs[name], **kw)
 
-        add("today: _engine.run_point", lambda b: _today(a, om, eta, args.periods, b))
-        add("simulate(zeta=0, a_A=0)", lambda b: _simulate(a, om, eta, args.periods, b))
-        add(f"simulate before the extension ({args.before_rev})",
-            lambda b: _simulate_with(before, a, om, eta, args.periods, b))
+        add("today: simulate(zeta=0, a_A=0)", lambda b: _simulate(a, om, eta, args.periods, b))
+        if before is not None:
+            add(f"simulate before the extension ({args.before_rev})",
+                lambda b: _simulate_with(before, a, om, eta, args.periods, b))
         add("extended kernel, zeta=0, a_A=0",
             lambda b: _ext(a, om, eta, 0.0, 0.0, om, args.periods, b))
         add("extended, zeta=0.05", lambda b: _ext(a, om, eta, 0.05, 0.0, om, args.periods, b))
@@ -153,10 +145,10 @@ def main(argv=None):
                      f"{ev:.1f} |")
     lines += [
         "",
-        "`simulate(zeta=0, a_A=0)` dispatches to today's kernel (`_engine.run_point`); its "
-        "ratio includes the Python wrapper (validation, buffers), the same as before the "
-        "extension. Evaluations: v_rel (sliding) and 1 - b f_req (two-frequency sticking) "
-        "signal evaluations of the searches.",
+        "Every row goes through the Python wrapper (validation, buffers: the same for "
+        "all, negligible over these runs). `simulate(zeta=0, a_A=0)` dispatches to "
+        "today's kernel. Evaluations: v_rel (sliding) and 1 - b f_req (two-frequency "
+        "sticking) evaluations of the searches.",
         "",
         f"Command: `python benchmarks/bench_damped.py --repeats {args.repeats} "
         f"--periods {args.periods}`",
