@@ -3,8 +3,10 @@
 import csv
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
+import pytest
 
 from stickslip import simulate
 
@@ -35,3 +37,133 @@ def test_simulate_writes_events_csv(tmp_path):
     assert [r["kind"] for r in rows] == list(ev["kind"])
     np.testing.assert_array_equal([float(r["t"]) for r in rows], ev["t"])  # repr round-trips
     np.testing.assert_array_equal([float(r["x"]) for r in rows], ev["x"])
+
+
+# ---------------------------------------------------------------------------
+# every expected failure: one line on stderr, a non-zero exit code, no traceback
+# ---------------------------------------------------------------------------
+
+SIM = ("simulate", "--a", "10", "--Omega", "0.6", "--eta", "0.3333333333333333",
+       "--t-end", "100")
+
+
+def main_run(*args):
+    """``stickslip ARGS`` in this process (what the console script runs), stderr captured."""
+    import contextlib
+    import io
+    import types
+
+    from stickslip import cli
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            code = cli.main(list(args))
+        except SystemExit as exc:  # argparse
+            code = exc.code
+    return types.SimpleNamespace(returncode=code, stderr=err.getvalue())
+
+
+def assert_one_line_error(r, code, *words):
+    assert r.returncode == code, (r.returncode, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    assert lines[0].startswith("stickslip: error: "), r.stderr
+    for w in words:
+        assert w in lines[0], (w, r.stderr)
+
+
+def test_event_budget_is_one_line_and_writes_nothing(tmp_path):
+    out = tmp_path / "out.csv"
+    r = run(*SIM, "--max-events", "3", "--events", str(out))
+    assert_one_line_error(r, 1, "max_events=3")
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_missing_folder_is_checked_before_the_run(tmp_path):
+    target = tmp_path / "nonexistent" / "x.csv"
+    r = main_run(*SIM, "--events", str(target))
+    assert_one_line_error(r, 1, str(target.parent), "no such folder")
+
+
+def test_output_that_is_a_folder_or_below_a_file(tmp_path):
+    r = main_run(*SIM, "--events", str(tmp_path))
+    assert_one_line_error(r, 1, str(tmp_path), "is a folder")
+    f = tmp_path / "plain"
+    f.write_text("")
+    r = main_run(*SIM, "--events", str(f / "x.csv"))
+    assert_one_line_error(r, 1, str(f))
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc")
+def test_unwritable_folder(tmp_path):
+    # /proc refuses new files even for root (os.access cannot tell beforehand)
+    r = main_run(*SIM, "--events", "/proc/stickslip-events.csv")
+    assert_one_line_error(r, 1, "/proc")
+
+
+def test_invalid_parameter_and_usage_errors_exit_2():
+    r = main_run("simulate", "--a", "10", "--Omega", "0.6", "--eta", "1.5", "--t-end", "100",
+            "--events", "-")
+    assert_one_line_error(r, 2, "eta")
+    r = main_run("simulate", "--Omega", "0.6", "--eta", "0.5", "--t-end", "100", "--events", "-")
+    assert_one_line_error(r, 2, "--a")
+    r = main_run("simulate", *SIM[1:], "--max-events", "many", "--events", "-")
+    assert_one_line_error(r, 2, "--max-events")
+
+
+def test_step_budget_is_one_line(monkeypatch, capsys, tmp_path):
+    """A sliding phase that exhausts its safe-step budget (SimulationError)."""
+    from stickslip import cli, trajectory
+
+    def stuck(*a, **k):
+        raise trajectory.SimulationError("a sliding phase exhausted its safe-step budget "
+                                         "(a=10, Omega=0.6, eta=0.33, stopped at t=1)")
+
+    monkeypatch.setattr(trajectory, "simulate", stuck)
+    code = cli.main(list(SIM[:-2]) + ["--t-end", "100", "--events", str(tmp_path / "e.csv")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1 and len(err) == 1 and "safe-step budget" in err[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_bug_keeps_its_traceback(monkeypatch):
+    """Only expected failures are shortened; anything else still raises."""
+    from stickslip import cli, trajectory
+
+    monkeypatch.setattr(trajectory, "simulate", lambda *a, **k: 1 / 0)
+    with pytest.raises(ZeroDivisionError):
+        cli.main(list(SIM) + ["--events", "-"])
+
+
+@pytest.mark.parametrize("command", ["verify", "figures-from-archive"])
+def test_missing_and_corrupt_archives(tmp_path, command):
+    missing = tmp_path / "missing.tar.gz"
+    r = main_run(command, str(missing), *(["--out", str(tmp_path / "f")] if command != "verify"
+                                     else []))
+    assert_one_line_error(r, 1, str(missing))
+    junk = tmp_path / "junk.tar.gz"
+    junk.write_bytes(b"\x1f\x8b" + bytes(range(256)) * 4)
+    r = main_run(command, str(junk), *(["--out", str(tmp_path / "f")] if command != "verify"
+                                  else []))
+    assert_one_line_error(r, 1, "not a readable .tar.gz archive")
+    assert not (tmp_path / "f").exists()
+
+
+def test_bad_config_in_an_archive(tmp_path):
+    """A sound archive whose config names a scene kind without a figure: exit 2."""
+    import xarray as xr
+
+    from stickslip import archive, io
+
+    res = tmp_path / "results"
+    ds = xr.Dataset({"y": ("x", np.arange(3.0), {"long_name": "y", "units": "1"})},
+                    coords={"x": ("x", np.arange(3), {"long_name": "x", "units": "1"})})
+    ds.attrs.update(io.cf_attrs("tiny"))
+    io.write_netcdf(ds, res / "data" / "analytic" / "s.nc")
+    cfg = {"scenes": {"s": {"kind": "no_such_kind"}}}
+    arc = archive.make_archive(cfg, {"s": ["data/analytic/s.nc"]}, res,
+                               tmp_path / "a.tar.gz")
+    assert archive.verify_archive(arc) == []
+    r = main_run("figures-from-archive", str(arc), "--out", str(tmp_path / "figs"))
+    assert_one_line_error(r, 2, "no_such_kind")

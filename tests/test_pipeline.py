@@ -118,7 +118,8 @@ def test_bifurcation_dataset_invariants(pipeline_run):
     assert set(np.unique(st)) <= {-1, 0, 1}
     x = ds["x_tilde"].values
     assert np.all(np.isfinite(x[st >= 0])) and np.all(np.isnan(x[st < 0]))
-    assert ds["sticks"].attrs["flag_meanings"] == "keeps_sliding sticking_starts"
+    assert ds["sticks"].attrs["flag_meanings"] == "no_slide_end keeps_sliding sticking_starts"
+    np.testing.assert_array_equal(ds["sticks"].attrs["flag_values"], [-1, 0, 1])
     # sticking starts where |f_req| = |x - a Om^2 sin| <= eta, so |x| <= eta + a Om^2
     om = ds["Omega"].values[:, None] * np.ones_like(x)
     assert np.all(np.abs(x[st == 1]) <= s["eta"] + s["a"] * om[st == 1] ** 2 + 1e-9)
@@ -191,3 +192,66 @@ def test_trade_study_scene(pipeline_run):
     csv = (results / "tables" / "trade_study" / "trade_study.csv").read_text().splitlines()
     assert csv[0].startswith("case,method,setting,cpu_seconds")
     assert len(csv) == ds.sizes["run"] + 1
+
+
+def cf_checker_problems(path):
+    """Failed checks and checker exceptions of IOOS compliance-checker at cf:1.10."""
+    from compliance_checker.runner import CheckSuite
+
+    CheckSuite.load_all_available_checkers()
+    cs = CheckSuite()
+    ds = cs.load_dataset(str(path))
+    try:
+        groups = cs.run_all(ds, ["cf:1.10"], [], [])
+    finally:
+        ds.close()
+    assert groups, "compliance-checker has no cf:1.10 checker"
+    problems = []
+    for results, errors in groups.values():
+        for name, exc in errors.items():
+            problems.append(f"checker exception in {name}: {exc}")
+        for r in results:
+            got, possible = (r.value, 1) if isinstance(r.value, bool) else r.value
+            if got < possible:
+                problems.append(f"{r.name}: {'; '.join(r.msgs)}")
+    return problems
+
+
+def undeclared_missing_values(path):
+    """Categorical codes outside flag_values, NaNs without a declared _FillValue."""
+    import netCDF4
+
+    out = []
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_mask(False)
+        for name, var in nc.variables.items():
+            if var.dtype == str or var.size == 0:
+                continue
+            vals = var[...]
+            if "flag_values" in var.ncattrs():
+                extra = set(np.unique(vals)) - set(np.atleast_1d(var.flag_values).tolist())
+                if extra:
+                    out.append(f"{name}: values {sorted(extra)} not in flag_values")
+            elif vals.dtype.kind == "f" and np.isnan(vals).any():
+                fill = getattr(var, "_FillValue", getattr(var, "missing_value", None))
+                if fill is None or not np.isnan(fill):
+                    out.append(f"{name}: holds NaN without a NaN _FillValue")
+    return out
+
+
+@pytest.mark.slow
+def test_every_netcdf_file_passes_the_cf_compliance_checker(pipeline_run):
+    """IOOS compliance-checker at cf:1.10 on every NetCDF file of the test config's run
+    (found by globbing, so datasets added later are covered): zero failed checks, no
+    checker exceptions, and every missing value or category code declared."""
+    results, cfg = pipeline_run
+    files = _all_nc(results)
+    rel = {str(f.relative_to(results)) for f in files}
+    assert any(r.startswith("data/chunks/") for r in rel)  # chunks and final datasets
+    assert {"data/sweeps/fig07.nc", "tables/map_comparison/comparison.nc"} <= rel
+    problems = {}
+    for f in files:
+        found = cf_checker_problems(f) + undeclared_missing_values(f)
+        if found:
+            problems[str(f.relative_to(results))] = found
+    assert not problems, problems

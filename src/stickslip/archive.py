@@ -18,17 +18,17 @@ from __future__ import annotations
 import hashlib
 import io as _io
 import json
-import os
+import shutil
 import subprocess
 import sys
 import tarfile
 import tempfile
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 import yaml
 
 from . import __version__
-from .io import CorruptDatasetError, config_hash, open_checked
+from .io import CorruptDatasetError, atomic_write_path, config_hash, open_checked
 
 __all__ = ["archive_name", "make_archive", "verify_archive", "figures_from_archive",
            "REQUIRED_VARIABLES"]
@@ -103,31 +103,55 @@ def make_archive(config, scene_data, results_dir, out_path, *, environment_file=
     lines = [f"{hashlib.sha256(b).hexdigest()}  {name}" for name, b in sorted(blobs.items())]
     lines += [f"{_sha256(p)}  {name}" for name, p in sorted(files.items())]
     blobs["MANIFEST.sha256"] = ("\n".join(lines) + "\n").encode()
-    out_path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out_path.name}.", suffix=".tmp", dir=out_path.parent)
-    os.close(fd)
-    try:
-        with tarfile.open(tmp, "w:gz") as tar:
-            for name, b in sorted(blobs.items()):
-                info = tarfile.TarInfo(f"{top}/{name}")
-                info.size = len(b)
-                info.mtime = 0
-                tar.addfile(info, _io.BytesIO(b))
-            for name, p in sorted(files.items()):
-                tar.add(p, arcname=f"{top}/{name}", recursive=False)
-        os.replace(tmp, out_path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write_path(out_path) as tmp, tarfile.open(tmp, "w:gz") as tar:
+        for name, b in sorted(blobs.items()):
+            info = tarfile.TarInfo(f"{top}/{name}")
+            info.size = len(b)
+            info.mtime = 0
+            tar.addfile(info, _io.BytesIO(b))
+        for name, p in sorted(files.items()):
+            tar.add(p, arcname=f"{top}/{name}", recursive=False)
     return out_path
 
 
+def _member_parts(member):
+    """Path components of a tar member, refusing anything that could leave the folder."""
+    name = member.name
+    parts = PurePosixPath(name.replace("\\", "/")).parts
+    if name.startswith(("/", "\\")) or ".." in parts:
+        raise CorruptDatasetError(f"unsafe path in archive: {name!r}")
+    if not (member.isreg() or member.isdir()):
+        kind = ("symbolic link" if member.issym() else "hard link" if member.islnk()
+                else "device or FIFO")
+        raise CorruptDatasetError(f"archive member {name!r} is a {kind}; only regular files "
+                                  f"and folders are allowed")
+    return tuple(p for p in parts if p != ".")
+
+
 def _extract(archive, dest):
+    # Our own checked extraction instead of ``extractall(filter="data")``, which
+    # Python 3.11 gains only in 3.11.4: every member is checked before anything
+    # is written (no absolute paths, no "..", no links, only files and folders),
+    # and files are written with the umask's permissions, never the archive's
+    # owner or mode bits.
+    dest = Path(dest).resolve()
     with tarfile.open(archive, "r:gz") as tar:
-        for m in tar.getmembers():
-            if m.name.startswith("/") or ".." in Path(m.name).parts:
-                raise CorruptDatasetError(f"unsafe path in archive: {m.name}")
-        tar.extractall(dest, filter="data")
+        members = [(m, _member_parts(m)) for m in tar.getmembers()]
+        for m, parts in members:
+            if not parts:
+                continue
+            target = dest.joinpath(*parts)
+            if not target.resolve().is_relative_to(dest):
+                raise CorruptDatasetError(f"unsafe path in archive: {m.name!r}")
+            if m.isdir():
+                target.mkdir(parents=True, exist_ok=True)
+                continue
+            target.parent.mkdir(parents=True, exist_ok=True)
+            try:
+                with tar.extractfile(m) as src, open(target, "xb") as out:
+                    shutil.copyfileobj(src, out)
+            except FileExistsError:
+                raise CorruptDatasetError(f"archive member {m.name!r} appears twice") from None
     tops = [p for p in Path(dest).iterdir() if p.is_dir()]
     if len(tops) != 1:
         raise CorruptDatasetError("archive must contain exactly one top-level folder")

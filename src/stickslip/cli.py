@@ -12,19 +12,26 @@ from . import __version__
 def _cmd_simulate(args):
     from .trajectory import simulate
 
+    if args.events != "-":
+        _check_writable(args.events)  # before the (possibly long) run, not after it
     traj = simulate(args.a, args.Omega, args.eta, args.t_end, x0=args.x0, v0=args.v0,
                     transient=args.transient, root_tol=args.root_tol,
                     max_events=args.max_events)
-    out = sys.stdout if args.events == "-" else open(args.events, "w", newline="")
-    try:
+
+    def write(out):
         w = csv.writer(out)
         w.writerow(["t", "x", "v", "kind"])
         for e in traj.events:
             w.writerow([repr(float(e["t"])), repr(float(e["x"])), repr(float(e["v"])),
                         e["kind"]])
-    finally:
-        if out is not sys.stdout:
-            out.close()
+
+    if args.events == "-":
+        write(sys.stdout)
+    else:
+        from .io import atomic_write_path
+
+        with atomic_write_path(args.events) as tmp, open(tmp, "w", newline="") as out:
+            write(out)
     fs = traj.final_state
     print(f"{len(traj.events)} events written to {args.events}; final state at t={fs['t']:.6g}:"
           f" x={fs['x']:.6g}, v={fs['v']:.6g} ({fs['phase']}"
@@ -32,8 +39,31 @@ def _cmd_simulate(args):
     return 0
 
 
+def _check_writable(path):
+    """Fail with OSError (naming the path) unless a file can be created at ``path``."""
+    import errno
+    import os
+    from pathlib import Path
+
+    path = Path(path)
+    folder = path.parent
+    if path.is_dir():
+        raise IsADirectoryError(errno.EISDIR, "is a folder, not a file", str(path))
+    if not folder.is_dir():
+        raise FileNotFoundError(errno.ENOENT, "no such folder", str(folder))
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise PermissionError(errno.EACCES, "folder not writable", str(folder))
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors on one line (and exit code 2)."""
+
+    def error(self, message):
+        self.exit(2, f"stickslip: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser():
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="stickslip",
         description=(
             "Exact event-driven solver for a block on a spring dragged by dry friction over a "
@@ -42,7 +72,7 @@ def build_parser():
             "in omega x_s; a = A/x_s, Omega = omega_b/omega, eta = F_k/F_s."),
         epilog="Run 'stickslip COMMAND --help' for the options of a command.")
     p.add_argument("--version", action="version", version=f"stickslip {__version__}")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     s = sub.add_parser("simulate", help="simulate one trajectory and write its events as CSV",
                        description="Simulate from t=0 to --t-end and write every event "
@@ -85,32 +115,56 @@ def build_parser():
 
 def _cmd_figures_from_archive(args):
     from .archive import figures_from_archive
-    from .io import CorruptDatasetError
 
-    try:
-        made = figures_from_archive(args.archive, args.out)
-    except CorruptDatasetError as exc:
-        print(f"FAIL: {exc}", file=sys.stderr)
-        return 1
+    made = figures_from_archive(args.archive, args.out)
     print(f"{len(made)} figures written to {args.out}", file=sys.stderr)
     return 0
 
 
 def _cmd_verify(args):
     from .archive import verify_archive
+    from .io import CorruptDatasetError
 
     problems = verify_archive(args.archive)
     if problems:
-        for msg in problems:
-            print(f"FAIL: {msg}", file=sys.stderr)
-        return 1
+        raise CorruptDatasetError(f"{args.archive} failed verification: " + "; ".join(problems))
     print(f"OK: {args.archive} verified", file=sys.stderr)
     return 0
 
 
-def main(argv=None):
-    from .params import ParameterError
+#: Exceptions of the package that are expected failures (bad input, budgets, corrupt
+#: files), matched by name so that catching them never imports the solver; with
+#: OSError (missing or unwritable paths) they end the CLI with one line on stderr.
+_EXPECTED = {"ParameterError": 2, "ConfigError": 2, "SimulationError": 1,
+             "CorruptDatasetError": 1}
 
+
+def _exit_code(exc):
+    """Exit code of an expected failure, or None for a bug (which keeps its traceback)."""
+    for cls in type(exc).__mro__:
+        if cls.__name__ in _EXPECTED and cls.__module__.startswith("stickslip"):
+            return _EXPECTED[cls.__name__]
+    if isinstance(exc, OSError):
+        return 1
+    return None
+
+
+def _one_line(exc):
+    if isinstance(exc, OSError) and exc.filename is not None and exc.strerror:
+        return f"{exc.filename}: {exc.strerror}"
+    lines = [" ".join(line.split()) for line in str(exc).splitlines()]
+    text = "; ".join(line for line in lines if line).replace(":; ", ": ")
+    return text or type(exc).__name__
+
+
+def main(argv=None):
+    """Run the command line; returns the exit code (0 on success).
+
+    Every expected failure (invalid parameters or config, an exhausted event or
+    step budget, a missing or unwritable path, a corrupt dataset or archive) is
+    reported as one line ``stickslip: error: ...`` on stderr with a non-zero exit
+    code (2 for invalid input, 1 otherwise), without a traceback.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:
@@ -118,9 +172,15 @@ def main(argv=None):
         return 0
     try:
         return args.func(args)
-    except ParameterError as exc:
-        print(f"stickslip: error: {exc}", file=sys.stderr)
-        return 2
+    except KeyboardInterrupt:
+        print("stickslip: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        code = _exit_code(exc)
+        if code is None:
+            raise
+        print(f"stickslip: error: {_one_line(exc)}", file=sys.stderr)
+        return code
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import hashlib
 import json
@@ -14,13 +15,77 @@ import numpy as np
 
 from . import PAPER_DOI, __version__
 
-__all__ = ["config_hash", "git_commit", "cf_attrs", "write_netcdf", "check_cf",
-           "open_checked", "verify_file", "quarantine_corrupt", "data_checksum",
-           "CorruptDatasetError"]
+__all__ = ["atomic_write_path", "write_text_atomic", "config_hash", "git_commit", "cf_attrs",
+           "write_netcdf", "check_cf", "open_checked", "verify_file", "quarantine_corrupt",
+           "data_checksum", "CorruptDatasetError"]
 
 
 class CorruptDatasetError(RuntimeError):
     """A NetCDF file is truncated, unreadable or lacks the attributes it must have."""
+
+
+def _umask() -> int:
+    """The process umask, read without changing it where the OS allows."""
+    try:  # Linux >= 4.7: read-only, so no window in which other threads see another umask
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)  # elsewhere it can only be read by setting it; restore at once
+    os.umask(mask)
+    return mask
+
+
+@contextlib.contextmanager
+def atomic_write_path(path):
+    """Yield a temporary path next to ``path``; on success it replaces ``path`` atomically.
+
+    The one atomic writer of the project (NetCDF datasets, archives, CSV and text
+    tables).  The caller writes the temporary file; when the ``with`` block ends
+    without an exception the file is flushed to disk, given the permissions of
+    a newly created file under the current umask (0644 under umask 022, not
+    ``mkstemp``'s 0600) and renamed onto ``path``.  On any exception the
+    temporary file is removed and ``path`` is left as it was (absent, or the
+    earlier complete file): a reader never sees a truncated file under the final
+    name.  Missing parent folders are created.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The final file.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file to write (it exists, empty, when the block starts).
+
+    Raises
+    ------
+    OSError
+        If the folder cannot be created or written (the message names the path).
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp)
+    try:
+        yield tmp
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_text_atomic(path, text: str):
+    """Write ``text`` to ``path`` through :func:`atomic_write_path` (UTF-8)."""
+    with atomic_write_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
 
 
 def config_hash(obj) -> str:
@@ -108,8 +173,6 @@ def write_netcdf(ds, path, *, complevel: int = 4):
     check_cf(ds)
     ds = ds.copy()
     ds.attrs["data_sha256"] = data_checksum(ds)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     encoding = {}
     for name, var in ds.variables.items():
         if var.dtype.kind in "fiub" and var.ndim > 0:
@@ -117,19 +180,8 @@ def write_netcdf(ds, path, *, complevel: int = 4):
             if var.dtype.kind == "f":
                 enc["_FillValue"] = np.nan if name not in ds.coords else None
             encoding[name] = enc
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_write_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
 
 
 def open_checked(path, **kwargs):

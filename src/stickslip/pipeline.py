@@ -18,7 +18,6 @@ kind                      data
 from __future__ import annotations
 
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -431,12 +430,20 @@ def compare_maps(ds, locus=None):
         {"count": (("eta", "analytic_region", "simulated_response"), conf,
                    {"long_name": "grid points per analytic region and simulated response",
                     "units": "1"})},
+        # the category codes are the (integer, flagged) coordinate variables; their
+        # names are string auxiliary coordinates (CF labels, sec. 6.1)
         coords={"eta": ("eta", etas, scenes.PARAM_ATTRS["eta"]),
-                "analytic_region": ("analytic_region", [R[r] for r in sorted(R)],
-                                    {"long_name": "analytic region (11)/(12)/(17)"}),
+                "analytic_region": ("analytic_region", np.array(sorted(R), dtype=np.int8),
+                                    scenes.flag_attrs(R, "analytic region (11)/(12)/(17)")),
                 "simulated_response": ("simulated_response",
-                                       [RESPONSES[k] for k in sorted(RESPONSES)],
-                                       {"long_name": "simulated long-term response"})})
+                                       np.array(sorted(RESPONSES), dtype=np.int8),
+                                       scenes.flag_attrs(RESPONSES,
+                                                         "simulated long-term response")),
+                "analytic_region_name": ("analytic_region", [R[r] for r in sorted(R)],
+                                         {"long_name": "name of the analytic region"}),
+                "simulated_response_name": ("simulated_response",
+                                            [RESPONSES[k] for k in sorted(RESPONSES)],
+                                            {"long_name": "name of the simulated response"})})
     stick = resp == 0  # RESPONSES[0] == "stick"
     outside11 = stick & (ds["sticking_possible"].values == 0)
     sym = ((resp == 1) & (ds["period"].values == 1)
@@ -526,15 +533,15 @@ def tables_to_csv(tables, checks, fit, out_dir):
     out.mkdir(parents=True, exist_ok=True)
     rows = ["eta,analytic_region,simulated_response,count"]
     for i, e in enumerate(tables["eta"].values):
-        for r, rn in enumerate(tables["analytic_region"].values):
-            for k, kn in enumerate(tables["simulated_response"].values):
+        for r, rn in enumerate(tables["analytic_region_name"].values):
+            for k, kn in enumerate(tables["simulated_response_name"].values):
                 rows.append(f"{e:.6g},{rn},{kn},{int(tables['count'].values[i, r, k])}")
-    _atomic_text(out / "map_comparison_confusion.csv", "\n".join(rows) + "\n")
+    io.write_text_atomic(out / "map_comparison_confusion.csv", "\n".join(rows) + "\n")
     rows = ["eta," + ",".join(checks.data_vars)]
     for i, e in enumerate(checks["eta"].values):
         rows.append(f"{e:.6g}," + ",".join(str(int(checks[v].values[i]))
                                             for v in checks.data_vars))
-    _atomic_text(out / "map_comparison_checks.csv", "\n".join(rows) + "\n")
+    io.write_text_atomic(out / "map_comparison_checks.csv", "\n".join(rows) + "\n")
     if fit is not None:
         names = ("c_fit", "c_fit_log_spread", "c_envelope", "n_columns", "c_paper",
                  "relative_error")
@@ -542,10 +549,5 @@ def tables_to_csv(tables, checks, fit, out_dir):
         for i, e in enumerate(fit["eta"].values):
             rows.append(f"{e:.6g}," + ",".join(f"{float(fit[v].values[i]):.6g}"
                                                  for v in names))
-        _atomic_text(out / "locus_fit.csv", "\n".join(rows) + "\n")
+        io.write_text_atomic(out / "locus_fit.csv", "\n".join(rows) + "\n")
 
-
-def _atomic_text(path, text):
-    tmp = Path(str(path) + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)

@@ -129,8 +129,10 @@ def bifurcation_chunk(swept, values, fixed, *, n_transient, n_record, threads=No
                         {"long_name": "position x/x_s where a sliding phase ends (v_rel = 0)",
                          "units": "1"}),
             "sticks": ((swept, "slide_end"), sticks,
-                       {**flag_attrs({0: "keeps_sliding", 1: "sticking_starts"},
-                                     "outcome at the slide end"), "_FillValue": np.int8(-1)}),
+                       # -1 pads the rows of points with fewer slide ends: declared
+                       # as a flag (a _FillValue would turn the int8 codes into floats)
+                       flag_attrs({-1: "no_slide_end", 0: "keeps_sliding",
+                                   1: "sticking_starts"}, "outcome at the slide end")),
             "n_slide_ends": (swept, n_se.astype(np.int32),
                              {"long_name": "slide ends in the recorded periods",
                               "units": "1"}),
@@ -140,8 +142,6 @@ def bifurcation_chunk(swept, values, fixed, *, n_transient, n_record, threads=No
         coords=coords,
         attrs={"swept": swept, "n_transient": n_transient, "n_record": n_record,
                "truncated_points": int(res["slide_truncated"].sum())})
-    ds["sticks"].encoding["_FillValue"] = np.int8(-1)
-    del ds["sticks"].attrs["_FillValue"]
     return ds
 
 

@@ -274,7 +274,7 @@ def map_knobs(*, eta=1 / 3, n_coarse=20, n_fine=40, n_transient=250, n_record=10
 
 def to_csv(ds, path):
     """One row per run, plus the speedup against the cheapest equally accurate exact run."""
-    import os
+    from .io import write_text_atomic
 
     sp = {(r["case"], r["method"], r["setting"]): r["speedup"] for r in speedups(ds)}
     cols = ["case", "method", "setting", "cpu_seconds", "cost", "strobe_error",
@@ -291,7 +291,4 @@ def to_csv(ds, path):
         s = sp.get(key)
         vals.append("" if s is None or not np.isfinite(s) else f"{s:.4g}")
         lines.append(",".join(vals))
-    tmp = f"{path}.tmp"
-    with open(tmp, "w") as fh:
-        fh.write("\n".join(lines) + "\n")
-    os.replace(tmp, path)
+    write_text_atomic(path, "\n".join(lines) + "\n")
