@@ -42,3 +42,44 @@ def assert_event_conditions(ev, a, Om, eta, scale, tol=1e-12):
 def paper():
     """The paper's Sec. 4 cases: a = 10, eta = 1/3."""
     return {"a": 10.0, "eta": 1.0 / 3.0}
+
+
+# ---------------------------------------------------------------------------
+# a test run must leave the checkout as it found it (outputs go to tmp_path or to
+# ignored folders): compared with `git status --porcelain` when run in a checkout
+# ---------------------------------------------------------------------------
+
+def _git_status(root):
+    import subprocess
+
+    try:
+        r = subprocess.run(["git", "-C", str(root), "status", "--porcelain",
+                            "--untracked-files=all"], capture_output=True, text=True,
+                           timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return r.stdout if r.returncode == 0 else None
+
+
+def pytest_sessionstart(session):
+    session.config._git_status_before = _git_status(session.config.rootpath)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    before = getattr(session.config, "_git_status_before", None)
+    if before is None:  # not a git checkout (or no git): nothing to compare
+        return
+    after = _git_status(session.config.rootpath)
+    if after is None or after == before:
+        return
+    old, new = set(before.splitlines()), set(after.splitlines())
+    changed = sorted(new - old) + [f"(no longer) {line}" for line in sorted(old - new)]
+    tr = session.config.pluginmanager.get_plugin("terminalreporter")
+    msg = ("the test run changed the checkout (`git status --porcelain`); tests must write "
+           "to tmp_path or ignored folders:\n  " + "\n  ".join(changed[:50]))
+    if tr is not None:
+        tr.write_sep("=", "checkout modified", red=True)
+        tr.write_line(msg)
+    else:
+        print(msg)
+    session.exitstatus = pytest.ExitCode.TESTS_FAILED

@@ -49,3 +49,33 @@ def test_ruff_clean():
     r = subprocess.run([exe, "check", "src", "tests", "benchmarks", "workflow/scripts"],
                        cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout[-3000:]
+
+
+def test_suite_fails_when_a_test_dirties_the_checkout(tmp_path):
+    """The conftest hook: a run that leaves `git status --porcelain` changed fails."""
+    import shutil
+    import subprocess
+    import sys
+
+    repo = tmp_path / "repo"
+    (repo / "tests").mkdir(parents=True)
+    shutil.copy(ROOT / "tests" / "conftest.py", repo / "tests" / "conftest.py")
+    (repo / "tests" / "test_clean.py").write_text("def test_clean(tmp_path):\n"
+                                                 "    (tmp_path / 'x').write_text('x')\n")
+    (repo / "tests" / "test_dirty.py").write_text(
+        "from pathlib import Path\n\ndef test_dirty():\n"
+        "    Path(__file__).with_name('stray.nc').write_text('x')\n")
+    git = ["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run([*git, "init", "-q"], check=True)
+    subprocess.run([*git, "add", "."], check=True)
+    subprocess.run([*git, "commit", "-qm", "init"], check=True)
+
+    def pytest(name):
+        return subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                               f"tests/{name}"], cwd=repo, capture_output=True, text=True,
+                              timeout=300)
+
+    clean = pytest("test_clean.py")
+    assert clean.returncode == 0, clean.stdout[-2000:]
+    dirty = pytest("test_dirty.py")
+    assert dirty.returncode == 1 and "stray.nc" in dirty.stdout, dirty.stdout[-2000:]
