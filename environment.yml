@@ -1,5 +1,6 @@
-# conda-forge environment for stickslip (the same dependency list as pyproject.toml;
-# tests/test_packaging.py checks that the two agree).
+# conda-forge environment for the whole stickslip pipeline: the core dependencies of
+# pyproject.toml plus its [workflow] and [plot] extras (tests/test_packaging.py checks
+# that the lists agree).  For SLURM add snakemake-executor-plugin-slurm.
 name: stickslip
 channels:
   - conda-forge

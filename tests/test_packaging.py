@@ -10,11 +10,27 @@ ROOT = Path(__file__).resolve().parents[1]
 CONDA_TO_PYPI = {"netcdf4": "netcdf4", "pyyaml": "pyyaml"}
 
 
+def _pyproject():
+    import tomllib
+
+    return tomllib.loads((ROOT / "pyproject.toml").read_text())
+
+
+def _names(reqs):
+    """Distribution names of requirement strings, without this package's own extras."""
+    names = {re.match(r"[A-Za-z0-9_.\-]+", r).group(0).lower() for r in reqs}
+    return names - {"stickslip"}
+
+
+CORE = {"numpy", "numba", "scipy", "xarray", "netcdf4"}
+WORKFLOW_ONLY = {"snakemake", "dask", "distributed", "pyyaml", "jsonschema", "matplotlib"}
+
+
 def _pyproject_deps():
-    text = (ROOT / "pyproject.toml").read_text()
-    block = re.search(r"^dependencies = \[(.*?)^\]", text, re.S | re.M).group(1)
-    names = re.findall(r'"([A-Za-z0-9_.\-]+)', block)
-    return {n.lower() for n in names}
+    """What the conda environment must hold: the core plus the workflow and plot extras."""
+    meta = _pyproject()["project"]
+    extras = meta["optional-dependencies"]
+    return _names(meta["dependencies"]) | _names(extras["workflow"]) | _names(extras["plot"])
 
 
 def _conda_deps():
@@ -60,8 +76,6 @@ def test_suite_fails_when_a_test_dirties_the_checkout(tmp_path):
     repo = tmp_path / "repo"
     (repo / "tests").mkdir(parents=True)
     shutil.copy(ROOT / "tests" / "conftest.py", repo / "tests" / "conftest.py")
-    (repo / "tests" / "test_clean.py").write_text("def test_clean(tmp_path):\n"
-                                                 "    (tmp_path / 'x').write_text('x')\n")
     (repo / "tests" / "test_dirty.py").write_text(
         "from pathlib import Path\n\ndef test_dirty():\n"
         "    Path(__file__).with_name('stray.nc').write_text('x')\n")
@@ -75,7 +89,78 @@ def test_suite_fails_when_a_test_dirties_the_checkout(tmp_path):
                                f"tests/{name}"], cwd=repo, capture_output=True, text=True,
                               timeout=300)
 
-    clean = pytest("test_clean.py")
-    assert clean.returncode == 0, clean.stdout[-2000:]
+    # (the clean case is this suite itself, which passes)
     dirty = pytest("test_dirty.py")
     assert dirty.returncode == 1 and "stray.nc" in dirty.stdout, dirty.stdout[-2000:]
+
+
+def test_core_install_is_light_and_extras_bring_the_rest():
+    meta = _pyproject()["project"]
+    assert _names(meta["dependencies"]) == CORE
+    extras = meta["optional-dependencies"]
+    assert _names(extras["workflow"]) | _names(extras["plot"]) == WORKFLOW_ONLY
+    assert _names(extras["plot"]) == {"matplotlib"}
+    assert "snakemake-executor-plugin-slurm" in _names(extras["cluster"])
+    assert "compliance-checker" in _names(extras["test"])
+    for name in ("workflow", "cluster", "test"):  # each brings what it builds on
+        assert any(r.startswith("stickslip[") for r in extras[name]), name
+
+
+def test_license_citation_and_urls():
+    meta = _pyproject()["project"]
+    assert meta["license"] == "MIT"  # an SPDX expression, not the deprecated table
+    assert (ROOT / "LICENSE").read_text().startswith("MIT License")
+    assert any(c.startswith("Topic :: Scientific/Engineering") for c in meta["classifiers"])
+    assert meta["urls"]
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert cff["cff-version"].startswith("1.2") and cff["type"] == "software"
+    assert cff["title"].startswith("stickslip") and cff["version"] == meta["version"]
+    assert cff["preferred-citation"]["doi"] == "10.3390/civileng5020021"
+    assert {a["family-names"] for a in cff["preferred-citation"]["authors"]} == {
+        "Barsotti", "Bennati", "Migliaccio"}
+
+
+# A Python started with the workflow packages hidden, as after `pip install stickslip`
+# (a None entry in sys.modules makes `import X` fail and find_spec("X") return None)
+HIDE = """
+import sys
+HIDDEN = {hidden!r}
+sys.modules.update(dict.fromkeys(HIDDEN))
+"""
+
+
+def _python(code, hidden):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-c", HIDE.format(hidden=sorted(hidden)) + code],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_core_works_without_the_workflow_packages():
+    hidden = {"snakemake", "dask", "distributed", "yaml", "jsonschema", "matplotlib"}
+    r = _python("""
+import sys
+from stickslip import classify, maps, simulate
+from stickslip import io
+tr = simulate(10.0, 0.6, 1/3, 50.0)
+assert len(tr.events) > 0 and maps.sliding_possible(10.0, 0.6, 1/3)
+assert not any(m.split(".")[0] in HIDDEN for m in sys.modules if sys.modules[m] is not None)
+for mod, extra in [("stickslip.archive", "workflow"), ("stickslip.pipeline", "workflow"),
+                   ("stickslip.workflow_support", "workflow")]:
+    try:
+        __import__(mod)
+    except ImportError as exc:
+        assert f"pip install 'stickslip[{extra}]'" in str(exc), (mod, exc)
+    else:
+        raise AssertionError(mod + " imported without its extra")
+from stickslip import plotting
+try:
+    plotting._plt()
+except ImportError as exc:
+    assert "pip install 'stickslip[plot]'" in str(exc), exc
+else:
+    raise AssertionError("figures drawn without matplotlib")
+print("ok")
+""", hidden)
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr[-3000:]

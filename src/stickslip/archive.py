@@ -25,10 +25,12 @@ import tarfile
 import tempfile
 from pathlib import Path, PurePosixPath
 
-import yaml
+from ._extras import require
 
-from . import __version__
-from .io import CorruptDatasetError, atomic_write_path, config_hash, open_checked
+(yaml,) = require("workflow", "yaml", what="stickslip.archive")
+
+from . import __version__  # noqa: E402
+from .io import CorruptDatasetError, atomic_write_path, config_hash, open_checked  # noqa: E402
 
 __all__ = ["archive_name", "make_archive", "verify_archive", "figures_from_archive",
            "REQUIRED_VARIABLES"]

@@ -25,6 +25,9 @@ from pathlib import Path
 import numpy as np
 
 from . import io, maps, plotting, scenes
+from ._extras import require
+
+require("workflow", "dask", what="stickslip.pipeline")
 
 __all__ = ["ConfigError", "check_config", "sweep_grid", "n_chunks", "compute_chunk",
            "reduce_chunks", "compute_analytic", "history_case", "compute_history",

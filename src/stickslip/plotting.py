@@ -24,8 +24,9 @@ STYLE = {
 
 
 def _plt():
-    import matplotlib
+    from ._extras import require
 
+    (matplotlib,) = require("plot", "matplotlib", what="drawing figures")
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 

@@ -6,6 +6,10 @@ import logging
 import os
 import sys
 
+from ._extras import require
+
+require("workflow", "snakemake", what="stickslip.workflow_support")
+
 
 def setup(snakemake):
     """Log to the rule's log file (and stderr), size numba from the job's threads.
