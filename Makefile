@@ -1,17 +1,26 @@
 # stickslip -- the two commands a newcomer needs: `make test` and `make paper`.
+# Each target installs what it needs into $(VENV): `make test` the [test] extra (the
+# pipeline included), `make paper` the [workflow] extra (Snakemake, dask, matplotlib).
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 CORES  ?= all
-STAMP  := $(VENV)/.installed
 
-.PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive trade-study
+.PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive \
+        trade-study cluster-test
 
-$(STAMP): pyproject.toml
+$(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test]'
-	touch $(STAMP)
+
+# one stamp per installed extra; a new pyproject.toml reinstalls
+$(VENV)/.installed-%: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[$*]'
+	touch $@
+
+STAMP          := $(VENV)/.installed-test
+STAMP_WORKFLOW := $(VENV)/.installed-workflow
+STAMP_CLUSTER  := $(VENV)/.installed-cluster
 
 venv: $(STAMP)
 
@@ -20,13 +29,14 @@ venv: $(STAMP)
 test: $(STAMP) clean-cache
 	$(BIN)/python -m pytest -q
 
-paper: $(STAMP)
-	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default
+# profiles/default (the workflow profile) is applied by Snakemake itself
+paper: $(STAMP_WORKFLOW)
+	$(BIN)/snakemake --cores $(CORES)
 
-archive: $(STAMP)
-	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default archive
+archive: $(STAMP_WORKFLOW)
+	$(BIN)/snakemake --cores $(CORES) archive
 
-figures-from-archive: $(STAMP)
+figures-from-archive: $(STAMP_WORKFLOW)
 	@test -n "$(ARCHIVE)" || { echo "usage: make figures-from-archive ARCHIVE=results/archive/....tar.gz"; exit 2; }
 	$(BIN)/stickslip figures-from-archive "$(ARCHIVE)" --out results/figures-from-archive
 
@@ -44,5 +54,12 @@ clean-cache:
 clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
 
-trade-study: $(STAMP)
-	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/default --configfile config/trade_study.yaml
+trade-study: $(STAMP_WORKFLOW)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/trade_study.yaml
+
+# the test config through a real single-node SLURM (Debian's slurm-wlm, started and
+# stopped by tests/cluster; needs root or sudo for apt-get on first use)
+cluster-test: $(STAMP) $(STAMP_CLUSTER)
+	tests/cluster/start-slurm.sh
+	$(BIN)/python -m pytest -q -m cluster tests/cluster; rc=$$?; \
+	  tests/cluster/stop-slurm.sh; exit $$rc

@@ -164,3 +164,18 @@ else:
 print("ok")
 """, hidden)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr[-3000:]
+
+
+COMPUTE_PROFILES = ["workflow/profiles/slurm", "workflow/profiles/local-cluster"]
+
+
+def test_profiles_are_named_as_snakemake_9_documents():
+    """profile.yaml in every profile folder; the workflow profile sets only workflow keys,
+    so a --profile stacked on it keeps all of its own settings."""
+    default = yaml.safe_load((ROOT / "profiles/default/profile.yaml").read_text())
+    for d in ["profiles/default", *COMPUTE_PROFILES]:
+        names = sorted(p.name for p in (ROOT / d).glob("*.yaml"))
+        assert names == ["profile.yaml"], (d, names)
+        compute = yaml.safe_load((ROOT / d / "profile.yaml").read_text())
+        if d != "profiles/default":
+            assert "executor" in compute and not set(compute) & set(default), d

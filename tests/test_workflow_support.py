@@ -83,7 +83,10 @@ def test_same_data_through_cluster_generic_executor(reference_run, tmp_path):
     """Every job submitted as a separate process through the cluster-generic plugin."""
     cfg, _ = reference_run
     other = small_config(tmp_path / "results", 60)
-    snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q")
+    r = snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q")
+    # the compute profile stacks on the workflow profile (Snakemake applies it itself)
+    assert ("Using profiles workflow/profiles/local-cluster and workflow specific profile "
+            "profiles/default") in r.stderr
     logs = list((ROOT / ".snakemake" / "local-cluster").glob("*.out"))
     assert logs  # the submit script really ran the jobs
     assert_same_data(cfg["results"], other["results"])

@@ -1,14 +1,16 @@
-# SLURM via snakemake-executor-plugin-slurm (pip install 'stickslip[cluster]').
+# SLURM via snakemake-executor-plugin-slurm (pip install 'stickslip[cluster]'):
 #   snakemake --profile workflow/profiles/slurm
+# It stacks on the workflow profile profiles/default (retries, rerun-incomplete).
 # Each chunk is one SLURM job; `chunk_size` in config/config.yaml is the batching
-# knob (bigger chunks, fewer jobs), so no group jobs are needed.
+# knob (bigger chunks, fewer jobs), so no group jobs are needed.  Tested against a
+# real single-node SLURM 22.05 (Debian 12) by tests/cluster.
 executor: slurm
 jobs: 200
-retries: 2
-rerun-incomplete: true
 latency-wait: 60
-printshellcmds: true
-show-failed-logs: true
+# squeue answers without SLURM accounting; sacct needs slurmdbd (and, without it,
+# a cancelled job is never reported and the run waits for ever).  Drop this line to
+# use sacct where accounting is set up.
+slurm-status-command: squeue
 default-resources:
   slurm_partition: ""        # set your partition, or leave empty for the default
   runtime: 30                # minutes
