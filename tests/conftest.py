@@ -76,7 +76,8 @@ def pytest_sessionfinish(session, exitstatus):
     changed = sorted(new - old) + [f"(no longer) {line}" for line in sorted(old - new)]
     tr = session.config.pluginmanager.get_plugin("terminalreporter")
     msg = ("the test run changed the checkout (`git status --porcelain`); tests must write "
-           "to tmp_path or ignored folders:\n  " + "\n  ".join(changed[:50]))
+           "to tmp_path or ignored folders (or files were edited during the run):\n  "
+           + "\n  ".join(changed[:50]))
     if tr is not None:
         tr.write_sep("=", "checkout modified", red=True)
         tr.write_line(msg)

@@ -114,7 +114,7 @@ def test_slurm_run_with_a_cancelled_job_equals_the_local_run(tmp_path):
     assert proc.returncode == 0, out[-4000:]
     assert cancelled is not None, "no chunk job was seen running to cancel"
     assert "CANCELLED" in out, out[-4000:]  # reported as failed, then resubmitted
-    assert "slurm" in out.lower() and "Submitted job" in out
+    assert "has been submitted with SLURM jobid" in out  # really through SLURM
 
     # never half-written: every file under a final name is complete
     for p in sorted(slurm.rglob("*.nc")):

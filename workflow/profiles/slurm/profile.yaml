@@ -11,21 +11,16 @@ latency-wait: 60
 # a cancelled job is never reported and the run waits for ever).  Drop this line to
 # use sacct where accounting is set up.
 slurm-status-command: squeue
+# CPUs per job follow each rule's `threads` (the config's `threads` for the chunks),
+# which the plugin passes as --cpus-per-task; set cpus_per_task only to override.
 default-resources:
   slurm_partition: ""        # set your partition, or leave empty for the default
   runtime: 30                # minutes
   mem_mb: 2000
-  cpus_per_task: 1
 set-resources:
   sweep_chunk:
     runtime: 60
-    mem_mb: 2000
-    cpus_per_task: 2         # keep equal to `threads` in the config
   reduce_sweep:
-    runtime: 30
     mem_mb: 8000
-    cpus_per_task: 2
   reduce_locus:
-    runtime: 30
     mem_mb: 8000
-    cpus_per_task: 2
