@@ -83,7 +83,20 @@ def atomic_write_path(path):
 
 
 def write_text_atomic(path, text: str):
-    """Write ``text`` to ``path`` through :func:`atomic_write_path` (UTF-8)."""
+    """Write ``text`` to ``path`` through :func:`atomic_write_path` (UTF-8).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The final file (CSV tables, text reports).
+    text : str
+        The whole content.
+
+    Raises
+    ------
+    OSError
+        If the file cannot be written; ``path`` is then left as it was.
+    """
     with atomic_write_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
 
