@@ -102,8 +102,9 @@ def test_core_install_is_light_and_extras_bring_the_rest():
     assert _names(extras["plot"]) == {"matplotlib"}
     assert "snakemake-executor-plugin-slurm" in _names(extras["cluster"])
     assert "compliance-checker" in _names(extras["test"])
-    for name in ("workflow", "cluster", "test"):  # each brings what it builds on
-        assert any(r.startswith("stickslip[") for r in extras[name]), name
+    for name in ("cluster", "test"):  # each brings the whole workflow, the same pins
+        assert set(extras["workflow"]) <= set(extras[name]), name
+    assert set(extras["plot"]) <= set(extras["workflow"])
 
 
 def test_license_citation_and_urls():
