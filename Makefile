@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 CORES  ?= all
 
 .PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive \
-        trade-study cluster-test
+        trade-study study cluster-test
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -53,6 +53,12 @@ clean-cache:
 
 clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
+
+# Your own study: any config (e.g. config/examples/response_cube.yaml), archive included.
+study: $(STAMP_WORKFLOW)
+	@test -n "$(CONFIG)" || { echo "usage: make study CONFIG=config/examples/response_cube.yaml"; exit 2; }
+	$(BIN)/snakemake --cores $(CORES) --configfile "$(CONFIG)"
+	$(BIN)/snakemake --cores $(CORES) --configfile "$(CONFIG)" archive
 
 trade-study: $(STAMP_WORKFLOW)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/trade_study.yaml

@@ -10,6 +10,8 @@ import pytest
 
 from stickslip import simulate
 
+ROOT = Path(__file__).resolve().parents[1]
+
 
 def run(*args):
     return subprocess.run([sys.executable, "-m", "stickslip.cli", *args], capture_output=True,
@@ -150,20 +152,21 @@ def test_missing_and_corrupt_archives(tmp_path, command):
     assert not (tmp_path / "f").exists()
 
 
-def test_bad_config_in_an_archive(tmp_path):
-    """A sound archive whose config names a scene kind without a figure: exit 2."""
-    import xarray as xr
+def test_bad_config_file(tmp_path):
+    """stickslip sweep CONFIG: a missing file, invalid YAML, a value out of range: exit 2."""
+    import yaml
 
-    from stickslip import archive, io
-
-    res = tmp_path / "results"
-    ds = xr.Dataset({"y": ("x", np.arange(3.0), {"long_name": "y", "units": "1"})},
-                    coords={"x": ("x", np.arange(3), {"long_name": "x", "units": "1"})})
-    ds.attrs.update(io.cf_attrs("tiny"))
-    io.write_netcdf(ds, res / "data" / "analytic" / "s.nc")
-    cfg = {"scenes": {"s": {"kind": "no_such_kind"}}}
-    arc = archive.make_archive(cfg, {"s": ["data/analytic/s.nc"]}, res,
-                               tmp_path / "a.tar.gz")
-    assert archive.verify_archive(arc) == []
-    r = main_run("figures-from-archive", str(arc), "--out", str(tmp_path / "figs"))
-    assert_one_line_error(r, 2, "no_such_kind")
+    out = tmp_path / "o.nc"
+    missing = tmp_path / "missing.yaml"
+    r = main_run("sweep", str(missing), "--scene", "fig07", "--out", str(out))
+    assert_one_line_error(r, 2, str(missing))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("scenes: [unclosed\n")
+    r = main_run("sweep", str(bad), "--scene", "fig07", "--out", str(out))
+    assert_one_line_error(r, 2, "not valid YAML")
+    cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    cfg["scenes"]["fig07"]["eta"] = 1.5
+    bad.write_text(yaml.safe_dump(cfg))
+    r = main_run("sweep", str(bad), "--scene", "fig07", "--out", str(out))
+    assert_one_line_error(r, 2, "eta")
+    assert not out.exists()

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import archive, io
+from stickslip import io
+from stickslip.workflow import archive
 
 
 def tiny_dataset():
@@ -43,14 +44,11 @@ def test_written_files_follow_the_umask(tmp_path, umask, mask, want):
     io.write_netcdf(tiny_dataset(), nc)
     csv = tmp_path / "t" / "table.csv"
     io.write_text_atomic(csv, "a,b\n1,2\n")
-    results = tmp_path / "results"
-    io.write_netcdf(tiny_dataset(), results / "data" / "analytic" / "x.nc")
-    arc = archive.make_archive({"scenes": {}}, {}, results, tmp_path / "a" / "r.tar.gz")
-    for p in (nc, csv, arc, results / "data" / "analytic" / "x.nc"):
+    for p in (nc, csv):
         assert mode(p) == want, (p, oct(mode(p)))
     # nothing left behind but the final files
     assert sorted(p.name for p in (tmp_path / "d").iterdir()) == ["x.nc"]
-    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == ["r.tar.gz"]
+    # (archives: test_pipeline.py::test_archive_of_the_test_config_verifies)
 
 
 def test_pipeline_tables_use_the_atomic_writer(tmp_path, umask):

@@ -147,8 +147,10 @@ from stickslip import io
 tr = simulate(10.0, 0.6, 1/3, 50.0)
 assert len(tr.events) > 0 and maps.sliding_possible(10.0, 0.6, 1/3)
 assert not any(m.split(".")[0] in HIDDEN for m in sys.modules if sys.modules[m] is not None)
-for mod, extra in [("stickslip.archive", "workflow"), ("stickslip.pipeline", "workflow"),
-                   ("stickslip.workflow_support", "workflow")]:
+from stickslip import comparison  # post-processing only: core
+for mod, extra in [("stickslip.workflow", "workflow"), ("stickslip.workflow.archive", "workflow"),
+                   ("stickslip.workflow.pipeline", "workflow"),
+                   ("stickslip.workflow.support", "workflow")]:
     try:
         __import__(mod)
     except ImportError as exc:
