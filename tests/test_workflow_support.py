@@ -200,7 +200,7 @@ def test_archive_verify_and_figures_without_solver(reference_run, tmp_path):
         assert must in names
     # figures from the archive alone, in a process that must never load the solver
     out = tmp_path / "figs"
-    code = ("import sys; from stickslip.archive import figures_from_archive as f; "
+    code = ("import sys; from stickslip.workflow.archive import figures_from_archive as f; "
             f"f({str(arc)!r}, {str(out)!r}); "
             "assert 'stickslip._engine' not in sys.modules and 'numba' not in sys.modules")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
