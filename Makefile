@@ -49,7 +49,7 @@ lint: $(STAMP)
 
 clean-cache:
 	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
-	rm -rf .numba_cache
+	rm -rf .numba_cache src/stickslip/__pycache__/numba
 
 clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
@@ -69,3 +69,8 @@ cluster-test: $(STAMP) $(STAMP_CLUSTER)
 	tests/cluster/start-slurm.sh
 	$(BIN)/python -m pytest -q -m cluster tests/cluster; rc=$$?; \
 	  tests/cluster/stop-slurm.sh; exit $$rc
+
+# On demand, not in CI: small deliberate code changes, each must make the tests fail.
+.PHONY: mutation-check
+mutation-check: $(STAMP)
+	$(BIN)/python benchmarks/mutation_check.py --report benchmarks/REPORT-mutation.md

@@ -23,8 +23,11 @@ scenes:
     eta: [0.3333333333333333, 1.0]
     n_transient: 60
     n_record: 20
+    max_periods: 400
     locus_eta: [0.3333333333333333, 1.0]
     locus_n_a: 10
     locus_n_Omega: 4
     locus_Omega: [0.2, 1.0]
   trade_study: {kind: trade_study, quick: true, repeats: 1}
+  den_hartog_viscous: {kind: den_hartog_viscous, a: [0.5, 20.0], Omega: [0.3, 1.5], n_a: 4, n_Omega: 3, eta: 0.3333333333333333, zeta: [0.0, 0.2], n_transient: 40, n_record: 16}
+  claims: {kind: claims_ledger, level: quick}

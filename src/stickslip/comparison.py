@@ -144,7 +144,8 @@ def compare_maps(ds, locus=None):
                               {"long_name": "simulated symmetric two-reversal cycles",
                                "units": "1"}),
          "unsettled_points": ("eta", unsettled.sum(axis=(1, 2)),
-                              {"long_name": "points whose label changed within the record",
+                              {"long_name": "points not settled within the periods/events "
+                                            "budget",
                                "units": "1"})},
         coords={"eta": ("eta", etas, _ETA_ATTRS)})
     fit = fit_locus(locus) if locus is not None else None

@@ -55,9 +55,13 @@ properties:
         kind:
           enum:
           - bifurcation
+          - claims_ledger
+          - den_hartog_viscous
           - map_comparison
           - phase_portrait
           - reference_maps
+          - spring_support
+          - spring_support_bifurcation
           - stick_map
           - sweep
           - time_history
@@ -69,6 +73,18 @@ properties:
               const: bifurcation
         then:
           $ref: '#/$defs/bifurcation'
+      - if:
+          properties:
+            kind:
+              const: claims_ledger
+        then:
+          $ref: '#/$defs/claims_ledger'
+      - if:
+          properties:
+            kind:
+              const: den_hartog_viscous
+        then:
+          $ref: '#/$defs/den_hartog_viscous'
       - if:
           properties:
             kind:
@@ -87,6 +103,18 @@ properties:
               const: reference_maps
         then:
           $ref: '#/$defs/reference_maps'
+      - if:
+          properties:
+            kind:
+              const: spring_support
+        then:
+          $ref: '#/$defs/spring_support'
+      - if:
+          properties:
+            kind:
+              const: spring_support_bifurcation
+        then:
+          $ref: '#/$defs/spring_support_bifurcation'
       - if:
           properties:
             kind:
@@ -166,6 +194,93 @@ $defs:
         minimum: 8
         maximum: 1000000
         default: 100
+  claims_ledger:
+    type: object
+    additionalProperties: false
+    description: every claim of the paper's Sec. 3-5 with its computed evidence and verdict
+    required:
+    - kind
+    properties:
+      kind:
+        const: claims_ledger
+      level:
+        enum:
+        - quick
+        - full
+        default: full
+        description: 'claims.LEDGER_SETTINGS: quick (tests) or full (paper)'
+      seed:
+        type: integer
+        minimum: 0
+        default: 20240503
+        description: seed of the random sample points
+  den_hartog_viscous:
+    type: object
+    additionalProperties: false
+    description: responses over (a, Omega) for several dashpot ratios zeta with Den Hartog's combined
+      Coulomb + viscous non-stop boundary
+    required:
+    - kind
+    - a
+    - Omega
+    - eta
+    - zeta
+    properties:
+      kind:
+        const: den_hartog_viscous
+      a:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: a > 0 (log axis)
+        description: a range (log axis)
+      Omega:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: Omega = omega_b/omega, > 0
+        description: Omega range (log axis)
+      n_a:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 60
+        description: grid size
+      n_Omega:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 60
+        description: grid size
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+      zeta:
+        type: array
+        minItems: 1
+        items:
+          type: number
+          minimum: 0
+          description: dashpot ratio zeta = c/(2 sqrt(km))
+        description: dashpot ratios, one panel each
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 500
+      n_record:
+        type: integer
+        minimum: 16
+        maximum: 1000000
+        default: 200
   map_comparison:
     type: object
     additionalProperties: false
@@ -220,12 +335,25 @@ $defs:
         type: integer
         minimum: 0
         maximum: 10000000
-        default: 500
+        default: 100
+        description: minimum transient (forcing periods)
       n_record:
         type: integer
         minimum: 16
         maximum: 1000000
         default: 100
+      max_periods:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 10000
+        description: budget of forcing periods per point (adaptive settling)
+      max_events:
+        type: integer
+        minimum: 1
+        maximum: 1000000000000
+        default: 5000000
+        description: budget of events per point (adaptive settling)
       locus_eta:
         type: array
         items:
@@ -350,10 +478,146 @@ $defs:
           maximum: 1
           description: eta = F_k/F_s in [0, 1]
         description: eta values, one panel each
+  spring_support:
+    type: object
+    additionalProperties: false
+    description: long-term response against the spring support's amplitude a_A and frequency Omega_A (x_A
+      = a_A sin(Omega_A tau))
+    required:
+    - kind
+    properties:
+      kind:
+        const: spring_support
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+        default: 10.0
+      Omega:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+        default: 0.6
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+        default: 0.3333333333333333
+      zeta:
+        type: number
+        minimum: 0
+        description: dashpot ratio zeta = c/(2 sqrt(km))
+        default: 0.0
+      a_A:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: a_A range (linear axis)
+        default:
+        - 0.0
+        - 8.0
+      n_a_A:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 33
+        description: grid size
+      Omega_A:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: Omega = omega_b/omega, > 0
+        description: Omega_A range (log axis; Omega is added)
+        default:
+        - 0.1
+        - 2.0
+      n_Omega_A:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 39
+        description: grid size
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 300
+      n_record:
+        type: integer
+        minimum: 16
+        maximum: 1000000
+        default: 100
+  spring_support_bifurcation:
+    type: object
+    additionalProperties: false
+    description: slide-end positions against the spring support's amplitude a_A
+    required:
+    - kind
+    properties:
+      kind:
+        const: spring_support_bifurcation
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+        default: 10.0
+      Omega:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+        default: 0.6
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+        default: 0.3333333333333333
+      zeta:
+        type: number
+        minimum: 0
+        description: dashpot ratio zeta = c/(2 sqrt(km))
+        default: 0.0
+      Omega_A:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+        default: 0.85
+      a_A:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: a_A range
+        default:
+        - 0.0
+        - 6.0
+      n:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 241
+        description: grid size
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 300
+      n_record:
+        type: integer
+        minimum: 1
+        maximum: 1000000
+        default: 60
   stick_map:
     type: object
     additionalProperties: false
-    description: 'Fig. 5: the sticking-duration regions in (alpha, lambda)'
+    description: 'Fig. 5: sticking durations and the regions of (8)/(9) in (alpha, lambda)'
     required:
     - kind
     properties:
@@ -800,10 +1064,14 @@ $defs:
           phi_A:
             oneOf:
             - type: number
+              minimum: 0
+              exclusiveMaximum: 6.283185307179586
             - type: array
               minItems: 1
               items:
                 type: number
+                minimum: 0
+                exclusiveMaximum: 6.283185307179586
             - type: object
               additionalProperties: false
               required:
@@ -816,6 +1084,8 @@ $defs:
                   maxItems: 2
                   items:
                     type: number
+                    minimum: 0
+                    exclusiveMaximum: 6.283185307179586
                 n:
                   type: integer
                   minimum: 1
@@ -832,6 +1102,8 @@ $defs:
                   maxItems: 2
                   items:
                     type: number
+                    minimum: 0
+                    exclusiveMaximum: 6.283185307179586
                 n:
                   type: integer
                   minimum: 1
@@ -850,9 +1122,11 @@ $defs:
           - n_reversals_per_period
           - n_stick_per_period
           - period
+          - periods_simulated
           - poincare
           - poincare_statistics
           - response
+          - settled_by
           - slide_end_x
           - stick_fraction
         default:
@@ -891,6 +1165,17 @@ $defs:
         minimum: 1
         maximum: 100000
         description: longest period looked for (classifier's default)
+      max_periods:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        description: 'budget of forcing periods per point for the adaptive settling (classifier''s default
+          if absent; n_transient + n_record: no extension)'
+      max_events:
+        type: integer
+        minimum: 1
+        maximum: 1000000000000
+        description: budget of events per point for the adaptive settling (classifier's default if absent)
       max_slide_ends_per_period:
         type: integer
         minimum: 1

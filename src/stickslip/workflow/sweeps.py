@@ -40,17 +40,17 @@ SWEEPABLE = {
            0.0),
     "phase0": ({"type": "number", "minimum": 0, "exclusiveMaximum": 2 * math.pi},
                {"long_name": "forcing phase at tau = 0", "units": "rad"}, None),
-    # the extended model (viscous damping and a second support harmonic)
+    # the extended model of eq. (1): a dashpot and the moving spring support A
     "zeta": ({"type": "number", "minimum": 0},
-             {"long_name": "viscous damping ratio", "units": "1"}, None),
+             {"long_name": "damping ratio c/(2 sqrt(k m))", "units": "1"}, None),
     "a_A": ({"type": "number", "minimum": 0},
-            {"long_name": "amplitude of the second support harmonic / x_s", "units": "1"},
+            {"long_name": "spring support amplitude A_A/x_s", "units": "1"},
             None),
     "Omega_A": ({"type": "number", "exclusiveMinimum": 0},
-                {"long_name": "frequency ratio of the second support harmonic",
+                {"long_name": "spring support frequency ratio omega_A/omega",
                  "units": "1"}, None),
-    "phi_A": ({"type": "number"},
-              {"long_name": "phase of the second support harmonic", "units": "rad"}, None),
+    "phi_A": ({"type": "number", "minimum": 0, "exclusiveMaximum": 2 * math.pi},
+              {"long_name": "spring support phase at tau = 0", "units": "rad"}, None),
 }
 #: Passed to the solver as keywords only when the grid names them, so the base
 #: model's kernels are the only ones compiled unless these are asked for.
@@ -147,7 +147,12 @@ OUTPUTS = {o.name: o for o in (
     Output("lyapunov", ("classify",), ("lyapunov",),
            "largest Lyapunov exponent of the stroboscopic map, per forcing period"),
     Output("converged", ("classify",), ("converged",),
-           "the label is the same from the second half of the record"),
+           "the response is settled within the periods/events budget"),
+    Output("settled_by", ("classify",), ("settled_by",),
+           "how the response was settled (CF flags: unsettled, stuck_forever, recurrence, "
+           "newton, exponents, run_failed)"),
+    Output("periods_simulated", ("classify",), ("periods_simulated", "events_simulated"),
+           "forcing periods and events the adaptive settling simulated"),
     Output("n_stick_per_period", ("classify",), ("n_stick_per_period",),
            "stick phases per orbit period (periodic only)"),
     Output("n_reversals_per_period", ("classify",), ("n_reversals_per_period",),
@@ -219,6 +224,13 @@ def sweep_schema():
                      "description": "|exponent| below this counts as 0 (classifier's default)"},
         "p_max": {"type": "integer", "minimum": 1, "maximum": 100000,
                   "description": "longest period looked for (classifier's default)"},
+        "max_periods": {"type": "integer", "minimum": 0, "maximum": 10000000,
+                        "description": "budget of forcing periods per point for the "
+                                       "adaptive settling (classifier's default if absent; "
+                                       "n_transient + n_record: no extension)"},
+        "max_events": {"type": "integer", "minimum": 1, "maximum": 1000000000000,
+                       "description": "budget of events per point for the adaptive settling "
+                                      "(classifier's default if absent)"},
         "max_slide_ends_per_period": {"type": "integer", "minimum": 1, "maximum": 100000,
                                       "description": "slide ends stored per recorded period "
                                                      "(kernel's default if absent)"},
@@ -230,8 +242,9 @@ def sweep_schema():
     }
 
 
-SWEEP_OPTIONAL = ("tol", "lyap_tol", "p_max", "max_slide_ends_per_period")
-CLASSIFY_KEYS = ("tol", "lyap_tol", "p_max")
+SWEEP_OPTIONAL = ("tol", "lyap_tol", "p_max", "max_slide_ends_per_period", "max_periods",
+                  "max_events")
+CLASSIFY_KEYS = ("tol", "lyap_tol", "p_max", "max_periods", "max_events")
 
 
 def _axis(spec):
