@@ -201,6 +201,69 @@ def test_trade_study_scene(pipeline_run):
     assert len(csv) == ds.sizes["run"] + 1
 
 
+def cf_checker_problems(path):
+    """Failed checks and checker exceptions of IOOS compliance-checker at cf:1.10."""
+    from compliance_checker.runner import CheckSuite
+
+    CheckSuite.load_all_available_checkers()
+    cs = CheckSuite()
+    ds = cs.load_dataset(str(path))
+    try:
+        groups = cs.run_all(ds, ["cf:1.10"], [], [])
+    finally:
+        ds.close()
+    assert groups, "compliance-checker has no cf:1.10 checker"
+    problems = []
+    for results, errors in groups.values():
+        for name, exc in errors.items():
+            problems.append(f"checker exception in {name}: {exc}")
+        for r in results:
+            got, possible = (r.value, 1) if isinstance(r.value, bool) else r.value
+            if got < possible:
+                problems.append(f"{r.name}: {'; '.join(r.msgs)}")
+    return problems
+
+
+def undeclared_missing_values(path):
+    """Categorical codes outside flag_values, NaNs without a declared _FillValue."""
+    import netCDF4
+
+    out = []
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_mask(False)
+        for name, var in nc.variables.items():
+            if var.dtype == str or var.size == 0:
+                continue
+            vals = var[...]
+            if "flag_values" in var.ncattrs():
+                extra = set(np.unique(vals)) - set(np.atleast_1d(var.flag_values).tolist())
+                if extra:
+                    out.append(f"{name}: values {sorted(extra)} not in flag_values")
+            elif vals.dtype.kind == "f" and np.isnan(vals).any():
+                fill = getattr(var, "_FillValue", getattr(var, "missing_value", None))
+                if fill is None or not np.isnan(fill):
+                    out.append(f"{name}: holds NaN without a NaN _FillValue")
+    return out
+
+
+@pytest.mark.slow
+def test_every_netcdf_file_passes_the_cf_compliance_checker(pipeline_run):
+    """IOOS compliance-checker at cf:1.10 on every NetCDF file of the test config's run
+    (found by globbing, so datasets added later are covered): zero failed checks, no
+    checker exceptions, and every missing value or category code declared."""
+    results, cfg = pipeline_run
+    files = _all_nc(results)
+    rel = {str(f.relative_to(results)) for f in files}
+    assert any(r.startswith("data/chunks/") for r in rel)  # chunks and final datasets
+    assert {"data/sweeps/fig07.nc", "tables/map_comparison/comparison.nc"} <= rel
+    problems = {}
+    for f in files:
+        found = cf_checker_problems(f) + undeclared_missing_values(f)
+        if found:
+            problems[str(f.relative_to(results))] = found
+    assert not problems, problems
+
+
 @pytest.mark.slow
 def test_archive_of_the_test_config_verifies(pipeline_run, tmp_path):
     from stickslip.workflow.archive import archive_name, verify_archive
@@ -212,6 +275,12 @@ def test_archive_of_the_test_config_verifies(pipeline_run, tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     arc = results / "archive" / f"{archive_name(cfg)}.tar.gz"
     assert verify_archive(arc) == []  # the trade study's dataset is in it too
+    # written through io.atomic_write_path: readable as the umask says (0644 under 022)
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert arc.stat().st_mode & 0o777 == 0o666 & ~umask
+    datasets = list((results / "data").rglob("*.nc"))
+    assert datasets and all(p.stat().st_mode & 0o777 == 0o666 & ~umask for p in datasets)
 
 
 @pytest.mark.parametrize("config", ["config/config.yaml", "config/trade_study.yaml",

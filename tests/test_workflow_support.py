@@ -86,8 +86,11 @@ def test_same_data_through_cluster_generic_executor(reference_run, tmp_path):
     cfg, _ = reference_run
     other = small_config(tmp_path / "results", 60)
     log_dir = tmp_path / "submit-logs"  # fresh: only this run's jobs can have written here
-    snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q",
-              env_extra={"STICKSLIP_SUBMIT_LOG_DIR": str(log_dir)})
+    r = snakemake(other, tmp_path, "--profile", "workflow/profiles/local-cluster", "-q",
+                  env_extra={"STICKSLIP_SUBMIT_LOG_DIR": str(log_dir)})
+    # the compute profile stacks on the workflow profile (Snakemake applies it itself)
+    assert ("Using profiles workflow/profiles/local-cluster and workflow specific profile "
+            "profiles/default") in r.stderr
     logs = list(log_dir.glob("*.out"))
     # the submit script really ran the jobs: one log per submitted job, chunks among them
     assert len(logs) >= 5 and any("sweep_chunk" in p.name for p in logs)

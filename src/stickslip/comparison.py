@@ -8,12 +8,12 @@ scene and :func:`stickslip.trade_study.map_knobs`.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 
 from . import maps
+from .io import write_text_atomic
 
 __all__ = ["compare_maps", "sliding_boundary", "fit_locus", "tables_to_csv"]
 
@@ -25,6 +25,13 @@ def _flags(var):
     """``{code: meaning}`` of a CF categorical variable."""
     return dict(zip((int(v) for v in var.attrs["flag_values"]),
                     var.attrs["flag_meanings"].split()))
+
+
+def _flag_attrs(mapping, long_name):
+    """CF attributes of a categorical variable from ``{code: meaning}``."""
+    codes = sorted(mapping)
+    return {"long_name": long_name, "flag_values": np.array(codes, dtype=np.int8),
+            "flag_meanings": " ".join(mapping[c] for c in codes)}
 
 
 def sliding_boundary(slides, a):
@@ -102,11 +109,18 @@ def compare_maps(ds, locus=None):
         {"count": (("eta", "analytic_region", "simulated_response"), conf,
                    {"long_name": "grid points per analytic region and simulated response",
                     "units": "1"})},
+        # the category codes are the (integer, flagged) coordinate variables; their
+        # names are string auxiliary coordinates (CF labels, sec. 6.1)
         coords={"eta": ("eta", etas, _ETA_ATTRS),
-                "analytic_region": ("analytic_region", [R[r] for r in sorted(R)],
-                                    {"long_name": "analytic region (11)/(12)/(17)"}),
-                "simulated_response": ("simulated_response", [responses[k] for k in codes],
-                                       {"long_name": "simulated long-term response"})})
+                "analytic_region": ("analytic_region", np.array(sorted(R), dtype=np.int8),
+                                    _flag_attrs(R, "analytic region (11)/(12)/(17)")),
+                "simulated_response": ("simulated_response", np.array(codes, dtype=np.int8),
+                                       _flag_attrs(responses, "simulated long-term response")),
+                "analytic_region_name": ("analytic_region", [R[r] for r in sorted(R)],
+                                         {"long_name": "name of the analytic region"}),
+                "simulated_response_name": ("simulated_response",
+                                            [responses[k] for k in codes],
+                                            {"long_name": "name of the simulated response"})})
 
     def grid(name):
         return ds[name].transpose("eta", "a", "Omega").values
@@ -210,15 +224,15 @@ def tables_to_csv(tables, checks, fit, out_dir):
     out.mkdir(parents=True, exist_ok=True)
     rows = ["eta,analytic_region,simulated_response,count"]
     for i, e in enumerate(tables["eta"].values):
-        for r, rn in enumerate(tables["analytic_region"].values):
-            for k, kn in enumerate(tables["simulated_response"].values):
+        for r, rn in enumerate(tables["analytic_region_name"].values):
+            for k, kn in enumerate(tables["simulated_response_name"].values):
                 rows.append(f"{e:.6g},{rn},{kn},{int(tables['count'].values[i, r, k])}")
-    _atomic_text(out / "map_comparison_confusion.csv", "\n".join(rows) + "\n")
+    write_text_atomic(out / "map_comparison_confusion.csv", "\n".join(rows) + "\n")
     rows = ["eta," + ",".join(checks.data_vars)]
     for i, e in enumerate(checks["eta"].values):
         rows.append(f"{e:.6g}," + ",".join(str(int(checks[v].values[i]))
                                             for v in checks.data_vars))
-    _atomic_text(out / "map_comparison_checks.csv", "\n".join(rows) + "\n")
+    write_text_atomic(out / "map_comparison_checks.csv", "\n".join(rows) + "\n")
     if fit is not None:
         names = ("c_fit", "c_fit_log_spread", "c_envelope", "n_columns", "c_paper",
                  "relative_error")
@@ -226,11 +240,5 @@ def tables_to_csv(tables, checks, fit, out_dir):
         for i, e in enumerate(fit["eta"].values):
             rows.append(f"{e:.6g}," + ",".join(f"{float(fit[v].values[i]):.6g}"
                                                  for v in names))
-        _atomic_text(out / "locus_fit.csv", "\n".join(rows) + "\n")
+        write_text_atomic(out / "locus_fit.csv", "\n".join(rows) + "\n")
 
-
-def _atomic_text(path, text):
-    # local text writer (io.write_netcdf is the NetCDF one): temporary file + rename
-    tmp = Path(str(path) + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)

@@ -6,3 +6,9 @@
 * :mod:`.archive` -- archives, ``verify`` and figures from an archive;
 * :mod:`.support` -- logging and threads for the workflow scripts.
 """
+
+from .._extras import require
+
+# the workflow extra (pip install 'stickslip[workflow]'): a clear message, not a
+# ModuleNotFoundError from deep inside, when it is missing
+require("workflow", "yaml", "dask", what="stickslip.workflow")
