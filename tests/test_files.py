@@ -60,7 +60,7 @@ def test_pipeline_tables_use_the_atomic_writer(tmp_path, umask):
                      "setting": ("run", [1e-13]), "cpu_seconds": ("run", [1.0]),
                      "strobe_error": ("run", [0.0]), "ok": ("run", [1])})
     for c in ("cost", "event_time_error", "slide_end_error", "events_match",
-              "label_correct"):
+              "label_correct", "compile_seconds"):
         ds[c] = ("run", [0.0])
     out = tmp_path / "ts.csv"
     trade_study.to_csv(ds, out)

@@ -77,7 +77,7 @@ def test_plan_of_the_paper_config():
     assert set(cfg["scenes"]) <= set(p.figures)
     assert "map_comparison_locus_fit" in p.figures
     assert p.datasets["map_comparison_locus"].n_points == 8 * 120 * 60
-    assert set(p.tables) == {"map_comparison", "den_hartog_viscous", "claims"}
+    assert set(p.tables) == {"map_comparison", "claims"}
 
 
 def test_stale_dataset_is_refused_naming_the_scene(tmp_path):

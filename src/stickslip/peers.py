@@ -29,7 +29,12 @@ import math
 
 import numpy as np
 
-from .baselines import BaselineResult, _check
+from ._kernel_cache import configure as _configure_cache
+
+# numba's cache directory, keyed by the kernels' sources, is set before numba loads
+_configure_cache()
+
+from .baselines import BaselineResult, _check  # noqa: E402
 
 __all__ = ["PEERS", "peer_available", "pathsim_switch", "diffrax_switch", "diffrax_sweep",
            "numbalsoda_switch"]
