@@ -25,7 +25,7 @@ def _value(ds, claim, quantity_start):
 
 
 def _verdict(ds, claim):
-    return claims.VERDICTS[int(ds["verdict"].sel(claim=claim))]
+    return claims.VERDICTS[int(ds["verdict"].swap_dims(claim="claim_id").sel(claim_id=claim))]
 
 
 # ---------------------------------------------------------------------------

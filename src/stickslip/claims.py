@@ -1067,7 +1067,9 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
                                  flag_attrs(RESPONSES, "response above the transition")),
         },
         coords={
-            "claim": ("claim", ids, {"long_name": "claim identifier"}),
+            # the identifiers label the claim dimension as an auxiliary coordinate (CF:
+            # a coordinate variable must be numeric and monotonic)
+            "claim_id": ("claim", ids, {"long_name": "claim identifier"}),
             "floquet_eta": ("floquet_eta", np.asarray(s["etas"], dtype=float),
                             PARAM_ATTRS["eta"]),
             "floquet_a": ("floquet_a", fa, PARAM_ATTRS["a"]),
@@ -1095,7 +1097,7 @@ def ledger_table(ds):
                         ds["verdict"].attrs["flag_meanings"].split()))
     lines = ["| claim | Sec. | statement | verdict | evidence (computed) | figure | test |",
              "|---|---|---|---|---|---|---|"]
-    for i, c in enumerate(ds["claim"].values):
+    for i, c in enumerate(ds["claim_id"].values):
         row = [str(c), str(ds["section"].values[i]), str(ds["statement"].values[i]),
                verdicts[int(ds["verdict"].values[i])].replace("_", " "),
                str(ds["evidence"].values[i]), str(ds["figure"].values[i]),
@@ -1179,7 +1181,7 @@ def ledger_csv(ds):
     verdicts = dict(zip(ds["verdict"].attrs["flag_values"].tolist(),
                         ds["verdict"].attrs["flag_meanings"].split()))
     per_claim = {str(c): (str(ds["section"].values[i]), verdicts[int(ds["verdict"].values[i])])
-                 for i, c in enumerate(ds["claim"].values)}
+                 for i, c in enumerate(ds["claim_id"].values)}
     buf = _io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["claim", "section", "verdict", "quantity", "value"])

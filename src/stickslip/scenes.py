@@ -77,8 +77,9 @@ def stick_duration_map(alpha_range=(-3.0, 3.0), lam_range=(-1.5, 1.5), n_alpha=6
         {"region": (("lam", "alpha"), region,
                     flag_attrs(maps.STICK_REGIONS, "equation ending a sticking phase")),
          "duration": (("lam", "alpha"), periods,
-                      {"long_name": "sticking phase duration started at forcing phase 0",
-                       "units": "forcing periods",
+                      {"long_name": "sticking phase duration started at forcing phase 0, "
+                                    "in forcing periods",
+                       "units": "1",
                        "comment": "NaN where sticking never ends (region endless) or cannot "
                                   "start (incompatible); tau = 2 pi duration / Omega"})},
         coords={"alpha": ("alpha", al, {"long_name": "force amplitude a(1-Omega^2)",
