@@ -1080,8 +1080,9 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
             "fifth_sweep": ("fifth_sweep", fifth[0], PARAM_ATTRS["Omega"]),
             "near1_sweep": ("near1_sweep", near1[0], PARAM_ATTRS["Omega"]),
         },
-        attrs={"ledger_settings": repr(s), "seed": int(seed),
-               "seconds": round(time.time() - t0, 1)})
+        # no timings in the dataset: it must be identical whatever machine or executor made
+        # it (the log says how long each part took)
+        attrs={"ledger_settings": repr(s), "seed": int(seed)})
     return ds
 
 
