@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.cluster
 
 # Values that measure the machine, not the physics: they differ between any two runs.
-TIMINGS = {"trade_study.nc": ["cpu_seconds"]}
+TIMINGS = {"trade_study.nc": ["cpu_seconds", "compile_seconds"]}  # measured times
 
 
 def slurm_missing():
