@@ -1070,8 +1070,9 @@ def _attractor_map_tables(scene, s, datasets, out_dir, log):
     from ..basins import overlap_comparison
 
     table = overlap_comparison(datasets["main"])
-    out_dir.mkdir(parents=True, exist_ok=True)
-    table.to_dataframe().to_csv(out_dir / f"{scene}_overlap.csv")
+    from ..io import write_text_atomic
+
+    write_text_atomic(out_dir / f"{scene}_overlap.csv", table.to_dataframe().to_csv())
     for name in table.data_vars:
         log(f"{name}: {table[name].values.tolist()}")
 
