@@ -134,7 +134,8 @@ def main(argv=None):
                     numba.set_num_threads(th)
                     from stickslip import _engine as eng
                     n = a.size
-                    eng.run_batch(a, om, eta, np.zeros(n), np.zeros(n), 300, 0.0, 299, 0.0,
+                    eng.run_batch(a, om, eta, np.zeros(n), np.zeros(n), np.zeros(n), 300, 0.0,
+                                  299, 0.0,
                                   1e-13, 10**8, np.zeros((n, 0, 3)), np.zeros(n, np.int64),
                                   0.0, np.zeros((n, 0, 2)), np.zeros((n, 10)),
                                   np.zeros(n, np.int64), np.zeros((n, 0, 2, 2)),

@@ -168,12 +168,16 @@ def test_cli_classify(capsys):
     assert "eta" in capsys.readouterr().err
 
 
-def test_extended_parameters_are_refused_until_the_solver_takes_them():
+def test_every_sweepable_parameter_reaches_the_solver():
+    """compute_points passes the grid's extended names as keywords: both entry points take them."""
+    import inspect
+
+    from stickslip.sweep import run_sweep
+
+    for f in (classification.classify_batch, run_sweep):
+        params = inspect.signature(f).parameters
+        assert all(k in params for k in sweeps.SWEEPABLE if k not in sweeps.REQUIRED), f
     for name in sweeps.EXTENDED:
         cfg = {"scenes": {"s": {"kind": "sweep",
                                 "grid": {"a": 1.0, "Omega": [0.5], "eta": 0.5, name: 0.1}}}}
-        if sweeps._supported(name, ("classify_batch",)):  # the default outputs classify
-            scene_settings(cfg, "s")  # accepted once classify_batch/run_sweep take it
-        else:
-            with pytest.raises(ConfigError, match=f"grid.{name}"):
-                scene_settings(cfg, "s")
+        assert scene_settings(cfg, "s")["grid"][name] == 0.1

@@ -632,7 +632,7 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
 
 
 @njit(cache=True, parallel=True)
-def run_batch_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, k_end, th_end, k_rec, th_rec,
+def run_batch_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, k_end, th_end, k_rec, th_rec,
                   root_tol, max_events, se_buf, n_se_out, st_phase, st_buf, final_buf,
                   status_out, jac_buf, cnt_buf):
     """Many points of the extended model in parallel (contract of ``_engine.run_batch``)."""
@@ -642,7 +642,7 @@ def run_batch_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, k_end, th_end, k_r
     empty_d = np.empty((0, 3))
     for i in prange(n):
         st, n_ev, n_se, n_st, n_d = run_point_ext(
-            a[i], om[i], eta[i], zeta[i], a_A[i], om_A[i], phi_A[i], x0[i], v0[i], 0.0, 0.0,
+            a[i], om[i], eta[i], zeta[i], a_A[i], om_A[i], phi_A[i], x0[i], v0[i], th0[i], 0.0,
             k_end, th_end, k_rec, th_rec, root_tol, max_events, empty_ev, se_buf[i], st_phase,
             st_buf[i], empty_t, empty_d, final_buf[i], jac_buf[i], cnt_buf[i])
         n_se_out[i] = n_se

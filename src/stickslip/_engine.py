@@ -520,9 +520,13 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
 
 
 @njit(cache=True, parallel=True)
-def run_batch(a, om, eta, x0, v0, k_end, th_end, k_rec, th_rec, root_tol, max_events,
+def run_batch(a, om, eta, x0, v0, th0, k_end, th_end, k_rec, th_rec, root_tol, max_events,
               se_buf, n_se_out, st_phase, st_buf, final_buf, status_out, jac_buf, cnt_buf):
     """Run many parameter points in parallel (one point per ``prange`` item).
+
+    ``th0[i]`` is point i's forcing phase at tau = 0; the window is counted from
+    forcing phase 0 as in :data:`Window`, so every point's horizon is the same
+    forcing phase whatever its start.
 
     Slide ends go into ``se_buf[i]`` (``(n, m, 3)``, length 0 along ``m``
     when not requested), stroboscopic samples into ``st_buf[i]`` (``(n, p, 2)``),
@@ -539,6 +543,6 @@ def run_batch(a, om, eta, x0, v0, k_end, th_end, k_rec, th_rec, root_tol, max_ev
         out = Outputs(empty_ev, se_buf[i], st_buf[i], empty_t, empty_d, jac_buf[i],
                       cnt_buf[i], final_buf[i])
         st, n_ev, n_se, n_st, n_d, _, _ = run_point(
-            a[i], om[i], eta[i], x0[i], v0[i], 0.0, 0.0, win, root_tol, max_events, 0, out)
+            a[i], om[i], eta[i], x0[i], v0[i], th0[i], 0.0, win, root_tol, max_events, 0, out)
         n_se_out[i] = n_se
         status_out[i] = st

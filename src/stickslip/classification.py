@@ -476,13 +476,16 @@ _KEYS_INT = ("response", "period", "n_stick_per_period", "n_reversals_per_period
 
 
 def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, p_max,
-            lyap_tol, threads, root_tol, max_periods, max_events, newton_iters, exp_rtol):
+            lyap_tol, threads, root_tol, max_periods, max_events, newton_iters, exp_rtol,
+            phase0=0.0):
     """Adaptive settling of every point (see the module docs); returns (out, P, final, status).
 
     The first run is ``n_transient + n_record`` periods; a point its record does
     not settle is continued exactly in blocks of ``n_record`` periods, with a
     Newton attempt on the stroboscopic map before each block, until it settles
-    or the next step would exceed ``max_periods`` or ``max_events``.
+    or the next step would exceed ``max_periods`` or ``max_events``.  Only the
+    first run starts at forcing phase ``phase0``; it ends at forcing phase 0, where
+    every continuation starts.
     """
     if n_record < 8:
         raise ParameterError(f"n_record must be >= 8 for a meaningful record, got {n_record}")
@@ -499,17 +502,18 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     # a period must repeat at least twice inside the record to be seen
     p_max = min(int(p_max), n_record // 2)
     kw = {} if root_tol is None else {"root_tol": root_tol}
-    a, Omega, eta, x0, v0 = (np.ascontiguousarray(q, dtype=float).ravel().copy() for q in
-                             np.broadcast_arrays(a, Omega, eta, x0, v0))
+    a, Omega, eta, x0, v0, phase0 = (np.ascontiguousarray(q, dtype=float).ravel().copy()
+                                     for q in np.broadcast_arrays(a, Omega, eta, x0, v0,
+                                                                  phase0))
     n = a.size
 
-    def run(idx, x, v, n_tr, length=n_record):
+    def run(idx, x, v, n_tr, length=n_record, ph=0.0):
         return run_sweep(a[idx], Omega[idx], eta[idx], x0=x, v0=v, n_transient=n_tr,
                          n_record=length, outputs=("tangent", "counts"),
-                         strobe_phase=strobe_phase,
+                         strobe_phase=strobe_phase, phase0=ph,
                          threads=_threads_for(len(idx), n_tr + length, threads), **kw)
 
-    r = run(np.arange(n), x0, v0, n_transient)
+    r = run(np.arange(n), x0, v0, n_transient, ph=phase0)
     P, jac, counts = _records(r)
     out = _assess(P, jac, counts, r["status"], Omega, tol, p_max, lyap_tol, exp_rtol)
     out["multipliers"] = out["multipliers"].copy()
@@ -660,7 +664,7 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
 
 
 def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,
-                     lyap_tol, threads, root_tol, **settle):
+                     lyap_tol, threads, root_tol, phase0=0.0, **settle):
     """Settle and label every point; returns ``(out, P, r)`` with ``r`` holding the
     final state and status of each point's last run (see :func:`_settle`)."""
     opts = {k: settle.get(k, DEFAULTS[k]) for k in ("max_periods", "max_events",
@@ -668,12 +672,12 @@ def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
     out, P, final, status = _settle(a, Omega, eta, x0, v0, n_transient=n_transient,
                                     n_record=n_record, strobe_phase=strobe_phase, tol=tol,
                                     p_max=p_max, lyap_tol=lyap_tol, threads=threads,
-                                    root_tol=root_tol, **opts)
+                                    root_tol=root_tol, phase0=phase0, **opts)
     return out, P, {"final": final, "status": status}
 
 
 def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0,
-             n_transient=DEFAULTS["n_transient"],
+             phase0=0.0, n_transient=DEFAULTS["n_transient"],
              n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
              p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], root_tol=None,
              max_periods=DEFAULTS["max_periods"], max_events=DEFAULTS["max_events"],
@@ -685,7 +689,11 @@ def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.
     a, Omega, eta : float
         Model parameters.
     x0, v0 : float
-        Initial state at forcing phase 0 (the paper: 0, 0).
+        Initial state at tau = 0 (the paper: 0, 0).
+    phase0 : float
+        Forcing phase at tau = 0, in [0, 2 pi) (the paper: 0).  Periods are
+        counted from forcing phase 0, so a start at ``phase0 > 0`` spends
+        ``n_transient - phase0 / (2 pi)`` periods in its first transient.
     n_transient, n_record : int
         Minimum forcing periods discarded, then recorded at the section (also
         the length of each further block).
@@ -731,21 +739,22 @@ def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.
         from .damped import classify_extended
 
         return classify_extended(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A,
-                                 phi_A=phi_A, x0=x0, v0=v0, n_transient=n_transient,
-                                 n_record=n_record, strobe_phase=strobe_phase, tol=tol,
-                                 p_max=p_max, lyap_tol=lyap_tol, root_tol=root_tol)
+                                 phi_A=phi_A, x0=x0, v0=v0, phase0=phase0,
+                                 n_transient=n_transient, n_record=n_record,
+                                 strobe_phase=strobe_phase, tol=tol, p_max=p_max,
+                                 lyap_tol=lyap_tol, root_tol=root_tol)
 
     out, P, r = _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
-                                 tol, p_max, lyap_tol, 1, root_tol, max_periods=max_periods,
-                                 max_events=max_events, newton_iters=newton_iters,
-                                 exp_rtol=exp_rtol)
+                                 tol, p_max, lyap_tol, 1, root_tol, phase0=phase0,
+                                 max_periods=max_periods, max_events=max_events,
+                                 newton_iters=newton_iters, exp_rtol=exp_rtol)
     T = 2 * math.pi / float(Omega)
     n_end = int(out["periods_simulated"][0])
     n_idx = int(out["record_end"][0]) - n_record + np.arange(n_record)
     strobe = xr.Dataset({"x": ("n", P[0, :, 0], {"units": "1", "long_name": "position"}),
                          "v": ("n", P[0, :, 1], {"units": "1", "long_name": "velocity"})},
-                        coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase)
-                                                  / float(Omega))})
+                        coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase
+                                                         - float(phase0)) / float(Omega))})
     per = int(out["period"][0])
     return Classification(
         a=float(a), Omega=float(Omega), eta=float(eta),
@@ -762,7 +771,7 @@ def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.
 
 
 def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
-                   v0=0.0, n_transient=DEFAULTS["n_transient"],
+                   v0=0.0, phase0=0.0, n_transient=DEFAULTS["n_transient"],
                    n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
                    p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], threads=None,
                    root_tol=None, max_periods=DEFAULTS["max_periods"],
@@ -770,7 +779,9 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
                    exp_rtol=DEFAULTS["exp_rtol"]):
     """Classify many points at once; returns an ``xarray.Dataset`` along ``point``.
 
-    ``a``, ``Omega``, ``eta``, ``x0``, ``v0`` broadcast to one set of points.
+    ``a``, ``Omega``, ``eta``, ``x0``, ``v0``, ``phase0`` broadcast to one set of
+    points (``phase0``: forcing phase at tau = 0, as in :func:`classify`; a
+    coordinate of the result when any is non-zero).
     ``response`` and ``settled_by`` are integer variables with CF
     ``flag_values``/``flag_meanings``; ``a``, ``Omega``, ``eta`` (and ``x0``,
     ``v0``) are coordinates along ``point``.  The result is the same whatever
@@ -794,15 +805,16 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
         return classify_batch_extended(
             a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A, x0=x0, v0=v0,
             n_transient=n_transient, n_record=n_record, strobe_phase=strobe_phase, tol=tol,
-            p_max=p_max, lyap_tol=lyap_tol, threads=threads, root_tol=root_tol)
+            p_max=p_max, lyap_tol=lyap_tol, threads=threads, root_tol=root_tol, phase0=phase0)
 
     from .scenes import PARAM_ATTRS, flag_attrs
 
-    a_, om_, eta_, x0_, v0_ = np.broadcast_arrays(
-        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (a, Omega, eta, x0, v0)))
+    a_, om_, eta_, x0_, v0_, ph_ = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (a, Omega, eta, x0, v0, phase0)))
     out, P, r = _run_and_analyse(a_.ravel(), om_.ravel(), eta_.ravel(), x0_.ravel(),
                                  v0_.ravel(), n_transient, n_record, strobe_phase, tol, p_max,
-                                 lyap_tol, threads, root_tol, max_periods=max_periods,
+                                 lyap_tol, threads, root_tol, phase0=ph_.ravel(),
+                                 max_periods=max_periods,
                                  max_events=max_events, newton_iters=newton_iters,
                                  exp_rtol=exp_rtol)
     from .trajectory import RUN_STATUS
@@ -863,10 +875,14 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
                "newton_iters": int(newton_iters), "exp_rtol": float(exp_rtol)})
     if np.ndim(x0) or np.ndim(v0):
         ds = ds.assign_coords(
-            x0=("point", x0_.ravel(), {"long_name": "initial position at forcing phase 0",
+            x0=("point", x0_.ravel(), {"long_name": "initial position at tau = 0",
                                        "units": "1"}),
-            v0=("point", v0_.ravel(), {"long_name": "initial velocity at forcing phase 0",
+            v0=("point", v0_.ravel(), {"long_name": "initial velocity at tau = 0",
                                        "units": "1"}))
+    if np.any(ph_ != 0):
+        ds = ds.assign_coords(phase0=("point", ph_.ravel(), {"long_name": "forcing phase at "
+                                                                          "tau = 0",
+                                                              "units": "rad"}))
     return ds
 
 

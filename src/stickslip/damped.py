@@ -22,6 +22,7 @@ from .params import (
     validate_extended,
     validate_finite,
     validate_model,
+    validate_phase,
     validate_positive,
 )
 
@@ -92,9 +93,7 @@ def simulate_extended(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, 
     transient = validate_positive("transient", transient, allow_zero=True)
     if transient > t_end:
         raise ParameterError(f"transient must lie in [0, t_end={t_end}], got {transient}")
-    phase0 = validate_finite("phase0", phase0)
-    if not (0.0 <= phase0 < 2 * math.pi):
-        raise ParameterError(f"phase0 must lie in [0, 2 pi), got {phase0}")
+    phase0 = float(validate_phase("phase0", validate_finite("phase0", phase0)))
     if start_sliding not in (None, 1, -1):
         raise ParameterError(f"start_sliding must be None, +1 or -1, got {start_sliding!r}")
     sig_start = 0.0 if start_sliding is None else float(start_sliding)
@@ -246,11 +245,13 @@ def simulate_extended(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, 
 def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.0,
                        Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0, outputs=("slide_ends",),
                        strobe_phase=0.0, root_tol=None, max_events_per_period=100_000,
-                       max_slide_ends_per_period=None, threads=None):
+                       max_slide_ends_per_period=None, threads=None, phase0=0.0):
     """:func:`stickslip.sweep.run_sweep` for the extended model (same outputs).
 
-    ``zeta``, ``a_A``, ``Omega_A`` (default: ``Omega`` of each point) and ``phi_A``
-    broadcast with the other parameters.
+    ``zeta``, ``a_A``, ``Omega_A`` (default: ``Omega`` of each point), ``phi_A``
+    and ``phase0`` (the base's phase at tau = 0; the window counts whole forcing
+    periods from forcing phase 0, as in ``run_sweep``) broadcast with the other
+    parameters.
 
     Raises
     ------
@@ -267,10 +268,11 @@ def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.
     if Omega_A is None:
         Omega_A = Omega
     arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
-                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0)))
-    a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0 = (np.ascontiguousarray(v.ravel())
-                                                        for v in arrs)
+                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0)))
+    a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0 = (
+        np.ascontiguousarray(v.ravel()) for v in arrs)
     validate_model(a, Omega, eta)
+    validate_phase("phase0", phase0)
     validate_extended(zeta, a_A, Omega_A, phi_A)
     if not (np.all(np.isfinite(x0)) and np.all(np.isfinite(v0))):
         raise ParameterError("x0 and v0 must be finite")
@@ -304,10 +306,10 @@ def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.
         old = numba.get_num_threads()
         sw.set_threads(threads)
     try:
-        _kernel().run_batch_ext(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, k_end, 0.0,
-                                n_transient, 0.0, root_tol, max_events_per_period * k_end,
-                                se_buf, n_se, float(strobe_phase), st_buf, final, status,
-                                jac_buf, cnt_buf)
+        _kernel().run_batch_ext(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0,
+                                k_end, 0.0, n_transient, 0.0, root_tol,
+                                max_events_per_period * k_end, se_buf, n_se,
+                                float(strobe_phase), st_buf, final, status, jac_buf, cnt_buf)
     finally:
         if old is not None:
             sw.set_threads(old)
@@ -362,8 +364,8 @@ def _defaults():
 
 
 def classify_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
-                      v0=0.0, n_transient=None, n_record=None, strobe_phase=0.0, tol=None,
-                      p_max=None, lyap_tol=None, root_tol=None):
+                      v0=0.0, phase0=0.0, n_transient=None, n_record=None, strobe_phase=0.0,
+                      tol=None, p_max=None, lyap_tol=None, root_tol=None):
     """:func:`stickslip.classify` for the extended model (same result type).
 
     Keywords left at None take the defaults of :mod:`stickslip.classification`.
@@ -383,15 +385,15 @@ def classify_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0
     tol = d["tol"] if tol is None else tol
     p_max = d["p_max"] if p_max is None else p_max
     lyap_tol = d["lyap_tol"] if lyap_tol is None else lyap_tol
-    ext = {"zeta": zeta, "a_A": a_A, "Omega_A": Omega_A, "phi_A": phi_A}
+    ext = {"zeta": zeta, "a_A": a_A, "Omega_A": Omega_A, "phi_A": phi_A, "phase0": phase0}
     out, P, r = _analyse(a, Omega, eta, ext, x0, v0, n_transient, n_record, strobe_phase, tol,
                          p_max, lyap_tol, 1, root_tol)
     T = 2 * math.pi / float(Omega)
     n_idx = n_transient + np.arange(n_record)
     strobe = xr.Dataset({"x": ("n", P[0, :, 0], {"units": "1", "long_name": "position"}),
                          "v": ("n", P[0, :, 1], {"units": "1", "long_name": "velocity"})},
-                        coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase)
-                                                  / float(Omega))})
+                        coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase
+                                                         - float(phase0)) / float(Omega))})
     return Classification(
         a=float(a), Omega=float(Omega), eta=float(eta),
         response=RESPONSES[int(out["response"][0])], period=int(out["period"][0]),
@@ -405,8 +407,9 @@ def classify_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0
 
 
 def classify_batch_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
-                            x0=0.0, v0=0.0, n_transient=None, n_record=None, strobe_phase=0.0,
-                            tol=None, p_max=None, lyap_tol=None, threads=None, root_tol=None):
+                            x0=0.0, v0=0.0, phase0=0.0, n_transient=None, n_record=None,
+                            strobe_phase=0.0, tol=None, p_max=None, lyap_tol=None, threads=None,
+                            root_tol=None):
     """:func:`stickslip.classify_batch` for the extended model (same Dataset layout).
 
     ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` broadcast with ``a``, ``Omega``,
@@ -433,9 +436,9 @@ def classify_batch_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, p
     if Omega_A is None:
         Omega_A = Omega
     cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
-                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A)))
-    a_, om_, eta_, z_, aa_, oa_, ph_ = (c.ravel() for c in cols)
-    ext = {"zeta": z_, "a_A": aa_, "Omega_A": oa_, "phi_A": ph_}
+                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A, phase0)))
+    a_, om_, eta_, z_, aa_, oa_, ph_, p0_ = (c.ravel() for c in cols)
+    ext = {"zeta": z_, "a_A": aa_, "Omega_A": oa_, "phi_A": ph_, "phase0": p0_}
     out, P, r = _analyse(a_, om_, eta_, ext, x0, v0, n_transient, n_record, strobe_phase, tol,
                          p_max, lyap_tol, threads, root_tol)
     mult = np.abs(out["multipliers"])
@@ -486,4 +489,7 @@ def classify_batch_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, p
                                          "units": "rad"})},
         attrs={"n_transient": n_transient, "n_record": n_record, "strobe_phase": strobe_phase,
                "tol": tol, "p_max": p_max, "lyap_tol": lyap_tol})
+    if np.any(p0_ != 0):
+        ds = ds.assign_coords(phase0=("point", p0_, {"long_name": "forcing phase at tau = 0",
+                                                      "units": "rad"}))
     return ds

@@ -21,6 +21,7 @@ __all__ = [
     "validate_model",
     "validate_positive",
     "validate_extended",
+    "validate_phase",
     "PhysicalSystem",
     "Scales",
 ]
@@ -80,7 +81,7 @@ def validate_extended(zeta, a_A, Omega_A, phi_A):
     z = _as_array("zeta", zeta)
     aa = _as_array("a_A", a_A)
     oa = _as_array("Omega_A", Omega_A)
-    ph = _as_array("phi_A", phi_A)
+    ph = validate_phase("phi_A", phi_A, "spring support phase at tau = 0")
     if np.any(z < 0):
         raise ParameterError(f"zeta (damping ratio c/(2 sqrt(k m))) must be >= 0, got {zeta!r}")
     if np.any(aa < 0):
@@ -88,14 +89,26 @@ def validate_extended(zeta, a_A, Omega_A, phi_A):
     if np.any(oa <= 0):
         raise ParameterError(
             f"Omega_A (spring support frequency ratio omega_A/omega) must be > 0, got {Omega_A!r}")
-    if np.any((ph < 0) | (ph >= 2 * math.pi)):
-        raise ParameterError(f"phi_A (spring support phase) must lie in [0, 2 pi), got {phi_A!r}")
     z, aa, oa = np.broadcast_arrays(z, aa, oa)
     if np.any((z == 0) & (aa > 0) & (np.abs((1 - oa) * (1 + oa)) < 1e-6)):
         raise ParameterError(
             f"Omega_A must stay 1e-6 away from 1 (undamped resonance of the spring support) "
             f"when zeta = 0 and a_A > 0, got Omega_A={Omega_A!r}")
     return z, aa, oa, ph
+
+
+def validate_phase(name, value, meaning="forcing phase at tau = 0"):
+    """A phase in ``[0, 2 pi)`` (scalar or element-wise); returns it as a float array.
+
+    Raises
+    ------
+    ParameterError
+        Naming the parameter and the allowed range.
+    """
+    ph = _as_array(name, value)
+    if np.any((ph < 0) | (ph >= 2 * math.pi)):
+        raise ParameterError(f"{name} ({meaning}) must lie in [0, 2 pi), got {value!r}")
+    return ph
 
 
 def validate_positive(name, value, *, allow_zero=False):

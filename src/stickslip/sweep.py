@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from . import _engine as eng
-from .params import ParameterError, validate_model
+from .params import ParameterError, validate_model, validate_phase
 from .trajectory import DEFAULT_ROOT_TOL, RUN_STATUS
 
 __all__ = ["run_sweep", "set_threads"]
@@ -42,7 +42,7 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
               outputs=("slide_ends",), strobe_phase=0.0, root_tol=DEFAULT_ROOT_TOL,
               max_events_per_period=100_000,
               max_slide_ends_per_period=DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD, threads=None,
-              zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0):
+              phase0=0.0, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0):
     """Run the compiled batch kernel over 1-D arrays of parameters.
 
     Parameters
@@ -50,7 +50,16 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
     a, Omega, eta, x0, v0 : array_like
         Broadcast to one 1-D array of points.
     n_transient, n_record : int
-        Forcing periods before and during recording.
+        Forcing periods before and during recording, counted in whole forcing
+        periods from forcing phase 0: the record starts at forcing phase 0 of
+        period ``n_transient`` and the run ends at forcing phase 0 of period
+        ``n_transient + n_record``.
+    phase0 : array_like
+        Forcing phase at tau = 0, in [0, 2 pi) (broadcast with the others; the
+        base is ``a sin(Omega tau + phase0)``).  A start at ``phase0 > 0`` is
+        part-way through its first forcing period, so its transient is
+        ``n_transient - phase0 / (2 pi)`` periods long and every point's record
+        covers the same forcing phases.
     outputs : iterable of {"slide_ends", "strobe", "tangent", "counts"}
         What to store; the final state and status are always returned.
         ``tangent`` adds the exact one-period Jacobians of the stroboscopic
@@ -63,6 +72,11 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         The extended model (dashpot, moving spring support; broadcast with the
         others): any non-zero ``zeta`` or ``a_A`` runs
         :func:`stickslip.damped.run_sweep_extended` (same outputs).
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range, or an unknown output (named in the message).
 
     Returns
     -------
@@ -79,9 +93,10 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
             Omega_A=Omega_A, phi_A=phi_A, x0=x0, v0=v0, outputs=outputs,
             strobe_phase=strobe_phase, root_tol=root_tol,
             max_events_per_period=max_events_per_period,
-            max_slide_ends_per_period=max_slide_ends_per_period, threads=threads)
-    a, Omega, eta, x0, v0 = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float))
-                                                  for v in (a, Omega, eta, x0, v0)))
+            max_slide_ends_per_period=max_slide_ends_per_period, threads=threads, phase0=phase0)
+    validate_phase("phase0", phase0)
+    a, Omega, eta, x0, v0, phase0 = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (a, Omega, eta, x0, v0, phase0)))
     validate_model(a, Omega, eta)
     if not (np.all(np.isfinite(x0)) and np.all(np.isfinite(v0))):
         raise ParameterError("x0 and v0 must be finite")
@@ -121,7 +136,8 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         with numba.parallel_chunksize(1):
             eng.run_batch(np.ascontiguousarray(a.ravel()), np.ascontiguousarray(Omega.ravel()),
                           np.ascontiguousarray(eta.ravel()), np.ascontiguousarray(x0.ravel()),
-                          np.ascontiguousarray(v0.ravel()), k_end, 0.0, n_transient, 0.0,
+                          np.ascontiguousarray(v0.ravel()), np.ascontiguousarray(phase0.ravel()),
+                          k_end, 0.0, n_transient, 0.0,
                           root_tol, max_events, se_buf, n_se, float(strobe_phase), st_buf, final,
                           status, jac_buf, cnt_buf)
     finally:

@@ -13,6 +13,7 @@ from .params import (
     validate_extended,
     validate_finite,
     validate_model,
+    validate_phase,
     validate_positive,
 )
 
@@ -206,9 +207,7 @@ def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0
     transient = validate_positive("transient", transient, allow_zero=True)
     if transient > t_end:
         raise ParameterError(f"transient must lie in [0, t_end={t_end}], got {transient}")
-    phase0 = validate_finite("phase0", phase0)
-    if not (0.0 <= phase0 < 2 * math.pi):
-        raise ParameterError(f"phase0 must lie in [0, 2 pi), got {phase0}")
+    phase0 = float(validate_phase("phase0", validate_finite("phase0", phase0)))
     if start_sliding not in (None, 1, -1):
         raise ParameterError(f"start_sliding must be None, +1 or -1, got {start_sliding!r}")
     sig_start = 0.0 if start_sliding is None else float(start_sliding)

@@ -296,23 +296,6 @@ def effective_outputs(s):
     return [o for o in OUTPUTS if o in outs]  # table order
 
 
-def _entry_points(outs):
-    """The solver functions a sweep with these outputs calls."""
-    needs = {n for o in outs for n in OUTPUTS[o].needs}
-    return (("classify_batch",) if "classify" in needs else ()) + (
-        ("run_sweep",) if needs & {"slide_ends", "strobe", "counts"} else ())
-
-
-def _supported(name, entry_points=("classify_batch", "run_sweep")):
-    """Whether the installed solver's entry points accept ``name`` as a keyword."""
-    import inspect
-
-    from .. import classification, sweep
-
-    funcs = {"classify_batch": classification.classify_batch, "run_sweep": sweep.run_sweep}
-    return all(name in inspect.signature(funcs[f]).parameters for f in entry_points)
-
-
 def check_sweep(key, s):
     """Semantic checks of a sweep's settings, naming the key (raises ConfigError)."""
     from .registry import ConfigError
@@ -345,11 +328,6 @@ def check_sweep(key, s):
         if name == "phase0":
             need(np.all((vals >= 0) & (vals < 2 * math.pi)), k,
                  f"must lie in [0, 2 pi), got {spec}")
-        if name in EXTENDED:
-            used = _entry_points(effective_outputs(s))
-            need(_supported(name, used), k,
-                 f"this version of the solver does not accept {name!r} (no such keyword in "
-                 f"{' / '.join(used)})")
     dims = swept_dims(s)
     need(len(dims) >= 1, "grid", "at least one parameter must be swept (a list or a range)")
     need(len(dims) <= 3, "grid", f"at most 3 parameters can be swept (x, y and facets of the "
