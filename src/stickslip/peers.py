@@ -132,8 +132,8 @@ def pathsim_switch(a, Om, eta, t_end, *, rtol=1e-6, sample_t=None, x0=0.0, v0=0.
     ValueError
         If ``sample_t`` is not equally spaced from its spacing.
     """
+    _check(a, Om, eta, t_end)  # bad input is refused first, installed or not
     _require("pathsim")
-    _check(a, Om, eta, t_end)
     from pathsim import Connection, Simulation, solvers
     from pathsim.blocks import Adder, Amplifier, Function, Integrator, Source, Switch
     from pathsim.events import Schedule, ZeroCrossingDown, ZeroCrossingUp
