@@ -84,41 +84,22 @@ class Classification:
     events_simulated: int = 0  #: events in all the runs
 
 
-def _lyapunov(jac, start=(0.8, 0.6)):
-    """Mean log growth per map iteration of a tangent vector, vectorised over points.
+#: Start vector of the tangent iteration (any vector off the maps' kernels).
+LYAPUNOV_START = (0.8, 0.6)
 
-    ``jac`` has shape (n, N, 2, 2); returns (n,) exponents (``-inf`` when the
-    vector is annihilated, which only a rank-0 map can do).
+
+def _lyapunov_windows(jac, windows):
+    """Largest Lyapunov exponents of ``jac`` (n, N, 2, 2) over record windows.
+
+    ``windows`` lists ``(lo, hi)`` slices of the record; returns one (n,) array
+    per window (``-inf`` where a map annihilates the vector, NaN for NaN maps).
+    The loop is compiled (:mod:`stickslip._lyapunov`).
     """
-    n, N = jac.shape[:2]
-    v0 = np.full(n, float(start[0]))
-    v1 = np.full(n, float(start[1]))
-    # one uncounted warm-up step puts the vector on the map's range (a period
-    # that ends sticking projects out dv; that projection is not a stretch)
-    if N > 1:
-        J = jac[:, 0]
-        w0 = J[:, 0, 0] * v0 + J[:, 0, 1] * v1
-        w1 = J[:, 1, 0] * v0 + J[:, 1, 1] * v1
-        norm = np.hypot(w0, w1)
-        ok = norm > 0
-        safe = np.where(ok, norm, 1.0)
-        v0 = np.where(ok, w0 / safe, v0)
-        v1 = np.where(ok, w1 / safe, v1)
-        jac = jac[:, 1:]
-        N -= 1
-    total = np.zeros(n)
-    # plain arithmetic on the four entries (an einsum per step costs more than the step)
-    j00, j01, j10, j11 = (np.ascontiguousarray(jac[:, :, i, k]) for i in (0, 1) for k in (0, 1))
-    with np.errstate(divide="ignore"):
-        for i in range(N):
-            w0 = j00[:, i] * v0 + j01[:, i] * v1
-            w1 = j10[:, i] * v0 + j11[:, i] * v1
-            norm = np.hypot(w0, w1)
-            total += np.log(norm)
-            safe = np.where(norm > 0, norm, 1.0)
-            v0 = w0 / safe
-            v1 = w1 / safe
-    return total / max(N, 1)
+    from ._lyapunov import exponents
+
+    w = np.asarray(windows, dtype=np.int64).reshape(-1, 2)
+    out = exponents(np.ascontiguousarray(jac, dtype=np.float64), w, *LYAPUNOV_START)
+    return tuple(out[:, k] for k in range(w.shape[0]))
 
 
 def _period(P, scale, tol, p_max):
@@ -183,7 +164,9 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     n, N = P.shape[:2]
     scale = 1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0)
     period = _period(P, scale, tol, p_max)
-    lyap = _lyapunov(jac[:, 1:])
+    h = N // 2
+    # the whole record and its two halves (entry 0 is not a period map)
+    lyap, lam1, lam2 = _lyapunov_windows(jac, [(1, N), (1, h), (h, N)])
     # Still converging: a contracting map (lambda < 0) whose exponent is the
     # same on both halves of the record -- the signature of an orbit already
     # near a periodic attractor (for a quasi-periodic or chaotic record the two
@@ -191,9 +174,6 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     # distance shrinks at the rate the exponent predicts (within half of it):
     # the smallest such p is the period of the limit.  The label is then an
     # extrapolation to the limit: such points keep converged = False.
-    h = N // 2
-    lam1 = _lyapunov(jac[:, 1:h])
-    lam2 = _lyapunov(jac[:, h:])
     steady = np.abs(lam1 - lam2) <= 0.05 * np.abs(lyap)
     slow = (period == 0) & (lyap < 0) & (steady | (lyap < -2.0 / N))
     q = max(N // 4, 2)

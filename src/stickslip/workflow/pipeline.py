@@ -236,7 +236,7 @@ def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
     kind = kind_of(settings)
     n = int(next(iter(points.values())).size)
     # large enough that one slow point does not leave the other threads idle for long
-    step = max(128 * (threads or 1), 256)
+    step = max(512 * (threads or 1), 1024)
     t0 = time.time()
     pieces = []
     for j in range(0, n, step):
