@@ -3,8 +3,8 @@
 # Validated by workflow/schemas/config.schema.yaml before any job runs.
 
 results: results            # output root
-chunk_size: 5000            # parameter points per chunk job (the batching knob on clusters)
-threads: 2                  # threads per compute job (numba); never more than --cores
+chunk_size: 10000           # parameter points per chunk job (the batching knob on clusters)
+threads: 1                  # threads per compute job (numba); one job per core is fastest here
 numba_cache_dir: .numba_cache
 dask:
   scheduler: threads        # "threads", "synchronous", "local_cluster" or a scheduler address

@@ -111,10 +111,11 @@ def test_lyapunov_matches_finite_differences(Om, eta):
     r = run_sweep(A, Om, eta, n_transient=300, n_record=n + 1, outputs=("tangent",))
     P = np.stack([r["strobe_x"][0], r["strobe_v"][0]], axis=-1)
     lam_fd = _fd_lyapunov(P, Om=Om, eta=eta)
-    from stickslip.classification import _lyapunov
+    from stickslip.classification import _lyapunov_windows
 
     # the exact exponent over the same maps (P[1] -> P[2] ... ), warm-up on P[0] -> P[1]
-    lam_exact = float(_lyapunov(r["jacobian"][:, 1:])[0])
+    (lam,) = _lyapunov_windows(r["jacobian"], [(1, r["jacobian"].shape[1])])
+    lam_exact = float(lam[0])
     assert lam_exact == pytest.approx(lam_fd, abs=0.01)
 
 

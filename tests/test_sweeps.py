@@ -9,7 +9,7 @@ import xarray as xr
 import stickslip
 from stickslip import classification, cli, io, plotting
 from stickslip.workflow import pipeline, sweeps
-from stickslip.workflow.registry import ConfigError, StaleDatasetError, scene_settings
+from stickslip.workflow.registry import StaleDatasetError, scene_settings
 
 
 def run(grid, outputs, **kw):

@@ -404,34 +404,10 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
         if it >= 2:
             good &= rnorm < last_resid[idx]
         last_resid[idx] = rnorm
-        for k in np.flatnonzero(done):
-            i = idx[k]
-            pm = p
-            for d in range(1, p):
-                if p % d == 0 and np.max(np.abs(S[k, d] - S[k, 0])) <= tol * scale[i]:
-                    pm = d
-                    break
-            Mm = np.eye(2)
-            for j in range(1, pm + 1):
-                Mm = r["jacobian"][k, j] @ Mm
-            mu = np.linalg.eigvals(Mm)
-            # the trajectory is in the orbit's linear neighbourhood: its own next
-            # p periods move its distance to the orbit as the monodromy predicts,
-            # to within half the contraction margin (a neutral or non-smooth
-            # neighbourhood, as at some eta = 1 stick-slip orbits, fails this)
-            e0 = y_start[i] - S[k, 0]
-            e1 = y_next[i] - S[k, 0]
-            mu_p = np.abs(np.linalg.eigvals(M[k])).max()
-            size = np.max(np.abs(e0))
-            linear = (size <= tol * scale[i]
-                      or np.max(np.abs(e1 - M[k] @ e0)) <= 0.5 * (1.0 - mu_p) * size)
-            if linear and np.all(np.isfinite(mu)) and np.abs(mu).max() < 1.0:
-                res["ok"][i] = True
-                res["period"][i] = pm
-                res["n_stick"][i] = int(round(seq[k, :pm, 0].sum()))
-                res["n_rev"][i] = int(round(seq[k, :pm, 1].sum()))
-                res["mult"][i] = mu
-                res["x"][i], res["v"][i] = S[k, 0]
+        ks = np.flatnonzero(done)
+        if ks.size:
+            _accept_orbits(res, ks, idx[ks], p, S, M, r["jacobian"], seq, y_start, y_next,
+                           tol * scale[idx[ks]])
         alive[idx[done | ~good]] = False
         step = idx[~done & good]
         if step.size == 0:
@@ -445,6 +421,46 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
         dy = np.linalg.solve(A_[~sing], -resid[k_step][:, :, None])[:, :, 0]
         y[step] = y[step] + dy
     return res
+
+
+def _accept_orbits(res, ks, ii, p, S, M, jac, seq, y_start, y_next, thr):
+    """Record the orbits Newton located (rows ``ks`` of this run, points ``ii``).
+
+    Vectorised over the converged points: the minimal period (the smallest
+    divisor of ``p`` at which the orbit already closes), its multipliers, and
+    the check that the trajectory is in the orbit's linear neighbourhood: its
+    own next ``p`` periods move its distance to the orbit as the monodromy
+    predicts, to within half the contraction margin (a neutral or non-smooth
+    neighbourhood, as at some eta = 1 stick-slip orbits, fails this).
+    """
+    pm = np.full(ks.size, p, dtype=np.int64)
+    for d in range(p - 1, 0, -1):  # descending: the smallest closing divisor wins
+        if p % d == 0:
+            pm[np.max(np.abs(S[ks, d] - S[ks, 0]), axis=1) <= thr] = d
+    Mm = np.tile(np.eye(2), (ks.size, 1, 1))
+    for j in range(1, p + 1):
+        sel = pm >= j
+        Mm[sel] = np.matmul(jac[ks[sel], j], Mm[sel])
+    mu = np.linalg.eigvals(Mm)
+    Mk = M[ks]
+    mu_p = np.abs(np.linalg.eigvals(Mk)).max(axis=1)
+    e0 = y_start[ii] - S[ks, 0]
+    e1 = y_next[ii] - S[ks, 0]
+    pred0 = Mk[:, 0, 0] * e0[:, 0] + Mk[:, 0, 1] * e0[:, 1]
+    pred1 = Mk[:, 1, 0] * e0[:, 0] + Mk[:, 1, 1] * e0[:, 1]
+    size = np.max(np.abs(e0), axis=1)
+    miss = np.maximum(np.abs(e1[:, 0] - pred0), np.abs(e1[:, 1] - pred1))
+    linear = (size <= thr) | (miss <= 0.5 * (1.0 - mu_p) * size)
+    ok = linear & np.all(np.isfinite(mu), axis=1) & (np.abs(mu).max(axis=1) < 1.0)
+    g, k_ok, pm_ok = ii[ok], ks[ok], pm[ok]
+    cs = np.cumsum(seq[k_ok], axis=1)  # whole counts: the partial sums are exact
+    res["ok"][g] = True
+    res["period"][g] = pm_ok
+    res["n_stick"][g] = np.rint(cs[np.arange(g.size), pm_ok - 1, 0]).astype(np.int64)
+    res["n_rev"][g] = np.rint(cs[np.arange(g.size), pm_ok - 1, 1]).astype(np.int64)
+    res["mult"][g] = mu[ok]
+    res["x"][g] = S[k_ok, 0, 0]
+    res["v"][g] = S[k_ok, 0, 1]
 
 
 NEWTON_ROUNDS = 1  # Newton attempts per record (each at every divisor of the candidate)

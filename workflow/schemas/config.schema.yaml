@@ -21,8 +21,9 @@ properties:
     type: integer
     minimum: 1
     maximum: 1024
-    default: 2
-    description: numba threads per compute job
+    default: 1
+    description: 'numba threads per compute job (1: one job per core keeps the classifier''s numpy part
+      parallel as well)'
   numba_cache_dir:
     type: string
     default: .numba_cache

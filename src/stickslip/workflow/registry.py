@@ -140,8 +140,9 @@ GLOBAL_SETTINGS = {
     "results": {"type": "string", "default": "results", "description": "output root"},
     "chunk_size": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 250,
                    "description": "parameter points per chunk job"},
-    "threads": {"type": "integer", "minimum": 1, "maximum": 1024, "default": 2,
-                "description": "numba threads per compute job"},
+    "threads": {"type": "integer", "minimum": 1, "maximum": 1024, "default": 1,
+                "description": "numba threads per compute job (1: one job per core keeps the "
+                               "classifier's numpy part parallel as well)"},
     "numba_cache_dir": {"type": "string", "default": ".numba_cache"},
     "dask": {
         "type": "object", "additionalProperties": False,
