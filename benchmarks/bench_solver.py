@@ -204,10 +204,9 @@ def main(argv=None):
         f"work, after): **{t_vrel * 1e9:.1f} ns** (same run).",
         "",
         "Targets (issue 12): kernel <= 250 ns per event (aim 200) on a quiet core; with "
-        "tangent <= 1.3x that; simulate() <= 1.15x the kernel's time per event. On this "
-        "shared machine the absolute times are inflated by the other jobs (compare the "
-        "'before' column with the 394-451 ns measured for the same kernels on a quiet "
-        "machine); the ratios in one run are the robust figures.",
+        "tangent <= 1.3x that; simulate() <= 1.15x the kernel's time per event. Other "
+        "jobs on the cores (load average above) inflate the absolute times; the ratios "
+        "in one run are the robust figures.",
         "",
         f"Command: `python benchmarks/bench_solver.py --repeats {args.repeats} "
         f"--periods {args.periods} --baseline {args.baseline}`",
