@@ -329,3 +329,20 @@ def test_kernel_event_buffers_grow_without_changing_a_bit():
     (st3, n_ev3, *_, ev3, _), _ = run(8, 100)
     assert n_ev3 == n_ev and ev3.shape[0] == 100
     np.testing.assert_array_equal(ev3, ev2[:100])
+
+
+def test_a_start_one_ulp_off_the_support_velocity_ends_like_its_neighbours():
+    """At Omega = 1, eta = 1 from x0 = 1, v_rel = (v0 - 1) cos s: one ulp below 1 it
+    stays at its rounding level for the whole sliding phase (found by hypothesis).
+    That is a touch, not a failed search: the run sticks as the exact starts do."""
+    ref = simulate(1.0, 1.0, 1.0, 60.0, x0=1.0, v0=1.0)
+    for v0 in (np.nextafter(1.0, 0.0), np.nextafter(1.0, 2.0)):
+        tr = simulate(1.0, 1.0, 1.0, 60.0, x0=1.0, v0=v0)
+        assert tr.final_state["phase"] == "stick"
+        assert tr.final_state["x"] == pytest.approx(ref.final_state["x"], abs=1e-12)
+        assert tr.final_state["v"] == pytest.approx(ref.final_state["v"], abs=1e-12)
+        assert list(tr.events["kind"]) == ["stick_start"]
+        # sticking began where v_rel is zero to rounding and |f_req| <= eta
+        ev = tr.events[0]
+        assert abs(ev["v"] - math.cos(ev["t"])) < 1e-13
+        assert abs(ev["x"] - math.sin(ev["t"])) <= 1.0 + 1e-12

@@ -466,6 +466,12 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
             n_eval += ne
             return root, SLIDE_ROOT, n_eval, tr[0], tr[1], tr[2], tr[3]
         pt = pn
+    if pt.g <= touch_tol:
+        # The budget went on safe steps with g at the rounding level of v_rel
+        # (e.g. v_rel = -eps cos s, from a start one ulp off the support's
+        # velocity at Omega = 1, eta = 1): v_rel is zero to rounding here, no
+        # step can resolve it, and the touch rule above applies.
+        return _end(pt.s, SLIDE_TOUCH, n_eval, pt)
     return _end_no_trig(pt.s, SLIDE_BUDGET, n_eval)
 
 
