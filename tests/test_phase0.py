@@ -64,15 +64,21 @@ def test_the_window_ends_at_forcing_phase_zero():
                                atol=1e-10)
 
 
-def test_phase_zero_is_the_paper_run():
-    """phase0 = 0 (the default) leaves every record unchanged, bit for bit."""
-    a = np.array([1.0, 10.0, 30.0])
-    om = np.array([0.3, 0.6, 1.5])
+def test_each_point_of_a_batch_starts_at_its_own_phase():
+    """Mixed start phases in one batch: every point's record is that point's run alone."""
+    a = np.array([1.0, 10.0, 30.0, 10.0])
+    om = np.array([0.3, 0.6, 1.5, 0.09])
+    ph = np.array([0.0, 2.0, 5.5, 1.0])
     kw = dict(n_transient=5, n_record=8, outputs=("strobe", "tangent"))
+    got = run_sweep(a, om, 0.5, phase0=ph, **kw)
+    for i in range(a.size):
+        one = run_sweep(a[i], om[i], 0.5, phase0=ph[i], **kw)
+        for k in ("strobe_x", "strobe_v", "jacobian", "final"):
+            np.testing.assert_array_equal(got[k][i], one[k][0])
+    # and the phases matter: phase 0 gives other records at the shifted points
     ref = run_sweep(a, om, 0.5, **kw)
-    got = run_sweep(a, om, 0.5, phase0=0.0, **kw)
-    for k in ("strobe_x", "strobe_v", "jacobian", "final"):
-        np.testing.assert_array_equal(got[k], ref[k])
+    assert not np.allclose(got["strobe_x"][1:], ref["strobe_x"][1:])
+    np.testing.assert_array_equal(got["strobe_x"][0], ref["strobe_x"][0])
 
 
 def test_the_classifier_takes_the_start_phase():

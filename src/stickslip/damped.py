@@ -258,9 +258,8 @@ def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.
     ParameterError
         A parameter outside its range (named in the message).
     """
-    from . import _engine as eng
     from . import sweep as sw
-    from .trajectory import DEFAULT_ROOT_TOL, RUN_STATUS
+    from .trajectory import DEFAULT_ROOT_TOL
 
     root_tol = DEFAULT_ROOT_TOL if root_tol is None else root_tol
     if max_slide_ends_per_period is None:
@@ -274,62 +273,17 @@ def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.
     validate_model(a, Omega, eta)
     validate_phase("phase0", phase0)
     validate_extended(zeta, a_A, Omega_A, phi_A)
-    if not (np.all(np.isfinite(x0)) and np.all(np.isfinite(v0))):
-        raise ParameterError("x0 and v0 must be finite")
-    n_transient = int(n_transient)
-    n_record = int(n_record)
-    if n_transient < 0 or n_record < 1:
-        raise ParameterError(f"n_transient must be >= 0 and n_record >= 1, got "
-                             f"{n_transient}, {n_record}")
-    outs = set(outputs)
-    bad = outs - {"slide_ends", "strobe", "tangent", "counts"}
-    if bad:
-        raise ParameterError(f"outputs: unknown {sorted(bad)}; allowed: slide_ends, strobe, "
-                             f"tangent, counts")
-    if not (0.0 <= strobe_phase < 2 * math.pi):
-        raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
-    n = a.size
-    m = n_record * max_slide_ends_per_period if "slide_ends" in outs else 0
-    p = n_record if outs & {"strobe", "tangent", "counts"} else 0
-    jac_buf = np.zeros((n, p if "tangent" in outs else 0, 2, 2))
-    cnt_buf = np.zeros((n, p if "counts" in outs else 0, 3))
-    se_buf = np.full((n, m, 3), np.nan)
-    st_buf = np.full((n, p, 2), np.nan)
-    final = np.zeros((n, eng.N_FINAL))
-    n_se = np.zeros(n, dtype=np.int64)
-    status = np.zeros(n, dtype=np.int64)
+    n_transient, n_record, outs = sw._check_run(x0, v0, n_transient, n_record, outputs,
+                                                strobe_phase)
+    buf = sw._allocate(a.size, n_record, outs, max_slide_ends_per_period)
     k_end = n_transient + n_record
-    old = None
-    if threads is not None:
-        import numba
-
-        old = numba.get_num_threads()
-        sw.set_threads(threads)
-    try:
+    with sw._thread_count(threads):
         _kernel().run_batch_ext(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0,
                                 k_end, 0.0, n_transient, 0.0, root_tol,
-                                max_events_per_period * k_end, se_buf, n_se,
-                                float(strobe_phase), st_buf, final, status, jac_buf, cnt_buf)
-    finally:
-        if old is not None:
-            sw.set_threads(old)
-    out = {"final": final, "status": status, "status_names": RUN_STATUS}
-    if "slide_ends" in outs:
-        out["n_slide_ends"] = n_se
-        out["slide_x"] = se_buf[:, :, 1]
-        out["slide_sticks"] = np.where(np.isnan(se_buf[:, :, 2]), -1,
-                                       se_buf[:, :, 2] == eng.EV_STICK_START).astype(np.int8)
-        out["slide_truncated"] = n_se > m
-    if outs & {"strobe", "tangent", "counts"}:
-        out["strobe_x"] = st_buf[:, :, 0]
-        out["strobe_v"] = st_buf[:, :, 1]
-    if "tangent" in outs:
-        out["jacobian"] = jac_buf
-    if "counts" in outs:
-        out["stick_starts"] = cnt_buf[:, :, 0]
-        out["reversals"] = cnt_buf[:, :, 1]
-        out["stick_time"] = cnt_buf[:, :, 2]
-    return out
+                                max_events_per_period * k_end, buf.se, buf.n_se,
+                                float(strobe_phase), buf.st, buf.final, buf.status, buf.jac,
+                                buf.cnt)
+    return sw._batch_records(buf, outs)
 
 
 def _analyse(a, Omega, eta, ext, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,

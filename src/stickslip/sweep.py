@@ -13,7 +13,10 @@ initial state; what is stored is what a scene asks for:
 from __future__ import annotations
 
 import math
+from collections import namedtuple
+from contextlib import contextmanager
 
+import numba
 import numpy as np
 
 from . import _engine as eng
@@ -29,8 +32,6 @@ DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD = 64
 
 def set_threads(n: int | None):
     """Set numba's thread count (clipped to what numba was started with)."""
-    import numba
-
     if n is None:
         return numba.get_num_threads()
     n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
@@ -95,9 +96,36 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
             max_events_per_period=max_events_per_period,
             max_slide_ends_per_period=max_slide_ends_per_period, threads=threads, phase0=phase0)
     validate_phase("phase0", phase0)
-    a, Omega, eta, x0, v0, phase0 = np.broadcast_arrays(
-        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (a, Omega, eta, x0, v0, phase0)))
+    arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float))
+                                 for v in (a, Omega, eta, x0, v0, phase0)))
+    a, Omega, eta, x0, v0, phase0 = (np.ascontiguousarray(v.ravel()) for v in arrs)
     validate_model(a, Omega, eta)
+    n_transient, n_record, outs = _check_run(x0, v0, n_transient, n_record, outputs,
+                                            strobe_phase)
+    buf = _allocate(a.size, n_record, outs, max_slide_ends_per_period)
+    k_end = n_transient + n_record
+    with _thread_count(threads):
+        # chunks of one point taken by whichever thread is free: points differ
+        # in cost (events per period), a static split would leave a thread idle
+        with numba.parallel_chunksize(1):
+            eng.run_batch(a, Omega, eta, x0, v0, phase0, k_end, 0.0, n_transient, 0.0, root_tol,
+                          max_events_per_period * k_end, buf.se, buf.n_se, float(strobe_phase),
+                          buf.st, buf.final, buf.status, buf.jac, buf.cnt)
+    return _batch_records(buf, outs)
+
+
+#: The batch kernels' output buffers (see ``_engine.run_batch``).
+Buffers = namedtuple("Buffers", ["se", "n_se", "st", "final", "status", "jac", "cnt"])
+
+
+def _check_run(x0, v0, n_transient, n_record, outputs, strobe_phase):
+    """Checks shared by the batch entry points; returns (n_transient, n_record, outputs).
+
+    Raises
+    ------
+    ParameterError
+        Naming the offending setting.
+    """
     if not (np.all(np.isfinite(x0)) and np.all(np.isfinite(v0))):
         raise ParameterError("x0 and v0 must be finite")
     n_transient = int(n_transient)
@@ -112,51 +140,52 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
                              f"tangent, counts")
     if not (0.0 <= strobe_phase < 2 * math.pi):
         raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
-    n = a.size
+    return n_transient, n_record, outs
+
+
+def _allocate(n, n_record, outs, max_slide_ends_per_period):
+    """Buffers for ``n`` points; length 0 along a record axis = not requested."""
     m = n_record * max_slide_ends_per_period if "slide_ends" in outs else 0
     p = n_record if outs & {"strobe", "tangent", "counts"} else 0
-    jac_buf = np.zeros((n, p if "tangent" in outs else 0, 2, 2))
-    cnt_buf = np.zeros((n, p if "counts" in outs else 0, 3))
-    se_buf = np.full((n, m, 3), np.nan)
-    st_buf = np.full((n, p, 2), np.nan)
-    final = np.zeros((n, eng.N_FINAL))
-    n_se = np.zeros(n, dtype=np.int64)
-    status = np.zeros(n, dtype=np.int64)
-    k_end = n_transient + n_record
-    max_events = max_events_per_period * k_end
-    import numba
+    return Buffers(se=np.full((n, m, 3), np.nan), n_se=np.zeros(n, dtype=np.int64),
+                   st=np.full((n, p, 2), np.nan), final=np.zeros((n, eng.N_FINAL)),
+                   status=np.zeros(n, dtype=np.int64),
+                   jac=np.zeros((n, p if "tangent" in outs else 0, 2, 2)),
+                   cnt=np.zeros((n, p if "counts" in outs else 0, 3)))
 
+
+@contextmanager
+def _thread_count(threads):
+    """numba runs with ``threads`` threads inside the block (None: unchanged)."""
     old = None
     if threads is not None:
         old = numba.get_num_threads()
         set_threads(threads)
     try:
-        # chunks of one point taken by whichever thread is free: points differ
-        # in cost (events per period), a static split would leave a thread idle
-        with numba.parallel_chunksize(1):
-            eng.run_batch(np.ascontiguousarray(a.ravel()), np.ascontiguousarray(Omega.ravel()),
-                          np.ascontiguousarray(eta.ravel()), np.ascontiguousarray(x0.ravel()),
-                          np.ascontiguousarray(v0.ravel()), np.ascontiguousarray(phase0.ravel()),
-                          k_end, 0.0, n_transient, 0.0,
-                          root_tol, max_events, se_buf, n_se, float(strobe_phase), st_buf, final,
-                          status, jac_buf, cnt_buf)
+        yield
     finally:
         if old is not None:
             set_threads(old)
-    out = {"final": final, "status": status, "status_names": RUN_STATUS}
+
+
+def _batch_records(buf, outs):
+    """The result dict of :func:`run_sweep` from filled buffers."""
+    out = {"final": buf.final, "status": buf.status, "status_names": RUN_STATUS}
     if "slide_ends" in outs:
-        out["n_slide_ends"] = n_se
-        out["slide_x"] = se_buf[:, :, 1]
-        out["slide_sticks"] = np.where(np.isnan(se_buf[:, :, 2]), -1,
-                                       se_buf[:, :, 2] == eng.EV_STICK_START).astype(np.int8)
-        out["slide_truncated"] = n_se > m
+        se = buf.se
+        out["n_slide_ends"] = buf.n_se
+        out["slide_x"] = se[:, :, 1]
+        out["slide_sticks"] = np.where(np.isnan(se[:, :, 2]), -1,
+                                       se[:, :, 2] == eng.EV_STICK_START).astype(np.int8)
+        out["slide_truncated"] = buf.n_se > se.shape[1]
     if outs & {"strobe", "tangent", "counts"}:
-        out["strobe_x"] = st_buf[:, :, 0]
-        out["strobe_v"] = st_buf[:, :, 1]
+        out["strobe_x"] = buf.st[:, :, 0]
+        out["strobe_v"] = buf.st[:, :, 1]
     if "tangent" in outs:
-        out["jacobian"] = jac_buf
+        out["jacobian"] = buf.jac
     if "counts" in outs:
-        out["stick_starts"] = cnt_buf[:, :, 0]
-        out["reversals"] = cnt_buf[:, :, 1]
-        out["stick_time"] = cnt_buf[:, :, 2]
+        out["stick_starts"] = buf.cnt[:, :, 0]
+        out["reversals"] = buf.cnt[:, :, 1]
+        out["stick_time"] = buf.cnt[:, :, 2]
+
     return out
