@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import ParameterError, PhysicalSystem, simulate
+from stickslip.params import validate_model, validate_phase
 
 
 def test_dimensionless_groups_and_scales():
@@ -41,3 +42,30 @@ def test_physical_validation_names_the_parameter(kw, name):
     args.update(kw)
     with pytest.raises(ParameterError, match=name):
         PhysicalSystem(**args)
+
+
+@pytest.mark.parametrize("name,values", [
+    ("a", [-1e-300, -0.0, 0.0, 5e-324, 1, 3, float("nan"), float("inf"), -float("inf")]),
+    ("Omega", [-1.0, -0.0, 0.0, 5e-324, 0.5, 2, float("nan"), float("inf")]),
+    ("eta", [-1e-17, -0.0, 0, 0.5, 1, 1.0, 1.0 + 2.3e-16, 2, float("nan")]),
+])
+def test_scalar_fast_path_refuses_exactly_what_the_array_path_refuses(name, values):
+    """Python floats/ints take a shortcut past the array reductions: same verdicts."""
+    base = {"a": 1.0, "Omega": 0.5, "eta": 0.5}
+
+    def verdict(value):
+        args = dict(base, **{name: value})
+        try:
+            validate_model(args["a"], args["Omega"], args["eta"])
+        except ParameterError as exc:
+            return str(exc).split(" ")[0]
+        return "ok"
+
+    for v in values:
+        assert verdict(v) == verdict(np.array([v])), v
+    for v in (-1.0, float("nan")):
+        assert verdict(v) == name
+    assert validate_phase("phase0", 0.0) == 0.0
+    for bad in (-1e-300, 2 * math.pi, float("nan"), 7):
+        with pytest.raises(ParameterError, match="phase0"):
+            validate_phase("phase0", bad)

@@ -346,3 +346,30 @@ def test_a_start_one_ulp_off_the_support_velocity_ends_like_its_neighbours():
         ev = tr.events[0]
         assert abs(ev["v"] - math.cos(ev["t"])) < 1e-13
         assert abs(ev["x"] - math.sin(ev["t"])) <= 1.0 + 1e-12
+
+
+def test_event_records_equal_a_field_by_field_copy():
+    """The compiled copy into the public events array, against plain numpy."""
+    from stickslip import _engine as eng
+    from stickslip.trajectory import EVENT_DTYPE, event_records
+
+    rng = np.random.default_rng(7)
+    n = 1000
+    buf = np.empty((n + 17, 4))
+    buf[:, :3] = rng.normal(size=(n + 17, 3))
+    buf[:, 3] = rng.integers(0, 3, n + 17)
+    want = np.zeros(n, dtype=EVENT_DTYPE)
+    for f, j in (("t", 0), ("x", 1), ("v", 2)):
+        want[f] = buf[:n, j]
+    want["code"] = buf[:n, 3].astype(np.int8)
+    want["kind"] = [EVENT_KINDS[int(c)] for c in buf[:n, 3]]
+    got = event_records(buf, n)
+    assert got.dtype == EVENT_DTYPE
+    assert np.array_equal(got, want)
+    assert set(got["kind"]) == {"stick_start", "stick_end", "reversal"}
+    assert event_records(buf, 0).shape == (0,)
+    with pytest.raises(ValueError, match="rows"):
+        event_records(buf, n + 18)
+    # and through simulate: every kind name matches its code
+    tr = simulate(10.0, 0.09, 1 / 3, 200 * math.pi)
+    assert np.all(tr.events["kind"] == np.array(eng.EVENT_NAMES)[tr.events["code"]])

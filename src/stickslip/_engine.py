@@ -39,6 +39,8 @@ from ._phases import (  # noqa: E402
 EV_STICK_START = 0
 EV_STICK_END = 1
 EV_REVERSAL = 2
+#: Event names indexed by code (a tuple of literals: numba indexes it at run time).
+EVENT_NAMES = ("stick_start", "stick_end", "reversal")
 
 # Run status codes (exported as stickslip.RUN_STATUS).
 RUN_OK = 0  # reached the horizon
@@ -517,6 +519,24 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     final_buf[FINAL_LAST_SLIDE_END_CODE] = last_se_code
     final_buf[FINAL_MAX_ABS_SLIDE_END_X] = max_abs_se
     return status, n_ev, n_se, n_st, i_dense, ev_buf, se_buf
+
+
+@njit(cache=True)
+def fill_event_records(ev_buf, n, records):
+    """Copy ``n`` rows (t, x, v, code) of ``ev_buf`` into the structured ``records``.
+
+    ``records`` has the public event dtype (t, x, v, kind, code), ``kind`` the
+    :data:`EVENT_NAMES` entry of the code: one pass over the rows, instead of
+    one strided numpy pass per field and a temporary array of names.
+    """
+    for i in range(n):
+        code = np.int8(ev_buf[i, 3])
+        rec = records[i]
+        rec.t = ev_buf[i, 0]
+        rec.x = ev_buf[i, 1]
+        rec.v = ev_buf[i, 2]
+        rec.code = code
+        rec.kind = EVENT_NAMES[code]
 
 
 @njit(cache=True, parallel=True)

@@ -178,14 +178,7 @@ def simulate_extended(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, 
             f"v_rel stays identically zero while sliding is required, or a sticking phase "
             f"touches |f_req| = 1 to higher order (degenerate) {where}")
 
-    events = np.zeros(n_ev, dtype=tj.EVENT_DTYPE)
-    events["t"] = ev_buf[:n_ev, 0]
-    events["x"] = ev_buf[:n_ev, 1]
-    events["v"] = ev_buf[:n_ev, 2]
-    codes = ev_buf[:n_ev, 3].astype(np.int8)
-    events["code"] = codes
-    names = np.array([tj.EVENT_KINDS[i] for i in range(3)])
-    events["kind"] = names[codes] if n_ev else names[:0]
+    events = tj.event_records(ev_buf, n_ev)
     final_state = {
         "t": float(final[eng.FINAL_T]), "x": float(final[eng.FINAL_X]),
         "v": float(final[eng.FINAL_V]),

@@ -32,6 +32,12 @@ class ParameterError(ValueError):
 
 
 def _as_array(name, value):
+    if type(value) is float or type(value) is int:
+        # the common scalar call: plain float checks, no array reductions
+        # (np.all/np.any cost microseconds each, simulate() makes ~14 of them)
+        if not math.isfinite(value):
+            raise ParameterError(f"{name} must be finite, got {value!r}")
+        return np.asarray(float(value))
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -52,6 +58,10 @@ def validate_model(a, Omega, eta):
     a_ = _as_array("a", a)
     om_ = _as_array("Omega", Omega)
     eta_ = _as_array("eta", eta)
+    if a_.ndim == om_.ndim == eta_.ndim == 0:
+        a_f, om_f, eta_f = float(a_), float(om_), float(eta_)
+        if a_f >= 0 and om_f > 0 and 0 <= eta_f <= 1:
+            return a_, om_, eta_  # in range: skip the element-wise reductions
     if np.any(a_ < 0):
         raise ParameterError(f"a (dimensionless base amplitude A/x_s) must be >= 0, got {a!r}")
     if np.any(om_ <= 0):
@@ -106,6 +116,8 @@ def validate_phase(name, value, meaning="forcing phase at tau = 0"):
         Naming the parameter and the allowed range.
     """
     ph = _as_array(name, value)
+    if ph.ndim == 0 and 0.0 <= float(ph) < 2 * math.pi:
+        return ph
     if np.any((ph < 0) | (ph >= 2 * math.pi)):
         raise ParameterError(f"{name} ({meaning}) must lie in [0, 2 pi), got {value!r}")
     return ph

@@ -186,7 +186,7 @@ def history_dataset(a, Omega, eta, *, t_end, dt, x0=0.0, v0=0.0):
 
     The scene's defaults for ``t_end`` and ``dt`` live in the registry of scene kinds.
     """
-    from .trajectory import simulate
+    from .trajectory import EVENT_KINDS, simulate
 
     tr = simulate(a, Omega, eta, t_end, x0=x0, v0=v0, dt=dt, outputs=("dense", "events"))
     d = tr.dense
@@ -201,8 +201,7 @@ def history_dataset(a, Omega, eta, *, t_end, dt, x0=0.0, v0=0.0):
                     {"long_name": "support velocity", "units": "1"}),
          "event_t": ("event", tr.events["t"], {"long_name": "event time", "units": "1"}),
          "event_kind": ("event", tr.events["code"],
-                        flag_attrs({0: "stick_start", 1: "stick_end", 2: "reversal"},
-                                   "event kind"))},
+                        flag_attrs(EVENT_KINDS, "event kind"))},
         coords={"t": ("t", t, {"long_name": "dimensionless time tau = omega t", "units": "1"}),
                 "a": ((), float(a), PARAM_ATTRS["a"]),
                 "Omega": ((), float(Omega), PARAM_ATTRS["Omega"]),

@@ -29,11 +29,7 @@ __all__ = [
 ]
 
 #: Integer code -> name of an event kind (the ``code`` field of events).
-EVENT_KINDS = {
-    eng.EV_STICK_START: "stick_start",
-    eng.EV_STICK_END: "stick_end",
-    eng.EV_REVERSAL: "reversal",
-}
+EVENT_KINDS = dict(enumerate(eng.EVENT_NAMES))
 #: Name -> integer code.
 EVENT_CODES = {v: k for k, v in EVENT_KINDS.items()}
 #: Integer code -> name of a run's outcome.
@@ -49,6 +45,21 @@ RUN_STATUS = {
 #: Events: time, position, velocity (dimensionless), kind name and kind code.
 EVENT_DTYPE = np.dtype([("t", "f8"), ("x", "f8"), ("v", "f8"), ("kind", "U11"),
                         ("code", "i1")])
+
+def event_records(ev_buf, n_ev):
+    """The public structured events array from the kernel's first ``n_ev`` rows.
+
+    Raises
+    ------
+    ValueError
+        ``ev_buf`` holds fewer than ``n_ev`` rows.
+    """
+    if ev_buf.shape[0] < n_ev:
+        raise ValueError(f"event buffer has {ev_buf.shape[0]} rows, {n_ev} asked")
+    events = np.empty(n_ev, dtype=EVENT_DTYPE)
+    eng.fill_event_records(ev_buf, n_ev, events)
+    return events
+
 
 DEFAULT_ROOT_TOL = 1e-13
 DEFAULT_MAX_EVENTS = 50_000_000
@@ -293,14 +304,7 @@ def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0
             f"v_rel stays identically zero while sliding is required (a degenerate "
             f"initial state) {where}")
 
-    events = np.zeros(n_ev, dtype=EVENT_DTYPE)
-    events["t"] = ev_buf[:n_ev, 0]
-    events["x"] = ev_buf[:n_ev, 1]
-    events["v"] = ev_buf[:n_ev, 2]
-    codes = ev_buf[:n_ev, 3].astype(np.int8)
-    events["code"] = codes
-    names = np.array([EVENT_KINDS[i] for i in range(3)])
-    events["kind"] = names[codes] if n_ev else names[:0]
+    events = event_records(ev_buf, n_ev)
 
     final_state = {
         "t": float(final[eng.FINAL_T]),
