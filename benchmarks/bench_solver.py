@@ -85,7 +85,7 @@ def load_baseline(rev):
     return importlib.import_module("stickslip_before")
 
 
-def kernel_call_new(om, periods, tangent):
+def kernel_call_new(om, periods, tangent, eng=eng):
     p = periods if tangent else 0
     final = np.zeros(eng.N_FINAL)
     out = eng.Outputs(np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((p, 2)), np.zeros(0),
@@ -98,6 +98,8 @@ def kernel_call_new(om, periods, tangent):
 
 
 def kernel_call_old(old, om, periods, tangent):
+    if hasattr(old, "Window"):  # a revision with the current kernel signature
+        return kernel_call_new(om, periods, tangent, old)
     p = periods if tangent else 0
     final = np.zeros(old.N_FINAL)
     e0, e1, t0 = np.zeros((0, 4)), np.zeros((0, 3)), np.zeros(0)

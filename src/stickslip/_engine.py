@@ -127,93 +127,116 @@ def _grow(buf, n, max_store):
     return new
 
 
-@njit(cache=True)
-def _sample_phase(phase, k0, th0, s_len, x0, v0, sig, lam, md, is_last, win, st_k_first,
-                  tau0, n_st, i_dense, s_anchor, st_buf, dense_t, dense_buf, jac_buf, cnt_buf,
-                  J, cnt):
-    """Write stroboscopic and dense samples that fall inside one phase.
+#: One phase as the sampler sees it: its kind, its start (forcing period
+#: ``k0``, phase ``th0``, absolute time ``tau0``), its length ``s_len``, the
+#: state at its start, the sliding sign and, while sticking, ``lam = x - x_B``.
+Span = namedtuple("Span", ["phase", "k0", "th0", "tau0", "s_len", "x0", "v0", "sig", "lam"])
 
-    The phase starts at forcing period ``k0``, phase ``th0`` (absolute time
-    ``tau0``) and lasts ``s_len``.  Samples at its start belong to it; samples
-    at its end belong to the next phase, except for the last phase, which
-    also owns its end point.  With tangent output requested, ``J`` (the
-    tangent map since the previous sample, advanced to local time
-    ``s_anchor``) is stored at each sample and restarted from the identity.
-    Returns the new sample counts, ``s_anchor`` and the absolute time of the
-    next pending sample (``inf`` when none is left), so the driver calls this
-    only for phases that hold a sample.
+#: Progress of the sampler: stroboscopic and dense samples written, and the
+#: absolute time of the next pending sample (``inf`` when none is left).
+Cursor = namedtuple("Cursor", ["n_st", "i_dense", "t_next"])
+
+
+@njit(cache=True)
+def _state_in_phase(span, s, th, md):
+    """(x, v) at local time ``s`` of a phase (``th``: the forcing phase there)."""
+    if span.phase == PHASE_STICK:
+        return md.a * math.sin(th) + span.lam, md.a_om * math.cos(th)
+    return slide_state(s, span.sig, span.x0, span.v0, md.eta)
+
+
+@njit(cache=True)
+def _strobe_samples(span, is_last, slack, md, win, st_k_first, n_st, st_buf, jac_buf, cnt_buf,
+                    J, cnt):
+    """Stroboscopic samples (with their tangent maps and counts) inside one phase.
+
+    Returns the new sample count, the local time ``s_anchor`` up to which J
+    has been advanced, and the absolute time of the next pending sample.
+    """
+    om = md.om
+    st_phase = win.st_phase
+    s_anchor = 0.0
+    n = span.k0 if st_phase >= span.th0 else span.k0 + 1
+    if n < st_k_first:
+        n = st_k_first
+    while n_st < st_buf.shape[0]:
+        s = ((n - span.k0) * TWO_PI + st_phase - span.th0) / om
+        if s > span.s_len + slack or (s == span.s_len and not is_last):
+            return n_st, s_anchor, span.tau0 + s
+        if s > span.s_len:
+            s = span.s_len
+        st_buf[n_st, 0], st_buf[n_st, 1] = _state_in_phase(span, s, st_phase, md)
+        if jac_buf.shape[0] > 0:
+            _phase_flow(span.phase, s - s_anchor, J)
+            s_anchor = s
+            for i in range(2):
+                for j in range(2):
+                    jac_buf[n_st, i, j] = J[i, j]
+            # restart from the identity on the phase's state space: while
+            # sticking, v is slaved to the support, so only dx survives.
+            J[0, 0] = 1.0
+            J[0, 1] = 0.0
+            J[1, 0] = 0.0
+            J[1, 1] = 1.0 if span.phase == PHASE_SLIDE else 0.0
+        if cnt_buf.shape[0] > 0:
+            for i in range(3):
+                cnt_buf[n_st, i] = cnt[i]
+                cnt[i] = 0.0
+        n_st += 1
+        n += 1
+    return n_st, s_anchor, math.inf
+
+
+@njit(cache=True)
+def _dense_samples(span, is_last, slack, md, i_dense, dense_t, dense_buf):
+    """Dense samples inside one phase; returns the new index and the next pending time."""
+    while i_dense < dense_t.shape[0]:
+        s = dense_t[i_dense] - span.tau0
+        if s > span.s_len + slack or (s == span.s_len and not is_last):
+            return i_dense, dense_t[i_dense]
+        if s > span.s_len:
+            s = span.s_len
+        if s < 0.0:
+            s = 0.0  # rounding of tau0 for a sample on a phase boundary
+        th = span.th0 + md.om * s
+        dense_buf[i_dense, 0], dense_buf[i_dense, 1] = _state_in_phase(span, s, th, md)
+        dense_buf[i_dense, 2] = 1.0 if span.phase == PHASE_STICK else 0.0
+        i_dense += 1
+    return i_dense, math.inf
+
+
+@njit(cache=True)
+def _sample_phase(span, is_last, md, win, st_k_first, cur, st_buf, dense_t, dense_buf, jac_buf,
+                  cnt_buf, J, cnt):
+    """Write the stroboscopic and dense samples that fall inside one phase.
+
+    Samples at the phase's start belong to it; samples at its end belong to
+    the next phase, except for the last phase, which also owns its end point.
+    With tangent output requested, ``J`` (the tangent map since the previous
+    sample) is stored at each sample and restarted from the identity.
+    Returns the new :data:`Cursor` and the local time ``s_anchor`` up to which
+    J has been advanced, so the driver calls this only for phases that hold a
+    sample (:func:`_sample_due`).
 
     The buffers come as arguments, not in the :data:`Outputs` bundle: numba
     lends arguments to a callee, while every array taken out of a bundle is
     reference-counted (an atomic operation) on each call.
     """
-    a = md.a
-    om = md.om
-    want_jac = jac_buf.shape[0] > 0
     # The last phase owns the horizon; a sample requested exactly at t_end can
     # land a rounding error past it (tau0 + s_len and t_end come by different
     # roundings), so it gets a few ulps of slack.
-    slack = 8.0 * 2.220446049250313e-16 * (abs(tau0) + s_len) if is_last else 0.0
+    slack = 8.0 * 2.220446049250313e-16 * (abs(span.tau0) + span.s_len) if is_last else 0.0
+    n_st = cur.n_st
+    s_anchor = 0.0
     t_next = math.inf
     if st_buf.shape[0] > n_st:
-        st_phase = win.st_phase
-        n = k0 if st_phase >= th0 else k0 + 1
-        if n < st_k_first:
-            n = st_k_first
-        while n_st < st_buf.shape[0]:
-            s = ((n - k0) * TWO_PI + st_phase - th0) / om
-            if s > s_len + slack or (s == s_len and not is_last):
-                t_next = tau0 + s
-                break
-            if s > s_len:
-                s = s_len
-            if phase == PHASE_STICK:
-                st_buf[n_st, 0] = a * math.sin(st_phase) + lam
-                st_buf[n_st, 1] = a * om * math.cos(st_phase)
-            else:
-                xs, vs = slide_state(s, sig, x0, v0, md.eta)
-                st_buf[n_st, 0] = xs
-                st_buf[n_st, 1] = vs
-            if want_jac:
-                _phase_flow(phase, s - s_anchor, J)
-                s_anchor = s
-                for i in range(2):
-                    for j in range(2):
-                        jac_buf[n_st, i, j] = J[i, j]
-                # restart from the identity on the phase's state space: while
-                # sticking, v is slaved to the support, so only dx survives.
-                J[0, 0] = 1.0
-                J[0, 1] = 0.0
-                J[1, 0] = 0.0
-                J[1, 1] = 1.0 if phase == PHASE_SLIDE else 0.0
-            if cnt_buf.shape[0] > 0:
-                for i in range(3):
-                    cnt_buf[n_st, i] = cnt[i]
-                    cnt[i] = 0.0
-            n_st += 1
-            n += 1
-    nd = dense_t.shape[0]
-    while i_dense < nd:
-        s = dense_t[i_dense] - tau0
-        if s > s_len + slack or (s == s_len and not is_last):
-            t_next = min(t_next, dense_t[i_dense])
-            break
-        if s > s_len:
-            s = s_len
-        if s < 0.0:
-            s = 0.0  # rounding of tau0 for a sample on a phase boundary
-        if phase == PHASE_STICK:
-            th = th0 + om * s
-            dense_buf[i_dense, 0] = a * math.sin(th) + lam
-            dense_buf[i_dense, 1] = a * om * math.cos(th)
-            dense_buf[i_dense, 2] = 1.0
-        else:
-            xs, vs = slide_state(s, sig, x0, v0, md.eta)
-            dense_buf[i_dense, 0] = xs
-            dense_buf[i_dense, 1] = vs
-            dense_buf[i_dense, 2] = 0.0
-        i_dense += 1
-    return n_st, i_dense, s_anchor, t_next
+        n_st, s_anchor, t_next = _strobe_samples(span, is_last, slack, md, win, st_k_first,
+                                                 n_st, st_buf, jac_buf, cnt_buf, J, cnt)
+    i_dense = cur.i_dense
+    if dense_t.shape[0] > i_dense:
+        i_dense, t_dense = _dense_samples(span, is_last, slack, md, i_dense, dense_t, dense_buf)
+        t_next = min(t_next, t_dense)
+    return Cursor(n_st, i_dense, t_next), s_anchor
 
 
 @njit(cache=True)
@@ -266,6 +289,77 @@ def _slide_end_event(md, th, sin_th, cos_th, x, sig, touch):
     return EV_REVERSAL, -1.0 if f_req > 0.0 else 1.0, 0.0, 0.0, 0.0, 0.0
 
 
+@njit(cache=True, inline='always')
+def _break_loose(md, k, th, lam, dth, b, sin_e, cos_e, s_rest, J, want_jac):
+    """End of a sticking phase (closed form): |f_req| reaches ``b = +-1`` after ``dth``.
+
+    Returns the new period, phase, state and sliding sign; with ``want_jac``
+    advances J over the rest ``s_rest`` of the phase and applies the
+    saltation at ``|f_req| = 1``: ``dv += -b (1 - eta) / (alpha Om cos th) dx``.
+    """
+    dk, th = wrap_phase(th + dth)
+    if want_jac:
+        _phase_flow(PHASE_STICK, s_rest, J)
+        rate = md.alpha * md.om * cos_e
+        if rate != 0.0:
+            kfac = -b * (1.0 - md.eta) / rate
+            J[1, 0] += kfac * J[0, 0]
+            J[1, 1] += kfac * J[0, 1]
+    return k + dk, th, md.a * sin_e + lam, md.a_om * cos_e, -b
+
+
+@njit(cache=True)
+def _slide_end_saltation(md, code, x, sin_th, sig_old, sig, J):
+    """Tangent map across the event that ends a sliding phase (in place on J).
+
+    Sliding -> sticking collapses the velocity perturbation; a reversal scales
+    it by ``z''+ / z''-`` with ``z'' = -eta sig - f_req``.
+    """
+    if code == EV_STICK_START:
+        J[1, 0] = 0.0
+        J[1, 1] = 0.0
+        return
+    f_req = x - md.a_om2 * sin_th
+    zm = -md.eta * sig_old - f_req
+    zp = -md.eta * sig - f_req
+    if zm != 0.0:
+        J[1, 0] *= zp / zm
+        J[1, 1] *= zp / zm
+
+
+@njit(cache=True, inline='always')
+def _slide_to_event(md, k, th, x, v, sig, s_end, touch, sin_s, cos_s, sin_e, cos_e, s_anchor,
+                    J, want_jac):
+    """End of a sliding phase of length ``s_end`` (found by the root search).
+
+    ``sin_s, cos_s`` are the trig of ``s_end``, ``sin_e, cos_e`` that of the
+    forcing phase there.  Returns the new period, phase, state, the event
+    code, the new sliding sign and the closed-form end of the sticking phase
+    it may start (:func:`_slide_end_event`); with ``want_jac`` advances J from
+    ``s_anchor`` and applies the event's saltation.
+    """
+    x, v = slide_state_trig(sin_s, cos_s, sig, x, v, md.eta)
+    if want_jac:
+        if s_anchor == 0.0:
+            _phase_flow_trig(PHASE_SLIDE, s_end, sin_s, cos_s, J)
+        else:
+            _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)
+    dk, th = wrap_phase(th + md.om * s_end)
+    # The event *is* v_rel = 0: put v on the support's velocity (the
+    # difference is below root_tol * |v_rel'|).
+    v = md.a_om * cos_e
+    code, sig_new, dth, b, s_e, c_e = _slide_end_event(md, th, sin_e, cos_e, x, sig, touch)
+    if want_jac:
+        _slide_end_saltation(md, code, x, sin_e, sig, sig_new, J)
+    return k + dk, th, x, v, code, sig_new, dth, b, s_e, c_e
+
+
+@njit(cache=True)
+def _abs_time(k, th, th_start, om):
+    """Absolute time tau of forcing period ``k``, phase ``th`` (runs start at ``th_start``)."""
+    return ((k * TWO_PI - th_start) + th) / om
+
+
 @njit(cache=True)
 def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events, max_store,
               out):
@@ -308,26 +402,8 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
         The event and slide-end buffers (``out``'s, or grown copies).
     """
     md = Model(a, om, eta, a * (1.0 - om * om), a * om, a * om * om)
-    a_om = md.a_om
-    alpha = md.alpha
     ev_buf = out.events
     se_buf = out.slide_ends
-    final_buf = out.final
-    n_ev = 0
-    n_se = 0
-    n_st = 0
-    i_dense = 0
-    n_events = 0
-    n_evals = 0
-    k_end = win.k_end
-    th_end = win.th_end
-    k_rec = win.k_rec
-    th_rec = win.th_rec
-    # first stroboscopic period at or after the window start
-    st_k_first = k_rec if win.st_phase >= th_rec else k_rec + 1
-    last_se_x = math.nan
-    last_se_code = -1.0
-    max_abs_se = math.nan
     # bound once, never reassigned inside the event loop (a loop-carried array
     # variable costs atomic reference counting on every iteration)
     st_buf = out.strobe
@@ -338,8 +414,10 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     want_jac = jac_buf.shape[0] > 0
     want_times = ev_buf.shape[0] > 0 or se_buf.shape[0] > 0  # event times stored
     want_samples = st_buf.shape[0] > 0 or dense_t.shape[0] > 0
-    J = np.eye(2)
-    cnt = np.zeros(3)
+    J = np.eye(2)  # tangent map since the last stroboscopic sample
+    cnt = np.zeros(3)  # stick starts, reversals, time sticking since the last sample
+    # first stroboscopic period at or after the window start
+    st_k_first = win.k_rec if win.st_phase >= win.th_rec else win.k_rec + 1
 
     k = 0
     th = th_start
@@ -351,17 +429,27 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     v = v0
     phase, sig = _start_phase(md, x0, v0, th_start, sin_th, cos_th, sig_start)
     # a sticking phase entered from a slide end reuses the closed-form end
-    # found while classifying that event
+    # (advance, boundary, its sin and cos) found while classifying that event
     stick_known = False
     dth = 0.0
     b = 0.0
     s_e = 0.0
     c_e = 0.0
+    # the root search's outcome and the trig at the slide end it found
+    st = SLIDE_HORIZON
+    sin_s = cos_s = sin_e = cos_e = 0.0
 
     status = RUN_OK
-    s_anchor = 0.0
+    cur = Cursor(0, 0, -math.inf)
+    n_ev = 0
+    n_se = 0
+    n_events = 0
+    n_evals = 0
+    last_se_x = math.nan
+    last_se_code = -1.0
+    max_abs_se = math.nan
     tau0 = 0.0
-    t_next = -math.inf  # absolute time of the next pending sample
+    t_final = 0.0
     done = False
     while not done:
         # ev_buf and se_buf are reassigned out here only: an array variable
@@ -376,118 +464,78 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
         while True:
             if n_ev == ev_cap or n_se == se_cap:
                 break  # room for one more event first
-            s_anchor = 0.0
-            s_max = ((k_end - k) * TWO_PI + (th_end - th)) / om
-            if s_max < 0.0:
-                s_max = 0.0
+            s_max = max(0.0, ((win.k_end - k) * TWO_PI + (win.th_end - th)) / om)
             if want_samples:
-                tau0 = ((k * TWO_PI - th_start) + th) / om
+                tau0 = _abs_time(k, th, th_start, om)
+            # -- where does this phase end? (closed form / root search) --
+            lam = 0.0
             if phase == PHASE_STICK:
-                lam = x - md.a * sin_th
+                lam = x - a * sin_th
                 if not stick_known:
-                    dth, b, s_e, c_e = stick_end_phase(th, sin_th, cos_th, lam, alpha)
+                    dth, b, s_e, c_e = stick_end_phase(th, sin_th, cos_th, lam, md.alpha)
                 stick_known = False
                 s_len = dth / om
-                if not (s_len < s_max):
-                    if want_samples:
-                        n_st, i_dense, s_anchor, t_next = _sample_phase(
-                            phase, k, th, s_max, x, v, sig, lam, md, True, win, st_k_first,
-                            tau0, n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf,
-                            cnt_buf, J, cnt)
-                    if dth == math.inf:
-                        status = RUN_STUCK_FOREVER
-                    th_f = th + om * s_max
-                    x = md.a * math.sin(th_f) + lam
-                    v = a_om * math.cos(th_f)
-                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
-                    done = True
-                    break
-                if want_samples and _sample_due(tau0, s_len, t_next):
-                    n_st, i_dense, s_anchor, t_next = _sample_phase(
-                        phase, k, th, s_len, x, v, sig, lam, md, False, win, st_k_first, tau0,
-                        n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf, cnt_buf, J, cnt)
-                cnt[2] += s_len
-                dk, th = wrap_phase(th + dth)
-                k += dk
-                sin_th = s_e
-                cos_th = c_e
-                x = md.a * sin_th + lam
-                v = a_om * cos_th
-                sig = -b
-                phase = PHASE_SLIDE
-                code = EV_STICK_END
-                if want_jac:
-                    _phase_flow(PHASE_STICK, s_len - s_anchor, J)
-                    # saltation at |f_req| = 1: dv += -b (1 - eta) / (alpha Om cos th) * dx
-                    rate = alpha * om * cos_th
-                    if rate != 0.0:
-                        kfac = -b * (1.0 - eta) / rate
-                        J[1, 0] += kfac * J[0, 0]
-                        J[1, 1] += kfac * J[0, 1]
+                at_horizon = not (s_len < s_max)
+                if dth == math.inf:
+                    status = RUN_STUCK_FOREVER
             else:
-                s_end, st, ne, sin_s, cos_s, sin_e, cos_e = slide_end_time(
+                s_len, st, ne, sin_s, cos_s, sin_e, cos_e = slide_end_time(
                     sin_th, cos_th, x, v, sig, a, om, eta, s_max, root_tol)
                 n_evals += ne
-                if st == SLIDE_HORIZON:
-                    if want_samples:
-                        n_st, i_dense, s_anchor, t_next = _sample_phase(
-                            phase, k, th, s_max, x, v, sig, 0.0, md, True, win, st_k_first,
-                            tau0, n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf,
-                            cnt_buf, J, cnt)
-                    x, v = slide_state(s_max, sig, x, v, eta)
-                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om + s_max
-                    done = True
-                    break
+                at_horizon = st == SLIDE_HORIZON
                 if st == SLIDE_BUDGET or st == SLIDE_DEGENERATE:
                     status = RUN_ROOT_BUDGET if st == SLIDE_BUDGET else RUN_DEGENERATE
-                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
+                    t_final = _abs_time(k, th, th_start, om)
                     done = True
                     break
-                if want_samples and _sample_due(tau0, s_end, t_next):
-                    n_st, i_dense, s_anchor, t_next = _sample_phase(
-                        phase, k, th, s_end, x, v, sig, 0.0, md, False, win, st_k_first, tau0,
-                        n_st, i_dense, 0.0, st_buf, dense_t, dense_buf, jac_buf, cnt_buf, J, cnt)
-                x, v = slide_state_trig(sin_s, cos_s, sig, x, v, eta)
-                if want_jac:
-                    if s_anchor == 0.0:
-                        _phase_flow_trig(PHASE_SLIDE, s_end, sin_s, cos_s, J)
-                    else:
-                        _phase_flow(PHASE_SLIDE, s_end - s_anchor, J)
-                dk, th = wrap_phase(th + om * s_end)
-                k += dk
+            if at_horizon:
+                span = Span(phase, k, th, tau0, s_max, x, v, sig, lam)
+                if want_samples:
+                    cur, _ = _sample_phase(span, True, md, win, st_k_first, cur, st_buf,
+                                           dense_t, dense_buf, jac_buf, cnt_buf, J, cnt)
+                x, v = _state_in_phase(span, s_max, th + om * s_max, md)
+                t_final = _abs_time(k, th, th_start, om) + s_max
+                done = True
+                break
+            # -- samples inside the phase, then the event at its end --
+            s_anchor = 0.0
+            if want_samples and _sample_due(tau0, s_len, cur.t_next):
+                cur, s_anchor = _sample_phase(
+                    Span(phase, k, th, tau0, s_len, x, v, sig, lam), False, md, win,
+                    st_k_first, cur, st_buf, dense_t, dense_buf, jac_buf, cnt_buf, J, cnt)
+            if phase == PHASE_STICK:
+                cnt[2] += s_len
+                k, th, x, v, sig = _break_loose(md, k, th, lam, dth, b, s_e, c_e,
+                                                s_len - s_anchor, J, want_jac)
+                sin_th = s_e
+                cos_th = c_e
+                phase = PHASE_SLIDE
+                code = EV_STICK_END
+            else:
+                k, th, x, v, code, sig, dth, b, s_e, c_e = _slide_to_event(
+                    md, k, th, x, v, sig, s_len, st == SLIDE_TOUCH, sin_s, cos_s, sin_e, cos_e,
+                    s_anchor, J, want_jac)
                 sin_th = sin_e
                 cos_th = cos_e
-                # The event *is* v_rel = 0: put v on the support's velocity (the
-                # difference is below root_tol * |v_rel'|).
-                v = a_om * cos_th
-                sig_old = sig
-                code, sig, dth, b, s_e, c_e = _slide_end_event(md, th, sin_th, cos_th, x, sig,
-                                                               st == SLIDE_TOUCH)
                 if code == EV_STICK_START:
                     phase = PHASE_STICK
                     stick_known = True
                     cnt[0] += 1.0
-                    if want_jac:
-                        # sliding -> sticking collapses the velocity perturbation
-                        J[1, 0] = 0.0
-                        J[1, 1] = 0.0
                 else:
                     cnt[1] += 1.0
-                    if want_jac:
-                        # saltation diag(1, z''+ / z''-) with z'' = -eta sig - f_req
-                        f_req = x - md.a_om2 * sin_th
-                        zm = -eta * sig_old - f_req
-                        zp = -eta * sig - f_req
-                        if zm != 0.0:
-                            J[1, 0] *= zp / zm
-                            J[1, 1] *= zp / zm
             # ---- an event happened at (k, th) with state (x, v) ----
             n_events += 1
             if code != EV_STICK_END:
                 last_se_x = x
                 last_se_code = code
-            if k > k_rec or (k == k_rec and th >= th_rec):
-                t_ev = ((k * TWO_PI - th_start) + th) / om if want_times else 0.0
+            if k > win.k_rec or (k == win.k_rec and th >= win.th_rec):
+                if code != EV_STICK_END and not (abs(x) <= max_abs_se):
+                    max_abs_se = abs(x)
+                t_ev = _abs_time(k, th, th_start, om) if want_times else 0.0
+                # stored here, not in a helper: passing ev_buf/se_buf (reassigned
+                # when they grow) to a call would reference-count them on every
+                # event (measured: +120 ns per event).  Rows past a buffer's
+                # length are counted, not stored.
                 if ev_buf.shape[0] > 0:
                     if n_ev < ev_buf.shape[0]:
                         ev_buf[n_ev, 0] = t_ev
@@ -495,30 +543,29 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
                         ev_buf[n_ev, 2] = v
                         ev_buf[n_ev, 3] = code
                     n_ev += 1
-                if code != EV_STICK_END:
-                    if not (abs(x) <= max_abs_se):
-                        max_abs_se = abs(x)
-                    if se_buf.shape[0] > 0:
-                        if n_se < se_buf.shape[0]:
-                            se_buf[n_se, 0] = t_ev
-                            se_buf[n_se, 1] = x
-                            se_buf[n_se, 2] = code
-                        n_se += 1
+                if code != EV_STICK_END and se_buf.shape[0] > 0:
+                    if n_se < se_buf.shape[0]:
+                        se_buf[n_se, 0] = t_ev
+                        se_buf[n_se, 1] = x
+                        se_buf[n_se, 2] = code
+                    n_se += 1
             if n_events >= max_events:
                 status = RUN_EVENT_BUDGET
-                final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
+                t_final = _abs_time(k, th, th_start, om)
                 done = True
                 break
-    final_buf[FINAL_X] = x
-    final_buf[FINAL_V] = v
-    final_buf[FINAL_PHASE] = phase
-    final_buf[FINAL_SIGN] = sig
-    final_buf[FINAL_EVENTS] = n_events
-    final_buf[FINAL_EVALS] = n_evals
-    final_buf[FINAL_LAST_SLIDE_END_X] = last_se_x
-    final_buf[FINAL_LAST_SLIDE_END_CODE] = last_se_code
-    final_buf[FINAL_MAX_ABS_SLIDE_END_X] = max_abs_se
-    return status, n_ev, n_se, n_st, i_dense, ev_buf, se_buf
+    fin = out.final
+    fin[FINAL_T] = t_final
+    fin[FINAL_X] = x
+    fin[FINAL_V] = v
+    fin[FINAL_PHASE] = phase
+    fin[FINAL_SIGN] = sig
+    fin[FINAL_EVENTS] = n_events
+    fin[FINAL_EVALS] = n_evals
+    fin[FINAL_LAST_SLIDE_END_X] = last_se_x
+    fin[FINAL_LAST_SLIDE_END_CODE] = last_se_code
+    fin[FINAL_MAX_ABS_SLIDE_END_X] = max_abs_se
+    return status, n_ev, n_se, cur.n_st, cur.i_dense, ev_buf, se_buf
 
 
 @njit(cache=True)
