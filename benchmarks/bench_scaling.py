@@ -8,9 +8,11 @@
   with 100 and 10**4 transient periods (strobe + tangent output of 20 recorded
   periods): what is stored is sized by what is asked, never by the horizon or
   the number of events.
-* Parallel efficiency of a sweep chunk on 2 threads: T1 / (2 T2), wall time,
+* Parallel efficiency of the batch kernel on 2 threads: T1 / (2 T2), wall time,
   with numba's default static schedule and with ``parallel_chunksize(1)``
   (the one ``run_sweep`` uses).
+* Parallel efficiency of whole chunk jobs (``compute_chunk``) on 2 threads,
+  against the ceiling of the machine: two one-thread processes at once.
 
 Medians over repeats; the machine is shared, so the load average is recorded.
 """
@@ -53,6 +55,47 @@ else:
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 print(json.dumps({"base_kb": base, "peak_kb": peak, "events": n_ev}))
 """
+
+
+_CHUNK_JOB = r"""
+import json, sys, time
+import yaml
+from stickslip.workflow import pipeline
+cfg_path, scene, index, threads = sys.argv[1:5]
+cfg = yaml.safe_load(open(cfg_path))
+quiet = lambda *a: None
+pipeline.compute_chunk(cfg, scene, int(index), threads=int(threads), progress=quiet)  # warm
+print("ready", flush=True)
+sys.stdin.readline()  # start together with the other job
+t, c = time.perf_counter(), time.process_time()
+pipeline.compute_chunk(cfg, scene, int(index), threads=int(threads), progress=quiet)
+print(json.dumps({"wall": time.perf_counter() - t, "cpu": time.process_time() - c}))
+"""
+
+# Chunks of whole workflow jobs: (config, scene, chunk index, what it computes).
+CHUNKS = (("config/config.yaml", "map_comparison", 3, "classifier (settled), 10000 points"),
+          ("config/config.yaml", "map_comparison", 5, "classifier (settled), 10000 points"),
+          ("config/config.yaml", "fig07", 0, "bifurcation + classifier, 1000 points"),
+          (None, "poincare", 0, "sweep kind, Poincare samples only (kernel), 10000 points"))
+
+_POINCARE_SCENE = {"kind": "sweep", "grid": {"a": {"log": [0.5, 50.0], "n": 100},
+                                             "Omega": {"log": [0.08, 2.0], "n": 100},
+                                             "eta": 0.3333333333333333},
+                   "outputs": ["poincare"], "n_transient": 100, "n_record": 20}
+
+
+def chunk_jobs(cfg_path, scene, index, threads, n_jobs, env):
+    """Wall and CPU seconds of ``n_jobs`` processes running one chunk at the same time."""
+    procs = [subprocess.Popen([sys.executable, "-c", _CHUNK_JOB, cfg_path, scene, str(index),
+                               str(threads)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                              text=True, env=env) for _ in range(n_jobs)]
+    for p in procs:  # every process loaded and warmed up ...
+        assert p.stdout.readline().strip() == "ready"
+    for p in procs:  # ... then all start
+        p.stdin.write("go\n")
+        p.stdin.flush()
+    outs = [json.loads(p.communicate()[0].strip().splitlines()[-1]) for p in procs]
+    return max(o["wall"] for o in outs), sum(o["cpu"] for o in outs) / n_jobs
 
 
 def points(n, seed=1):
@@ -123,7 +166,7 @@ def main(argv=None):
               ""]
 
     # -- parallel efficiency ------------------------------------------------------
-    lines += ["## Parallel efficiency of a sweep chunk on 2 threads (wall time)", "",
+    lines += ["## Parallel efficiency of the batch kernel on 2 threads (wall time)", "",
               "| schedule | T1 (s) | T2 (s) | efficiency T1 / (2 T2) |", "|---|---|---|---|"]
     a, om, eta = points(64, seed=2)
     for label, chunk in (("static (numba default)", 0), ("parallel_chunksize(1)", 1)):
@@ -134,16 +177,41 @@ def main(argv=None):
                     numba.set_num_threads(th)
                     from stickslip import _engine as eng
                     n = a.size
-                    eng.run_batch(a, om, eta, np.zeros(n), np.zeros(n), np.zeros(n), 300, 0.0,
-                                  299, 0.0,
-                                  1e-13, 10**8, np.zeros((n, 0, 3)), np.zeros(n, np.int64),
-                                  0.0, np.zeros((n, 0, 2)), np.zeros((n, 10)),
-                                  np.zeros(n, np.int64), np.zeros((n, 0, 2, 2)),
-                                  np.zeros((n, 0, 3)))
+                    buf = eng.BatchBuffers(
+                        np.zeros((n, 0, 3)), np.zeros(n, np.int64), np.zeros((n, 0, 2)),
+                        np.zeros((n, eng.N_FINAL)), np.zeros(n, np.int64),
+                        np.zeros((n, 0, 2, 2)), np.zeros((n, 0, 3)))
+                    eng.run_batch(a, om, eta, np.zeros(n), np.zeros(n), np.zeros(n),
+                                  eng.Window(300, 0.0, 299, 0.0, 0.0), 1e-13, 10**8, buf)
             times[th] = wall(job, args.repeats)
         lines.append(f"| {label} | {times[1]:.3f} | {times[2]:.3f} | "
                      f"{times[1] / (2 * times[2]):.0%} |")
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+
+    # -- whole chunk jobs ---------------------------------------------------------
+    import tempfile
+
+    import yaml
+
+    tmp_cfg = Path(tempfile.mkdtemp(prefix="bench_scaling_")) / "poincare.yaml"
+    tmp_cfg.write_text(yaml.safe_dump({"chunk_size": 10000,
+                                       "scenes": {"poincare": _POINCARE_SCENE}}))
+    lines += ["", "## Parallel efficiency of whole chunk jobs on 2 threads (wall time)", "",
+              "`compute_chunk` as a workflow job runs it, in a fresh process each; "
+              "one measured run after a warm-up. T2 = `threads: 2` (Python threads take "
+              "sub-batches of points, each on the GIL-free serial kernel); *pair* = two "
+              "one-thread processes running the same chunk at the same time, the "
+              "ceiling that the machine itself allows (both cores busy with independent "
+              "work).", "",
+              "| chunk | computes | T1 (s) | T2 (s) | efficiency T1 / (2 T2) | pair (s) | "
+              "ceiling T1 / pair | CPU s at 1 / 2 threads |", "|---|---|---|---|---|---|---|---|"]
+    for cfg_path, scene, index, what in CHUNKS:
+        path = str(ROOT / cfg_path) if cfg_path else str(tmp_cfg)
+        t1, c1 = chunk_jobs(path, scene, index, 1, 1, env)
+        t2, c2 = chunk_jobs(path, scene, index, 2, 1, env)
+        tp, _ = chunk_jobs(path, scene, index, 1, 2, env)
+        lines.append(f"| {scene} {index} | {what} | {t1:.2f} | {t2:.2f} | {t1 / (2 * t2):.0%} "
+                     f"| {tp:.2f} | {t1 / tp:.0%} | {c1:.2f} / {c2:.2f} |")
     lines += ["", f"Load average at the end: {os.getloadavg()[0]:.1f}. With other jobs on "
               "both cores, the second thread competes for a core and the efficiency "
               "measured here is a lower bound of the quiet-machine figure.", "",

@@ -181,3 +181,32 @@ def test_every_sweepable_parameter_reaches_the_solver():
         cfg = {"scenes": {"s": {"kind": "sweep",
                                 "grid": {"a": 1.0, "Omega": [0.5], "eta": 0.5, name: 0.1}}}}
         assert scene_settings(cfg, "s")["grid"][name] == 0.1
+
+
+@pytest.mark.parametrize("kind_settings", [
+    # points with different slide-end counts: sub-batches are padded when combined
+    {"kind": "bifurcation", "swept": "Omega", "range": [0.05, 1.5], "n": 300, "a": 10.0,
+     "eta": 1 / 3, "n_transient": 30, "n_record": 8},
+    {"kind": "sweep", "grid": {"a": {"log": [0.5, 50.0], "n": 15}, "Omega": {"log": [0.08, 2.0],
+                                                                        "n": 20},
+                               "eta": 1 / 3},
+     "outputs": ["response", "period", "lyapunov", "converged", "slide_end_x"],
+     "n_transient": 30, "n_record": 16},
+])
+def test_a_chunk_is_the_same_on_one_thread_and_on_a_pool_of_two(kind_settings):
+    """threads = 2 runs sub-batches on two Python threads (serial, GIL-free kernels):
+    the chunk must equal the one-thread chunk, variable by variable, dtypes included."""
+    cfg = {"scenes": {"s": kind_settings}}
+    s = scene_settings(cfg, "s")
+    from stickslip.workflow.registry import kind_of
+
+    points = kind_of(s).grid(s, "main")
+    one = pipeline.run_points("s", s, "main", points, threads=1, progress=lambda *a: None)
+    calls = []
+    two = pipeline.run_points("s", s, "main", points, threads=2,
+                              progress=lambda *a: calls.append(a[1]))
+    assert len(calls) >= 2  # really split into sub-batches
+    xr.testing.assert_identical(one, two)
+    if "slide_end_kind" in one:
+        assert one["slide_end_kind"].dtype == np.int8
+        assert (one["slide_end_kind"].values == -1).any()  # padded rows are "no slide end"

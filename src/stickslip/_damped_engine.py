@@ -631,19 +631,32 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
     return status, n_ev, n_se, n_st, i_dense
 
 
+@njit(cache=True)
+def _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
+                     max_events, buf):
+    """Run point ``i`` of an extended-model batch into its rows of ``buf`` (``BatchBuffers``)."""
+    st, n_ev, n_se, n_st, n_d = run_point_ext(
+        a[i], om[i], eta[i], zeta[i], a_A[i], om_A[i], phi_A[i], x0[i], v0[i], th0[i], 0.0,
+        win.k_end, win.th_end, win.k_rec, win.th_rec, root_tol, max_events, np.empty((0, 4)),
+        buf.se[i], win.st_phase, buf.st[i], np.empty(0), np.empty((0, 3)), buf.final[i],
+        buf.jac[i], buf.cnt[i])
+    buf.n_se[i] = n_se
+    buf.status[i] = st
+
+
 @njit(cache=True, parallel=True)
-def run_batch_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, k_end, th_end, k_rec, th_rec,
-                  root_tol, max_events, se_buf, n_se_out, st_phase, st_buf, final_buf,
-                  status_out, jac_buf, cnt_buf):
+def run_batch_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol, max_events,
+                  buf):
     """Many points of the extended model in parallel (contract of ``_engine.run_batch``)."""
-    n = a.shape[0]
-    empty_ev = np.empty((0, 4))
-    empty_t = np.empty(0)
-    empty_d = np.empty((0, 3))
-    for i in prange(n):
-        st, n_ev, n_se, n_st, n_d = run_point_ext(
-            a[i], om[i], eta[i], zeta[i], a_A[i], om_A[i], phi_A[i], x0[i], v0[i], th0[i], 0.0,
-            k_end, th_end, k_rec, th_rec, root_tol, max_events, empty_ev, se_buf[i], st_phase,
-            st_buf[i], empty_t, empty_d, final_buf[i], jac_buf[i], cnt_buf[i])
-        n_se_out[i] = n_se
-        status_out[i] = st
+    for i in prange(a.shape[0]):
+        _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
+                         max_events, buf)
+
+
+@njit(cache=True, nogil=True)
+def run_batch_ext_serial(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
+                         max_events, buf):
+    """:func:`run_batch_ext` on the calling thread, GIL released (``_engine.run_batch_serial``)."""
+    for i in range(a.shape[0]):
+        _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
+                         max_events, buf)

@@ -586,30 +586,49 @@ def fill_event_records(ev_buf, n, records):
         rec.kind = EVENT_NAMES[code]
 
 
+#: The batch kernels' output buffers, one row per point (length 0 along a
+#: record axis = not requested): ``se (n, m, 3)`` slide ends, ``n_se (n,)``
+#: slide ends in the window (past ``m``: truncated), ``st (n, p, 2)``
+#: stroboscopic samples, ``final (n, 10)``, ``status (n,)``, ``jac (n, p, 2, 2)``
+#: and ``cnt (n, p, 3)`` as in :data:`Outputs`.
+BatchBuffers = namedtuple("BatchBuffers", ["se", "n_se", "st", "final", "status", "jac",
+                                           "cnt"])
+
+
+@njit(cache=True)
+def _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
+    """Run point ``i`` of a batch into its own rows of ``buf`` (both batch kernels' body).
+
+    The buffers never grow here: truncation is flagged by ``buf.n_se``.
+    """
+    out = Outputs(np.empty((0, 4)), buf.se[i], buf.st[i], np.empty(0), np.empty((0, 3)),
+                  buf.jac[i], buf.cnt[i], buf.final[i])
+    st, _, n_se, _, _, _, _ = run_point(a[i], om[i], eta[i], x0[i], v0[i], th0[i], 0.0, win,
+                                        root_tol, max_events, 0, out)
+    buf.n_se[i] = n_se
+    buf.status[i] = st
+
+
 @njit(cache=True, parallel=True)
-def run_batch(a, om, eta, x0, v0, th0, k_end, th_end, k_rec, th_rec, root_tol, max_events,
-              se_buf, n_se_out, st_phase, st_buf, final_buf, status_out, jac_buf, cnt_buf):
+def run_batch(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
     """Run many parameter points in parallel (one point per ``prange`` item).
 
-    ``th0[i]`` is point i's forcing phase at tau = 0; the window is counted from
-    forcing phase 0 as in :data:`Window`, so every point's horizon is the same
-    forcing phase whatever its start.
-
-    Slide ends go into ``se_buf[i]`` (``(n, m, 3)``, length 0 along ``m``
-    when not requested), stroboscopic samples into ``st_buf[i]`` (``(n, p, 2)``),
-    the final state into ``final_buf[i]``.  Each point writes only its own
-    rows (the buffers never grow here: truncation is flagged by ``n_se_out``),
-    so the result does not depend on the number of threads.
+    ``th0[i]`` is point i's forcing phase at tau = 0; the :data:`Window` is
+    counted from forcing phase 0, so every point's horizon is the same forcing
+    phase whatever its start.  Each point writes only its own rows of the
+    :data:`BatchBuffers`, so the result does not depend on the number of threads.
     """
-    n = a.shape[0]
-    win = Window(k_end, th_end, k_rec, th_rec, st_phase)
-    empty_ev = np.empty((0, 4))
-    empty_t = np.empty(0)
-    empty_d = np.empty((0, 3))
-    for i in prange(n):
-        out = Outputs(empty_ev, se_buf[i], st_buf[i], empty_t, empty_d, jac_buf[i],
-                      cnt_buf[i], final_buf[i])
-        st, n_ev, n_se, n_st, n_d, _, _ = run_point(
-            a[i], om[i], eta[i], x0[i], v0[i], th0[i], 0.0, win, root_tol, max_events, 0, out)
-        n_se_out[i] = n_se
-        status_out[i] = st
+    for i in prange(a.shape[0]):
+        _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)
+
+
+@njit(cache=True, nogil=True)
+def run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
+    """:func:`run_batch` on the calling thread, with the GIL released.
+
+    For one thread (no thread pool to wake), and for batches that Python
+    threads run side by side: numba's default threading layer must not be
+    entered from two threads at once, this kernel never enters it.
+    """
+    for i in range(a.shape[0]):
+        _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)

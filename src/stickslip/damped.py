@@ -251,6 +251,7 @@ def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.
     ParameterError
         A parameter outside its range (named in the message).
     """
+    from . import _engine as eng
     from . import sweep as sw
     from .trajectory import DEFAULT_ROOT_TOL
 
@@ -270,12 +271,11 @@ def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.
                                                 strobe_phase)
     buf = sw._allocate(a.size, n_record, outs, max_slide_ends_per_period)
     k_end = n_transient + n_record
-    with sw._thread_count(threads):
-        _kernel().run_batch_ext(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0,
-                                k_end, 0.0, n_transient, 0.0, root_tol,
-                                max_events_per_period * k_end, buf.se, buf.n_se,
-                                float(strobe_phase), buf.st, buf.final, buf.status, buf.jac,
-                                buf.cnt)
+    win = eng.Window(k_end, 0.0, n_transient, 0.0, float(strobe_phase))
+    kern = _kernel()
+    sw._launch(kern.run_batch_ext, kern.run_batch_ext_serial, threads, a, Omega, eta, zeta,
+               a_A, Omega_A, phi_A, x0, v0, phase0, win, root_tol,
+               max_events_per_period * k_end, buf)
     return sw._batch_records(buf, outs)
 
 

@@ -13,7 +13,6 @@ initial state; what is stored is what a scene asks for:
 from __future__ import annotations
 
 import math
-from collections import namedtuple
 from contextlib import contextmanager
 
 import numba
@@ -30,11 +29,16 @@ __all__ = ["run_sweep", "set_threads"]
 DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD = 64
 
 
+def _clip_threads(n: int) -> int:
+    """``n`` clipped to the thread counts numba can run (1 .. NUMBA_NUM_THREADS)."""
+    return max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+
+
 def set_threads(n: int | None):
     """Set numba's thread count (clipped to what numba was started with)."""
     if n is None:
         return numba.get_num_threads()
-    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    n = _clip_threads(n)
     numba.set_num_threads(n)
     return n
 
@@ -104,18 +108,27 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
                                             strobe_phase)
     buf = _allocate(a.size, n_record, outs, max_slide_ends_per_period)
     k_end = n_transient + n_record
+    win = eng.Window(k_end, 0.0, n_transient, 0.0, float(strobe_phase))
+    _launch(eng.run_batch, eng.run_batch_serial, threads,
+            a, Omega, eta, x0, v0, phase0, win, root_tol, max_events_per_period * k_end, buf)
+    return _batch_records(buf, outs)
+
+
+def _launch(parallel_kernel, serial_kernel, threads, *args):
+    """Run a batch kernel with ``threads`` numba threads (None: numba's current count).
+
+    One thread runs the serial kernel: no thread pool to wake, and the GIL is
+    released, so Python threads may run batches side by side.
+    """
+    n = numba.get_num_threads() if threads is None else _clip_threads(threads)
+    if n <= 1:
+        serial_kernel(*args)
+        return
     with _thread_count(threads):
         # chunks of one point taken by whichever thread is free: points differ
         # in cost (events per period), a static split would leave a thread idle
         with numba.parallel_chunksize(1):
-            eng.run_batch(a, Omega, eta, x0, v0, phase0, k_end, 0.0, n_transient, 0.0, root_tol,
-                          max_events_per_period * k_end, buf.se, buf.n_se, float(strobe_phase),
-                          buf.st, buf.final, buf.status, buf.jac, buf.cnt)
-    return _batch_records(buf, outs)
-
-
-#: The batch kernels' output buffers (see ``_engine.run_batch``).
-Buffers = namedtuple("Buffers", ["se", "n_se", "st", "final", "status", "jac", "cnt"])
+            parallel_kernel(*args)
 
 
 def _check_run(x0, v0, n_transient, n_record, outputs, strobe_phase):
@@ -147,7 +160,7 @@ def _allocate(n, n_record, outs, max_slide_ends_per_period):
     """Buffers for ``n`` points; length 0 along a record axis = not requested."""
     m = n_record * max_slide_ends_per_period if "slide_ends" in outs else 0
     p = n_record if outs & {"strobe", "tangent", "counts"} else 0
-    return Buffers(se=np.full((n, m, 3), np.nan), n_se=np.zeros(n, dtype=np.int64),
+    return eng.BatchBuffers(se=np.full((n, m, 3), np.nan), n_se=np.zeros(n, dtype=np.int64),
                    st=np.full((n, p, 2), np.nan), final=np.zeros((n, eng.N_FINAL)),
                    status=np.zeros(n, dtype=np.int64),
                    jac=np.zeros((n, p if "tangent" in outs else 0, 2, 2)),

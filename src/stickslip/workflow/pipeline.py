@@ -225,33 +225,62 @@ def _progress(label, done, total, t0, stream=None, force=False):
 
 
 def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
-                   progress=None):
+               progress=None):
     """Run a chunked kind's ``compute_points`` over flat ``points`` in sub-batches.
 
-    Results do not depend on the sub-batch size; the sub-batches only feed the
-    progress bar.  Returns the Dataset along ``point`` (indices from ``first``).
+    With ``threads > 1`` and more than one sub-batch, ``threads`` Python threads
+    take the sub-batches, each on one numba thread with the GIL released in
+    the kernel: the classifier's numpy part of one sub-batch then overlaps
+    with the kernels of the others (numba's own threads run only the kernel).
+    Sub-batch ``j`` of ``m`` holds points ``j, j + m, j + 2 m, ...``: on a grid,
+    where cost varies smoothly, every sub-batch then costs about the same.
+    Results do not depend on the sub-batches or the thread count (each point
+    is independent).  Returns the Dataset along ``point`` (indices from
+    ``first``), in the order of ``points``.
     """
     import xarray as xr
 
     kind = kind_of(settings)
     n = int(next(iter(points.values())).size)
-    # large enough that one slow point does not leave the other threads idle for long
-    step = max(512 * (threads or 1), 1024)
+    threads = max(1, int(threads or 1))
+    # at most 1024 points a sub-batch (the classifier is vectorised over them;
+    # 512 on a pool, for balance), and one sub-batch per thread at least
+    n_sub = max(-(-n // (1024 if threads == 1 else 512)), min(threads, -(-n // 128)), 1)
+    pool = threads > 1 and n_sub > 1
+
+    def piece(j):
+        idx = np.arange(j, n, n_sub)
+        ds = kind.compute_points(scene, settings, part, {k: v[idx] for k, v in points.items()},
+                                 1 if pool else threads)
+        return ds.assign_coords(point=("point", first + idx,
+                                       {"long_name": "index of the point in the flattened "
+                                                     "grid", "units": "1"}))
+
     t0 = time.time()
+    report = progress or _progress
     pieces = []
-    for j in range(0, n, step):
-        sub = {k: v[j:j + step] for k, v in points.items()}
-        ds = kind.compute_points(scene, settings, part, sub, threads)
-        m = int(next(iter(sub.values())).size)
-        ds = ds.assign_coords(point=("point", np.arange(first + j, first + j + m),
-                                     {"long_name": "index of the point in the flattened "
-                                                   "grid", "units": "1"}))
-        pieces.append(ds)
-        (progress or _progress)(label or scene, min(j + step, n), n, t0)
+    if pool:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=min(threads, n_sub)) as ex:
+            futures = [ex.submit(piece, j) for j in range(n_sub)]
+            try:
+                for fut in futures:
+                    pieces.append(fut.result())
+                    report(label or scene, sum(p.sizes["point"] for p in pieces), n, t0)
+            except BaseException:
+                for fut in futures:
+                    fut.cancel()  # a failed sub-batch stops the chunk: no more starts
+                raise
+    else:
+        for j in range(n_sub):
+            pieces.append(piece(j))
+            report(label or scene, sum(p.sizes["point"] for p in pieces), n, t0)
     if len(pieces) == 1:
         return pieces[0]
-    return xr.concat(pieces, dim="point", join="outer", combine_attrs="override",
-                     fill_value=kind.extra.get("fill_values", {}))
+    ds = xr.concat(pieces, dim="point", join="outer", combine_attrs="override",
+                   fill_value=kind.extra.get("fill_values", {}))
+    return ds.sortby("point")
 
 
 def compute_chunk(config, scene, index, *, part="main", threads=1, log=None, progress=None):

@@ -493,7 +493,8 @@ def _register_sweep():
         group="sweeps", plot_keys=("plot",), caption=_SWEEP_CAPTION,
         required_variables=frozenset({"status"}),
         grid=_sweep_grid, compute_points=_sweep_points, reduce=_sweep_reduce,
-        check=_sweep_check, figures=(FigureSpec(plot=_plot_sweep),)))
+        check=_sweep_check, figures=(FigureSpec(plot=_plot_sweep),),
+        extra={"fill_values": sweeps.PAD_VALUES}))
 
 
 _register_sweep()
@@ -508,6 +509,12 @@ def _bifurcation_as_sweep(s):
     return {"kind": "sweep", "grid": grid, "outputs": ["slide_end_x", "response", "lyapunov"],
             "n_transient": s["n_transient"], "n_record": s["n_record"], "strobe_phase": 0.0,
             "plot": {}}
+
+
+def _pad_values():
+    from . import sweeps
+
+    return sweeps.PAD_VALUES
 
 
 def _bifurcation_check(key, s):
@@ -547,7 +554,8 @@ register(SceneKind(
     compute_points=lambda scene, s, part, points, threads: _sweep_points(
         scene, _bifurcation_as_sweep(s), part, points, threads),
     reduce=lambda scene, s, part, ds: _sweep_reduce(scene, _bifurcation_as_sweep(s), part, ds),
-    check=_bifurcation_check, figures=(FigureSpec(plot=_plot_bifurcation),)))
+    check=_bifurcation_check, figures=(FigureSpec(plot=_plot_bifurcation),),
+    extra={"fill_values": _pad_values()}))
 
 
 # --- time_history / phase_portrait (Fig. 11-16) ----------------------------

@@ -108,6 +108,9 @@ def _poincare(r, s, om):
 
 SLIDE_END_KINDS = {-1: "no_slide_end", 0: "keeps_sliding", 1: "sticking_starts",
                    2: "sticks_for_ever"}
+#: Fill values of integer variables for rows padded when points with fewer
+#: slide ends are combined (floats pad with NaN): "no slide end".
+PAD_VALUES = {"slide_end_kind": -1}
 
 
 def _slide_ends(r, s, om):
