@@ -112,7 +112,12 @@ def kernel_call_old(old, om, periods, tangent):
 
 
 def median_times(calls, repeats):
-    """Interleaved repeats of every call; median thread CPU time of each."""
+    """Interleaved repeats of every call; (median, minimum) thread CPU time of each.
+
+    The minimum is the least disturbed repeat (this machine is a VM whose host
+    adds noise of 10-20 % to whole runs): ratios of minima are quoted beside
+    the ratios of medians.
+    """
     for f in calls.values():
         f()  # JIT warm-up / cache load
     times = {k: [] for k in calls}
@@ -121,7 +126,8 @@ def median_times(calls, repeats):
             t = time.thread_time()
             f()
             times[k].append(time.thread_time() - t)
-    return {k: statistics.median(v) for k, v in times.items()}
+    return ({k: statistics.median(v) for k, v in times.items()},
+            {k: min(v) for k, v in times.items()})
 
 
 def main(argv=None):
@@ -150,7 +156,7 @@ def main(argv=None):
             calls["api_old", om, False] = (
                 lambda t_end=t_end, om=om: old_pkg.simulate(A, om, ETA, t_end))
     load = os.getloadavg()[0]
-    med = median_times(calls, args.repeats)
+    med, fastest = median_times(calls, args.repeats)
     t_vrel = time_vrel(args.repeats)
     rows = []
     for om in (0.09, 0.6):
@@ -163,6 +169,8 @@ def main(argv=None):
                 if (who, om, tangent) in med:
                     row[who, tangent] = med[who, om, tangent] / n_ev * 1e9
         row["api"] = med["api", om, False] / n_ev * 1e9
+        row["api_min_ratio"] = fastest["api", om, False] / fastest["new", om, False]
+        row["tangent_min_ratio"] = fastest["new", om, True] / fastest["new", om, False]
         if ("api_old", om, False) in med:
             row["api_old"] = med["api_old", om, False] / n_ev * 1e9
             fo = finals["old", om, False]
@@ -197,8 +205,9 @@ def main(argv=None):
             f"| {r['om']} | {r['events']} | {cell(r, ('old', False))} | "
             f"**{cell(r, ('new', False))}** | {ratio} | {cell(r, 'evals_old', '{:.1f}')} | "
             f"{r['evals']:.1f} | {cell(r, ('old', True))} | {cell(r, ('new', True))} | "
-            f"{r['new', True] / r['new', False]:.2f} | {cell(r, 'api_old')} | "
-            f"{r['api']:.0f} | {r['api'] / r['new', False]:.2f} | "
+            f"{r['new', True] / r['new', False]:.2f} ({r['tangent_min_ratio']:.2f}) | "
+            f"{cell(r, 'api_old')} | "
+            f"{r['api']:.0f} | {r['api'] / r['new', False]:.2f} ({r['api_min_ratio']:.2f}) | "
             f"{cell(r, 'dx', '{:.1e}')} |")
     lines += [
         "",
@@ -208,7 +217,8 @@ def main(argv=None):
         "Targets (issue 12): kernel <= 250 ns per event (aim 200) on a quiet core; with "
         "tangent <= 1.3x that; simulate() <= 1.15x the kernel's time per event. Other "
         "jobs on the cores (load average above) inflate the absolute times; the ratios "
-        "in one run are the robust figures.",
+        "in one run are the robust figures.  Ratios in parentheses: of the minima over "
+        "the repeats (the least disturbed runs).",
         "",
         f"Command: `python benchmarks/bench_solver.py --repeats {args.repeats} "
         f"--periods {args.periods} --baseline {args.baseline}`",
