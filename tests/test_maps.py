@@ -185,3 +185,15 @@ def test_sliding_condition_implies_the_locus_bound(a, Om, eta):
     if maps.sliding_possible(a, Om, eta):
         assert a * Om**2 > eta * (1 - 1e-12)
     assert maps.c_eta(eta) <= eta + 1e-15
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(0.02, 20.0), st.floats(1e-9, 1.0 - 1e-9))
+def test_scalar_h_is_the_array_h(Om, z):
+    """The float form used by the suprema's refinement against the array form (eq. 20)."""
+    T = float(maps.tan_half_pi_over(Om))
+    if not math.isfinite(T):
+        return
+    want = float(maps.h(Om, z))
+    got = maps._h_scalar(Om, T, z)
+    assert got == pytest.approx(want, rel=1e-14, abs=1e-14 * (1.0 + abs(T)))

@@ -186,6 +186,24 @@ def h(Omega, z):
     return val[()] if val.ndim == 0 else val
 
 
+def _h_scalar(om, T, z):
+    """:func:`h` for one float ``z`` (``T = tan_half_pi_over(om)``), with :mod:`math`.
+
+    The same operations in the same order as the array form, without numpy's
+    per-call overhead (~30x faster; the golden-section refinement of the suprema
+    evaluates it ~60 times per local maximum).
+    """
+    if z > 0.5:
+        return -_h_scalar(om, T, 1.0 - z)
+    r = 1.0 / om
+    pz = math.pi * z
+    sin_pz = math.sin(pz)
+    if sin_pz == 0.0:
+        return math.nan  # z = 0: the removable limit, as the array form gives it
+    dcos = -2.0 * math.sin(0.5 * pz * (r + 1.0)) * math.sin(0.5 * pz * (r - 1.0))
+    return om / sin_pz * (T * dcos - math.sin(pz * r))
+
+
 def _grid_sup(om, signed):
     """sup over z in (0, 1) of |h| (or of -h when ``signed``), to ~1e-14 relative.
 
@@ -208,7 +226,7 @@ def _grid_sup(om, signed):
     cand = idx[f[idx] >= best - 0.05 * abs(best) - 1e-12]
 
     def neg(zz):
-        v = float(h(om, zz))
+        v = _h_scalar(om, T, zz)
         return v if signed else -abs(v)
 
     for i in cand:
