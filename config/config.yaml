@@ -8,7 +8,8 @@ threads: 1                  # threads per compute job (numba); one job per core 
 numba_cache_dir: .numba_cache
 dask:
   scheduler: threads        # "threads", "synchronous", "local_cluster" or a scheduler address
-  workers: 2
+  workers: 1                # the paper's reduces are one pass each (CPU time = wall time at 2
+                            # workers): a second worker would only hold a core a plot could use
 
 scenes:
   fig05:

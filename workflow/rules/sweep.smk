@@ -10,6 +10,8 @@ rule sweep_chunk:
         f"{RESULTS}/logs/chunks/{{scene}}/{{part}}_{{idx}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/chunks/{{scene}}/{{part}}_{{idx}}.tsv"
+    # the longest jobs first: figures and tables fill the cores at the end
+    priority: 10
     conda:
         "../../environment.yml"
     threads: CFG["threads"]
@@ -32,6 +34,8 @@ rule reduce_sweep:
         f"{RESULTS}/logs/reduce/{{group}}/{{swept}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/reduce/{{group}}/{{swept}}.tsv"
+    # on the critical path: every figure of the scene waits for it
+    priority: 10
     conda:
         "../../environment.yml"
     threads: CFG["dask"]["workers"]
