@@ -103,14 +103,23 @@ def _lyapunov_windows(jac, windows):
 
 
 def _period(P, scale, tol, p_max):
-    """Smallest p <= p_max with |P[n+p] - P[n]| <= tol*scale for all n; 0 if none."""
-    n, N = P.shape[:2]
-    period = np.zeros(n, dtype=np.int64)
-    for p in range(1, min(p_max, N - 1) + 1):
-        d = np.max(np.abs(P[:, p:] - P[:, :-p]), axis=(1, 2))
-        hit = (period == 0) & (d <= tol * scale)
-        period[hit] = p
-    return period
+    """Smallest p <= p_max with |P[n+p] - P[n]| <= tol*scale for all n; 0 if none.
+
+    Compiled (:mod:`stickslip._recurrence`): each candidate p stops at the first
+    sample that breaks it.
+    """
+    from ._recurrence import smallest_periods
+
+    thr = np.ascontiguousarray(np.broadcast_to(tol * np.asarray(scale, dtype=np.float64),
+                                               P.shape[:1]))
+    return smallest_periods(np.ascontiguousarray(P, dtype=np.float64), thr, int(p_max))
+
+
+def _extent(P):
+    """(largest |P|, spread) per record, NaN samples ignored (:mod:`stickslip._recurrence`)."""
+    from ._recurrence import record_extent
+
+    return record_extent(np.ascontiguousarray(P, dtype=np.float64))
 
 
 def _count_distinct(P, res):
@@ -162,7 +171,8 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     dict of (n,) arrays.
     """
     n, N = P.shape[:2]
-    scale = 1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0)
+    size, spread = _extent(P)
+    scale = 1.0 + size
     period = _period(P, scale, tol, p_max)
     h = N // 2
     # the whole record and its two halves (entry 0 is not a period map)
@@ -215,8 +225,6 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     # Poincare statistics
     res = tol * scale
     n_distinct = _count_distinct(P, res)
-    spread = np.nanmax(P, axis=1) - np.nanmin(P, axis=1)
-    spread = np.nanmax(spread, axis=1)
     corr = np.full(n, np.nan)
     if correlation:
         for i in np.flatnonzero(~periodic & ~stuck & ~failed):
@@ -308,7 +316,7 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
     n, N = P.shape[:2]
     out = analyse_records(P, jac, counts, status, Omega=Omega, tol=tol, p_max=p_max,
                           lyap_tol=lyap_tol, correlation=False)
-    scale = 1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0)
+    scale = 1.0 + _extent(P)[0]
     code = np.zeros(n, dtype=np.int8)
     resp = out["response"]
     periodic = (out["period"] > 0) & ~out["settling"]
