@@ -182,3 +182,21 @@ def test_profiles_are_named_as_snakemake_9_documents():
         compute = yaml.safe_load((ROOT / d / "profile.yaml").read_text())
         if d != "profiles/default":
             assert "executor" in compute and not set(compute) & set(default), d
+
+
+def test_workflow_names_a_missing_dask_without_importing_it():
+    # dask is checked for, not imported, at `import stickslip.workflow` (a figure's
+    # job never uses it); hidden, the import says which extra brings it
+    r = _python("""
+import sys
+try:
+    import stickslip.workflow
+except ImportError as exc:
+    assert "'dask'" in str(exc) and "pip install 'stickslip[workflow]'" in str(exc), exc
+else:
+    raise AssertionError("stickslip.workflow imported without dask")
+print("ok")
+""", {"dask"})
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr[-3000:]
+    r = _python("import sys, stickslip.workflow.pipeline; print('dask' in sys.modules)", set())
+    assert r.returncode == 0 and r.stdout.strip() == "False", r.stderr[-3000:]

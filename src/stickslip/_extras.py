@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import importlib
+import importlib.util
 
 
 def require(extra: str, *modules: str, what: str = "this module"):
@@ -42,3 +43,26 @@ def require(extra: str, *modules: str, what: str = "this module"):
                 f"{what} needs {name!r}, which is not installed: "
                 f"pip install 'stickslip[{extra}]'", name=name) from exc
     return out
+
+
+def check_installed(extra: str, *modules: str, what: str = "this module"):
+    """Check that ``modules`` are installed, without importing them.
+
+    For a package that needs a module only in some functions: the clear message at
+    import time, without the import's cost (dask alone is ~0.15 s of every job).
+
+    Parameters
+    ----------
+    extra, *modules, what
+        As for :func:`require`.
+
+    Raises
+    ------
+    ImportError
+        If a module cannot be found; the message says ``pip install 'stickslip[extra]'``.
+    """
+    for name in modules:
+        if importlib.util.find_spec(name) is None:
+            raise ImportError(
+                f"{what} needs {name!r}, which is not installed: "
+                f"pip install 'stickslip[{extra}]'", name=name)

@@ -7,8 +7,9 @@
 * :mod:`.support` -- logging and threads for the workflow scripts.
 """
 
-from .._extras import require
+from .._extras import check_installed, require
 
 # the workflow extra (pip install 'stickslip[workflow]'): a clear message, not a
 # ModuleNotFoundError from deep inside, when it is missing
-require("workflow", "yaml", "dask", what="stickslip.workflow")
+require("workflow", "yaml", what="stickslip.workflow")
+check_installed("workflow", "dask", what="stickslip.workflow")  # imported where it is used

@@ -29,22 +29,52 @@ def setup(snakemake):
     log.addHandler(sh)
     threads = int(getattr(snakemake, "threads", 1) or 1)
     os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
-    from ..sweep import set_threads
-
-    used = set_threads(threads)
+    used = _size_numba(threads)
     log.info("rule %s: %d thread(s), numba cache %s", snakemake.rule, used,
              os.environ.get("NUMBA_CACHE_DIR", "(default)"))
     return log
 
 
+def _size_numba(threads):
+    """Give numba the job's ``threads``; returns the count it will use.
+
+    Before numba is imported this is its environment variable (numba then starts a
+    pool of that size), so a job that never runs a kernel -- a figure, a table --
+    does not import numba at all (~0.3 s); after, :func:`stickslip.sweep.set_threads`.
+    """
+    if "numba" in sys.modules:
+        from ..sweep import set_threads
+
+        return set_threads(threads)
+    try:
+        cap = int(os.environ.get("NUMBA_NUM_THREADS", ""))
+    except ValueError:  # unset (or not a number: numba itself reports that one)
+        cap = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+            os.cpu_count() or 1)
+    used = max(1, min(threads, cap))
+    os.environ["NUMBA_NUM_THREADS"] = str(used)
+    return used
+
+
 def run(snakemake, body):
-    """Run ``body(log)`` with the log set up; log a traceback before re-raising."""
+    """Run ``body(log)`` with the log set up; log a traceback before re-raising.
+
+    A job that succeeded leaves without the interpreter's teardown: unloading the
+    ~1500 modules of xarray/pandas, matplotlib and numba takes 0.3-0.4 s per job on
+    the 2-core benchmark machine, a tenth of a figure's job.  Every output is closed
+    by its writer when ``body`` returns; the log and the standard streams are flushed
+    first.  A failure raises as usual (its traceback is in the log).
+    """
     log = setup(snakemake)
     try:
         body(log)
     except BaseException:
         log.exception("rule %s failed", snakemake.rule)
         raise
+    logging.shutdown()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
 
 
 def sized_dask(config, threads, log=None):
