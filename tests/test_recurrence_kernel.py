@@ -11,7 +11,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from stickslip.classification import _extent, _period
+from stickslip.classification import _count_distinct, _extent, _period
 
 
 def _period_numpy(P, scale, tol, p_max):
@@ -90,3 +90,36 @@ def test_period_is_the_smallest_and_a_single_break_ends_it():
     assert _period(Q, scale, 1e-5, 10)[0] == 3  # within a looser one
     Q[0, 17, 1] = np.nan
     assert _period(Q, scale, 1.0, 10)[0] == 0  # NaN is within no tolerance
+
+
+def _count_distinct_numpy(P, res):
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cx = np.floor(P[:, :, 0] / res[:, None])
+        cv = np.floor(P[:, :, 1] / res[:, None])
+    cx = np.nan_to_num(cx, nan=-1e300)
+    cv = np.nan_to_num(cv, nan=-1e300)
+    order = np.lexsort((cv, cx), axis=-1)
+    sx = np.take_along_axis(cx, order, axis=1)
+    sv = np.take_along_axis(cv, order, axis=1)
+    new = (sx[:, 1:] != sx[:, :-1]) | (sv[:, 1:] != sv[:, :-1])
+    return 1 + new.sum(axis=1)
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.integers(1, 12), N=st.integers(1, 40), seed=st.integers(0, 2**32 - 1),
+       log_res=st.floats(-9, 1))
+def test_compiled_cell_count_equals_the_lexsort_definition(n, N, seed, log_res):
+    P = _records(n, N, seed, 1e-6)
+    rng = np.random.default_rng(seed + 2)
+    res = 10.0 ** (log_res + rng.uniform(-1, 1, size=n))
+    res[rng.integers(0, n)] = 0.0  # x / 0: infinite cells (and NaN for 0 / 0)
+    np.testing.assert_array_equal(_count_distinct(P, res), _count_distinct_numpy(P, res))
+
+
+def test_cell_count_of_a_period_three_orbit_and_of_a_cloud():
+    base = np.array([[0.0, 1.0], [2.0, -1.0], [0.5, 0.5]])
+    P = np.tile(base, (10, 1))[None]
+    assert _count_distinct(P, np.array([1e-6]))[0] == 3
+    assert _count_distinct(P, np.array([10.0]))[0] == 2  # (0, 0) and (0, -1) cells
+    cloud = np.random.default_rng(3).uniform(size=(1, 500, 2))
+    assert _count_distinct(cloud, np.array([1e-9]))[0] == 500

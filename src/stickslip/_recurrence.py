@@ -1,12 +1,16 @@
-"""Compiled recurrence test of stroboscopic records (the classifier's period search).
+"""Compiled passes over stroboscopic records: the classifier's period search and statistics.
 
 The smallest period p of a record is the first p with |P[n + p] - P[n]| within
 the tolerance for every n.  The numpy version built the whole difference array
 for every p up to ``p_max`` (a sixth of a map-comparison chunk); this loop
 stops at the first sample that breaks a candidate period, which for all but the
 right p is one of the first few.  Same comparisons, same verdicts (a NaN
-difference is not within any tolerance).
+difference is not within any tolerance).  The record's extent (largest |P|, spread) and
+its count of distinct cells are single passes too, where numpy made masked copies
+and a lexsort.
 """
+
+import math
 
 import numpy as np
 
@@ -15,6 +19,8 @@ from ._kernel_cache import configure as _configure_cache
 _configure_cache()
 
 from numba import njit  # noqa: E402
+
+DBL_MAX = float(np.finfo(np.float64).max)  # where numpy's nan_to_num puts +-inf
 
 
 @njit(cache=True)
@@ -74,3 +80,53 @@ def record_extent(P):
                 if s == s and not spread[i] >= s:  # nanmax over the coordinates
                     spread[i] = s
     return size, spread
+
+
+@njit(cache=True, error_model="numpy")  # x / 0 is +-inf or NaN, as in numpy, not an error
+def _cell(x, res):
+    """Index of the cell of size ``res`` holding x, as numpy's floor + nan_to_num(nan=-1e300)."""
+    c = np.floor(x / res)  # a float (math.floor would be an int64, undefined for NaN, inf)
+    if c != c:
+        return -1e300
+    if c == math.inf:
+        return DBL_MAX
+    if c == -math.inf:
+        return -DBL_MAX
+    return c
+
+
+@njit(cache=True)
+def distinct_cells(P, res):
+    """Distinct (x, v) cells of size ``res[i]`` visited by each record ``P[i]`` (n, N, 2).
+
+    Sorted by the x cell (stable), then each run of equal x cells by its v
+    cells; every change of either counts a new cell.  NaN samples share one
+    cell (a record cut short counts its missing part once).
+    """
+    n, N = P.shape[0], P.shape[1]
+    out = np.ones(n, dtype=np.int64)
+    cx = np.empty(N)
+    cv = np.empty(N)
+    run = np.empty(N)
+    for i in range(n):
+        for k in range(N):
+            cx[k] = _cell(P[i, k, 0], res[i])
+            cv[k] = _cell(P[i, k, 1], res[i])
+        order = np.argsort(cx, kind="mergesort")
+        count = 0
+        k = 0
+        while k < N:
+            # the run of samples sharing the x cell of order[k]
+            m = 0
+            x_cell = cx[order[k]]
+            while k < N and cx[order[k]] == x_cell:
+                run[m] = cv[order[k]]
+                m += 1
+                k += 1
+            vs = np.sort(run[:m])
+            count += 1
+            for j in range(1, m):
+                if vs[j] != vs[j - 1]:
+                    count += 1
+        out[i] = max(count, 1)
+    return out

@@ -123,17 +123,11 @@ def _extent(P):
 
 
 def _count_distinct(P, res):
-    """Distinct (x, v) cells of size ``res`` per point, vectorised (lexsort per row)."""
-    with np.errstate(invalid="ignore"):
-        cx = np.floor(P[:, :, 0] / res[:, None])
-        cv = np.floor(P[:, :, 1] / res[:, None])
-    cx = np.nan_to_num(cx, nan=-1e300)
-    cv = np.nan_to_num(cv, nan=-1e300)
-    order = np.lexsort((cv, cx), axis=-1)
-    sx = np.take_along_axis(cx, order, axis=1)
-    sv = np.take_along_axis(cv, order, axis=1)
-    new = (sx[:, 1:] != sx[:, :-1]) | (sv[:, 1:] != sv[:, :-1])
-    return 1 + new.sum(axis=1)
+    """Distinct (x, v) cells of size ``res`` per point (:mod:`stickslip._recurrence`)."""
+    from ._recurrence import distinct_cells
+
+    res = np.ascontiguousarray(np.broadcast_to(np.asarray(res, dtype=np.float64), P.shape[:1]))
+    return distinct_cells(np.ascontiguousarray(P, dtype=np.float64), res)
 
 
 def _correlation_dimension(pts):
