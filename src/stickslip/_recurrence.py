@@ -99,9 +99,9 @@ def _cell(x, res):
 def distinct_cells(P, res):
     """Distinct (x, v) cells of size ``res[i]`` visited by each record ``P[i]`` (n, N, 2).
 
-    Sorted by the x cell (stable), then each run of equal x cells by its v
-    cells; every change of either counts a new cell.  NaN samples share one
-    cell (a record cut short counts its missing part once).
+    Sorted by the x cell, then each run of equal x cells by its v cells (in
+    place, no allocation per run); every change of either counts a new cell.
+    NaN samples share one cell (a record cut short counts its missing part once).
     """
     n, N = P.shape[0], P.shape[1]
     out = np.ones(n, dtype=np.int64)
@@ -112,7 +112,7 @@ def distinct_cells(P, res):
         for k in range(N):
             cx[k] = _cell(P[i, k, 0], res[i])
             cv[k] = _cell(P[i, k, 1], res[i])
-        order = np.argsort(cx, kind="mergesort")
+        order = np.argsort(cx)
         count = 0
         k = 0
         while k < N:
@@ -123,10 +123,12 @@ def distinct_cells(P, res):
                 run[m] = cv[order[k]]
                 m += 1
                 k += 1
-            vs = np.sort(run[:m])
             count += 1
-            for j in range(1, m):
-                if vs[j] != vs[j - 1]:
-                    count += 1
+            if m > 1:
+                vs = run[:m]
+                vs.sort()
+                for j in range(1, m):
+                    if vs[j] != vs[j - 1]:
+                        count += 1
         out[i] = max(count, 1)
     return out

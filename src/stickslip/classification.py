@@ -151,7 +151,7 @@ def _correlation_dimension(pts):
 
 
 def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
-                    correlation=True):
+                    correlation=True, statistics=True):
     """Label each point from its stroboscopic record (vectorised over points).
 
     Parameters
@@ -159,6 +159,12 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     P : (n, N, 2) stroboscopic samples; jac : (n, N, 2, 2) one-period Jacobians
         (entry 0 is not a period map and is skipped); counts : (n, N, 3);
     status : (n,) run status codes.
+    correlation : bool
+        Compute the correlation dimension of the non-periodic records (else NaN).
+    statistics : bool
+        Compute the Poincare statistics ``n_distinct`` and ``spread`` (else 0 and
+        NaN, for a caller that takes them from a later record: the settling
+        passes).
 
     Returns
     -------
@@ -217,8 +223,11 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     period[stuck] = 1
     period[~periodic & ~stuck] = 0
     # Poincare statistics
-    res = tol * scale
-    n_distinct = _count_distinct(P, res)
+    if statistics:
+        n_distinct = _count_distinct(P, tol * scale)
+    else:
+        n_distinct = np.zeros(n, dtype=np.int64)
+        spread = np.full(n, np.nan)
     corr = np.full(n, np.nan)
     if correlation:
         for i in np.flatnonzero(~periodic & ~stuck & ~failed):
@@ -308,8 +317,9 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
     (period to try Newton's method with; 0 for none) and ``scale``.
     """
     n, N = P.shape[:2]
+    # the statistics of the record a point ends with are taken by _settle
     out = analyse_records(P, jac, counts, status, Omega=Omega, tol=tol, p_max=p_max,
-                          lyap_tol=lyap_tol, correlation=False)
+                          lyap_tol=lyap_tol, correlation=False, statistics=False)
     scale = 1.0 + _extent(P)[0]
     code = np.zeros(n, dtype=np.int8)
     resp = out["response"]
@@ -635,9 +645,8 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
         periods[idx] += int(p)
         events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
     # Poincare statistics of the stored record (the last n_record samples)
-    res = tol * (1.0 + np.nanmax(np.abs(P.reshape(n, -1)), axis=1, initial=0.0))
-    out["n_distinct"] = _count_distinct(P, res)
-    out["spread"] = np.nanmax(np.nanmax(P, axis=1) - np.nanmin(P, axis=1), axis=1)
+    size, out["spread"] = _extent(P)
+    out["n_distinct"] = _count_distinct(P, tol * (1.0 + size))
     # correlation dimension of the stored record, for the non-periodic responses
     corr = np.full(n, np.nan)
     for i in np.flatnonzero(np.isin(out["response"], [RESPONSE_CODES["quasi-periodic"],
