@@ -197,3 +197,12 @@ def test_scalar_h_is_the_array_h(Om, z):
     want = float(maps.h(Om, z))
     got = maps._h_scalar(Om, T, z)
     assert got == pytest.approx(want, rel=1e-14, abs=1e-14 * (1.0 + abs(T)))
+
+
+@settings(max_examples=80, deadline=None)
+@given(Om=st.floats(0.01, 20.0), n=st.integers(2, 3000))
+def test_h_on_the_suprema_grid_is_the_array_form(Om, n):
+    """The grid evaluation of sup|h| (one Omega, many z) against :func:`maps.h`, bit for bit."""
+    z = (np.arange(n) + 0.5) / n
+    T = float(maps.tan_half_pi_over(Om))  # as _grid_sup computes it, once
+    np.testing.assert_array_equal(maps._h_grid(Om, T, z), maps.h(Om, z))

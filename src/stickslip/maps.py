@@ -204,6 +204,23 @@ def _h_scalar(om, T, z):
     return om / sin_pz * (T * dcos - math.sin(pz * r))
 
 
+def _h_grid(om, T, z):
+    """:func:`h` for one float ``om`` over an array ``z`` (``T = tan_half_pi_over(om)``).
+
+    The array form's operations element by element, with ``om``, ``1/om`` and
+    ``T`` computed once instead of over a broadcast copy, and each ``z``
+    evaluated on its own side of 1/2 only (the array form evaluates both).
+    """
+    upper = z > 0.5
+    zz = np.where(upper, 1.0 - z, z)
+    r = 1.0 / om
+    pz = np.pi * zz
+    dcos = -2.0 * np.sin(0.5 * pz * (r + 1.0)) * np.sin(0.5 * pz * (r - 1.0))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        val = om / np.sin(pz) * (T * dcos - np.sin(pz * r))
+    return np.where(upper, -val, val)
+
+
 def _grid_sup(om, signed):
     """sup over z in (0, 1) of |h| (or of -h when ``signed``), to ~1e-14 relative.
 
@@ -217,7 +234,7 @@ def _grid_sup(om, signed):
     # 400 samples per half-wave (and at least 4000) bracket every local maximum.
     n = int(max(4000, 400.0 / om))
     z = (np.arange(n) + 0.5) / n
-    f = h(om, z)
+    f = _h_grid(om, T, z)
     f = -f if signed else np.abs(f)
     best = float(np.max(f))
     # local maxima of the samples (interior) and the ends of the grid
