@@ -3,7 +3,8 @@
 # Validated by workflow/schemas/config.schema.yaml before any job runs.
 
 results: results            # output root
-chunk_size: 10000           # parameter points per chunk job (the batching knob on clusters)
+chunk_size: 20000           # parameter points per chunk job (the batching knob on clusters); each
+                            # job pays ~3 s of start-up (imports, numba target, kernel loads)
 threads: 1                  # threads per compute job (numba); one job per core is fastest here
 numba_cache_dir: .numba_cache
 dask:
