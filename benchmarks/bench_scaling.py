@@ -73,8 +73,10 @@ print(json.dumps({"wall": time.perf_counter() - t, "cpu": time.process_time() - 
 """
 
 # Chunks of whole workflow jobs: (config, scene, chunk index, what it computes).
-CHUNKS = (("config/config.yaml", "map_comparison", 3, "classifier (settled), 10000 points"),
-          ("config/config.yaml", "map_comparison", 5, "classifier (settled), 10000 points"),
+# (the paper's config has 20000 points per chunk: chunk 2 holds what were chunks 4 and 5
+# of 10000, the one at 60 % in the report before)
+CHUNKS = (("config/config.yaml", "map_comparison", 1, "classifier (settled), 20000 points"),
+          ("config/config.yaml", "map_comparison", 2, "classifier (settled), 20000 points"),
           ("config/config.yaml", "fig07", 0, "bifurcation + classifier, 1000 points"),
           (None, "poincare", 0, "sweep kind, Poincare samples only (kernel), 10000 points"))
 
