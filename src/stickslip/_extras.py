@@ -39,9 +39,7 @@ def require(extra: str, *modules: str, what: str = "this module"):
         try:
             out.append(importlib.import_module(name))
         except ImportError as exc:
-            raise ImportError(
-                f"{what} needs {name!r}, which is not installed: "
-                f"pip install 'stickslip[{extra}]'", name=name) from exc
+            raise _missing(extra, name, what) from exc
     return out
 
 
@@ -63,6 +61,10 @@ def check_installed(extra: str, *modules: str, what: str = "this module"):
     """
     for name in modules:
         if importlib.util.find_spec(name) is None:
-            raise ImportError(
-                f"{what} needs {name!r}, which is not installed: "
-                f"pip install 'stickslip[{extra}]'", name=name)
+            raise _missing(extra, name, what)
+
+
+def _missing(extra, name, what):
+    """The ImportError naming the pip extra that brings ``name``."""
+    return ImportError(f"{what} needs {name!r}, which is not installed: "
+                       f"pip install 'stickslip[{extra}]'", name=name)

@@ -168,7 +168,7 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
 
     Returns
     -------
-    dict of (n,) arrays.
+    dict of (n,) arrays (``scale``: 1 + the largest |P|, the tolerances' scale).
     """
     n, N = P.shape[:2]
     size, spread = _extent(P)
@@ -237,7 +237,7 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
             "lyapunov_per_time": lyap / T, "n_stick_per_period": n_stick,
             "n_reversals_per_period": n_rev, "multipliers": mult, "n_distinct": n_distinct,
             "spread": spread, "correlation_dimension": corr, "settling": settling,
-            "lyapunov_first_half": lam1, "lyapunov_second_half": lam2}
+            "lyapunov_first_half": lam1, "lyapunov_second_half": lam2, "scale": scale}
 
 
 def _continuation(r, a, Omega):
@@ -312,15 +312,15 @@ def _candidate_period(P, scale, p_max):
 def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
     """Analyse one record and say which points it settles, and how.
 
-    Returns the :func:`analyse_records` dict plus ``settled_by`` (codes of
-    :data:`SETTLED_BY`; 0 where the record settles nothing), ``candidate``
-    (period to try Newton's method with; 0 for none) and ``scale``.
+    Returns the :func:`analyse_records` dict (with its ``scale``) plus ``settled_by``
+    (codes of :data:`SETTLED_BY`; 0 where the record settles nothing) and
+    ``candidate`` (period to try Newton's method with; 0 for none).
     """
     n, N = P.shape[:2]
     # the statistics of the record a point ends with are taken by _settle
     out = analyse_records(P, jac, counts, status, Omega=Omega, tol=tol, p_max=p_max,
                           lyap_tol=lyap_tol, correlation=False, statistics=False)
-    scale = 1.0 + _extent(P)[0]
+    scale = out["scale"]
     code = np.zeros(n, dtype=np.int8)
     resp = out["response"]
     periodic = (out["period"] > 0) & ~out["settling"]
@@ -346,7 +346,7 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
             sel = np.flatnonzero(fill & (cand == p))
             cand[sel[~_recurrence_shrinks(P[sel], p, scale[sel], tol)]] = 0
     cand[code != 0] = 0
-    out.update(settled_by=code, candidate=cand, scale=scale)
+    out.update(settled_by=code, candidate=cand)
     return out
 
 
