@@ -18,7 +18,9 @@ from stickslip.workflow import support
 def _python(code, env_extra=None, timeout=300):
     import os
 
-    env = {k: v for k, v in os.environ.items() if k != "NUMBA_NUM_THREADS"}
+    # without PYTHONUNBUFFERED, stdout to a pipe is block-buffered, as in a job
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("NUMBA_NUM_THREADS", "PYTHONUNBUFFERED")}
     env.update(env_extra or {})
     return subprocess.run([sys.executable, "-c", RUN + code], capture_output=True, text=True,
                           timeout=timeout, env=env)
