@@ -7,25 +7,40 @@ after a SHA-256 of every module of the package that defines kernels: any edit
 to any of them selects a fresh, empty directory, so no command (``make test``,
 ``make paper``, a script) can run a kernel older than its source.
 
-The base directory is ``NUMBA_CACHE_DIR`` when set (the workflow sets it),
-else the package's ``__pycache__`` (or ``~/.cache/stickslip`` where that is
-not writable); the cache lives in ``<base>/kernels-<hash>``.  The base is kept
-in ``STICKSLIP_NUMBA_CACHE_BASE`` so that child processes key their own cache
-from the same base instead of nesting.
+The base directory is ``NUMBA_CACHE_DIR`` when set (the workflow sets it to
+the config's ``numba_cache_dir``, ``.numba_cache`` by default).  Else, in a
+source checkout (``src/stickslip`` next to ``pyproject.toml`` and the
+``Snakefile``: what ``make venv`` and ``pip install -e`` give), it is the
+checkout's ``.numba_cache`` -- the pipeline's default -- so the quick start and
+the first study share one cache instead of compiling twice; in any other
+install it is the package's ``__pycache__/numba`` (or
+``~/.cache/stickslip/numba`` where that is not writable).  The cache lives in
+``<base>/kernels-<hash>``.  The base is kept in ``STICKSLIP_NUMBA_CACHE_BASE``
+so that child processes key their own cache from the same base instead of
+nesting.
 
 Every kernel module calls :func:`configure` before importing numba (not
 ``import stickslip`` itself: the workflow sets ``NUMBA_CACHE_DIR`` after
-importing the package, and plotting never loads the kernels).  This module
-never imports numba: it sets the environment for numba's import, and numba's
-config too when numba is already loaded.
+importing the package, and plotting never loads the kernels).  Importing this
+module never imports numba: :func:`configure` sets the environment for
+numba's import (and numba's config too when numba is already loaded), then
+installs the compile notice: the first time in a process that numba actually
+compiles a kernel (a cache miss), one line on stderr says so, with the time the
+last full compilation took; nothing is printed when the cache is warm.
+:func:`warm_kernels` compiles every kernel the pipeline runs, ahead of time
+(``stickslip warmup`` and the workflow's ``warm_numba_cache`` rule).
 """
 
 from __future__ import annotations
 
+import atexit
 import hashlib
+import json
 import os
 import re
 import sys
+import threading
+import time
 from pathlib import Path
 
 BASE_VAR = "STICKSLIP_NUMBA_CACHE_BASE"
@@ -51,7 +66,23 @@ def source_key(pkg: Path = _PKG) -> str:
     return h.hexdigest()[:16]
 
 
+def checkout_root(pkg: Path = _PKG) -> Path | None:
+    """The source checkout holding the package (``<root>/src/stickslip``), else None.
+
+    A checkout has ``pyproject.toml`` and the ``Snakefile`` in ``<root>``.
+    """
+    root = pkg.parent.parent
+    if pkg.parent.name == "src" and (root / "pyproject.toml").is_file() and (
+            root / "Snakefile").is_file():
+        return root
+    return None
+
+
 def _default_base() -> str:
+    root = checkout_root()
+    if root is not None and os.access(root, os.W_OK):
+        # the pipeline's default numba_cache_dir (config/*.yaml), run from the checkout
+        return str(root / ".numba_cache")
     cache = _PKG / "__pycache__"
     if os.access(_PKG, os.W_OK) and (not cache.exists() or os.access(cache, os.W_OK)):
         return str(cache / "numba")
@@ -76,4 +107,153 @@ def configure() -> str:
         # numba already imported (by the caller): its config read the old value
         cfg.CACHE_DIR = path
     _configured = path
+    _install_compile_notice()
     return path
+
+
+# ---------------------------------------------------------------------------
+# the compile notice: a cache miss is said once per process, never a silent minute
+# ---------------------------------------------------------------------------
+
+#: The estimate shown before any compilation was ever timed under the cache base:
+#: the first simulate + classify of the README's quick start took 62 s on the
+#: 2-core development VM (issue 27); replaced by the measured time once one ran.
+FIRST_COMPILE_ESTIMATE_S = 60.0
+_TIMES_FILE = "compile-seconds.json"
+_KEEP_KEYS = 3
+_notice = None
+
+
+def _read_times(base: str) -> dict:
+    try:
+        with open(os.path.join(base, _TIMES_FILE), encoding="utf-8") as fh:
+            times = json.load(fh)
+        return {str(k): float(v) for k, v in times.items() if float(v) > 0}
+    except (OSError, ValueError, AttributeError, TypeError):
+        return {}
+
+
+def estimated_compile_seconds(base: str | None = None) -> float:
+    """Seconds a compilation of every kernel takes here (an estimate).
+
+    The longest compilation recorded in ``<base>/compile-seconds.json`` for the
+    last :data:`_KEEP_KEYS` versions of the kernels (one process's total time in
+    numba's compiler), else :data:`FIRST_COMPILE_ESTIMATE_S`.
+    """
+    times = _read_times(base or os.environ.get(BASE_VAR) or _default_base())
+    return max(times.values()) if times else FIRST_COMPILE_ESTIMATE_S
+
+
+def _record_compile_seconds(base: str, key: str, seconds: float) -> None:
+    """Keep the longest compilation of ``key`` in ``<base>/compile-seconds.json``.
+
+    One entry per version of the kernels (``key``), the last :data:`_KEEP_KEYS`
+    kept.  Written atomically; any failure is ignored (it is only an estimate).
+    """
+    times = _read_times(base)
+    if times.get(key, 0.0) >= seconds:
+        return
+    times.pop(key, None)
+    times[key] = round(seconds, 1)
+    times = dict(list(times.items())[-_KEEP_KEYS:])
+    path = os.path.join(base, _TIMES_FILE)
+    try:
+        os.makedirs(base, exist_ok=True)
+        tmp = f"{path}.{os.getpid()}.tmp"
+        with open(tmp, "w", encoding="utf-8") as fh:
+            json.dump(times, fh)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+class _CompileNotice:
+    """Says on stderr, once per process, that numba compiles; times the compilation."""
+
+    def __init__(self, base: str, key: str):
+        self.base, self.key = base, key
+        self.depth = 0
+        self.t0 = 0.0
+        self.seconds = 0.0
+        self.announced = False
+        self.lock = threading.Lock()
+
+    def on_start(self, event):
+        with self.lock:
+            if self.depth == 0:
+                self.t0 = time.perf_counter()
+                if not self.announced:
+                    self.announced = True
+                    n = estimated_compile_seconds(self.base)
+                    print(f"stickslip: compiling kernels, once for this version "
+                          f"(~{max(n, 1):.0f} s)...", file=sys.stderr, flush=True)
+                    atexit.register(self.record)
+            self.depth += 1
+
+    def on_end(self, event):
+        with self.lock:
+            self.depth = max(0, self.depth - 1)
+            if self.depth == 0:
+                self.seconds += time.perf_counter() - self.t0
+
+    def record(self):
+        if self.seconds > 0:
+            _record_compile_seconds(self.base, self.key, self.seconds)
+
+
+def _install_compile_notice() -> None:
+    """Register :class:`_CompileNotice` for numba's ``numba:compile`` events (once).
+
+    Numba fires that event only when it compiles (a miss of the on-disk cache),
+    not when it loads a cached kernel.
+    """
+    global _notice
+    if _notice is not None:
+        return
+    from numba.core import event
+
+    class Listener(event.Listener):
+        def on_start(self, ev):
+            _notice.on_start(ev)
+
+        def on_end(self, ev):
+            _notice.on_end(ev)
+
+    _notice = _CompileNotice(os.environ[BASE_VAR], source_key())
+    event.register("numba:compile", Listener())
+
+
+def warm_kernels(extended: bool = True) -> float:
+    """Compile (or load from the cache) every kernel the pipeline runs; returns seconds.
+
+    The solver with every output, the classifier, the bifurcation chunks and, with
+    ``extended``, the extended model (dashpot, moving spring support).  Called by
+    ``stickslip warmup`` and by the workflow's ``warm_numba_cache`` rule (before
+    any parallel job, which would otherwise race on the cache).
+
+    Parameters
+    ----------
+    extended : bool
+        Also compile the extended model's kernels (the scenes
+        ``den_hartog_viscous``, ``spring_support*`` and ``zeta``/``a_A`` sweeps).
+
+    Returns
+    -------
+    float
+        Wall time in seconds.
+    """
+    t0 = time.perf_counter()
+    from . import classify_batch, simulate
+    from .scenes import bifurcation_chunk
+
+    simulate(10.0, 0.6, 1 / 3, 50.0, dt=1.0, strobe_phase=0.0,
+             outputs=("events", "dense", "strobe", "slide_ends"))
+    classify_batch([10.0, 10.0], [0.6, 0.09], 1 / 3, n_transient=2, n_record=16, threads=1)
+    bifurcation_chunk("Omega", [0.6, 0.3], {"a": 10.0, "eta": 1 / 3}, n_transient=2,
+                      n_record=2, threads=1)
+    if extended:
+        simulate(10.0, 0.6, 1 / 3, 50.0, zeta=0.1, a_A=1.0, Omega_A=0.7, dt=1.0)
+        classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1)
+    if _notice is not None:
+        _notice.record()  # now: a workflow job leaves through os._exit (no atexit)
+    return time.perf_counter() - t0

@@ -1,0 +1,88 @@
+"""What a newcomer hits first (issue 27): the compile notice and one kernel cache."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import stickslip
+from stickslip import _kernel_cache
+
+ROOT = Path(__file__).resolve().parents[1]
+PKG = Path(stickslip.__file__).resolve().parent
+NOTICE = "stickslip: compiling kernels, once for this version"
+
+# two specialisations of a small kernel: a cold cache compiles both (two compilations,
+# one notice), in about a second
+TWO_KERNELS = ("from stickslip import _phases; "
+               "print(_phases.wrap_phase(7.0)); print(_phases.wrap_phase(8))")
+
+
+def _env(**extra):
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("NUMBA_CACHE_DIR", _kernel_cache.BASE_VAR)}
+    env.update(extra)
+    return env
+
+
+def _python(code, env, cwd=ROOT):
+    return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                          text=True, timeout=300, cwd=cwd)
+
+
+def test_compiling_is_said_once_and_a_warm_cache_says_nothing(tmp_path):
+    env = _env(NUMBA_CACHE_DIR=str(tmp_path))
+    code = TWO_KERNELS
+    cold = _python(code, env)
+    assert cold.returncode == 0, cold.stderr
+    lines = cold.stderr.splitlines()
+    assert [line for line in lines if NOTICE in line] == lines and len(lines) == 1, lines
+    assert lines[0].endswith(" s)...") and "(~60 s)" in lines[0]  # nothing timed here yet
+    times = json.loads((tmp_path / "compile-seconds.json").read_text())
+    assert list(times) == [_kernel_cache.source_key()] and times[_kernel_cache.source_key()] > 0
+    warm = _python(code, env)
+    assert warm.returncode == 0 and warm.stderr == "", warm.stderr
+    assert warm.stdout == cold.stdout
+
+
+def test_the_estimate_is_the_last_measured_compilation(tmp_path):
+    (tmp_path / "compile-seconds.json").write_text(json.dumps({"old": 7.4}))
+    r = _python("from stickslip import _phases; _phases.wrap_phase(7.0)",
+                _env(NUMBA_CACHE_DIR=str(tmp_path)))
+    assert r.returncode == 0 and "(~7 s)..." in r.stderr, r.stderr
+    times = json.loads((tmp_path / "compile-seconds.json").read_text())
+    assert set(times) == {"old", _kernel_cache.source_key()}  # older versions kept (3)
+
+
+def test_quick_start_and_pipeline_share_one_cache(tmp_path):
+    """Interactive use in a checkout caches where the pipeline does (no second compile)."""
+    assert _kernel_cache.checkout_root() == ROOT
+    code = ("import os; from stickslip import _kernel_cache as k; print(k.configure()); "
+            "print(os.environ[k.BASE_VAR])")
+    r = _python(code, _env(), cwd=tmp_path)  # the quick start, from anywhere
+    assert r.returncode == 0, r.stderr
+    path, base = r.stdout.split()
+    import yaml
+
+    for name in ("config.yaml", "test.yaml", "beyond_paper.yaml"):
+        cfg = yaml.safe_load((ROOT / "config" / name).read_text())
+        # common.smk: NUMBA_CACHE_DIR = abspath(numba_cache_dir), run from the checkout
+        assert base == str(ROOT / cfg["numba_cache_dir"]), name
+    assert path == str(ROOT / ".numba_cache" / ("kernels-" + _kernel_cache.source_key()))
+    # make clean-cache empties it; .ci/run points the SLURM test at the same folder
+    assert "rm -rf .numba_cache" in (ROOT / "Makefile").read_text()
+    assert 'NUMBA_CACHE_DIR="$PWD/.numba_cache"' in (ROOT / ".ci" / "run").read_text()
+    assert ".numba_cache/" in (ROOT / ".gitignore").read_text().splitlines()
+
+
+def test_outside_a_checkout_the_cache_stays_in_the_package(tmp_path):
+    import shutil
+
+    pkg = tmp_path / "site" / "stickslip"
+    shutil.copytree(PKG, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    assert _kernel_cache.checkout_root(pkg) is None
+    code = "from stickslip import _kernel_cache as k; print(k.configure())"
+    r = _python(code, _env(PYTHONPATH=str(pkg.parent)), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert Path(r.stdout.strip()).parent == pkg / "__pycache__" / "numba"
