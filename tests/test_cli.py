@@ -39,6 +39,51 @@ def test_simulate_writes_events_csv(tmp_path):
     assert [r["kind"] for r in rows] == list(ev["kind"])
     np.testing.assert_array_equal([float(r["t"]) for r in rows], ev["t"])  # repr round-trips
     np.testing.assert_array_equal([float(r["x"]) for r in rows], ev["x"])
+    assert b"\r" not in out.read_bytes()  # Unix line endings (csv's default is CRLF)
+
+
+def test_events_on_standard_output():
+    r = run("simulate", "--a", "10", "--Omega", "0.6", "--eta", "0.3333333333333333",
+            "--t-end", "50", "--events", "-")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("t,x,v,kind\n") and "\r" not in r.stdout
+    assert "written to standard output" in r.stderr and "written to -" not in r.stderr
+
+
+def test_classify_error_quotes_the_value_as_given():
+    """Like simulate: ``got -1.5``, not the classifier's ``got array([-1.5])``."""
+    r = main_run("classify", "--a", "-1.5", "--Omega", "0.6", "--eta", "0.3")
+    assert_one_line_error(r, 2, "a (", ">= 0", "got -1.5")
+    assert "array" not in r.stderr
+    r = main_run("classify", "--a", "10", "--Omega", "0.6", "--eta", "1.5")
+    assert_one_line_error(r, 2, "eta", "[0, 1]", "got 1.5")
+
+
+def test_classify_help_shows_the_classifiers_defaults():
+    from stickslip import cli
+    from stickslip.classification import DEFAULTS
+
+    assert cli.CLASSIFY_DEFAULTS == {k: DEFAULTS[k] for k in cli.CLASSIFY_DEFAULTS}
+    text = " ".join(run("classify", "--help").stdout.split())
+    for name, flag in (("n_transient", "--n-transient"), ("n_record", "--n-record"),
+                       ("tol", "--tol"), ("lyap_tol", "--lyap-tol")):
+        assert flag in text and f"(default {DEFAULTS[name]})" in text, (flag, text)
+
+
+def test_warmup_compiles_through_the_workflows_function(monkeypatch):
+    """``stickslip warmup`` and the workflow's warm_numba_cache rule run one function."""
+    from stickslip import _kernel_cache
+
+    calls = []
+    monkeypatch.setattr(_kernel_cache, "warm_kernels",
+                        lambda extended=True: calls.append(extended) or 1.25)
+    r = main_run("warmup")
+    assert r.returncode == 0 and calls == [True], r.stderr
+    assert "kernels ready in 1.2 s" in r.stderr and "numba cache" in r.stderr
+    assert main_run("warmup", "--paper-only").returncode == 0 and calls == [True, False]
+    script = (ROOT / "workflow" / "scripts" / "warmup.py").read_text()
+    assert "warm_kernels(" in script and "classify_batch" not in script
+    assert "warmup" in run("--help").stdout
 
 
 # ---------------------------------------------------------------------------
@@ -143,7 +188,8 @@ def test_missing_and_corrupt_archives(tmp_path, command):
     missing = tmp_path / "missing.tar.gz"
     r = main_run(command, str(missing), *(["--out", str(tmp_path / "f")] if command != "verify"
                                      else []))
-    assert_one_line_error(r, 1, str(missing))
+    assert_one_line_error(r, 1, str(missing), "no such file")
+    assert r.stderr.count(str(missing)) == 1, r.stderr  # named once
     junk = tmp_path / "junk.tar.gz"
     junk.write_bytes(b"\x1f\x8b" + bytes(range(256)) * 4)
     r = main_run(command, str(junk), *(["--out", str(tmp_path / "f")] if command != "verify"

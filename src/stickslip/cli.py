@@ -20,7 +20,7 @@ def _cmd_simulate(args):
                     Omega_A=args.Omega_A, phi_A=args.phi_A)
 
     def write(out):
-        w = csv.writer(out)
+        w = csv.writer(out, lineterminator="\n")  # csv's default is CRLF
         w.writerow(["t", "x", "v", "kind"])
         for e in traj.events:
             w.writerow([repr(float(e["t"])), repr(float(e["x"])), repr(float(e["v"])),
@@ -34,7 +34,8 @@ def _cmd_simulate(args):
         with atomic_write_path(args.events) as tmp, open(tmp, "w", newline="") as out:
             write(out)
     fs = traj.final_state
-    print(f"{len(traj.events)} events written to {args.events}; final state at t={fs['t']:.6g}:"
+    where = "standard output" if args.events == "-" else args.events
+    print(f"{len(traj.events)} events written to {where}; final state at t={fs['t']:.6g}:"
           f" x={fs['x']:.6g}, v={fs['v']:.6g} ({fs['phase']}"
           f"{', sticks forever' if traj.stuck_forever else ''})", file=sys.stderr)
     return 0
@@ -44,10 +45,13 @@ def _cmd_classify(args):
     import json
     import math
 
+    from .params import validate_model
+
+    # the scalar check first: its message quotes the value as given (``got 1.5``)
+    validate_model(args.a, args.Omega, args.eta)
     from .classification import classify
 
-    kw = {k: getattr(args, k) for k in ("n_transient", "n_record", "tol", "lyap_tol")
-          if getattr(args, k) is not None}
+    kw = {k: getattr(args, k) for k in CLASSIFY_DEFAULTS}
     c = classify(args.a, args.Omega, args.eta, x0=args.x0, v0=args.v0, **kw)
     out = {"a": c.a, "Omega": c.Omega, "eta": c.eta, "response": c.response,
            "period": c.period, "lyapunov": c.lyapunov, "converged": c.converged,
@@ -82,6 +86,25 @@ def _cmd_sweep(args):
     return 0
 
 
+def _cmd_warmup(args):
+    from ._kernel_cache import configure, warm_kernels
+
+    cache = configure()
+    seconds = warm_kernels(extended=not args.paper_only)
+    print(f"stickslip: kernels ready in {seconds:.1f} s (numba cache {cache})",
+          file=sys.stderr)
+    return 0
+
+
+def _check_readable(path):
+    """Fail with FileNotFoundError (naming the path once) unless ``path`` is a file."""
+    import errno
+    from pathlib import Path
+
+    if not Path(path).is_file():
+        raise FileNotFoundError(errno.ENOENT, "no such file", str(path))
+
+
 def _check_writable(path):
     """Fail with OSError (naming the path) unless a file can be created at ``path``."""
     import errno
@@ -96,6 +119,12 @@ def _check_writable(path):
         raise FileNotFoundError(errno.ENOENT, "no such folder", str(folder))
     if not os.access(folder, os.W_OK | os.X_OK):
         raise PermissionError(errno.EACCES, "folder not writable", str(folder))
+
+
+#: The classifier's defaults that ``stickslip classify`` exposes, shown by ``--help``
+#: without importing the solver; tests/test_cli.py checks them against
+#: :data:`stickslip.classification.DEFAULTS`.
+CLASSIFY_DEFAULTS = {"n_transient": 500, "n_record": 200, "tol": 1e-7, "lyap_tol": 0.02}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -158,14 +187,27 @@ def build_parser():
                    help="friction ratio eta = F_k/F_s (0 <= eta <= 1)")
     c.add_argument("--x0", type=float, default=0.0, help="initial position (default 0)")
     c.add_argument("--v0", type=float, default=0.0, help="initial velocity (default 0)")
-    c.add_argument("--n-transient", type=int, help="forcing periods discarded "
-                                                    "(classifier's default)")
-    c.add_argument("--n-record", type=int, help="forcing periods recorded (classifier's "
-                                                 "default)")
-    c.add_argument("--tol", type=float, help="period detection tolerance")
-    c.add_argument("--lyap-tol", type=float, help="|exponent| below this counts as 0")
+    c.add_argument("--n-transient", type=int, default=CLASSIFY_DEFAULTS["n_transient"],
+                   help="forcing periods discarded at least (default %(default)s)")
+    c.add_argument("--n-record", type=int, default=CLASSIFY_DEFAULTS["n_record"],
+                   help="forcing periods recorded per block (default %(default)s)")
+    c.add_argument("--tol", type=float, default=CLASSIFY_DEFAULTS["tol"],
+                   help="period detection tolerance, relative to 1 + max|P| "
+                        "(default %(default)s)")
+    c.add_argument("--lyap-tol", type=float, default=CLASSIFY_DEFAULTS["lyap_tol"],
+                   help="|exponent| per forcing period below this counts as 0 "
+                        "(default %(default)s)")
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=_cmd_classify)
+
+    u = sub.add_parser("warmup", help="compile every kernel ahead of time (cluster images)",
+                       description="Compile (or load from numba's cache) every kernel the "
+                                   "solver, the classifier and the pipeline run, so that no "
+                                   "later call or job compiles.  The cache is the one the "
+                                   "package uses (NUMBA_CACHE_DIR when set).")
+    u.add_argument("--paper-only", action="store_true",
+                   help="skip the extended model's kernels (dashpot, spring support)")
+    u.set_defaults(func=_cmd_warmup)
 
     w = sub.add_parser("sweep", help="run one sweep scene of a config in-process",
                        description="Run one chunked scene (kind sweep, bifurcation or "
@@ -198,6 +240,7 @@ def build_parser():
 def _cmd_figures_from_archive(args):
     from .workflow.archive import figures_from_archive
 
+    _check_readable(args.archive)
     made = figures_from_archive(args.archive, args.out)
     print(f"{len(made)} figures written to {args.out}", file=sys.stderr)
     return 0
@@ -207,6 +250,7 @@ def _cmd_verify(args):
     from .io import CorruptDatasetError
     from .workflow.archive import verify_archive
 
+    _check_readable(args.archive)
     problems = verify_archive(args.archive)
     if problems:
         raise CorruptDatasetError(f"{args.archive} failed verification: " + "; ".join(problems))
