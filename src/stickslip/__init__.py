@@ -26,6 +26,7 @@ _LAZY = {
     "attractors": "basins", "count_attractors": "basins", "attractor_count_map": "basins",
     "overlap_comparison": "basins",
     "ParameterError": "params", "PhysicalSystem": "params", "Scales": "params",
+    "read_record": "records", "isolator_response": "records",
 }
 
 __all__ = ["__version__", "PAPER_DOI", *sorted(_LAZY)]

@@ -1,0 +1,709 @@
+"""Exact event-driven response to a sampled ground motion (numba kernel).
+
+Dimensionless (``docs/records.md``): ``tau = omega t``, lengths in ``x_s = mu_s g /
+omega^2``.  The coordinate relative to the friction surface, ``y = x - x_B``, obeys in
+both configurations of eq. (1)
+
+    y'' + 2 zeta y' + y = f + F(tau),
+
+with ``f`` the friction force (``-eta sig`` sliding, ``|f| <= 1`` sticking) and
+``F`` the *forcing*, a cubic polynomial in the local time ``s`` of each sample interval
+(``coef[k]``, ``F = c0 + c1 s + c2 s^2 + c3 s^3``): the isolator has ``F = -x_g''``
+(linear), the belt ``F = -x_g'' - 2 zeta x_g' - x_g`` (cubic).  Nothing in this
+module knows where ``F`` came from: a harmonic or recorded support motion enters
+only through ``coef`` (and ``xcoef``, the support displacement ``X`` used for the
+energy balance and the total acceleration only).
+
+* Sliding: ``y = y_p(s) + Phi(s - s0) (y_h0, y_h1)``, ``y_p`` the polynomial
+  particular solution of ``y'' + 2 zeta y' + y = F - eta sig`` (back substitution),
+  ``Phi`` the free damped propagator of ``_damped_phases.damped_basis``.
+* Sticking: ``y = lam``, ``f_req = lam - F(s)`` (a cubic); it ends at the first
+  outward crossing of ``|f_req| = 1``.
+* Every zero (``sig y' = 0``; ``1 - b f_req = 0``) is found by :func:`_first_zero`,
+  which never steps over a root (Taylor lower bound with a certified ``|g''|``
+  bound on the whole interval) and brackets only monotone pieces.
+
+All numba functions of the records kernel live in this one file: numba's cache
+checks a kernel against its own source file, so no caller here can be served
+stale (``_damped_phases`` is keyed by ``stickslip._kernel_cache``).
+"""
+
+import math
+
+from .._kernel_cache import configure as _configure_cache
+
+_configure_cache()
+
+from numba import njit  # noqa: E402
+
+from .._damped_phases import damped_basis, deriv_coeffs  # noqa: E402
+
+EPS = 2.220446049250313e-16
+
+# event kinds (the names of stickslip.EVENT_KINDS' first three codes)
+K_STICK_START = 0
+K_STICK_END = 1
+K_REVERSAL = 2
+
+# run status
+ST_REST = 0  # came to rest for ever after the record
+ST_EVENT_BUDGET = 1  # max_events reached (event buffer full)
+ST_POST_BUDGET = 2  # still moving after n_post_max intervals past the record
+ST_SEARCH_BUDGET = 3  # a root search spent its safe-step budget inside one interval
+ST_DEGENERATE = 4  # a phase could not leave an event (all derivatives vanish)
+ST_NONFINITE = 5  # a state became non-finite (overflow): never a silent NaN
+
+# search outcomes
+Z_ROOT = 0
+Z_NONE = 1
+Z_TOUCH = 2
+Z_BUDGET = 3
+Z_DEGENERATE = 4
+
+# Safe steps per search call.  One interval is short (h = omega dt), a safe step
+# is ~sqrt(2 g / B2) away from zeros: a handful per interval; the budget only
+# guards against a pathological approach to a touch.
+MAX_SAFE_STEPS = 20000
+MAX_REFINE_STEPS = 200
+MAX_EVENTS_PER_INTERVAL = 10000
+# Below this safe step (in tau) the approach is a near-touch: locate the minimum.
+T_GRAZE = 1e-7
+
+# result slots
+(R_PEAK_Y, R_TAU_PEAK_Y, R_PEAK_A, R_TAU_PEAK_A, R_E_IN, R_E_FRIC, R_E_DAMP, R_E_FINAL,
+ R_Y_FINAL, R_TAU_REST, R_N_STICK_START, R_N_STICK_END, R_N_REVERSAL, R_N_POST,
+ R_PEAK_AFTER) = range(15)
+N_RES = 15
+
+# parameter layout of a signal (see _eval)
+(P_SIG, P_S0, P_YH0, P_YH1, P_YP0, P_D0, P_D1, P_D2, P_D3, P_ZETA, P_Q, P_RT, P_LAM,
+ P_C0, P_C1, P_C2, P_C3) = range(17)
+N_P = 17
+
+# 6-point Gauss-Legendre nodes/weights on [-1, 1] (exact for degree 11)
+GL_X = (-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
+        0.2386191860831969, 0.6612093864662645, 0.9324695142031521)
+GL_W = (0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
+        0.4679139345726910, 0.3607615730481386, 0.1713244923791704)
+GL_MAX = 0.25  # longest quadrature panel in tau: error ~ (0.125)^12, below rounding
+
+
+@njit(cache=True)
+def _particular(g0, g1, g2, g3, zeta):
+    """Coefficients of the cubic ``y_p`` with ``y_p'' + 2 zeta y_p' + y_p = G``.
+
+    Matching powers of ``s`` from the top: ``d3 = g3``, ``d2 + 6 zeta d3 = g2``,
+    ``d1 + 4 zeta d2 + 6 d3 = g1``, ``d0 + 2 zeta d1 + 2 d2 = g0``.
+    """
+    d3 = g3
+    d2 = g2 - 6.0 * zeta * d3
+    d1 = g1 - 4.0 * zeta * d2 - 6.0 * d3
+    d0 = g0 - 2.0 * zeta * d1 - 2.0 * d2
+    return d0, d1, d2, d3
+
+
+@njit(cache=True)
+def _slide_state(p, s):
+    """``y, y', y'', y'''`` of a sliding piece at interval-local time ``s``.
+
+    ``y'`` is the value at the piece start plus increments that are all O(s - s0)
+    (``e^{-zeta t} C - 1`` from ``damped_basis``): no cancellation right after an
+    event, where ``y'(s0) = 0`` exactly.
+    """
+    zeta = p[P_ZETA]
+    s0 = p[P_S0]
+    t = s - s0
+    c, ss, cm1 = damped_basis(t, zeta, p[P_Q], p[P_RT])
+    yh0 = p[P_YH0]
+    yh1 = p[P_YH1]
+    d0 = p[P_D0]
+    d1 = p[P_D1]
+    d2 = p[P_D2]
+    d3 = p[P_D3]
+    yh = (c + zeta * ss) * yh0 + ss * yh1
+    yhp = -ss * yh0 + (c - zeta * ss) * yh1
+    dyhp = -ss * yh0 + (cm1 - zeta * ss) * yh1
+    y = yh + ((d3 * s + d2) * s + d1) * s + d0
+    yp = p[P_YP0] + dyhp + t * (2.0 * d2 + 3.0 * d3 * (s + s0))
+    ypp = -2.0 * zeta * yhp - yh + 2.0 * d2 + 6.0 * d3 * s
+    yppp = (4.0 * zeta * zeta - 1.0) * yhp + 2.0 * zeta * yh + 6.0 * d3
+    return y, yp, ypp, yppp
+
+
+@njit(cache=True)
+def _eval(mode, p, s):
+    """A signal ``g`` and ``g', g''`` at ``s``: mode 0 ``sig y'``, mode 1 ``1 - b f_req``."""
+    if mode == 0:
+        sig = p[P_SIG]
+        _, yp, ypp, yppp = _slide_state(p, s)
+        return sig * yp, sig * ypp, sig * yppp
+    b = p[P_SIG]
+    c1 = p[P_C1]
+    c2 = p[P_C2]
+    c3 = p[P_C3]
+    fz = ((c3 * s + c2) * s + c1) * s + p[P_C0]
+    # g = 1 - b (lam - F(s))
+    return (1.0 - b * p[P_LAM]) + b * fz, b * ((3.0 * c3 * s + 2.0 * c2) * s + c1), \
+        b * (6.0 * c3 * s + 2.0 * c2)
+
+
+@njit(cache=True)
+def _refine(mode, p, lo, hi, root_tol, tol_g):
+    """Safeguarded Newton in a bracket on which g decreases from >= 0 to <= 0."""
+    x = lo
+    g, g1, _ = _eval(mode, p, x)
+    if g <= 0.0:
+        return lo
+    for _ in range(MAX_REFINE_STEPS):
+        if g1 < 0.0:
+            xn = x - g / g1
+            if not (xn > lo and xn < hi):
+                xn = 0.5 * (lo + hi)
+        else:
+            xn = 0.5 * (lo + hi)
+        gn, g1n, _ = _eval(mode, p, xn)
+        step = abs(xn - x)
+        if gn > 0.0:
+            lo = xn
+        else:
+            hi = xn
+        x = xn
+        g = gn
+        g1 = g1n
+        if step <= root_tol or hi - lo <= root_tol or gn == 0.0:
+            break
+        if abs(gn) <= tol_g and abs(gn) <= root_tol * abs(g1n):
+            break
+    return x
+
+
+@njit(cache=True)
+def _lower_step(g, g1, b2):
+    """First positive root of ``g + g1 t - b2 t^2 / 2`` (``g > 0``): a safe step.
+
+    ``2 g / (sqrt(g1^2 + 2 b2 g) - g1)`` is the rationalised root (no cancellation
+    for either sign of ``g1``); ``inf`` when the bound never reaches zero.
+    """
+    den = math.sqrt(g1 * g1 + 2.0 * b2 * g) - g1
+    if den <= 0.0:
+        return math.inf
+    return 2.0 * g / den
+
+
+@njit(cache=True)
+def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol):
+    """First zero of the signal in ``[s0, s_end]``: ``(outcome, s)``.
+
+    ``|g''| <= b2`` and ``|g'''| <= b3`` on the whole interval.  From a point with
+    ``g > 0`` the step to the first root of ``g + g' t - b2 t^2 / 2`` (a lower bound
+    of g) cannot pass a zero.  When the upper bound ``g + g' t + b2 t^2 / 2`` reaches
+    zero first at ``t_up`` (``g' < 0``), ``t_up < -g'/b2`` so ``g' < 0`` on the whole
+    bracket: exactly one zero, refined by safeguarded Newton.  Starting on ``g = 0``
+    (an event), the first non-vanishing derivative's lower bound gives the leaving
+    step.  Near a tangential approach (safe step below ``T_GRAZE``) the minimum of
+    ``g`` is located by Newton on ``g'``: at or below ``tol_g`` it is a touch.
+    """
+    s = s0
+    g, g1, g2 = _eval(mode, p, s)
+    if g < -tol_g:
+        return Z_ROOT, s0  # already past a zero (e.g. sticking that cannot hold)
+    if g <= tol_g:
+        # on (or within rounding of) a zero: leave it, or it is a zero right here
+        if g1 > tol_g:
+            t = math.inf if b2 == 0.0 else g1 / b2  # g >= g1^2 / (2 b2) there
+        elif g1 < -tol_g:
+            return Z_ROOT, s0
+        elif g2 > 0.0:
+            t = math.inf if b3 == 0.0 else 1.5 * g2 / b3  # g >= g2 t^2 / 4 there
+        elif g2 < 0.0:
+            return Z_ROOT, s0
+        else:
+            return Z_DEGENERATE, s0
+        if s + t >= s_end:
+            return Z_NONE, s_end
+        s += t
+        g, g1, g2 = _eval(mode, p, s)
+        if g <= 0.0:
+            return Z_ROOT, s
+    for _ in range(MAX_SAFE_STEPS):
+        t_lo = _lower_step(g, g1, b2)
+        if g1 < 0.0:
+            d_up = g1 * g1 - 2.0 * b2 * g
+            if d_up >= 0.0:
+                t_up = 2.0 * g / (math.sqrt(d_up) - g1)
+                if s + t_up <= s_end:
+                    a = min(s + t_lo, s + t_up)
+                    return Z_ROOT, _refine(mode, p, a, s + t_up, root_tol, tol_g)
+        if t_lo >= s_end - s:
+            return Z_NONE, s_end
+        if g1 < 0.0 and t_lo < T_GRAZE and g2 > 0.0:
+            # near-touch: Newton on g' for the minimum (g convex here)
+            x = s
+            gx, gx1, gx2 = g, g1, g2
+            for _ in range(60):
+                if gx2 <= 0.0:
+                    break
+                dx = -gx1 / gx2
+                x += dx
+                if x >= s_end:
+                    break
+                gx, gx1, gx2 = _eval(mode, p, x)
+                if abs(dx) <= root_tol:
+                    break
+            if x >= s_end:
+                ge, _, _ = _eval(mode, p, s_end)
+                if ge > tol_g:
+                    return Z_NONE, s_end
+                if ge <= 0.0:
+                    return Z_ROOT, _refine(mode, p, s, s_end, root_tol, tol_g)
+                return Z_TOUCH, s_end
+            if gx <= tol_g:
+                if gx < -tol_g:
+                    return Z_ROOT, _refine(mode, p, s, x, root_tol, tol_g)
+                return Z_TOUCH, x
+            if x > s:
+                s = x
+                g, g1, g2 = gx, gx1, gx2
+                continue
+        s += t_lo
+        g, g1, g2 = _eval(mode, p, s)
+        if g <= 0.0:
+            # only by rounding (the lower bound was >= 0 there)
+            return Z_ROOT, s
+    return Z_BUDGET, s
+
+
+@njit(cache=True)
+def _xpoly(x0, x1, x2, x3, s):
+    """Support displacement X, velocity X', acceleration X'' and X''' (cubic in s)."""
+    return (((x3 * s + x2) * s + x1) * s + x0, (3.0 * x3 * s + 2.0 * x2) * s + x1,
+            6.0 * x3 * s + 2.0 * x2, 6.0 * x3)
+
+
+@njit(cache=True)
+def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt, k3):
+    """Fill ``p`` for a sliding piece from ``(y, y')`` at ``s0``; returns (b2, b3, scale)."""
+    d0, d1, d2, d3 = _particular(c0 - eta * sig, c1, c2, c3, zeta)
+    ypar = ((d3 * s0 + d2) * s0 + d1) * s0 + d0
+    yppar = (3.0 * d3 * s0 + 2.0 * d2) * s0 + d1
+    p[P_SIG] = sig
+    p[P_S0] = s0
+    p[P_YH0] = y - ypar
+    p[P_YH1] = yp - yppar
+    p[P_YP0] = yp
+    p[P_D0] = d0
+    p[P_D1] = d1
+    p[P_D2] = d2
+    p[P_D3] = d3
+    p[P_ZETA] = zeta
+    p[P_Q] = q
+    p[P_RT] = rt
+    r = math.hypot(p[P_YH0], p[P_YH1])
+    return r, d1, d2, d3
+
+
+@njit(cache=True)
+def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2, c3):
+    """Input and dashpot energy over one piece by Gauss-Legendre quadrature.
+
+    Power in: ``kappa F y' + f X'``; dashpot: ``2 zeta (y' + X')^2``.
+    """
+    e_in = 0.0
+    e_d = 0.0
+    length = sb - sa
+    if length <= 0.0:
+        return 0.0, 0.0
+    n = int(math.ceil(length / GL_MAX))
+    w = length / n
+    for j in range(n):
+        a = sa + j * w
+        for i in range(6):
+            s = a + 0.5 * w * (GL_X[i] + 1.0)
+            _, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
+            fz = ((c3 * s + c2) * s + c1) * s + c0
+            if mode == 0:
+                _, yp, _, _ = _slide_state(p, s)
+                f = -eta * p[P_SIG]
+            else:
+                yp = 0.0
+                f = p[P_LAM] - fz
+            qp = yp + xp
+            e_in += 0.5 * w * GL_W[i] * (kappa * fz * yp + f * xp)
+            e_d += 0.5 * w * GL_W[i] * (2.0 * zeta * qp * qp)
+    return e_in, e_d
+
+
+@njit(cache=True)
+def _accel(mode, p, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
+    """Total (absolute) acceleration of the mass ``A = f - 2 zeta q' - q``, ``q = y + X``."""
+    xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
+    if mode == 0:
+        y, yp, _, _ = _slide_state(p, s)
+        return -eta * p[P_SIG] - 2.0 * zeta * (yp + xp) - (y + xx)
+    fz = ((c3 * s + c2) * s + c1) * s + c0
+    lam = p[P_LAM]
+    return (lam - fz) - 2.0 * zeta * xp - (lam + xx)
+
+
+@njit(cache=True)
+def _accel_rate(p, s, zeta, x0, x1, x2, x3):
+    """``A'`` and ``A''`` while sliding (``A = -eta sig - 2 zeta q' - q``)."""
+    _, yp, ypp, yppp = _slide_state(p, s)
+    _, xp, xpp, xppp = _xpoly(x0, x1, x2, x3, s)
+    return -2.0 * zeta * (ypp + xpp) - (yp + xp), -2.0 * zeta * (yppp + xppp) - (ypp + xpp)
+
+
+@njit(cache=True)
+def _slide_peak_accel(p, sa, sb, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
+    """Largest |A| at an interior stationary point of a sliding piece (0 if none).
+
+    A stationary point is bracketed by a sign change of ``A'`` between the piece's
+    ends (pieces are at most one sample interval long, short against the
+    oscillator's period) and located by safeguarded Newton.
+    """
+    da, _ = _accel_rate(p, sa, zeta, x0, x1, x2, x3)
+    db, _ = _accel_rate(p, sb, zeta, x0, x1, x2, x3)
+    if da * db >= 0.0:
+        return 0.0, sa
+    lo = sa
+    hi = sb
+    x = 0.5 * (lo + hi)
+    for _ in range(60):
+        d, dd = _accel_rate(p, x, zeta, x0, x1, x2, x3)
+        if (d > 0.0) == (da > 0.0):
+            lo = x
+        else:
+            hi = x
+        xn = x - d / dd if dd != 0.0 else 0.5 * (lo + hi)
+        if not (xn > lo and xn < hi):
+            xn = 0.5 * (lo + hi)
+        if abs(xn - x) <= 1e-15 * (1.0 + abs(x)) or hi - lo <= 1e-15 * (1.0 + abs(x)):
+            x = xn
+            break
+        x = xn
+    return abs(_accel(0, p, x, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)), x
+
+
+@njit(cache=True)
+def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, eta, zeta,
+               root_tol, want_energy, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm):
+    """Integrate the response exactly over the record and until it rests for ever.
+
+    Parameters (all float64 unless stated)
+    ----------
+    coef, xcoef : (n, 4) arrays
+        Forcing ``F`` and support displacement ``X`` per sample interval, cubic
+        coefficients in the interval's local time ``s in [0, h]``.
+    h : interval length in tau.  kappa : 1 for the relative-energy bookkeeping
+        (isolator), 0 for the absolute one (belt).
+    f_post, x_post : forcing and support displacement after the record (constant).
+    jump : increment of ``y'`` when the record ends (the belt stops: ``+X'``).
+    h_post, n_post_max : length and number (int) of the intervals after the record.
+    eta, zeta, root_tol : model and tolerance.  want_energy : bool.
+    sample_tau : sorted times for dense output; samples : (m, 4) out (y, y', A, stick).
+    ev_tau, ev_y, ev_kind : event buffers (their length is the event budget).
+    res : (N_RES,) out.  prm : (N_P,) work array (a signal's parameters).
+
+    Returns
+    -------
+    (status, n_events)
+    """
+    n_int = coef.shape[0]
+    cap = ev_tau.shape[0]
+    m = sample_tau.shape[0]
+    q = (1.0 - zeta) * (1.0 + zeta)
+    rt = math.sqrt(abs(q))
+    k3, k4 = deriv_coeffs(zeta)
+    for i in range(N_RES):
+        res[i] = 0.0
+    n_ev = 0
+    js = 0
+    peak_y = 0.0
+    tau_peak_y = 0.0
+    peak_a = 0.0
+    tau_peak_a = 0.0
+    e_in = 0.0
+    e_fric = 0.0
+    e_damp = 0.0
+    n_ss = 0
+    n_se = 0
+    n_rv = 0
+    # state at the start of an interval
+    y = 0.0
+    yp = 0.0
+    lam = 0.0
+    sig = 0.0
+    sticking = False
+    from_event = False
+    status = ST_REST
+    tau_rest = 0.0
+    done = False
+    n_total = n_int + n_post_max
+    kk = 0
+    for kk in range(n_total):
+        post = kk >= n_int
+        if post:
+            c0 = f_post
+            c1 = 0.0
+            c2 = 0.0
+            c3 = 0.0
+            x0 = x_post
+            x1 = 0.0
+            x2 = 0.0
+            x3 = 0.0
+            hk = h_post
+            tau0 = n_int * h + (kk - n_int) * h_post
+        else:
+            c0 = coef[kk, 0]
+            c1 = coef[kk, 1]
+            c2 = coef[kk, 2]
+            c3 = coef[kk, 3]
+            x0 = xcoef[kk, 0]
+            x1 = xcoef[kk, 1]
+            x2 = xcoef[kk, 2]
+            x3 = xcoef[kk, 3]
+            hk = h
+            tau0 = kk * h
+        if kk == n_int:
+            # the record has ended: the support is at rest from here on
+            if jump != 0.0:
+                if sticking:
+                    sticking = False
+                    yp = jump
+                    sig = 1.0 if yp > 0.0 else -1.0
+                    from_event = False
+                    if n_ev >= cap:
+                        status = ST_EVENT_BUDGET
+                        break
+                    ev_tau[n_ev] = tau0
+                    ev_y[n_ev] = y
+                    ev_kind[n_ev] = K_STICK_END
+                    n_ev += 1
+                    n_se += 1
+                else:
+                    yp += jump
+                    if yp == 0.0:
+                        yp = 0.0
+                    else:
+                        sig = 1.0 if yp > 0.0 else -1.0
+            if sticking and abs(lam - c0) <= 1.0:
+                tau_rest = tau0
+                done = True
+        if kk == 0:
+            # start rule: at rest relative to the surface, stick iff |f_req(0)| <= 1
+            fr = y - c0
+            if yp == 0.0 and abs(fr) <= 1.0:
+                sticking = True
+                lam = y
+            elif yp == 0.0:
+                sticking = False
+                sig = -1.0 if fr > 0.0 else 1.0
+                from_event = True
+            else:
+                sig = 1.0 if yp > 0.0 else -1.0
+        if done:
+            break
+        s = 0.0
+        n_here = 0
+        while True:
+            n_here += 1
+            if n_here > MAX_EVENTS_PER_INTERVAL:
+                status = ST_EVENT_BUDGET
+                done = True
+                break
+            if sticking:
+                prm[P_LAM] = lam
+                prm[P_C0] = c0
+                prm[P_C1] = c1
+                prm[P_C2] = c2
+                prm[P_C3] = c3
+                bound = abs(c0) + (abs(c1) + (abs(c2) + abs(c3) * hk) * hk) * hk
+                out = Z_NONE
+                s_hit = hk
+                b_hit = 0.0
+                if abs(lam) + bound >= 1.0:
+                    b2 = 2.0 * abs(c2) + 6.0 * abs(c3) * hk
+                    b3 = 6.0 * abs(c3)
+                    tolg = 64.0 * EPS * (1.0 + abs(lam) + bound)
+                    for bi in range(2):
+                        b = 1.0 if bi == 0 else -1.0
+                        prm[P_SIG] = b
+                        sa = s
+                        for _t in range(64):
+                            o, sr = _first_zero(1, prm, sa, s_hit, b2, b3, tolg, root_tol)
+                            if o == Z_TOUCH:
+                                # a tangential touch of |f_req| = 1 does not end sticking
+                                g, g1, g2 = _eval(1, prm, sr)
+                                tt = math.inf if b3 == 0.0 else 1.5 * max(g2, 0.0) / b3
+                                if g2 <= 0.0 or sr + tt >= s_hit:
+                                    o = Z_NONE
+                                    break
+                                sa = sr + tt
+                                continue
+                            break
+                        if o == Z_ROOT and sr <= s_hit:
+                            out = Z_ROOT
+                            s_hit = sr
+                            b_hit = b
+                        elif o == Z_BUDGET or o == Z_DEGENERATE:
+                            out = o
+                            s_hit = sr
+                            break
+                if out == Z_BUDGET or out == Z_DEGENERATE:
+                    status = ST_SEARCH_BUDGET if out == Z_BUDGET else ST_DEGENERATE
+                    done = True
+                    break
+                s_b = s_hit
+                # outputs over [s, s_b] while sticking
+                if want_energy:
+                    a_in, a_d = _energy_piece(1, prm, s, s_b, kappa, zeta, eta, x0, x1, x2,
+                                              x3, c0, c1, c2, c3)
+                    e_in += a_in
+                    e_damp += a_d
+                for sx in (s, s_b):
+                    av = abs(_accel(1, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3))
+                    if av > peak_a:
+                        peak_a = av
+                        tau_peak_a = tau0 + sx
+                while js < m and sample_tau[js] <= tau0 + s_b:
+                    sx = max(sample_tau[js] - tau0, s)
+                    samples[js, 0] = lam
+                    samples[js, 1] = 0.0
+                    samples[js, 2] = _accel(1, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1,
+                                            c2, c3)
+                    samples[js, 3] = 1.0
+                    js += 1
+                if out == Z_NONE:
+                    break
+                # stick end at f_req = b_hit: slide with sig = -b
+                if n_ev >= cap:
+                    status = ST_EVENT_BUDGET
+                    done = True
+                    break
+                ev_tau[n_ev] = tau0 + s_b
+                ev_y[n_ev] = lam
+                ev_kind[n_ev] = K_STICK_END
+                n_ev += 1
+                n_se += 1
+                sticking = False
+                sig = -b_hit
+                y = lam
+                yp = 0.0
+                from_event = True
+                s = s_b
+                continue
+            # sliding
+            r, d1, d2, d3 = _setup_slide(prm, sig, s, y, yp, c0, c1, c2, c3, eta, zeta, q,
+                                         rt, k3)
+            if from_event:
+                prm[P_YP0] = 0.0
+            b2 = k3 * r + 6.0 * abs(d3)
+            b3 = k4 * r
+            scale = r + abs(d1) + (2.0 * abs(d2) + 3.0 * abs(d3) * hk) * hk + eta + 1e-300
+            tolg = 64.0 * EPS * scale
+            o, sr = _first_zero(0, prm, s, hk, b2, b3, tolg, root_tol)
+            if o == Z_BUDGET or o == Z_DEGENERATE:
+                status = ST_SEARCH_BUDGET if o == Z_BUDGET else ST_DEGENERATE
+                done = True
+                break
+            s_b = hk if o == Z_NONE else sr
+            ya, _, _, _ = _slide_state(prm, s)
+            yb, ypb, _, _ = _slide_state(prm, s_b)
+            if not (math.isfinite(yb) and math.isfinite(ypb)):
+                status = ST_NONFINITE
+                done = True
+                break
+            e_fric += eta * abs(yb - ya)
+            if want_energy:
+                a_in, a_d = _energy_piece(0, prm, s, s_b, kappa, zeta, eta, x0, x1, x2, x3,
+                                          c0, c1, c2, c3)
+                e_in += a_in
+                e_damp += a_d
+            for sx in (s, s_b):
+                av = abs(_accel(0, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3))
+                if av > peak_a:
+                    peak_a = av
+                    tau_peak_a = tau0 + sx
+            av, sx = _slide_peak_accel(prm, s, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2,
+                                       c3)
+            if av > peak_a:
+                peak_a = av
+                tau_peak_a = tau0 + sx
+            while js < m and sample_tau[js] <= tau0 + s_b:
+                sx = max(sample_tau[js] - tau0, s)
+                yy, yyp, _, _ = _slide_state(prm, sx)
+                samples[js, 0] = yy
+                samples[js, 1] = yyp
+                samples[js, 2] = _accel(0, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2,
+                                        c3)
+                samples[js, 3] = 0.0
+                js += 1
+            y = yb
+            from_event = False
+            if o == Z_NONE:
+                yp = ypb
+                break
+            # end of sliding: v_rel = 0 exactly
+            yp = 0.0
+            fr = y - (((c3 * sr + c2) * sr + c1) * sr + c0)
+            if abs(y) > peak_y:
+                peak_y = abs(y)
+                tau_peak_y = tau0 + sr
+            if n_ev >= cap:
+                status = ST_EVENT_BUDGET
+                done = True
+                break
+            ev_tau[n_ev] = tau0 + sr
+            ev_y[n_ev] = y
+            s = sr
+            if abs(fr) <= eta or (o == Z_TOUCH and abs(fr) <= 1.0):
+                # modified Coulomb law: sticking starts iff |f_req| <= eta
+                # (a tangential touch has |f_req| = eta: it sticks)
+                ev_kind[n_ev] = K_STICK_START
+                n_ss += 1
+                n_ev += 1
+                sticking = True
+                lam = y
+                if post:
+                    # no forcing left: |f_req| = |lam - f_post| <= eta <= 1 for ever
+                    tau_rest = tau0 + sr
+                    done = True
+                    break
+            else:
+                ev_kind[n_ev] = K_REVERSAL
+                n_rv += 1
+                n_ev += 1
+                sig = -1.0 if fr > 0.0 else 1.0
+                from_event = True
+        if done:
+            break
+    # final state: a run that neither came to rest nor hit another budget ran out of
+    # post-record intervals
+    if status == ST_REST and not done:
+        status = ST_POST_BUDGET
+    yf = lam if sticking else y
+    # dense samples after the rest: the mass sits at lam, the support at x_post
+    while js < m:
+        samples[js, 0] = yf
+        samples[js, 1] = 0.0 if sticking else yp
+        samples[js, 2] = (lam - f_post) - (lam + x_post) if sticking else math.nan
+        samples[js, 3] = 1.0 if sticking else 0.0
+        js += 1
+    res[R_PEAK_Y] = peak_y
+    res[R_TAU_PEAK_Y] = tau_peak_y
+    res[R_PEAK_A] = peak_a
+    res[R_TAU_PEAK_A] = tau_peak_a
+    res[R_E_IN] = e_in
+    res[R_E_FRIC] = e_fric
+    res[R_E_DAMP] = e_damp
+    qf = yf + x_post
+    qpf = (0.0 if sticking else yp)
+    res[R_E_FINAL] = 0.5 * (qf * qf + qpf * qpf) if kappa == 0.0 else \
+        0.5 * (yf * yf + qpf * qpf)
+    res[R_Y_FINAL] = yf
+    res[R_TAU_REST] = tau_rest
+    res[R_N_STICK_START] = n_ss
+    res[R_N_STICK_END] = n_se
+    res[R_N_REVERSAL] = n_rv
+    res[R_N_POST] = max(kk - n_int + 1, 0)
+    return status, n_ev
