@@ -103,8 +103,15 @@ def test_classify_dataset_relabels_lazily_as_the_classifier_does(tmp_path):
     assert settled.sum() > 20
     for v in ("response", "period", "n_stick_per_period", "n_distinct", "spread"):
         np.testing.assert_array_equal(lab[v].values[settled], ds[v].values[settled])
-    aperiodic = ds["period"].values == 0
-    assert np.all(lab["response"].values[aperiodic] == 5)  # no exponent stored: undetermined
+    # where the record shows no period the stored label stands, never a new one ...
+    aperiodic = lab["aperiodic"].values == 1
+    assert aperiodic.sum() > 0
+    np.testing.assert_array_equal(lab["response"].values[aperiodic],
+                                  ds["response"].values[aperiodic])
+    assert np.all(lab["label_source"].values[aperiodic] == 1)
+    # ... and without a stored label or exponent such points are undetermined
+    bare = stickslip.classify_dataset(lazy.drop_vars("response")).compute()
+    assert np.all(bare["response"].values[bare["aperiodic"].values == 1] == 5)
     # with the stored exponent, settled aperiodic points get the classifier's label too
     with_lyap = stickslip.classify_dataset(lazy.assign(lyapunov=ds["lyapunov"])).compute()
     ok = ds["converged"].values == 1

@@ -339,12 +339,17 @@ def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
     code[status == eng.RUN_STUCK_FOREVER] = SETTLED_CODES["stuck_forever"]
     code[~np.isin(status, [eng.RUN_OK, eng.RUN_STUCK_FOREVER])] = SETTLED_CODES["run_failed"]
     cand = np.where(out["settling"], out["period"], 0)
-    fill = (cand == 0) & (code == 0) & (out["lyapunov"] <= lyap_tol)
+    # a neutral exponent (|lambda| <= lyap_tol) is also what a periodic orbit with a
+    # multiplier near the unit circle shows in a short record (near a period
+    # doubling or a fold): such records get a candidate period too
+    quasi = (code == SETTLED_CODES["exponents"]) & (resp == RESPONSE_CODES["quasi-periodic"])
+    fill = (cand == 0) & ((code == 0) | quasi) & (out["lyapunov"] <= lyap_tol)
     if fill.any():
         cand[fill] = _candidate_period(P[fill], scale[fill], p_max)
         for p in np.unique(cand[fill & (cand > 0)]):
             sel = np.flatnonzero(fill & (cand == p))
             cand[sel[~_recurrence_shrinks(P[sel], p, scale[sel], tol)]] = 0
+    out["quasi_candidate"] = np.where(quasi, cand, 0)
     cand[code != 0] = 0
     out.update(settled_by=code, candidate=cand)
     return out
@@ -356,7 +361,7 @@ def _threads_for(n_points, n_periods, threads):
     return 1 if n_points * n_periods < 20_000 else threads
 
 
-def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
+def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw, trajectory=True):
     """Locate period-``p`` orbits of the phase-0 stroboscopic map by Newton's method.
 
     Each iteration runs ``p`` periods (plus the one the kernel needs to close
@@ -368,6 +373,9 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
     periods -- the Jacobians were all computed on one smooth branch of the
     piecewise-smooth map -- and the trajectory's own step agrees with the
     linearisation at the orbit (``|e1 - M e0| <= (1 - |mu|max) |e0| / 2``).
+    ``trajectory=False`` drops that last check, for a start that is not a
+    trajectory's state but a point already located on an orbit (the check's
+    margin vanishes as |mu| -> 1, where a located point's own error is larger).
 
     Returns a dict of per-point arrays (``ok``, the minimal period, counts,
     multipliers, the located state, periods and events used, and the state
@@ -379,8 +387,10 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
            "mult": np.full((n, 2), np.nan, complex), "x": np.full(n, np.nan),
            "v": np.full(n, np.nan), "periods": np.zeros(n, np.int64),
            "events": np.zeros(n, np.int64), "next_x": x.copy(), "next_v": v.copy(),
-           "next_status": np.zeros(n, np.int64), "next_final": None}
+           "next_status": np.zeros(n, np.int64), "next_final": None,
+           "resolution": np.full(n, np.inf)}
     y = np.stack([x, v], axis=-1)
+    y_first = y.copy()  # where the first Newton step went
     alive = np.ones(n, bool)
     last_resid = np.full(n, np.inf)
     seq0 = None
@@ -418,8 +428,8 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
         last_resid[idx] = rnorm
         ks = np.flatnonzero(done)
         if ks.size:
-            _accept_orbits(res, ks, idx[ks], p, S, M, r["jacobian"], seq, y_start, y_next,
-                           tol * scale[idx[ks]])
+            _accept_orbits(res, ks, idx[ks], p, S, M, r["jacobian"], seq,
+                           (y_start, y_next, y_first), tol * scale[idx[ks]], trajectory)
         alive[idx[done | ~good]] = False
         step = idx[~done & good]
         if step.size == 0:
@@ -432,10 +442,12 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw):
         k_step, step = k_step[~sing], step[~sing]
         dy = np.linalg.solve(A_[~sing], -resid[k_step][:, :, None])[:, :, 0]
         y[step] = y[step] + dy
+        if it == 0:
+            y_first[step] = y[step]
     return res
 
 
-def _accept_orbits(res, ks, ii, p, S, M, jac, seq, y_start, y_next, thr):
+def _accept_orbits(res, ks, ii, p, S, M, jac, seq, states, thr, trajectory=True):
     """Record the orbits Newton located (rows ``ks`` of this run, points ``ii``).
 
     Vectorised over the converged points: the minimal period (the smallest
@@ -445,6 +457,7 @@ def _accept_orbits(res, ks, ii, p, S, M, jac, seq, y_start, y_next, thr):
     predicts, to within half the contraction margin (a neutral or non-smooth
     neighbourhood, as at some eta = 1 stick-slip orbits, fails this).
     """
+    y_start, y_next, y_first = states
     pm = np.full(ks.size, p, dtype=np.int64)
     for d in range(p - 1, 0, -1):  # descending: the smallest closing divisor wins
         if p % d == 0:
@@ -454,6 +467,14 @@ def _accept_orbits(res, ks, ii, p, S, M, jac, seq, y_start, y_next, thr):
         sel = pm >= j
         Mm[sel] = np.matmul(jac[ks[sel], j], Mm[sel])
     mu = np.linalg.eigvals(Mm)
+    # how far the accepted point may be from the true fixed point of F^pm: a
+    # residual r <= thr moves it by |(M - I)^-1 r| (inf-norm bound; inf if singular)
+    Am = Mm - np.eye(2)
+    det_m = Am[:, 0, 0] * Am[:, 1, 1] - Am[:, 0, 1] * Am[:, 1, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv_norm = np.maximum(np.abs(Am[:, 1, 1]) + np.abs(Am[:, 0, 1]),
+                              np.abs(Am[:, 1, 0]) + np.abs(Am[:, 0, 0])) / np.abs(det_m)
+    inv_norm = np.where(np.isfinite(inv_norm), inv_norm, np.inf)
     Mk = M[ks]
     mu_p = np.abs(np.linalg.eigvals(Mk)).max(axis=1)
     e0 = y_start[ii] - S[ks, 0]
@@ -462,7 +483,13 @@ def _accept_orbits(res, ks, ii, p, S, M, jac, seq, y_start, y_next, thr):
     pred1 = Mk[:, 1, 0] * e0[:, 0] + Mk[:, 1, 1] * e0[:, 1]
     size = np.max(np.abs(e0), axis=1)
     miss = np.maximum(np.abs(e1[:, 0] - pred0), np.abs(e1[:, 1] - pred1))
-    linear = (size <= thr) | (miss <= 0.5 * (1.0 - mu_p) * size)
+    # ... or, where that margin vanishes (|mu| -> 1), Newton's first step from the
+    # trajectory's state went more than halfway to the orbit: the map is near its
+    # linearisation over the distance, and the record's recurrence at p, which
+    # shrinks (the candidate's condition), says the trajectory is approaching it
+    first = np.max(np.abs(y_first[ii] - S[ks, 0]), axis=1)
+    linear = ((size <= thr) | (miss <= 0.5 * (1.0 - mu_p) * size) | (first <= 0.5 * size)
+              | (not trajectory))
     ok = linear & np.all(np.isfinite(mu), axis=1) & (np.abs(mu).max(axis=1) < 1.0)
     g, k_ok, pm_ok = ii[ok], ks[ok], pm[ok]
     cs = np.cumsum(seq[k_ok], axis=1)  # whole counts: the partial sums are exact
@@ -473,6 +500,63 @@ def _accept_orbits(res, ks, ii, p, S, M, jac, seq, y_start, y_next, thr):
     res["mult"][g] = mu[ok]
     res["x"][g] = S[k_ok, 0, 0]
     res["v"][g] = S[k_ok, 0, 1]
+    res["resolution"][g] = thr[ok] * inv_norm[ok]
+
+
+def _store_orbits(out, orbit, idx, ok, nr):
+    """Write the orbits a Newton run accepted (``ok`` of points ``idx``) into ``out``:
+    period, counts, multipliers, label, the exponent they imply, and the located point."""
+    i = idx[ok]
+    orbit["x"][i], orbit["v"][i] = nr["x"][ok], nr["v"][ok]
+    orbit["resolution"][i] = nr["resolution"][ok]
+    out["period"][i] = nr["period"][ok]
+    out["n_stick_per_period"][i] = nr["n_stick"][ok]
+    out["n_reversals_per_period"][i] = nr["n_rev"][ok]
+    out["multipliers"][i] = nr["mult"][ok]
+    out["response"][i] = np.where(nr["n_stick"][ok] > 0, RESPONSE_CODES["stick-slip"],
+                                  RESPONSE_CODES["slide"])
+    with np.errstate(divide="ignore"):
+        out["lyapunov"][i] = np.log(np.abs(nr["mult"][ok]).max(axis=1)) / nr["period"][ok]
+    out["correlation_dimension"][i] = np.nan
+
+
+def _reduce_to_minimal(a, Omega, eta, located, out, orbit, *, tol, iters, threads, kw):
+    """Reduce each located orbit of period p > 1 to its minimal period, in place.
+
+    An orbit located as a fixed point of F^p may be a period-d orbit traversed
+    p/d times: near a period doubling a multiplier of F^d close to -1 makes the
+    record recur better after p = 2d periods, and F^p - I is then nearly
+    singular, so the accepted point is only known to ``resolution`` -- too
+    coarsely for the residual of F^d to pass the tolerance.  For each proper
+    divisor d of p, smallest first, Newton's method on F^d starts from the
+    located point (F^d - I is well conditioned there); d is the period when it
+    accepts a stable orbit (same event counts, same checks as any located
+    orbit) within the two points' combined resolution of the located one.  After
+    a genuine period doubling F^d's fixed point is unstable and p stands.
+
+    Returns the periods and events the Newton runs used, per point.
+    """
+    n = a.size
+    used = {"periods": np.zeros(n, np.int64), "events": np.zeros(n, np.int64)}
+    if iters == 0:
+        return used
+    for p in np.unique(out["period"][located]):
+        idx = located[out["period"][located] == p]
+        open_ = np.ones(idx.size, bool)
+        for d in (d for d in range(1, int(p)) if p % d == 0):
+            sel = idx[open_]
+            if sel.size == 0:
+                break
+            nr = _newton(a[sel], Omega[sel], eta[sel], orbit["x"][sel], orbit["v"][sel], d,
+                         out["scale"][sel], tol=tol, iters=iters, threads=threads, kw=kw,
+                         trajectory=False)
+            used["periods"][sel] += nr["periods"]
+            used["events"][sel] += nr["events"]
+            dist = np.maximum(np.abs(nr["x"] - orbit["x"][sel]), np.abs(nr["v"] - orbit["v"][sel]))
+            same = nr["ok"] & (dist <= 4.0 * (orbit["resolution"][sel] + nr["resolution"]))
+            _store_orbits(out, orbit, sel, same, nr)
+            open_[np.flatnonzero(open_)[same]] = False
+    return used
 
 
 NEWTON_ROUNDS = 1  # Newton attempts per record (each at every divisor of the candidate)
@@ -547,12 +631,22 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
 
     settled = confirm_exponents(np.arange(n), settled, out["lyapunov"])
     cand = out["candidate"].copy()
-    orbit_x, orbit_v = np.full(n, np.nan), np.full(n, np.nan)  # located orbits (phase 0)
+    # located orbits: their point at forcing phase 0 and how well it is located
+    orbit = {"x": np.full(n, np.nan), "v": np.full(n, np.nan),
+             "resolution": np.full(n, np.inf)}
     checked = np.zeros(n, bool)  # recurrences at p > 1 already checked at p's divisors
     ev_cap = np.inf if max_events is None else max_events
     newton_rounds = np.zeros(n, np.int64)
     # every pass either settles a point or spends at least n_record periods of its budget
+    quasi_tried = np.zeros(n, bool)
     for k_pass in range(max_periods // n_record + 1):
+        # a record settled as quasi-periodic whose recurrence still shrinks at some
+        # period is first tried with Newton's method at that period (once per point)
+        retry = (settled == SETTLED_CODES["exponents"]) & (out["quasi_candidate"] > 0) \
+            & ~quasi_tried
+        settled[retry] = 0
+        cand[retry] = out["quasi_candidate"][retry]
+        quasi_tried |= retry
         pending = (settled == 0) & (events < ev_cap) & (newton_rounds < NEWTON_ROUNDS)
         # Newton on the stroboscopic map where the record suggests a period
         # Newton at each divisor of the candidate period, smallest first: a
@@ -590,18 +684,8 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
             final[idx] = nr["next_final"]
             status[idx] = nr["next_status"]
             ok = nr["ok"]
-            i = idx[ok]
-            settled[i] = SETTLED_CODES["newton"]
-            orbit_x[i], orbit_v[i] = nr["x"][ok], nr["v"][ok]
-            out["period"][i] = nr["period"][ok]
-            out["n_stick_per_period"][i] = nr["n_stick"][ok]
-            out["n_reversals_per_period"][i] = nr["n_rev"][ok]
-            out["multipliers"][i] = nr["mult"][ok]
-            out["response"][i] = np.where(nr["n_stick"][ok] > 0, RESPONSE_CODES["stick-slip"],
-                                          RESPONSE_CODES["slide"])
-            with np.errstate(divide="ignore"):
-                out["lyapunov"][i] = np.log(np.abs(nr["mult"][ok]).max(axis=1)) / nr["period"][ok]
-            out["correlation_dimension"][i] = np.nan
+            settled[idx[ok]] = SETTLED_CODES["newton"]
+            _store_orbits(out, orbit, idx, ok, nr)
             # the continuation run itself may have ended the motion
             bad = ~ok & (nr["next_status"] != eng.RUN_OK) & ~recur[idx]
             settled[idx[bad]] = np.where(nr["next_status"][bad] == eng.RUN_STUCK_FOREVER,
@@ -609,6 +693,8 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
                                          SETTLED_CODES["run_failed"])
         cand[recur] = 0
         newton_rounds[pending & (cand > 0)] += 1
+        # Newton found no orbit: the exponents' verdict stands
+        settled[retry & (settled == 0)] = SETTLED_CODES["exponents"]
         pending = (settled == 0) & (events < ev_cap) & (periods + n_record <= max_periods)
         if not pending.any():
             break
@@ -629,13 +715,35 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
             final[idx], status[idx] = r["final"], r["status"]
             x[idx], v[idx] = _continuation(r, a[idx], Omega[idx])
             P[idx] = Pb[:, -n_record:]
-            for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale"):
+            for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale",
+                        "quasi_candidate"):
                 out[key][idx] = ob[key]
             settled[idx] = confirm_exponents(idx, ob["settled_by"], ob["lyapunov"])
             cand[idx] = ob["candidate"]
             newton_rounds[idx] = 0  # a new record: Newton may try again from it
+    # minimal periods: a recurrence at p > 1 is located as an orbit of F^p from the
+    # trajectory's state (which recurs within the tolerance), then every located
+    # orbit is tested at the divisors of its period
+    recurrent = np.flatnonzero((settled == SETTLED_CODES["recurrence"]) & (out["period"] > 1))
+    for p in np.unique(out["period"][recurrent]) if newton_iters else ():
+        idx = recurrent[out["period"][recurrent] == p]
+        nr = _newton(a[idx], Omega[idx], eta[idx], x[idx], v[idx], int(p), out["scale"][idx],
+                     tol=tol, iters=newton_iters, threads=threads, kw=kw, trajectory=False)
+        periods[idx] += nr["periods"]
+        events[idx] += nr["events"]
+        # the located orbit must be the one the record shows (same period)
+        same = nr["ok"] & (nr["period"] == p)
+        _store_orbits(out, orbit, idx, same, nr)
+    period_found = out["period"].copy()
+    located = np.flatnonzero(np.isfinite(orbit["x"]))
+    used = _reduce_to_minimal(a, Omega, eta, located, out, orbit, tol=tol, iters=newton_iters,
+                              threads=threads, kw=kw)
+    periods += used["periods"]
+    events += used["events"]
+    settled[out["period"] != period_found] = SETTLED_CODES["newton"]
+    located = np.flatnonzero(np.isfinite(orbit["x"]))
+    orbit_x, orbit_v = orbit["x"], orbit["v"]
     # slide ends of the located orbits (the record before Newton was still converging)
-    located = np.flatnonzero(settled == SETTLED_CODES["newton"])
     for p in np.unique(out["period"][located]):
         idx = located[out["period"][located] == p]
         r = run_sweep(a[idx], Omega[idx], eta[idx], x0=orbit_x[idx], v0=orbit_v[idx],

@@ -8,11 +8,13 @@ to them with :func:`xarray.apply_ufunc` (``dask="parallelized"``), so an
 archived dataset can be re-examined with another tolerance.
 
 What needs the exponent cannot come from the samples: without the tangent
-maps the largest Lyapunov exponent is unknown, so a point that is not
-periodic is labelled ``chaotic`` or ``quasi-periodic`` from the dataset's
-stored ``lyapunov`` when there is one, and ``undetermined`` otherwise; and the
-classifier's extrapolation of slowly converging orbits (which uses the
-exponent) is not done.  Everywhere else -- endless sticking, periodic sliding
+maps the largest Lyapunov exponent is unknown, and a record without a period
+may belong to an orbit the classifier settled after the record (Newton's
+method).  Such points never get a label from a rule the classifier does not
+use: they keep the dataset's stored ``response`` when it has one; otherwise the
+stored ``lyapunov`` decides (chaotic above ``lyap_tol``, quasi-periodic for a
+non-negative exponent within it, ``undetermined`` for a negative one), and
+without either they are ``undetermined``.  ``label_source`` says which.  Everywhere else -- endless sticking, periodic sliding
 and stick-slip orbits, their period, the distinct Poincare points, the spread
 and the correlation dimension -- the labels are the classifier's (tested) when
 the classifier saw the same record (``max_periods = n_transient + n_record``);
@@ -79,8 +81,9 @@ def classify_dataset(ds, *, tol=None, p_max=None, lyap_tol=None):
     -------
     xarray.Dataset
         ``response``, ``period``, ``n_stick_per_period``, ``n_reversals_per_period``,
-        ``n_distinct``, ``spread``, ``correlation_dimension``, ``aperiodic`` and
-        ``converged`` over the grid (lazy when ``ds`` is).
+        ``n_distinct``, ``spread``, ``correlation_dimension``, ``aperiodic``,
+        ``converged`` and ``label_source`` (:data:`LABEL_SOURCES`) over the grid
+        (lazy when ``ds`` is).
 
     Raises
     ------
@@ -114,15 +117,7 @@ def classify_dataset(ds, *, tol=None, p_max=None, lyap_tol=None):
         dask="parallelized", output_dtypes=list(dtypes),
         kwargs={"tol": tol, "p_max": p_max, "lyap_tol": lyap_tol})
     res = xr.Dataset(dict(zip(names, outs)))
-    if "lyapunov" in ds:  # the stored exponent decides what is not periodic
-        chaotic = ds["lyapunov"] > lyap_tol
-        res["response"] = xr.where(res["aperiodic"] == 1,
-                                   xr.where(chaotic, RESPONSE_CODES["chaotic"],
-                                            RESPONSE_CODES["quasi-periodic"]),
-                                   res["response"]).astype(np.int8)
-    else:
-        res["response"] = xr.where(res["aperiodic"] == 1, RESPONSE_CODES["undetermined"],
-                                   res["response"]).astype(np.int8)
+    res = _where_the_record_cannot_decide(res, ds, lyap_tol)
     res["response"].attrs = flag_attrs(RESPONSES, "long-term response from the stored "
                                                   "Poincare samples")
     res["period"].attrs = {"long_name": "period in forcing periods (0: not periodic)",
@@ -140,5 +135,59 @@ def classify_dataset(ds, *, tol=None, p_max=None, lyap_tol=None):
                                         "no period found in the record")
     res["converged"].attrs = flag_attrs({0: "unsettled", 1: "settled"},
                                         "label unchanged from the second half of the record")
+    res["label_source"].attrs = flag_attrs(LABEL_SOURCES, "what decided the label")
     res.attrs.update({"tol": tol, "p_max": p_max, "lyap_tol": lyap_tol})
+    return res
+
+
+#: What decided a relabelled point's label (the ``label_source`` flags).
+LABEL_SOURCES = {0: "record", 1: "stored_label", 2: "stored_exponent", 3: "none"}
+
+
+def _where_the_record_cannot_decide(res, ds, lyap_tol):
+    """Labels where the stored record shows no period, never from a rule the classifier
+    does not use.
+
+    A record without a period within the tolerance may still belong to an orbit the
+    classifier settled later (Newton's method, or more periods than were stored):
+    where the dataset stores its ``response`` that label stands (with its period
+    and counts).  Without it the stored exponent decides as the classifier's
+    exponent rule does -- chaotic above ``lyap_tol``, quasi-periodic for a
+    non-negative exponent within it -- and a negative exponent (a contracting
+    record: the approach to an orbit it cannot show) leaves the point
+    ``undetermined``.  Where the record does recur at a multiple of a stored
+    period, the stored (minimal) period is kept.
+    """
+    import xarray as xr
+
+    from .classification import RESPONSE_CODES
+
+    aperiodic = res["aperiodic"] == 1
+    source = xr.zeros_like(res["response"], dtype=np.int8)
+    if "response" in ds:
+        keep = aperiodic
+        if "period" in ds:
+            stored_p = ds["period"]
+            keep = keep | (~aperiodic & (stored_p > 0) & (res["period"] != stored_p)
+                           & (res["period"] % stored_p.where(stored_p > 0, 1) == 0))
+        res["response"] = xr.where(keep, ds["response"], res["response"]).astype(np.int8)
+        for v in ("period", "n_stick_per_period", "n_reversals_per_period"):
+            if v in ds:
+                res[v] = xr.where(keep, ds[v], res[v]).astype(np.int32)
+            else:
+                res[v] = xr.where(keep & aperiodic, 0, res[v]).astype(np.int32)
+        res["label_source"] = xr.where(keep, 1, source).astype(np.int8)
+        return res
+    if "lyapunov" in ds:
+        lam = ds["lyapunov"]
+        label = xr.where(lam > lyap_tol, RESPONSE_CODES["chaotic"],
+                         xr.where(lam >= 0, RESPONSE_CODES["quasi-periodic"],
+                                  RESPONSE_CODES["undetermined"]))
+        res["response"] = xr.where(aperiodic, label, res["response"]).astype(np.int8)
+        res["label_source"] = xr.where(aperiodic, xr.where(lam >= 0, 2, 3),
+                                       source).astype(np.int8)
+        return res
+    res["response"] = xr.where(aperiodic, RESPONSE_CODES["undetermined"],
+                               res["response"]).astype(np.int8)
+    res["label_source"] = xr.where(aperiodic, 3, source).astype(np.int8)
     return res
