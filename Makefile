@@ -5,6 +5,11 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 CORES  ?= all
+# Local runs never use SLURM, but the SLURM executor plugin (the [cluster] extra), when
+# installed, asks `scontrol show config` at every Snakemake start; with a SLURM client
+# configured and no controller running (e.g. after `make cluster-test`) that waits
+# ~9 s.  An empty SLURM config makes it answer at once.
+SNAKEMAKE = SLURM_CONF=/dev/null $(BIN)/snakemake
 
 .PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive \
         trade-study study cluster-test
@@ -13,9 +18,14 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
-# one stamp per installed extra; a new pyproject.toml reinstalls
+# one stamp per installed extra; a new pyproject.toml reinstalls.  [test] and
+# [cluster] hold everything of [workflow]: either one, up to date, stands for it.
 $(VENV)/.installed-%: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[$*]'
+	@if [ "$*" = workflow ] && { [ $(VENV)/.installed-test -nt pyproject.toml ] || \
+	    [ $(VENV)/.installed-cluster -nt pyproject.toml ]; }; then \
+	  echo "[workflow] is installed (part of [test] or [cluster])"; \
+	else echo "$(BIN)/python -m pip install --quiet -e '.[$*]'"; \
+	  $(BIN)/python -m pip install --quiet -e '.[$*]'; fi
 	touch $@
 
 STAMP          := $(VENV)/.installed-test
@@ -23,6 +33,8 @@ STAMP_WORKFLOW := $(VENV)/.installed-workflow
 STAMP_CLUSTER  := $(VENV)/.installed-cluster
 
 venv: $(STAMP)
+	@echo "installed into $(VENV): run $(BIN)/stickslip, $(BIN)/snakemake, ...," \
+	      "or put them on PATH with: source $(BIN)/activate"
 
 # Numba's on-disk cache does not track edits to functions called from other
 # modules; clearing it before the suite keeps a stale kernel from hiding a change.
@@ -31,10 +43,10 @@ test: $(STAMP) clean-cache
 
 # profiles/default (the workflow profile) is applied by Snakemake itself
 paper: $(STAMP_WORKFLOW)
-	$(BIN)/snakemake --cores $(CORES)
+	$(SNAKEMAKE) --cores $(CORES)
 
 archive: $(STAMP_WORKFLOW)
-	$(BIN)/snakemake --cores $(CORES) archive
+	$(SNAKEMAKE) --cores $(CORES) archive
 
 figures-from-archive: $(STAMP_WORKFLOW)
 	@test -n "$(ARCHIVE)" || { echo "usage: make figures-from-archive ARCHIVE=results/archive/....tar.gz"; exit 2; }
@@ -44,7 +56,7 @@ benchmark: $(STAMP)
 	$(BIN)/python benchmarks/bench_solver.py --report benchmarks/REPORT-solver.md
 
 lint: $(STAMP)
-	$(BIN)/snakemake --lint
+	$(SNAKEMAKE) --lint
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 
 clean-cache:
@@ -55,13 +67,14 @@ clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
 
 # Your own study: any config (e.g. config/examples/response_cube.yaml), archive included.
+# The target comes before --configfile, which takes every word after it as a file.
 study: $(STAMP_WORKFLOW)
 	@test -n "$(CONFIG)" || { echo "usage: make study CONFIG=config/examples/response_cube.yaml"; exit 2; }
-	$(BIN)/snakemake --cores $(CORES) --configfile "$(CONFIG)"
-	$(BIN)/snakemake --cores $(CORES) --configfile "$(CONFIG)" archive
+	$(SNAKEMAKE) --cores $(CORES) --configfile "$(CONFIG)"
+	$(SNAKEMAKE) --cores $(CORES) archive --configfile "$(CONFIG)"
 
 trade-study: $(STAMP_WORKFLOW)
-	$(BIN)/snakemake --cores $(CORES) --configfile config/trade_study.yaml
+	$(SNAKEMAKE) --cores $(CORES) --configfile config/trade_study.yaml
 
 # the test config through a real single-node SLURM (Debian's slurm-wlm, started and
 # stopped by tests/cluster; needs root or sudo for apt-get on first use)
