@@ -1,0 +1,15 @@
+"""Continuation of periodic orbits and of their bifurcation boundaries (issue 26).
+
+* :func:`continue_orbit` -- pseudo-arclength continuation of a fixed point of the
+  p-fold stroboscopic map (forcing phase 0) in one parameter, with folds,
+  period doublings, Neimark-Sacker points and event-structure boundaries
+  (grazing, reversal <-> stick) located on the way;
+* :func:`continue_boundary` -- a located event-structure boundary continued in a
+  second parameter.
+
+Method, limits and cost: ``docs/continuation.md``.
+"""
+
+from .branch import BIFURCATIONS, ContinuationError, continue_orbit
+
+__all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError"]

@@ -1,0 +1,292 @@
+"""Fixed points of the p-fold stroboscopic map, their derivatives and their event structure.
+
+The map is ``P^p``: ``p`` forcing periods from forcing phase 0, evaluated by the
+compiled batch kernel (:func:`stickslip.sweep.run_sweep`).  Everything a
+continuation step needs comes from here:
+
+* the residual ``R(y, lam) = P^p(y; lam) - y`` -- the kernel's exact
+  event-driven solution, so a point with a small residual *is* an orbit;
+* the state Jacobian ``dR/dy = M - I`` with ``M`` the exact monodromy
+  (product of the kernel's one-period tangent maps: phase flows and
+  saltation matrices);
+* the parameter derivative ``dR/dlam`` by central differences of the kernel;
+* the event signature over ``p`` periods and the margins of every event-
+  structure boundary (test functions of the non-smooth bifurcations).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import _engine as eng
+from ..params import ParameterError
+from ..sweep import run_sweep
+from ..trajectory import simulate
+
+__all__ = ["PARAMETERS", "Model", "Evaluation", "MARGIN_NAMES"]
+
+#: Continuation parameters: name -> (lower bound, lower bound included, upper bound, meaning).
+PARAMETERS = {
+    "a": (0.0, True, math.inf, "dimensionless base amplitude A/x_s"),
+    "Omega": (0.0, False, math.inf, "frequency ratio omega_b/omega"),
+    "eta": (0.0, True, 1.0, "kinetic/static friction ratio F_k/F_s"),
+    "zeta": (0.0, True, math.inf, "dashpot ratio c/(2 sqrt(k m))"),
+    "a_A": (0.0, True, math.inf, "spring-support amplitude A_A/x_s"),
+    "Omega_A": (0.0, False, math.inf, "spring-support frequency ratio"),
+}
+
+#: Event letters of a signature: stick start, stick end, reversal.
+EVENT_LETTERS = {eng.EV_STICK_START: "S", eng.EV_STICK_END: "E", eng.EV_REVERSAL: "R"}
+
+#: Event-structure margins (test functions of the non-smooth boundaries); each is
+#: positive on the branch and zero where the event sequence changes.
+MARGIN_NAMES = ("graze", "reversal", "stick_start", "slide_length")
+
+#: Relative step of the central differences in the parameter.
+FD_STEP = 1e-6
+
+
+def check_parameter(name, value, label=None):
+    """Raise :class:`ParameterError` unless ``value`` is allowed for parameter ``name``.
+
+    Raises
+    ------
+    ParameterError
+        ``name`` is not a continuation parameter or ``value`` lies outside its range.
+    """
+    if name not in PARAMETERS:
+        raise ParameterError(f"parameter must be one of {sorted(PARAMETERS)}, got {name!r}")
+    lo, lo_in, hi, meaning = PARAMETERS[name]
+    label = label or name
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{label} ({meaning}) must be a finite number, got {value!r}") \
+            from None
+    ok = math.isfinite(v) and (v >= lo if lo_in else v > lo) and v <= hi
+    if not ok:
+        rng = (f"[{lo:g}, {hi:g}]" if hi < math.inf else
+               (f">= {lo:g}" if lo_in else f"> {lo:g}"))
+        raise ParameterError(f"{label} ({meaning}) must be finite and {rng}, got {value!r}")
+    return v
+
+
+class Model:
+    """One model point (paper model or extended) with a free parameter and a period.
+
+    Parameters
+    ----------
+    params : dict
+        ``a, Omega, eta`` and optionally ``zeta, a_A, Omega_A, phi_A``.
+    parameter : str
+        The free parameter (a key of :data:`PARAMETERS`).
+    period : int
+        ``p``: the orbit is a fixed point of ``P^p``.
+    """
+
+    def __init__(self, params, parameter, period):
+        self.params = dict(params)
+        self.parameter = parameter
+        self.p = int(period)
+        self.n_runs = 0  # kernel runs (cost accounting)
+
+    @property
+    def extended(self):
+        return bool(self.params.get("zeta", 0.0) or self.params.get("a_A", 0.0)
+                    or self.parameter in ("zeta", "a_A"))
+
+    def at(self, lam, parameter=None):
+        """The full parameter dict with the free parameter (or ``parameter``) set to ``lam``."""
+        q = dict(self.params)
+        q[parameter or self.parameter] = float(lam)
+        if q.get("Omega_A") is None:
+            q.pop("Omega_A", None)
+        return q
+
+    def _run(self, y, q, n_periods, outputs):
+        self.n_runs += 1
+        return run_sweep(q["a"], q["Omega"], q["eta"], x0=y[0], v0=y[1], n_transient=0,
+                         n_record=n_periods + 1, outputs=outputs, threads=1,
+                         **{k: q[k] for k in ("zeta", "a_A", "Omega_A", "phi_A") if k in q})
+
+    def image(self, y, lam, parameter=None):
+        """``P^p(y)`` at ``lam`` (NaN where the run fails) and its per-period event counts."""
+        r = self._run(y, self.at(lam, parameter), self.p, ("counts",))
+        if r["status"][0] != eng.RUN_OK:
+            return np.full(2, np.nan), None
+        counts = tuple(int(round(c)) for c in
+                       np.concatenate([r["stick_starts"][0, 1:], r["reversals"][0, 1:]]))
+        return np.array([r["strobe_x"][0, self.p], r["strobe_v"][0, self.p]]), counts
+
+    def evaluate(self, y, lam):
+        """Residual, monodromy and per-period event counts at ``(y, lam)``.
+
+        Returns
+        -------
+        Evaluation
+        """
+        r = self._run(y, self.at(lam), self.p, ("tangent", "counts"))
+        ok = r["status"][0] == eng.RUN_OK
+        S = np.stack([r["strobe_x"][0], r["strobe_v"][0]], axis=-1)
+        M = np.eye(2)
+        for j in range(1, self.p + 1):
+            M = r["jacobian"][0, j] @ M
+        counts = tuple(int(round(c)) for c in
+                       np.concatenate([r["stick_starts"][0, 1:], r["reversals"][0, 1:]]))
+        return Evaluation(ok=bool(ok and np.all(np.isfinite(S))), image=S[self.p],
+                          residual=S[self.p] - np.asarray(y, float), monodromy=M,
+                          counts=counts)
+
+    def d_lambda(self, y, lam, counts):
+        """``dP^p/dlam`` at ``(y, lam)`` by central differences, on the branch of ``counts``.
+
+        The step is ``FD_STEP * max(1, |lam|)``: truncation ~ step^2, rounding
+        ~ eps / step, both ~1e-10 relative.  A side whose run has other
+        per-period event counts than ``counts`` (the step crosses an
+        event-structure boundary, e.g. next to a grazing) is not used: the
+        difference becomes one-sided (second order) on the other side, and
+        when both sides cross the step is divided by 10 (at most 6 times).
+        Only Newton's convergence rate depends on this derivative; the
+        converged points are zeros of the exact residual.
+
+        Returns
+        -------
+        numpy.ndarray (2,), NaN when no step stays on the branch.
+        """
+        h = FD_STEP * max(1.0, abs(lam))
+        lo, lo_in, hi, _ = PARAMETERS[self.parameter]
+        f0 = None
+        for _ in range(7):
+            up = lam + 2 * h <= hi
+            dn = lam - 2 * h > lo or (lam - 2 * h == lo and lo_in)
+            fp = self.image(y, lam + h) if up else (None, None)
+            fm = self.image(y, lam - h) if dn else (None, None)
+            ok_p, ok_m = fp[1] == counts, fm[1] == counts
+            if ok_p and ok_m:
+                return (fp[0] - fm[0]) / (2.0 * h)
+            if f0 is None and (ok_p or ok_m):
+                f0 = self.image(y, lam)[0]
+            if ok_p:
+                f2 = self.image(y, lam + 2 * h)
+                if f2[1] == counts:
+                    return (-3.0 * f0 + 4.0 * fp[0] - f2[0]) / (2.0 * h)
+            if ok_m:
+                f2 = self.image(y, lam - 2 * h)
+                if f2[1] == counts:
+                    return (3.0 * f0 - 4.0 * fm[0] + f2[0]) / (2.0 * h)
+            h /= 10.0
+        return np.full(2, np.nan)
+
+    # -- event structure ---------------------------------------------------------
+    def events(self, y, lam, n_periods=None):
+        """Events of ``n_periods`` (default ``2 p``) forcing periods from ``y`` at phase 0."""
+        q = self.at(lam)
+        n = 2 * self.p if n_periods is None else n_periods
+        kw = {k: q[k] for k in ("zeta", "a_A", "Omega_A", "phi_A") if k in q}
+        tr = simulate(q["a"], q["Omega"], q["eta"], n * 2.0 * math.pi / q["Omega"],
+                      x0=float(y[0]), v0=float(y[1]), outputs=("events",), as_xarray=False,
+                      **kw)
+        return tr.events, q
+
+    def structure(self, y, lam):
+        """Signature (event letters over ``p`` periods) and the event-structure margins.
+
+        Margins (paper model only; NaN for the extended model, whose sliding
+        phases have no elementary closed form here):
+
+        * ``graze``: smallest interior minimum of ``sigma v_rel`` over the
+          sliding phases (0: a sliding phase touches the support's velocity,
+          a sticking phase is born);
+        * ``reversal``: smallest ``|f_req| - eta`` at a reversal (0: the
+          reversal turns into a stick start);
+        * ``stick_start``: smallest ``eta - |f_req|`` at a stick start (0: the
+          stick start turns into a reversal);
+        * ``slide_length``: the shortest sliding phase between a stick end and
+          the next stick start (0: two sticking phases merge).
+
+        Returns
+        -------
+        signature : str
+        margins : dict of float (``inf`` where the orbit has no such event)
+        """
+        ev, q = self.events(y, lam)
+        T = self.p * 2.0 * math.pi / q["Omega"]
+        t = ev["t"]
+        one = (t >= 0.0) & (t < T)
+        sig = "".join(EVENT_LETTERS[int(c)] for c in ev["code"][one])
+        margins = dict.fromkeys(MARGIN_NAMES, math.inf)
+        if self.extended:
+            return sig, dict.fromkeys(MARGIN_NAMES, math.nan)
+        a, om, eta = q["a"], q["Omega"], q["eta"]
+        aw, aw2 = a * om, a * om * om
+        codes = ev["code"]
+        for i in np.flatnonzero(one):
+            code = int(codes[i])
+            th = om * t[i]
+            freq = -aw2 * math.sin(th) + ev["x"][i]
+            if code == eng.EV_REVERSAL:
+                margins["reversal"] = min(margins["reversal"], abs(freq) - eta)
+            elif code == eng.EV_STICK_START:
+                margins["stick_start"] = min(margins["stick_start"], eta - abs(freq))
+                continue
+            if i + 1 >= t.size:
+                continue  # the phase runs past the simulated horizon (never for p >= 1 orbits)
+            length = t[i + 1] - t[i]
+            if code == eng.EV_STICK_END and int(codes[i + 1]) == eng.EV_STICK_START:
+                margins["slide_length"] = min(margins["slide_length"], length)
+            sgm = -1.0 if freq > 0 else 1.0  # sliding sign after a reversal or stick end
+            gmin = _interior_min(ev["x"][i], ev["v"][i], sgm, th, length, aw, om, eta)
+            margins["graze"] = min(margins["graze"], gmin)
+        return sig, margins
+
+
+def _interior_min(x0, v0, sgm, th0, length, aw, om, eta):
+    """Smallest interior local minimum of ``sigma v_rel`` over one sliding phase (inf if none).
+
+    Closed form of the phase (docs/physics.md): with ``c = x0 + eta sigma``,
+    ``v = -c sin s + v0 cos s`` and ``u = a Omega cos(th0 + Omega s)``.
+    Discrete minima of a grid (>= 64 points, <= 0.05 apart) are refined by
+    Newton on the derivative, kept inside their grid bracket.
+    """
+    c = x0 + eta * sgm
+    n = int(min(max(64, math.ceil(length / 0.05)), 100_000))
+    s = np.linspace(0.0, length, n + 1)
+    g = sgm * (-c * np.sin(s) + v0 * np.cos(s) - aw * np.cos(th0 + om * s))
+    inner = np.flatnonzero((g[1:-1] <= g[:-2]) & (g[1:-1] <= g[2:])) + 1
+    best = math.inf
+    for k in inner:
+        lo, hi = s[k - 1], s[k + 1]
+        z = s[k]
+        for _ in range(60):  # Newton on g'(z) = 0 inside its bracket; ~5 steps
+            d1 = sgm * (-c * math.cos(z) - v0 * math.sin(z) + aw * om * math.sin(th0 + om * z))
+            d2 = sgm * (c * math.sin(z) - v0 * math.cos(z) + aw * om * om * math.cos(th0 + om * z))
+            if d1 > 0.0:
+                hi = z
+            else:
+                lo = z
+            zn = z - d1 / d2 if d2 > 0.0 else math.nan
+            if not (lo < zn < hi):
+                zn = 0.5 * (lo + hi)
+            if abs(zn - z) <= 4e-16 * max(1.0, abs(z)):
+                z = zn
+                break
+            z = zn
+        val = sgm * (-c * math.sin(z) + v0 * math.cos(z) - aw * math.cos(th0 + om * z))
+        best = min(best, val, g[k])
+    return best
+
+
+class Evaluation:
+    """Result of :meth:`Model.evaluate`."""
+
+    __slots__ = ("ok", "image", "residual", "monodromy", "counts")
+
+    def __init__(self, ok, image, residual, monodromy, counts):
+        self.ok, self.image, self.residual = ok, image, residual
+        self.monodromy, self.counts = monodromy, counts
+
+    def rnorm(self, y):
+        """Scaled residual ``max|R| / (1 + max|y|)``."""
+        return float(np.max(np.abs(self.residual)) / (1.0 + np.max(np.abs(y))))

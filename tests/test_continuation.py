@@ -1,0 +1,166 @@
+"""Continuation of periodic orbits (stickslip.continuation), against independent truths.
+
+Truths: condition (17) (``a = eta g(Omega)`` solved with a scalar root-finder on
+``maps.g``), the closed-form monodromy of the symmetric sliding cycle
+((diag(1, r) R(P))^2, derived in docs/physics.md and re-derived here), and
+simulation residuals of every branch point from ``stickslip.simulate``.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from stickslip import maps, simulate
+from stickslip.continuation import BIFURCATIONS, continue_orbit
+from stickslip.params import ParameterError
+
+ETA = 1.0 / 3.0
+FLAG = {v: k for k, v in BIFURCATIONS.items()}
+
+
+def _sim_residual(a, Omega, eta, x, v, p=1):
+    """Scaled residual of P^p from a fresh simulate() run."""
+    tr = simulate(a, Omega, eta, p * 2 * math.pi / Omega, x0=float(x), v0=float(v),
+                  outputs=(), as_xarray=False)
+    fs = tr.final_state
+    return max(abs(fs["x"] - x), abs(fs["v"] - v)) / (1.0 + max(abs(x), abs(v)))
+
+
+def _cycle_multipliers(a, Omega, eta):
+    """Closed form: over one period two half-period slides R(P), P = pi/Omega, and two
+    reversals with saltation diag(1, r), r = (|F| - eta)/(|F| + eta), |F| = a Omega^2 |sin phi|,
+    cos phi = -eta tan(pi/(2 Omega)) / (a Omega)."""
+    T = math.tan(math.pi / (2 * Omega))
+    F = a * Omega**2 * math.sqrt(1.0 - (eta * T / (a * Omega)) ** 2)
+    r = (F - eta) / (F + eta)
+    P = math.pi / Omega
+    R = np.array([[math.cos(P), math.sin(P)], [-math.sin(P), math.cos(P)]])
+    H = np.diag([1.0, r]) @ R
+    return np.sort(np.abs(np.linalg.eigvals(H @ H)))
+
+
+def _end_reference(a=None, Omega=None, eta=ETA, bracket=None):
+    """(17)'s boundary a = eta g(Omega), solved for the free one of a, Omega."""
+    if Omega is None:
+        return brentq(lambda om: a - eta * maps.g(om), *bracket, xtol=1e-15, rtol=1e-15)
+    return brentq(lambda aa: aa - eta * maps.g(Omega), *bracket, xtol=1e-15, rtol=1e-15)
+
+
+@pytest.fixture(scope="module")
+def omega_branch():
+    return continue_orbit(10.0, 0.6, ETA, parameter="Omega", stop=0.3)
+
+
+def test_sliding_cycle_in_omega_ends_at_17(omega_branch):
+    ds = omega_branch
+    ref = _end_reference(a=10.0, bracket=(0.34, 0.36))
+    last = ds.isel(step=-1)
+    assert int(last.bifurcation) == FLAG["grazing"]
+    assert str(last.event_boundary.values) == "graze"  # a sliding phase touches v_rel = 0
+    assert abs(float(last.Omega) - ref) <= 1e-8
+    # the orbit really is the two-reversal sliding cycle all the way
+    assert set(ds.signature.values) == {"RR"}
+    assert np.all(np.diff(ds.Omega.values) < 0)
+
+
+def test_every_branch_point_is_an_orbit(omega_branch):
+    ds = omega_branch
+    res = [_sim_residual(10.0, om, ETA, x, v) for om, x, v in
+           zip(ds.Omega.values, ds.x.values, ds.v.values)]
+    assert max(res) <= 1e-10
+    assert float(ds.residual.max()) <= 1e-10
+
+
+def test_multipliers_match_closed_form(omega_branch):
+    ds = omega_branch
+    for i in np.linspace(0, ds.sizes["step"] - 2, 6).astype(int):
+        d = ds.isel(step=i)
+        mu = np.abs(d.multiplier_real.values + 1j * d.multiplier_imag.values)
+        ref = _cycle_multipliers(10.0, float(d.Omega), ETA)
+        np.testing.assert_allclose(np.sort(mu), ref, atol=1e-8)
+        assert bool(d.stable) == (ref.max() < 1.0)
+
+
+def test_neutral_point_at_one_half(omega_branch):
+    ds = omega_branch
+    neu = ds.where(ds.bifurcation == FLAG["neutral"], drop=True)
+    assert neu.sizes["step"] == 1
+    om = float(neu.Omega[0])
+    assert abs(om - 0.5) <= 1e-7
+    assert abs(float(neu.max_multiplier[0]) - 1.0) <= 1e-9
+    # what it is: at Omega = 1/2 a one-parameter family of shifted cycles crosses the
+    # branch -- states moved along the multiplier-1 eigenvector are fixed points too
+    # (M - I is singular there: least-squares Newton steps onto the family)
+    from stickslip.continuation.orbit import Model
+
+    mdl = Model({"a": 10.0, "Omega": 0.5, "eta": ETA}, "Omega", 1)
+    y = np.array([float(neu.x[0]), float(neu.v[0])])
+    for _ in range(8):
+        ev = mdl.evaluate(y, 0.5)
+        y = y + np.linalg.lstsq(ev.monodromy - np.eye(2), -ev.residual, rcond=1e-10)[0]
+    assert _sim_residual(10.0, 0.5, ETA, *y) <= 1e-12
+    w, V = np.linalg.eig(ev.monodromy)
+    e = np.real(V[:, np.argmin(abs(w - 1.0))])
+    for s in (-0.05, 0.05):
+        assert _sim_residual(10.0, 0.5, ETA, *(y + s * e)) <= 1e-10
+    # ... and nowhere else on the branch does a multiplier reach 1
+    other = ds.where(ds.bifurcation != FLAG["neutral"], drop=True)
+    assert float(other.max_multiplier.max()) < 1.0
+
+
+@pytest.mark.parametrize("Omega, kind", [(0.6, "reversal"), (0.4, "graze")])
+def test_sliding_cycle_in_a_ends_at_17(Omega, kind):
+    ds = continue_orbit(10.0, Omega, ETA, parameter="a", stop=0.1)
+    ref = _end_reference(Omega=Omega, bracket=(0.01, 10.0))
+    last = ds.isel(step=-1)
+    assert int(last.bifurcation) == FLAG["grazing"]
+    # M = max(1, sup|h|): at 0.6 the supremum is 1 (the reversal turns into a stick
+    # start), at 0.4 it exceeds 1 (a sliding phase grazes v_rel = 0 inside)
+    assert (float(maps.M(Omega)) > 1.0) == (kind == "graze")
+    assert str(last.event_boundary.values) == kind
+    assert abs(float(last.a) - ref) <= 1e-8
+    res = [_sim_residual(a, Omega, ETA, x, v) for a, x, v in
+           zip(ds.a.values[::10], ds.x.values[::10], ds.v.values[::10])]
+    assert max(res) <= 1e-10
+
+
+def test_stop_value_reached_exactly():
+    ds = continue_orbit(10.0, 0.6, ETA, parameter="eta", stop=0.5, x0=0.7177, v0=0.0206)
+    assert float(ds.eta[-1]) == 0.5
+    assert int(ds.bifurcation[-1]) == FLAG["end"]
+    assert ds.attrs["end_reason"] == "stop reached"
+    assert _sim_residual(10.0, 0.6, 0.5, float(ds.x[-1]), float(ds.v[-1])) <= 1e-10
+    assert ds.bifurcation.attrs["flag_meanings"].split()[:7] == [
+        "none", "fold", "period_doubling", "neimark_sacker", "grazing", "signature_change",
+        "end"]
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"parameter": "b", "stop": 1.0}, "parameter must be one of"),
+    ({"parameter": "Omega", "stop": -0.1}, "stop .*Omega"),
+    ({"parameter": "eta", "stop": 1.5}, r"stop .*\[0, 1\]"),
+    ({"parameter": "a", "stop": 10.0}, "stop must differ"),
+    ({"parameter": "a", "stop": 5.0, "x0": 0.1}, "x0 and v0"),
+    ({"parameter": "a", "stop": 5.0, "x0": 0.1, "v0": 0.0, "period": 0}, "period"),
+    ({"parameter": "a", "stop": 5.0, "step": -1.0}, "step"),
+    ({"parameter": "a", "stop": 5.0, "max_steps": 0}, "max_steps"),
+    ({"parameter": "a", "stop": 5.0, "zeta": -0.1}, "zeta"),
+    ({"parameter": "a", "stop": 5.0, "mu": 1.0}, "unknown model keyword"),
+])
+def test_bad_input_named(kw, match):
+    with pytest.raises(ParameterError, match=match):
+        continue_orbit(10.0, 0.6, ETA, **kw)
+
+
+def test_bad_model_point_named():
+    with pytest.raises(ParameterError, match="Omega"):
+        continue_orbit(10.0, 0.0, ETA, parameter="a", stop=5.0)
+
+
+def test_max_steps_bound_gives_clear_end():
+    ds = continue_orbit(10.0, 0.6, ETA, parameter="Omega", stop=0.3, x0=0.7177, v0=0.0206,
+                        max_steps=3)
+    assert ds.attrs["end_reason"] == "max_steps=3 reached"
+    assert int(ds.bifurcation[-1]) == FLAG["end"]
