@@ -247,3 +247,17 @@ def test_api_rejects_non_finite_and_out_of_range():
         p.update(kw)
         with pytest.raises(ParameterError, match=next(iter(kw))):
             simulate(p["a"], p["Omega"], p["eta"], 10.0)
+
+
+@pytest.mark.parametrize("v0", [-5e-324, 5e-324, -1e-300])
+@pytest.mark.parametrize("x0", [1.0, 0.5])
+def test_subnormal_start_velocity_is_rest(x0, v0):
+    """a = 0, Omega = eta = 1, a start velocity far below the rounding level of v_rel (found
+    by hypothesis: -5e-324 at x0 = 1 spent the sliding search's budget, 1 / B2 overflowing).
+    Zero to rounding, it is a start at rest: the start rule sticks (|f_req| = |x0| <= 1),
+    for ever (no forcing)."""
+    tr = simulate(0.0, 1.0, 1.0, 50.0, x0=x0, v0=v0)
+    assert tr.status == "ok" or tr.stuck_forever
+    assert tr.stuck_forever
+    assert tr.events["kind"][0] == "stick_start" and 0.0 <= tr.events["t"][0] <= 4 * abs(v0)
+    assert tr.events["x"][0] == x0

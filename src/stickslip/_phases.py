@@ -344,6 +344,12 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
     if b2 == 0.0:
         # R = 0 and a = 0: the block rests at x = -eta*sig with v = 0, v_rel = 0.
         return _end_no_trig(0.0, SLIDE_DEGENERATE, n_eval)
+    if r + ph.a_om <= touch_tol:
+        # The homogeneous and forced amplitudes of v_rel are both at its rounding
+        # level (a subnormal start velocity with nothing to drive it): v_rel is zero
+        # to rounding for ever -- a touch at once, where the driver's start rule
+        # decides (1 / B2 would overflow the safe steps).
+        return _end(0.0, SLIDE_TOUCH, n_eval + 1, slide_point(0.0, ph))
 
     inv_b2 = 1.0 / b2
     g = sig * ph.w0
