@@ -86,3 +86,45 @@ def test_outside_a_checkout_the_cache_stays_in_the_package(tmp_path):
     r = _python(code, _env(PYTHONPATH=str(pkg.parent)), cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert Path(r.stdout.strip()).parent == pkg / "__pycache__" / "numba"
+
+
+# ---------------------------------------------------------------------------
+# the pipeline's first words: config errors and job reports
+# ---------------------------------------------------------------------------
+
+def _snakemake_dry_run(tmp_path, mutate=None):
+    import yaml
+
+    cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    cfg["results"] = str(tmp_path / "results")
+    if mutate:
+        mutate(cfg)
+    path = tmp_path / "cfg.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile", str(path)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300,
+                          env=dict(os.environ, SLURM_CONF="/dev/null"))
+
+
+def test_config_errors_are_one_line_each_without_a_traceback(tmp_path):
+    def mutate(cfg):
+        cfg["dask"] = {"workers": 0}
+        cfg["scenes"]["fig07"]["eta"] = 1.5
+        cfg["scenes"]["map_comparison"]["bogus"] = 1
+
+    r = _snakemake_dry_run(tmp_path, mutate)
+    assert r.returncode == 2, r.stdout + r.stderr
+    out = r.stdout + r.stderr
+    errors = [line for line in out.splitlines() if line.startswith("ConfigError: config key")]
+    assert [e.split()[3] for e in errors] == ["dask.workers:", "scenes.fig07.eta:",
+                                              "scenes.map_comparison.bogus:"], out
+    assert "Traceback" not in out and 'File "' not in out and ".smk" not in out, out
+    assert not (tmp_path / "results").exists()
+
+
+def test_jobs_are_not_reported_with_shell_command_none(tmp_path):
+    """Every rule runs a script: printshellcmds printed `Shell command: None` per job."""
+    r = _snakemake_dry_run(tmp_path)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert "rule warm_numba_cache" in r.stdout + r.stderr
+    assert "Shell command" not in r.stdout + r.stderr

@@ -6,5 +6,6 @@
 cores: all
 retries: 1
 rerun-incomplete: true
-printshellcmds: true
+# no printshellcmds: every rule runs a script, which Snakemake would report as
+# `Shell command: None` after each job
 show-failed-logs: true

@@ -2,11 +2,38 @@
 # scene kinds.  Pure: nothing here reads, writes or moves result files.
 import os
 import re
+import sys
 
 from stickslip.workflow import pipeline as wf
 from stickslip.workflow.archive import archive_name
+from stickslip.workflow.registry import ConfigError, resolve_config
 
-PLAN = wf.plan(config)  # validates; raises ConfigError naming the key
+
+def config_errors(config, first):
+    """Every offending scene's first error (and the global settings' first), one each."""
+    scenes = config.get("scenes") if isinstance(config, dict) else None
+    errors = [str(first)]
+    if isinstance(scenes, dict):
+        for name, scene in scenes.items():
+            try:  # a scene's settings do not depend on the global ones
+                resolve_config({"scenes": {name: scene}})
+            except ConfigError as exc:
+                if str(exc) not in errors:
+                    errors.append(str(exc))
+    return errors
+
+
+def plan_or_exit(config):
+    """The plan of the config; bad input ends the run with its errors, no traceback."""
+    try:
+        return wf.plan(config)  # validates; raises ConfigError naming the key
+    except ConfigError as exc:
+        for line in config_errors(config, exc):
+            print(f"ConfigError: {line}", file=sys.stderr)
+        sys.exit(2)
+
+
+PLAN = plan_or_exit(config)
 CFG = PLAN.config
 RESULTS = CFG["results"]
 ARCHIVE_NAME = archive_name(CFG)
