@@ -128,3 +128,30 @@ def test_jobs_are_not_reported_with_shell_command_none(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     assert "rule warm_numba_cache" in r.stdout + r.stderr
     assert "Shell command" not in r.stdout + r.stderr
+
+
+def test_a_2d_map_covers_the_swept_range_only():
+    """A 5 x 5 study drew cells outside the grid (its Omega axis started at -0.2)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import numpy as np
+    import xarray as xr
+
+    from stickslip import plotting
+
+    om, a = np.linspace(0.05, 1.0, 5), np.geomspace(0.1, 20.0, 5)
+    codes = np.arange(25).reshape(5, 5) % 3
+    ds = xr.Dataset(
+        {"response": (("a", "Omega"), codes.astype(np.int8),
+                      {"flag_values": np.array([0, 1, 2], np.int8),
+                       "flag_meanings": "stick slide stick-slip", "long_name": "response"}),
+         "lyapunov": (("a", "Omega"), -np.ones((5, 5)), {"long_name": "exponent"})},
+        coords={"a": a, "Omega": om, "eta": 1 / 3},
+        attrs={"swept": "a Omega", "log_axes": "a"})
+    for variable in ("response", "lyapunov"):
+        fig = plotting.sweep_map(ds, x="Omega", y="a", variable=variable)
+        ax = fig.axes[0]
+        np.testing.assert_allclose(ax.get_xlim(), (0.05, 1.0), rtol=1e-12)
+        np.testing.assert_allclose(ax.get_ylim(), (0.1, 20.0), rtol=1e-12)
+        matplotlib.pyplot.close(fig)

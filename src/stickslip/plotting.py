@@ -221,15 +221,24 @@ def _response_strip(ax, p, ds, log_x):
               loc="upper left", bbox_to_anchor=(1.0, 1.3), fontsize=7, frameon=False)
 
 
-def _edges(p, log_x):
+def _edges(p, log_x, inside=False):
+    """Cell edges around the grid values ``p`` (midpoints; geometric on log axes).
+
+    The outer cells extend half a cell past the end points, unless ``inside``:
+    then the outer edges are the end points themselves (half cells there), so a
+    map covers exactly the swept range (a grid from Omega = 0.05 never draws
+    cells at Omega < 0).
+    """
     if p.size == 1:
         return np.array([p[0] * 0.99, p[0] * 1.01]) if p[0] else np.array([-0.5, 0.5])
     if log_x:
         lp = np.log(p)
         mid = 0.5 * (lp[1:] + lp[:-1])
-        return np.exp(np.concatenate([[2 * lp[0] - mid[0]], mid, [2 * lp[-1] - mid[-1]]]))
+        ends = [lp[0], lp[-1]] if inside else [2 * lp[0] - mid[0], 2 * lp[-1] - mid[-1]]
+        return np.exp(np.concatenate([[ends[0]], mid, [ends[1]]]))
     mid = 0.5 * (p[1:] + p[:-1])
-    return np.concatenate([[2 * p[0] - mid[0]], mid, [2 * p[-1] - mid[-1]]])
+    ends = [p[0], p[-1]] if inside else [2 * p[0] - mid[0], 2 * p[-1] - mid[-1]]
+    return np.concatenate([[ends[0]], mid, [ends[1]]])
 
 
 def sweep_1d(ds, variable=None):
@@ -334,13 +343,13 @@ def sweep_map(ds, x=None, y=None, facet=None, variable=None):
         sub = var.sel({facet: fv}) if facet else var
         vals = sub.transpose(y, x).values
         xs, ys = ds[x].values, ds[y].values
+        # the map covers the swept range only (no cells outside the grid)
+        xe, ye = _edges(xs, x in logs, inside=True), _edges(ys, y in logs, inside=True)
         if categorical:
-            mesh = ax.pcolormesh(_edges(xs, x in logs), _edges(ys, y in logs),
-                                 np.searchsorted(codes, vals), cmap=cmap, vmin=-0.5,
+            mesh = ax.pcolormesh(xe, ye, np.searchsorted(codes, vals), cmap=cmap, vmin=-0.5,
                                  vmax=len(codes) - 0.5, rasterized=True)
         else:
-            mesh = ax.pcolormesh(_edges(xs, x in logs), _edges(ys, y in logs), vals,
-                                 cmap="viridis", rasterized=True)
+            mesh = ax.pcolormesh(xe, ye, vals, cmap="viridis", rasterized=True)
         if x in logs:
             ax.set_xscale("log")
         if y in logs:
