@@ -10,6 +10,7 @@
 Method, limits and cost: ``docs/continuation.md``.
 """
 
+from .boundary import continue_boundary
 from .branch import BIFURCATIONS, ContinuationError, continue_orbit
 
-__all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError"]
+__all__ = ["continue_orbit", "continue_boundary", "BIFURCATIONS", "ContinuationError"]

@@ -246,27 +246,36 @@ def _interior_min(x0, v0, sgm, th0, length, aw, om, eta):
     """Smallest interior local minimum of ``sigma v_rel`` over one sliding phase (inf if none).
 
     Closed form of the phase (docs/physics.md): with ``c = x0 + eta sigma``,
-    ``v = -c sin s + v0 cos s`` and ``u = a Omega cos(th0 + Omega s)``.
-    Discrete minima of a grid (>= 64 points, <= 0.05 apart) are refined by
-    Newton on the derivative, kept inside their grid bracket.
+    ``v = -c sin s + v0 cos s`` and ``u = a Omega cos(th0 + Omega s)``.  The
+    minima are the - to + sign changes of the (closed-form) derivative on a
+    grid of >= 64 points <= 0.05 apart, refined geometrically towards both
+    ends of the phase (down to 1e-9 of its length: a dip next to a reversal,
+    as on the sliding cycle near Omega = 1/2, is found), each refined by
+    Newton on the derivative inside its bracket.
     """
     c = x0 + eta * sgm
     n = int(min(max(64, math.ceil(length / 0.05)), 100_000))
-    s = np.linspace(0.0, length, n + 1)
-    g = sgm * (-c * np.sin(s) + v0 * np.cos(s) - aw * np.cos(th0 + om * s))
-    inner = np.flatnonzero((g[1:-1] <= g[:-2]) & (g[1:-1] <= g[2:])) + 1
+    ends = length * np.logspace(-9, -1.5, 16)
+    s = np.unique(np.concatenate([np.linspace(0.0, length, n + 1), ends, length - ends]))
+    s = s[(s > 0.0) & (s < length)]
+
+    def d1f(z):
+        return sgm * (-c * np.cos(z) - v0 * np.sin(z) + aw * om * np.sin(th0 + om * z))
+
+    d = d1f(s)
+    idx = np.flatnonzero((d[:-1] < 0.0) & (d[1:] >= 0.0))
     best = math.inf
-    for k in inner:
-        lo, hi = s[k - 1], s[k + 1]
-        z = s[k]
+    for k in idx:
+        lo, hi = s[k], s[k + 1]
+        z = 0.5 * (lo + hi)
         for _ in range(60):  # Newton on g'(z) = 0 inside its bracket; ~5 steps
-            d1 = sgm * (-c * math.cos(z) - v0 * math.sin(z) + aw * om * math.sin(th0 + om * z))
-            d2 = sgm * (c * math.sin(z) - v0 * math.cos(z) + aw * om * om * math.cos(th0 + om * z))
-            if d1 > 0.0:
+            g1 = sgm * (-c * math.cos(z) - v0 * math.sin(z) + aw * om * math.sin(th0 + om * z))
+            g2 = sgm * (c * math.sin(z) - v0 * math.cos(z) + aw * om * om * math.cos(th0 + om * z))
+            if g1 > 0.0:
                 hi = z
             else:
                 lo = z
-            zn = z - d1 / d2 if d2 > 0.0 else math.nan
+            zn = z - g1 / g2 if g2 > 0.0 else math.nan
             if not (lo < zn < hi):
                 zn = 0.5 * (lo + hi)
             if abs(zn - z) <= 4e-16 * max(1.0, abs(z)):
@@ -274,7 +283,7 @@ def _interior_min(x0, v0, sgm, th0, length, aw, om, eta):
                 break
             z = zn
         val = sgm * (-c * math.sin(z) + v0 * math.cos(z) - aw * math.cos(th0 + om * z))
-        best = min(best, val, g[k])
+        best = min(best, val)
     return best
 
 

@@ -1,0 +1,247 @@
+"""Two-parameter continuation of an event-structure boundary (where an orbit ends or changes).
+
+A boundary point is an orbit of ``P^p`` whose event-structure margin vanishes
+(:meth:`stickslip.continuation.orbit.Model.structure`: a sliding phase grazing
+``v_rel = 0``, a reversal turning into a stick start, ...).  It is located in
+``parameter`` by :func:`continue_orbit`'s machinery (a secant on the margin
+over corrected orbits from the branch side, not a bisection on samples), and
+the curve is followed in ``parameter2`` by natural continuation: for each new
+value of ``parameter2`` the free parameter is predicted by secant
+extrapolation of the last two boundary points, an orbit is located by Newton
+a little inside the branch side, and the branch is continued from there
+through the boundary, which is located again.  The curve therefore cannot pass
+a turning point in ``parameter2`` (a step that fails is halved; below
+``min_step2`` the curve ends with its reason).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import xarray as xr
+
+from ..params import ParameterError
+from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
+                     _jacobian, _start, _tangent, _validated, _verify, locate_orbit)
+from .orbit import PARAMETERS, Model, check_parameter
+
+__all__ = ["continue_boundary"]
+
+
+def _to_boundary(model, pt, direction, stop, tol, step, max_steps):
+    """Continue from ``pt`` in ``direction`` of the free parameter; the located boundary.
+
+    Returns (point, margin name, branch) or (None, None, branch).
+    """
+    if pt.t[2] * direction < 0:
+        pt.t = -pt.t
+    br = _Branch(model, tol=tol, max_iter=12, step=step, min_step=max(1e-10, 1e-5 * step),
+                 max_step=10 * step, max_steps=max_steps, stop=stop,
+                 margin_tol=1e-12 * (1.0 + model.params["a"] * model.params["Omega"]),
+                 through=False)
+    br.run(pt, direction)
+    k = int(np.argmax([p.pos for p in br.points]))
+    flag = br.flags[k]
+    if flag in (_FLAG["grazing"], _FLAG["signature_change"]) and br.notes[k]:
+        return br.points[k], br.notes[k], br
+    return None, None, br
+
+
+def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, x0=None,
+                      v0=None, period=None, step2=0.01, min_step2=1e-5, max_step2=0.05,
+                      max_points=400, tol=1e-12, **model):
+    """Locate where an orbit's event structure ends in ``parameter``, then follow it in ``parameter2``.
+
+    Parameters
+    ----------
+    a, Omega, eta : float
+        A point on the orbit's branch.
+    parameter : str
+        The parameter in which the boundary is located (solved for at every curve point).
+    toward : float
+        The orbit is continued in ``parameter`` towards this value until its
+        event structure ends (a located grazing or signature change).
+    parameter2 : str
+        The curve parameter (another of ``a, Omega, eta, zeta, a_A, Omega_A``).
+    stop : float
+        End value of ``parameter2``.
+    x0, v0, period
+        As in :func:`continue_orbit`.
+    step2, min_step2, max_step2 : float
+        Initial, smallest and largest step in ``parameter2`` (halved on a
+        failed point, grown by 1.5 after easy ones).
+    max_points : int
+        Bound on attempted curve points; reaching it ends the curve with that reason.
+    tol : float
+        Newton's tolerance on the scaled residual.
+    **model
+        ``zeta``, ``a_A``, ``Omega_A``, ``phi_A``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Along ``point``: ``parameter2`` (coordinate), ``parameter``, ``x``, ``v``,
+        ``boundary`` (the vanishing margin: graze, reversal, stick_start,
+        slide_length), ``bifurcation`` (CF flags of :data:`BIFURCATIONS`),
+        ``margin`` (its value at the located orbit, >= 0), ``max_multiplier``,
+        ``residual`` (independent :func:`stickslip.simulate` check).  Attributes:
+        ``end_reason``, ``kernel_runs``, ``wall_time_s``.
+
+    Raises
+    ------
+    ParameterError
+        A parameter or option outside its range (named in the message).
+    ContinuationError
+        No orbit at the start, or no event-structure boundary towards ``toward``.
+    """
+    if parameter2 not in PARAMETERS:
+        raise ParameterError(f"parameter2 must be one of {sorted(PARAMETERS)}, got "
+                             f"{parameter2!r}")
+    if parameter2 == parameter:
+        raise ParameterError(f"parameter2 must differ from parameter ({parameter!r})")
+    opts = {"step": 0.01, "max_step": 0.05, "min_step": 1e-7, "tol": tol, "max_steps": 2000}
+    params, toward, period = _validated(a, Omega, eta, parameter, toward, x0, v0, period,
+                                        model, opts)
+    if parameter2 not in params:
+        params[parameter2] = {"zeta": 0.0, "a_A": 0.0, "Omega_A": params["Omega"]}.get(
+            parameter2, 0.0)
+    stop = check_parameter(parameter2, stop, f"stop (the end value of {parameter2})")
+    if stop == params[parameter2]:
+        raise ParameterError(f"stop must differ from the start value {parameter2}="
+                             f"{params[parameter2]!r}")
+    for k, v in (("step2", step2), ("min_step2", min_step2), ("max_step2", max_step2)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ParameterError(f"{k} must be a finite number > 0, got {v!r}")
+    if not min_step2 <= step2 <= max_step2:
+        raise ParameterError(f"need min_step2 <= step2 <= max_step2, got {min_step2!r}, "
+                             f"{step2!r}, {max_step2!r}")
+    if int(max_points) != max_points or not 1 <= max_points <= 100_000:
+        raise ParameterError(f"max_points must be an integer in [1, 1e5], got {max_points!r}")
+
+    t0 = time.perf_counter()
+    m = Model(params, parameter, period or 0)
+    start = _start(m, params, parameter, x0, v0, tol, 30)
+    direction = 1.0 if toward > params[parameter] else -1.0
+    pt, name, _ = _to_boundary(m, start, direction, toward, tol, 0.01, 2000)
+    if pt is None:
+        raise ContinuationError(f"no event-structure boundary found continuing {parameter} "
+                                f"from {params[parameter]!r} towards {toward!r}")
+    m.structure(pt.u[:2], pt.u[2])
+    curve = [(params[parameter2], pt, name)]
+    dir2 = 1.0 if stop > params[parameter2] else -1.0
+    h = step2
+    end_reason = f"max_points={max_points} reached"
+    for _ in range(int(max_points)):
+        lam2 = curve[-1][0]
+        if (stop - lam2) * dir2 <= 0:
+            end_reason = "stop reached"
+            break
+        nxt2 = lam2 + dir2 * h
+        if (stop - nxt2) * dir2 < 0:
+            nxt2 = stop
+        got = _curve_point(m, params, parameter2, curve, nxt2, direction, tol)
+        if got is None:
+            if h / 2 < min_step2:
+                end_reason = (f"no boundary point at {parameter2}={float(nxt2)!r} with a step "
+                              f"of min_step2={min_step2:g}")
+                break
+            h /= 2
+            continue
+        curve.append((nxt2, got[0], got[1]))
+        h = min(max_step2, 1.5 * h)
+    return _curve_dataset(m, params, parameter, parameter2, curve, end_reason,
+                          time.perf_counter() - t0)
+
+
+def _curve_point(m, params, parameter2, curve, lam2, direction, tol):
+    """The boundary point at ``parameter2 = lam2`` (None if not found)."""
+    m.params[parameter2] = float(lam2)
+    try:
+        check_parameter(parameter2, lam2)
+    except ParameterError:
+        return None
+    # predictor: secant through the last two boundary points (state and free parameter)
+    (l2a, pa, _), = curve[-1:]
+    if len(curve) >= 2:
+        l2b, pb, _ = curve[-2]
+        w = (lam2 - l2a) / (l2a - l2b)
+        u_pred = pa.u + w * (pa.u - pb.u)
+    else:
+        u_pred = pa.u.copy()
+    # start a little inside the branch side (opposite to ``direction``)
+    lam1 = u_pred[2]
+    scale = max(1.0, abs(lam1))
+    # the offset covers the predictor's likely error (a quarter of its extrapolation)
+    base = 1e-4 * scale + 0.25 * abs(lam1 - pa.u[2])
+    for k in range(8):  # offsets base ... 128 base; bounded
+        off = base * 2.0 ** k
+        lam_s = lam1 - direction * off
+        try:
+            check_parameter(m.parameter, lam_s)
+        except ParameterError:
+            return None
+        got = locate_orbit(m, u_pred[:2], lam_s, tol=tol)
+        if got is None:
+            continue
+        y, ev = got
+        sig, margins = m.structure(y, lam_s)
+        if sig != (pa.sig if pa.sig is not None else sig):
+            continue
+        u = np.array([y[0], y[1], lam_s])
+        t = _tangent(_jacobian(m, u, ev.monodromy, ev.counts))
+        if t is None:
+            continue
+        start = _Point(u, ev.monodromy, t, 0, ev.rnorm(y), ev.counts)
+        stop = lam1 + direction * 4 * off + direction * 1e-3 * scale
+        try:
+            stop = check_parameter(m.parameter, stop)
+        except ParameterError:
+            stop = lam1 + direction * 2 * off
+        pt, name, _ = _to_boundary(m, start, direction, stop, tol, min(0.01, off), 400)
+        if pt is None:
+            return None
+        m.structure(pt.u[:2], pt.u[2])
+        return pt, name
+    return None
+
+
+def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
+    n = len(curve)
+    pts = [c[1] for c in curve]
+    f = {"units": "1"}
+    resid = []
+    for lam2, p, _ in curve:
+        m.params[parameter2] = lam2
+        resid.append(_verify(m, p.u))
+    mx = [float(np.max(np.abs(p.mu))) for p in pts]
+    flags = np.array([_FLAG[_MARGIN_FLAG[c[2]]] for c in curve], np.int8)
+    ds = xr.Dataset({
+        parameter: ("point", [p.u[2] for p in pts],
+                    {**f, "long_name": f"{PARAMETERS[parameter][3]} at the boundary"}),
+        "x": ("point", [p.u[0] for p in pts], {**f, "long_name": "position at forcing phase 0"}),
+        "v": ("point", [p.u[1] for p in pts], {**f, "long_name": "velocity at forcing phase 0"}),
+        "boundary": ("point", np.array([c[2] for c in curve], dtype=object),
+                     {"long_name": "vanishing event-structure margin (graze: a sliding phase "
+                                   "touches v_rel = 0; reversal: a reversal turns into a "
+                                   "stick start; stick_start; slide_length)"}),
+        "bifurcation": ("point", flags, {
+            "long_name": "kind of boundary",
+            "flag_values": np.array(sorted(BIFURCATIONS), np.int8),
+            "flag_meanings": " ".join(BIFURCATIONS[k] for k in sorted(BIFURCATIONS))}),
+        "margin": ("point", [p.margins[c[2]] for p, c in zip(pts, curve)],
+                   {**f, "long_name": "the vanishing margin at the located orbit"}),
+        "max_multiplier": ("point", mx, {**f, "long_name": "largest Floquet multiplier modulus"}),
+        "signature": ("point", np.array([p.sig for p in pts], dtype=object),
+                      {"long_name": "event sequence of the orbit over its period"}),
+        "residual": ("point", resid, {**f, "long_name": "max|P^p(y) - y| / (1 + max|y|) from "
+                                                        "an independent stickslip.simulate run"}),
+    }, coords={"point": ("point", np.arange(n), {"long_name": "curve point"}),
+               parameter2: ("point", [c[0] for c in curve],
+                            {**f, "long_name": PARAMETERS[parameter2][3]})})
+    ds.attrs.update({"Conventions": "CF-1.10", "parameter": parameter, "parameter2": parameter2,
+                     "period": m.p, "end_reason": end_reason, "kernel_runs": m.n_runs,
+                     "wall_time_s": wall,
+                     **{k: v for k, v in params.items() if k not in (parameter, parameter2)}})
+    return ds
