@@ -25,6 +25,7 @@ _LAZY = {
     "Classification": "classification", "classify_dataset": "relabel",
     "attractors": "basins", "count_attractors": "basins", "attractor_count_map": "basins",
     "overlap_comparison": "basins",
+    "continue_orbit": "continuation", "continue_boundary": "continuation",
     "ParameterError": "params", "PhysicalSystem": "params", "Scales": "params",
     "read_record": "records", "isolator_response": "records",
 }
