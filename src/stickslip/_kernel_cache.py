@@ -223,11 +223,12 @@ def _install_compile_notice() -> None:
     event.register("numba:compile", Listener())
 
 
-def warm_kernels(extended: bool = True) -> float:
+def warm_kernels(extended: bool = True, baselines: bool = True) -> float:
     """Compile (or load from the cache) every kernel the pipeline runs; returns seconds.
 
-    The solver with every output, the classifier, the bifurcation chunks and, with
-    ``extended``, the extended model (dashpot, moving spring support).  Called by
+    The solver with every output, the classifier, the bifurcation chunks, with
+    ``extended`` the extended model (dashpot, moving spring support) and with
+    ``baselines`` the trade study's time-stepping baseline.  Called by
     ``stickslip warmup`` and by the workflow's ``warm_numba_cache`` rule (before
     any parallel job, which would otherwise race on the cache).
 
@@ -236,6 +237,9 @@ def warm_kernels(extended: bool = True) -> float:
     extended : bool
         Also compile the extended model's kernels (the scenes
         ``den_hartog_viscous``, ``spring_support*`` and ``zeta``/``a_A`` sweeps).
+    baselines : bool
+        Also compile :func:`stickslip.baselines.moreau_jean` (the ``trade_study``
+        scene; the optional peers of ``stickslip[peers]`` are not compiled here).
 
     Returns
     -------
@@ -254,6 +258,10 @@ def warm_kernels(extended: bool = True) -> float:
     if extended:
         simulate(10.0, 0.6, 1 / 3, 50.0, zeta=0.1, a_A=1.0, Omega_A=0.7, dt=1.0)
         classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1)
+    if baselines:
+        from .baselines import moreau_jean
+
+        moreau_jean(10.0, 0.6, 1 / 3, 10.0, h=0.1)
     if _notice is not None:
         _notice.record()  # now: a workflow job leaves through os._exit (no atexit)
     return time.perf_counter() - t0

@@ -90,7 +90,7 @@ def _cmd_warmup(args):
     from ._kernel_cache import configure, warm_kernels
 
     cache = configure()
-    seconds = warm_kernels(extended=not args.paper_only)
+    seconds = warm_kernels(extended=not args.paper_only, baselines=not args.paper_only)
     print(f"stickslip: kernels ready in {seconds:.1f} s (numba cache {cache})",
           file=sys.stderr)
     return 0
@@ -206,7 +206,8 @@ def build_parser():
                                    "later call or job compiles.  The cache is the one the "
                                    "package uses (NUMBA_CACHE_DIR when set).")
     u.add_argument("--paper-only", action="store_true",
-                   help="skip the extended model's kernels (dashpot, spring support)")
+                   help="skip the extended model's kernels (dashpot, spring support) "
+                        "and the trade study's baseline")
     u.set_defaults(func=_cmd_warmup)
 
     w = sub.add_parser("sweep", help="run one sweep scene of a config in-process",

@@ -5,10 +5,10 @@ from stickslip.workflow.support import run
 def body(log):
     from stickslip._kernel_cache import warm_kernels
 
-    # the extended model's kernels only when a scene asks for them
+    # the extended model's and the baseline's kernels only when a scene asks for them
     extended = {"den_hartog_viscous", "spring_support", "spring_support_bifurcation"}
     kinds = {s.get("kind") for s in snakemake.config["scenes"].values()}  # noqa: F821
-    seconds = warm_kernels(extended=bool(extended & kinds))
+    seconds = warm_kernels(extended=bool(extended & kinds), baselines="trade_study" in kinds)
     log.info("numba kernels ready in %.1fs", seconds)
 
 
