@@ -155,3 +155,21 @@ def test_a_2d_map_covers_the_swept_range_only():
         np.testing.assert_allclose(ax.get_xlim(), (0.05, 1.0), rtol=1e-12)
         np.testing.assert_allclose(ax.get_ylim(), (0.1, 20.0), rtol=1e-12)
         matplotlib.pyplot.close(fig)
+
+
+def test_the_readme_quick_start_runs_as_a_script_and_prints(tmp_path):
+    """It was REPL-style (printed nothing as a script), PhysicalSystem without its import."""
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    section = text[text.index("## Quick start"):text.index("Command line:")]
+    blocks = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    assert len(blocks) == 2, blocks
+    script = tmp_path / "quickstart.py"
+    script.write_text("\n".join(blocks))
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                       timeout=600, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-3000:]
+    lines = r.stdout.splitlines()
+    assert "chaotic" in r.stdout and "(10.0, 0.6, 0.5)" in lines, r.stdout[-2000:]
+    assert lines[-4:-2] == ["True", "4.0"], lines[-6:]
