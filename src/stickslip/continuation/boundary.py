@@ -25,7 +25,7 @@ import xarray as xr
 from ..params import ParameterError
 from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
                      _jacobian, _start, _tangent, _validated, _verify, locate_orbit)
-from .orbit import PARAMETERS, Model, check_parameter
+from .orbit import PARAMETERS, Model, canonical, check_parameter
 
 __all__ = ["continue_boundary"]
 
@@ -187,7 +187,7 @@ def _curve_point(m, params, parameter2, curve, lam2, direction, tol):
             continue
         y, ev = got
         sig, margins = m.structure(y, lam_s)
-        if sig != (pa.sig if pa.sig is not None else sig):
+        if pa.sig is not None and canonical(sig) != canonical(pa.sig):
             continue
         u = np.array([y[0], y[1], lam_s])
         t = _tangent(_jacobian(m, u, ev.monodromy, ev.counts))

@@ -37,18 +37,18 @@ import numpy as np
 import xarray as xr
 
 from ..params import ParameterError
-from .orbit import MARGIN_NAMES, PARAMETERS, Model, check_parameter
+from .orbit import MARGIN_NAMES, PARAMETERS, Model, canonical, check_parameter
 
 __all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError", "locate_orbit"]
 
 #: CF flag values -> meanings of the ``bifurcation`` variable.
 BIFURCATIONS = {0: "none", 1: "fold", 2: "period_doubling", 3: "neimark_sacker",
-                4: "grazing", 5: "signature_change", 6: "end", 7: "neutral"}
+                4: "grazing", 5: "signature_change", 6: "end", 7: "neutral", 8: "branch_point"}
 _FLAG = {v: k for k, v in BIFURCATIONS.items()}
 
 #: Which bifurcation a vanishing event-structure margin is.
 _MARGIN_FLAG = {"graze": "grazing", "reversal": "grazing", "stick_start": "signature_change",
-                "slide_length": "signature_change"}
+                "slide_length": "signature_change", "stick_graze": "grazing"}
 
 
 class ContinuationError(RuntimeError):
@@ -166,7 +166,7 @@ def _tests(pt):
     M = pt.M
     tr, det = M[0, 0] + M[1, 1], np.linalg.det(M)
     complex_pair = tr * tr - 4 * det < 0
-    return {"fold": pt.t[2], "period_doubling": 1.0 + tr + det,
+    return {"fold": pt.t[2], "branch_point": 1.0 - tr + det, "period_doubling": 1.0 + tr + det,
             "neimark_sacker": (det - 1.0) if complex_pair else math.nan}
 
 
@@ -198,7 +198,7 @@ class _Branch:
             return None
         pt.pos = base.pos + s
         self.structure(pt)
-        if sig is not None and pt.sig != sig:
+        if sig is not None and canonical(pt.sig) != canonical(sig):
             return None
         return pt
 
@@ -243,48 +243,77 @@ class _Branch:
     def locate_margin(self, prev, p0, s_fail):
         """Zero of the vanishing event-structure margin beyond ``p0`` (towards ``s_fail``).
 
-        The margin is chosen as the one whose linear extrapolation from the last
-        two accepted points vanishes first; its zero is then solved for by a
-        secant iteration on corrected points with the branch's signature
-        (an iterate that leaves the branch halves the step instead).
-        Returns (point, margin name) or (None, None).
+        The margin is the one whose linear extrapolation from the last two
+        accepted points vanishes first.  Its zero is solved for in the
+        parameter itself: a secant iteration on ``margin(lam)``, each value from
+        an orbit located by Newton at fixed ``lam`` (exact monodromy, no
+        parameter derivative -- next to the boundary the map may jump within
+        any finite-difference step) with the branch's signature, no farther
+        from its predictor than the predicted move and with a smaller margin
+        than the last (not the other branch of a nearby fold).  The secant
+        aims 0.1 % short of its root, so that it approaches from the branch
+        side; an iterate off the branch (no orbit, another signature, a
+        negative margin) halves the interval instead.
+        Returns (point, margin name) or (None, name of the nearest margin).
         """
         m0 = p0.margins
-        cands = []
-        if prev is not None:
-            ds = np.linalg.norm(p0.u - prev.u)
-            for k in MARGIN_NAMES:
-                a, b = prev.margins[k], m0[k]
-                if math.isfinite(a) and math.isfinite(b) and b < a:
-                    cands.append((b / ((a - b) / ds), k))
         for k in MARGIN_NAMES:  # margins already at the tolerance count first
             if math.isfinite(m0[k]) and m0[k] <= self.margin_tol:
                 return p0, k
+        if prev is None or abs(p0.t[2]) == 0.0:
+            return None, None
+        lam0, lam_prev = p0.u[2], prev.u[2]
+        cands = []
+        for k in MARGIN_NAMES:
+            a_, b_ = prev.margins[k], m0[k]
+            if math.isfinite(a_) and math.isfinite(b_) and b_ < a_ and lam0 != lam_prev:
+                cands.append((b_ / (a_ - b_), k))
         if not cands:
             return None, None
-        cands.sort()
-        name = cands[0][1]
-        lo, mlo = 0.0, m0[name]
-        hi = s_fail
-        pts = [(lo, mlo, p0)]
-        if prev is not None:
-            pts.insert(0, (-np.linalg.norm(p0.u - prev.u), prev.margins[name], prev))
-        best = p0
+        name = min(cands)[1]
+        dydl = p0.t[:2] / p0.t[2]
+        lo, hi = lam0, lam0 + s_fail * p0.t[2]  # the branch side is lo; hi may be off it
+        pts = [(lam_prev, prev.margins[name]), (lam0, m0[name])]
+        best, best_ev = p0, None
         for _ in range(100):  # bounded: secant steps and halvings
-            (sa, ma, _), (sb, mb, _) = pts[-2], pts[-1]
-            if mb <= self.margin_tol or hi - lo <= 1e-15 * max(1.0, s_fail):
+            (la, ma), (lb, mb) = pts[-2], pts[-1]
+            if mb <= self.margin_tol or abs(hi - lo) <= 4e-16 * max(1.0, abs(lo)):
                 break
-            s_star = sb - mb * (sb - sa) / (mb - ma) if mb != ma else math.nan
-            s_try = lo + (1.0 - 1e-3) * (s_star - lo) if math.isfinite(s_star) else math.nan
-            if not (lo < s_try < hi):
-                s_try = 0.5 * (lo + hi)
-            pt = self.corrected(p0, s_try, p0.sig)
-            if pt is None or not pt.margins[name] >= 0:
-                hi = s_try
+            l_star = lb - mb * (lb - la) / (mb - ma) if mb != ma else math.nan
+            l_try = lo + (1.0 - 1e-3) * (l_star - lo) if math.isfinite(l_star) else math.nan
+            if not (min(lo, hi) < l_try < max(lo, hi)):
+                l_try = 0.5 * (lo + hi)
+            try:
+                check_parameter(self.m.parameter, l_try)
+            except ParameterError:
+                hi = l_try
                 continue
-            lo = s_try
+            y_pred = best.u[:2] + (l_try - best.u[2]) * dydl
+            got = locate_orbit(self.m, y_pred, l_try, tol=self.tol, max_iter=self.max_iter)
+            if got is None:
+                hi = l_try
+                continue
+            y, ev = got
+            # the same branch: Newton moved less than the predicted move (not across a
+            # nearby fold to the other branch), and the margin keeps decreasing
+            move = abs(l_try - best.u[2]) * np.max(np.abs(dydl))
+            if np.max(np.abs(y - y_pred)) > max(move, 1e-9 * (1.0 + np.max(np.abs(y)))):
+                hi = l_try
+                continue
+            sig, margins = self.m.structure(y, l_try)
+            if (canonical(sig) != canonical(p0.sig) or not margins[name] >= 0
+                    or not margins[name] < best.margins[name]):
+                hi = l_try
+                continue
+            lo = l_try
+            pt = _Point(np.array([y[0], y[1], l_try]), ev.monodromy, p0.t.copy(), 0,
+                        ev.rnorm(y), ev.counts)
+            pt.sig, pt.margins = sig, margins
+            pt.pos = p0.pos + float((pt.u - p0.u) @ p0.t)
             best = pt
-            pts.append((s_try, pt.margins[name], pt))
+            pts.append((l_try, margins[name]))
+        if not best.margins[name] <= self.margin_tol:
+            return None, name
         return best, name
 
     # -- the loop ---------------------------------------------------------------
@@ -302,7 +331,11 @@ class _Branch:
                 return
             h = self.h
             nxt = self.corrected(cur, h)
-            ok = (nxt is not None and nxt.sig == cur.sig and float(nxt.t @ cur.t) > 0.9)
+            ok = nxt is not None and canonical(nxt.sig) == canonical(cur.sig)
+            # the tangent may turn by at most ~25 degrees per step -- unless the step
+            # cannot be shortened any more (a fold sharper than min_step: accepted,
+            # the fold test function then locates it)
+            ok = ok and (float(nxt.t @ cur.t) > 0.9 or h / 2 < self.min_step)
             if not ok:
                 self.n_rejected += 1
                 if h / 2 >= self.min_step:
@@ -312,9 +345,11 @@ class _Branch:
                 # (or the branch cannot be followed) between cur and cur + h t
                 pt, name = self.locate_margin(prev, cur, max(h, 1e-12))
                 if pt is None:
+                    near = (f" (nearest: {name} = {cur.margins[name]:.3g})"
+                            if name else "")
                     self.end_reason = (f"step below min_step={self.min_step:g} at "
                                        f"{m.parameter}={float(lam)!r} without an identified "
-                                       "event-structure boundary")
+                                       f"event-structure boundary{near}")
                     self.flags[-1] = _FLAG["end"]
                     return
                 if pt is not cur:
@@ -325,7 +360,7 @@ class _Branch:
                 # does the orbit persist with a new signature?
                 after = self.corrected(pt, 1e-6 * (1.0 + np.linalg.norm(pt.u))) \
                     if self.through else None
-                if after is None or after.sig == pt.sig:
+                if after is None or canonical(after.sig) == canonical(pt.sig):
                     self.end_reason = (f"event-structure boundary ({name}) at "
                                        f"{m.parameter}={float(pt.u[2])!r}: the orbit does not persist "
                                        "with another signature" if self.through else
@@ -360,8 +395,10 @@ class _Branch:
         """Locate smooth bifurcations between accepted points and append them in order."""
         found = []
         t0, t1 = _tests(p0), _tests(p1)
-        for name in ("fold", "period_doubling", "neimark_sacker"):
+        for name in ("fold", "branch_point", "period_doubling", "neimark_sacker"):
             a, b = t0[name], t1[name]
+            if name == "branch_point" and (t0["fold"] > 0) != (t1["fold"] > 0):
+                continue  # det(M - I) changes sign at a fold too: that one is the fold
             if math.isfinite(a) and math.isfinite(b) and (a > 0) != (b > 0) and a != 0:
                 pt = self.locate_sign_change(p0, p1, s1, name)
                 if pt is not None:

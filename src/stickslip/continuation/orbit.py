@@ -42,7 +42,15 @@ EVENT_LETTERS = {eng.EV_STICK_START: "S", eng.EV_STICK_END: "E", eng.EV_REVERSAL
 
 #: Event-structure margins (test functions of the non-smooth boundaries); each is
 #: positive on the branch and zero where the event sequence changes.
-MARGIN_NAMES = ("graze", "reversal", "stick_start", "slide_length")
+MARGIN_NAMES = ("graze", "reversal", "stick_start", "slide_length", "stick_graze")
+
+
+def canonical(signature):
+    """The signature up to rotation (its smallest rotation): the same orbit whose events
+    have moved across the section at forcing phase 0 has the same canonical form."""
+    if not signature:
+        return signature
+    return min(signature[k:] + signature[:k] for k in range(len(signature)))
 
 #: Relative step of the central differences in the parameter.
 FD_STEP = 1e-6
@@ -146,8 +154,10 @@ class Model:
         ~ eps / step, both ~1e-10 relative.  A side whose run has other
         per-period event counts than ``counts`` (the step crosses an
         event-structure boundary, e.g. next to a grazing) is not used: the
-        difference becomes one-sided (second order) on the other side, and
-        when both sides cross the step is divided by 10 (at most 6 times).
+        difference becomes one-sided (second order) on the other side; when
+        both sides cross, or the two one-sided differences disagree by more
+        than 1e-3 relative (the map jumps inside the step with the same
+        counts), the step is divided by 10 (at most 6 times).
         Only Newton's convergence rate depends on this derivative; the
         converged points are zeros of the exact residual.
 
@@ -164,10 +174,17 @@ class Model:
             fp = self.image(y, lam + h) if up else (None, None)
             fm = self.image(y, lam - h) if dn else (None, None)
             ok_p, ok_m = fp[1] == counts, fm[1] == counts
-            if ok_p and ok_m:
-                return (fp[0] - fm[0]) / (2.0 * h)
             if f0 is None and (ok_p or ok_m):
                 f0 = self.image(y, lam)[0]
+            if ok_p and ok_m:
+                # the map can jump with the same event counts (a sticking phase whose
+                # |f_req| touches 1 inside ends there instead of later): the one-sided
+                # differences must agree, else the step is shortened
+                dp, dm = (fp[0] - f0) / h, (f0 - fm[0]) / h
+                if np.max(np.abs(dp - dm)) <= 1e-3 * (1.0 + np.max(np.abs(dp) + np.abs(dm))):
+                    return (fp[0] - fm[0]) / (2.0 * h)
+                h /= 10.0
+                continue
             if ok_p:
                 f2 = self.image(y, lam + 2 * h)
                 if f2[1] == counts:
@@ -204,7 +221,10 @@ class Model:
         * ``stick_start``: smallest ``eta - |f_req|`` at a stick start (0: the
           stick start turns into a reversal);
         * ``slide_length``: the shortest sliding phase between a stick end and
-          the next stick start (0: two sticking phases merge).
+          the next stick start (0: two sticking phases merge);
+        * ``stick_graze``: smallest ``1 - |f_req|`` at an interior extremum of
+          ``f_req = alpha sin(theta) + lam`` inside a sticking phase (0: the
+          sticking phase touches the static limit inside and splits).
 
         Returns
         -------
@@ -230,6 +250,16 @@ class Model:
                 margins["reversal"] = min(margins["reversal"], abs(freq) - eta)
             elif code == eng.EV_STICK_START:
                 margins["stick_start"] = min(margins["stick_start"], eta - abs(freq))
+                if i + 1 < t.size:
+                    lam_ = ev["x"][i] - a * math.sin(th)
+                    al = a * (1.0 - om * om)
+                    th1 = om * t[i + 1]
+                    # extrema of alpha sin(theta) at theta = pi/2 + k pi strictly inside
+                    k = math.floor((th - 0.5 * math.pi) / math.pi) + 1
+                    while 0.5 * math.pi + k * math.pi < th1 - 1e-9:
+                        ext = al * (1.0 if k % 2 == 0 else -1.0) + lam_
+                        margins["stick_graze"] = min(margins["stick_graze"], 1.0 - abs(ext))
+                        k += 1
                 continue
             if i + 1 >= t.size:
                 continue  # the phase runs past the simulated horizon (never for p >= 1 orbits)

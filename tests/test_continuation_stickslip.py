@@ -1,0 +1,140 @@
+"""Continuation of period-1 stick-slip orbits at a = 10, eta = 1/3 (the irregular windows).
+
+Independent truths: simulate() residuals at every branch point, a finite-
+difference Jacobian of simulate()'s stroboscopic map at the located folds and
+branch points (multiplier +1), simulate()'s map jumping at a located stick
+grazing, and classify() on both sides of each located window edge.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from stickslip import classify_batch, simulate
+from stickslip.continuation import BIFURCATIONS, continue_orbit
+
+ETA = 1.0 / 3.0
+FLAG = {v: k for k, v in BIFURCATIONS.items()}
+
+
+def _P(Omega, y):
+    tr = simulate(10.0, Omega, ETA, 2 * math.pi / Omega, x0=float(y[0]), v0=float(y[1]),
+                  outputs=(), as_xarray=False)
+    return np.array([tr.final_state["x"], tr.final_state["v"]])
+
+
+def _settled(Omega, n=600):
+    tr = simulate(10.0, Omega, ETA, n * 2 * math.pi / Omega, strobe_phase=0.0,
+                  transient=(n - 2) * 2 * math.pi / Omega, as_xarray=False)
+    return float(tr.strobe["x"][-1]), float(tr.strobe["v"][-1])
+
+
+def _fd_trace(Omega, y, h=1e-7):
+    """Trace of simulate()'s one-period Jacobian by central differences (= the nonzero
+    multiplier: a sticking phase makes the other one 0)."""
+    J = np.column_stack([(_P(Omega, y + h * e) - _P(Omega, y - h * e)) / (2 * h)
+                         for e in np.eye(2)])
+    return float(np.trace(J)), float(np.linalg.det(J))
+
+
+def _check_orbits(ds):
+    for om, x, v in zip(ds.Omega.values, ds.x.values, ds.v.values):
+        y = np.array([x, v])
+        assert np.max(np.abs(_P(om, y) - y)) / (1 + np.max(np.abs(y))) <= 1e-10
+
+
+def _one(ds, flag):
+    sel = ds.where(ds.bifurcation == FLAG[flag], drop=True)
+    assert sel.sizes["step"] == 1, f"expected one {flag}, got {sel.sizes['step']}"
+    return sel.isel(step=0)
+
+
+def _labels(Om):
+    c = classify_batch(10.0, np.asarray(Om), ETA)
+    return list(zip(c.period.values, c.n_stick_per_period.values,
+                    c.n_reversals_per_period.values))
+
+
+def test_lower_edge_of_the_0117_window_is_a_fold():
+    x0, v0 = _settled(0.116)
+    ds = continue_orbit(10.0, 0.116, ETA, parameter="Omega", stop=0.125, step=0.002,
+                        max_step=0.01, x0=x0, v0=v0)
+    _check_orbits(ds)
+    fold = _one(ds, "fold")
+    om_f = float(fold.Omega)
+    assert abs(float(fold.max_multiplier) - 1.0) <= 1e-8
+    tr, det = _fd_trace(om_f, np.array([float(fold.x), float(fold.v)]))
+    assert abs(tr - 1.0) <= 1e-4 and abs(det) <= 1e-4
+    # stable before the fold, unstable after it (the branch turns back)
+    k = int(fold.step)
+    assert np.all(ds.max_multiplier.values[:k] < 1) and np.all(ds.max_multiplier.values[k + 1:] > 1)
+    assert np.all(ds.Omega.values[k + 1:] < om_f)
+    # the unstable branch ends where a sliding phase grazes v_rel = 0
+    assert int(ds.bifurcation[-1]) == FLAG["grazing"] and str(ds.event_boundary[-1].values) == "graze"
+    # classify: this period-1 orbit (2 stick phases, 1 reversal) below the fold, none above
+    lab = _labels([om_f - 2e-5, om_f - 1e-5, om_f + 1e-5, om_f + 2e-5])
+    assert lab[:2] == [(1, 2, 1)] * 2
+    assert all(p != 1 for p, _, _ in lab[2:])
+
+
+def test_symmetric_orbit_pitchfork_then_stick_grazing():
+    x0, v0 = _settled(0.119)
+    ds = continue_orbit(10.0, 0.119, ETA, parameter="Omega", stop=0.10, step=0.002,
+                        max_step=0.01, x0=x0, v0=v0)
+    _check_orbits(ds)
+    assert set(ds.signature.values) == {"RSERSE"}  # symmetric: RSE twice per period
+    bp = _one(ds, "branch_point")
+    om_b = float(bp.Omega)
+    tr, _ = _fd_trace(om_b, np.array([float(bp.x), float(bp.v)]))
+    assert abs(tr - 1.0) <= 1e-4
+    assert np.all(np.diff(ds.Omega.values) < 0)  # no fold: mu crosses +1 at a monotone Omega
+    k = int(bp.step)
+    assert np.all(ds.max_multiplier.values[:k] < 1) and np.all(ds.max_multiplier.values[k + 1:] > 1)
+    last = ds.isel(step=-1)
+    assert int(last.bifurcation) == FLAG["grazing"]
+    assert str(last.event_boundary.values) == "stick_graze"
+    assert float(last.margin_stick_graze) <= 1e-11
+
+
+def test_stick_grazing_end_is_a_jump_of_the_map():
+    x0, v0 = _settled(0.093)
+    ds = continue_orbit(10.0, 0.093, ETA, parameter="Omega", stop=0.09, step=0.002,
+                        max_step=0.01, x0=x0, v0=v0)
+    _check_orbits(ds)
+    last = ds.isel(step=-1)
+    assert str(last.event_boundary.values) == "stick_graze"
+    om_c = float(last.Omega)
+    y = np.array([float(last.x), float(last.v)])
+    # the orbit's sticking phase touches |f_req| = 1 inside: beyond, it ends there and
+    # simulate()'s map jumps (a non-smooth, discontinuous end of the branch)
+    d_in = np.max(np.abs(_P(om_c + 1e-9, y) - _P(om_c + 2e-9, y)))
+    d_out = np.max(np.abs(_P(om_c + 1e-9, y) - _P(om_c - 1e-8, y)))
+    assert d_in <= 1e-6 and d_out >= 1e-2
+    lab = _labels([om_c + 1e-5, om_c + 2e-5, om_c - 1e-5, om_c - 2e-5])
+    assert lab[:2] == [(1, 3, 1)] * 2
+    assert all(lb != (1, 3, 1) for lb in lab[2:])
+
+
+def test_coexisting_stable_orbit_inside_the_0092_window():
+    # the 4-stick period-1 orbit continues through the window where classify from rest
+    # finds chaos: it coexists, stable (checked by simulation from a perturbed start)
+    x0, v0 = _settled(0.0915)
+    ds = continue_orbit(10.0, 0.0915, ETA, parameter="Omega", stop=0.0935, step=0.002,
+                        max_step=0.01, x0=x0, v0=v0)
+    assert ds.attrs["end_reason"] == "stop reached"
+    assert np.all(ds.bifurcation.values[:-1] == 0) and np.all(ds.stable.values == 1)
+    c = classify_batch(10.0, 0.0921, ETA)
+    assert int(c.period.values[0]) != 1
+    # the branch point nearest 0.0921, corrected there by simulate-independent Newton
+    from stickslip.continuation.branch import locate_orbit
+    from stickslip.continuation.orbit import Model
+
+    i = int(np.argmin(abs(ds.Omega.values - 0.0921)))
+    mdl = Model({"a": 10.0, "Omega": 0.0921, "eta": ETA}, "Omega", 1)
+    y, _ = locate_orbit(mdl, [float(ds.x[i]), float(ds.v[i])], 0.0921, tol=1e-12)
+    assert np.max(np.abs(_P(0.0921, y) - y)) <= 1e-10 * (1 + np.max(np.abs(y)))
+    tr = simulate(10.0, 0.0921, ETA, 200 * 2 * math.pi / 0.0921, x0=y[0] + 1e-3, v0=y[1],
+                  strobe_phase=0.0, as_xarray=False)
+    end = np.array([tr.strobe["x"][-1], tr.strobe["v"][-1]])
+    assert np.max(np.abs(end - y)) <= 1e-8
