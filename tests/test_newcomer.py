@@ -173,3 +173,13 @@ def test_the_readme_quick_start_runs_as_a_script_and_prints(tmp_path):
     lines = r.stdout.splitlines()
     assert "chaotic" in r.stdout and "(10.0, 0.6, 0.5)" in lines, r.stdout[-2000:]
     assert lines[-4:-2] == ["True", "4.0"], lines[-6:]
+
+
+def test_a_users_own_kernel_is_not_announced(tmp_path):
+    code = ("from stickslip import _phases; import numba\n"
+            "@numba.njit\ndef mine(x):\n    return x + 1\n"
+            "print(mine(1))")
+    r = _python(code, _env(NUMBA_CACHE_DIR=str(tmp_path)))
+    assert r.returncode == 0 and r.stdout == "2\n" and r.stderr == "", r.stderr
+    r = _python(code + "; print(_phases.wrap_phase(7.0))", _env(NUMBA_CACHE_DIR=str(tmp_path)))
+    assert r.returncode == 0 and r.stderr.count(NOTICE) == 1, r.stderr

@@ -201,11 +201,18 @@ class _CompileNotice:
             _record_compile_seconds(self.base, self.key, self.seconds)
 
 
+def _ours(ev) -> bool:
+    """Whether a compile event is for a kernel of this package (not the user's own)."""
+    func = getattr((ev.data or {}).get("dispatcher"), "py_func", None)
+    return getattr(func, "__module__", "").partition(".")[0] == __name__.partition(".")[0]
+
+
 def _install_compile_notice() -> None:
     """Register :class:`_CompileNotice` for numba's ``numba:compile`` events (once).
 
     Numba fires that event only when it compiles (a miss of the on-disk cache),
-    not when it loads a cached kernel.
+    not when it loads a cached kernel; only the package's own kernels count (a
+    user's ``@njit`` function compiling in the same process says nothing).
     """
     global _notice
     if _notice is not None:
@@ -214,10 +221,12 @@ def _install_compile_notice() -> None:
 
     class Listener(event.Listener):
         def on_start(self, ev):
-            _notice.on_start(ev)
+            if _ours(ev):
+                _notice.on_start(ev)
 
         def on_end(self, ev):
-            _notice.on_end(ev)
+            if _ours(ev):
+                _notice.on_end(ev)
 
     _notice = _CompileNotice(os.environ[BASE_VAR], source_key())
     event.register("numba:compile", Listener())
