@@ -468,8 +468,18 @@ def _validated(a, Omega, eta, parameter, stop, x0, v0, period, model, options):
         params["phi_A"] = phi
     if parameter in ("zeta", "a_A", "Omega_A") and parameter not in params:
         params[parameter] = {"zeta": 0.0, "a_A": 0.0, "Omega_A": params["Omega"]}[parameter]
-    if parameter == "Omega_A" and not params.get("a_A"):
-        raise ParameterError("parameter 'Omega_A' needs a_A > 0 (the spring support must move)")
+    # P^p is the map of a periodic system only when the spring support moves with the
+    # base's frequency: Omega_A = Omega (then it follows Omega along the branch)
+    if parameter == "Omega_A":
+        raise ParameterError("parameter 'Omega_A' cannot be continued: the phase-0 map is a "
+                             "map of a periodic system only at Omega_A = Omega (the support "
+                             "then follows Omega)")
+    if "Omega_A" in params:
+        if (params.get("a_A") or parameter == "a_A") and params["Omega_A"] != params["Omega"]:
+            raise ParameterError(f"Omega_A must equal Omega when the spring support moves "
+                                 f"(a_A > 0): the phase-0 map is then periodic; got Omega_A="
+                                 f"{params['Omega_A']!r}, Omega={params['Omega']!r}")
+        del params["Omega_A"]
     stop = check_parameter(parameter, stop, f"stop (the end value of {parameter})")
     if stop == params[parameter]:
         raise ParameterError(f"stop must differ from the start value {parameter}="
@@ -549,8 +559,10 @@ def continue_orbit(a, Omega, eta, *, parameter, stop, x0=None, v0=None, period=N
     ----------
     a, Omega, eta : float
         Start point (``a >= 0``, ``Omega > 0``, ``0 <= eta <= 1``).
-    parameter : {"a", "Omega", "eta", "zeta", "a_A", "Omega_A"}
-        The continuation parameter.
+    parameter : {"a", "Omega", "eta", "zeta", "a_A"}
+        The continuation parameter.  (``Omega_A`` is refused: with ``a_A > 0``
+        the phase-0 map is a map of a periodic system only at ``Omega_A =
+        Omega``, which the support then keeps along the branch.)
     stop : float
         Value of ``parameter`` at which to stop (the branch is followed towards it).
     x0, v0 : float, optional
@@ -569,7 +581,8 @@ def continue_orbit(a, Omega, eta, *, parameter, stop, x0=None, v0=None, period=N
         At a located event-structure boundary, try to go on with the new event
         sequence (the branch ends there when the orbit does not persist).
     **model
-        ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` of the extended model.
+        ``zeta``, ``a_A``, ``Omega_A`` (must equal ``Omega`` when ``a_A > 0``),
+        ``phi_A`` of the extended model (its margins from its own closed forms).
 
     Returns
     -------
@@ -669,8 +682,8 @@ def _dataset(br, m, params, parameter):
     }
     for k in MARGIN_NAMES:
         data[f"margin_{k}"] = (dims, [p.margins[k] for p in pts], {
-            **f, "long_name": f"event-structure margin '{k}' (> 0 on the branch; NaN: "
-                              "not computed for the extended model; inf: no such event)"})
+            **f, "long_name": f"event-structure margin '{k}' (> 0 on the branch; "
+                              "inf: the orbit has no such event)"})
     lam = [p.u[2] for p in pts]
     meaning = PARAMETERS[parameter][3]
     ds = xr.Dataset(data, coords={

@@ -210,8 +210,8 @@ class Model:
     def structure(self, y, lam):
         """Signature (event letters over ``p`` periods) and the event-structure margins.
 
-        Margins (paper model only; NaN for the extended model, whose sliding
-        phases have no elementary closed form here):
+        Margins (for the extended model from its closed forms, see
+        :func:`_margins_extended`):
 
         * ``graze``: smallest interior minimum of ``sigma v_rel`` over the
           sliding phases (0: a sliding phase touches the support's velocity,
@@ -238,7 +238,7 @@ class Model:
         sig = "".join(EVENT_LETTERS[int(c)] for c in ev["code"][one])
         margins = dict.fromkeys(MARGIN_NAMES, math.inf)
         if self.extended:
-            return sig, dict.fromkeys(MARGIN_NAMES, math.nan)
+            return sig, _margins_extended(ev, one, q)
         a, om, eta = q["a"], q["Omega"], q["eta"]
         aw, aw2 = a * om, a * om * om
         codes = ev["code"]
@@ -329,3 +329,105 @@ class Evaluation:
     def rnorm(self, y):
         """Scaled residual ``max|R| / (1 + max|y|)``."""
         return float(np.max(np.abs(self.residual)) / (1.0 + np.max(np.abs(y))))
+
+
+def _damped_slide(q, x0, v0, sgm, tau0, s):
+    """``sigma v_rel`` along a sliding phase of the extended model (closed form, docs/physics.md).
+
+    ``x = -eta sigma + x_p + y`` with the forced response of the spring support
+    ``x_p = Im(P e^{i psi})``, ``P = a_A (1 + 2 i zeta Omega) / (1 - Omega^2 + 2 i zeta Omega)``
+    (``Omega_A = Omega``, ``psi = Omega tau + phi_A``) and ``y`` a free damped
+    oscillation, ``y'(s) = e^{-zeta s} (-S y0 + (C - zeta S) y1)``.
+    """
+    a, om, eta = q["a"], q["Omega"], q["eta"]
+    zeta, a_A, phi = q.get("zeta", 0.0), q.get("a_A", 0.0), q.get("phi_A", 0.0)
+    P = a_A * (1 + 2j * zeta * om) / (1 - om * om + 2j * zeta * om) if a_A else 0.0
+    e0 = np.exp(1j * (om * tau0 + phi))
+    xp0, xp1 = (P * e0).imag, (1j * om * P * e0).imag
+    y0, y1 = x0 + eta * sgm - xp0, v0 - xp1
+    qq = (1.0 - zeta) * (1.0 + zeta)
+    if qq > 0:
+        w = math.sqrt(qq)
+        E = np.exp(-zeta * s)
+        eC, eS = E * np.cos(w * s), E * np.sin(w * s) / w
+    elif qq == 0:
+        E = np.exp(-zeta * s)
+        eC, eS = E, E * s
+    else:
+        k = math.sqrt(-qq)
+        up, dn = np.exp((k - zeta) * s), np.exp(-(k + zeta) * s)
+        eC, eS = 0.5 * (up + dn), 0.5 * (up - dn) / k
+    yd = -eS * y0 + (eC - zeta * eS) * y1
+    xp_d = (1j * om * P * e0 * np.exp(1j * om * s)).imag
+    u = a * om * np.cos(om * (tau0 + s))
+    return sgm * (yd + xp_d - u)
+
+
+def _margins_extended(ev, one, q):
+    """The margins of :meth:`Model.structure` for the extended model (``Omega_A = Omega``).
+
+    ``f_req = -a Omega^2 sin th + 2 zeta (a Omega cos th - a_A Omega cos psi) + x - a_A sin psi``
+    at ``v = u``; while sticking (``x = a sin th + lam``) it is
+    ``A sin th + B cos th + lam`` with ``A = alpha - a_A (cos phi_A - 2 zeta Omega sin phi_A)``,
+    ``B = 2 zeta a Omega - a_A (sin phi_A + 2 zeta Omega cos phi_A)``: its extrema are at
+    ``th = atan2(A, B) + k pi``.  The sliding phases' interior minima of ``sigma v_rel``
+    are refined by golden-section search on the closed form (:func:`_damped_slide`).
+    """
+    margins = dict.fromkeys(MARGIN_NAMES, math.inf)
+    a, om, eta = q["a"], q["Omega"], q["eta"]
+    zeta, a_A, phi = q.get("zeta", 0.0), q.get("a_A", 0.0), q.get("phi_A", 0.0)
+    A = a * (1 - om * om) - a_A * (math.cos(phi) - 2 * zeta * om * math.sin(phi))
+    B = 2 * zeta * a * om - a_A * (math.sin(phi) + 2 * zeta * om * math.cos(phi))
+    th_ext = math.atan2(A, B)
+    t, codes = ev["t"], ev["code"]
+    for i in np.flatnonzero(one):
+        code = int(codes[i])
+        th = om * t[i]
+        psi = th + phi
+        x = ev["x"][i]
+        freq = (-a * om * om * math.sin(th) + 2 * zeta * (a * om * math.cos(th)
+                - a_A * om * math.cos(psi)) + x - a_A * math.sin(psi))
+        if code == eng.EV_REVERSAL:
+            margins["reversal"] = min(margins["reversal"], abs(freq) - eta)
+        elif code == eng.EV_STICK_START:
+            margins["stick_start"] = min(margins["stick_start"], eta - abs(freq))
+            if i + 1 < t.size:
+                lam_ = x - a * math.sin(th)
+                th1 = om * t[i + 1]
+                k = math.floor((th - th_ext) / math.pi) + 1
+                while th_ext + k * math.pi < th1 - 1e-9:
+                    tk = th_ext + k * math.pi
+                    ext = A * math.sin(tk) + B * math.cos(tk) + lam_
+                    margins["stick_graze"] = min(margins["stick_graze"], 1.0 - abs(ext))
+                    k += 1
+            continue
+        if i + 1 >= t.size:
+            continue
+        length = t[i + 1] - t[i]
+        if code == eng.EV_STICK_END and int(codes[i + 1]) == eng.EV_STICK_START:
+            margins["slide_length"] = min(margins["slide_length"], length)
+        sgm = -1.0 if freq > 0 else 1.0
+        n = int(min(max(64, math.ceil(length / 0.05)), 100_000))
+        ends = length * np.logspace(-9, -1.5, 16)
+        s = np.unique(np.concatenate([np.linspace(0.0, length, n + 1), ends, length - ends]))
+        s = s[(s > 0.0) & (s < length)]
+        g = _damped_slide(q, x, ev["v"][i], sgm, t[i], s)
+        for k in np.flatnonzero((g[1:-1] <= g[:-2]) & (g[1:-1] <= g[2:])) + 1:
+            lo, hi = s[k - 1], s[k + 1]
+            gr = (math.sqrt(5.0) - 1.0) / 2.0
+            c_, d_ = hi - gr * (hi - lo), lo + gr * (hi - lo)
+            fc, fd = (float(_damped_slide(q, x, ev["v"][i], sgm, t[i], np.array([z]))[0])
+                      for z in (c_, d_))
+            for _ in range(80):  # golden section, bounded: 0.618^80 of the bracket
+                if hi - lo <= 1e-15 * max(1.0, hi):
+                    break
+                if fc < fd:
+                    hi, d_, fd = d_, c_, fc
+                    c_ = hi - gr * (hi - lo)
+                    fc = float(_damped_slide(q, x, ev["v"][i], sgm, t[i], np.array([c_]))[0])
+                else:
+                    lo, c_, fc = c_, d_, fd
+                    d_ = lo + gr * (hi - lo)
+                    fd = float(_damped_slide(q, x, ev["v"][i], sgm, t[i], np.array([d_]))[0])
+            margins["graze"] = min(margins["graze"], fc, fd, g[k])
+    return margins
