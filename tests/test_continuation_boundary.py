@@ -62,6 +62,7 @@ def test_no_boundary_is_a_clear_error():
     ({"parameter2": "Omega", "stop": 0.6}, "stop must differ"),
     ({"parameter2": "Omega", "step2": 1.0}, "min_step2 <= step2 <= max_step2"),
     ({"parameter2": "Omega", "max_points": 0}, "max_points"),
+    ({"parameter2": "Omega", "kind": "cusp"}, "kind must be one of"),
 ])
 def test_bad_input_named(kw, match):
     args = {"parameter": "a", "toward": 0.1, "stop": 0.5, **START, **kw}

@@ -138,3 +138,37 @@ def test_coexisting_stable_orbit_inside_the_0092_window():
                   strobe_phase=0.0, as_xarray=False)
     end = np.array([tr.strobe["x"][-1], tr.strobe["v"][-1]])
     assert np.max(np.abs(end - y)) <= 1e-8
+
+
+def test_fold_curve_in_a():
+    from stickslip.continuation import continue_boundary
+
+    x0, v0 = _settled(0.116)
+    ds = continue_boundary(10.0, 0.116, ETA, parameter="Omega", toward=0.125, parameter2="a",
+                           stop=9.8, kind="fold", x0=x0, v0=v0, step2=0.05, max_step2=0.1)
+    assert ds.attrs["end_reason"] == "stop reached" and ds.sizes["point"] >= 3
+    assert np.all(ds.bifurcation.values == FLAG["fold"])
+    assert np.all(np.diff(ds.Omega.values) < 0)  # the window's lower edge moves with a
+    below, above = [], []
+    for a, om, x, v in zip(ds.a.values, ds.Omega.values, ds.x.values, ds.v.values):
+        y = np.array([x, v])
+        tr_ = simulate(a, om, ETA, 2 * math.pi / om, x0=x, v0=v, outputs=(), as_xarray=False)
+        assert max(abs(tr_.final_state["x"] - x), abs(tr_.final_state["v"] - v)) <= 1e-10 * (
+            1 + np.max(np.abs(y)))
+        J = np.column_stack([
+            (np.array(_Pa(a, om, y + 1e-7 * e)) - np.array(_Pa(a, om, y - 1e-7 * e))) / 2e-7
+            for e in np.eye(2)])
+        assert abs(np.trace(J) - 1.0) <= 1e-4
+        below.append(om - 1e-5)
+        above.append(om + 1e-5)
+    c = classify_batch(np.r_[ds.a.values, ds.a.values], np.r_[below, above], ETA)
+    lab = list(zip(c.period.values, c.n_stick_per_period.values, c.n_reversals_per_period.values))
+    n = ds.sizes["point"]
+    assert lab[:n] == [(1, 2, 1)] * n
+    assert all(lb != (1, 2, 1) for lb in lab[n:])
+
+
+def _Pa(a, Omega, y):
+    tr = simulate(a, Omega, ETA, 2 * math.pi / Omega, x0=float(y[0]), v0=float(y[1]),
+                  outputs=(), as_xarray=False)
+    return tr.final_state["x"], tr.final_state["v"]

@@ -30,10 +30,16 @@ from .orbit import PARAMETERS, Model, canonical, check_parameter
 __all__ = ["continue_boundary"]
 
 
-def _to_boundary(model, pt, direction, stop, tol, step, max_steps):
+#: Boundary kinds of :func:`continue_boundary`: located event-structure ends, or a
+#: smooth bifurcation of the branch.
+KINDS = ("event", "fold", "branch_point", "period_doubling", "neimark_sacker")
+
+
+def _to_boundary(model, pt, direction, stop, tol, step, max_steps, kind="event"):
     """Continue from ``pt`` in ``direction`` of the free parameter; the located boundary.
 
-    Returns (point, margin name, branch) or (None, None, branch).
+    Returns (point, name, branch) or (None, None, branch); ``name`` is the
+    vanishing margin (``kind="event"``) or ``kind``.
     """
     if pt.t[2] * direction < 0:
         pt.t = -pt.t
@@ -41,17 +47,23 @@ def _to_boundary(model, pt, direction, stop, tol, step, max_steps):
                  max_step=10 * step, max_steps=max_steps, stop=stop,
                  margin_tol=1e-12 * (1.0 + model.params["a"] * model.params["Omega"]),
                  through=False)
+    if kind != "event":
+        br.stop_flags = (kind,)
     br.run(pt, direction)
-    k = int(np.argmax([p.pos for p in br.points]))
-    flag = br.flags[k]
-    if flag in (_FLAG["grazing"], _FLAG["signature_change"]) and br.notes[k]:
-        return br.points[k], br.notes[k], br
+    order = np.argsort([p.pos for p in br.points])
+    for k in order:
+        flag = br.flags[k]
+        if kind == "event":
+            if flag in (_FLAG["grazing"], _FLAG["signature_change"]) and br.notes[k]:
+                return br.points[k], br.notes[k], br
+        elif flag == _FLAG[kind]:
+            return br.points[k], kind, br
     return None, None, br
 
 
-def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, x0=None,
-                      v0=None, period=None, step2=0.01, min_step2=1e-5, max_step2=0.05,
-                      max_points=400, tol=1e-12, **model):
+def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, kind="event",
+                      x0=None, v0=None, period=None, step2=0.01, min_step2=1e-5,
+                      max_step2=0.05, max_points=400, tol=1e-12, **model):
     """Locate where an orbit's event structure ends in ``parameter``, then follow it in ``parameter2``.
 
     Parameters
@@ -67,6 +79,10 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, x0=
         The curve parameter (another of ``a, Omega, eta, zeta, a_A, Omega_A``).
     stop : float
         End value of ``parameter2``.
+    kind : {"event", "fold", "branch_point", "period_doubling", "neimark_sacker"}
+        What is continued: the first event-structure boundary (a grazing or a
+        signature change, default) or the first located smooth bifurcation of
+        that kind, towards ``toward``.
     x0, v0, period
         As in :func:`continue_orbit`.
     step2, min_step2, max_step2 : float
@@ -99,6 +115,8 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, x0=
     if parameter2 not in PARAMETERS:
         raise ParameterError(f"parameter2 must be one of {sorted(PARAMETERS)}, got "
                              f"{parameter2!r}")
+    if kind not in KINDS:
+        raise ParameterError(f"kind must be one of {list(KINDS)}, got {kind!r}")
     if parameter2 == parameter:
         raise ParameterError(f"parameter2 must differ from parameter ({parameter!r})")
     opts = {"step": 0.01, "max_step": 0.05, "min_step": 1e-7, "tol": tol, "max_steps": 2000}
@@ -124,9 +142,10 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, x0=
     m = Model(params, parameter, period or 0)
     start = _start(m, params, parameter, x0, v0, tol, 30)
     direction = 1.0 if toward > params[parameter] else -1.0
-    pt, name, _ = _to_boundary(m, start, direction, toward, tol, 0.01, 2000)
+    pt, name, _ = _to_boundary(m, start, direction, toward, tol, 0.01, 2000, kind)
     if pt is None:
-        raise ContinuationError(f"no event-structure boundary found continuing {parameter} "
+        what = "event-structure boundary" if kind == "event" else kind
+        raise ContinuationError(f"no {what} found continuing {parameter} "
                                 f"from {params[parameter]!r} towards {toward!r}")
     m.structure(pt.u[:2], pt.u[2])
     curve = [(params[parameter2], pt, name)]
@@ -141,7 +160,7 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, x0=
         nxt2 = lam2 + dir2 * h
         if (stop - nxt2) * dir2 < 0:
             nxt2 = stop
-        got = _curve_point(m, params, parameter2, curve, nxt2, direction, tol)
+        got = _curve_point(m, params, parameter2, curve, nxt2, direction, tol, kind)
         if got is None:
             if h / 2 < min_step2:
                 end_reason = (f"no boundary point at {parameter2}={float(nxt2)!r} with a step "
@@ -155,7 +174,7 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, x0=
                           time.perf_counter() - t0)
 
 
-def _curve_point(m, params, parameter2, curve, lam2, direction, tol):
+def _curve_point(m, params, parameter2, curve, lam2, direction, tol, kind):
     """The boundary point at ``parameter2 = lam2`` (None if not found)."""
     m.params[parameter2] = float(lam2)
     try:
@@ -199,7 +218,7 @@ def _curve_point(m, params, parameter2, curve, lam2, direction, tol):
             stop = check_parameter(m.parameter, stop)
         except ParameterError:
             stop = lam1 + direction * 2 * off
-        pt, name, _ = _to_boundary(m, start, direction, stop, tol, min(0.01, off), 400)
+        pt, name, _ = _to_boundary(m, start, direction, stop, tol, min(0.01, off), 400, kind)
         if pt is None:
             return None
         m.structure(pt.u[:2], pt.u[2])
@@ -216,7 +235,8 @@ def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
         m.params[parameter2] = lam2
         resid.append(_verify(m, p.u))
     mx = [float(np.max(np.abs(p.mu))) for p in pts]
-    flags = np.array([_FLAG[_MARGIN_FLAG[c[2]]] for c in curve], np.int8)
+    flags = np.array([_FLAG[c[2]] if c[2] in _FLAG else _FLAG[_MARGIN_FLAG[c[2]]]
+                      for c in curve], np.int8)
     ds = xr.Dataset({
         parameter: ("point", [p.u[2] for p in pts],
                     {**f, "long_name": f"{PARAMETERS[parameter][3]} at the boundary"}),
@@ -225,13 +245,15 @@ def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
         "boundary": ("point", np.array([c[2] for c in curve], dtype=object),
                      {"long_name": "vanishing event-structure margin (graze: a sliding phase "
                                    "touches v_rel = 0; reversal: a reversal turns into a "
-                                   "stick start; stick_start; slide_length)"}),
+                                   "stick start; stick_start; slide_length; stick_graze), "
+                                   "or the smooth bifurcation continued"}),
         "bifurcation": ("point", flags, {
             "long_name": "kind of boundary",
             "flag_values": np.array(sorted(BIFURCATIONS), np.int8),
             "flag_meanings": " ".join(BIFURCATIONS[k] for k in sorted(BIFURCATIONS))}),
-        "margin": ("point", [p.margins[c[2]] for p, c in zip(pts, curve)],
-                   {**f, "long_name": "the vanishing margin at the located orbit"}),
+        "margin": ("point", [p.margins.get(c[2], math.nan) for p, c in zip(pts, curve)],
+                   {**f, "long_name": "the vanishing margin at the located orbit (NaN for a "
+                                      "smooth bifurcation)"}),
         "max_multiplier": ("point", mx, {**f, "long_name": "largest Floquet multiplier modulus"}),
         "signature": ("point", np.array([p.sig for p in pts], dtype=object),
                       {"long_name": "event sequence of the orbit over its period"}),

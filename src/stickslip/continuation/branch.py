@@ -181,6 +181,8 @@ class _Branch:
         self.max_steps, self.stop = max_steps, stop
         self.margin_tol = margin_tol
         self.through = through
+        self.stop_flags = ()  # located bifurcations that end the branch (boundary curves)
+        self.stopped = None
         self.points, self.flags, self.notes = [], [], []
         self.end_reason = None
         self.n_rejected = 0
@@ -324,6 +326,9 @@ class _Branch:
         prev = None
         stop = self.stop
         for _ in range(self.max_steps):
+            if self.stopped:
+                self.end_reason = f"{self.stopped} located"
+                return
             lam = cur.u[2]
             if (stop - lam) * direction <= 0:
                 self.end_reason = "stop reached"
@@ -417,6 +422,8 @@ class _Branch:
             if any(np.array_equal(pt.u, q.u) for q in self.points):
                 continue
             self.add(pt, name)  # ordered by ``pos`` when the dataset is built
+            if name in self.stop_flags:
+                self.stopped = name
 
     def locate_neutral_two_sided(self, p0, back, s1):
         """:meth:`locate_neutral` on [back, s1] of ``p0``'s line (``back < 0``)."""
