@@ -164,3 +164,11 @@ def test_max_steps_bound_gives_clear_end():
                         max_steps=3)
     assert ds.attrs["end_reason"] == "max_steps=3 reached"
     assert int(ds.bifurcation[-1]) == FLAG["end"]
+
+
+def test_no_periodic_start_is_a_clear_error():
+    from stickslip.continuation import ContinuationError
+
+    # classify settles a chaotic response at (10, 0.118, 1/3): nothing to continue
+    with pytest.raises(ContinuationError, match="no periodic response"):
+        continue_orbit(10.0, 0.118, ETA, parameter="Omega", stop=0.12)

@@ -9,7 +9,6 @@ grazing, and classify() on both sides of each located window edge.
 import math
 
 import numpy as np
-import pytest
 
 from stickslip import classify_batch, simulate
 from stickslip.continuation import BIFURCATIONS, continue_orbit
@@ -71,7 +70,8 @@ def test_lower_edge_of_the_0117_window_is_a_fold():
     assert np.all(ds.max_multiplier.values[:k] < 1) and np.all(ds.max_multiplier.values[k + 1:] > 1)
     assert np.all(ds.Omega.values[k + 1:] < om_f)
     # the unstable branch ends where a sliding phase grazes v_rel = 0
-    assert int(ds.bifurcation[-1]) == FLAG["grazing"] and str(ds.event_boundary[-1].values) == "graze"
+    assert int(ds.bifurcation[-1]) == FLAG["grazing"]
+    assert str(ds.event_boundary[-1].values) == "graze"
     # classify: this period-1 orbit (2 stick phases, 1 reversal) below the fold, none above
     lab = _labels([om_f - 2e-5, om_f - 1e-5, om_f + 1e-5, om_f + 2e-5])
     assert lab[:2] == [(1, 2, 1)] * 2

@@ -64,7 +64,7 @@ def _to_boundary(model, pt, direction, stop, tol, step, max_steps, kind="event")
 def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, kind="event",
                       x0=None, v0=None, period=None, step2=0.01, min_step2=1e-5,
                       max_step2=0.05, max_points=400, tol=1e-12, **model):
-    """Locate where an orbit's event structure ends in ``parameter``, then follow it in ``parameter2``.
+    """Locate a boundary of an orbit's branch in ``parameter``; follow it in ``parameter2``.
 
     Parameters
     ----------

@@ -276,7 +276,7 @@ class _Branch:
         dydl = p0.t[:2] / p0.t[2]
         lo, hi = lam0, lam0 + s_fail * p0.t[2]  # the branch side is lo; hi may be off it
         pts = [(lam_prev, prev.margins[name]), (lam0, m0[name])]
-        best, best_ev = p0, None
+        best = p0
         for _ in range(100):  # bounded: secant steps and halvings
             (la, ma), (lb, mb) = pts[-2], pts[-1]
             if mb <= self.margin_tol or abs(hi - lo) <= 4e-16 * max(1.0, abs(lo)):
@@ -367,7 +367,8 @@ class _Branch:
                     if self.through else None
                 if after is None or canonical(after.sig) == canonical(pt.sig):
                     self.end_reason = (f"event-structure boundary ({name}) at "
-                                       f"{m.parameter}={float(pt.u[2])!r}: the orbit does not persist "
+                                       f"{m.parameter}={float(pt.u[2])!r}: the orbit does not "
+                                       "persist "
                                        "with another signature" if self.through else
                                        f"event-structure boundary ({name})")
                     return
