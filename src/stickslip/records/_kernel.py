@@ -52,6 +52,7 @@ ST_POST_BUDGET = 2  # still moving after n_post_max intervals past the record
 ST_SEARCH_BUDGET = 3  # a root search spent its safe-step budget inside one interval
 ST_DEGENERATE = 4  # a phase could not leave an event (all derivatives vanish)
 ST_NONFINITE = 5  # a state became non-finite (overflow): never a silent NaN
+ST_INTERVAL_BUDGET = 6  # MAX_EVENTS_PER_INTERVAL events within one sample interval
 
 # search outcomes
 Z_ROOT = 0
@@ -191,7 +192,7 @@ def _lower_step(g, g1, b2):
 
 
 @njit(cache=True)
-def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol):
+def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
     """First zero of the signal in ``[s0, s_end]``: ``(outcome, s)``.
 
     ``|g''| <= b2`` and ``|g'''| <= b3`` on the whole interval.  From a point with
@@ -202,6 +203,11 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol):
     (an event), the first non-vanishing derivative's lower bound gives the leaving
     step.  Near a tangential approach (safe step below ``T_GRAZE``) the minimum of
     ``g`` is located by Newton on ``g'``: at or below ``tol_g`` it is a touch.
+
+    ``must_leave``: the phase starts at an event whose physics says it leaves (a
+    slide after a stick end or a reversal), and a ``g'(s0)`` of either sign within
+    rounding is that of the located event, not of the motion: the second
+    derivative decides (``g'' > 0``), or the start is degenerate.
     """
     s = s0
     g, g1, g2 = _eval(mode, p, s)
@@ -211,11 +217,11 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol):
         # on (or within rounding of) a zero: leave it, or it is a zero right here
         if g1 > tol_g:
             t = math.inf if b2 == 0.0 else g1 / b2  # g >= g1^2 / (2 b2) there
-        elif g1 < -tol_g:
+        elif g1 < -tol_g and not must_leave:
             return Z_ROOT, s0
         elif g2 > 0.0:
             t = math.inf if b3 == 0.0 else 1.5 * g2 / b3  # g >= g2 t^2 / 4 there
-        elif g2 < 0.0:
+        elif g2 < 0.0 and not must_leave:
             return Z_ROOT, s0
         else:
             return Z_DEGENERATE, s0
@@ -233,7 +239,14 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol):
                 t_up = 2.0 * g / (math.sqrt(d_up) - g1)
                 if s + t_up <= s_end:
                     a = min(s + t_lo, s + t_up)
-                    return Z_ROOT, _refine(mode, p, a, s + t_up, root_tol, tol_g)
+                    x = _refine(mode, p, a, s + t_up, root_tol, tol_g)
+                    # d_up = 0 (g is the bounding parabola itself) allows a double
+                    # root: a zero from which g would dip by at most its rounding
+                    # level (g'^2 / (2 g'') <= tol_g, g'' > 0) is a touch
+                    _, gx1, gx2 = _eval(mode, p, x)
+                    if gx2 > 0.0 and gx1 * gx1 <= 2.0 * gx2 * tol_g:
+                        return Z_TOUCH, x
+                    return Z_ROOT, x
         if t_lo >= s_end - s:
             return Z_NONE, s_end
         if g1 < 0.0 and t_lo < T_GRAZE and g2 > 0.0:
@@ -435,6 +448,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
     sig = 0.0
     sticking = False
     from_event = False
+    last_kind = -1
     status = ST_REST
     tau_rest = 0.0
     done = False
@@ -480,6 +494,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                     ev_kind[n_ev] = K_STICK_END
                     n_ev += 1
                     n_se += 1
+                    last_kind = K_STICK_END
                 else:
                     yp += jump
                     if yp == 0.0:
@@ -508,7 +523,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
         while True:
             n_here += 1
             if n_here > MAX_EVENTS_PER_INTERVAL:
-                status = ST_EVENT_BUDGET
+                status = ST_INTERVAL_BUDGET
                 done = True
                 break
             if sticking:
@@ -585,6 +600,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                 ev_kind[n_ev] = K_STICK_END
                 n_ev += 1
                 n_se += 1
+                last_kind = K_STICK_END
                 sticking = False
                 sig = -b_hit
                 y = lam
@@ -601,7 +617,22 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
             b3 = k4 * r
             scale = r + abs(d1) + (2.0 * abs(d2) + 3.0 * abs(d3) * hk) * hk + eta + 1e-300
             tolg = 64.0 * EPS * scale
-            o, sr = _first_zero(0, prm, s, hk, b2, b3, tolg, root_tol)
+            o, sr = _first_zero(0, prm, s, hk, b2, b3, tolg, root_tol, from_event)
+            if o == Z_DEGENERATE and from_event and last_kind == K_REVERSAL and n_ev > 0:
+                # a reversal with |f_req| = eta + (rounding) whose block cannot leave:
+                # the tangential case, it sticks (|f_req| <= 1 as eta <= 1)
+                ev_kind[n_ev - 1] = K_STICK_START
+                n_rv -= 1
+                n_ss += 1
+                last_kind = K_STICK_START
+                sticking = True
+                lam = y
+                from_event = False
+                if post:
+                    tau_rest = tau0 + s
+                    done = True
+                    break
+                continue
             if o == Z_BUDGET or o == Z_DEGENERATE:
                 status = ST_SEARCH_BUDGET if o == Z_BUDGET else ST_DEGENERATE
                 done = True
@@ -662,6 +693,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                 ev_kind[n_ev] = K_STICK_START
                 n_ss += 1
                 n_ev += 1
+                last_kind = K_STICK_START
                 sticking = True
                 lam = y
                 if post:
@@ -673,6 +705,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                 ev_kind[n_ev] = K_REVERSAL
                 n_rv += 1
                 n_ev += 1
+                last_kind = K_REVERSAL
                 sig = -1.0 if fr > 0.0 else 1.0
                 from_event = True
         if done:

@@ -31,7 +31,7 @@ __all__ = ["isolator_response", "record_run", "RecordRun", "RecordSimulationErro
 CONFIGURATIONS = ("isolator", "belt")
 EVENT_NAMES = ("stick_start", "stick_end", "reversal")
 STATUS_NAMES = ("rest", "event_budget", "post_record_budget", "search_budget",
-                "degenerate", "nonfinite")
+                "degenerate", "nonfinite", "interval_event_budget")
 DEFAULT_ROOT_TOL = 1e-13
 H_POST = 1.0  # interval length after the record (tau): a few per free half-cycle
 DEFAULT_MAX_POST = 2_000_000  # intervals after the record (~3e5 free periods)
