@@ -38,9 +38,12 @@ def test_boundary_separates_the_cycle_from_its_failure(om, zeta):
         phi = maps.viscous_cycle_phase(a, om, ETA, zeta)
         ev = simulate(a, om, ETA, 3 * P + 1e-6, zeta=zeta, x0=X, v0=V, phase0=phi,
                       start_sliding=-1).events
-        clean = (len(ev) == 4 and all(ev["kind"] == "reversal")
-                 and np.allclose(ev["t"], P * np.arange(4), rtol=0, atol=1e-9 * P)
-                 and np.allclose(ev["x"], X * np.array([1, -1, 1, -1]), rtol=0, atol=1e-9))
+        # the start is the cycle's reversal point to rounding: where v_rel(0) rounds to
+        # the sliding direction itself (e.g. -8e-17) no event is recorded at t = 0
+        ev = ev[ev["t"] > 1e-9 * P]
+        clean = (len(ev) == 3 and all(ev["kind"] == "reversal")
+                 and np.allclose(ev["t"], P * np.arange(1, 4), rtol=0, atol=1e-9 * P)
+                 and np.allclose(ev["x"], X * np.array([-1, 1, -1]), rtol=0, atol=1e-9))
         assert clean == (factor > 1), (factor, list(ev["kind"]), ev["t"] / P)
 
 

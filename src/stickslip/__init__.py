@@ -27,6 +27,7 @@ _LAZY = {
     "overlap_comparison": "basins",
     "continue_orbit": "continuation", "continue_boundary": "continuation",
     "ParameterError": "params", "PhysicalSystem": "params", "Scales": "params",
+    "System": "system",
     "read_record": "records", "isolator_response": "records",
 }
 

@@ -28,7 +28,8 @@ import numpy as np
 from .classification import (DEFAULTS, RESPONSE_CODES, RESPONSES, SETTLED_BY, _run_and_analyse,
                              _threads_for)
 from .params import ParameterError
-from .sweep import run_sweep
+from .strobe_map import StrobeMap
+from .system import as_system, common_periods
 
 __all__ = ["attractors", "count_attractors", "attractor_count_map", "symmetric_cycle_state",
            "overlap_comparison", "ATTRACTOR_DEFAULTS"]
@@ -104,9 +105,13 @@ def _to_phase_zero(a, Omega, eta, x0, v0, phase0):
     return x, v
 
 
-def _orbit_points(a, Omega, eta, out, P, threads):
-    """The p stroboscopic points (phase 0) of each periodic settled start's orbit."""
+def _orbit_points(a, Omega, eta, out, P, threads, model=None):
+    """The stroboscopic points (phase 0) of each periodic settled start's orbit: one per
+    map step of the common forcing period (``p`` points for the paper's model)."""
     n = out["response"].size
+    q = 1 if model is None else max(int(common_periods(model["a_A"], Omega[:1],
+                                                       model["Omega_A"][:1])[0]), 1)
+    smap = StrobeMap(a, Omega, eta, model, q, 0.0)
     pts = [None] * n
     periodic = np.isin(out["response"], [RESPONSE_CODES["slide"], RESPONSE_CODES["stick-slip"]])
     periodic &= out["converged"] & (out["period"] > 0)
@@ -115,9 +120,8 @@ def _orbit_points(a, Omega, eta, out, P, threads):
         # from the located orbit (Newton) or the record's last point (recurrence)
         x = np.where(np.isfinite(out["orbit_x"][idx]), out["orbit_x"][idx], P[idx, -1, 0])
         v = np.where(np.isfinite(out["orbit_v"][idx]), out["orbit_v"][idx], P[idx, -1, 1])
-        r = run_sweep(a[idx], Omega[idx], eta[idx], x0=x, v0=v, n_transient=0,
-                      n_record=int(p), outputs=("strobe",),
-                      threads=_threads_for(idx.size, int(p), threads))
+        r = smap.sweep(idx, x, v, 0, int(p) // q, ("strobe",),
+                       threads=_threads_for(idx.size, int(p), threads))
         for k, i in enumerate(idx):
             pts[i] = np.stack([r["strobe_x"][k], r["strobe_v"][k]], axis=-1)
     return pts
@@ -166,7 +170,7 @@ def _group(out, P, pts, sel, match_tol, cover, radius):
     return ids, reps
 
 
-def _settle_starts(a, Omega, eta, x0, v0, kw, threads):
+def _settle_starts(a, Omega, eta, x0, v0, kw, threads, model=None):
     opts = {k: kw.pop(k, DEFAULTS[k]) for k in ("n_transient", "n_record", "tol", "p_max",
                                                  "lyap_tol")}
     root_tol = kw.pop("root_tol", None)
@@ -174,18 +178,20 @@ def _settle_starts(a, Omega, eta, x0, v0, kw, threads):
         raise ParameterError(f"unknown settling options {sorted(kw)}")
     out, P, r = _run_and_analyse(a, Omega, eta, x0, v0, opts["n_transient"], opts["n_record"],
                                  0.0, opts["tol"], opts["p_max"], opts["lyap_tol"], threads,
-                                 root_tol, **kw)
+                                 root_tol, model=model, **kw)
     return out, P, r
 
 
-def attractors(a, Omega, eta, *, ics=None, starts=None,
+def attractors(a, Omega=None, eta=None, *, ics=None, starts=None,
                match_tol=ATTRACTOR_DEFAULTS["match_tol"], threads=None, **settle):
     """Distinct long-term responses of one parameter point and their basins.
 
     Parameters
     ----------
     a, Omega, eta : float
-        Model parameters.
+        Model parameters -- or a :class:`stickslip.System` as ``a`` alone (the
+        extended model's ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` are keywords
+        too; its starts are at forcing phase 0).
     ics : (array_like, array_like), optional
         Initial positions and velocities at forcing phase 0; their grid
         (all pairs) is settled.  Default: 9 x 9 over [-4, 4]^2.
@@ -220,13 +226,16 @@ def attractors(a, Omega, eta, *, ics=None, starts=None,
         if np.ndim(val) != 0:
             raise ParameterError(f"{name} must be a scalar (use count_attractors for many "
                                  f"points)")
-    return count_attractors(a, Omega, eta, ics=ics, starts=starts, match_tol=match_tol,
-                            threads=threads, _detail=True, **settle)
+    model = {k: settle.pop(k) for k in ("zeta", "a_A", "Omega_A", "phi_A") if k in settle}
+    system = as_system(a, Omega, eta, **model)
+    return count_attractors(system.a, system.Omega, system.eta, ics=ics, starts=starts,
+                            match_tol=match_tol, threads=threads, _detail=True,
+                            _model=None if system.is_paper_model else system, **settle)
 
 
 def count_attractors(a, Omega, eta, *, ics=None, starts=None,
                      match_tol=ATTRACTOR_DEFAULTS["match_tol"], threads=None, _detail=False,
-                     **settle):
+                     _model=None, **settle):
     """Number of distinct attractors reached from the start grid, for many parameter points.
 
     Parameters as in :func:`attractors`; ``a``, ``Omega``, ``eta`` broadcast to
@@ -273,10 +282,18 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
     E = np.repeat(eta_, n_ic)
     X0 = np.tile(X.ravel(), n_pt)
     V0 = np.tile(V.ravel(), n_pt)
+    model = None
+    if _model is not None:
+        if phases is not None:
+            raise ParameterError("starts at a forcing phase other than 0 are not supported "
+                                 "for the extended model: give (n, 2) starts at phase 0")
+        model = {"zeta": np.full(A.size, _model.zeta), "a_A": np.full(A.size, _model.a_A),
+                 "Omega_A": np.full(A.size, _model.omega_a),
+                 "phi_A": np.full(A.size, _model.phi_A)}
     if phases is not None:
         X0, V0 = _to_phase_zero(A, OM, E, X0, V0, np.tile(phases, n_pt))
-    out, P, r = _settle_starts(A, OM, E, X0, V0, dict(settle), threads)
-    pts = _orbit_points(A, OM, E, out, P, threads)
+    out, P, r = _settle_starts(A, OM, E, X0, V0, dict(settle), threads, model)
+    pts = _orbit_points(A, OM, E, out, P, threads, model)
     n_att = np.zeros(n_pt, dtype=np.int32)
     n_uns = np.zeros(n_pt, dtype=np.int32)
     has_stick = np.zeros(n_pt, dtype=np.int8)

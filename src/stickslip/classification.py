@@ -30,7 +30,8 @@ import numpy as np
 
 from . import _engine as eng
 from .params import ParameterError
-from .sweep import run_sweep
+from .strobe_map import StrobeMap
+from .system import MODEL_ATTRS, System, as_system, common_periods
 
 __all__ = ["RESPONSES", "RESPONSE_CODES", "SETTLED_BY", "SETTLED_CODES", "Classification",
            "classify", "classify_batch", "analyse_records"]
@@ -361,7 +362,7 @@ def _threads_for(n_points, n_periods, threads):
     return 1 if n_points * n_periods < 20_000 else threads
 
 
-def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw, trajectory=True):
+def _newton(smap, pts, x, v, p, scale, *, tol, iters, threads, kw, trajectory=True):
     """Locate period-``p`` orbits of the phase-0 stroboscopic map by Newton's method.
 
     Each iteration runs ``p`` periods (plus the one the kernel needs to close
@@ -381,7 +382,7 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw, trajector
     multipliers, the located state, periods and events used, and the state
     the trajectory reached after its first run -- its exact continuation).
     """
-    n = a.size
+    n = pts.size
     res = {"ok": np.zeros(n, bool), "period": np.zeros(n, np.int64),
            "n_stick": np.zeros(n, np.int64), "n_rev": np.zeros(n, np.int64),
            "mult": np.full((n, 2), np.nan, complex), "x": np.full(n, np.nan),
@@ -398,9 +399,8 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw, trajector
         idx = np.flatnonzero(alive)
         if idx.size == 0:
             break
-        r = run_sweep(a[idx], Omega[idx], eta[idx], x0=y[idx, 0], v0=y[idx, 1], n_transient=0,
-                      n_record=p + 1, outputs=("tangent", "counts"), strobe_phase=0.0,
-                      threads=_threads_for(idx.size, p + 1, threads), **kw)
+        r = smap.sweep(pts[idx], y[idx, 0], y[idx, 1], 0, p + 1, ("tangent", "counts"),
+                       threads=_threads_for(idx.size, p + 1, threads), **kw)
         res["periods"][idx] += p + 1
         res["events"][idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
         S = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
@@ -408,7 +408,7 @@ def _newton(a, Omega, eta, x, v, p, scale, *, tol, iters, threads, kw, trajector
         if it == 0:
             seq0 = seq
             y_start, y_next = y.copy(), S[:, p].copy()  # the trajectory: S_K, S_{K+p}
-            nx, nv = _continuation(r, a[idx], Omega[idx])
+            nx, nv = _continuation(r, smap.a[pts[idx]], smap.Omega[pts[idx]])
             res["next_x"][idx], res["next_v"][idx] = nx, nv
             res["next_status"][idx] = r["status"]
             res["next_final"] = r["final"]
@@ -520,7 +520,7 @@ def _store_orbits(out, orbit, idx, ok, nr):
     out["correlation_dimension"][i] = np.nan
 
 
-def _reduce_to_minimal(a, Omega, eta, located, out, orbit, *, tol, iters, threads, kw):
+def _reduce_to_minimal(smap, located, out, orbit, *, tol, iters, threads, kw):
     """Reduce each located orbit of period p > 1 to its minimal period, in place.
 
     An orbit located as a fixed point of F^p may be a period-d orbit traversed
@@ -536,7 +536,7 @@ def _reduce_to_minimal(a, Omega, eta, located, out, orbit, *, tol, iters, thread
 
     Returns the periods and events the Newton runs used, per point.
     """
-    n = a.size
+    n = smap.a.size
     used = {"periods": np.zeros(n, np.int64), "events": np.zeros(n, np.int64)}
     if iters == 0:
         return used
@@ -547,9 +547,8 @@ def _reduce_to_minimal(a, Omega, eta, located, out, orbit, *, tol, iters, thread
             sel = idx[open_]
             if sel.size == 0:
                 break
-            nr = _newton(a[sel], Omega[sel], eta[sel], orbit["x"][sel], orbit["v"][sel], d,
-                         out["scale"][sel], tol=tol, iters=iters, threads=threads, kw=kw,
-                         trajectory=False)
+            nr = _newton(smap, sel, orbit["x"][sel], orbit["v"][sel], d, out["scale"][sel],
+                         tol=tol, iters=iters, threads=threads, kw=kw, trajectory=False)
             used["periods"][sel] += nr["periods"]
             used["events"][sel] += nr["events"]
             dist = np.maximum(np.abs(nr["x"] - orbit["x"][sel]), np.abs(nr["v"] - orbit["v"][sel]))
@@ -569,7 +568,7 @@ _KEYS_INT = ("response", "period", "n_stick_per_period", "n_reversals_per_period
 
 def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, p_max,
             lyap_tol, threads, root_tol, max_periods, max_events, newton_iters, exp_rtol,
-            phase0=0.0):
+            phase0=0.0, model=None, q=1):
     """Adaptive settling of every point (see the module docs); returns (out, P, final, status).
 
     The first run is ``n_transient + n_record`` periods; a point its record does
@@ -578,6 +577,13 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     or the next step would exceed ``max_periods`` or ``max_events``.  Only the
     first run starts at forcing phase ``phase0``; it ends at forcing phase 0, where
     every continuation starts.
+
+    ``model`` (dict of per-point ``zeta``, ``a_A``, ``Omega_A``, ``phi_A``) runs
+    the extended model; all points share the common forcing period ``q`` (base
+    periods, :attr:`stickslip.System.common_period`).  The map is then taken over
+    ``q`` periods (:mod:`stickslip.strobe_map`): run lengths are rounded up to
+    whole map steps and periods are multiples of ``q``.  ``q = 0`` (quasi-periodic
+    forcing: no map) classifies the first record alone, without Newton's method.
     """
     if n_record < 8:
         raise ParameterError(f"n_record must be >= 8 for a meaningful record, got {n_record}")
@@ -591,19 +597,27 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
         raise ParameterError(f"max_events must be >= 1, got {max_events}")
     if newton_iters < 0:
         raise ParameterError(f"newton_iters must be >= 0, got {newton_iters}")
+    if q == 0:  # quasi-periodic forcing: one record, classified from it alone
+        q, newton_iters, max_periods = 1, 0, n_transient + n_record
+    # everything below counts map steps of q base periods (q = 1: base periods)
+    n_transient, n_record = -(-n_transient // q), max(-(-n_record // q), 8)
+    max_periods = max(max_periods // q, n_transient + n_record)
     # a period must repeat at least twice inside the record to be seen
-    p_max = min(int(p_max), n_record // 2)
+    p_max = max(min(int(p_max) // q, n_record // 2), 1)
     kw = {} if root_tol is None else {"root_tol": root_tol}
-    a, Omega, eta, x0, v0, phase0 = (np.ascontiguousarray(q, dtype=float).ravel().copy()
-                                     for q in np.broadcast_arrays(a, Omega, eta, x0, v0,
+    a, Omega, eta, x0, v0, phase0 = (np.ascontiguousarray(c, dtype=float).ravel().copy()
+                                     for c in np.broadcast_arrays(a, Omega, eta, x0, v0,
                                                                   phase0))
     n = a.size
+    if model is not None:
+        model = {k: np.ascontiguousarray(np.broadcast_to(np.asarray(c, dtype=float), (n,)))
+                 for k, c in model.items()}
+    smap = StrobeMap(a, Omega, eta, model, q, phase0)
 
-    def run(idx, x, v, n_tr, length=n_record, ph=0.0):
-        return run_sweep(a[idx], Omega[idx], eta[idx], x0=x, v0=v, n_transient=n_tr,
-                         n_record=length, outputs=("tangent", "counts"),
-                         strobe_phase=strobe_phase, phase0=ph,
-                         threads=_threads_for(len(idx), n_tr + length, threads), **kw)
+    def run(idx, x, v, n_tr, length=n_record, ph=None):
+        return smap.sweep(idx, x, v, n_tr, length, ("tangent", "counts"), first=ph is not None,
+                          phase0=0.0 if ph is None else ph, strobe_phase=strobe_phase,
+                          threads=_threads_for(len(idx), (n_tr + length) * q, threads), **kw)
 
     r = run(np.arange(n), x0, v0, n_transient, ph=phase0)
     P, jac, counts = _records(r)
@@ -676,7 +690,7 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
                 idx = idx[keep]
             if idx.size == 0 or newton_iters == 0:
                 continue
-            nr = _newton(a[idx], Omega[idx], eta[idx], x[idx], v[idx], p, out["scale"][idx],
+            nr = _newton(smap, idx, x[idx], v[idx], p, out["scale"][idx],
                          tol=tol, iters=newton_iters, threads=threads, kw=kw)
             periods[idx] += nr["periods"]
             events[idx] += nr["events"]
@@ -727,7 +741,7 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     recurrent = np.flatnonzero((settled == SETTLED_CODES["recurrence"]) & (out["period"] > 1))
     for p in np.unique(out["period"][recurrent]) if newton_iters else ():
         idx = recurrent[out["period"][recurrent] == p]
-        nr = _newton(a[idx], Omega[idx], eta[idx], x[idx], v[idx], int(p), out["scale"][idx],
+        nr = _newton(smap, idx, x[idx], v[idx], int(p), out["scale"][idx],
                      tol=tol, iters=newton_iters, threads=threads, kw=kw, trajectory=False)
         periods[idx] += nr["periods"]
         events[idx] += nr["events"]
@@ -736,7 +750,7 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
         _store_orbits(out, orbit, idx, same, nr)
     period_found = out["period"].copy()
     located = np.flatnonzero(np.isfinite(orbit["x"]))
-    used = _reduce_to_minimal(a, Omega, eta, located, out, orbit, tol=tol, iters=newton_iters,
+    used = _reduce_to_minimal(smap, located, out, orbit, tol=tol, iters=newton_iters,
                               threads=threads, kw=kw)
     periods += used["periods"]
     events += used["events"]
@@ -746,9 +760,8 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     # slide ends of the located orbits (the record before Newton was still converging)
     for p in np.unique(out["period"][located]):
         idx = located[out["period"][located] == p]
-        r = run_sweep(a[idx], Omega[idx], eta[idx], x0=orbit_x[idx], v0=orbit_v[idx],
-                      n_transient=0, n_record=int(p), outputs=("slide_ends",),
-                      threads=_threads_for(idx.size, int(p), threads), **kw)
+        r = smap.sweep(idx, orbit_x[idx], orbit_v[idx], 0, int(p), ("slide_ends",),
+                       threads=_threads_for(idx.size, int(p) * q, threads), **kw)
         final[idx, eng.FINAL_MAX_ABS_SLIDE_END_X] = r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X]
         periods[idx] += int(p)
         events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
@@ -764,34 +777,87 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     out["correlation_dimension"] = corr
     stuck = settled == SETTLED_CODES["stuck_forever"]
     out["response"][stuck] = RESPONSE_CODES["stick"]
+    out["period"][~stuck] *= q  # map steps -> base periods
     out["period"][stuck] = 1
     out["response"][settled == SETTLED_CODES["run_failed"]] = RESPONSE_CODES["undetermined"]
+    out["lyapunov"] = out["lyapunov"] / q  # per base period
     T = 2 * np.pi / Omega
     out["lyapunov_per_time"] = out["lyapunov"] / T
     out["settled_by"] = settled
     out["converged"] = np.isin(settled, [SETTLED_CODES[k] for k in
                                          ("stuck_forever", "recurrence", "newton", "exponents")])
-    out["periods_simulated"] = periods
+    out["periods_simulated"] = periods * q
     out["events_simulated"] = events
-    out["record_end"] = record_end
+    out["record_end"] = record_end * q
+    out["record_step"] = q  # base periods between the stored samples
     out["orbit_x"], out["orbit_v"] = orbit_x, orbit_v
     return out, P, final, status
 
 
+def _model_of(system):
+    """The extended model's keywords of a system for the settling (None: the paper's)."""
+    if system.is_paper_model:
+        return None
+    return {"zeta": system.zeta, "a_A": system.a_A, "Omega_A": system.omega_a,
+            "phi_A": system.phi_A}
+
+
 def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,
-                     lyap_tol, threads, root_tol, phase0=0.0, **settle):
+                     lyap_tol, threads, root_tol, phase0=0.0, model=None, **settle):
     """Settle and label every point; returns ``(out, P, r)`` with ``r`` holding the
-    final state and status of each point's last run (see :func:`_settle`)."""
+    final state and status of each point's last run (see :func:`_settle`).
+
+    ``model``: the extended model's per-point ``zeta``, ``a_A``, ``Omega_A``
+    (None: ``Omega``), ``phi_A``, or None for the paper's model.  Points are
+    settled in groups of one common forcing period; ``P`` is then left-padded
+    with NaN to the longest record (a record over map steps of ``q`` periods has
+    ``ceil(n_record / q)`` samples).
+    """
     opts = {k: settle.get(k, DEFAULTS[k]) for k in ("max_periods", "max_events",
                                                     "newton_iters", "exp_rtol")}
-    out, P, final, status = _settle(a, Omega, eta, x0, v0, n_transient=n_transient,
-                                    n_record=n_record, strobe_phase=strobe_phase, tol=tol,
-                                    p_max=p_max, lyap_tol=lyap_tol, threads=threads,
-                                    root_tol=root_tol, phase0=phase0, **opts)
-    return out, P, {"final": final, "status": status}
+    common = dict(n_transient=n_transient, n_record=n_record, strobe_phase=strobe_phase,
+                  tol=tol, p_max=p_max, lyap_tol=lyap_tol, threads=threads, root_tol=root_tol,
+                  **opts)
+    if model is None:
+        out, P, final, status = _settle(a, Omega, eta, x0, v0, phase0=phase0, **common)
+        return out, P, {"final": final, "status": status}
+    cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(c, dtype=float)).ravel() for c in
+                                 (a, Omega, eta, x0, v0, phase0, model["zeta"], model["a_A"],
+                                  Omega if model["Omega_A"] is None else model["Omega_A"],
+                                  model["phi_A"])))
+    a, Omega, eta, x0, v0, phase0, zeta, a_A, Omega_A, phi_A = (np.ascontiguousarray(c)
+                                                                 for c in cols)
+    q_of = common_periods(a_A, Omega, Omega_A)
+    parts = []
+    for q in np.unique(q_of):
+        idx = np.flatnonzero(q_of == q)
+        m = {"zeta": zeta[idx], "a_A": a_A[idx], "Omega_A": Omega_A[idx], "phi_A": phi_A[idx]}
+        parts.append((idx, _settle(a[idx], Omega[idx], eta[idx], x0[idx], v0[idx],
+                                   phase0=phase0[idx], model=m, q=int(q), **common)))
+    return _merge_groups(a.size, parts)
 
 
-def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0,
+def _merge_groups(n, parts):
+    """One ``(out, P, r)`` from the ``_settle`` results of disjoint groups of points."""
+    N = max(P.shape[1] for _, (_, P, _, _) in parts)
+    P_all = np.full((n, N, 2), np.nan)
+    out, final, status = {}, None, None
+    for idx, (o, P, fin, st) in parts:
+        P_all[idx, N - P.shape[1]:] = P
+        if final is None:
+            final = np.full((n,) + fin.shape[1:], np.nan)
+            status = np.zeros(n, dtype=st.dtype)
+        final[idx], status[idx] = fin, st
+        for key, val in o.items():
+            val = np.asarray(val)
+            if key not in out:
+                shape = (n,) + (val.shape[1:] if val.ndim else ())
+                out[key] = np.zeros(shape, dtype=val.dtype)
+            out[key][idx] = val
+    return out, P_all, {"final": final, "status": status}
+
+
+def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0,
              phase0=0.0, n_transient=DEFAULTS["n_transient"],
              n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
              p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], root_tol=None,
@@ -802,7 +868,7 @@ def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.
     Parameters
     ----------
     a, Omega, eta : float
-        Model parameters.
+        Model parameters -- or a :class:`stickslip.System` as ``a`` alone.
     x0, v0 : float
         Initial state at tau = 0 (the paper: 0, 0).
     phase0 : float
@@ -833,9 +899,12 @@ def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.
         settles a non-periodic response (``lyap_tol`` is the absolute floor).
 
     zeta, a_A, Omega_A, phi_A : float
-        Extended model (dashpot, moving spring support; :mod:`stickslip.damped`);
-        ``zeta != 0`` or ``a_A != 0`` runs the extended kernel (one fixed
-        record, no adaptive settling: the settling keywords are ignored there).
+        Extended model (dashpot, moving spring support; :class:`stickslip.System`):
+        settled the same way, on the stroboscopic map over the common forcing
+        period (``q`` base periods where ``Omega_A / Omega = p / q``; periods are
+        then multiples of ``q``).  A spring support at an incommensurate
+        frequency has no such map: one record is classified, without Newton's
+        method, and ``settled_by`` says what settled it.
 
     Returns
     -------
@@ -850,22 +919,17 @@ def classify(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.
     """
     import xarray as xr
 
-    if zeta != 0 or a_A != 0:
-        from .damped import classify_extended
-
-        return classify_extended(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A,
-                                 phi_A=phi_A, x0=x0, v0=v0, phase0=phase0,
-                                 n_transient=n_transient, n_record=n_record,
-                                 strobe_phase=strobe_phase, tol=tol, p_max=p_max,
-                                 lyap_tol=lyap_tol, root_tol=root_tol)
-
+    system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
+    a, Omega, eta = system.a, system.Omega, system.eta
     out, P, r = _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
                                  tol, p_max, lyap_tol, 1, root_tol, phase0=phase0,
-                                 max_periods=max_periods, max_events=max_events,
-                                 newton_iters=newton_iters, exp_rtol=exp_rtol)
+                                 model=_model_of(system), max_periods=max_periods,
+                                 max_events=max_events, newton_iters=newton_iters,
+                                 exp_rtol=exp_rtol)
     T = 2 * math.pi / float(Omega)
     n_end = int(out["periods_simulated"][0])
-    n_idx = int(out["record_end"][0]) - n_record + np.arange(n_record)
+    step = int(np.max(out["record_step"]))
+    n_idx = int(out["record_end"][0]) - step * P.shape[1] + step * np.arange(P.shape[1])
     strobe = xr.Dataset({"x": ("n", P[0, :, 0], {"units": "1", "long_name": "position"}),
                          "v": ("n", P[0, :, 1], {"units": "1", "long_name": "velocity"})},
                         coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase
@@ -914,22 +978,26 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     """
     import xarray as xr
 
-    if np.any(np.asarray(zeta) != 0) or np.any(np.asarray(a_A) != 0):
-        from .damped import classify_batch_extended
-
-        return classify_batch_extended(
-            a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A, x0=x0, v0=v0,
-            n_transient=n_transient, n_record=n_record, strobe_phase=strobe_phase, tol=tol,
-            p_max=p_max, lyap_tol=lyap_tol, threads=threads, root_tol=root_tol, phase0=phase0)
-
+    from .params import validate_extended, validate_model
     from .scenes import PARAM_ATTRS, flag_attrs
 
-    a_, om_, eta_, x0_, v0_, ph_ = np.broadcast_arrays(
-        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (a, Omega, eta, x0, v0, phase0)))
-    out, P, r = _run_and_analyse(a_.ravel(), om_.ravel(), eta_.ravel(), x0_.ravel(),
-                                 v0_.ravel(), n_transient, n_record, strobe_phase, tol, p_max,
-                                 lyap_tol, threads, root_tol, phase0=ph_.ravel(),
-                                 max_periods=max_periods,
+    if isinstance(a, System):
+        s = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
+        a, Omega, eta, zeta, a_A, Omega_A, phi_A = (s.a, s.Omega, s.eta, s.zeta, s.a_A,
+                                                     s.Omega_A, s.phi_A)
+    extended = bool(np.any(np.asarray(zeta) != 0) or np.any(np.asarray(a_A) != 0))
+    cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
+                                 (a, Omega, eta, x0, v0, phase0, zeta, a_A,
+                                  Omega if Omega_A is None else Omega_A, phi_A)))
+    a_, om_, eta_, x0_, v0_, ph_, z_, aa_, oa_, pa_ = (c.ravel() for c in cols)
+    validate_model(a_, om_, eta_)  # before any work
+    model = None
+    if extended:
+        validate_extended(z_, aa_, oa_, pa_)
+        model = {"zeta": z_, "a_A": aa_, "Omega_A": oa_, "phi_A": pa_}
+    out, P, r = _run_and_analyse(a_, om_, eta_, x0_, v0_, n_transient, n_record, strobe_phase,
+                                 tol, p_max, lyap_tol, threads, root_tol, phase0=ph_,
+                                 model=model, max_periods=max_periods,
                                  max_events=max_events, newton_iters=newton_iters,
                                  exp_rtol=exp_rtol)
     from .trajectory import RUN_STATUS
@@ -998,6 +1066,8 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
         ds = ds.assign_coords(phase0=("point", ph_.ravel(), {"long_name": "forcing phase at "
                                                                           "tau = 0",
                                                               "units": "rad"}))
+    if extended:
+        ds = ds.assign_coords({k: ("point", model[k], MODEL_ATTRS[k]) for k in MODEL_ATTRS})
     return ds
 
 
