@@ -172,3 +172,46 @@ def _Pa(a, Omega, y):
     tr = simulate(a, Omega, ETA, 2 * math.pi / Omega, x0=float(y[0]), v0=float(y[1]),
                   outputs=(), as_xarray=False)
     return tr.final_state["x"], tr.final_state["v"]
+
+
+def _pd_branch(a, Omega0):
+    tr = simulate(a, Omega0, ETA, 800 * 2 * math.pi / Omega0, strobe_phase=0.0,
+                  transient=797 * 2 * math.pi / Omega0, as_xarray=False)
+    return continue_orbit(a, Omega0, ETA, parameter="Omega", stop=0.118, step=0.002,
+                          max_step=0.01, x0=float(tr.strobe["x"][-1]),
+                          v0=float(tr.strobe["v"][-1]))
+
+
+def test_period_doubling_at_a10_and_its_curve_in_a():
+    from stickslip.continuation import continue_boundary
+
+    ds = _pd_branch(10.0, 0.125)
+    _check_orbits(ds)
+    pd_ = _one(ds, "period_doubling")
+    om_p = float(pd_.Omega)
+    y = np.array([float(pd_.x), float(pd_.v)])
+    tr, det = _fd_trace(om_p, y)  # simulate's multipliers: -1 and 0
+    assert abs(tr + 1.0) <= 1e-4 and abs(det) <= 1e-4
+    k = int(pd_.step)
+    assert np.all(ds.max_multiplier.values[:k] < 1) and np.all(ds.max_multiplier.values[k + 1:] > 1)
+    # classify started on the branch orbit: it stays (SESER: 2 sticks, 1 reversal) above the
+    # period doubling and leaves it below
+    om = om_p + np.array([3e-4, 1e-4, -1e-4, -3e-4])
+    i = [int(np.argmin(abs(ds.Omega.values - o))) for o in om]
+    c = classify_batch(10.0, om, ETA, x0=ds.x.values[i] + 1e-6, v0=ds.v.values[i])
+    lab = list(zip(c.period.values, c.n_stick_per_period.values, c.n_reversals_per_period.values))
+    assert lab[:2] == [(1, 2, 1)] * 2 and all(lb != (1, 2, 1) for lb in lab[2:])
+    # the period-doubling curve in a, from the located point at a = 10 to a = 11
+    cv = continue_boundary(10.0, 0.125, ETA, parameter="Omega", toward=0.118, parameter2="a",
+                           stop=11.0, kind="period_doubling", x0=float(ds.x[0]),
+                           v0=float(ds.v[0]), step2=0.25, max_step2=0.5)
+    assert cv.attrs["end_reason"] == "stop reached" and float(cv.a[-1]) == 11.0
+    assert abs(float(cv.Omega[0]) - om_p) <= 1e-8
+    for a, o, x, v in zip(cv.a.values, cv.Omega.values, cv.x.values, cv.v.values):
+        J = np.column_stack([(np.array(_Pa(a, o, np.array([x, v]) + 1e-7 * e))
+                              - np.array(_Pa(a, o, np.array([x, v]) - 1e-7 * e))) / 2e-7
+                             for e in np.eye(2)])
+        assert abs(np.trace(J) + 1.0) <= 1e-4
+    # the curve's end agrees with a branch continued at a = 11 independently
+    d11 = _pd_branch(11.0, 0.125)
+    assert abs(float(_one(d11, "period_doubling").Omega) - float(cv.Omega[-1])) <= 1e-8
