@@ -967,9 +967,10 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     the number of threads (each point is independent).  Parameters as in
     :func:`classify`, plus ``threads`` (numba threads).
     ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` (broadcast with the others): any
-    non-zero ``zeta`` or ``a_A`` runs the extended model for the whole batch
-    (:func:`stickslip.damped.classify_batch_extended`, which adds them as
-    coordinates; it classifies one fixed record, without adaptive settling).
+    non-zero ``zeta`` or ``a_A`` runs the extended model for the whole batch,
+    settled as in :func:`classify` (points grouped by their common forcing
+    period); they are then coordinates along ``point`` too.  ``a`` may be a
+    :class:`stickslip.System`.
 
     Raises
     ------

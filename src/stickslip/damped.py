@@ -279,164 +279,31 @@ def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.
     return sw._batch_records(buf, outs)
 
 
-def _analyse(a, Omega, eta, ext, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,
-             lyap_tol, threads, root_tol):
-    """Extended sweep + ``classification.analyse_records`` (full record and its second half)."""
-    from .classification import analyse_records
+def _deprecated(name, target):
+    import warnings
 
-    if n_record < 8:
-        raise ParameterError(f"n_record must be >= 8 for a meaningful record, got {n_record}")
-    if p_max < 1:
-        raise ParameterError(f"p_max must be >= 1, got {p_max}")
-    p_max = min(int(p_max), n_record // 2)
-    r = run_sweep_extended(a, Omega, eta, n_transient=n_transient, n_record=n_record, x0=x0,
-                           v0=v0, outputs=("tangent", "counts"), strobe_phase=strobe_phase,
-                           threads=threads, root_tol=root_tol, **ext)
-    P = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
-    counts = np.stack([r["stick_starts"], r["reversals"], r["stick_time"]], axis=-1)
-    om = np.broadcast_to(np.asarray(Omega, dtype=float), r["status"].shape)
-    full = analyse_records(P, r["jacobian"], counts, r["status"], Omega=om, tol=tol,
-                           p_max=p_max, lyap_tol=lyap_tol)
-    h = n_record // 2
-    half = analyse_records(P[:, h:], r["jacobian"][:, h:], counts[:, h:], r["status"],
-                           Omega=om, tol=tol, p_max=min(p_max, h - 1), lyap_tol=lyap_tol)
-    full["converged"] = (full["response"] == half["response"]) & ~full["settling"]
-    return full, P, r
+    warnings.warn(f"stickslip.damped.{name} is deprecated: stickslip.{target} settles the "
+                  f"extended model itself (pass zeta, a_A, Omega_A, phi_A or a System)",
+                  DeprecationWarning, stacklevel=3)
 
 
-def _defaults():
-    from .classification import DEFAULTS
+def classify_extended(a, Omega, eta, **kw):
+    """Deprecated alias of :func:`stickslip.classify` (which settles the extended model).
 
-    return DEFAULTS
-
-
-def classify_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
-                      v0=0.0, phase0=0.0, n_transient=None, n_record=None, strobe_phase=0.0,
-                      tol=None, p_max=None, lyap_tol=None, root_tol=None):
-    """:func:`stickslip.classify` for the extended model (same result type).
-
-    Keywords left at None take the defaults of :mod:`stickslip.classification`.
-
-    Raises
-    ------
-    ParameterError
-        A parameter outside its range (named in the message).
+    Keywords given as None take :func:`stickslip.classify`'s defaults.
     """
-    import xarray as xr
+    from .classification import classify
 
-    from .classification import RESPONSES, Classification
-
-    d = _defaults()
-    n_transient = d["n_transient"] if n_transient is None else n_transient
-    n_record = d["n_record"] if n_record is None else n_record
-    tol = d["tol"] if tol is None else tol
-    p_max = d["p_max"] if p_max is None else p_max
-    lyap_tol = d["lyap_tol"] if lyap_tol is None else lyap_tol
-    ext = {"zeta": zeta, "a_A": a_A, "Omega_A": Omega_A, "phi_A": phi_A, "phase0": phase0}
-    out, P, r = _analyse(a, Omega, eta, ext, x0, v0, n_transient, n_record, strobe_phase, tol,
-                         p_max, lyap_tol, 1, root_tol)
-    T = 2 * math.pi / float(Omega)
-    n_idx = n_transient + np.arange(n_record)
-    strobe = xr.Dataset({"x": ("n", P[0, :, 0], {"units": "1", "long_name": "position"}),
-                         "v": ("n", P[0, :, 1], {"units": "1", "long_name": "velocity"})},
-                        coords={"n": n_idx, "t": ("n", (2 * math.pi * n_idx + strobe_phase
-                                                         - float(phase0)) / float(Omega))})
-    return Classification(
-        a=float(a), Omega=float(Omega), eta=float(eta),
-        response=RESPONSES[int(out["response"][0])], period=int(out["period"][0]),
-        lyapunov=float(out["lyapunov"][0]), lyapunov_per_time=float(out["lyapunov"][0]) / T,
-        n_stick_per_period=int(out["n_stick_per_period"][0]),
-        n_reversals_per_period=int(out["n_reversals_per_period"][0]),
-        multipliers=out["multipliers"][0], n_distinct=int(out["n_distinct"][0]),
-        spread=float(out["spread"][0]),
-        correlation_dimension=float(out["correlation_dimension"][0]),
-        converged=bool(out["converged"][0]), strobe=strobe)
+    _deprecated("classify_extended", "classify")
+    return classify(a, Omega, eta, **{k: v for k, v in kw.items() if v is not None})
 
 
-def classify_batch_extended(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
-                            x0=0.0, v0=0.0, phase0=0.0, n_transient=None, n_record=None,
-                            strobe_phase=0.0, tol=None, p_max=None, lyap_tol=None, threads=None,
-                            root_tol=None):
-    """:func:`stickslip.classify_batch` for the extended model (same Dataset layout).
+def classify_batch_extended(a, Omega, eta, **kw):
+    """Deprecated alias of :func:`stickslip.classify_batch`.
 
-    ``zeta``, ``a_A``, ``Omega_A``, ``phi_A`` broadcast with ``a``, ``Omega``,
-    ``eta`` and are coordinates along ``point`` as well.
-
-    Raises
-    ------
-    ParameterError
-        A parameter outside its range (named in the message).
+    Keywords given as None take :func:`stickslip.classify_batch`'s defaults.
     """
-    import xarray as xr
+    from .classification import classify_batch
 
-    from . import _engine as eng
-    from .classification import RESPONSES, _max_or_nan
-    from .scenes import PARAM_ATTRS, flag_attrs
-    from .trajectory import RUN_STATUS
-
-    d = _defaults()
-    n_transient = d["n_transient"] if n_transient is None else n_transient
-    n_record = d["n_record"] if n_record is None else n_record
-    tol = d["tol"] if tol is None else tol
-    p_max = d["p_max"] if p_max is None else p_max
-    lyap_tol = d["lyap_tol"] if lyap_tol is None else lyap_tol
-    if Omega_A is None:
-        Omega_A = Omega
-    cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
-                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A, phase0)))
-    a_, om_, eta_, z_, aa_, oa_, ph_, p0_ = (c.ravel() for c in cols)
-    ext = {"zeta": z_, "a_A": aa_, "Omega_A": oa_, "phi_A": ph_, "phase0": p0_}
-    out, P, r = _analyse(a_, om_, eta_, ext, x0, v0, n_transient, n_record, strobe_phase, tol,
-                         p_max, lyap_tol, threads, root_tol)
-    mult = np.abs(out["multipliers"])
-
-    def var(values, long_name, dtype=None):
-        v = values if dtype is None else values.astype(dtype)
-        return ("point", v, {"long_name": long_name, "units": "1"})
-
-    ds = xr.Dataset(
-        {
-            "response": ("point", out["response"], flag_attrs(RESPONSES, "long-term response")),
-            "period": var(out["period"], "period in forcing periods (0: not periodic)",
-                          np.int32),
-            "lyapunov": var(out["lyapunov"], "largest Lyapunov exponent of the stroboscopic "
-                                             "map (per forcing period)"),
-            "n_stick_per_period": var(out["n_stick_per_period"],
-                                      "stick phases per orbit period", np.int32),
-            "n_reversals_per_period": var(out["n_reversals_per_period"],
-                                          "reversals per orbit period", np.int32),
-            "max_multiplier": var(_max_or_nan(mult),
-                                  "largest |Floquet multiplier| (periodic only)"),
-            "n_distinct": var(out["n_distinct"], "distinct Poincare points at resolution tol",
-                              np.int32),
-            "spread": var(out["spread"], "extent of the Poincare points"),
-            "correlation_dimension": var(out["correlation_dimension"],
-                                         "correlation dimension of the Poincare points"),
-            "converged": ("point", out["converged"].astype(np.int8),
-                          flag_attrs({0: "unsettled", 1: "settled"},
-                                     "label unchanged from the second half of the record")),
-            "max_abs_slide_end_x": var(r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X],
-                                       "largest |x| where a sliding phase ended in the record "
-                                       "(NaN: none)"),
-            "status": ("point", r["status"].astype(np.int8),
-                       flag_attrs(RUN_STATUS, "outcome of the run")),
-        },
-        coords={"point": ("point", np.arange(a_.size), {"long_name": "point index",
-                                                         "units": "1"}),
-                "a": ("point", a_, PARAM_ATTRS["a"]),
-                "Omega": ("point", om_, PARAM_ATTRS["Omega"]),
-                "eta": ("point", eta_, PARAM_ATTRS["eta"]),
-                "zeta": ("point", z_, {"long_name": "damping ratio c/(2 sqrt(k m))",
-                                       "units": "1"}),
-                "a_A": ("point", aa_, {"long_name": "spring support amplitude A_A/x_s",
-                                       "units": "1"}),
-                "Omega_A": ("point", oa_, {"long_name": "spring support frequency ratio "
-                                                        "omega_A/omega", "units": "1"}),
-                "phi_A": ("point", ph_, {"long_name": "spring support phase at tau = 0",
-                                         "units": "rad"})},
-        attrs={"n_transient": n_transient, "n_record": n_record, "strobe_phase": strobe_phase,
-               "tol": tol, "p_max": p_max, "lyap_tol": lyap_tol})
-    if np.any(p0_ != 0):
-        ds = ds.assign_coords(phase0=("point", p0_, {"long_name": "forcing phase at tau = 0",
-                                                      "units": "rad"}))
-    return ds
+    _deprecated("classify_batch_extended", "classify_batch")
+    return classify_batch(a, Omega, eta, **{k: v for k, v in kw.items() if v is not None})

@@ -242,7 +242,8 @@ def spring_support_study(a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0, a_A=None, Omega
         A parameter outside its range.
     """
     from .classification import RESPONSES
-    from .damped import classify_batch_extended, run_sweep_extended
+    from .classification import classify_batch
+    from .damped import run_sweep_extended
     from .scenes import flag_attrs
 
     a_A = np.linspace(0.0, 8.0, 33) if a_A is None else np.asarray(a_A, dtype=float)
@@ -250,8 +251,10 @@ def spring_support_study(a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0, a_A=None, Omega
                else np.asarray(Omega_A, dtype=float))
     OA, AA = np.meshgrid(Omega_A, a_A)
     shape = AA.shape
-    ds = classify_batch_extended(a, Omega, eta, zeta=zeta, a_A=AA.ravel(), Omega_A=OA.ravel(),
-                                 n_transient=n_transient, n_record=n_record, threads=threads)
+    # one record per point, as the study always was (no extension beyond it)
+    ds = classify_batch(a, Omega, eta, zeta=zeta, a_A=AA.ravel(), Omega_A=OA.ravel(),
+                        n_transient=n_transient, n_record=n_record, threads=threads,
+                        max_periods=n_transient + n_record)
     r = run_sweep_extended(a, Omega, eta, zeta=zeta, a_A=AA.ravel(), Omega_A=OA.ravel(),
                            n_transient=n_transient, n_record=n_record, outputs=("counts",),
                            threads=threads)

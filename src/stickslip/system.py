@@ -21,7 +21,8 @@ from fractions import Fraction
 
 from .params import ParameterError, validate_extended, validate_model
 
-__all__ = ["System", "as_system", "MODEL_ATTRS", "common_periods", "COMMON_PERIOD_MAX", "COMMON_PERIOD_RTOL"]
+__all__ = ["System", "as_system", "MODEL_ATTRS", "common_periods", "COMMON_PERIOD_MAX",
+           "COMMON_PERIOD_RTOL"]
 
 #: CF attributes of the extended model's parameters (one place: datasets, scenes, archives).
 MODEL_ATTRS = {
