@@ -73,7 +73,7 @@ T_GRAZE = 1e-7
 # result slots
 (R_PEAK_Y, R_TAU_PEAK_Y, R_PEAK_A, R_TAU_PEAK_A, R_E_IN, R_E_FRIC, R_E_DAMP, R_E_FINAL,
  R_Y_FINAL, R_TAU_REST, R_N_STICK_START, R_N_STICK_END, R_N_REVERSAL, R_N_POST,
- R_PEAK_AFTER) = range(15)
+ R_E_GROSS) = range(15)
 N_RES = 15
 
 # parameter layout of a signal (see _eval)
@@ -438,6 +438,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
     e_in = 0.0
     e_fric = 0.0
     e_damp = 0.0
+    e_gross = 0.0  # sum of |input| over pieces: the scale of the balance's rounding
     n_ss = 0
     n_se = 0
     n_rv = 0
@@ -496,9 +497,35 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                     n_se += 1
                     last_kind = K_STICK_END
                 else:
+                    yp_old = yp
                     yp += jump
-                    if yp == 0.0:
+                    if abs(yp) <= 64.0 * EPS * (abs(yp_old) + abs(jump)):
+                        # the support stops at the mass's own (absolute) velocity 0,
+                        # e.g. a mass resting at -eta sig while the belt slid under it:
+                        # v_rel = 0 within rounding, an end of sliding
                         yp = 0.0
+                        fr = y - c0
+                        if n_ev >= cap:
+                            status = ST_EVENT_BUDGET
+                            break
+                        ev_tau[n_ev] = tau0
+                        ev_y[n_ev] = y
+                        if abs(fr) <= eta:
+                            ev_kind[n_ev] = K_STICK_START
+                            n_ss += 1
+                            last_kind = K_STICK_START
+                            sticking = True
+                            lam = y
+                        else:
+                            ev_kind[n_ev] = K_REVERSAL
+                            n_rv += 1
+                            last_kind = K_REVERSAL
+                            sig = -1.0 if fr > 0.0 else 1.0
+                            from_event = True
+                        n_ev += 1
+                        if abs(y) > peak_y:
+                            peak_y = abs(y)
+                            tau_peak_y = tau0
                     else:
                         sig = 1.0 if yp > 0.0 else -1.0
             if sticking and abs(lam - c0) <= 1.0:
@@ -566,6 +593,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                             break
                 if out == Z_BUDGET or out == Z_DEGENERATE:
                     status = ST_SEARCH_BUDGET if out == Z_BUDGET else ST_DEGENERATE
+                    tau_rest = tau0 + s_hit  # where the run stopped (a diagnostic)
                     done = True
                     break
                 s_b = s_hit
@@ -574,6 +602,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                     a_in, a_d = _energy_piece(1, prm, s, s_b, kappa, zeta, eta, x0, x1, x2,
                                               x3, c0, c1, c2, c3)
                     e_in += a_in
+                    e_gross += abs(a_in)
                     e_damp += a_d
                 for sx in (s, s_b):
                     av = abs(_accel(1, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3))
@@ -635,6 +664,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                 continue
             if o == Z_BUDGET or o == Z_DEGENERATE:
                 status = ST_SEARCH_BUDGET if o == Z_BUDGET else ST_DEGENERATE
+                tau_rest = tau0 + sr  # where the run stopped (a diagnostic)
                 done = True
                 break
             s_b = hk if o == Z_NONE else sr
@@ -649,6 +679,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                 a_in, a_d = _energy_piece(0, prm, s, s_b, kappa, zeta, eta, x0, x1, x2, x3,
                                           c0, c1, c2, c3)
                 e_in += a_in
+                e_gross += abs(a_in)
                 e_damp += a_d
             for sx in (s, s_b):
                 av = abs(_accel(0, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3))
@@ -739,4 +770,5 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
     res[R_N_STICK_END] = n_se
     res[R_N_REVERSAL] = n_rv
     res[R_N_POST] = max(kk - n_int + 1, 0)
+    res[R_E_GROSS] = e_gross
     return status, n_ev

@@ -217,7 +217,8 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
         ``residual_displacement`` (m, signed), ``rest_time`` (s),
         ``peak_total_acceleration`` (m/s^2, max |x''|), ``n_stick_starts``,
         ``n_stick_ends``, ``n_reversals``, ``input_energy``, ``friction_energy``,
-        ``damping_energy``, ``final_energy`` (J/kg); the events along ``event``
+        ``damping_energy``, ``final_energy``, ``gross_input_energy`` (J/kg; input =
+        friction + damping + final); the events along ``event``
         (``event_time``, ``event_displacement``, ``event_kind``); with ``dt`` the time
         history along ``time`` (``displacement``, ``velocity``, ``total_acceleration``,
         ``sticking``, ``ground_acceleration``).
@@ -277,6 +278,9 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
         "energy dissipated by the dashpot per unit mass")
     var("final_energy", r[K.R_E_FINAL] * e_s, "J kg-1",
         "strain energy stored at rest per unit mass")
+    var("gross_input_energy", r[K.R_E_GROSS] * e_s, "J kg-1",
+        "sum over phases and sample intervals of |input energy| (the scale of the "
+        "energy balance's rounding)")
     kinds = run.event_kind.astype(np.int8)
     coords = {}
     data["event_time"] = xr.Variable(("event",), run.event_tau / om,
