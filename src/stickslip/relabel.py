@@ -15,8 +15,9 @@ use: they keep the dataset's stored ``response`` when it has one; otherwise the
 stored ``lyapunov`` decides (chaotic above ``lyap_tol``, quasi-periodic for a
 non-negative exponent within it, ``undetermined`` for a negative one), and
 without either they are ``undetermined``.  ``label_source`` says which.
-Everywhere else -- endless sticking, periodic sliding and stick-slip orbits, their period, the distinct Poincare points, the spread
-and the correlation dimension -- the labels are the classifier's (tested) when
+Everywhere else -- endless sticking, periodic sliding and stick-slip orbits,
+their period, the distinct Poincare points, the spread and the correlation
+dimension -- the labels are the classifier's (tested) when
 the classifier saw the same record (``max_periods = n_transient + n_record``);
 points that its adaptive settling labelled only after simulating beyond the
 stored record can differ.
