@@ -126,8 +126,15 @@ def test_sliding_cycle_in_a_ends_at_17(Omega, kind):
     assert max(res) <= 1e-10
 
 
-def test_stop_value_reached_exactly():
+def test_stop_value_reached_exactly(tmp_path):
     ds = continue_orbit(10.0, 0.6, ETA, parameter="eta", stop=0.5, x0=0.7177, v0=0.0206)
+    ds.to_netcdf(tmp_path / "branch.nc")  # CF NetCDF round trip, strings included
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "branch.nc") as back:
+        assert list(back.signature.values) == list(ds.signature.values)
+        assert back.bifurcation.attrs["flag_meanings"] == ds.bifurcation.attrs["flag_meanings"]
+        assert back.eta.attrs["long_name"] and back.x.attrs["units"] == "1"
     assert float(ds.eta[-1]) == 0.5
     assert int(ds.bifurcation[-1]) == FLAG["end"]
     assert ds.attrs["end_reason"] == "stop reached"
