@@ -336,3 +336,25 @@ def test_touch_and_near_touch_are_decided(offset, expected):
         assert s == pytest.approx(r - math.sqrt(-offset / kk), abs=1e-10)
     if expected == "touch":
         assert s == pytest.approx(r, abs=1e-6)
+
+
+def test_overdamped_creep_comes_to_rest_at_the_kinetic_equilibrium():
+    """zeta >= 1 after the record: the mass creeps towards u* = -sig mu g / omega^2
+    without its velocity ever vanishing; it rests there (|required force| = mu m g).
+
+    A 1 s step of 0.5 g pushes the mass to its kinetic equilibrium during the step; when
+    the step ends (ramped to zero over one sample) the spring pulls it back, and the
+    over-damped return ends exactly at the other kinetic equilibrium, -mu g / omega^2.
+    """
+    rec = Record.from_array(np.full(50, 0.5), 0.02, units="g", name="step")
+    period, mu = 0.5, 0.05
+    om = 2 * math.pi / period
+    for zeta in (1.0, 1.5, 3.0):
+        ds = isolator_response(rec, period, mu, 2 * mu, zeta)
+        assert float(ds.rest_time) > rec.duration + 2.0  # it creeps long after the end
+        assert int(ds.event_kind[-1]) == 0
+        assert float(ds.residual_displacement) == pytest.approx(
+            -mu * G_STANDARD / om ** 2, rel=1e-12)
+        e_in = float(ds.input_energy)
+        out = float(ds.friction_energy) + float(ds.damping_energy) + float(ds.final_energy)
+        assert abs(e_in - out) <= 1e-10 * float(ds.gross_input_energy)

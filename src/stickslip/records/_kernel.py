@@ -704,6 +704,30 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
             from_event = False
             if o == Z_NONE:
                 yp = ypb
+                if post:
+                    # over- or critically damped creep: the free motion can approach
+                    # its equilibrium y* = f_post - eta sig without v_rel ever reaching
+                    # 0; there |f_req| = eta <= 1, so within rounding of y* it is at
+                    # rest for ever (recorded as a stick start)
+                    ystar = f_post - eta * sig
+                    if math.hypot(y - ystar, yp) <= 64.0 * EPS * (abs(ystar) + 1.0):
+                        if n_ev >= cap:
+                            status = ST_EVENT_BUDGET
+                            done = True
+                            break
+                        ev_tau[n_ev] = tau0 + hk
+                        ev_y[n_ev] = y
+                        ev_kind[n_ev] = K_STICK_START
+                        n_ev += 1
+                        n_ss += 1
+                        if abs(y) > peak_y:
+                            peak_y = abs(y)
+                            tau_peak_y = tau0 + hk
+                        yp = 0.0
+                        sticking = True
+                        lam = y
+                        tau_rest = tau0 + hk
+                        done = True
                 break
             # end of sliding: v_rel = 0 exactly
             yp = 0.0
