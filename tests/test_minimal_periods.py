@@ -105,3 +105,30 @@ def test_no_proper_divisor_recurs_on_the_stored_record(Omega, a):
     for d in range(1, c.period):
         if c.period % d == 0:
             assert np.abs(P[d:] - P[:-d]).max() > thr, (d, c.period)
+
+
+def test_an_orbit_located_at_twice_its_period_is_reduced():
+    """The guarantee itself: an orbit Newton accepted as a fixed point of F^8 (the period-4
+    orbit traversed twice: F^8 - I nearly singular, the point located to ~1e-5) is reported
+    at period 4 with F^4's multiplier, whatever path located it."""
+    from stickslip import classification as C
+    from stickslip.strobe_map import StrobeMap
+
+    _, y = _long_run_period(ISSUE_POINT)
+    a, om, eta = (np.array([v]) for v in (A, ISSUE_POINT, ETA))
+    smap = StrobeMap(a, om, eta)
+    pts = np.array([0])
+    scale = np.array([1.0 + np.abs(y).max()])
+    # a start off the orbit, along F^4's unstable-looking (alternating) direction
+    nr = C._newton(smap, pts, np.array([y[0] + 2e-4]), np.array([y[1]]), 8, scale, tol=1e-7,
+                   iters=8, threads=1, kw={})
+    assert nr["ok"][0] and nr["period"][0] == 8  # F^4's residual misses the tolerance here
+    out = {"period": np.array([8]), "n_stick_per_period": np.zeros(1, np.int64),
+           "n_reversals_per_period": np.zeros(1, np.int64),
+           "multipliers": nr["mult"].copy(), "response": np.array([2], np.int8),
+           "lyapunov": np.zeros(1), "correlation_dimension": np.zeros(1), "scale": scale}
+    orbit = {"x": nr["x"].copy(), "v": nr["v"].copy(), "resolution": nr["resolution"].copy()}
+    C._reduce_to_minimal(smap, pts, out, orbit, tol=1e-7, iters=8, threads=1, kw={})
+    assert out["period"][0] == 4
+    mu = out["multipliers"][0][np.argmax(np.abs(out["multipliers"][0]))]
+    assert abs(mu - _fd_multiplier(ISSUE_POINT, y, 4)) < 1e-4
