@@ -72,10 +72,10 @@ def test_classify_help_shows_the_classifiers_defaults():
 
 def test_warmup_compiles_through_the_workflows_function(monkeypatch):
     """``stickslip warmup`` and the workflow's warm_numba_cache rule run one function."""
-    from stickslip import _kernel_cache
+    from stickslip import warmup
 
     calls = []
-    monkeypatch.setattr(_kernel_cache, "warm_kernels",
+    monkeypatch.setattr(warmup, "warm_kernels",
                         lambda extended=True, baselines=True:
                         calls.append(extended and baselines) or 1.25)
     r = main_run("warmup")

@@ -27,7 +27,7 @@ numba's import (and numba's config too when numba is already loaded), then
 installs the compile notice: the first time in a process that numba actually
 compiles a kernel (a cache miss), one line on stderr says so, with the time the
 last full compilation took; nothing is printed when the cache is warm.
-:func:`warm_kernels` compiles every kernel the pipeline runs, ahead of time
+:func:`stickslip.warmup.warm_kernels` compiles every kernel the pipeline runs, ahead of time
 (``stickslip warmup`` and the workflow's ``warm_numba_cache`` rule).
 """
 
@@ -232,45 +232,8 @@ def _install_compile_notice() -> None:
     event.register("numba:compile", Listener())
 
 
-def warm_kernels(extended: bool = True, baselines: bool = True) -> float:
-    """Compile (or load from the cache) every kernel the pipeline runs; returns seconds.
-
-    The solver with every output, the classifier, the bifurcation chunks, with
-    ``extended`` the extended model (dashpot, moving spring support) and with
-    ``baselines`` the trade study's time-stepping baseline.  Called by
-    ``stickslip warmup`` and by the workflow's ``warm_numba_cache`` rule (before
-    any parallel job, which would otherwise race on the cache).
-
-    Parameters
-    ----------
-    extended : bool
-        Also compile the extended model's kernels (the scenes
-        ``den_hartog_viscous``, ``spring_support*`` and ``zeta``/``a_A`` sweeps).
-    baselines : bool
-        Also compile :func:`stickslip.baselines.moreau_jean` (the ``trade_study``
-        scene; the optional peers of ``stickslip[peers]`` are not compiled here).
-
-    Returns
-    -------
-    float
-        Wall time in seconds.
-    """
-    t0 = time.perf_counter()
-    from . import classify_batch, simulate
-    from .scenes import bifurcation_chunk
-
-    simulate(10.0, 0.6, 1 / 3, 50.0, dt=1.0, strobe_phase=0.0,
-             outputs=("events", "dense", "strobe", "slide_ends"))
-    classify_batch([10.0, 10.0], [0.6, 0.09], 1 / 3, n_transient=2, n_record=16, threads=1)
-    bifurcation_chunk("Omega", [0.6, 0.3], {"a": 10.0, "eta": 1 / 3}, n_transient=2,
-                      n_record=2, threads=1)
-    if extended:
-        simulate(10.0, 0.6, 1 / 3, 50.0, zeta=0.1, a_A=1.0, Omega_A=0.7, dt=1.0)
-        classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1)
-    if baselines:
-        from .baselines import moreau_jean
-
-        moreau_jean(10.0, 0.6, 1 / 3, 10.0, h=0.1)
+def record_compile_time() -> None:
+    """Store this process's compile time now (a workflow job leaves through ``os._exit``,
+    which skips ``atexit``)."""
     if _notice is not None:
-        _notice.record()  # now: a workflow job leaves through os._exit (no atexit)
-    return time.perf_counter() - t0
+        _notice.record()

@@ -87,7 +87,8 @@ def _cmd_sweep(args):
 
 
 def _cmd_warmup(args):
-    from ._kernel_cache import configure, warm_kernels
+    from ._kernel_cache import configure
+    from .warmup import warm_kernels
 
     cache = configure()
     seconds = warm_kernels(extended=not args.paper_only, baselines=not args.paper_only)
@@ -235,6 +236,8 @@ def build_parser():
     f.add_argument("--out", default="results/figures-from-archive",
                    help="output folder (default results/figures-from-archive)")
     f.set_defaults(func=_cmd_figures_from_archive)
+    from .records.cli import register as _register_records  # stickslip isolator
+    _register_records(sub)
     return p
 
 

@@ -3,7 +3,7 @@ from stickslip.workflow.support import run
 
 
 def body(log):
-    from stickslip._kernel_cache import warm_kernels
+    from stickslip.warmup import warm_kernels
 
     # the extended model's and the baseline's kernels only when a scene asks for them
     extended = {"den_hartog_viscous", "spring_support", "spring_support_bifurcation"}
