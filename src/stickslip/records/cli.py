@@ -1,0 +1,88 @@
+"""``stickslip isolator RECORD --period T --mu MU ...``: one exact run on a record.
+
+:func:`register` adds the sub-command to the main parser (``stickslip.cli``); nothing
+heavy is imported until the command runs.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+#: 0-d results printed by the command, in this order
+SUMMARY = ("peak_displacement", "time_of_peak_displacement", "residual_displacement",
+           "rest_time", "peak_total_acceleration", "n_stick_starts", "n_stick_ends",
+           "n_reversals", "input_energy", "friction_energy", "damping_energy",
+           "final_energy")
+
+
+def register(subparsers):
+    """Add the ``isolator`` sub-command to ``subparsers`` (an argparse action)."""
+    p = subparsers.add_parser(
+        "isolator", help="exact response of a friction isolator to a ground-motion record",
+        description="Exact event-driven response of a mass on a spring, dashpot and "
+                    "dry-friction surface to a recorded ground motion (PEER .AT2 or "
+                    "two-column time/acceleration text): peak and residual displacement "
+                    "relative to the ground, peak total acceleration, event counts and "
+                    "energies (per unit mass).")
+    p.add_argument("record", help="PEER NGA .AT2 file, or a two-column text/CSV file")
+    p.add_argument("--period", type=float, required=True,
+                   help="isolation period 2 pi sqrt(m/k) in s (> 0)")
+    p.add_argument("--mu", type=float, required=True,
+                   help="kinetic friction coefficient (> 0)")
+    p.add_argument("--mu-static", type=float, default=None,
+                   help="static friction coefficient (>= mu; default mu)")
+    p.add_argument("--zeta", type=float, default=0.0, help="damping ratio (default 0)")
+    p.add_argument("--configuration", choices=("isolator", "belt"), default="isolator",
+                   help="isolator: spring, dashpot and friction on the ground (default); "
+                        "belt: the friction surface moves with the ground")
+    p.add_argument("--units", default=None,
+                   help="units of a two-column file's acceleration (g, m/s2, cm/s2) when "
+                        "the file does not name them")
+    p.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    p.set_defaults(func=run)
+    return p
+
+
+def _value(var):
+    v = var.values.item()
+    return int(v) if var.dtype.kind in "iu" else float(v)
+
+
+def run(args):
+    """Handler: prints the results; returns the exit code.
+
+    Bad input (a parameter out of range, an unreadable record) raises
+    :class:`stickslip.ParameterError`, which the main CLI reports in one line with
+    exit code 2; a run that ends on a budget is reported here with exit code 1.
+    """
+    from .io import read_record
+    from .response import RecordSimulationError, isolator_response
+
+    record = read_record(args.record, units=args.units)
+    try:
+        ds = isolator_response(record, args.period, args.mu, mu_static=args.mu_static,
+                               zeta=args.zeta, configuration=args.configuration)
+    except RecordSimulationError as exc:
+        print(f"stickslip: error: {exc}", file=sys.stderr)
+        return 1
+    out = {name: _value(ds[name]) for name in SUMMARY}
+    params = {"record": record.name, "npts": record.npts, "dt": record.dt,
+              "period": args.period, "mu": args.mu,
+              "mu_static": args.mu if args.mu_static is None else args.mu_static,
+              "zeta": args.zeta, "configuration": args.configuration}
+    if args.json:
+        units = {name: ds[name].attrs["units"] for name in SUMMARY}
+        json.dump({"parameters": params, "results": out, "units": units}, sys.stdout,
+                  allow_nan=False)
+        sys.stdout.write("\n")
+        return 0
+    print(f"# {record.name}: {record.npts} samples at {record.dt:g} s; "
+          f"T = {args.period:g} s, mu = {args.mu:g}, mu_static = {params['mu_static']:g}, "
+          f"zeta = {args.zeta:g}, {args.configuration}")
+    for name in SUMMARY:
+        v = out[name]
+        txt = str(v) if isinstance(v, int) else (f"{v:.9g}" if math.isfinite(v) else str(v))
+        print(f"{name:26s} {txt:>16s} {ds[name].attrs['units']}")
+    return 0
