@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from . import _engine as eng
-from .params import ParameterError, validate_model, validate_phase
+from .params import ParameterError, validate_extended, validate_model, validate_phase
 from .trajectory import DEFAULT_ROOT_TOL, RUN_STATUS
 
 __all__ = ["run_sweep", "set_threads"]
@@ -76,7 +76,7 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
     zeta, a_A, Omega_A, phi_A : array_like
         The extended model (dashpot, moving spring support; broadcast with the
         others): any non-zero ``zeta`` or ``a_A`` runs
-        :func:`stickslip.damped.run_sweep_extended` (same outputs).
+        :func:`run_sweep_extended` (same outputs).
 
     Raises
     ------
@@ -91,8 +91,6 @@ def run_sweep(a, Omega, eta, *, n_transient, n_record, x0=0.0, v0=0.0,
         requested), ``final (n, 7)``, ``status (n,)``.
     """
     if np.any(np.asarray(zeta) != 0) or np.any(np.asarray(a_A) != 0):
-        from .damped import run_sweep_extended
-
         return run_sweep_extended(
             a, Omega, eta, n_transient=n_transient, n_record=n_record, zeta=zeta, a_A=a_A,
             Omega_A=Omega_A, phi_A=phi_A, x0=x0, v0=v0, outputs=outputs,
@@ -202,3 +200,45 @@ def _batch_records(buf, outs):
         out["stick_time"] = buf.cnt[:, :, 2]
 
     return out
+
+
+def run_sweep_extended(a, Omega, eta, *, n_transient, n_record, zeta=0.0, a_A=0.0,
+                       Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0, outputs=("slide_ends",),
+                       strobe_phase=0.0, root_tol=None, max_events_per_period=100_000,
+                       max_slide_ends_per_period=None, threads=None, phase0=0.0):
+    """:func:`run_sweep` for the extended model (same outputs); ``run_sweep`` calls it
+    for any point batch with ``zeta`` or ``a_A`` non-zero.
+
+    ``zeta``, ``a_A``, ``Omega_A`` (default: ``Omega`` of each point), ``phi_A``
+    and ``phase0`` (the base's phase at tau = 0; the window counts whole forcing
+    periods from forcing phase 0, as in ``run_sweep``) broadcast with the other
+    parameters.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message).
+    """
+    from . import _damped_engine as kern
+
+    root_tol = DEFAULT_ROOT_TOL if root_tol is None else root_tol
+    if max_slide_ends_per_period is None:
+        max_slide_ends_per_period = DEFAULT_MAX_SLIDE_ENDS_PER_PERIOD
+    if Omega_A is None:
+        Omega_A = Omega
+    arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
+                                 (a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0)))
+    a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0 = (
+        np.ascontiguousarray(v.ravel()) for v in arrs)
+    validate_model(a, Omega, eta)
+    validate_phase("phase0", phase0)
+    validate_extended(zeta, a_A, Omega_A, phi_A)
+    n_transient, n_record, outs = _check_run(x0, v0, n_transient, n_record, outputs,
+                                                strobe_phase)
+    buf = _allocate(a.size, n_record, outs, max_slide_ends_per_period)
+    k_end = n_transient + n_record
+    win = eng.Window(k_end, 0.0, n_transient, 0.0, float(strobe_phase))
+    _launch(kern.run_batch_ext, kern.run_batch_ext_serial, threads, a, Omega, eta, zeta,
+               a_A, Omega_A, phi_A, x0, v0, phase0, win, root_tol,
+               max_events_per_period * k_end, buf)
+    return _batch_records(buf, outs)
