@@ -215,3 +215,38 @@ def test_period_doubling_at_a10_and_its_curve_in_a():
     # the curve's end agrees with a branch continued at a = 11 independently
     d11 = _pd_branch(11.0, 0.125)
     assert abs(float(_one(d11, "period_doubling").Omega) - float(cv.Omega[-1])) <= 1e-8
+
+
+def test_period_doubling_curve_through_its_turning_point_in_a():
+    # near a = 14.37 the period-doubling curve turns back in a: the curve continuation swaps
+    # the roles of a and Omega there and follows the other side down again
+    from stickslip.continuation import continue_boundary
+
+    x0, v0 = _settled_at(14.3, 0.1205)
+    cv = continue_boundary(14.3, 0.1205, ETA, parameter="Omega", toward=0.118, parameter2="a",
+                           stop=15.0, kind="period_doubling", x0=x0, v0=v0, step2=0.02,
+                           max_step2=0.05)
+    assert cv.attrs["end_reason"].startswith("the curve left a in [14.3, 15.0] after a turning")
+    a, om = cv.a.values, cv.Omega.values
+    k = int(np.argmax(a))
+    assert 0 < k < a.size - 1 and a[-1] < a[k] - 0.02  # up to the turn and back down
+    assert np.all(np.diff(om) < 0)  # Omega decreases all the way round
+    for ai, o, x, v in zip(a, om, cv.x.values, cv.v.values):
+        J = np.column_stack([(np.array(_Pa(ai, o, np.array([x, v]) + 1e-7 * e))
+                              - np.array(_Pa(ai, o, np.array([x, v]) - 1e-7 * e))) / 2e-7
+                             for e in np.eye(2)])
+        assert abs(np.trace(J) + 1.0) <= 1e-4
+    # the far side's last point is the second period doubling of a branch continued in
+    # Omega at that a, independently
+    x1, v1 = _settled_at(float(a[-1]), 0.1205)
+    ds = continue_orbit(float(a[-1]), 0.1205, ETA, parameter="Omega", stop=0.115, step=0.002,
+                        max_step=0.01, x0=x1, v0=v1)
+    pds = ds.where(ds.bifurcation == FLAG["period_doubling"], drop=True).Omega.values
+    assert pds.size == 2
+    assert abs(pds.min() - om[-1]) <= 1e-8
+
+
+def _settled_at(a, Omega, n=800):
+    tr = simulate(a, Omega, ETA, n * 2 * math.pi / Omega, strobe_phase=0.0,
+                  transient=(n - 3) * 2 * math.pi / Omega, as_xarray=False)
+    return float(tr.strobe["x"][-1]), float(tr.strobe["v"][-1])

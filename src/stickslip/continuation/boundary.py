@@ -148,101 +148,173 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, kin
         raise ContinuationError(f"no {what} found continuing {parameter} "
                                 f"from {params[parameter]!r} towards {toward!r}")
     m.structure(pt.u[:2], pt.u[2])
-    curve = [(params[parameter2], pt, name)]
-    dir2 = 1.0 if stop > params[parameter2] else -1.0
+    lo2, hi2 = sorted((params[parameter2], stop))
+    curve = [_Entry({parameter: pt.u[2], parameter2: params[parameter2]}, pt, name)]
+    drive, free = parameter2, parameter
+    dir2 = dir_d = 1.0 if stop > params[parameter2] else -1.0
+    side = direction  # the boundary lies on this side of the orbits in ``free`` (None: unknown)
     h = step2
+    unit = 1.0  # step limits are in parameter2; after a swap, scaled to the drive
+    since_swap = 0
     end_reason = f"max_points={max_points} reached"
     for _ in range(int(max_points)):
-        lam2 = curve[-1][0]
-        if (stop - lam2) * dir2 <= 0:
+        last = curve[-1]
+        l2 = last.vals[parameter2]
+        if (stop - l2) * dir2 <= 0:
+            if drive != parameter2 and len(curve) >= 2:
+                # a swapped step went past the stop: redo it driven by parameter2,
+                # landing on the stop value exactly
+                curve.pop()
+                drive, free, dir_d = parameter2, parameter, dir2
+                h = abs(stop - curve[-1].vals[parameter2])
+                unit, side, since_swap = 1.0, None, 0
+                continue
             end_reason = "stop reached"
             break
-        nxt2 = lam2 + dir2 * h
-        if (stop - nxt2) * dir2 < 0:
-            nxt2 = stop
-        got = _curve_point(m, params, parameter2, curve, nxt2, direction, tol, kind)
-        if got is None:
-            if h / 2 < min_step2:
-                end_reason = (f"no boundary point at {parameter2}={float(nxt2)!r} with a step "
-                              f"of min_step2={min_step2:g}")
-                break
+        if not lo2 <= l2 <= hi2:
+            end_reason = (f"the curve left {parameter2} in [{lo2!r}, {hi2!r}] after a turning "
+                          f"point, at {parameter2}={float(l2)!r}")
+            curve.pop()
+            break
+        nxt = last.vals[drive] + dir_d * h
+        if drive == parameter2 and dir_d == dir2 and (stop - nxt) * dir_d <= 0:
+            nxt = stop
+        got = _curve_point(m, drive, free, curve, nxt, side, tol, kind)
+        if got is not None:
+            pt, name, side_found = got
+            curve.append(_Entry({drive: nxt, free: pt.u[2]}, pt, name))
+            side = side_found
+            since_swap += 1
+            h = min(max_step2 * unit, 1.5 * h)
+            # the curve steeper in the free than in the drive parameter: swap their roles
+            if len(curve) >= 3 and since_swap >= 2 and _steep(curve, drive, free):
+                drive, free, dir_d, h, unit = _swapped(curve, drive, free, unit)
+                side, since_swap = None, 0
+            continue
+        if h / 2 >= min_step2 * unit:
             h /= 2
             continue
-        curve.append((nxt2, got[0], got[1]))
-        h = min(max_step2, 1.5 * h)
+        if len(curve) >= 2 and since_swap >= 1:
+            # a turning point in the drive parameter: continue in the other one
+            drive, free, dir_d, h, unit = _swapped(curve, drive, free, unit)
+            side, since_swap = None, 0
+            continue
+        end_reason = (f"no boundary point at {drive}={float(nxt)!r} with a step of "
+                      f"min_step2={min_step2:g}")
+        break
     return _curve_dataset(m, params, parameter, parameter2, curve, end_reason,
                           time.perf_counter() - t0)
 
 
-def _curve_point(m, params, parameter2, curve, lam2, direction, tol, kind):
-    """The boundary point at ``parameter2 = lam2`` (None if not found)."""
-    m.params[parameter2] = float(lam2)
+class _Entry:
+    """One curve point: both parameter values, the located orbit and the boundary name."""
+
+    __slots__ = ("vals", "pt", "name")
+
+    def __init__(self, vals, pt, name):
+        self.vals, self.pt, self.name = dict(vals), pt, name
+
+
+def _steep(curve, drive, free):
+    """The last two points moved (relative to |value|) 3x farther in ``free`` than in ``drive``."""
+    a, b = curve[-2].vals, curve[-1].vals
+    sd = abs(b[drive] - a[drive]) / max(abs(b[drive]), 1e-6)
+    sf = abs(b[free] - a[free]) / max(abs(b[free]), 1e-6)
+    return sf > 3.0 * sd
+
+
+def _swapped(curve, drive, free, unit):
+    """Swap the roles: the new drive moves on in the direction it was moving.
+
+    Returns (drive, free, direction, step, unit): the step is the new drive's
+    last move, ``unit`` converts the step limits (given in ``parameter2``) by
+    the ratio of the two parameters' last moves.
+    """
+    a, b = curve[-2].vals, curve[-1].vals
+    d, d_old = b[free] - a[free], b[drive] - a[drive]
+    ratio = abs(d / d_old) if d_old != 0 else 1.0
+    unit = unit * min(max(ratio, 1e-6), 1e6)
+    return free, drive, (1.0 if d > 0 else -1.0), abs(d), unit
+
+
+def _curve_point(m, drive, free, curve, val, side, tol, kind):
+    """The boundary point at ``drive = val`` with ``free`` solved for (None if not found).
+
+    ``side``: the boundary lies in this direction of ``free`` from the branch's
+    orbits; ``None`` (after a swap of roles) tries both.  Returns
+    ``(point, name, side)``.
+    """
     try:
-        check_parameter(parameter2, lam2)
+        check_parameter(drive, val)
     except ParameterError:
         return None
-    # predictor: secant through the last two boundary points (state and free parameter)
-    (l2a, pa, _), = curve[-1:]
+    m.parameter = free
+    m.params[drive] = float(val)
+    # predictor: secant through the last two points (state and free parameter)
+    ea = curve[-1]
+    ya = np.array([ea.pt.u[0], ea.pt.u[1], ea.vals[free]])
     if len(curve) >= 2:
-        l2b, pb, _ = curve[-2]
-        w = (lam2 - l2a) / (l2a - l2b)
-        u_pred = pa.u + w * (pa.u - pb.u)
+        eb = curve[-2]
+        yb = np.array([eb.pt.u[0], eb.pt.u[1], eb.vals[free]])
+        den = ea.vals[drive] - eb.vals[drive]
+        u_pred = ya + (val - ea.vals[drive]) / den * (ya - yb) if den != 0 else ya.copy()
     else:
-        u_pred = pa.u.copy()
-    # start a little inside the branch side (opposite to ``direction``)
+        u_pred = ya.copy()
     lam1 = u_pred[2]
     scale = max(1.0, abs(lam1))
     # the offset covers the predictor's likely error (a quarter of its extrapolation)
-    base = 1e-4 * scale + 0.25 * abs(lam1 - pa.u[2])
-    for k in range(8):  # offsets base ... 128 base; bounded
-        off = base * 2.0 ** k
-        lam_s = lam1 - direction * off
-        try:
-            check_parameter(m.parameter, lam_s)
-        except ParameterError:
-            return None
-        got = locate_orbit(m, u_pred[:2], lam_s, tol=tol)
-        if got is None:
-            continue
-        y, ev = got
-        sig, margins = m.structure(y, lam_s)
-        if pa.sig is not None and canonical(sig) != canonical(pa.sig):
-            continue
-        u = np.array([y[0], y[1], lam_s])
-        t = _tangent(_jacobian(m, u, ev.monodromy, ev.counts))
-        if t is None:
-            continue
-        start = _Point(u, ev.monodromy, t, 0, ev.rnorm(y), ev.counts)
-        stop = lam1 + direction * 4 * off + direction * 1e-3 * scale
-        try:
-            stop = check_parameter(m.parameter, stop)
-        except ParameterError:
-            stop = lam1 + direction * 2 * off
-        pt, name, _ = _to_boundary(m, start, direction, stop, tol, min(0.01, off), 400, kind)
-        if pt is None:
-            return None
-        m.structure(pt.u[:2], pt.u[2])
-        return pt, name
+    base = 1e-4 * scale + 0.25 * abs(lam1 - ya[2])
+    for direction in ((side,) if side is not None else (1.0, -1.0)):
+        for k in range(8):  # offsets base ... 128 base; bounded
+            off = base * 2.0 ** k
+            lam_s = lam1 - direction * off
+            try:
+                check_parameter(free, lam_s)
+            except ParameterError:
+                break
+            got = locate_orbit(m, u_pred[:2], lam_s, tol=tol)
+            if got is None:
+                continue
+            y, ev = got
+            sig, _ = m.structure(y, lam_s)
+            if ea.pt.sig is not None and canonical(sig) != canonical(ea.pt.sig):
+                continue
+            u = np.array([y[0], y[1], lam_s])
+            t = _tangent(_jacobian(m, u, ev.monodromy, ev.counts))
+            if t is None:
+                continue
+            start = _Point(u, ev.monodromy, t, 0, ev.rnorm(y), ev.counts)
+            stop = lam1 + direction * 4 * off + direction * 1e-3 * scale
+            try:
+                stop = check_parameter(free, stop)
+            except ParameterError:
+                stop = lam1 + direction * 2 * off
+            pt, name, _ = _to_boundary(m, start, direction, stop, tol, min(0.01, off), 400,
+                                       kind)
+            if pt is not None:
+                m.structure(pt.u[:2], pt.u[2])
+                return pt, name, direction
+            break
     return None
 
 
 def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
     n = len(curve)
-    pts = [c[1] for c in curve]
+    pts = [c.pt for c in curve]
     f = {"units": "1"}
     resid = []
-    for lam2, p, _ in curve:
-        m.params[parameter2] = lam2
-        resid.append(_verify(m, p.u))
+    for c in curve:
+        m.params.update(c.vals)
+        resid.append(_verify(m, np.array([c.pt.u[0], c.pt.u[1], c.vals[m.parameter]])))
     mx = [float(np.max(np.abs(p.mu))) for p in pts]
-    flags = np.array([_FLAG[c[2]] if c[2] in _FLAG else _FLAG[_MARGIN_FLAG[c[2]]]
+    flags = np.array([_FLAG[c.name] if c.name in _FLAG else _FLAG[_MARGIN_FLAG[c.name]]
                       for c in curve], np.int8)
     ds = xr.Dataset({
-        parameter: ("point", [p.u[2] for p in pts],
+        parameter: ("point", [c.vals[parameter] for c in curve],
                     {**f, "long_name": f"{PARAMETERS[parameter][3]} at the boundary"}),
         "x": ("point", [p.u[0] for p in pts], {**f, "long_name": "position at forcing phase 0"}),
         "v": ("point", [p.u[1] for p in pts], {**f, "long_name": "velocity at forcing phase 0"}),
-        "boundary": ("point", np.array([c[2] for c in curve], dtype=object),
+        "boundary": ("point", np.array([c.name for c in curve], dtype=object),
                      {"long_name": "vanishing event-structure margin (graze: a sliding phase "
                                    "touches v_rel = 0; reversal: a reversal turns into a "
                                    "stick start; stick_start; slide_length; stick_graze), "
@@ -251,7 +323,7 @@ def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
             "long_name": "kind of boundary",
             "flag_values": np.array(sorted(BIFURCATIONS), np.int8),
             "flag_meanings": " ".join(BIFURCATIONS[k] for k in sorted(BIFURCATIONS))}),
-        "margin": ("point", [p.margins.get(c[2], math.nan) for p, c in zip(pts, curve)],
+        "margin": ("point", [c.pt.margins.get(c.name, math.nan) for c in curve],
                    {**f, "long_name": "the vanishing margin at the located orbit (NaN for a "
                                       "smooth bifurcation)"}),
         "max_multiplier": ("point", mx, {**f, "long_name": "largest Floquet multiplier modulus"}),
@@ -260,7 +332,7 @@ def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
         "residual": ("point", resid, {**f, "long_name": "max|P^p(y) - y| / (1 + max|y|) from "
                                                         "an independent stickslip.simulate run"}),
     }, coords={"point": ("point", np.arange(n), {"long_name": "curve point"}),
-               parameter2: ("point", [c[0] for c in curve],
+               parameter2: ("point", [c.vals[parameter2] for c in curve],
                             {**f, "long_name": PARAMETERS[parameter2][3]})})
     ds.attrs.update({"Conventions": "CF-1.10", "parameter": parameter, "parameter2": parameter2,
                      "period": m.p, "end_reason": end_reason, "kernel_runs": m.n_runs,

@@ -279,7 +279,7 @@ class _Branch:
         best = p0
         for _ in range(100):  # bounded: secant steps and halvings
             (la, ma), (lb, mb) = pts[-2], pts[-1]
-            if mb <= self.margin_tol or abs(hi - lo) <= 4e-16 * max(1.0, abs(lo)):
+            if abs(mb) <= self.margin_tol or abs(hi - lo) <= 4e-16 * max(1.0, abs(lo)):
                 break
             l_star = lb - mb * (lb - la) / (mb - ma) if mb != ma else math.nan
             l_try = lo + (1.0 - 1e-3) * (l_star - lo) if math.isfinite(l_star) else math.nan
@@ -303,7 +303,9 @@ class _Branch:
                 hi = l_try
                 continue
             sig, margins = self.m.structure(y, l_try)
-            if (canonical(sig) != canonical(p0.sig) or not margins[name] >= 0
+            # (a margin within the tolerance below 0 on the branch's signature is a
+            # touch at the rounding level: accepted)
+            if (canonical(sig) != canonical(p0.sig) or not margins[name] >= -self.margin_tol
                     or not margins[name] < best.margins[name]):
                 hi = l_try
                 continue
@@ -314,7 +316,7 @@ class _Branch:
             pt.pos = p0.pos + float((pt.u - p0.u) @ p0.t)
             best = pt
             pts.append((l_try, margins[name]))
-        if not best.margins[name] <= self.margin_tol:
+        if not abs(best.margins[name]) <= self.margin_tol:
             return None, name
         return best, name
 
