@@ -39,15 +39,8 @@ __all__ = ["ConfigError", "StaleDatasetError", "SceneKind", "FigureSpec", "KINDS
 SCENE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
-from ..params import ParameterError  # noqa: E402  (light: numpy only)
-
-
-class ConfigError(ParameterError):
-    """A config value is outside what the model or the pipeline allows (names the key).
-
-    A :class:`~stickslip.params.ParameterError` (so a ``ValueError``): the command
-    line reports it in one line.
-    """
+from ..params import ParameterError  # noqa: E402,F401  (light: numpy only; re-exported)
+from .errors import ConfigError  # noqa: E402  (defined below the kind families)
 
 
 class StaleDatasetError(ConfigError):

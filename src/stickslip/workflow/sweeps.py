@@ -301,7 +301,7 @@ def effective_outputs(s):
 
 def check_sweep(key, s):
     """Semantic checks of a sweep's settings, naming the key (raises ConfigError)."""
-    from .registry import ConfigError
+    from .errors import ConfigError
 
     def need(cond, k, msg):
         if not cond:
@@ -401,7 +401,7 @@ def compute_points(scene, s, part, points, threads):
                     data[v] = (("point", *dims), vals, attrs)
         if status is None:
             from ..trajectory import RUN_STATUS
-            from ..scenes import flag_attrs
+            from ..metadata import flag_attrs
 
             status = (r["status"].astype(np.int8), flag_attrs(RUN_STATUS, "outcome of the run"))
     if status is None:  # only grid outputs: nothing to run
@@ -432,7 +432,7 @@ def reduce_points(scene, s, part, ds):
     """
     import xarray as xr
 
-    from ..scenes import flag_attrs
+    from ..metadata import flag_attrs
 
     axes = grid_axes(s)
     dims = tuple(axes)

@@ -1,0 +1,15 @@
+"""The workflow's error for a bad config (below the registry and the kind families)."""
+
+from __future__ import annotations
+
+from ..params import ParameterError
+
+__all__ = ["ConfigError"]
+
+
+class ConfigError(ParameterError):
+    """A config value is outside what the model or the pipeline allows (names the key).
+
+    A :class:`~stickslip.params.ParameterError` (so a ``ValueError``): the command
+    line reports it in one line.
+    """
