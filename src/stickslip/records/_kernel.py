@@ -250,34 +250,36 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
         if t_lo >= s_end - s:
             return Z_NONE, s_end
         if g1 < 0.0 and t_lo < T_GRAZE and g2 > 0.0:
-            # near-touch: Newton on g' for the minimum (g convex here)
+            # near-touch: Newton on g' for the minimum, then certified: on [s, x]
+            # g'' >= g''(s) - b3 (x - s) > 0 when x - s < g''(s) / b3, so g is convex
+            # there and its minimum on [s, x] is >= g(x) - max(g'(x), 0) (x - s)
             x = s
             gx, gx1, gx2 = g, g1, g2
             for _ in range(60):
                 if gx2 <= 0.0:
                     break
                 dx = -gx1 / gx2
-                x += dx
-                if x >= s_end:
+                xn = min(x + dx, s_end)
+                if xn <= x:
                     break
+                x = xn
                 gx, gx1, gx2 = _eval(mode, p, x)
-                if abs(dx) <= root_tol:
+                if abs(dx) <= root_tol or x >= s_end:
                     break
-            if x >= s_end:
-                ge, _, _ = _eval(mode, p, s_end)
-                if ge > tol_g:
-                    return Z_NONE, s_end
-                if ge <= 0.0:
-                    return Z_ROOT, _refine(mode, p, s, s_end, root_tol, tol_g)
-                return Z_TOUCH, s_end
-            if gx <= tol_g:
+            if x > s and (b3 == 0.0 or (x - s) * b3 < g2):
+                low = gx - max(gx1, 0.0) * (x - s)
+                if low > tol_g:
+                    if x >= s_end:
+                        return Z_NONE, s_end
+                    s = x
+                    g, g1, g2 = gx, gx1, gx2
+                    continue
                 if gx < -tol_g:
+                    # one sign change in [s, x] (convex, g(s) > 0 > g(x))
                     return Z_ROOT, _refine(mode, p, s, x, root_tol, tol_g)
-                return Z_TOUCH, x
-            if x > s:
-                s = x
-                g, g1, g2 = gx, gx1, gx2
-                continue
+                if abs(gx) <= tol_g and abs(gx1) <= math.sqrt(2.0 * max(gx2, 0.0) * tol_g):
+                    return Z_TOUCH, x
+            # not certified: an ordinary safe step (bounded by MAX_SAFE_STEPS)
         s += t_lo
         g, g1, g2 = _eval(mode, p, s)
         if g <= 0.0:
