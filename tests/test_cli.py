@@ -217,3 +217,18 @@ def test_bad_config_file(tmp_path):
     r = main_run("sweep", str(bad), "--scene", "fig07", "--out", str(out))
     assert_one_line_error(r, 2, "eta")
     assert not out.exists()
+
+
+def test_classify_takes_the_extended_model_and_reports_its_provenance():
+    import json
+
+    r = run("classify", "--a", "10", "--Omega", "0.6", "--eta", "0.3333333333333333",
+            "--a-A", "1", "--Omega-A", "0.85", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    c = __import__("stickslip").classify(10, 0.6, 1 / 3, a_A=1.0, Omega_A=0.85)
+    assert (out["period"], out["settled_by"], out["a_A"], out["Omega_A"]) == \
+        (c.period, c.settled_by, 1.0, 0.85)
+    assert out["period"] % 12 == 0  # the common forcing period of 0.85 / 0.6 = 17 / 12
+    bad = run("classify", "--a", "10", "--Omega", "0.6", "--eta", "0.3", "--zeta", "-1")
+    assert bad.returncode == 2 and "zeta" in bad.stderr and "Traceback" not in bad.stderr

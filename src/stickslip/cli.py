@@ -41,6 +41,18 @@ def _cmd_simulate(args):
     return 0
 
 
+def _add_model_arguments(p):
+    """The extended model's options (one place for every subcommand that takes them)."""
+    p.add_argument("--zeta", type=float, default=0.0,
+                   help="dashpot damping ratio c/(2 sqrt(k m)) (>= 0, default 0)")
+    p.add_argument("--a-A", dest="a_A", type=float, default=0.0,
+                   help="amplitude of the spring support A, A_A/x_s (>= 0, default 0)")
+    p.add_argument("--Omega-A", dest="Omega_A", type=float, default=None,
+                   help="frequency ratio of the spring support (> 0, default Omega)")
+    p.add_argument("--phi-A", dest="phi_A", type=float, default=0.0,
+                   help="phase of the spring support at t=0 in [0, 2 pi) (default 0)")
+
+
 def _cmd_classify(args):
     import json
     import math
@@ -50,11 +62,18 @@ def _cmd_classify(args):
     # the scalar check first: its message quotes the value as given (``got 1.5``)
     validate_model(args.a, args.Omega, args.eta)
     from .classification import classify
+    from .system import System
 
+    system = System(args.a, args.Omega, args.eta, zeta=args.zeta, a_A=args.a_A,
+                    Omega_A=args.Omega_A, phi_A=args.phi_A)
     kw = {k: getattr(args, k) for k in CLASSIFY_DEFAULTS}
-    c = classify(args.a, args.Omega, args.eta, x0=args.x0, v0=args.v0, **kw)
-    out = {"a": c.a, "Omega": c.Omega, "eta": c.eta, "response": c.response,
+    c = classify(system, x0=args.x0, v0=args.v0, **kw)
+    model = {} if system.is_paper_model else {"zeta": system.zeta, "a_A": system.a_A,
+                                              "Omega_A": system.omega_a,
+                                              "phi_A": system.phi_A}
+    out = {"a": c.a, "Omega": c.Omega, "eta": c.eta, **model, "response": c.response,
            "period": c.period, "lyapunov": c.lyapunov, "converged": c.converged,
+           "settled_by": c.settled_by, "periods_simulated": c.periods_simulated,
            "n_stick_per_period": c.n_stick_per_period,
            "n_reversals_per_period": c.n_reversals_per_period,
            "max_multiplier": float(max(abs(m) for m in c.multipliers))
@@ -165,14 +184,7 @@ def build_parser():
                    help="tolerance of sliding end times (default 1e-13)")
     s.add_argument("--max-events", type=int, default=50_000_000,
                    help="event budget; the run fails clearly past it (default 5e7)")
-    s.add_argument("--zeta", type=float, default=0.0,
-                   help="dashpot damping ratio c/(2 sqrt(k m)) (>= 0, default 0)")
-    s.add_argument("--a-A", dest="a_A", type=float, default=0.0,
-                   help="amplitude of the spring support A, A_A/x_s (>= 0, default 0)")
-    s.add_argument("--Omega-A", dest="Omega_A", type=float, default=None,
-                   help="frequency ratio of the spring support (> 0, default Omega)")
-    s.add_argument("--phi-A", dest="phi_A", type=float, default=0.0,
-                   help="phase of the spring support at t=0 in [0, 2 pi) (default 0)")
+    _add_model_arguments(s)
     s.add_argument("--events", required=True, metavar="FILE.csv",
                    help="output CSV ('-' for standard output)")
     s.set_defaults(func=_cmd_simulate)
@@ -188,6 +200,7 @@ def build_parser():
                    help="friction ratio eta = F_k/F_s (0 <= eta <= 1)")
     c.add_argument("--x0", type=float, default=0.0, help="initial position (default 0)")
     c.add_argument("--v0", type=float, default=0.0, help="initial velocity (default 0)")
+    _add_model_arguments(c)
     c.add_argument("--n-transient", type=int, default=CLASSIFY_DEFAULTS["n_transient"],
                    help="forcing periods discarded at least (default %(default)s)")
     c.add_argument("--n-record", type=int, default=CLASSIFY_DEFAULTS["n_record"],
