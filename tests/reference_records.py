@@ -23,6 +23,7 @@ from scipy.integrate import solve_ivp
 G = 9.80665
 RTOL = 1e-12
 LEAVE = 1e-7  # s: the event-free first step after an event (see the sliding branch)
+SAMPLES_PER_PIECE = 16  # dense samples of the absolute acceleration per sliding piece
 
 
 def reference_response(acc, dt, period, mu, mu_static=None, zeta=0.0,
@@ -30,7 +31,9 @@ def reference_response(acc, dt, period, mu, mu_static=None, zeta=0.0,
     """Events and peaks of the response to samples ``acc`` (m/s^2) at step ``dt`` (s).
 
     Returns a dict: ``events`` (list of (t, u, kind)), ``peak`` (max |u| m),
-    ``residual`` (u at rest, m), ``rest_time`` (s), counts per kind.
+    ``residual`` (u at rest, m), ``rest_time`` (s), counts per kind, and
+    ``peak_total_acceleration`` (m/s^2), the largest |x''| over 17 dense samples of each
+    sliding piece and the ends of each sticking piece (a lower bound of the true peak).
     """
     mu_s = mu if mu_static is None else mu_static
     om = 2 * math.pi / period
@@ -78,6 +81,7 @@ def reference_response(acc, dt, period, mu, mu_static=None, zeta=0.0,
     t_end_rec = n_int * dt
     rest_time = None
     stopped = False
+    peak_acc = 0.0
     while True:
         post = kk >= n_int
         agf = ag_fn(kk)
@@ -115,6 +119,8 @@ def reference_response(acc, dt, period, mu, mu_static=None, zeta=0.0,
                 e.direction = -1
             sol = solve_ivp(rhs_stick, (t, t_hi), y, method="DOP853", rtol=RTOL, atol=atol,
                             events=(e_up, e_dn))
+            # riding on the ground: the mass's acceleration is a_g (linear in the piece)
+            peak_acc = max(peak_acc, abs(agf(t)), abs(agf(sol.t[-1])))
             if sol.status == 1:
                 which = 0 if sol.t_events[0].size else 1
                 te = sol.t_events[which][0]
@@ -152,7 +158,15 @@ def reference_response(acc, dt, period, mu, mu_static=None, zeta=0.0,
             t = t + LEAVE
         leaving = False
         sol = solve_ivp(rhs_slide, (t, t_hi), y, method="DOP853", rtol=RTOL, atol=atol,
-                        events=e_vrel)
+                        events=e_vrel, dense_output=True)
+        # absolute acceleration sampled on the piece (SAMPLES_PER_PIECE + 1 points)
+        tt_s = np.linspace(sol.t[0], sol.t[-1], SAMPLES_PER_PIECE + 1)
+        ys = sol.sol(tt_s)
+        if belt:
+            acc_s = -c * ys[1] - k * ys[0] - sig * fk
+        else:
+            acc_s = -c * ys[1] - k * ys[0] - sig * fk  # u'' + a_g
+        peak_acc = max(peak_acc, float(np.max(np.abs(acc_s))))
         if sol.status == 1:
             t = sol.t_events[0][0]
             y = sol.y_events[0][0].copy()
@@ -185,6 +199,7 @@ def reference_response(acc, dt, period, mu, mu_static=None, zeta=0.0,
         "residual": float(rel(y)[0]) if not sticking else float(lam if not belt
                                                                   else y[0] - y[2]),
         "rest_time": rest_time,
+        "peak_total_acceleration": peak_acc,  # sampled: a lower bound of the true max
         "n_stick_start": kinds.count("stick_start"),
         "n_stick_end": kinds.count("stick_end"),
         "n_reversal": kinds.count("reversal"),

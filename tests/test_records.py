@@ -69,6 +69,13 @@ def _compare_with_reference(rec, period, mu, mu_static, zeta, configuration):
     te = np.array([e[0] for e in ref["events"]])
     np.testing.assert_allclose(ds.event_time.values, te, rtol=0, atol=1e-7)
     assert float(ds.rest_time) == pytest.approx(ref["rest_time"], abs=1e-7)
+    # the reference samples the acceleration (17 points per piece of <= dt): it can only
+    # miss the top of a smooth peak, by at most (omega dt / 16)^2 / 8 of its size
+    # (oscillator-dominated curvature), so it lies just below the kernel's value
+    pa = float(ds.peak_total_acceleration)
+    om = 2 * math.pi / period
+    assert ref["peak_total_acceleration"] <= pa * (1 + 1e-9)
+    assert ref["peak_total_acceleration"] >= pa * (1 - 10 * (om * rec.dt / 16) ** 2 / 8)
     return ds
 
 
