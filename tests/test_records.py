@@ -365,3 +365,10 @@ def test_overdamped_creep_comes_to_rest_at_the_kinetic_equilibrium():
         e_in = float(ds.input_energy)
         out = float(ds.friction_energy) + float(ds.damping_energy) + float(ds.final_energy)
         assert abs(e_in - out) <= 1e-10 * float(ds.gross_input_energy)
+
+
+def test_event_codes_are_the_packages():
+    from stickslip import EVENT_KINDS
+
+    assert [EVENT_KINDS[k] for k in (K.K_STICK_START, K.K_STICK_END, K.K_REVERSAL)] == \
+        ["stick_start", "stick_end", "reversal"]

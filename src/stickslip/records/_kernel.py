@@ -40,7 +40,7 @@ from .._damped_phases import damped_basis, deriv_coeffs  # noqa: E402
 
 EPS = 2.220446049250313e-16
 
-# event kinds (the names of stickslip.EVENT_KINDS' first three codes)
+# event kinds: the codes of stickslip.EVENT_KINDS (_engine.EVENT_NAMES)
 K_STICK_START = 0
 K_STICK_END = 1
 K_REVERSAL = 2
@@ -296,8 +296,12 @@ def _xpoly(x0, x1, x2, x3, s):
 
 
 @njit(cache=True)
-def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt, k3):
-    """Fill ``p`` for a sliding piece from ``(y, y')`` at ``s0``; returns (b2, b3, scale)."""
+def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt):
+    """Fill ``p`` for a sliding piece from ``(y, y')`` at ``s0``.
+
+    Returns ``(R, d1, d2, d3)``: ``R = hypot(y_h, y_h')`` of the free part at ``s0``
+    (the derivative bounds scale with it) and the particular cubic's coefficients.
+    """
     d0, d1, d2, d3 = _particular(c0 - eta * sig, c1, c2, c3, zeta)
     ypar = ((d3 * s0 + d2) * s0 + d1) * s0 + d0
     yppar = (3.0 * d3 * s0 + 2.0 * d2) * s0 + d1
@@ -641,7 +645,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                 continue
             # sliding
             r, d1, d2, d3 = _setup_slide(prm, sig, s, y, yp, c0, c1, c2, c3, eta, zeta, q,
-                                         rt, k3)
+                                         rt)
             if from_event:
                 prm[P_YP0] = 0.0
             b2 = k3 * r + 6.0 * abs(d3)
