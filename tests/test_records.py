@@ -372,3 +372,64 @@ def test_event_codes_are_the_packages():
 
     assert [EVENT_KINDS[k] for k in (K.K_STICK_START, K.K_STICK_END, K.K_REVERSAL)] == \
         ["stick_start", "stick_end", "reversal"]
+
+
+def _slide_piece(zeta, y0, yp0, c, eta):
+    prm = np.zeros(K.N_P)
+    q = (1 - zeta) * (1 + zeta)
+    rt = math.sqrt(abs(q))
+    k3, k4 = K.deriv_coeffs(zeta)
+    sig = 1.0 if yp0 > 0 else -1.0
+    r, d1, d2, d3 = K._setup_slide(prm, sig, 0.0, y0, yp0, *c, eta, zeta, q, rt)
+    return prm, sig, k3 * r + 6 * abs(d3), k4 * r, r, (d1, d2, d3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(zeta=st.floats(0.0, 2.0), y0=st.floats(-5, 5), yp0=st.floats(0.01, 3.0),
+       neg=st.booleans(), c=st.lists(st.floats(-4, 4), min_size=4, max_size=4),
+       eta=st.floats(0.0, 1.0), h=st.floats(0.05, 3.0))
+def test_sliding_search_finds_the_first_zero_a_grid_finds(zeta, y0, yp0, neg, c, eta, h):
+    """The kernel's first zero of sig y' against a 4001-point scan + brentq."""
+    from scipy.optimize import brentq
+
+    yp0 = -yp0 if neg else yp0
+    prm, sig, b2, b3, r, (d1, d2, d3) = _slide_piece(zeta, y0, yp0, c, eta)
+    scale = r + abs(d1) + (2 * abs(d2) + 3 * abs(d3) * h) * h + eta
+    tol_g = 64 * K.EPS * scale
+    out, s = K._first_zero(0, prm, 0.0, h, b2, b3, tol_g, 1e-13, False)
+
+    def g(x):
+        return sig * K._slide_state(prm, x)[1]
+
+    grid = np.linspace(0.0, h, 4001)
+    gv = np.array([g(x) for x in grid])
+    neg_idx = np.flatnonzero(gv <= 0)
+    if neg_idx.size:
+        i = int(neg_idx[0])
+        s_grid = brentq(g, grid[i - 1], grid[i], xtol=1e-15) if gv[i] < 0 else grid[i]
+        assert out in (K.Z_ROOT, K.Z_TOUCH)
+        # never later than the first sign change the grid sees
+        assert s <= s_grid + 1e-9
+        if s < s_grid - 1e-9:
+            # an earlier zero the grid stepped over: it must be real (g dips to <= 0)
+            assert min(g(s), g(min(s + 1e-9, h))) <= 10 * tol_g
+        else:
+            assert s == pytest.approx(s_grid, abs=1e-9)
+    else:
+        if out != K.Z_NONE:
+            assert out in (K.Z_ROOT, K.Z_TOUCH)
+            assert min(g(s), g(min(s + 1e-9, h))) <= 10 * tol_g  # a dip between grid points
+
+
+def test_dataset_writes_to_netcdf(tmp_path):
+    import xarray as xr
+
+    rec = _synthetic(n=300)
+    ds = isolator_response(rec, 1.5, 0.03, 0.04, 0.02, dt=0.05)
+    path = tmp_path / "response.nc"
+    ds.to_netcdf(path)
+    with xr.open_dataset(path) as back:
+        assert back.attrs["Conventions"] == "CF-1.8"
+        assert float(back.peak_displacement) == float(ds.peak_displacement)
+        assert back.event_kind.attrs["flag_meanings"] == "stick_start stick_end reversal"
+        np.testing.assert_array_equal(back.displacement.values, ds.displacement.values)
