@@ -179,3 +179,29 @@ def test_no_periodic_start_is_a_clear_error():
     # classify settles a chaotic response at (10, 0.118, 1/3): nothing to continue
     with pytest.raises(ContinuationError, match="no periodic response"):
         continue_orbit(10.0, 0.118, ETA, parameter="Omega", stop=0.12)
+
+
+def test_eta_up_to_its_bound_one_sided_difference():
+    # eta = 1 is the end of its range: the parameter difference turns one-sided there
+    ds = continue_orbit(10.0, 0.6, ETA, parameter="eta", stop=1.0, x0=0.7177, v0=0.0206)
+    assert float(ds.eta[-1]) == 1.0 and ds.attrs["end_reason"] == "stop reached"
+    assert maps.sliding_possible(10.0, 0.6, 1.0)  # (17) holds all the way
+    assert set(ds.signature.values) == {"RR"}
+    for eta, x, v in zip(ds.eta.values[::4], ds.x.values[::4], ds.v.values[::4]):
+        assert _sim_residual(10.0, 0.6, eta, x, v) <= 1e-10
+
+
+def test_period_two_orbit_branch():
+    # a period-2 stick-slip orbit (3 stick phases in 2 forcing periods) at a = 12.963
+    a, om = 12.963, 0.119069
+    tr = simulate(a, om, ETA, 3000 * 2 * math.pi / om, strobe_phase=0.0,
+                  transient=2990 * 2 * math.pi / om, as_xarray=False)
+    x, v = tr.strobe["x"], tr.strobe["v"]
+    assert abs(x[-1] - x[-3]) < 1e-9 and abs(x[-1] - x[-2]) > 1e-3  # settled on period 2
+    ds = continue_orbit(a, om, ETA, parameter="Omega", stop=0.1205, period=2, step=0.001,
+                        max_step=0.005, x0=float(x[-1]), v0=float(v[-1]))
+    assert np.all(ds.period.values == 2)
+    for o, xi, vi in zip(ds.Omega.values, ds.x.values, ds.v.values):
+        assert _sim_residual(a, o, ETA, xi, vi, p=2) <= 1e-10
+        assert _sim_residual(a, o, ETA, xi, vi, p=1) > 1e-3  # not a period-1 orbit
+    assert all(s.count("S") == 3 for s in ds.signature.values)

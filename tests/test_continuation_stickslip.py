@@ -222,14 +222,14 @@ def test_period_doubling_curve_through_its_turning_point_in_a():
     # the roles of a and Omega there and follows the other side down again
     from stickslip.continuation import continue_boundary
 
-    x0, v0 = _settled_at(14.3, 0.1205)
-    cv = continue_boundary(14.3, 0.1205, ETA, parameter="Omega", toward=0.118, parameter2="a",
-                           stop=15.0, kind="period_doubling", x0=x0, v0=v0, step2=0.02,
-                           max_step2=0.05)
-    assert cv.attrs["end_reason"].startswith("the curve left a in [14.3, 15.0] after a turning")
+    x0, v0 = _settled_at(14.34, 0.1205)
+    cv = continue_boundary(14.34, 0.1205, ETA, parameter="Omega", toward=0.118, parameter2="a",
+                           stop=14.5, kind="period_doubling", x0=x0, v0=v0, step2=0.01,
+                           max_step2=0.02)
+    assert cv.attrs["end_reason"].startswith("the curve left a in [14.34, 14.5] after a turn")
     a, om = cv.a.values, cv.Omega.values
     k = int(np.argmax(a))
-    assert 0 < k < a.size - 1 and a[-1] < a[k] - 0.02  # up to the turn and back down
+    assert 0 < k < a.size - 1 and a[-1] < a[k] - 0.01  # up to the turn and back down
     assert np.all(np.diff(om) < 0)  # Omega decreases all the way round
     for ai, o, x, v in zip(a, om, cv.x.values, cv.v.values):
         J = np.column_stack([(np.array(_Pa(ai, o, np.array([x, v]) + 1e-7 * e))

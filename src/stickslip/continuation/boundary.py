@@ -289,8 +289,10 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind):
                 stop = check_parameter(free, stop)
             except ParameterError:
                 stop = lam1 + direction * 2 * off
-            pt, name, _ = _to_boundary(m, start, direction, stop, tol, min(0.01, off), 400,
-                                       kind)
+            # first step: the arclength that moves the free parameter by ``off`` (the
+            # branch may be steep: |dy/dlam| >> 1)
+            step = min(0.05, max(1e-6, off / max(abs(t[2]), 1e-9)))
+            pt, name, _ = _to_boundary(m, start, direction, stop, tol, step, 400, kind)
             if pt is not None:
                 m.structure(pt.u[:2], pt.u[2])
                 return pt, name, direction

@@ -25,7 +25,7 @@ the bordered system ``[R(u); t . (u - u_pred)] = 0``:
   iteration from the branch side (each iterate an orbit with the branch's
   signature).  A multiplier that touches +1 and returns (a neutral family of
   orbits crossing the branch, e.g. the sliding cycle at Omega = 1/2) is
-  located as the maximum of ``max |mu|``.
+  located as the maximum of the largest real multiplier.
 """
 
 from __future__ import annotations
@@ -159,6 +159,13 @@ def _correct(model, u_pred, t, *, tol, max_iter, lam_fixed=None):
             return None
         u = u + du
     return None
+
+
+def _top_real(M):
+    """The largest real multiplier (-inf for a complex pair): a neutral point has it at +1."""
+    mu = np.linalg.eigvals(M)
+    re = [m.real for m in mu if abs(m.imag) <= 1e-12 * max(1.0, abs(m))]
+    return max(re) if re else -math.inf
 
 
 def _tests(pt):
@@ -337,6 +344,17 @@ class _Branch:
                 self.flags[-1] = _FLAG["end"]
                 return
             h = self.h
+            if cur.t[2] != 0 and (stop - (lam + h * cur.t[2])) * direction < 0:
+                # the step would pass the stop value: land on it exactly
+                if self._land(cur):
+                    return
+                h = 0.5 * abs((stop - lam) / cur.t[2])
+                if h < self.min_step:
+                    self.end_reason = (f"no orbit at {m.parameter}={stop!r} (the stop) "
+                                       f"within min_step={self.min_step:g}")
+                    self.flags[-1] = _FLAG["end"]
+                    return
+                self.h = h
             nxt = self.corrected(cur, h)
             ok = nxt is not None and canonical(nxt.sig) == canonical(cur.sig)
             # the tangent may turn by at most ~25 degrees per step -- unless the step
@@ -378,17 +396,9 @@ class _Branch:
                 self.add(cur)
                 self.h = max(self.min_step, min(self.max_step, 1e-3))
                 continue
-            # crossing the stop value: land on it exactly
-            if (stop - nxt.u[2]) * direction < 0:
-                last = _correct(m, cur.u + (nxt.u - cur.u) * (stop - lam) / (nxt.u[2] - lam),
-                                cur.t, tol=self.tol, max_iter=self.max_iter, lam_fixed=stop)
-                if last is not None:
-                    last.pos = cur.pos + float((last.u - cur.u) @ cur.t)
-                    self.structure(last)
-                    self._bifurcations(cur, nxt, h, stop_at=last)
-                    self.add(last, "end")
-                    self.end_reason = "stop reached"
-                    return
+            # the corrected point passed the stop value: land on it exactly
+            if (stop - nxt.u[2]) * direction < 0 and self._land(cur):
+                return
             self._bifurcations(cur, nxt, h)
             self.add(nxt)
             prev, cur = cur, nxt
@@ -399,7 +409,26 @@ class _Branch:
         self.end_reason = f"max_steps={self.max_steps} reached"
         self.flags[-1] = _FLAG["end"]
 
-    def _bifurcations(self, p0, p1, s1, stop_at=None):
+    def _land(self, cur):
+        """The last point at ``parameter = stop`` exactly (True when it is on the branch)."""
+        lam = cur.u[2]
+        if cur.t[2] == 0:
+            return False
+        s = (self.stop - lam) / cur.t[2]
+        last = _correct(self.m, cur.u + s * cur.t, cur.t, tol=self.tol, max_iter=self.max_iter,
+                        lam_fixed=self.stop)
+        if last is None:
+            return False
+        self.structure(last)
+        if canonical(last.sig) != canonical(cur.sig):
+            return False
+        last.pos = cur.pos + float((last.u - cur.u) @ cur.t)
+        self._bifurcations(cur, last, float((last.u - cur.u) @ cur.t))
+        self.add(last, "end")
+        self.end_reason = "stop reached"
+        return True
+
+    def _bifurcations(self, p0, p1, s1):
         """Locate smooth bifurcations between accepted points and append them in order."""
         found = []
         t0, t1 = _tests(p0), _tests(p1)
@@ -411,15 +440,15 @@ class _Branch:
                 pt = self.locate_sign_change(p0, p1, s1, name)
                 if pt is not None:
                     found.append((float((pt.u - p0.u) @ p0.t), pt, name))
-        # neutral: max|mu| near 1 with a local maximum around p0 (prev, p0, p1)
+        # neutral: the largest real multiplier near +1 with a local maximum around p0
         if len(self.points) >= 2:
             pm = self.points[-2]
-            q = [np.max(np.abs(np.linalg.eigvals(x.M))) for x in (pm, p0, p1)]
+            q = [_top_real(x.M) for x in (pm, p0, p1)]
             if q[1] >= q[0] and q[1] >= q[2] and q[1] > 1.0 - 0.2 and pm.sig == p0.sig:
                 back = float((pm.u - p0.u) @ p0.t)
                 # maximise over [back, s1] along p0's line (p0 at 0)
                 pt = self.locate_neutral_two_sided(p0, back, s1)
-                if pt is not None and abs(np.max(np.abs(pt.mu)) - 1.0) <= 1e-6:
+                if pt is not None and abs(_top_real(pt.M) - 1.0) <= 1e-6:
                     found.append((float((pt.u - p0.u) @ p0.t), pt, "neutral"))
         for _, pt, name in found:
             if any(np.array_equal(pt.u, q.u) for q in self.points):
@@ -429,13 +458,13 @@ class _Branch:
                 self.stopped = name
 
     def locate_neutral_two_sided(self, p0, back, s1):
-        """:meth:`locate_neutral` on [back, s1] of ``p0``'s line (``back < 0``)."""
+        """Maximum of the largest real multiplier on [back, s1] of ``p0``'s line (golden section)."""
         gr = (math.sqrt(5.0) - 1.0) / 2.0
         lo, hi = back, s1
 
         def f(s):
             pt = self.corrected(p0, s, p0.sig) if s != 0 else p0
-            return (-np.max(np.abs(pt.mu)), pt) if pt is not None else (math.inf, None)
+            return (-_top_real(pt.M), pt) if pt is not None else (math.inf, None)
 
         c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
         (fc, pc), (fd, pd) = f(c), f(d)
