@@ -458,7 +458,7 @@ class _Branch:
                 self.stopped = name
 
     def locate_neutral_two_sided(self, p0, back, s1):
-        """Maximum of the largest real multiplier on [back, s1] of ``p0``'s line (golden section)."""
+        """Maximum of the largest real multiplier on [back, s1] of ``p0``'s line (golden)."""
         gr = (math.sqrt(5.0) - 1.0) / 2.0
         lo, hi = back, s1
 
