@@ -18,12 +18,15 @@ the bordered system ``[R(u); t . (u - u_pred)] = 0``:
 * Bifurcations are located, not stepped over: between two accepted points the
   zero of a test function is solved for along the predictor line (Illinois
   regula falsi on corrected points, each an orbit): the tangent's parameter
-  component (fold, mu = +1), ``det(M + I)`` (period doubling, mu = -1) and
-  ``det M - 1`` on a complex pair (Neimark-Sacker).  A step refused because the
-  event signature changed is traced to the event-structure margin that
+  component (fold, mu = +1), ``det(M - I)`` with the parameter monotone
+  (branch point, e.g. a pitchfork), ``det(M + I)`` (period doubling, mu = -1)
+  and ``det M - 1`` on a complex pair (Neimark-Sacker).  A step refused because
+  the event signature changed is traced to the event-structure margin that
   vanishes (:meth:`Model.structure`), whose zero is solved for by a secant
-  iteration from the branch side (each iterate an orbit with the branch's
-  signature).  A multiplier that touches +1 and returns (a neutral family of
+  iteration in the parameter from the branch side (each iterate an orbit
+  located by Newton at fixed parameter, with the branch's signature).  Also a
+  step that cannot be shortened below ``min_step`` while the tangent turns
+  sharply is accepted (a fold next to a non-smooth boundary).  A multiplier that touches +1 and returns (a neutral family of
   orbits crossing the branch, e.g. the sliding cycle at Omega = 1/2) is
   located as the maximum of the largest real multiplier.
 """
