@@ -26,9 +26,10 @@ the bordered system ``[R(u); t . (u - u_pred)] = 0``:
   iteration in the parameter from the branch side (each iterate an orbit
   located by Newton at fixed parameter, with the branch's signature).  Also a
   step that cannot be shortened below ``min_step`` while the tangent turns
-  sharply is accepted (a fold next to a non-smooth boundary).  A multiplier that touches +1 and returns (a neutral family of
-  orbits crossing the branch, e.g. the sliding cycle at Omega = 1/2) is
-  located as the maximum of the largest real multiplier.
+  sharply is accepted (a fold next to a non-smooth boundary).  A multiplier
+  that touches +1 and returns (a neutral family of orbits crossing the
+  branch, e.g. the sliding cycle at Omega = 1/2) is located as the maximum of
+  the largest real multiplier.
 """
 
 from __future__ import annotations
