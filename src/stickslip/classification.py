@@ -601,197 +601,268 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
         q, newton_iters, max_periods = 1, 0, n_transient + n_record
     # everything below counts map steps of q base periods (q = 1: base periods)
     n_transient, n_record = -(-n_transient // q), max(-(-n_record // q), 8)
-    max_periods = max(max_periods // q, n_transient + n_record)
-    # a period must repeat at least twice inside the record to be seen
-    p_max = max(min(int(p_max) // q, n_record // 2), 1)
-    kw = {} if root_tol is None else {"root_tol": root_tol}
+    opts = _SettleOptions(
+        n_transient=n_transient, n_record=n_record, max_steps=max(max_periods // q,
+                                                                  n_transient + n_record),
+        # a period must repeat at least twice inside the record to be seen
+        p_max=max(min(int(p_max) // q, n_record // 2), 1), strobe_phase=strobe_phase,
+        tol=tol, lyap_tol=lyap_tol, exp_rtol=exp_rtol, newton_iters=newton_iters,
+        ev_cap=np.inf if max_events is None else max_events, threads=threads,
+        kw={} if root_tol is None else {"root_tol": root_tol})
     a, Omega, eta, x0, v0, phase0 = (np.ascontiguousarray(c, dtype=float).ravel().copy()
                                      for c in np.broadcast_arrays(a, Omega, eta, x0, v0,
                                                                   phase0))
-    n = a.size
     if model is not None:
-        model = {k: np.ascontiguousarray(np.broadcast_to(np.asarray(c, dtype=float), (n,)))
+        model = {k: np.ascontiguousarray(np.broadcast_to(np.asarray(c, dtype=float),
+                                                         (a.size,)))
                  for k, c in model.items()}
-    smap = StrobeMap(a, Omega, eta, model, q, phase0)
+    st = _Settling(StrobeMap(a, Omega, eta, model, q, phase0), opts, x0, v0, phase0)
+    # every pass either settles a point or spends at least n_record periods of its budget
+    for k_pass in range(opts.max_steps // opts.n_record + 1):
+        st.newton_pass()
+        if not st.extend(k_pass):
+            break
+    st.minimal_periods()
+    st.orbit_slide_ends()
+    return st.finish()
 
-    def run(idx, x, v, n_tr, length=n_record, ph=None):
-        return smap.sweep(idx, x, v, n_tr, length, ("tangent", "counts"), first=ph is not None,
-                          phase0=0.0 if ph is None else ph, strobe_phase=strobe_phase,
-                          threads=_threads_for(len(idx), (n_tr + length) * q, threads), **kw)
 
-    r = run(np.arange(n), x0, v0, n_transient, ph=phase0)
-    P, jac, counts = _records(r)
-    out = _assess(P, jac, counts, r["status"], Omega, tol, p_max, lyap_tol, exp_rtol)
-    out["multipliers"] = out["multipliers"].copy()
-    final, status = r["final"].copy(), r["status"].copy()
-    periods = np.full(n, n_transient + n_record, dtype=np.int64)
-    record_end = periods.copy()  # period at which the stored record ends
-    events = final[:, eng.FINAL_EVENTS].astype(np.int64)
-    x, v = _continuation(r, a, Omega)
-    settled = out["settled_by"].copy()
-    # a non-periodic response is settled by exponents only when two successive records
-    # (independent segments of the trajectory) also agree with each other
-    prev_lyap = np.full(n, np.nan)
+@dataclass(frozen=True)
+class _SettleOptions:
+    """The settling's settings, in map steps (see :func:`_settle`)."""
 
-    def confirm_exponents(idx, code, lyap):
+    n_transient: int
+    n_record: int
+    max_steps: int
+    p_max: int
+    strobe_phase: float
+    tol: float
+    lyap_tol: float
+    exp_rtol: float
+    newton_iters: int
+    ev_cap: float
+    threads: object
+    kw: dict
+
+
+class _Settling:
+    """The state of :func:`_settle`: per-point records, labels, budgets and located orbits.
+
+    The first run happens on construction; each step (a Newton pass, a block of
+    records, the minimal periods, the orbits' slide ends) updates the state.
+    """
+
+    def __init__(self, smap, opts, x0, v0, phase0):
+        self.smap, self.o = smap, opts
+        n = smap.a.size
+        r = self._run(np.arange(n), x0, v0, opts.n_transient, opts.n_record, phase0)
+        self.P, jac, counts = _records(r)
+        out = _assess(self.P, jac, counts, r["status"], smap.Omega, opts.tol, opts.p_max,
+                      opts.lyap_tol, opts.exp_rtol)
+        out["multipliers"] = out["multipliers"].copy()
+        self.out = out
+        self.final, self.status = r["final"].copy(), r["status"].copy()
+        self.periods = np.full(n, opts.n_transient + opts.n_record, dtype=np.int64)
+        self.record_end = self.periods.copy()  # step at which the stored record ends
+        self.events = self.final[:, eng.FINAL_EVENTS].astype(np.int64)
+        self.x, self.v = _continuation(r, smap.a, smap.Omega)
+        # a non-periodic response is settled by exponents only when two successive
+        # records (independent segments of the trajectory) also agree with each other
+        self.prev_lyap = np.full(n, np.nan)
+        self.settled = self._confirm_exponents(np.arange(n), out["settled_by"],
+                                               out["lyapunov"])
+        self.cand = out["candidate"].copy()
+        # located orbits: their point at forcing phase 0 and how well it is located
+        self.orbit = {"x": np.full(n, np.nan), "v": np.full(n, np.nan),
+                      "resolution": np.full(n, np.inf)}
+        self.checked = np.zeros(n, bool)  # recurrences at p > 1 checked at p's divisors
+        self.newton_rounds = np.zeros(n, np.int64)
+        self.quasi_tried = np.zeros(n, bool)
+
+    def _run(self, idx, x, v, n_tr, length, phase0=None):
+        o = self.o
+        return self.smap.sweep(idx, x, v, n_tr, length, ("tangent", "counts"),
+                               first=phase0 is not None,
+                               phase0=0.0 if phase0 is None else phase0,
+                               strobe_phase=o.strobe_phase,
+                               threads=_threads_for(len(idx), (n_tr + length) * self.smap.q,
+                                                    o.threads), **o.kw)
+
+    def _confirm_exponents(self, idx, code, lyap):
+        o = self.o
         ex = code == SETTLED_CODES["exponents"]
-        lp = prev_lyap[idx]
-        same = (np.abs(lyap - lp) <= np.maximum(exp_rtol * np.abs(lyap), lyap_tol)) \
-            & ((lyap > lyap_tol) == (lp > lyap_tol))
+        lp = self.prev_lyap[idx]
+        same = (np.abs(lyap - lp) <= np.maximum(o.exp_rtol * np.abs(lyap), o.lyap_tol)) \
+            & ((lyap > o.lyap_tol) == (lp > o.lyap_tol))
         code = code.copy()
         code[ex & ~same] = 0
-        prev_lyap[idx] = np.where(ex, lyap, np.nan)
+        self.prev_lyap[idx] = np.where(ex, lyap, np.nan)
         return code
 
-    settled = confirm_exponents(np.arange(n), settled, out["lyapunov"])
-    cand = out["candidate"].copy()
-    # located orbits: their point at forcing phase 0 and how well it is located
-    orbit = {"x": np.full(n, np.nan), "v": np.full(n, np.nan),
-             "resolution": np.full(n, np.inf)}
-    checked = np.zeros(n, bool)  # recurrences at p > 1 already checked at p's divisors
-    ev_cap = np.inf if max_events is None else max_events
-    newton_rounds = np.zeros(n, np.int64)
-    # every pass either settles a point or spends at least n_record periods of its budget
-    quasi_tried = np.zeros(n, bool)
-    for k_pass in range(max_periods // n_record + 1):
-        # a record settled as quasi-periodic whose recurrence still shrinks at some
-        # period is first tried with Newton's method at that period (once per point)
+    def newton_pass(self):
+        """Newton on the stroboscopic map where the record suggests a period.
+
+        At each divisor of the candidate period, smallest first: a slowly
+        contracting orbit whose multipliers rotate by 2 pi / p recurs best after p
+        periods, but F^p - I is then nearly singular while F - I is not.  A
+        recurrence at p > 1 is checked the same way at the proper divisors of p
+        (near a period-1 focus whose multipliers turn by about k/p of a turn, F^p
+        nearly fixes the approach); a record settled as quasi-periodic whose
+        recurrence still shrinks at some period is tried once at that period.
+        """
+        out, settled, cand = self.out, self.settled, self.cand
         retry = (settled == SETTLED_CODES["exponents"]) & (out["quasi_candidate"] > 0) \
-            & ~quasi_tried
+            & ~self.quasi_tried
         settled[retry] = 0
         cand[retry] = out["quasi_candidate"][retry]
-        quasi_tried |= retry
-        pending = (settled == 0) & (events < ev_cap) & (newton_rounds < NEWTON_ROUNDS)
-        # Newton on the stroboscopic map where the record suggests a period
-        # Newton at each divisor of the candidate period, smallest first: a
-        # slowly contracting orbit whose multipliers rotate by 2 pi / p recurs
-        # best after p periods, but F^p - I is then nearly singular while F - I
-        # is not
-        # ... and a recurrence at p > 1 is checked the same way at the proper
-        # divisors of p: near a period-1 focus whose multipliers turn by about
-        # k/p of a turn, F^p nearly fixes the approach and the recurrence test
-        # alone would report period p
-        recur = (settled == SETTLED_CODES["recurrence"]) & (out["period"] > 1) & ~checked
+        self.quasi_tried |= retry
+        pending = (settled == 0) & (self.events < self.o.ev_cap) \
+            & (self.newton_rounds < NEWTON_ROUNDS)
+        recur = (settled == SETTLED_CODES["recurrence"]) & (out["period"] > 1) & ~self.checked
         cand[recur] = out["period"][recur]
-        checked |= recur
+        self.checked |= recur
         pending = pending | recur
-        tries = [(int(c), d) for c in np.unique(cand[pending & (cand > 0)])
-                 for d in range(1, int(c) + 1) if c % d == 0]
-        for c, p in tries:
-            idx = np.flatnonzero(pending & (cand == c)
-                                 & ((settled == 0) | (recur & (p < c)))
-                                 & (periods + newton_iters * (p + 1) <= max_periods))
-            # a recurrence at c is checked at its divisor p only where the record
-            # is still approaching a period-p orbit (a true period-c orbit is not)
-            rec = recur[idx]
-            if rec.any():
-                keep = ~rec
-                keep[rec] = _recurrence_shrinks(P[idx[rec]], p, out["scale"][idx[rec]], tol)
-                idx = idx[keep]
-            if idx.size == 0 or newton_iters == 0:
-                continue
-            nr = _newton(smap, idx, x[idx], v[idx], p, out["scale"][idx],
-                         tol=tol, iters=newton_iters, threads=threads, kw=kw)
-            periods[idx] += nr["periods"]
-            events[idx] += nr["events"]
-            x[idx], v[idx] = nr["next_x"], nr["next_v"]
-            final[idx] = nr["next_final"]
-            status[idx] = nr["next_status"]
-            ok = nr["ok"]
-            settled[idx[ok]] = SETTLED_CODES["newton"]
-            _store_orbits(out, orbit, idx, ok, nr)
-            # the continuation run itself may have ended the motion
-            bad = ~ok & (nr["next_status"] != eng.RUN_OK) & ~recur[idx]
-            settled[idx[bad]] = np.where(nr["next_status"][bad] == eng.RUN_STUCK_FOREVER,
-                                         SETTLED_CODES["stuck_forever"],
-                                         SETTLED_CODES["run_failed"])
+        for c in np.unique(cand[pending & (cand > 0)]):
+            for p in (d for d in range(1, int(c) + 1) if c % d == 0):
+                self._newton_try(pending, recur, int(c), p)
         cand[recur] = 0
-        newton_rounds[pending & (cand > 0)] += 1
+        self.newton_rounds[pending & (cand > 0)] += 1
         # Newton found no orbit: the exponents' verdict stands
         settled[retry & (settled == 0)] = SETTLED_CODES["exponents"]
-        pending = (settled == 0) & (events < ev_cap) & (periods + n_record <= max_periods)
+
+    def _newton_try(self, pending, recur, c, p):
+        o, out, settled = self.o, self.out, self.settled
+        idx = np.flatnonzero(pending & (self.cand == c) & ((settled == 0) | (recur & (p < c)))
+                             & (self.periods + o.newton_iters * (p + 1) <= o.max_steps))
+        # a recurrence at c is checked at its divisor p only where the record is
+        # still approaching a period-p orbit (a true period-c orbit is not)
+        rec = recur[idx]
+        if rec.any():
+            keep = ~rec
+            keep[rec] = _recurrence_shrinks(self.P[idx[rec]], p, out["scale"][idx[rec]], o.tol)
+            idx = idx[keep]
+        if idx.size == 0 or o.newton_iters == 0:
+            return
+        nr = _newton(self.smap, idx, self.x[idx], self.v[idx], p, out["scale"][idx],
+                     tol=o.tol, iters=o.newton_iters, threads=o.threads, kw=o.kw)
+        self.periods[idx] += nr["periods"]
+        self.events[idx] += nr["events"]
+        self.x[idx], self.v[idx] = nr["next_x"], nr["next_v"]
+        self.final[idx] = nr["next_final"]
+        self.status[idx] = nr["next_status"]
+        ok = nr["ok"]
+        settled[idx[ok]] = SETTLED_CODES["newton"]
+        _store_orbits(out, self.orbit, idx, ok, nr)
+        # the continuation run itself may have ended the motion
+        bad = ~ok & (nr["next_status"] != eng.RUN_OK) & ~recur[idx]
+        settled[idx[bad]] = np.where(nr["next_status"][bad] == eng.RUN_STUCK_FOREVER,
+                                     SETTLED_CODES["stuck_forever"],
+                                     SETTLED_CODES["run_failed"])
+
+    def extend(self, k_pass):
+        """One more block of records for the unsettled points; False when none is left.
+
+        Blocks grow (up to BLOCK_GROWTH records) so that a point that needs
+        thousands of periods costs a few passes, not hundreds.
+        """
+        o = self.o
+        pending = (self.settled == 0) & (self.events < o.ev_cap) \
+            & (self.periods + o.n_record <= o.max_steps)
         if not pending.any():
-            break
-        # blocks grow (up to BLOCK_GROWTH records) so that a point that needs
-        # thousands of periods costs a few passes, not hundreds
-        length = n_record * min(2 ** k_pass, BLOCK_GROWTH)
-        full = pending & (periods + length <= max_periods)
+            return False
+        length = o.n_record * min(2 ** k_pass, BLOCK_GROWTH)
+        full = pending & (self.periods + length <= o.max_steps)
         for idx, L in ((np.flatnonzero(full), length),
-                       (np.flatnonzero(pending & ~full), n_record)):
-            if idx.size == 0:
-                continue
-            r = run(idx, x[idx], v[idx], 0, L)
-            Pb, jb, cb = _records(r)
-            ob = _assess(Pb, jb, cb, r["status"], Omega[idx], tol, p_max, lyap_tol, exp_rtol)
-            periods[idx] += L
-            record_end[idx] = periods[idx]
-            events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
-            final[idx], status[idx] = r["final"], r["status"]
-            x[idx], v[idx] = _continuation(r, a[idx], Omega[idx])
-            P[idx] = Pb[:, -n_record:]
-            for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale",
-                        "quasi_candidate"):
-                out[key][idx] = ob[key]
-            settled[idx] = confirm_exponents(idx, ob["settled_by"], ob["lyapunov"])
-            cand[idx] = ob["candidate"]
-            newton_rounds[idx] = 0  # a new record: Newton may try again from it
-    # minimal periods: a recurrence at p > 1 is located as an orbit of F^p from the
-    # trajectory's state (which recurs within the tolerance), then every located
-    # orbit is tested at the divisors of its period
-    recurrent = np.flatnonzero((settled == SETTLED_CODES["recurrence"]) & (out["period"] > 1))
-    for p in np.unique(out["period"][recurrent]) if newton_iters else ():
-        idx = recurrent[out["period"][recurrent] == p]
-        nr = _newton(smap, idx, x[idx], v[idx], int(p), out["scale"][idx],
-                     tol=tol, iters=newton_iters, threads=threads, kw=kw, trajectory=False)
-        periods[idx] += nr["periods"]
-        events[idx] += nr["events"]
-        # the located orbit must be the one the record shows (same period)
-        same = nr["ok"] & (nr["period"] == p)
-        _store_orbits(out, orbit, idx, same, nr)
-    period_found = out["period"].copy()
-    located = np.flatnonzero(np.isfinite(orbit["x"]))
-    used = _reduce_to_minimal(smap, located, out, orbit, tol=tol, iters=newton_iters,
-                              threads=threads, kw=kw)
-    periods += used["periods"]
-    events += used["events"]
-    settled[out["period"] != period_found] = SETTLED_CODES["newton"]
-    located = np.flatnonzero(np.isfinite(orbit["x"]))
-    orbit_x, orbit_v = orbit["x"], orbit["v"]
-    # slide ends of the located orbits (the record before Newton was still converging)
-    for p in np.unique(out["period"][located]):
-        idx = located[out["period"][located] == p]
-        r = smap.sweep(idx, orbit_x[idx], orbit_v[idx], 0, int(p), ("slide_ends",),
-                       threads=_threads_for(idx.size, int(p) * q, threads), **kw)
-        final[idx, eng.FINAL_MAX_ABS_SLIDE_END_X] = r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X]
-        periods[idx] += int(p)
-        events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
-    # Poincare statistics of the stored record (the last n_record samples)
-    size, out["spread"] = _extent(P)
-    out["n_distinct"] = _count_distinct(P, tol * (1.0 + size))
-    # correlation dimension of the stored record, for the non-periodic responses
-    corr = np.full(n, np.nan)
-    for i in np.flatnonzero(np.isin(out["response"], [RESPONSE_CODES["quasi-periodic"],
-                                                      RESPONSE_CODES["chaotic"]])
-                            & (settled != SETTLED_CODES["run_failed"])):
-        corr[i] = _correlation_dimension(P[i])
-    out["correlation_dimension"] = corr
-    stuck = settled == SETTLED_CODES["stuck_forever"]
-    out["response"][stuck] = RESPONSE_CODES["stick"]
-    out["period"][~stuck] *= q  # map steps -> base periods
-    out["period"][stuck] = 1
-    out["response"][settled == SETTLED_CODES["run_failed"]] = RESPONSE_CODES["undetermined"]
-    out["lyapunov"] = out["lyapunov"] / q  # per base period
-    T = 2 * np.pi / Omega
-    out["lyapunov_per_time"] = out["lyapunov"] / T
-    out["settled_by"] = settled
-    out["converged"] = np.isin(settled, [SETTLED_CODES[k] for k in
-                                         ("stuck_forever", "recurrence", "newton", "exponents")])
-    out["periods_simulated"] = periods * q
-    out["events_simulated"] = events
-    out["record_end"] = record_end * q
-    out["record_step"] = q  # base periods between the stored samples
-    out["orbit_x"], out["orbit_v"] = orbit_x, orbit_v
-    return out, P, final, status
+                       (np.flatnonzero(pending & ~full), o.n_record)):
+            if idx.size:
+                self._block(idx, L)
+        return True
+
+    def _block(self, idx, L):
+        o, smap = self.o, self.smap
+        r = self._run(idx, self.x[idx], self.v[idx], 0, L)
+        Pb, jb, cb = _records(r)
+        ob = _assess(Pb, jb, cb, r["status"], smap.Omega[idx], o.tol, o.p_max, o.lyap_tol,
+                     o.exp_rtol)
+        self.periods[idx] += L
+        self.record_end[idx] = self.periods[idx]
+        self.events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
+        self.final[idx], self.status[idx] = r["final"], r["status"]
+        self.x[idx], self.v[idx] = _continuation(r, smap.a[idx], smap.Omega[idx])
+        self.P[idx] = Pb[:, -o.n_record:]
+        for key in (*_KEYS_FLOAT, *_KEYS_INT, "multipliers", "settling", "scale",
+                    "quasi_candidate"):
+            self.out[key][idx] = ob[key]
+        self.settled[idx] = self._confirm_exponents(idx, ob["settled_by"], ob["lyapunov"])
+        self.cand[idx] = ob["candidate"]
+        self.newton_rounds[idx] = 0  # a new record: Newton may try again from it
+
+    def minimal_periods(self):
+        """Every located orbit at its minimal period (a recurrence at p > 1 is located as
+        an orbit of F^p from the trajectory's state first, which recurs within tol)."""
+        o, out, settled = self.o, self.out, self.settled
+        recurrent = np.flatnonzero((settled == SETTLED_CODES["recurrence"])
+                                   & (out["period"] > 1))
+        for p in np.unique(out["period"][recurrent]) if o.newton_iters else ():
+            idx = recurrent[out["period"][recurrent] == p]
+            nr = _newton(self.smap, idx, self.x[idx], self.v[idx], int(p), out["scale"][idx],
+                         tol=o.tol, iters=o.newton_iters, threads=o.threads, kw=o.kw,
+                         trajectory=False)
+            self.periods[idx] += nr["periods"]
+            self.events[idx] += nr["events"]
+            # the located orbit must be the one the record shows (same period)
+            _store_orbits(out, self.orbit, idx, nr["ok"] & (nr["period"] == p), nr)
+        period_found = out["period"].copy()
+        located = np.flatnonzero(np.isfinite(self.orbit["x"]))
+        used = _reduce_to_minimal(self.smap, located, out, self.orbit, tol=o.tol,
+                                  iters=o.newton_iters, threads=o.threads, kw=o.kw)
+        self.periods += used["periods"]
+        self.events += used["events"]
+        settled[out["period"] != period_found] = SETTLED_CODES["newton"]
+
+    def orbit_slide_ends(self):
+        """Slide ends of the located orbits (the record before Newton was converging)."""
+        o, out, orbit = self.o, self.out, self.orbit
+        located = np.flatnonzero(np.isfinite(orbit["x"]))
+        for p in np.unique(out["period"][located]):
+            idx = located[out["period"][located] == p]
+            r = self.smap.sweep(idx, orbit["x"][idx], orbit["v"][idx], 0, int(p),
+                                ("slide_ends",),
+                                threads=_threads_for(idx.size, int(p) * self.smap.q,
+                                                     o.threads), **o.kw)
+            self.final[idx, eng.FINAL_MAX_ABS_SLIDE_END_X] = \
+                r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X]
+            self.periods[idx] += int(p)
+            self.events[idx] += r["final"][:, eng.FINAL_EVENTS].astype(np.int64)
+
+    def finish(self):
+        """Statistics of the stored record, final labels, in base periods: (out, P, final,
+        status)."""
+        o, out, settled, q, P = self.o, self.out, self.settled, self.smap.q, self.P
+        size, out["spread"] = _extent(P)
+        out["n_distinct"] = _count_distinct(P, o.tol * (1.0 + size))
+        corr = np.full(P.shape[0], np.nan)  # for the non-periodic responses
+        for i in np.flatnonzero(np.isin(out["response"], [RESPONSE_CODES["quasi-periodic"],
+                                                          RESPONSE_CODES["chaotic"]])
+                                & (settled != SETTLED_CODES["run_failed"])):
+            corr[i] = _correlation_dimension(P[i])
+        out["correlation_dimension"] = corr
+        stuck = settled == SETTLED_CODES["stuck_forever"]
+        out["response"][stuck] = RESPONSE_CODES["stick"]
+        out["period"][~stuck] *= q  # map steps -> base periods
+        out["period"][stuck] = 1
+        out["response"][settled == SETTLED_CODES["run_failed"]] = RESPONSE_CODES["undetermined"]
+        out["lyapunov"] = out["lyapunov"] / q  # per base period
+        out["lyapunov_per_time"] = out["lyapunov"] / (2 * np.pi / self.smap.Omega)
+        out["settled_by"] = settled
+        out["converged"] = np.isin(settled, [SETTLED_CODES[k] for k in (
+            "stuck_forever", "recurrence", "newton", "exponents")])
+        out["periods_simulated"] = self.periods * q
+        out["events_simulated"] = self.events
+        out["record_end"] = self.record_end * q
+        out["record_step"] = q  # base periods between the stored samples
+        out["orbit_x"], out["orbit_v"] = self.orbit["x"], self.orbit["v"]
+        return out, P, self.final, self.status
 
 
 def _model_of(system):
@@ -980,7 +1051,7 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     import xarray as xr
 
     from .params import validate_extended, validate_model
-    from .scenes import PARAM_ATTRS, flag_attrs
+    from .metadata import PARAM_ATTRS, flag_attrs
 
     if isinstance(a, System):
         s = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
