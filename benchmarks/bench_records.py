@@ -11,6 +11,14 @@ the kernels are compiled, the median of ``--repeats`` runs each of
 * the same without the energy quadrature (``record_run(energy=False)``).
 
 Writes nothing; prints a Markdown table and the machine.
+
+``--opensees`` adds the peer earthquake engineers use (openseespy; on Debian it needs
+``libblas3 liblapack3``): a zeroLength element with an Elastic spring k in parallel with an
+ElasticPP friction analogue (initial stiffness k_i, yield force mu m g), Newmark average
+acceleration with sub-steps of the record's dt (the Path time series interpolates the
+acceleration linearly, the same convention), Newton with the fallbacks a user would try
+(ModifiedNewton, KrylovNewton, ten sub-steps), run 10 s past the record.  At mu_static =
+mu (eta = 1) this is the classical Coulomb isolator; errors are against the exact run.
 """
 
 from __future__ import annotations
@@ -50,6 +58,8 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=31)
     ap.add_argument("--period", type=float, default=2.5)
     ap.add_argument("--mu", type=float, default=0.05)
+    ap.add_argument("--opensees", action="store_true",
+                    help="also run the OpenSees peer (openseespy) on a grid of k_i and steps")
     args = ap.parse_args(argv)
 
     from stickslip.records import G_STANDARD, el_centro, isolator_response, record_run
@@ -96,6 +106,82 @@ def main(argv=None):
     print("|---|---:|---:|---:|")
     for name, (med, lo, hi) in rows:
         print(f"| {name} | {med:.3f} | {lo:.3f} | {hi:.3f} |")
+    if args.opensees:
+        exact_ms = rows[-1][1][0]
+        print()
+        print(f"OpenSees against the exact response (peak {float(ds.peak_displacement):.6f} m, "
+              f"residual {float(ds.residual_displacement):.6f} m; exact run {exact_ms:.2f} ms)")
+        print()
+        print("| k_i / k | steps per sample | peak rel. error | residual error / peak | "
+              "steps needing a fallback | OpenSees ms | / exact |")
+        print("|---:|---:|---:|---:|---:|---:|---:|")
+        for kr in (1e3, 1e4, 1e5):
+            for nsub in (1, 4, 16, 64):
+                out = opensees_run(rec, T, mu, kr, nsub)
+                if out is None:
+                    print(f"| {kr:.0e} | {nsub} | failed | | | | |")
+                    continue
+                peak, res, sec, fails = out
+                pe = (peak - float(ds.peak_displacement)) / float(ds.peak_displacement)
+                re = (res - float(ds.residual_displacement)) / float(ds.peak_displacement)
+                print(f"| {kr:.0e} | {nsub} | {pe:+.2e} | {re:+.2e} | {fails} | "
+                      f"{1e3 * sec:.0f} | {1e3 * sec / exact_ms:.0f} |")
+
+
+def opensees_run(rec, period, mu, k_ratio, nsub, extra=10.0):
+    """Peak |u|, final u, wall seconds and fallback count of one OpenSees run (or None)."""
+    import openseespy.opensees as ops
+
+    from stickslip.records import G_STANDARD
+
+    om = 2 * math.pi / period
+    k = om * om  # unit mass
+    fy = mu * G_STANDARD
+    ops.wipe()
+    ops.logFile("/dev/null", "-noEcho")
+    ops.model("basic", "-ndm", 1, "-ndf", 1)
+    ops.node(1, 0.0)
+    ops.node(2, 0.0)
+    ops.fix(1, 1)
+    ops.mass(2, 1.0)
+    ops.uniaxialMaterial("Elastic", 1, k)
+    ki = k_ratio * k
+    ops.uniaxialMaterial("ElasticPP", 2, ki, fy / ki)
+    ops.element("zeroLength", 1, 1, 2, "-mat", 1, 2, "-dir", 1, 1)
+    acc = np.concatenate((rec.acceleration, np.zeros(int(extra / rec.dt))))
+    ops.timeSeries("Path", 1, "-dt", rec.dt, "-values", *acc.tolist())
+    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
+    ops.constraints("Plain")
+    ops.numberer("Plain")
+    ops.system("FullGeneral")
+    ops.test("NormDispIncr", 1e-12, 50)
+    ops.algorithm("Newton")
+    ops.integrator("Newmark", 0.5, 0.25)
+    ops.analysis("Transient")
+    dt = rec.dt / nsub
+    n = (acc.size - 1) * nsub
+    peak = 0.0
+    fails = 0
+    t0 = time.perf_counter()
+    for _ in range(n):
+        ok = ops.analyze(1, dt)
+        if ok != 0:
+            fails += 1
+            for alg in ("ModifiedNewton", "KrylovNewton"):
+                ops.algorithm(alg)
+                ok = ops.analyze(1, dt)
+                if ok == 0:
+                    break
+            if ok != 0:
+                ops.algorithm("Newton")
+                ok = ops.analyze(10, dt / 10)
+            ops.algorithm("Newton")
+            if ok != 0:
+                return None
+        u = ops.nodeDisp(2, 1)
+        peak = max(peak, abs(u))
+    sec = time.perf_counter() - t0
+    return peak, ops.nodeDisp(2, 1), sec, fails
 
 
 if __name__ == "__main__":
