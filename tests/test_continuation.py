@@ -122,7 +122,7 @@ def test_sliding_cycle_in_a_ends_at_17(Omega, kind):
     assert str(last.event_boundary.values) == kind
     assert abs(float(last.a) - ref) <= 1e-8
     res = [_sim_residual(a, Omega, ETA, x, v) for a, x, v in
-           zip(ds.a.values[::10], ds.x.values[::10], ds.v.values[::10])]
+           zip(ds.a.values, ds.x.values, ds.v.values)]
     assert max(res) <= 1e-10
 
 
@@ -138,7 +138,8 @@ def test_stop_value_reached_exactly(tmp_path):
     assert float(ds.eta[-1]) == 0.5
     assert int(ds.bifurcation[-1]) == FLAG["end"]
     assert ds.attrs["end_reason"] == "stop reached"
-    assert _sim_residual(10.0, 0.6, 0.5, float(ds.x[-1]), float(ds.v[-1])) <= 1e-10
+    for eta, x, v in zip(ds.eta.values, ds.x.values, ds.v.values):
+        assert _sim_residual(10.0, 0.6, eta, x, v) <= 1e-10
     assert ds.bifurcation.attrs["flag_meanings"].split()[:7] == [
         "none", "fold", "period_doubling", "neimark_sacker", "grazing", "signature_change",
         "end"]
@@ -187,7 +188,7 @@ def test_eta_up_to_its_bound_one_sided_difference():
     assert float(ds.eta[-1]) == 1.0 and ds.attrs["end_reason"] == "stop reached"
     assert maps.sliding_possible(10.0, 0.6, 1.0)  # (17) holds all the way
     assert set(ds.signature.values) == {"RR"}
-    for eta, x, v in zip(ds.eta.values[::4], ds.x.values[::4], ds.v.values[::4]):
+    for eta, x, v in zip(ds.eta.values, ds.x.values, ds.v.values):
         assert _sim_residual(10.0, 0.6, eta, x, v) <= 1e-10
 
 

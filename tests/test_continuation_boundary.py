@@ -47,7 +47,8 @@ def test_curve_in_eta_reproduces_17():
     for eta, om in zip(ds.eta.values, ds.Omega.values):
         ref = brentq(lambda o: 10.0 - eta * maps.g(o), 0.3334, 0.45, xtol=1e-15, rtol=1e-15)
         assert abs(om - ref) <= 1e-8
-    assert np.all(ds.residual.values <= 1e-10)
+    for eta, om, x, v in zip(ds.eta.values, ds.Omega.values, ds.x.values, ds.v.values):
+        assert _sim_residual(10.0, om, eta, x, v) <= 1e-10
 
 
 def test_no_boundary_is_a_clear_error():

@@ -38,7 +38,7 @@ def test_viscous_sliding_cycle_ends_at_den_hartog(Omega, zeta, kind):
     assert int(last.bifurcation) == FLAG["grazing"]
     assert str(last.event_boundary.values) == kind
     assert abs(float(last.a) - ref) <= 1e-8
-    for a, x, v in zip(ds.a.values[::5], ds.x.values[::5], ds.v.values[::5]):
+    for a, x, v in zip(ds.a.values, ds.x.values, ds.v.values):
         assert _residual({"a": a, "Omega": Omega, "zeta": zeta}, x, v) <= 1e-10
 
 

@@ -123,6 +123,7 @@ def test_coexisting_stable_orbit_inside_the_0092_window():
     ds = continue_orbit(10.0, 0.0915, ETA, parameter="Omega", stop=0.0935, step=0.002,
                         max_step=0.01, x0=x0, v0=v0)
     assert ds.attrs["end_reason"] == "stop reached"
+    _check_orbits(ds)
     assert np.all(ds.bifurcation.values[:-1] == 0) and np.all(ds.stable.values == 1)
     c = classify_batch(10.0, 0.0921, ETA)
     assert int(c.period.values[0]) != 1
@@ -208,6 +209,8 @@ def test_period_doubling_at_a10_and_its_curve_in_a():
     assert cv.attrs["end_reason"] == "stop reached" and float(cv.a[-1]) == 11.0
     assert abs(float(cv.Omega[0]) - om_p) <= 1e-8
     for a, o, x, v in zip(cv.a.values, cv.Omega.values, cv.x.values, cv.v.values):
+        y = np.array([x, v])
+        assert np.max(np.abs(np.array(_Pa(a, o, y)) - y)) <= 1e-10 * (1 + np.max(np.abs(y)))
         J = np.column_stack([(np.array(_Pa(a, o, np.array([x, v]) + 1e-7 * e))
                               - np.array(_Pa(a, o, np.array([x, v]) - 1e-7 * e))) / 2e-7
                              for e in np.eye(2)])
@@ -232,6 +235,8 @@ def test_period_doubling_curve_through_its_turning_point_in_a():
     assert 0 < k < a.size - 1 and a[-1] < a[k] - 0.01  # up to the turn and back down
     assert np.all(np.diff(om) < 0)  # Omega decreases all the way round
     for ai, o, x, v in zip(a, om, cv.x.values, cv.v.values):
+        y = np.array([x, v])
+        assert np.max(np.abs(np.array(_Pa(ai, o, y)) - y)) <= 1e-10 * (1 + np.max(np.abs(y)))
         J = np.column_stack([(np.array(_Pa(ai, o, np.array([x, v]) + 1e-7 * e))
                               - np.array(_Pa(ai, o, np.array([x, v]) - 1e-7 * e))) / 2e-7
                              for e in np.eye(2)])
