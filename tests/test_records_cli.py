@@ -59,3 +59,12 @@ def test_bad_input_is_one_line_exit_2(tmp_path, capsys, args, match):
     assert rc == 2
     assert err.startswith("stickslip: error: ") and match in err
     assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_registering_the_command_loads_no_numpy():
+    import subprocess
+    import sys
+
+    code = ("import sys, stickslip.cli; stickslip.cli.build_parser(); "
+            "assert 'numpy' not in sys.modules and 'numba' not in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
