@@ -206,3 +206,17 @@ def test_period_two_orbit_branch():
         assert _sim_residual(a, o, ETA, xi, vi, p=2) <= 1e-10
         assert _sim_residual(a, o, ETA, xi, vi, p=1) > 1e-3  # not a period-1 orbit
     assert all(s.count("S") == 3 for s in ds.signature.values)
+
+
+def test_system_value_accepted():
+    from stickslip import System
+
+    ds = continue_orbit(System(10.0, 0.6, ETA), parameter="a", stop=5.0, x0=0.7177, v0=0.0206)
+    ref = continue_orbit(10.0, 0.6, ETA, parameter="a", stop=5.0, x0=0.7177, v0=0.0206)
+    np.testing.assert_array_equal(ds.x.values, ref.x.values)
+    with pytest.raises(ParameterError, match="either a System or the model parameters"):
+        continue_orbit(System(10.0, 0.6, ETA), 0.6, ETA, parameter="a", stop=5.0)
+    with pytest.raises(ParameterError, match="Omega and eta are required"):
+        continue_orbit(10.0, parameter="a", stop=5.0)
+    with pytest.raises(ParameterError, match="Omega_A must equal Omega"):
+        continue_orbit(System(10.0, 0.6, ETA, a_A=0.5, Omega_A=1.2), parameter="a", stop=5.0)

@@ -24,7 +24,8 @@ import xarray as xr
 
 from ..params import ParameterError
 from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
-                     _jacobian, _start, _tangent, _validated, _verify, locate_orbit)
+                     _jacobian, _start, _tangent, _validated, _verify, locate_orbit,
+                     unpack_system)
 from .orbit import PARAMETERS, Model, canonical, check_parameter
 
 __all__ = ["continue_boundary"]
@@ -61,7 +62,8 @@ def _to_boundary(model, pt, direction, stop, tol, step, max_steps, kind="event")
     return None, None, br
 
 
-def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, kind="event",
+def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2, stop,
+                      kind="event",
                       x0=None, v0=None, period=None, step2=0.01, min_step2=1e-5,
                       max_step2=0.05, max_points=400, tol=1e-12, **model):
     """Locate a boundary of an orbit's branch in ``parameter``; follow it in ``parameter2``.
@@ -69,7 +71,7 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, kin
     Parameters
     ----------
     a, Omega, eta : float
-        A point on the orbit's branch.
+        A point on the orbit's branch; or a :class:`stickslip.System` as ``a``.
     parameter : str
         The parameter in which the boundary is located (solved for at every curve point).
     toward : float
@@ -115,6 +117,7 @@ def continue_boundary(a, Omega, eta, *, parameter, toward, parameter2, stop, kin
     if parameter2 not in PARAMETERS:
         raise ParameterError(f"parameter2 must be one of {sorted(PARAMETERS)}, got "
                              f"{parameter2!r}")
+    a, Omega, eta, model = unpack_system(a, Omega, eta, model)
     if kind not in KINDS:
         raise ParameterError(f"kind must be one of {list(KINDS)}, got {kind!r}")
     if parameter2 == parameter:

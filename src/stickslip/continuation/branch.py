@@ -490,6 +490,28 @@ _MODEL_KEYS = ("zeta", "a_A", "Omega_A", "phi_A")
 _UNITS = {"a": "1", "Omega": "1", "eta": "1", "zeta": "1", "a_A": "1", "Omega_A": "1"}
 
 
+def unpack_system(a, Omega, eta, model):
+    """``(a, Omega, eta, model keywords)`` from a :class:`stickslip.System` or from themselves.
+
+    Raises
+    ------
+    ParameterError
+        A system given together with model parameters, or ``Omega``/``eta`` missing.
+    """
+    from ..system import System
+
+    if isinstance(a, System):
+        if Omega is not None or eta is not None or model:
+            raise ParameterError("give either a System or the model parameters (a, Omega, eta, "
+                                 "zeta, a_A, Omega_A, phi_A), not both")
+        kw = {k: v for k, v in a.model_kwargs().items() if v is not None}
+        return a.a, a.Omega, a.eta, kw
+    if Omega is None or eta is None:
+        raise ParameterError("Omega and eta are required (or pass a System as the first "
+                             "argument)")
+    return a, Omega, eta, model
+
+
 def _validated(a, Omega, eta, parameter, stop, x0, v0, period, model, options):
     """Check every input before any work; returns (params dict, stop, period or None)."""
     if parameter not in PARAMETERS:
@@ -584,7 +606,7 @@ def _start(model, params, parameter, x0, v0, tol, max_iter):
     return _Point(u, ev.monodromy, t, 0, ev.rnorm(y), ev.counts)
 
 
-def continue_orbit(a, Omega, eta, *, parameter, stop, x0=None, v0=None, period=None,
+def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None, period=None,
                    step=0.01, max_step=0.05, min_step=1e-7, tol=1e-12, max_steps=2000,
                    through_signature_changes=True, **model):
     """Follow a period-``p`` orbit of the phase-0 stroboscopic map in one parameter.
@@ -601,7 +623,8 @@ def continue_orbit(a, Omega, eta, *, parameter, stop, x0=None, v0=None, period=N
     Parameters
     ----------
     a, Omega, eta : float
-        Start point (``a >= 0``, ``Omega > 0``, ``0 <= eta <= 1``).
+        Start point (``a >= 0``, ``Omega > 0``, ``0 <= eta <= 1``); or a
+        :class:`stickslip.System` as ``a`` (then no other model parameters).
     parameter : {"a", "Omega", "eta", "zeta", "a_A"}
         The continuation parameter.  (``Omega_A`` is refused: with ``a_A > 0``
         the phase-0 map is a map of a periodic system only at ``Omega_A =
@@ -647,6 +670,7 @@ def continue_orbit(a, Omega, eta, *, parameter, stop, x0=None, v0=None, period=N
     ContinuationError
         No orbit at the start point, or no defined branch tangent there.
     """
+    a, Omega, eta, model = unpack_system(a, Omega, eta, model)
     opts = {"step": step, "max_step": max_step, "min_step": min_step, "tol": tol,
             "max_steps": max_steps}
     params, stop, period = _validated(a, Omega, eta, parameter, stop, x0, v0, period, model,
