@@ -433,3 +433,24 @@ def test_dataset_writes_to_netcdf(tmp_path):
         assert float(back.peak_displacement) == float(ds.peak_displacement)
         assert back.event_kind.attrs["flag_meanings"] == "stick_start stick_end reversal"
         np.testing.assert_array_equal(back.displacement.values, ds.displacement.values)
+
+
+@pytest.mark.parametrize("eta", [1.0, 0.5])
+def test_required_force_touching_the_static_limit_on_a_sample_does_not_release(eta):
+    """f_req = a_g / (mu_s g) peaks exactly at 1 on a sample (a kink): sticking goes on;
+    1e-9 above it releases (and at eta = 1 re-sticks within the same instant); 1 % above
+    it slides a measurable distance."""
+    mu_s = 0.1
+
+    def run(peak):
+        rec = Record.from_array([0, 0.05, peak, 0.05, 0, 0, 0], 0.01, units="g")
+        return record_run(rec, 1.0, eta * mu_s, mu_s)
+
+    r = run(mu_s)
+    assert r.status == K.ST_REST and r.event_kind.size == 0
+    assert run(mu_s * (1 - 1e-9)).event_kind.size == 0
+    r = run(mu_s * (1 + 1e-9))
+    assert r.status == K.ST_REST and list(r.event_kind[:1]) == [K.K_STICK_END]
+    assert abs(r.event_tau[0] / r.omega - 0.02) < 1e-8
+    r = run(mu_s * 1.01)
+    assert r.status == K.ST_REST and abs(r.res[K.R_Y_FINAL]) > 0

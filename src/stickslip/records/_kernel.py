@@ -597,6 +597,17 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                             out = o
                             s_hit = sr
                             break
+                if out == Z_ROOT and not post and s_hit >= hk - root_tol:
+                    # |f_req| reaches 1 on the sample instant ending the interval, where
+                    # the forcing's slope changes: it is a release only if f_req goes on
+                    # outward in the next interval (else |f_req| touched 1 at a kink)
+                    if kk + 1 < n_int:
+                        fn1 = coef[kk + 1, 1]
+                    else:
+                        fn1 = 0.0  # the support rests after the record: F constant
+                    if b_hit * fn1 >= 0.0:  # d(1 - b f_req)/ds = b F' >= 0: not outward
+                        out = Z_NONE
+                        s_hit = hk
                 if out == Z_BUDGET or out == Z_DEGENERATE:
                     status = ST_SEARCH_BUDGET if out == Z_BUDGET else ST_DEGENERATE
                     tau_rest = tau0 + s_hit  # where the run stopped (a diagnostic)
@@ -668,6 +679,17 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                     done = True
                     break
                 continue
+            if o == Z_DEGENERATE and from_event and last_kind == K_STICK_END and n_ev > 0:
+                # a stick end at eta = 1 the block cannot leave, e.g. on a sample instant
+                # where f_req' turns inward (the forcing's slope jumps there): |f_req| only
+                # touched 1, sticking goes on (a repeat is bounded by the interval budget)
+                n_ev -= 1
+                n_se -= 1
+                last_kind = K_STICK_START
+                sticking = True
+                lam = y
+                from_event = False
+                continue
             if o == Z_BUDGET or o == Z_DEGENERATE:
                 status = ST_SEARCH_BUDGET if o == Z_BUDGET else ST_DEGENERATE
                 tau_rest = tau0 + sr  # where the run stopped (a diagnostic)
@@ -707,7 +729,9 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
                 samples[js, 3] = 0.0
                 js += 1
             y = yb
-            from_event = False
+            # a zero-length piece (an event on the interval's end) hands its event on to
+            # the next interval, where the forcing's slope may differ
+            from_event = from_event and o == Z_NONE and s_b == s
             if o == Z_NONE:
                 yp = ypb
                 if post:
