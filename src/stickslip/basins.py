@@ -254,7 +254,7 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
     """
     import xarray as xr
 
-    from .scenes import BOOL_FLAGS, PARAM_ATTRS, flag_attrs
+    from .metadata import BOOL_FLAGS, PARAM_ATTRS, flag_attrs
 
     phases = None
     if starts is not None:
@@ -330,7 +330,7 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
 def _detail_dataset(a, Omega, eta, xs, vs, out, P, pts, ids, reps, match_tol, explicit):
     import xarray as xr
 
-    from .scenes import PARAM_ATTRS, flag_attrs
+    from .metadata import PARAM_ATTRS, flag_attrs
 
     n = len(reps)
     resp = out["response"][reps].astype(np.int8) if n else np.zeros(0, np.int8)
@@ -435,7 +435,7 @@ def attractor_count_map(a_range, Omega_range, n_a, n_Omega, etas, *, ics=None,
     import xarray as xr
 
     from . import maps
-    from .scenes import BOOL_FLAGS, PARAM_ATTRS, flag_attrs
+    from .metadata import BOOL_FLAGS, PARAM_ATTRS, flag_attrs
 
     if int(n_a) < 1 or int(n_Omega) < 1:
         raise ParameterError(f"n_a and n_Omega must be >= 1, got {n_a}, {n_Omega}")
@@ -484,7 +484,7 @@ def overlap_comparison(counts):
     import xarray as xr
 
     from . import maps
-    from .scenes import PARAM_ATTRS
+    from .metadata import PARAM_ATTRS
 
     if "n_attractors" not in counts:
         raise ParameterError("counts must hold n_attractors (from count_attractors)")

@@ -964,7 +964,7 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     import xarray as xr
 
     from .classification import RESPONSES
-    from .scenes import PARAM_ATTRS, flag_attrs
+    from .metadata import PARAM_ATTRS, flag_attrs
 
     s = _resolve(settings)
     rng = np.random.default_rng(int(seed))

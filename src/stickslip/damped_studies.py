@@ -105,7 +105,7 @@ def classify_viscous_points(a, Omega, eta, zeta, *, n_transient, n_record, threa
                 out[name] = np.zeros(a.size, dtype=ds[name].dtype)
                 attrs[name] = dict(ds[name].attrs)
             out[name][idx] = ds[name].values
-    from .scenes import PARAM_ATTRS
+    from .metadata import PARAM_ATTRS
 
     return xr.Dataset({k: ("point", v, attrs[k]) for k, v in out.items()},
                       coords={"a": ("point", a, PARAM_ATTRS["a"]),
@@ -123,7 +123,7 @@ def viscous_maps_from_points(ds, zetas, a, Omega, eta, *, Omega_range=None):
     :func:`viscous_response_maps`.
     """
     from .classification import RESPONSES
-    from .scenes import PARAM_ATTRS, flag_attrs
+    from .metadata import PARAM_ATTRS, flag_attrs
 
     zetas = np.asarray(zetas, dtype=float)
     a = np.asarray(a, dtype=float)
@@ -244,7 +244,7 @@ def spring_support_study(a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0, a_A=None, Omega
     from .classification import RESPONSES
     from .classification import classify_batch
     from .damped import run_sweep_extended
-    from .scenes import flag_attrs
+    from .metadata import flag_attrs
 
     a_A = np.linspace(0.0, 8.0, 33) if a_A is None else np.asarray(a_A, dtype=float)
     Omega_A = (np.unique(np.r_[np.geomspace(0.1, 2.0, 39), Omega]) if Omega_A is None
@@ -303,7 +303,7 @@ def spring_support_bifurcation(a_A=None, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=0
     """
     from . import _engine as eng
     from .damped import run_sweep_extended
-    from .scenes import PARAM_ATTRS, flag_attrs
+    from .metadata import PARAM_ATTRS, flag_attrs
     from .trajectory import RUN_STATUS
 
     a_A = np.linspace(0.0, 6.0, 241) if a_A is None else np.asarray(a_A, dtype=float)

@@ -97,7 +97,7 @@ def classify_dataset(ds, *, tol=None, p_max=None, lyap_tol=None):
 
     from .classification import DEFAULTS, RESPONSES
     from .params import ParameterError
-    from .scenes import flag_attrs
+    from .metadata import flag_attrs
 
     missing = [v for v in (*_RECORD_VARS, "status") if v not in ds]
     if missing:

@@ -12,26 +12,10 @@ import numpy as np
 import xarray as xr
 
 from . import maps
+from .metadata import BOOL_FLAGS, PARAM_ATTRS, flag_attrs  # noqa: F401 (re-exported)
 
 __all__ = ["stick_duration_map", "STICK_START_PHASE", "reference_maps", "bifurcation_chunk",
            "history_dataset", "flag_attrs", "PARAM_ATTRS"]
-
-PARAM_ATTRS = {
-    "a": {"long_name": "dimensionless base amplitude A/x_s", "units": "1"},
-    "Omega": {"long_name": "frequency ratio omega_b/omega", "units": "1"},
-    "eta": {"long_name": "kinetic/static friction ratio F_k/F_s", "units": "1"},
-}
-
-
-def flag_attrs(mapping, long_name):
-    """CF attributes of a categorical variable from ``{code: meaning}``."""
-    codes = sorted(mapping)
-    return {"long_name": long_name, "flag_values": np.array(codes, dtype=np.int8),
-            "flag_meanings": " ".join(mapping[c] for c in codes)}
-
-
-BOOL_FLAGS = {0: "false", 1: "true"}
-
 
 def _bool_var(dims, values, long_name):
     return (dims, np.asarray(values).astype(np.int8), flag_attrs(BOOL_FLAGS, long_name))

@@ -19,18 +19,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from .metadata import MODEL_ATTRS  # noqa: F401 (re-exported)
 from .params import ParameterError, validate_extended, validate_model
 
 __all__ = ["System", "as_system", "MODEL_ATTRS", "common_periods", "COMMON_PERIOD_MAX",
            "COMMON_PERIOD_RTOL"]
-
-#: CF attributes of the extended model's parameters (one place: datasets, scenes, archives).
-MODEL_ATTRS = {
-    "zeta": {"long_name": "damping ratio c/(2 sqrt(k m))", "units": "1"},
-    "a_A": {"long_name": "spring support amplitude A_A/x_s", "units": "1"},
-    "Omega_A": {"long_name": "spring support frequency ratio omega_A/omega", "units": "1"},
-    "phi_A": {"long_name": "spring support phase at tau = 0", "units": "rad"},
-}
 
 #: Longest common forcing period looked for, in base periods (``q`` of Omega_A/Omega = p/q).
 COMMON_PERIOD_MAX = 64
