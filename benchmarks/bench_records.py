@@ -128,6 +128,9 @@ def main(argv=None):
                       f"{1e3 * sec:.0f} | {1e3 * sec / exact_ms:.0f} |")
 
 
+_LOG_DIR = __import__("tempfile").mkdtemp(prefix="stickslip-opensees-")
+
+
 def opensees_run(rec, period, mu, k_ratio, nsub, extra=10.0):
     """Peak |u|, final u, wall seconds and fallback count of one OpenSees run (or None)."""
     import openseespy.opensees as ops
@@ -138,7 +141,9 @@ def opensees_run(rec, period, mu, k_ratio, nsub, extra=10.0):
     k = om * om  # unit mass
     fy = mu * G_STANDARD
     ops.wipe()
-    ops.logFile("/dev/null", "-noEcho")
+    # a log file of its own: given /dev/null, OpenSees replaced the device with a
+    # regular file (seen as root on this machine), which breaks every later redirect
+    ops.logFile(os.path.join(_LOG_DIR, "opensees.log"), "-noEcho")
     ops.model("basic", "-ndm", 1, "-ndf", 1)
     ops.node(1, 0.0)
     ops.node(2, 0.0)
