@@ -141,8 +141,7 @@ def opensees_run(rec, period, mu, k_ratio, nsub, extra=10.0):
     k = om * om  # unit mass
     fy = mu * G_STANDARD
     ops.wipe()
-    # a log file of its own: given /dev/null, OpenSees replaced the device with a
-    # regular file (seen as root on this machine), which breaks every later redirect
+    # a log file of its own, not /dev/null: nothing here may write to a device node
     ops.logFile(os.path.join(_LOG_DIR, "opensees.log"), "-noEcho")
     ops.model("basic", "-ndm", 1, "-ndf", 1)
     ops.node(1, 0.0)
