@@ -110,7 +110,8 @@ def _cmd_warmup(args):
     from .warmup import warm_kernels
 
     cache = configure()
-    seconds = warm_kernels(extended=not args.paper_only, baselines=not args.paper_only)
+    seconds = warm_kernels(extended=not args.paper_only, baselines=not args.paper_only,
+                           records=not args.paper_only)
     print(f"stickslip: kernels ready in {seconds:.1f} s (numba cache {cache})",
           file=sys.stderr)
     return 0

@@ -13,7 +13,7 @@ from ._kernel_cache import record_compile_time
 __all__ = ["warm_kernels"]
 
 
-def warm_kernels(extended: bool = True, baselines: bool = True) -> float:
+def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = False) -> float:
     """Compile (or load from the cache) every kernel the pipeline runs; returns seconds.
 
     The solver with every output, the classifier, the bifurcation chunks, with
@@ -30,6 +30,9 @@ def warm_kernels(extended: bool = True, baselines: bool = True) -> float:
     baselines : bool
         Also compile :func:`stickslip.baselines.moreau_jean` (the ``trade_study``
         scene; the optional peers of ``stickslip[peers]`` are not compiled here).
+    records : bool
+        Also compile the recorded-ground-motion kernel (:func:`stickslip.isolator_response`,
+        both configurations), on a synthetic record.
 
     Returns
     -------
@@ -53,5 +56,13 @@ def warm_kernels(extended: bool = True, baselines: bool = True) -> float:
         from .baselines import moreau_jean
 
         moreau_jean(10.0, 0.6, 1 / 3, 10.0, h=0.1)
+    if records:
+        import numpy as np
+
+        from .records import Record, isolator_response
+
+        rec = Record("warmup", 0.01, 2.0 * np.sin(np.linspace(0.0, 20.0, 400)))
+        for configuration in ("isolator", "belt"):
+            isolator_response(rec, 2.0, 0.05, zeta=0.05, configuration=configuration, dt=0.1)
     record_compile_time()
     return time.perf_counter() - t0
