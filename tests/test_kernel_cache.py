@@ -94,3 +94,20 @@ def test_every_kernel_module_keys_the_cache_before_numba_loads():
         first_numba = min(i for i in (src.find("from numba"), src.find("import numba"))
                           if i >= 0)
         assert key < first_numba, f"{path.name} imports numba before keying the cache"
+
+
+def test_a_compile_event_of_a_function_without_a_module_is_not_ours():
+    """numbalsoda compiles cfuncs whose ``__module__`` is None: the listener must not fail."""
+    import types
+
+    from stickslip import _kernel_cache
+
+    def f():
+        return 1
+
+    f.__module__ = None
+    ev = types.SimpleNamespace(data={"dispatcher": types.SimpleNamespace(py_func=f)})
+    assert _kernel_cache._ours(ev) is False
+    assert _kernel_cache._ours(types.SimpleNamespace(data=None)) is False
+    g = types.SimpleNamespace(py_func=_kernel_cache.configure)
+    assert _kernel_cache._ours(types.SimpleNamespace(data={"dispatcher": g})) is True

@@ -203,8 +203,11 @@ class _CompileNotice:
 
 def _ours(ev) -> bool:
     """Whether a compile event is for a kernel of this package (not the user's own)."""
-    func = getattr((ev.data or {}).get("dispatcher"), "py_func", None)
-    return getattr(func, "__module__", "").partition(".")[0] == __name__.partition(".")[0]
+    data = ev.data if isinstance(ev.data, dict) else {}
+    func = getattr(data.get("dispatcher"), "py_func", None)
+    # functions made at run time (numbalsoda's cfuncs, exec'd code) have __module__ None
+    module = getattr(func, "__module__", None)
+    return isinstance(module, str) and module.partition(".")[0] == __name__.partition(".")[0]
 
 
 def _install_compile_notice() -> None:
