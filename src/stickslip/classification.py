@@ -31,7 +31,8 @@ import numpy as np
 from . import _engine as eng
 from .params import ParameterError
 from .strobe_map import StrobeMap
-from .system import MODEL_ATTRS, System, as_system, common_periods
+from .metadata import MODEL_ATTRS
+from .system import System, as_system, common_periods
 
 __all__ = ["RESPONSES", "RESPONSE_CODES", "SETTLED_BY", "SETTLED_CODES", "Classification",
            "classify", "classify_batch", "analyse_records"]

@@ -76,10 +76,6 @@ class StrobeMap:
                       strobe_phase=strobe_phase, phase0=phase0, threads=threads, **kw, **model)
         return r if q == 1 else _to_map_steps(r, q)
 
-    def base_periods(self, steps):
-        """Map steps in base periods."""
-        return steps * self.q
-
 
 def _to_map_steps(r, q):
     """Records over base periods -> records over map steps of ``q`` base periods.

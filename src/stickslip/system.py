@@ -118,11 +118,6 @@ class System:
         return {"zeta": self.zeta, "a_A": self.a_A, "Omega_A": self.Omega_A,
                 "phi_A": self.phi_A}
 
-    @classmethod
-    def from_kwargs(cls, a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0):
-        """A system from the keyword form every entry point has always taken."""
-        return cls(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
-
 
 def _common_period(a_A, Omega, Omega_A):
     if a_A == 0.0:
