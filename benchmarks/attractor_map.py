@@ -25,10 +25,10 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", default="results/attractors")
     args = ap.parse_args()
-    from stickslip import io
-    from stickslip.attractor_plots import attractor_count_figure, basins_figure
-    from stickslip.basins import attractor_count_map, attractors, overlap_comparison
-    from stickslip.plotting import save
+    from stickslip.model import io
+    from stickslip.paper.attractor_plots import attractor_count_figure, basins_figure
+    from stickslip.analysis.basins import attractor_count_map, attractors, overlap_comparison
+    from stickslip.paper.plotting import save
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

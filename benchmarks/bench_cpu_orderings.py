@@ -18,7 +18,7 @@ import statistics
 
 import numpy as np
 
-from stickslip import trade_study
+from stickslip.peers import trade_study
 
 
 def one_run(repeats_inner):

@@ -28,7 +28,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from stickslip import _engine as eng
+from stickslip.kernels import engine as eng
 from stickslip import simulate
 
 def _ext(a, om, eta, zeta, a_A, om_A, k_end, buf):
@@ -54,7 +54,7 @@ def _simulate_before(rev):
     import importlib.util
     import subprocess
 
-    src = subprocess.run(["git", "show", f"{rev}:src/stickslip/trajectory.py"], check=True,
+    src = subprocess.run(["git", "show", f"{rev}:src/stickslip/solve/trajectory.py"], check=True,
                          capture_output=True, text=True).stdout
     spec = importlib.util.spec_from_loader("stickslip._trajectory_before", loader=None)
     mod = importlib.util.module_from_spec(spec)

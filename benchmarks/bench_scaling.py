@@ -37,7 +37,7 @@ _MEMORY_JOB = r"""
 import json, math, resource, sys
 import numpy as np
 from stickslip import simulate
-from stickslip.sweep import run_sweep
+from stickslip.solve.sweep import run_sweep
 kind, size = sys.argv[1], int(sys.argv[2])
 # warm: load the kernels first, so the import is not what is measured
 simulate(10.0, 0.6, 1/3, 10.0, outputs=())
@@ -122,7 +122,7 @@ def main(argv=None):
     args = p.parse_args(argv)
     import numba
 
-    from stickslip.sweep import run_sweep
+    from stickslip.solve.sweep import run_sweep
 
     load0 = os.getloadavg()[0]
     lines = ["# Scaling of a job: time, memory, threads", ""]
@@ -177,7 +177,7 @@ def main(argv=None):
             def job(th=th, chunk=chunk):
                 with numba.parallel_chunksize(chunk):
                     numba.set_num_threads(th)
-                    from stickslip import _engine as eng
+                    from stickslip.kernels import engine as eng
                     n = a.size
                     buf = eng.BatchBuffers(
                         np.zeros((n, 0, 3)), np.zeros(n, np.int64), np.zeros((n, 0, 2)),

@@ -21,7 +21,7 @@ import numpy as np
 
 
 def load_main_classification():
-    src = subprocess.run(["git", "show", "main:src/stickslip/classification.py"],
+    src = subprocess.run(["git", "show", "main:src/stickslip/analysis/classification.py"],
                          check=True, capture_output=True, text=True).stdout
     spec = importlib.util.spec_from_loader("stickslip._classification_main", loader=None)
     mod = importlib.util.module_from_spec(spec)
@@ -45,7 +45,7 @@ def main():
                     help="also run the adaptive settling with this minimum transient "
                          "(0: skip)")
     args = ap.parse_args()
-    from stickslip import classification as new
+    from stickslip.analysis import classification as new
 
     old = load_main_classification()
     a = np.geomspace(0.1, 100.0, 160)[::args.stride]

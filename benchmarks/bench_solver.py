@@ -38,9 +38,9 @@ import numpy as np
 from numba import njit
 
 import stickslip
-from stickslip import _engine as eng
+from stickslip.kernels import engine as eng
 from stickslip import simulate
-from stickslip._phases import SlidePhase, slide_point
+from stickslip.kernels.phases import SlidePhase, slide_point
 
 ROOT = Path(__file__).resolve().parents[1]
 A, ETA = 10.0, 1 / 3

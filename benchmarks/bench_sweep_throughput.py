@@ -3,7 +3,7 @@
 A 2-D (a, Omega) sweep at the paper's settings (eta = 1/3, a in [0.1, 100], Omega in
 [0.05, 10], log-spaced, from rest) -- not a test; run on demand:
 
-* ``paper``: the exact solver's batch kernel (``stickslip.sweep.run_sweep``, 2 threads)
+* ``paper``: the exact solver's batch kernel (``stickslip.solve.sweep.run_sweep``, 2 threads)
   on an n x n grid over 700 forcing periods (500 transient + 200 recorded, the
   classification defaults), stroboscopic output;
 * ``common``: a smaller grid and horizon run by the exact kernel (2 threads), diffrax
@@ -53,7 +53,7 @@ def timed(fun, repeats):
 
 
 def exact(a, om, periods, repeats, threads=2):
-    from stickslip.sweep import run_sweep
+    from stickslip.solve.sweep import run_sweep
 
     def run():
         return run_sweep(a, om, ETA, n_transient=periods - 1, n_record=1, outputs=("strobe",),
@@ -62,7 +62,7 @@ def exact(a, om, periods, repeats, threads=2):
 
 
 def diffrax_vmap(a, om, periods, repeats, rtol):
-    from stickslip.peers import diffrax_sweep
+    from stickslip.peers.simulators import diffrax_sweep
 
     def run():
         out = diffrax_sweep(a, om, ETA, n_periods=periods, rtol=rtol)
@@ -106,7 +106,7 @@ def main(argv=None):
     args = p.parse_args(argv)
     import numba
 
-    from stickslip import peers
+    from stickslip.peers import simulators as peers
 
     tiers = []
     a, om = grid(args.n_paper)

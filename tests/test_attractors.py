@@ -5,10 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from stickslip import classify, io, maps, simulate
-from stickslip.basins import (attractors, count_attractors, overlap_comparison,
+from stickslip import classify, simulate
+
+from stickslip.model import io
+
+from stickslip.analysis import maps
+from stickslip.analysis.basins import (attractors, count_attractors, overlap_comparison,
                                   symmetric_cycle_state)
-from stickslip.params import ParameterError
+from stickslip.model.params import ParameterError
 
 BISTABLE = (1.5, 0.8, 1 / 3)  # inside the analytic overlap: (11) and (17) hold
 UNIQUE = (10.0, 0.6, 1 / 3)  # (17) only: the sliding cycle attracts every start
@@ -142,7 +146,7 @@ def test_one_orbit_whatever_the_forcing_phase_of_the_start():
 def test_figures_show_every_attractor_and_count():
     import xarray as xr
 
-    from stickslip.attractor_plots import attractor_count_figure, basins_figure
+    from stickslip.paper.attractor_plots import attractor_count_figure, basins_figure
 
     ds = attractors(*BISTABLE, starts=[[0.2, BISTABLE[0] * BISTABLE[1]],
                                        list(symmetric_cycle_state(*BISTABLE))], **FAST)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import simulate
-from stickslip.baselines import moreau_jean, smoothed_radau, switch_ivp
+from stickslip.peers.baselines import moreau_jean, smoothed_radau, switch_ivp
 
 A, ETA = 10.0, 1.0 / 3.0
 

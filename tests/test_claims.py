@@ -5,8 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from stickslip import classify, claims, io, maps, scenes, simulate
-from stickslip.classification import RESPONSES
+from stickslip import classify, simulate
+
+from stickslip.paper import claims, maps, scenes
+
+from stickslip.model import io
+from stickslip.analysis.classification import RESPONSES
 
 A, ETA = 10.0, 1.0 / 3.0
 
@@ -73,7 +77,7 @@ def test_fig5_durations_match_the_solvers_sticking_phases():
 
 
 def test_fig05_draws_duration_beside_regions():
-    from stickslip import plotting
+    from stickslip.paper import plotting
 
     ds = scenes.stick_duration_map(n_alpha=41, n_lam=31)
     fig = plotting.fig05(ds)
@@ -321,7 +325,7 @@ def test_ledger_table_csv_and_netcdf(ledger, tmp_path):
     io.write_netcdf(ds, tmp_path / "claims.nc")
     back = io.open_checked(tmp_path / "claims.nc").load()
     assert claims.ledger_table(back) == table
-    from stickslip import plotting
+    from stickslip.paper import plotting
 
     plotting.save(claims.plot_ledger(back), tmp_path / "claims")
     assert (tmp_path / "claims.png").stat().st_size > 0

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from stickslip import classify, simulate
-from stickslip.classification import RESPONSES, classify_batch
-from stickslip.sweep import run_sweep
+from stickslip.analysis.classification import RESPONSES, classify_batch
+from stickslip.solve.sweep import run_sweep
 
 A, ETA = 10.0, 1.0 / 3.0
 CHAOTIC_OMEGA = 0.118  # found by a scan (docs/physics.md): lambda ~ 0.22 per period
@@ -111,7 +111,7 @@ def test_lyapunov_matches_finite_differences(Om, eta):
     r = run_sweep(A, Om, eta, n_transient=300, n_record=n + 1, outputs=("tangent",))
     P = np.stack([r["strobe_x"][0], r["strobe_v"][0]], axis=-1)
     lam_fd = _fd_lyapunov(P, Om=Om, eta=eta)
-    from stickslip.classification import _lyapunov_windows
+    from stickslip.analysis.classification import _lyapunov_windows
 
     # the exact exponent over the same maps (P[1] -> P[2] ... ), warm-up on P[0] -> P[1]
     (lam,) = _lyapunov_windows(r["jacobian"], [(1, r["jacobian"].shape[1])])

@@ -61,7 +61,7 @@ def test_classify_error_quotes_the_value_as_given():
 
 def test_classify_help_shows_the_classifiers_defaults():
     from stickslip import cli
-    from stickslip.classification import DEFAULTS
+    from stickslip.analysis.classification import DEFAULTS
 
     assert cli.CLASSIFY_DEFAULTS == {k: DEFAULTS[k] for k in cli.CLASSIFY_DEFAULTS}
     text = " ".join(run("classify", "--help").stdout.split())
@@ -162,7 +162,8 @@ def test_invalid_parameter_and_usage_errors_exit_2():
 
 def test_step_budget_is_one_line(monkeypatch, capsys, tmp_path):
     """A sliding phase that exhausts its safe-step budget (SimulationError)."""
-    from stickslip import cli, trajectory
+    from stickslip import cli
+    from stickslip.solve import trajectory
 
     def stuck(*a, **k):
         raise trajectory.SimulationError("a sliding phase exhausted its safe-step budget "
@@ -177,7 +178,8 @@ def test_step_budget_is_one_line(monkeypatch, capsys, tmp_path):
 
 def test_a_bug_keeps_its_traceback(monkeypatch):
     """Only expected failures are shortened; anything else still raises."""
-    from stickslip import cli, trajectory
+    from stickslip import cli
+    from stickslip.solve import trajectory
 
     monkeypatch.setattr(trajectory, "simulate", lambda *a, **k: 1 / 0)
     with pytest.raises(ZeroDivisionError):

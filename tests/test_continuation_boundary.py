@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from stickslip import maps, simulate
+from stickslip.analysis import maps
+
+from stickslip import simulate
 from stickslip.continuation import ContinuationError, continue_boundary
-from stickslip.params import ParameterError
+from stickslip.model.params import ParameterError
 
 ETA = 1.0 / 3.0
 START = {"x0": 0.7177, "v0": 0.0206}  # near the sliding cycle at (10, 0.6, 1/3)

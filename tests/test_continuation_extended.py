@@ -12,10 +12,12 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from stickslip import maps, simulate
+from stickslip.analysis import maps
+
+from stickslip import simulate
 from stickslip.continuation import BIFURCATIONS, continue_orbit
 from stickslip.continuation.orbit import _damped_slide
-from stickslip.params import ParameterError
+from stickslip.model.params import ParameterError
 
 ETA = 1.0 / 3.0
 FLAG = {v: k for k, v in BIFURCATIONS.items()}

@@ -17,8 +17,8 @@ from reference_damped import Model, reference_events_damped
 from scipy.optimize import minimize_scalar
 
 from stickslip import ParameterError, simulate
-from stickslip._damped_engine import make_model, stick_end
-from stickslip._damped_phases import N_CF, damped_basis
+from stickslip.kernels.damped_engine import make_model, stick_end
+from stickslip.kernels.damped_phases import N_CF, damped_basis
 from stickslip.damped import run_sweep_extended, simulate_extended
 
 # (a, Omega, eta, zeta, a_A, Omega_A, phi_A): zeta in {0.05, 1, 2.5}, Omega_A != Omega,
@@ -298,7 +298,7 @@ def test_step_budget_continues_the_phase():
 
 def _slide_signal(base):
     """A sliding signal: damped free velocity (zeta = 0.3) plus two harmonics."""
-    from stickslip import _damped_phases as dp
+    from stickslip.kernels import damped_phases as dp
 
     zeta = 0.3
     cf = np.zeros(N_CF)
@@ -323,7 +323,7 @@ def test_sliding_grazing_decided(delta):
     Above zero the phase goes on to the horizon; below, the first zero is the
     crossing just before the minimum.
     """
-    from stickslip._damped_phases import Z_HORIZON, Z_ROOT, first_zero
+    from stickslip.kernels.damped_phases import Z_HORIZON, Z_ROOT, first_zero
 
     _, zeta, harm = _slide_signal(0.0)
     mpmath.mp.dps = 40

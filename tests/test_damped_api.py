@@ -75,9 +75,9 @@ def test_paper_model_never_loads_the_extended_kernel():
 
     code = ("import sys; from stickslip import simulate, classify; "
             "simulate(10, 0.6, 1/3, 50.0); classify(10, 0.6, 1/3, n_transient=5, n_record=8); "
-            "assert 'stickslip._damped_engine' not in sys.modules; "
+            "assert 'stickslip.kernels.damped_engine' not in sys.modules; "
             "simulate(10, 0.6, 1/3, 50.0, zeta=0.1); "
-            "assert 'stickslip._damped_engine' in sys.modules")
+            "assert 'stickslip.kernels.damped_engine' in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
 
 

@@ -5,7 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from stickslip import ParameterError, maps, simulate
+from stickslip import ParameterError, simulate
+
+from stickslip.analysis import maps
 
 ETA = 1 / 3
 

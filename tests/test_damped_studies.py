@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from xarray import open_dataset
 
-from stickslip import damped_studies as dstud
-from stickslip.classification import RESPONSE_CODES
-from stickslip.io import cf_attrs, verify_file, write_netcdf
-from stickslip.plotting import save
+from stickslip.paper import beyond as dstud
+from stickslip.analysis.classification import RESPONSE_CODES
+from stickslip.model.io import cf_attrs, verify_file, write_netcdf
+from stickslip.paper.plotting import save
 from stickslip.workflow.registry import ConfigError
 
 

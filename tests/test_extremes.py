@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from stickslip import ParameterError, maps, simulate
-from stickslip.trajectory import EventBudgetExceeded
+from stickslip import ParameterError, simulate
+
+from stickslip.analysis import maps
+from stickslip.solve.trajectory import EventBudgetExceeded
 
 from conftest import assert_event_conditions, f_req
 from reference import stick_end_by_root

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import io
+from stickslip.model import io
 from stickslip.workflow import archive
 
 
@@ -53,7 +53,7 @@ def test_written_files_follow_the_umask(tmp_path, umask, mask, want):
 
 def test_pipeline_tables_use_the_atomic_writer(tmp_path, umask):
     """The comparison CSVs go through the same writer (no stray .tmp, umask modes)."""
-    from stickslip import trade_study
+    from stickslip.peers import trade_study
 
     umask(0o022)
     ds = xr.Dataset({"case": ("run", ["c"]), "method": ("run", ["exact"]),

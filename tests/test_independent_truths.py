@@ -17,10 +17,12 @@ import numpy as np
 import pytest
 from reference import reference_events, stick_end_by_root
 
-from stickslip import maps, simulate
-from stickslip import _engine as eng
-from stickslip.classification import DEFAULTS, RESPONSES, analyse_records
-from stickslip.sweep import run_sweep
+from stickslip.analysis import maps
+
+from stickslip import simulate
+from stickslip.kernels import engine as eng
+from stickslip.analysis.classification import DEFAULTS, RESPONSES, analyse_records
+from stickslip.solve.sweep import run_sweep
 
 A = 10.0
 

@@ -1,4 +1,4 @@
-"""The integrity safeguards of stickslip.io, each exercised by the failure it guards against.
+"""The integrity safeguards of stickslip.model.io, each exercised by the failure it guards against.
 
 * value checksum: a file whose *values* change while it stays perfectly readable (and keeps
   its old ``data_sha256`` attribute) is refused and quarantined;
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import io
+from stickslip.model import io
 
 
 def _dataset(offset=0.0):

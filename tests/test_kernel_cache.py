@@ -13,12 +13,12 @@ import sys
 from pathlib import Path
 
 import stickslip
-from stickslip import _kernel_cache
+from stickslip.kernels import cache as _kernel_cache
 
 PKG = Path(stickslip.__file__).resolve().parent
 
 CALL = (
-    "import os, stickslip; from stickslip import _engine as e; "
+    "import os, stickslip; from stickslip.kernels import engine as e; "
     "md = e.Model(2.0, 0.5, 0.5, 1.5, 1.0, 0.5); "
     "print(e._slide_end_event(md, 0.3, 0.29552020666133955, 0.955336489125606, "
     "0.1, 1.0, True)[2]); print(os.environ['NUMBA_CACHE_DIR'])"
@@ -38,14 +38,16 @@ def _run(root, cache):
 def test_source_key_follows_every_kernel_module(tmp_path):
     pkg = tmp_path / "stickslip"
     shutil.copytree(PKG, pkg, ignore=shutil.ignore_patterns("__pycache__"))
-    names = [p.name for p in _kernel_cache.kernel_sources(pkg)]
-    assert {"_engine.py", "_phases.py"} <= set(names)
-    assert "trajectory.py" not in names  # no kernels there: edits do not recompile
+    names = [p.relative_to(pkg).as_posix() for p in _kernel_cache.kernel_sources(pkg)]
+    assert {"kernels/engine.py", "kernels/phases.py", "records/_kernel.py"} <= set(names)
+    assert "solve/trajectory.py" not in names  # no kernels there: edits do not recompile
     key = _kernel_cache.source_key(pkg)
     assert key == _kernel_cache.source_key(PKG)
-    (pkg / "trajectory.py").write_text((pkg / "trajectory.py").read_text() + "\n# edit\n")
+    edit = pkg / "solve" / "trajectory.py"
+    edit.write_text(edit.read_text() + "\n# edit\n")
     assert _kernel_cache.source_key(pkg) == key
-    (pkg / "_phases.py").write_text((pkg / "_phases.py").read_text() + "\n# edit\n")
+    edit = pkg / "kernels" / "phases.py"
+    edit.write_text(edit.read_text() + "\n# edit\n")
     assert _kernel_cache.source_key(pkg) != key
 
 
@@ -61,10 +63,10 @@ def test_edited_kernel_in_another_module_is_not_served_stale(tmp_path):
     again, dir_again = _run(root, cache)
     assert (again, dir_again) == (before, dir1)
     # edit the callee only (_engine.py, the caller's file, is untouched)
-    src = (pkg / "_phases.py").read_text()
+    src = (pkg / "kernels" / "phases.py").read_text()
     old = "cos_c\n    return best, boundary, sin_end, cos_end\n"
     assert src.count(old) == 1
-    (pkg / "_phases.py").write_text(src.replace(
+    (pkg / "kernels" / "phases.py").write_text(src.replace(
         old, "cos_c\n    return best + 1.0, boundary, sin_end, cos_end\n"))
     after, dir2 = _run(root, cache)
     assert dir2 != dir1
@@ -75,7 +77,7 @@ def test_cache_base_set_after_importing_the_package_is_honoured(tmp_path):
     """The workflow imports stickslip, then sets NUMBA_CACHE_DIR: the kernels key from it."""
     code = ("import os, stickslip, stickslip.workflow; "
             f"os.environ.setdefault('NUMBA_CACHE_DIR', {str(tmp_path)!r}); "
-            "import numba; from stickslip import _engine; "
+            "import numba; from stickslip.kernels import engine as _engine; "
             "print(os.environ['NUMBA_CACHE_DIR']); print(numba.config.CACHE_DIR)")
     env = {k: v for k, v in os.environ.items()
            if k not in ("NUMBA_CACHE_DIR", _kernel_cache.BASE_VAR)}
@@ -100,7 +102,7 @@ def test_a_compile_event_of_a_function_without_a_module_is_not_ours():
     """numbalsoda compiles cfuncs whose ``__module__`` is None: the listener must not fail."""
     import types
 
-    from stickslip import _kernel_cache
+    from stickslip.kernels import cache as _kernel_cache
 
     def f():
         return 1

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from stickslip import _phases as ph
+from stickslip.kernels import phases as ph
 
 ROOT_TOL = 1e-13
 

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from stickslip.classification import _lyapunov_windows
+from stickslip.analysis.classification import _lyapunov_windows
 
 
 def numpy_lyapunov(jac, start=(0.8, 0.6)):

@@ -7,7 +7,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.optimize import minimize_scalar
 
-from stickslip import maps, simulate
+from stickslip.analysis import maps
+
+from stickslip import simulate
 
 
 def h_printed(Om, z):

@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from stickslip import classify
-from stickslip.sweep import run_sweep
+from stickslip.solve.sweep import run_sweep
 
 A, ETA = 10.0, 1 / 3
 ISSUE_POINT = 0.0920168067226891  # the issue's example: period 8 reported, period 4 true
@@ -111,8 +111,8 @@ def test_an_orbit_located_at_twice_its_period_is_reduced():
     """The guarantee itself: an orbit Newton accepted as a fixed point of F^8 (the period-4
     orbit traversed twice: F^8 - I nearly singular, the point located to ~1e-5) is reported
     at period 4 with F^4's multiplier, whatever path located it."""
-    from stickslip import classification as C
-    from stickslip.strobe_map import StrobeMap
+    from stickslip.analysis import classification as C
+    from stickslip.solve.strobe_map import StrobeMap
 
     _, y = _long_run_period(ISSUE_POINT)
     a, om, eta = (np.array([v]) for v in (A, ISSUE_POINT, ETA))

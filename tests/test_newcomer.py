@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 import stickslip
-from stickslip import _kernel_cache
+from stickslip.kernels import cache as _kernel_cache
 
 ROOT = Path(__file__).resolve().parents[1]
 PKG = Path(stickslip.__file__).resolve().parent
@@ -138,7 +138,7 @@ def test_a_2d_map_covers_the_swept_range_only():
     import numpy as np
     import xarray as xr
 
-    from stickslip import plotting
+    from stickslip.paper import plotting
 
     om, a = np.linspace(0.05, 1.0, 5), np.geomspace(0.1, 20.0, 5)
     codes = np.arange(25).reshape(5, 5) % 3

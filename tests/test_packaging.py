@@ -142,8 +142,9 @@ def test_core_works_without_the_workflow_packages():
     hidden = {"snakemake", "dask", "distributed", "yaml", "jsonschema", "matplotlib"}
     r = _python("""
 import sys
-from stickslip import classify, maps, simulate
-from stickslip import io
+from stickslip import classify, simulate
+from stickslip.analysis import maps
+from stickslip.model import io
 tr = simulate(10.0, 0.6, 1/3, 50.0)
 assert len(tr.events) > 0 and maps.sliding_possible(10.0, 0.6, 1/3)
 assert not any(m.split(".")[0] in HIDDEN for m in sys.modules if sys.modules[m] is not None)
@@ -157,7 +158,7 @@ for mod, extra in [("stickslip.workflow", "workflow"), ("stickslip.workflow.arch
         assert f"pip install 'stickslip[{extra}]'" in str(exc), (mod, exc)
     else:
         raise AssertionError(mod + " imported without its extra")
-from stickslip import plotting
+from stickslip.paper import plotting
 try:
     plotting._plt()
 except ImportError as exc:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import ParameterError, PhysicalSystem, simulate
-from stickslip.params import validate_model, validate_phase
+from stickslip.model.params import validate_model, validate_phase
 
 
 def test_dimensionless_groups_and_scales():

@@ -10,8 +10,10 @@ import math
 import numpy as np
 import pytest
 
-from stickslip import peers, simulate
-from stickslip.trade_study import pareto_check, peer_summary, run_trade_study
+from stickslip.peers import simulators as peers
+
+from stickslip import simulate
+from stickslip.peers.trade_study import pareto_check, peer_summary, run_trade_study
 
 A, ETA = 10.0, 1.0 / 3.0
 PERIODS = 3
@@ -113,7 +115,7 @@ def test_missing_peer_names_the_extra():
 
 
 def test_peer_rejects_bad_input_before_work():
-    from stickslip.params import ParameterError
+    from stickslip.model.params import ParameterError
 
     for fun, _ in RUNNERS.values():
         with pytest.raises(ParameterError, match="eta"):

@@ -12,9 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from stickslip import classification, simulate
-from stickslip.params import ParameterError
-from stickslip.sweep import run_sweep
+from stickslip.analysis import classification
+
+from stickslip import simulate
+from stickslip.model.params import ParameterError
+from stickslip.solve.sweep import run_sweep
 from stickslip.workflow import pipeline, sweeps
 from stickslip.workflow.registry import ConfigError, scene_settings
 

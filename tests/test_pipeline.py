@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 import yaml
 
-from stickslip import io
-from stickslip.classification import RESPONSES
+from stickslip.model import io
+from stickslip.analysis.classification import RESPONSES
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]

@@ -11,7 +11,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from stickslip.classification import _count_distinct, _extent, _period
+from stickslip.analysis.classification import _count_distinct, _extent, _period
 
 
 def _period_numpy(P, scale, tol, p_max):

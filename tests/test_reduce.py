@@ -10,8 +10,10 @@ import netCDF4
 import numpy as np
 import pytest
 
-from stickslip import io, maps
-from stickslip.classification import classify_batch
+from stickslip.model import io
+
+from stickslip.analysis import maps
+from stickslip.analysis.classification import classify_batch
 
 from stickslip.workflow import pipeline
 

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from stickslip import io
+from stickslip.model import io
 from stickslip.workflow import pipeline
 from stickslip.workflow.registry import (KINDS, ConfigError, StaleDatasetError, config_schema,
                                          resolve_config, settings_hash)

@@ -15,7 +15,9 @@ import pytest
 import xarray as xr
 import yaml
 
-from stickslip import cli, io
+from stickslip import cli
+
+from stickslip.model import io
 from stickslip.workflow.archive import archive_name, figures_from_archive, verify_archive
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -7,7 +7,10 @@ import pytest
 import xarray as xr
 
 import stickslip
-from stickslip import classification, cli, io, plotting
+from stickslip.analysis import classification
+from stickslip import cli
+from stickslip.model import io
+from stickslip.paper import plotting
 from stickslip.workflow import pipeline, sweeps
 from stickslip.workflow.registry import StaleDatasetError, scene_settings
 
@@ -179,7 +182,7 @@ def test_every_sweepable_parameter_reaches_the_solver():
     """compute_points passes the grid's extended names as keywords: both entry points take them."""
     import inspect
 
-    from stickslip.sweep import run_sweep
+    from stickslip.solve.sweep import run_sweep
 
     for f in (classification.classify_batch, run_sweep):
         params = inspect.signature(f).parameters

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import EVENT_KINDS, ParameterError, simulate
-from stickslip.trajectory import EventBudgetExceeded, SimulationError
+from stickslip.solve.trajectory import EventBudgetExceeded, SimulationError
 
 from conftest import base_velocity, f_req
 from reference import reference_events
@@ -273,7 +273,7 @@ def test_initial_state_rules():
 
 def test_simulate_runs_the_kernel_once_for_any_number_of_events(monkeypatch):
     """Event buffers grow inside the kernel: one pass, every event kept, none altered."""
-    from stickslip import _engine
+    from stickslip.kernels import engine as _engine
 
     calls = []
     kernel = _engine.run_point
@@ -308,7 +308,7 @@ def test_max_stored_events_is_a_clear_error():
 
 def test_kernel_event_buffers_grow_without_changing_a_bit():
     """From 8 rows, doubling inside the kernel, against a buffer large enough at once."""
-    from stickslip import _engine as eng
+    from stickslip.kernels import engine as eng
 
     def run(cap, max_store):
         out = eng.Outputs(np.zeros((cap, 4)), np.zeros((cap, 3)), np.zeros((0, 2)),
@@ -350,8 +350,8 @@ def test_a_start_one_ulp_off_the_support_velocity_ends_like_its_neighbours():
 
 def test_event_records_equal_a_field_by_field_copy():
     """The compiled copy into the public events array, against plain numpy."""
-    from stickslip import _engine as eng
-    from stickslip.trajectory import EVENT_DTYPE, event_records
+    from stickslip.kernels import engine as eng
+    from stickslip.solve.trajectory import EVENT_DTYPE, event_records
 
     rng = np.random.default_rng(7)
     n = 1000

@@ -17,7 +17,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from stickslip import io
+from stickslip.model import io
 from stickslip.workflow import pipeline
 from stickslip.workflow.archive import archive_name, verify_archive
 
@@ -242,7 +242,7 @@ def test_archive_verify_and_figures_without_solver(reference_run, tmp_path):
     out = tmp_path / "figs"
     code = ("import sys; from stickslip.workflow.archive import figures_from_archive as f; "
             f"f({str(arc)!r}, {str(out)!r}); "
-            "assert 'stickslip._engine' not in sys.modules and 'numba' not in sys.modules")
+            "assert 'stickslip.kernels.engine' not in sys.modules and 'numba' not in sys.modules")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr[-2000:]
     assert {p.name for p in out.glob("*.png")} == {f"{s}.png" for s in cfg["scenes"]} | {

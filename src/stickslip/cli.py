@@ -6,11 +6,11 @@ import argparse
 import csv
 import sys
 
-from . import __version__
+from stickslip import __version__
 
 
 def _cmd_simulate(args):
-    from .trajectory import simulate
+    from stickslip.solve.trajectory import simulate
 
     if args.events != "-":
         _check_writable(args.events)  # before the (possibly long) run, not after it
@@ -29,7 +29,7 @@ def _cmd_simulate(args):
     if args.events == "-":
         write(sys.stdout)
     else:
-        from .io import atomic_write_path
+        from stickslip.model.io import atomic_write_path
 
         with atomic_write_path(args.events) as tmp, open(tmp, "w", newline="") as out:
             write(out)
@@ -57,12 +57,12 @@ def _cmd_classify(args):
     import json
     import math
 
-    from .params import validate_model
+    from stickslip.model.params import validate_model
 
     # the scalar check first: its message quotes the value as given (``got 1.5``)
     validate_model(args.a, args.Omega, args.eta)
-    from .classification import classify
-    from .system import System
+    from stickslip.analysis.classification import classify
+    from stickslip.model.system import System
 
     system = System(args.a, args.Omega, args.eta, zeta=args.zeta, a_A=args.a_A,
                     Omega_A=args.Omega_A, phi_A=args.phi_A)
@@ -90,8 +90,8 @@ def _cmd_classify(args):
 def _cmd_sweep(args):
     import yaml
 
-    from .workflow.pipeline import run_scene
-    from .workflow.registry import ConfigError
+    from stickslip.workflow.pipeline import run_scene
+    from stickslip.workflow.registry import ConfigError
 
     try:
         with open(args.config) as fh:
@@ -106,8 +106,8 @@ def _cmd_sweep(args):
 
 
 def _cmd_warmup(args):
-    from ._kernel_cache import configure
-    from .warmup import warm_kernels
+    from stickslip.kernels.cache import configure
+    from stickslip.warmup import warm_kernels
 
     cache = configure()
     seconds = warm_kernels(extended=not args.paper_only, baselines=not args.paper_only,
@@ -144,7 +144,7 @@ def _check_writable(path):
 
 #: The classifier's defaults that ``stickslip classify`` exposes, shown by ``--help``
 #: without importing the solver; tests/test_cli.py checks them against
-#: :data:`stickslip.classification.DEFAULTS`.
+#: :data:`stickslip.analysis.classification.DEFAULTS`.
 CLASSIFY_DEFAULTS = {"n_transient": 500, "n_record": 200, "tol": 1e-7, "lyap_tol": 0.02}
 
 
@@ -250,13 +250,13 @@ def build_parser():
     f.add_argument("--out", default="results/figures-from-archive",
                    help="output folder (default results/figures-from-archive)")
     f.set_defaults(func=_cmd_figures_from_archive)
-    from .records.cli import register as _register_records  # stickslip isolator
+    from stickslip.records.cli import register as _register_records  # stickslip isolator
     _register_records(sub)
     return p
 
 
 def _cmd_figures_from_archive(args):
-    from .workflow.archive import figures_from_archive
+    from stickslip.workflow.archive import figures_from_archive
 
     _check_readable(args.archive)
     made = figures_from_archive(args.archive, args.out)
@@ -265,8 +265,8 @@ def _cmd_figures_from_archive(args):
 
 
 def _cmd_verify(args):
-    from .io import CorruptDatasetError
-    from .workflow.archive import verify_archive
+    from stickslip.model.io import CorruptDatasetError
+    from stickslip.workflow.archive import verify_archive
 
     _check_readable(args.archive)
     problems = verify_archive(args.archive)
@@ -291,7 +291,7 @@ def _exit_code(exc):
     if isinstance(exc, OSError):
         return 1
     if isinstance(exc, ImportError) and "pip install 'stickslip[" in str(exc):
-        return 1  # an extra is not installed (stickslip._extras.require)
+        return 1  # an extra is not installed (stickslip.model.extras.require)
     return None
 
 

@@ -6,7 +6,7 @@ Dimensionless (``docs/physics.md``, "Beyond the paper")::
 
 with the base ``x_B = a sin(Omega tau + phase0)`` and the modified Coulomb law
 unchanged.  The model is first-class: :class:`stickslip.System` describes it,
-:func:`stickslip.simulate`, :func:`stickslip.sweep.run_sweep`,
+:func:`stickslip.simulate`, :func:`stickslip.solve.sweep.run_sweep`,
 :func:`stickslip.classify` and :func:`stickslip.attractors` run it (the engine
 picks its kernel, ``_damped_engine``, from the system).  This module keeps the
 names that used to live here, for old imports.
@@ -14,9 +14,9 @@ names that used to live here, for old imports.
 
 from __future__ import annotations
 
-from .sweep import run_sweep_extended  # noqa: F401 (kept for old imports)
-from .system import System
-from .trajectory import extended_attrs  # noqa: F401 (kept for old imports)
+from stickslip.solve.sweep import run_sweep_extended  # noqa: F401 (kept for old imports)
+from stickslip.model.system import System
+from stickslip.solve.trajectory import extended_attrs  # noqa: F401 (kept for old imports)
 
 __all__ = ["simulate_extended", "run_sweep_extended", "classify_extended",
            "classify_batch_extended", "extended_attrs"]
@@ -37,7 +37,7 @@ def simulate_extended(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, 
     """
     import inspect
 
-    from . import trajectory as tj
+    from stickslip.solve import trajectory as tj
 
     system = System(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
     defaults = {k: p.default for k, p in inspect.signature(tj.simulate).parameters.items()
@@ -68,7 +68,7 @@ def classify_extended(a, Omega, eta, **kw):
 
     Keywords given as None take :func:`stickslip.classify`'s defaults.
     """
-    from .classification import classify
+    from stickslip.analysis.classification import classify
 
     _deprecated("classify_extended", "classify")
     return classify(a, Omega, eta, **{k: v for k, v in kw.items() if v is not None})
@@ -79,7 +79,7 @@ def classify_batch_extended(a, Omega, eta, **kw):
 
     Keywords given as None take :func:`stickslip.classify_batch`'s defaults.
     """
-    from .classification import classify_batch
+    from stickslip.analysis.classification import classify_batch
 
     _deprecated("classify_batch_extended", "classify_batch")
     return classify_batch(a, Omega, eta, **{k: v for k, v in kw.items() if v is not None})

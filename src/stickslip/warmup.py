@@ -1,14 +1,14 @@
 """Compile every kernel ahead of time: ``stickslip warmup`` and the workflow's warm-up rule.
 
 It sits above every layer it warms (solver, classifier, scenes, baselines), so
-that :mod:`stickslip._kernel_cache`, which every kernel imports, imports none of them.
+that :mod:`stickslip.kernels.cache`, which every kernel imports, imports none of them.
 """
 
 from __future__ import annotations
 
 import time
 
-from ._kernel_cache import record_compile_time
+from stickslip.kernels.cache import record_compile_time
 
 __all__ = ["warm_kernels"]
 
@@ -28,7 +28,7 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
         Also compile the extended model's kernels (the scenes
         ``den_hartog_viscous``, ``spring_support*`` and ``zeta``/``a_A`` sweeps).
     baselines : bool
-        Also compile :func:`stickslip.baselines.moreau_jean` (the ``trade_study``
+        Also compile :func:`stickslip.peers.baselines.moreau_jean` (the ``trade_study``
         scene; the optional peers of ``stickslip[peers]`` are not compiled here).
     records : bool
         Also compile the recorded-ground-motion kernel (:func:`stickslip.isolator_response`,
@@ -40,9 +40,9 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
         Wall time in seconds.
     """
     t0 = time.perf_counter()
-    from .classification import classify_batch
-    from .scenes import bifurcation_chunk
-    from .trajectory import simulate
+    from stickslip.analysis.classification import classify_batch
+    from stickslip.paper.scenes import bifurcation_chunk
+    from stickslip.solve.trajectory import simulate
 
     simulate(10.0, 0.6, 1 / 3, 50.0, dt=1.0, strobe_phase=0.0,
              outputs=("events", "dense", "strobe", "slide_ends"))
@@ -53,13 +53,13 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
         simulate(10.0, 0.6, 1 / 3, 50.0, zeta=0.1, a_A=1.0, Omega_A=0.7, dt=1.0)
         classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1)
     if baselines:
-        from .baselines import moreau_jean
+        from stickslip.peers.baselines import moreau_jean
 
         moreau_jean(10.0, 0.6, 1 / 3, 10.0, h=0.1)
     if records:
         import numpy as np
 
-        from .records import Record, isolator_response
+        from stickslip.records import Record, isolator_response
 
         rec = Record("warmup", 0.01, 2.0 * np.sin(np.linspace(0.0, 20.0, 400)))
         for configuration in ("isolator", "belt"):

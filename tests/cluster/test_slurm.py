@@ -20,7 +20,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from stickslip import io
+from stickslip.model import io
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.cluster

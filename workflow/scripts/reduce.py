@@ -1,5 +1,5 @@
 """Adapter: combine a sweep's chunks (xarray.open_mfdataset on dask) -> the scene's NetCDF."""
-from stickslip import io
+from stickslip.model import io
 from stickslip.workflow import pipeline
 from stickslip.workflow.support import run, sized_dask
 

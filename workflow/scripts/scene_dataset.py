@@ -1,5 +1,5 @@
 """Adapter: one single-job dataset of a scene (maps, time histories, studies) -> NetCDF."""
-from stickslip import io
+from stickslip.model import io
 from stickslip.workflow import pipeline
 from stickslip.workflow.support import run
 

@@ -1,5 +1,5 @@
 """Adapter: one chunk of a sweep scene -> NetCDF (written atomically)."""
-from stickslip import io
+from stickslip.model import io
 from stickslip.workflow import pipeline
 from stickslip.workflow.support import run
 

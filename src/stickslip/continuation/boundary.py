@@ -22,7 +22,7 @@ import time
 import numpy as np
 import xarray as xr
 
-from ..params import ParameterError
+from stickslip.model.params import ParameterError
 from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
                      _jacobian, _start, _tangent, _validated, _verify, locate_orbit,
                      unpack_system)

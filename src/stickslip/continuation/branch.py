@@ -40,7 +40,7 @@ import time
 import numpy as np
 import xarray as xr
 
-from ..params import ParameterError
+from stickslip.model.params import ParameterError
 from .orbit import MARGIN_NAMES, PARAMETERS, Model, canonical, check_parameter
 
 __all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError", "locate_orbit"]
@@ -498,7 +498,7 @@ def unpack_system(a, Omega, eta, model):
     ParameterError
         A system given together with model parameters, or ``Omega``/``eta`` missing.
     """
-    from ..system import System
+    from stickslip.model.system import System
 
     if isinstance(a, System):
         if Omega is not None or eta is not None or model:
@@ -576,7 +576,7 @@ def _start(model, params, parameter, x0, v0, tol, max_iter):
     """The start point: Newton from (x0, v0), or from the settled response."""
     lam = params[parameter]
     if x0 is None:
-        from ..classification import classify
+        from stickslip.analysis.classification import classify
 
         kw = {k: params[k] for k in _MODEL_KEYS if k in params}
         c = classify(params["a"], params["Omega"], params["eta"], **kw)
@@ -694,7 +694,7 @@ def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None
 
 def _verify(model, u):
     """Scaled residual of ``P^p(y) - y`` from :func:`stickslip.simulate` (not the batch kernel)."""
-    from ..trajectory import simulate
+    from stickslip.solve.trajectory import simulate
 
     q = model.at(u[2])
     kw = {k: q[k] for k in _MODEL_KEYS if k in q}

@@ -1,7 +1,7 @@
 """Fixed points of the p-fold stroboscopic map, their derivatives and their event structure.
 
 The map is ``P^p``: ``p`` forcing periods from forcing phase 0, evaluated by the
-compiled batch kernel (:func:`stickslip.sweep.run_sweep`).  Everything a
+compiled batch kernel (:func:`stickslip.solve.sweep.run_sweep`).  Everything a
 continuation step needs comes from here:
 
 * the residual ``R(y, lam) = P^p(y; lam) - y`` -- the kernel's exact
@@ -20,10 +20,10 @@ import math
 
 import numpy as np
 
-from .. import _engine as eng
-from ..params import ParameterError
-from ..sweep import run_sweep
-from ..trajectory import simulate
+from stickslip.kernels import engine as eng
+from stickslip.model.params import ParameterError
+from stickslip.solve.sweep import run_sweep
+from stickslip.solve.trajectory import simulate
 
 __all__ = ["PARAMETERS", "Model", "Evaluation", "MARGIN_NAMES"]
 

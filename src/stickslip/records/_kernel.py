@@ -25,18 +25,18 @@ energy balance and the total acceleration only).
 
 All numba functions of the records kernel live in this one file: numba's cache
 checks a kernel against its own source file, so no caller here can be served
-stale (``_damped_phases`` is keyed by ``stickslip._kernel_cache``).
+stale (``_damped_phases`` is keyed by ``stickslip.kernels.cache``).
 """
 
 import math
 
-from .._kernel_cache import configure as _configure_cache
+from stickslip.kernels.cache import configure as _configure_cache
 
 _configure_cache()
 
 from numba import njit  # noqa: E402
 
-from .._damped_phases import damped_basis, deriv_coeffs  # noqa: E402
+from stickslip.kernels.damped_phases import damped_basis, deriv_coeffs  # noqa: E402
 
 EPS = 2.220446049250313e-16
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..params import ParameterError
+from stickslip.model.params import ParameterError
 from .io import G_STANDARD, Record, RecordError, read_record
 
 __all__ = ["isolator_response", "record_run", "RecordRun", "RecordSimulationError",

@@ -7,7 +7,7 @@
 * :mod:`.support` -- logging and threads for the workflow scripts.
 """
 
-from .._extras import check_installed, require
+from stickslip.model.extras import check_installed, require
 
 # the workflow extra (pip install 'stickslip[workflow]'): a clear message, not a
 # ModuleNotFoundError from deep inside, when it is missing

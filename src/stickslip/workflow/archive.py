@@ -25,12 +25,12 @@ import tarfile
 import tempfile
 from pathlib import Path, PurePosixPath
 
-from .._extras import require
+from stickslip.model.extras import require
 
 (yaml,) = require("workflow", "yaml", what="stickslip.workflow.archive")
 
-from .. import __version__  # noqa: E402
-from ..io import CorruptDatasetError, atomic_write_path, config_hash, open_checked  # noqa: E402
+from stickslip import __version__  # noqa: E402
+from stickslip.model.io import CorruptDatasetError, atomic_write_path, config_hash, open_checked  # noqa: E402
 from .registry import (KINDS, ConfigError, StaleDatasetError,  # noqa: E402
                        check_settings_hash, resolve_config, settings_hash)
 

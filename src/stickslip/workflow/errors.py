@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..params import ParameterError
+from stickslip.model.params import ParameterError
 
 __all__ = ["ConfigError"]
 
@@ -10,6 +10,6 @@ __all__ = ["ConfigError"]
 class ConfigError(ParameterError):
     """A config value is outside what the model or the pipeline allows (names the key).
 
-    A :class:`~stickslip.params.ParameterError` (so a ``ValueError``): the command
+    A :class:`~stickslip.model.params.ParameterError` (so a ``ValueError``): the command
     line reports it in one line.
     """

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import io
+from stickslip.model import io
 from .registry import (ConfigError, StaleDatasetError, check_settings_hash, data_settings,
                        kind_of, resolve_config, scene_settings, settings_hash)
 
@@ -354,7 +354,7 @@ def reduce_chunks(config, scene, chunk_paths, *, part="main", log=None):
 
     Raises
     ------
-    stickslip.io.CorruptDatasetError
+    stickslip.model.io.CorruptDatasetError
         A chunk is corrupt, belongs to another scene or the chunks do not cover the grid.
     StaleDatasetError
         A chunk was computed from other settings than the scene's current ones.
@@ -405,7 +405,7 @@ def open_scene_dataset(path, scene, settings):
 
     Raises
     ------
-    stickslip.io.CorruptDatasetError
+    stickslip.model.io.CorruptDatasetError
         If the file cannot be read or lacks its CF metadata.
     StaleDatasetError
         If it was computed from other settings.
@@ -429,7 +429,7 @@ def plot_figure(config, figure, data_paths, out_stem):
     ConfigError
         If the figure is unknown; StaleDatasetError if a dataset is stale.
     """
-    from .. import plotting
+    from stickslip.paper import plotting
 
     p = plan(config)
     if figure not in p.figures:

@@ -6,7 +6,7 @@ import logging
 import os
 import sys
 
-from .._extras import require
+from stickslip.model.extras import require
 
 require("workflow", "snakemake", what="stickslip.workflow.support")
 
@@ -40,10 +40,10 @@ def _size_numba(threads):
 
     Before numba is imported this is its environment variable (numba then starts a
     pool of that size), so a job that never runs a kernel -- a figure, a table --
-    does not import numba at all (~0.3 s); after, :func:`stickslip.sweep.set_threads`.
+    does not import numba at all (~0.3 s); after, :func:`stickslip.solve.sweep.set_threads`.
     """
     if "numba" in sys.modules:
-        from ..sweep import set_threads
+        from stickslip.solve.sweep import set_threads
 
         return set_threads(threads)
     try:

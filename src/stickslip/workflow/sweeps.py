@@ -77,7 +77,7 @@ def _stick_fraction(r, s, om):
     began (the whole record when it began before), so the fraction is exact
     for endless sticking and within one period of sticking time otherwise.
     """
-    from .. import _engine as eng
+    from stickslip.kernels import engine as eng
 
     T = 2 * np.pi / om
     N = r["stick_time"].shape[1]
@@ -114,7 +114,7 @@ PAD_VALUES = {"slide_end_kind": -1}
 
 
 def _slide_ends(r, s, om):
-    from .. import _engine as eng
+    from stickslip.kernels import engine as eng
 
     n_se = r["n_slide_ends"]
     width = int(min(max(n_se.max(initial=0), 1), r["slide_x"].shape[1]))
@@ -363,7 +363,7 @@ def compute_points(scene, s, part, points, threads):
     The classifier (:func:`stickslip.classify_batch`) runs only when a
     ``classify`` output is asked for (it propagates the exact tangent map); the
     batch kernel's records (slide ends, stroboscopic samples, counts) come from
-    one :func:`stickslip.sweep.run_sweep` call with only those records.
+    one :func:`stickslip.solve.sweep.run_sweep` call with only those records.
     """
     import xarray as xr
 
@@ -375,7 +375,7 @@ def compute_points(scene, s, part, points, threads):
     data = {}
     status = None
     if any("classify" in OUTPUTS[o].needs for o in outs):
-        from ..classification import classify_batch
+        from stickslip.analysis.classification import classify_batch
 
         kw = {k: s[k] for k in CLASSIFY_KEYS if k in s}
         c = classify_batch(p["a"], p["Omega"], p["eta"], x0=p["x0"], v0=p["v0"],
@@ -388,7 +388,7 @@ def compute_points(scene, s, part, points, threads):
         status = (c["status"].values, dict(c["status"].attrs))
     records = {n for o in outs for n in OUTPUTS[o].needs} & {"slide_ends", "strobe", "counts"}
     if records:
-        from ..sweep import run_sweep
+        from stickslip.solve.sweep import run_sweep
 
         kw = {k: s[k] for k in ("max_slide_ends_per_period",) if k in s}
         r = run_sweep(p["a"], p["Omega"], p["eta"], x0=p["x0"], v0=p["v0"],
@@ -400,8 +400,8 @@ def compute_points(scene, s, part, points, threads):
                 for v, (dims, vals, attrs) in OUTPUTS[o].build(r, s, p["Omega"]).items():
                     data[v] = (("point", *dims), vals, attrs)
         if status is None:
-            from ..trajectory import RUN_STATUS
-            from ..metadata import flag_attrs
+            from stickslip.solve.trajectory import RUN_STATUS
+            from stickslip.model.metadata import flag_attrs
 
             status = (r["status"].astype(np.int8), flag_attrs(RUN_STATUS, "outcome of the run"))
     if status is None:  # only grid outputs: nothing to run
@@ -426,13 +426,13 @@ def reduce_points(scene, s, part, ds):
     """Reshape a (possibly lazy) dataset along ``point`` to the sweep's grid.
 
     Adds the analytic maps when asked for and stores the grid's parameters as
-    dimension or scalar coordinates.  Written with :func:`stickslip.io.write_netcdf`
+    dimension or scalar coordinates.  Written with :func:`stickslip.model.io.write_netcdf`
     (compressed, hence chunked on disk), ``xarray.open_dataset(path, chunks={})``
     reads the result lazily.
     """
     import xarray as xr
 
-    from ..metadata import flag_attrs
+    from stickslip.model.metadata import flag_attrs
 
     axes = grid_axes(s)
     dims = tuple(axes)
@@ -483,7 +483,7 @@ def _on_grid(res, names):
 
 
 def _add_analytic(res, flag_attrs):
-    from .. import maps
+    from stickslip.analysis import maps
 
     bool_flags = {0: "false", 1: "true"}
     dims, shape, (a, om, eta) = _on_grid(res, ("a", "Omega", "eta"))

@@ -1,0 +1,57 @@
+"""The module names of the flat layout, kept importable after the layers became folders.
+
+``import stickslip.classification`` (and every other name of :data:`MOVED`) returns the
+module at its new place, :mod:`stickslip.analysis.classification`: the same module
+object, so monkeypatching and ``isinstance`` keep working.  Found lazily by a meta-path
+finder, so importing :mod:`stickslip` loads none of them.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.abc
+import importlib.util
+import sys
+
+#: old module (under ``stickslip.``) -> its place in the layers
+MOVED = {
+    "_damped_engine": "kernels.damped_engine", "_damped_phases": "kernels.damped_phases",
+    "_engine": "kernels.engine", "_phases": "kernels.phases", "_kernel_cache": "kernels.cache",
+    "_lyapunov": "kernels.lyapunov", "_recurrence": "kernels.recurrence",
+    "params": "model.params", "system": "model.system", "metadata": "model.metadata",
+    "io": "model.io", "_extras": "model.extras",
+    "trajectory": "solve.trajectory", "sweep": "solve.sweep", "strobe_map": "solve.strobe_map",
+    "classification": "analysis.classification", "basins": "analysis.basins",
+    "relabel": "analysis.relabel",
+    "attractor_plots": "paper.attractor_plots", "maps": "analysis.maps",
+    "comparison": "paper.comparison", "scenes": "paper.scenes", "claims": "paper.claims",
+    "plotting": "paper.plotting", "damped_studies": "paper.beyond",
+    "baselines": "peers.baselines", "trade_study": "peers.trade_study",
+}
+
+
+class _Alias(importlib.abc.Loader):
+    def __init__(self, target):
+        self.target = target
+
+    def create_module(self, spec):
+        return importlib.import_module(self.target)
+
+    def exec_module(self, module):  # already executed at its new place
+        pass
+
+
+class MovedModuleFinder(importlib.abc.MetaPathFinder):
+    """Resolve ``stickslip.<old name>`` to its module in the layer folders."""
+
+    def find_spec(self, fullname, path=None, target=None):
+        pkg, _, leaf = fullname.partition(".")
+        if pkg != "stickslip" or leaf not in MOVED:
+            return None
+        return importlib.util.spec_from_loader(fullname, _Alias(f"stickslip.{MOVED[leaf]}"))
+
+
+def install():
+    """Put the finder on ``sys.meta_path`` once."""
+    if not any(isinstance(f, MovedModuleFinder) for f in sys.meta_path):
+        sys.meta_path.append(MovedModuleFinder())

@@ -1,0 +1,242 @@
+"""Numba's on-disk cache, keyed by a hash of the kernels' sources.
+
+Numba checks a cached kernel against its own source file only, so an edit to a
+kernel in another module (``_phases.py`` called from ``_engine.py``) can leave
+a stale compiled caller in the cache.  Here the cache directory itself is named
+after a SHA-256 of every module of the package that defines kernels: any edit
+to any of them selects a fresh, empty directory, so no command (``make test``,
+``make paper``, a script) can run a kernel older than its source.
+
+The base directory is ``NUMBA_CACHE_DIR`` when set (the workflow sets it to
+the config's ``numba_cache_dir``, ``.numba_cache`` by default).  Else, in a
+source checkout (``src/stickslip`` next to ``pyproject.toml`` and the
+``Snakefile``: what ``make venv`` and ``pip install -e`` give), it is the
+checkout's ``.numba_cache`` -- the pipeline's default -- so the quick start and
+the first study share one cache instead of compiling twice; in any other
+install it is the package's ``__pycache__/numba`` (or
+``~/.cache/stickslip/numba`` where that is not writable).  The cache lives in
+``<base>/kernels-<hash>``.  The base is kept in ``STICKSLIP_NUMBA_CACHE_BASE``
+so that child processes key their own cache from the same base instead of
+nesting.
+
+Every kernel module calls :func:`configure` before importing numba (not
+``import stickslip`` itself: the workflow sets ``NUMBA_CACHE_DIR`` after
+importing the package, and plotting never loads the kernels).  Importing this
+module never imports numba: :func:`configure` sets the environment for
+numba's import (and numba's config too when numba is already loaded), then
+installs the compile notice: the first time in a process that numba actually
+compiles a kernel (a cache miss), one line on stderr says so, with the time the
+last full compilation took; nothing is printed when the cache is warm.
+:func:`stickslip.warmup.warm_kernels` compiles every kernel the pipeline runs, ahead of time
+(``stickslip warmup`` and the workflow's ``warm_numba_cache`` rule).
+"""
+
+from __future__ import annotations
+
+import atexit
+import hashlib
+import json
+import os
+import re
+import sys
+import threading
+import time
+from pathlib import Path
+
+BASE_VAR = "STICKSLIP_NUMBA_CACHE_BASE"
+_PKG = Path(__file__).resolve().parents[1]  # the package root (src/stickslip)
+_configured: str | None = None
+# a module defines kernels when it decorates a function with numba
+_KERNEL = re.compile(r"^\s*@(?:numba\.)?(?:njit|jit|vectorize|guvectorize)\b", re.MULTILINE)
+
+
+def kernel_sources(pkg: Path = _PKG) -> list[Path]:
+    """The package's modules that define numba kernels (sorted by name)."""
+    return sorted(p for p in pkg.rglob("*.py") if _KERNEL.search(p.read_text(encoding="utf-8")))
+
+
+def source_key(pkg: Path = _PKG) -> str:
+    """Hex SHA-256 (16 digits) of the names and contents of :func:`kernel_sources`."""
+    h = hashlib.sha256()
+    for p in kernel_sources(pkg):
+        h.update(p.relative_to(pkg).as_posix().encode())
+        h.update(b"\0")
+        h.update(p.read_bytes())
+        h.update(b"\0")
+    return h.hexdigest()[:16]
+
+
+def checkout_root(pkg: Path = _PKG) -> Path | None:
+    """The source checkout holding the package (``<root>/src/stickslip``), else None.
+
+    A checkout has ``pyproject.toml`` and the ``Snakefile`` in ``<root>``.
+    """
+    root = pkg.parent.parent
+    if pkg.parent.name == "src" and (root / "pyproject.toml").is_file() and (
+            root / "Snakefile").is_file():
+        return root
+    return None
+
+
+def _default_base() -> str:
+    root = checkout_root()
+    if root is not None and os.access(root, os.W_OK):
+        # the pipeline's default numba_cache_dir (config/*.yaml), run from the checkout
+        return str(root / ".numba_cache")
+    cache = _PKG / "__pycache__"
+    if os.access(_PKG, os.W_OK) and (not cache.exists() or os.access(cache, os.W_OK)):
+        return str(cache / "numba")
+    return str(Path.home() / ".cache" / "stickslip" / "numba")
+
+
+def configure() -> str:
+    """Point numba's cache at ``<base>/kernels-<source_key()>``; returns that path.
+
+    Idempotent; called by every kernel module before it imports numba.
+    """
+    global _configured
+    if _configured is not None:
+        return _configured
+    base = (os.environ.get(BASE_VAR) or os.environ.get("NUMBA_CACHE_DIR")
+            or _default_base())
+    path = os.path.join(os.path.abspath(base), "kernels-" + source_key())
+    os.environ[BASE_VAR] = base
+    os.environ["NUMBA_CACHE_DIR"] = path
+    cfg = sys.modules.get("numba.core.config")
+    if cfg is not None:
+        # numba already imported (by the caller): its config read the old value
+        cfg.CACHE_DIR = path
+    _configured = path
+    _install_compile_notice()
+    return path
+
+
+# ---------------------------------------------------------------------------
+# the compile notice: a cache miss is said once per process, never a silent minute
+# ---------------------------------------------------------------------------
+
+#: The estimate shown before any compilation was ever timed under the cache base:
+#: the first simulate + classify of the README's quick start took 62 s on the
+#: 2-core development VM (issue 27); replaced by the measured time once one ran.
+FIRST_COMPILE_ESTIMATE_S = 60.0
+_TIMES_FILE = "compile-seconds.json"
+_KEEP_KEYS = 3
+_notice = None
+
+
+def _read_times(base: str) -> dict:
+    try:
+        with open(os.path.join(base, _TIMES_FILE), encoding="utf-8") as fh:
+            times = json.load(fh)
+        return {str(k): float(v) for k, v in times.items() if float(v) > 0}
+    except (OSError, ValueError, AttributeError, TypeError):
+        return {}
+
+
+def estimated_compile_seconds(base: str | None = None) -> float:
+    """Seconds a compilation of every kernel takes here (an estimate).
+
+    The longest compilation recorded in ``<base>/compile-seconds.json`` for the
+    last :data:`_KEEP_KEYS` versions of the kernels (one process's total time in
+    numba's compiler), else :data:`FIRST_COMPILE_ESTIMATE_S`.
+    """
+    times = _read_times(base or os.environ.get(BASE_VAR) or _default_base())
+    return max(times.values()) if times else FIRST_COMPILE_ESTIMATE_S
+
+
+def _record_compile_seconds(base: str, key: str, seconds: float) -> None:
+    """Keep the longest compilation of ``key`` in ``<base>/compile-seconds.json``.
+
+    One entry per version of the kernels (``key``), the last :data:`_KEEP_KEYS`
+    kept.  Written atomically; any failure is ignored (it is only an estimate).
+    """
+    times = _read_times(base)
+    if times.get(key, 0.0) >= seconds:
+        return
+    times.pop(key, None)
+    times[key] = round(seconds, 1)
+    times = dict(list(times.items())[-_KEEP_KEYS:])
+    path = os.path.join(base, _TIMES_FILE)
+    try:
+        os.makedirs(base, exist_ok=True)
+        tmp = f"{path}.{os.getpid()}.tmp"
+        with open(tmp, "w", encoding="utf-8") as fh:
+            json.dump(times, fh)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+class _CompileNotice:
+    """Says on stderr, once per process, that numba compiles; times the compilation."""
+
+    def __init__(self, base: str, key: str):
+        self.base, self.key = base, key
+        self.depth = 0
+        self.t0 = 0.0
+        self.seconds = 0.0
+        self.announced = False
+        self.lock = threading.Lock()
+
+    def on_start(self, event):
+        with self.lock:
+            if self.depth == 0:
+                self.t0 = time.perf_counter()
+                if not self.announced:
+                    self.announced = True
+                    n = estimated_compile_seconds(self.base)
+                    print(f"stickslip: compiling kernels, once for this version "
+                          f"(~{max(n, 1):.0f} s)...", file=sys.stderr, flush=True)
+                    atexit.register(self.record)
+            self.depth += 1
+
+    def on_end(self, event):
+        with self.lock:
+            self.depth = max(0, self.depth - 1)
+            if self.depth == 0:
+                self.seconds += time.perf_counter() - self.t0
+
+    def record(self):
+        if self.seconds > 0:
+            _record_compile_seconds(self.base, self.key, self.seconds)
+
+
+def _ours(ev) -> bool:
+    """Whether a compile event is for a kernel of this package (not the user's own)."""
+    data = ev.data if isinstance(ev.data, dict) else {}
+    func = getattr(data.get("dispatcher"), "py_func", None)
+    # functions made at run time (numbalsoda's cfuncs, exec'd code) have __module__ None
+    module = getattr(func, "__module__", None)
+    return isinstance(module, str) and module.partition(".")[0] == __name__.partition(".")[0]
+
+
+def _install_compile_notice() -> None:
+    """Register :class:`_CompileNotice` for numba's ``numba:compile`` events (once).
+
+    Numba fires that event only when it compiles (a miss of the on-disk cache),
+    not when it loads a cached kernel; only the package's own kernels count (a
+    user's ``@njit`` function compiling in the same process says nothing).
+    """
+    global _notice
+    if _notice is not None:
+        return
+    from numba.core import event
+
+    class Listener(event.Listener):
+        def on_start(self, ev):
+            if _ours(ev):
+                _notice.on_start(ev)
+
+        def on_end(self, ev):
+            if _ours(ev):
+                _notice.on_end(ev)
+
+    _notice = _CompileNotice(os.environ[BASE_VAR], source_key())
+    event.register("numba:compile", Listener())
+
+
+def record_compile_time() -> None:
+    """Store this process's compile time now (a workflow job leaves through ``os._exit``,
+    which skips ``atexit``)."""
+    if _notice is not None:
+        _notice.record()

@@ -1,0 +1,434 @@
+"""The one obvious call: :func:`simulate` a trajectory, asking only for what you need."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from stickslip.kernels import engine as eng
+from stickslip.model.system import as_system
+from stickslip.model.params import (
+    ParameterError,
+    validate_finite,
+    validate_phase,
+    validate_positive,
+)
+
+__all__ = [
+    "EVENT_KINDS",
+    "EVENT_CODES",
+    "RUN_STATUS",
+    "EVENT_DTYPE",
+    "EventBudgetExceeded",
+    "SimulationError",
+    "Trajectory",
+    "simulate",
+]
+
+#: Integer code -> name of an event kind (the ``code`` field of events).
+EVENT_KINDS = dict(enumerate(eng.EVENT_NAMES))
+#: Name -> integer code.
+EVENT_CODES = {v: k for k, v in EVENT_KINDS.items()}
+#: Integer code -> name of a run's outcome.
+RUN_STATUS = {
+    eng.RUN_OK: "ok",
+    eng.RUN_STUCK_FOREVER: "stuck_forever",
+    eng.RUN_EVENT_BUDGET: "event_budget_exhausted",
+    eng.RUN_ROOT_BUDGET: "root_budget_exhausted",
+    eng.RUN_DEGENERATE: "degenerate",
+    eng.RUN_BAD_INPUT: "bad_input",
+}
+
+#: Events: time, position, velocity (dimensionless), kind name and kind code.
+EVENT_DTYPE = np.dtype([("t", "f8"), ("x", "f8"), ("v", "f8"), ("kind", "U11"),
+                        ("code", "i1")])
+
+def event_records(ev_buf, n_ev):
+    """The public structured events array from the kernel's first ``n_ev`` rows.
+
+    Raises
+    ------
+    ValueError
+        ``ev_buf`` holds fewer than ``n_ev`` rows.
+    """
+    if ev_buf.shape[0] < n_ev:
+        raise ValueError(f"event buffer has {ev_buf.shape[0]} rows, {n_ev} asked")
+    events = np.empty(n_ev, dtype=EVENT_DTYPE)
+    eng.fill_event_records(ev_buf, n_ev, events)
+    return events
+
+
+DEFAULT_ROOT_TOL = 1e-13
+DEFAULT_MAX_EVENTS = 50_000_000
+OUTPUTS = frozenset({"events", "slide_ends", "strobe", "dense"})
+
+
+class SimulationError(RuntimeError):
+    """A run stopped before its horizon (see the message for why and where)."""
+
+
+class EventBudgetExceeded(SimulationError):
+    """The event budget ``max_events`` was spent before the horizon."""
+
+
+def _split(theta):
+    """(whole forcing periods, phase in [0, 2 pi)) of a total phase, as the kernel does."""
+    k, r = eng.wrap_phase(theta)
+    return int(k), float(r)
+
+
+@dataclass
+class Trajectory:
+    """Result of :func:`simulate`.
+
+    Attributes
+    ----------
+    events : numpy structured array
+        Fields ``t``, ``x``, ``v`` (float64, dimensionless), ``kind``
+        (``"stick_start"``, ``"stick_end"``, ``"reversal"``) and ``code``
+        (see :data:`EVENT_KINDS`), for events at ``t >= transient``.
+    stuck_forever : bool
+        True when the run ends in a sticking phase that never ends.
+    final_state : dict
+        ``t``, ``x``, ``v``, ``phase`` (``"stick"``/``"slide"``) and
+        ``sign`` of v_rel at the end.
+    status : str
+        ``"ok"`` or ``"stuck_forever"``.
+    n_events : int
+        All events of the run, the transient included.
+    n_vrel_evals : int
+        Evaluations of v_rel spent by the sliding-end searches.
+    """
+
+    a: float
+    Omega: float
+    eta: float
+    t_end: float
+    transient: float
+    events: np.ndarray
+    stuck_forever: bool
+    final_state: dict
+    status: str
+    n_events: int
+    n_vrel_evals: int
+    slide_ends: np.ndarray | None = None
+    strobe: object | None = None
+    dense: object | None = None
+    attrs: dict = field(default_factory=dict)
+
+    @property
+    def period(self):
+        """Forcing period ``2 pi / Omega`` in dimensionless time."""
+        return 2 * math.pi / self.Omega
+
+
+def _check_outputs(outputs):
+    outs = set(outputs)
+    unknown = outs - OUTPUTS
+    if unknown:
+        raise ParameterError(
+            f"outputs: unknown {sorted(unknown)}; allowed: {sorted(OUTPUTS)}")
+    return outs
+
+
+def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
+             x0=0.0, v0=0.0, transient=0.0,
+             phase0=0.0, start_sliding=None, sample_times=None, dt=None,
+             strobe_phase=None, outputs=None,
+             root_tol=DEFAULT_ROOT_TOL, max_events=DEFAULT_MAX_EVENTS,
+             max_stored_events=10_000_000, as_xarray=True):
+    """Simulate the block exactly from ``tau = 0`` to ``t_end``.
+
+    Parameters
+    ----------
+    a : float
+        Dimensionless base amplitude ``A / x_s``, ``>= 0``.
+    Omega : float
+        Frequency ratio ``omega_b / omega``, ``> 0``.
+    eta : float
+        Kinetic/static friction ratio ``F_k / F_s`` in ``[0, 1]``.
+    t_end : float
+        Horizon in dimensionless time ``tau = omega t`` (``> 0``).
+    x0, v0 : float
+        Initial position and velocity (the paper uses 0, 0).
+    phase0 : float
+        Forcing phase at ``tau = 0`` in ``[0, 2 pi)``: the base moves as
+        ``a sin(Omega tau + phase0)`` (the paper's runs use 0).
+    start_sliding : {None, +1, -1}
+        When ``v_rel(0) = 0``, start sliding in this direction instead of
+        applying the start rule (stick iff ``|f_req(0)| <= 1``); this is how a
+        run is started on a reversal point of a sliding cycle.
+    transient : float
+        Events, slide ends and stroboscopic samples are stored only for
+        ``t >= transient``.
+    sample_times : array_like, optional
+        Times for dense output, evaluated from the closed forms (no
+        interpolation).  ``dt`` is a shortcut for a uniform grid from
+        ``transient`` to ``t_end``.
+    strobe_phase : float, optional
+        Forcing phase in ``[0, 2 pi)`` of a stroboscopic (Poincare) section;
+        samples ``(x, v)`` at ``Omega t = strobe_phase (mod 2 pi)`` are stored.
+    outputs : iterable of str, optional
+        Subset of ``{"events", "slide_ends", "strobe", "dense"}``.  Default:
+        events, plus dense/strobe when their keywords are given.  Nothing
+        else is computed or stored.
+    root_tol : float
+        Absolute tolerance of sliding end times (default 1e-13).
+    max_events : int
+        Event budget for the whole run; past it :class:`EventBudgetExceeded`.
+    max_stored_events : int
+        Upper bound on stored events (memory guard).
+    as_xarray : bool
+        Return ``dense`` and ``strobe`` as ``xarray.Dataset`` (default) or, for
+        speed in tight loops, as dicts of numpy arrays with the same names.
+
+    zeta, a_A, Omega_A, phi_A : float
+        Extended model of the paper's eq. (1) (see :mod:`stickslip.damped`):
+        dashpot ratio ``zeta >= 0`` and spring support ``x_A = a_A sin(Omega_A tau +
+        phi_A)`` (``Omega_A`` defaults to ``Omega``).  Any ``zeta != 0`` or
+        ``a_A != 0`` runs the extended kernel; the defaults run this one.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range (named in the message), before any work.
+    EventBudgetExceeded, SimulationError
+        The run could not reach ``t_end``.
+    """
+    system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
+    req = _run_request(system.Omega, t_end, transient=transient, phase0=phase0,
+                       start_sliding=start_sliding, x0=x0, v0=v0, root_tol=root_tol,
+                       max_events=max_events, max_stored_events=max_stored_events, dt=dt,
+                       sample_times=sample_times, strobe_phase=strobe_phase, outputs=outputs)
+    return _simulate(system, req, _run_paper if system.is_paper_model else _run_extended,
+                     as_xarray)
+
+
+def _simulate(system, req, run, as_xarray):
+    """One validated run of ``system`` through the kernel ``run``; the Trajectory."""
+    status, n_ev, n_se, n_st, n_d, ev_buf, se_buf, final = run(system, req)
+    _raise_on_failure(status, system, req, final)
+    ext = {} if system.is_paper_model else extended_attrs(system.zeta, system.a_A,
+                                                          system.omega_a, system.phi_A)
+    traj = Trajectory(
+        a=system.a, Omega=system.Omega, eta=system.eta, t_end=req.t_end,
+        transient=req.transient, events=event_records(ev_buf, n_ev),
+        stuck_forever=status == eng.RUN_STUCK_FOREVER, final_state=_final_state(final),
+        status=RUN_STATUS[status], n_events=int(final[eng.FINAL_EVENTS]),
+        n_vrel_evals=int(final[eng.FINAL_EVALS]), attrs=dict(ext))
+    if "slide_ends" in req.outs:
+        se = np.zeros(n_se, dtype=[("t", "f8"), ("x", "f8"), ("sticks", "?")])
+        se["t"] = se_buf[:n_se, 0]
+        se["x"] = se_buf[:n_se, 1]
+        se["sticks"] = se_buf[:n_se, 2] == eng.EV_STICK_START
+        traj.slide_ends = se
+    attrs = {"a": system.a, "Omega": system.Omega, "eta": system.eta, **ext}
+    traj.strobe, traj.dense = _samples(req, n_st, n_d, system.Omega, attrs, as_xarray)
+    return traj
+
+
+def extended_attrs(zeta, a_A, Omega_A, phi_A):
+    """Dataset attributes that record the extended model's parameters."""
+    return {"zeta": float(zeta), "a_A": float(a_A), "Omega_A": float(Omega_A),
+            "phi_A": float(phi_A)}
+
+
+class _Request(NamedTuple):
+    """A validated run: horizon, window, start, budgets, sample buffers (both kernels)."""
+
+    t_end: float
+    transient: float
+    phase0: float
+    sig_start: float
+    x0: float
+    v0: float
+    root_tol: float
+    max_events: int
+    max_store: int
+    outs: frozenset
+    window: object  # eng.Window
+    st_first: int
+    st_buf: np.ndarray
+    dense_t: np.ndarray
+    dense_buf: np.ndarray
+
+
+def _run_request(Omega, t_end, *, transient, phase0, start_sliding, x0, v0, root_tol,
+                 max_events, max_stored_events, dt, sample_times, strobe_phase, outputs):
+    """Validate everything but the model and lay out the run (see :func:`simulate`)."""
+    t_end = validate_positive("t_end", t_end)
+    transient = validate_positive("transient", transient, allow_zero=True)
+    if transient > t_end:
+        raise ParameterError(f"transient must lie in [0, t_end={t_end}], got {transient}")
+    phase0 = float(validate_phase("phase0", validate_finite("phase0", phase0)))
+    if start_sliding not in (None, 1, -1):
+        raise ParameterError(f"start_sliding must be None, +1 or -1, got {start_sliding!r}")
+    root_tol = validate_positive("root_tol", root_tol)
+    if not (1e-16 <= root_tol <= 1e-2):
+        raise ParameterError(f"root_tol must lie in [1e-16, 1e-2], got {root_tol}")
+    if int(max_events) < 1:
+        raise ParameterError(f"max_events must be >= 1, got {max_events}")
+    if int(max_stored_events) < 1:
+        raise ParameterError(f"max_stored_events must be >= 1, got {max_stored_events}")
+    if dt is not None and sample_times is not None:
+        raise ParameterError("give either sample_times or dt, not both")
+    if dt is not None:
+        dt = validate_positive("dt", dt)
+        n = int(math.floor((t_end - transient) / dt + 1e-9)) + 1
+        if n > 50_000_000:
+            raise ParameterError(f"dt={dt} asks for {n} samples; the limit is 5e7")
+        sample_times = transient + dt * np.arange(n)
+    if outputs is None:
+        outputs = {"events"}
+        if sample_times is not None:
+            outputs.add("dense")
+        if strobe_phase is not None:
+            outputs.add("strobe")
+    outs = frozenset(_check_outputs(outputs))
+    dense_t = _dense_times(outs, sample_times, t_end)
+    k_end, th_end = _split(phase0 + Omega * t_end)
+    k_rec, th_rec = _split(phase0 + Omega * transient)
+    st_first, st_buf = 0, np.zeros((0, 2))
+    if "strobe" in outs:
+        strobe_phase = validate_finite("strobe_phase",
+                                       0.0 if strobe_phase is None else strobe_phase)
+        if not (0.0 <= strobe_phase < 2 * math.pi):
+            raise ParameterError(f"strobe_phase must lie in [0, 2 pi), got {strobe_phase}")
+        st_first = k_rec if strobe_phase >= th_rec else k_rec + 1
+        st_last = int(math.floor((phase0 + Omega * t_end - strobe_phase) / (2 * math.pi)))
+        st_buf = np.zeros((max(0, st_last - st_first + 1), 2))
+    else:
+        strobe_phase = 0.0
+    return _Request(t_end, transient, phase0, 0.0 if start_sliding is None
+                    else float(start_sliding), validate_finite("x0", x0),
+                    validate_finite("v0", v0), root_tol, int(max_events),
+                    int(max_stored_events), outs,
+                    eng.Window(k_end, th_end, k_rec, th_rec, strobe_phase), st_first, st_buf,
+                    dense_t, np.zeros((dense_t.size, 3)))
+
+
+def _dense_times(outs, sample_times, t_end):
+    if "dense" not in outs:
+        return np.empty(0)
+    if sample_times is None:
+        raise ParameterError("outputs contains 'dense': give sample_times or dt")
+    dense_t = np.asarray(sample_times, dtype=np.float64)
+    if dense_t.ndim != 1 or not np.all(np.isfinite(dense_t)):
+        raise ParameterError("sample_times must be a 1-D array of finite times")
+    if dense_t.size and (dense_t[0] < 0 or dense_t[-1] > t_end
+                         or np.any(np.diff(dense_t) < 0)):
+        raise ParameterError("sample_times must be sorted and lie in [0, t_end]")
+    return dense_t
+
+
+def _run_paper(system, req):
+    """The paper's kernel (closed forms of Sec. 2): one pass, buffers grown in the kernel."""
+    # the event buffers start at a guess (16 events per recorded forcing period;
+    # np.empty only reserves) and double inside the kernel up to max_stored_events
+    w = req.window
+    periods = system.Omega * (req.t_end - req.transient) / (2 * math.pi) + 1
+    guess = int(min(req.max_store, 1024 + 16 * periods))
+    final = np.zeros(eng.N_FINAL)
+    out = eng.Outputs(np.empty((guess if "events" in req.outs else 0, 4)),
+                      np.empty((guess if "slide_ends" in req.outs else 0, 3)), req.st_buf,
+                      req.dense_t, req.dense_buf, np.zeros((0, 2, 2)), np.zeros((0, 3)), final)
+    status, n_ev, n_se, n_st, n_d, ev_buf, se_buf = eng.run_point(
+        system.a, system.Omega, system.eta, req.x0, req.v0, req.phase0, req.sig_start, w,
+        req.root_tol, req.max_events, req.max_store, out)
+    _check_stored(n_ev, n_se, req.max_store)
+    return status, n_ev, n_se, n_st, n_d, ev_buf, se_buf, final
+
+
+def _run_extended(system, req):
+    """The extended kernel (dashpot, moving spring support): reruns with larger buffers."""
+    from stickslip.kernels import damped_engine as kern
+
+    w = req.window
+    cap = 1024 if "events" in req.outs else 0
+    cap_se = 1024 if "slide_ends" in req.outs else 0
+    for _ in range(64):  # each rerun at least doubles a buffer, up to max_stored_events
+        ev_buf, se_buf = np.zeros((cap, 4)), np.zeros((cap_se, 3))
+        final = np.zeros(eng.N_FINAL)
+        status, n_ev, n_se, n_st, n_d = kern.run_point_ext(
+            system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
+            system.phi_A, req.x0, req.v0, req.phase0, req.sig_start, w.k_end, w.th_end,
+            w.k_rec, w.th_rec, req.root_tol, req.max_events, ev_buf, se_buf, w.st_phase,
+            req.st_buf, req.dense_t, req.dense_buf, final, np.zeros((0, 2, 2)),
+            np.zeros((0, 3)))
+        if n_ev <= cap and n_se <= cap_se:
+            break
+        _check_stored(n_ev, n_se, req.max_store)
+        cap = max(n_ev, 2 * cap) if cap else 0
+        cap_se = max(n_se, 2 * cap_se) if cap_se else 0
+    return status, n_ev, n_se, n_st, n_d, ev_buf, se_buf, final
+
+
+def _check_stored(n_ev, n_se, max_store):
+    if max(n_ev, n_se) > max_store:
+        raise SimulationError(
+            f"{max(n_ev, n_se)} events in the window exceed max_stored_events={max_store}; "
+            f"shorten the window (transient) or raise the limit")
+
+
+def _raise_on_failure(status, system, req, final):
+    model = "" if system.is_paper_model else (f", zeta={system.zeta}, a_A={system.a_A}, "
+                                              f"Omega_A={system.omega_a}")
+    where = (f"(a={system.a}, Omega={system.Omega}, eta={system.eta}{model}, stopped at "
+             f"t={final[eng.FINAL_T]:.6g})")
+    if status == eng.RUN_EVENT_BUDGET:
+        raise EventBudgetExceeded(
+            f"event budget max_events={req.max_events} spent before t_end={req.t_end} {where}")
+    if status == eng.RUN_ROOT_BUDGET:
+        raise SimulationError(f"a sliding phase exhausted its safe-step budget {where}")
+    if status == eng.RUN_DEGENERATE:
+        raise SimulationError(
+            f"v_rel stays identically zero while sliding is required (a degenerate "
+            f"initial state), or a sticking phase touches |f_req| = 1 to higher order {where}")
+
+
+def _final_state(final):
+    return {"t": float(final[eng.FINAL_T]), "x": float(final[eng.FINAL_X]),
+            "v": float(final[eng.FINAL_V]),
+            "phase": "stick" if final[eng.FINAL_PHASE] == eng.PHASE_STICK else "slide",
+            "sign": float(final[eng.FINAL_SIGN])}
+
+
+def _samples(req, n_st, n_d, Omega, attrs, as_xarray):
+    """The strobe and dense outputs (None where not asked for), as datasets or dicts."""
+    strobe = dense = None
+    if "strobe" in req.outs:
+        n_idx = req.st_first + np.arange(n_st)
+        strobe = {"n": n_idx, "t": (2 * math.pi * n_idx + req.window.st_phase - req.phase0)
+                  / Omega, "x": req.st_buf[:n_st, 0], "v": req.st_buf[:n_st, 1]}
+    if "dense" in req.outs:
+        dense = {"t": req.dense_t[:n_d], "x": req.dense_buf[:n_d, 0],
+                 "v": req.dense_buf[:n_d, 1], "sticking": req.dense_buf[:n_d, 2] > 0}
+    if not as_xarray:
+        return strobe, dense
+    import xarray as xr
+
+    if strobe is not None:
+        strobe = xr.Dataset(
+            {"x": ("n", strobe["x"], {"long_name": "position at the section", "units": "1"}),
+             "v": ("n", strobe["v"], {"long_name": "velocity at the section", "units": "1"})},
+            coords={"n": ("n", strobe["n"], {"long_name": "forcing period index",
+                                             "units": "1"}),
+                    "t": ("n", strobe["t"], {"long_name": "dimensionless time",
+                                             "units": "1"})},
+            attrs={**attrs, "strobe_phase": req.window.st_phase})
+    if dense is not None:
+        dense = xr.Dataset(
+            {"x": ("t", dense["x"], {"long_name": "position x/x_s", "units": "1"}),
+             "v": ("t", dense["v"], {"long_name": "velocity v/(omega x_s)", "units": "1"}),
+             "sticking": ("t", dense["sticking"], {"long_name": "block sticks to the support"})},
+            coords={"t": ("t", dense["t"], {"long_name": "dimensionless time tau",
+                                            "units": "1"})},
+            attrs=attrs)
+    return strobe, dense
