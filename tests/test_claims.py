@@ -7,7 +7,8 @@ import pytest
 
 from stickslip import classify, simulate
 
-from stickslip.paper import claims, maps, scenes
+from stickslip.analysis import maps
+from stickslip.paper import claims, scenes
 
 from stickslip.model import io
 from stickslip.analysis.classification import RESPONSES

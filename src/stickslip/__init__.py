@@ -45,16 +45,4 @@ _compat.install()
 
 __all__ = ["__version__", "PAPER_DOI", *sorted(_LAZY)]
 
-
-def __getattr__(name):
-    if name in _LAZY:
-        import importlib
-
-        obj = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = obj
-        return obj
-    raise AttributeError(f"module 'stickslip' has no attribute {name!r}")
-
-
-def __dir__():
-    return __all__
+__getattr__, __dir__ = _compat.lazy_exports(__name__, _LAZY)

@@ -51,6 +51,27 @@ class MovedModuleFinder(importlib.abc.MetaPathFinder):
         return importlib.util.spec_from_loader(fullname, _Alias(f"stickslip.{MOVED[leaf]}"))
 
 
+def lazy_exports(package, table):
+    """``__getattr__`` and ``__dir__`` for a package whose names load on first use.
+
+    ``table`` maps a public name to the submodule (relative to ``package``) defining it;
+    a loaded name is cached in the package's namespace.
+    """
+
+    def __getattr__(name):
+        if name in table:
+            module = sys.modules[package]
+            obj = getattr(importlib.import_module(f"{package}.{table[name]}"), name)
+            setattr(module, name, obj)
+            return obj
+        raise AttributeError(f"module {package!r} has no attribute {name!r}")
+
+    def __dir__():
+        return list(getattr(sys.modules[package], "__all__", sorted(table)))
+
+    return __getattr__, __dir__
+
+
 def install():
     """Put the finder on ``sys.meta_path`` once."""
     if not any(isinstance(f, MovedModuleFinder) for f in sys.meta_path):

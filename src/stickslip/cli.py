@@ -41,6 +41,17 @@ def _cmd_simulate(args):
     return 0
 
 
+def _add_point_arguments(p):
+    """The point (a, Omega, eta) and the initial state (x0, v0), shared by the commands."""
+    p.add_argument("--a", type=float, required=True, help="base amplitude a = A/x_s (>= 0)")
+    p.add_argument("--Omega", type=float, required=True,
+                   help="frequency ratio Omega = omega_b/omega (> 0)")
+    p.add_argument("--eta", type=float, required=True,
+                   help="friction ratio eta = F_k/F_s (0 <= eta <= 1)")
+    p.add_argument("--x0", type=float, default=0.0, help="initial position (default 0)")
+    p.add_argument("--v0", type=float, default=0.0, help="initial velocity (default 0)")
+
+
 def _add_model_arguments(p):
     """The extended model's options (one place for every subcommand that takes them)."""
     p.add_argument("--zeta", type=float, default=0.0,
@@ -171,14 +182,8 @@ def build_parser():
                        description="Simulate from t=0 to --t-end and write every event "
                                    "(stick_start, stick_end, reversal) as CSV with the "
                                    "header t,x,v,kind.")
-    s.add_argument("--a", type=float, required=True, help="base amplitude a = A/x_s (>= 0)")
-    s.add_argument("--Omega", type=float, required=True,
-                   help="frequency ratio Omega = omega_b/omega (> 0)")
-    s.add_argument("--eta", type=float, required=True,
-                   help="friction ratio eta = F_k/F_s (0 <= eta <= 1)")
+    _add_point_arguments(s)
     s.add_argument("--t-end", type=float, required=True, help="horizon in tau = omega t (> 0)")
-    s.add_argument("--x0", type=float, default=0.0, help="initial position (default 0)")
-    s.add_argument("--v0", type=float, default=0.0, help="initial velocity (default 0)")
     s.add_argument("--transient", type=float, default=0.0,
                    help="write only events at t >= TRANSIENT (default 0)")
     s.add_argument("--root-tol", type=float, default=1e-13,
@@ -194,13 +199,7 @@ def build_parser():
                        description="Run one point past its transient and print its long-term "
                                    "response (stick, slide, stick-slip, quasi-periodic, "
                                    "chaotic), period and largest Lyapunov exponent.")
-    c.add_argument("--a", type=float, required=True, help="base amplitude a = A/x_s (>= 0)")
-    c.add_argument("--Omega", type=float, required=True,
-                   help="frequency ratio Omega = omega_b/omega (> 0)")
-    c.add_argument("--eta", type=float, required=True,
-                   help="friction ratio eta = F_k/F_s (0 <= eta <= 1)")
-    c.add_argument("--x0", type=float, default=0.0, help="initial position (default 0)")
-    c.add_argument("--v0", type=float, default=0.0, help="initial velocity (default 0)")
+    _add_point_arguments(c)
     _add_model_arguments(c)
     c.add_argument("--n-transient", type=int, default=CLASSIFY_DEFAULTS["n_transient"],
                    help="forcing periods discarded at least (default %(default)s)")

@@ -166,6 +166,13 @@ _ETA = {"type": "number", "minimum": 0, "maximum": 1, "description": "eta = F_k/
 _PERIODS = {"type": "integer", "minimum": 0, "maximum": 10000000}
 
 
+def _run_lengths(transient, record, record_min=16):
+    """The settings ``n_transient`` and ``n_record`` (forcing periods) with these defaults."""
+    return {"n_transient": {**_PERIODS, "default": transient},
+            "n_record": {"type": "integer", "minimum": record_min, "maximum": 1000000,
+                         "default": record}}
+
+
 def _n(default, lo=2, desc="grid size"):
     return {"type": "integer", "minimum": lo, "maximum": 100000, "default": default,
             "description": desc}

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from ..scene_kind import (_A, _A_POS, _ETA, _OMEGA, _PERIODS, ConfigError, FigureSpec,  # noqa: F401
-                          SceneKind, _check_pair, _n, _need, _num, _one, _pair, register)
+                          SceneKind, _check_pair, _n, _need, _num, _one, _pair, _run_lengths,
+                          register)
 
 # --- beyond the paper: dashpot and moving spring support (eq. 1) ---------------
 
@@ -70,9 +71,7 @@ register(SceneKind(
               "n_a": _n(60), "n_Omega": _n(60), "eta": _ETA,
               "zeta": {"type": "array", "minItems": 1, "items": _ZETA,
                        "description": "dashpot ratios, one panel each"},
-              "n_transient": {**_PERIODS, "default": 500},
-              "n_record": {"type": "integer", "minimum": 16, "maximum": 1000000,
-                           "default": 200}},
+              **_run_lengths(500, 200)},
     required=("a", "Omega", "eta", "zeta"), group="sweeps",
     caption="Beyond the paper (eq. 1 with a dashpot, A fixed): simulated long-term responses "
             "from rest over (a, Omega) for each damping ratio zeta, with Den Hartog's "
@@ -140,9 +139,7 @@ register(SceneKind(
               "Omega_A": _pair("Omega_A range (log axis; Omega is added)", [0.1, 2.0],
                                item=_OMEGA),
               "n_Omega_A": _n(39),
-              "n_transient": {**_PERIODS, "default": 300},
-              "n_record": {"type": "integer", "minimum": 16, "maximum": 1000000,
-                           "default": 100}},
+              **_run_lengths(300, 100)},
     group="studies",
     caption="Beyond the paper (eq. 1 with a moving spring support): long-term response from "
             "rest at a = 10, Omega = 0.6, eta = 1/3 against the amplitude a_A and frequency "
@@ -182,9 +179,7 @@ register(SceneKind(
     settings={**_SPRING_BASE,
               "Omega_A": {**_OMEGA, "default": 0.85},
               "a_A": _pair("a_A range", [0.0, 6.0]), "n": _n(241),
-              "n_transient": {**_PERIODS, "default": 300},
-              "n_record": {"type": "integer", "minimum": 1, "maximum": 1000000,
-                           "default": 60}},
+              **_run_lengths(300, 60, record_min=1)},
     group="studies",
     caption="Beyond the paper (eq. 1 with a moving spring support): slide-end positions in "
             "the recorded periods against the spring support's amplitude a_A at fixed "

@@ -48,22 +48,21 @@ _HISTORY_SETTINGS = {
                  default=60.0),
 }
 
-register(SceneKind(
-    name="time_history", description="Fig. 11/13/15: position and velocity against time",
-    settings=_HISTORY_SETTINGS, required=("a", "Omega", "eta"), group="histories",
-    dataset_id=_history_case, plot_keys=("kind", "last"),
-    caption="Time history (Sec. 4): the last time units of position and velocity, with the "
-            "support's motion dashed and sticking phases shaded.",
-    required_variables=frozenset({"x", "v", "sticking", "x_base", "v_base"}),
-    compute=_history_compute, check=_history_check,
-    figures=(FigureSpec(plot=_plot_time_history),)))
+#: (kind, description, caption, required variables, figure) of the two single-run kinds
+_HISTORY_KINDS = (
+    ("time_history", "Fig. 11/13/15: position and velocity against time",
+     "Time history (Sec. 4): the last time units of position and velocity, with the "
+     "support's motion dashed and sticking phases shaded.",
+     {"x", "v", "sticking", "x_base", "v_base"}, _plot_time_history),
+    ("phase_portrait", "Fig. 12/14/16: phase portrait and a 3-D view",
+     "Phase portrait (Sec. 4): the whole run from t = 0 and a 3-D view (t, x, v) of "
+     "its last time units.",
+     {"x", "v", "sticking"}, _plot_phase_portrait),
+)
 
-register(SceneKind(
-    name="phase_portrait", description="Fig. 12/14/16: phase portrait and a 3-D view",
-    settings=_HISTORY_SETTINGS, required=("a", "Omega", "eta"), group="histories",
-    dataset_id=_history_case, plot_keys=("kind", "last"),
-    caption="Phase portrait (Sec. 4): the whole run from t = 0 and a 3-D view (t, x, v) of "
-            "its last time units.",
-    required_variables=frozenset({"x", "v", "sticking"}),
-    compute=_history_compute, check=_history_check,
-    figures=(FigureSpec(plot=_plot_phase_portrait),)))
+for _name, _description, _caption, _variables, _plot in _HISTORY_KINDS:
+    register(SceneKind(
+        name=_name, description=_description, settings=_HISTORY_SETTINGS,
+        required=("a", "Omega", "eta"), group="histories", dataset_id=_history_case,
+        plot_keys=("kind", "last"), caption=_caption, required_variables=frozenset(_variables),
+        compute=_history_compute, check=_history_check, figures=(FigureSpec(plot=_plot),)))
