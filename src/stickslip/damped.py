@@ -15,44 +15,11 @@ names that used to live here, for old imports.
 from __future__ import annotations
 
 from stickslip.solve.sweep import run_sweep_extended  # noqa: F401 (kept for old imports)
-from stickslip.model.system import System
-from stickslip.solve.trajectory import extended_attrs  # noqa: F401 (kept for old imports)
+from stickslip.solve.trajectory import (  # noqa: F401 (kept for old imports)
+    extended_attrs, simulate_extended)
 
 __all__ = ["simulate_extended", "run_sweep_extended", "classify_extended",
            "classify_batch_extended", "extended_attrs"]
-
-
-def simulate_extended(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
-                      as_xarray=True, **run):
-    """:func:`stickslip.simulate` through the extended kernel, whatever the parameters.
-
-    At ``zeta = a_A = 0`` :func:`stickslip.simulate` runs the paper's closed forms;
-    this runs the extended kernel there too (a check of one against the other).
-    Keywords as :func:`stickslip.simulate`; given as None they take its defaults.
-
-    Raises
-    ------
-    ParameterError, EventBudgetExceeded, SimulationError
-        As :func:`stickslip.simulate`.
-    """
-    import inspect
-
-    from stickslip.solve import trajectory as tj
-
-    system = System(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
-    defaults = {k: p.default for k, p in inspect.signature(tj.simulate).parameters.items()
-                if p.kind is p.KEYWORD_ONLY}
-    unknown = set(run) - set(defaults)
-    if unknown:
-        raise TypeError(f"simulate_extended() got unexpected keywords {sorted(unknown)}")
-    opts = {k: defaults[k] if run.get(k) is None else run[k]
-            for k in ("transient", "phase0", "start_sliding", "x0", "v0", "root_tol",
-                      "max_events", "max_stored_events", "dt", "sample_times",
-                      "strobe_phase", "outputs")}
-    if run.get("start_sliding") is None:
-        opts["start_sliding"] = None
-    req = tj._run_request(system.Omega, t_end, **opts)
-    return tj._simulate(system, req, tj._run_extended, as_xarray)
 
 
 def _deprecated(name, target):

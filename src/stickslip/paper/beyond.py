@@ -243,7 +243,7 @@ def spring_support_study(a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0, a_A=None, Omega
     """
     from stickslip.analysis.classification import RESPONSES
     from stickslip.analysis.classification import classify_batch
-    from stickslip.damped import run_sweep_extended
+    from stickslip.solve.sweep import run_sweep_extended
     from stickslip.model.metadata import flag_attrs
 
     a_A = np.linspace(0.0, 8.0, 33) if a_A is None else np.asarray(a_A, dtype=float)
@@ -302,7 +302,7 @@ def spring_support_bifurcation(a_A=None, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=0
         A parameter outside its range.
     """
     from stickslip.kernels import engine as eng
-    from stickslip.damped import run_sweep_extended
+    from stickslip.solve.sweep import run_sweep_extended
     from stickslip.model.metadata import PARAM_ATTRS, flag_attrs
     from stickslip.solve.trajectory import RUN_STATUS
 

@@ -19,6 +19,7 @@ from stickslip.model.params import (
 
 __all__ = [
     "EVENT_KINDS",
+    "simulate_extended",
     "EVENT_CODES",
     "RUN_STATUS",
     "EVENT_DTYPE",
@@ -432,3 +433,36 @@ def _samples(req, n_st, n_d, Omega, attrs, as_xarray):
                                             "units": "1"})},
             attrs=attrs)
     return strobe, dense
+
+
+def simulate_extended(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
+                      as_xarray=True, **run):
+    """:func:`stickslip.simulate` through the extended kernel, whatever the parameters.
+
+    At ``zeta = a_A = 0`` :func:`stickslip.simulate` runs the paper's closed forms;
+    this runs the extended kernel there too (a check of one against the other).
+    Keywords as :func:`stickslip.simulate`; given as None they take its defaults.
+
+    Raises
+    ------
+    ParameterError, EventBudgetExceeded, SimulationError
+        As :func:`stickslip.simulate`.
+    """
+    import inspect
+
+    from stickslip.model.system import System
+
+    system = System(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
+    defaults = {k: p.default for k, p in inspect.signature(simulate).parameters.items()
+                if p.kind is p.KEYWORD_ONLY}
+    unknown = set(run) - set(defaults)
+    if unknown:
+        raise TypeError(f"simulate_extended() got unexpected keywords {sorted(unknown)}")
+    opts = {k: defaults[k] if run.get(k) is None else run[k]
+            for k in ("transient", "phase0", "start_sliding", "x0", "v0", "root_tol",
+                      "max_events", "max_stored_events", "dt", "sample_times",
+                      "strobe_phase", "outputs")}
+    if run.get("start_sliding") is None:
+        opts["start_sliding"] = None
+    req = _run_request(system.Omega, t_end, **opts)
+    return _simulate(system, req, _run_extended, as_xarray)
