@@ -1049,10 +1049,39 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     ParameterError
         As :func:`classify`.
     """
-    import xarray as xr
+    a_, om_, eta_, x0_, v0_, ph_, model = _batch_points(a, Omega, eta, zeta, a_A, Omega_A,
+                                                        phi_A, x0, v0, phase0)
+    out, P, r = _run_and_analyse(a_, om_, eta_, x0_, v0_, n_transient, n_record, strobe_phase,
+                                 tol, p_max, lyap_tol, threads, root_tol, phase0=ph_,
+                                 model=model, max_periods=max_periods,
+                                 max_events=max_events, newton_iters=newton_iters,
+                                 exp_rtol=exp_rtol)
+    ds = _batch_dataset(out, r, a_, om_, eta_)
+    ds.attrs.update({"n_transient": n_transient, "n_record": n_record,
+                     "strobe_phase": strobe_phase, "tol": tol, "p_max": p_max,
+                     "lyap_tol": lyap_tol, "max_periods": int(max_periods),
+                     "max_events": -1 if max_events is None else int(max_events),
+                     "newton_iters": int(newton_iters), "exp_rtol": float(exp_rtol)})
+    if np.ndim(x0) or np.ndim(v0):
+        ds = ds.assign_coords(
+            x0=("point", x0_, {"long_name": "initial position at tau = 0", "units": "1"}),
+            v0=("point", v0_, {"long_name": "initial velocity at tau = 0", "units": "1"}))
+    if np.any(ph_ != 0):
+        ds = ds.assign_coords(phase0=("point", ph_, {"long_name": "forcing phase at tau = 0",
+                                                     "units": "rad"}))
+    if model is not None:
+        ds = ds.assign_coords({k: ("point", model[k], MODEL_ATTRS[k]) for k in MODEL_ATTRS})
+    return ds
 
+
+def _batch_points(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0):
+    """The batch's points as flat arrays, validated before any work, and its model.
+
+    Returns ``(a, Omega, eta, x0, v0, phase0, model)``; ``model`` is None for the paper's
+    model, else the extended parameters (any non-zero ``zeta`` or ``a_A`` runs the
+    extended model for the whole batch).
+    """
     from stickslip.model.params import validate_extended, validate_model
-    from stickslip.model.metadata import PARAM_ATTRS, flag_attrs
 
     if isinstance(a, System):
         s = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
@@ -1063,85 +1092,63 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
                                  (a, Omega, eta, x0, v0, phase0, zeta, a_A,
                                   Omega if Omega_A is None else Omega_A, phi_A)))
     a_, om_, eta_, x0_, v0_, ph_, z_, aa_, oa_, pa_ = (c.ravel() for c in cols)
-    validate_model(a_, om_, eta_)  # before any work
+    validate_model(a_, om_, eta_)
     model = None
     if extended:
         validate_extended(z_, aa_, oa_, pa_)
         model = {"zeta": z_, "a_A": aa_, "Omega_A": oa_, "phi_A": pa_}
-    out, P, r = _run_and_analyse(a_, om_, eta_, x0_, v0_, n_transient, n_record, strobe_phase,
-                                 tol, p_max, lyap_tol, threads, root_tol, phase0=ph_,
-                                 model=model, max_periods=max_periods,
-                                 max_events=max_events, newton_iters=newton_iters,
-                                 exp_rtol=exp_rtol)
+    return a_, om_, eta_, x0_, v0_, ph_, model
+
+
+#: classify_batch's plain per-point variables: name -> (dtype, long_name), units "1"
+_BATCH_VARIABLES = {
+    "period": (np.int32, "period in forcing periods (0: not periodic)"),
+    "lyapunov": (None, "largest Lyapunov exponent of the stroboscopic map (per forcing "
+                       "period)"),
+    "n_stick_per_period": (np.int32, "stick phases per orbit period"),
+    "n_reversals_per_period": (np.int32, "reversals per orbit period"),
+    "max_multiplier": (None, "largest |Floquet multiplier| (periodic only)"),
+    "n_distinct": (np.int32, "distinct Poincare points at resolution tol"),
+    "spread": (None, "extent of the Poincare points"),
+    "correlation_dimension": (None, "correlation dimension of the Poincare points"),
+    "periods_simulated": (np.int32, "forcing periods simulated (Newton runs included)"),
+    "events_simulated": (np.int64, "events simulated"),
+    "max_abs_slide_end_x": (None, "largest |x| where a sliding phase ended in the last "
+                                  "record (NaN: none)"),
+}
+
+
+def _batch_dataset(out, r, a_, om_, eta_):
+    """The per-point results of :func:`classify_batch` as a CF-attributed Dataset."""
+    import xarray as xr
+
+    from stickslip.model.metadata import PARAM_ATTRS, flag_attrs
     from stickslip.solve.trajectory import RUN_STATUS
 
-    mult = np.abs(out["multipliers"])
-    ds = xr.Dataset(
-        {
-            "response": ("point", out["response"],
-                         flag_attrs(RESPONSES, "long-term response")),
-            "period": ("point", out["period"].astype(np.int32),
-                       {"long_name": "period in forcing periods (0: not periodic)",
-                        "units": "1"}),
-            "lyapunov": ("point", out["lyapunov"],
-                         {"long_name": "largest Lyapunov exponent of the stroboscopic map "
-                                       "(per forcing period)", "units": "1"}),
-            "n_stick_per_period": ("point", out["n_stick_per_period"].astype(np.int32),
-                                   {"long_name": "stick phases per orbit period",
-                                    "units": "1"}),
-            "n_reversals_per_period": ("point", out["n_reversals_per_period"].astype(np.int32),
-                                       {"long_name": "reversals per orbit period",
-                                        "units": "1"}),
-            "max_multiplier": ("point", _max_or_nan(mult),
-                               {"long_name": "largest |Floquet multiplier| (periodic only)",
-                                "units": "1"}),
-            "n_distinct": ("point", out["n_distinct"].astype(np.int32),
-                           {"long_name": "distinct Poincare points at resolution tol",
-                            "units": "1"}),
-            "spread": ("point", out["spread"],
-                       {"long_name": "extent of the Poincare points", "units": "1"}),
-            "correlation_dimension": ("point", out["correlation_dimension"],
-                                      {"long_name": "correlation dimension of the Poincare "
-                                                    "points", "units": "1"}),
-            "converged": ("point", out["converged"].astype(np.int8),
-                          flag_attrs({0: "unsettled", 1: "settled"},
-                                     "response settled within the budget")),
-            "settled_by": ("point", out["settled_by"].astype(np.int8),
-                           flag_attrs(SETTLED_BY, "how the long-term response was settled")),
-            "periods_simulated": ("point", out["periods_simulated"].astype(np.int32),
-                                  {"long_name": "forcing periods simulated (Newton runs "
-                                                "included)", "units": "1"}),
-            "events_simulated": ("point", out["events_simulated"].astype(np.int64),
-                                 {"long_name": "events simulated", "units": "1"}),
-            "max_abs_slide_end_x": ("point", r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X],
-                                    {"long_name": "largest |x| where a sliding phase ended in "
-                                                  "the last record (NaN: none)", "units": "1"}),
-            "status": ("point", r["status"].astype(np.int8),
-                       flag_attrs(RUN_STATUS, "outcome of the last run")),
-        },
+    values = {**out, "max_multiplier": _max_or_nan(np.abs(out["multipliers"])),
+              "max_abs_slide_end_x": r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X]}
+    data = {"response": ("point", out["response"], flag_attrs(RESPONSES, "long-term response"))}
+    for name, (dtype, long_name) in _BATCH_VARIABLES.items():
+        v = values[name] if dtype is None else values[name].astype(dtype)
+        data[name] = ("point", v, {"long_name": long_name, "units": "1"})
+    data["converged"] = ("point", out["converged"].astype(np.int8),
+                         flag_attrs({0: "unsettled", 1: "settled"},
+                                    "response settled within the budget"))
+    data["settled_by"] = ("point", out["settled_by"].astype(np.int8),
+                          flag_attrs(SETTLED_BY, "how the long-term response was settled"))
+    data["status"] = ("point", r["status"].astype(np.int8),
+                      flag_attrs(RUN_STATUS, "outcome of the last run"))
+    order = ["response", "period", "lyapunov", "n_stick_per_period", "n_reversals_per_period",
+             "max_multiplier", "n_distinct", "spread", "correlation_dimension", "converged",
+             "settled_by", "periods_simulated", "events_simulated", "max_abs_slide_end_x",
+             "status"]
+    return xr.Dataset(
+        {k: data[k] for k in order},
         coords={"point": ("point", np.arange(a_.size), {"long_name": "point index",
                                                          "units": "1"}),
-                "a": ("point", a_.ravel(), PARAM_ATTRS["a"]),
-                "Omega": ("point", om_.ravel(), PARAM_ATTRS["Omega"]),
-                "eta": ("point", eta_.ravel(), PARAM_ATTRS["eta"])},
-        attrs={"n_transient": n_transient, "n_record": n_record, "strobe_phase": strobe_phase,
-               "tol": tol, "p_max": p_max, "lyap_tol": lyap_tol,
-               "max_periods": int(max_periods),
-               "max_events": -1 if max_events is None else int(max_events),
-               "newton_iters": int(newton_iters), "exp_rtol": float(exp_rtol)})
-    if np.ndim(x0) or np.ndim(v0):
-        ds = ds.assign_coords(
-            x0=("point", x0_.ravel(), {"long_name": "initial position at tau = 0",
-                                       "units": "1"}),
-            v0=("point", v0_.ravel(), {"long_name": "initial velocity at tau = 0",
-                                       "units": "1"}))
-    if np.any(ph_ != 0):
-        ds = ds.assign_coords(phase0=("point", ph_.ravel(), {"long_name": "forcing phase at "
-                                                                          "tau = 0",
-                                                              "units": "rad"}))
-    if extended:
-        ds = ds.assign_coords({k: ("point", model[k], MODEL_ATTRS[k]) for k in MODEL_ATTRS})
-    return ds
+                "a": ("point", a_, PARAM_ATTRS["a"]),
+                "Omega": ("point", om_, PARAM_ATTRS["Omega"]),
+                "eta": ("point", eta_, PARAM_ATTRS["eta"])})
 
 
 def _max_or_nan(mult):
