@@ -39,50 +39,53 @@ __all__ = ["LEDGER_SETTINGS", "VERDICTS", "CLAIMS", "sliding_cycle_start",
 VERDICTS = {0: "confirmed", 1: "refined", 2: "not_reproduced"}
 VERDICT_CODES = {v: k for k, v in VERDICTS.items()}
 
-#: Settings of the ledger.  Every grid and horizon in one place.
-LEDGER_SETTINGS = {
-    "quick": {
-        "etas": [1.0 / 3.0, 1.0],
-        "n_transient": 300, "n_record": 60,
-        # sweeps: unsettled or contracting 'quasi-periodic' points are rerun this many
-        # times longer
-        "settle_factor": 10,
-        # Sec. 2.3 / Fig. 5: (alpha, lambda) points checked against the solver
-        "fig5_points": 6,
-        # (11) and (12): random points near the sticking boundaries
-        "stick_points": 200, "stick_periods": 150,
-        # (16)-(17): grid on which the analytic cycle is started; Omega values where
-        # sup|h| and sup(-h) are compared
-        "cycle_n_a": 10, "cycle_n_Omega": 12, "cycle_periods": 40, "h_check_n": 25,
-        # stability: Floquet map grid and the simulated checks
-        "floquet_n_a": 24, "floquet_n_Omega": 30, "contraction_points": 6,
-        "contraction_periods": 120,
-        # Fig. 6 as a predictor: classified grid
-        "predictor_n_a": 8, "predictor_n_Omega": 8,
-        # (22): Omega values of min Omega^2 g, and columns scanned in a
-        "locus_g_n": 61, "locus_n_Omega": 3, "locus_n_a": 10,
-        # Figs. 7-8: Omega sweeps at a = 10
-        "omega_n": 40, "omega_range": [0.05, 1.5], "boundary_n": 150,
-        # chaos below 1/5 (eta = 1/3) and near Omega = 1 (eta = 1)
-        "fifth_n": 20, "fifth_range": [0.05, 0.2], "near1_n": 15, "near1_range": [0.9, 1.1],
-        # Figs. 9-10 extended in a
-        "a_n": 30, "a_range": [0.1, 200.0],
-    },
-    "full": {
-        "etas": [1.0 / 3.0, 2.0 / 3.0, 1.0],
-        "n_transient": 500, "n_record": 200, "settle_factor": 10,
-        "fig5_points": 24,
-        "stick_points": 2000, "stick_periods": 300,
-        "cycle_n_a": 40, "cycle_n_Omega": 60, "cycle_periods": 100, "h_check_n": 97,
-        "floquet_n_a": 120, "floquet_n_Omega": 160, "contraction_points": 24,
-        "contraction_periods": 300,
-        "predictor_n_a": 40, "predictor_n_Omega": 40,
-        "locus_g_n": 181, "locus_n_Omega": 12, "locus_n_a": 40,
-        "omega_n": 1000, "omega_range": [0.05, 1.5], "boundary_n": 1500,
-        "fifth_n": 300, "fifth_range": [0.05, 0.2], "near1_n": 201, "near1_range": [0.9, 1.1],
-        "a_n": 600, "a_range": [0.1, 300.0],
-    },
+#: Settings of the ledger, every grid and horizon in one place: key -> (quick, full).
+#: ``"quick"`` is the test config (seconds), ``"full"`` the archived ledger.
+_LEDGER_TABLE = {
+    "etas": ([1.0 / 3.0, 1.0], [1.0 / 3.0, 2.0 / 3.0, 1.0]),
+    "n_transient": (300, 500),
+    "n_record": (60, 200),
+    # sweeps: unsettled or contracting 'quasi-periodic' points are rerun this many
+    # times longer
+    "settle_factor": (10, 10),
+    # Sec. 2.3 / Fig. 5: (alpha, lambda) points checked against the solver
+    "fig5_points": (6, 24),
+    # (11) and (12): random points near the sticking boundaries
+    "stick_points": (200, 2000),
+    "stick_periods": (150, 300),
+    # (16)-(17): grid on which the analytic cycle is started; Omega values where
+    # sup|h| and sup(-h) are compared
+    "cycle_n_a": (10, 40),
+    "cycle_n_Omega": (12, 60),
+    "cycle_periods": (40, 100),
+    "h_check_n": (25, 97),
+    # stability: Floquet map grid and the simulated checks
+    "floquet_n_a": (24, 120),
+    "floquet_n_Omega": (30, 160),
+    "contraction_points": (6, 24),
+    "contraction_periods": (120, 300),
+    # Fig. 6 as a predictor: classified grid
+    "predictor_n_a": (8, 40),
+    "predictor_n_Omega": (8, 40),
+    # (22): Omega values of min Omega^2 g, and columns scanned in a
+    "locus_g_n": (61, 181),
+    "locus_n_Omega": (3, 12),
+    "locus_n_a": (10, 40),
+    # Figs. 7-8: Omega sweeps at a = 10
+    "omega_n": (40, 1000),
+    "omega_range": ([0.05, 1.5], [0.05, 1.5]),
+    "boundary_n": (150, 1500),
+    # chaos below 1/5 (eta = 1/3) and near Omega = 1 (eta = 1)
+    "fifth_n": (20, 300),
+    "fifth_range": ([0.05, 0.2], [0.05, 0.2]),
+    "near1_n": (15, 201),
+    "near1_range": ([0.9, 1.1], [0.9, 1.1]),
+    # Figs. 9-10 extended in a
+    "a_n": (30, 600),
+    "a_range": ([0.1, 200.0], [0.1, 300.0]),
 }
+LEDGER_SETTINGS = {name: {k: v[i] for k, v in _LEDGER_TABLE.items()}
+                   for i, name in enumerate(("quick", "full"))}
 
 A_PAPER = 10.0  #: the a of Figs. 7-8 and Sec. 4
 OMEGA_FIG9 = 1.0 / 3.0  #: the Omega of Figs. 9-10
