@@ -20,6 +20,16 @@ import time
 import numpy as np
 
 
+
+def _compare(name, other_name, other, ds):
+    """Print where two runs, both settled, disagree; return the both-settled mask."""
+    both = (other["converged"].values == 1) & (ds["converged"].values == 1)
+    labels = int((other["response"].values[both] != ds["response"].values[both]).sum())
+    periods = int((other["period"].values[both] != ds["period"].values[both]).sum())
+    print(f"{name} vs {other_name}, where both settled: labels differ at {labels} of "
+          f"{int(both.sum())} points, periods at {periods}")
+    return both
+
 def load_main_classification():
     src = subprocess.run(["git", "show", "main:src/stickslip/analysis/classification.py"],
                          check=True, capture_output=True, text=True).stdout
@@ -91,11 +101,7 @@ def main():
             print(f"{name}, eta={e:.4g}: {counts}; mean periods simulated "
                   f"{ds['periods_simulated'].values.reshape(3, -1)[i].mean():.1f}")
         o = res["old"]
-        both = (o["converged"].values == 1) & (ds["converged"].values == 1)
-        print(f"{name} vs old, where both settled: labels differ at "
-              f"{int((o['response'].values[both] != ds['response'].values[both]).sum())} of "
-              f"{int(both.sum())} points, periods at "
-              f"{int((o['period'].values[both] != ds['period'].values[both]).sum())}")
+        both = _compare(name, "old", o, ds)
         differ = np.flatnonzero(both & (o["response"].values != ds["response"].values))
         for j in differ[:args.show]:
             print(f"  a={float(ds['a'][j]):.6g} Omega={float(ds['Omega'][j]):.6g} "
@@ -104,12 +110,7 @@ def main():
                   f"p{int(ds['period'][j])} ({new.SETTLED_BY[int(ds['settled_by'][j])]}, "
                   f"{int(ds['periods_simulated'][j])} periods)")
         if name != "new" and "new" in res:
-            n2 = res["new"]
-            both = (n2["converged"].values == 1) & (ds["converged"].values == 1)
-            print(f"{name} vs new, where both settled: labels differ at "
-                  f"{int((n2['response'].values[both] != ds['response'].values[both]).sum())}"
-                  f" of {int(both.sum())} points, periods at "
-                  f"{int((n2['period'].values[both] != ds['period'].values[both]).sum())}")
+            _compare(name, "new", res["new"], ds)
         wall = np.median(times[name]) / np.median(times["old"])
         c = np.median(cpu[name]) / np.median(cpu["old"])
         per = ds["periods_simulated"].values.mean() / (args.n_transient + args.n_record)

@@ -55,6 +55,19 @@ def _labels(Om):
                     c.n_reversals_per_period.values))
 
 
+def _assert_period_doubling_points(a_values, om_values, xs, vs):
+    """Each point a fixed point of P (residual <= 1e-10) with trace(DP) = -1 (a multiplier
+    -1 where the other is 0: sticking), DP by central differences, independent of the
+    continuation's saltation Jacobians."""
+    for a, o, x, v in zip(a_values, om_values, xs, vs):
+        y = np.array([x, v])
+        assert np.max(np.abs(np.array(_Pa(a, o, y)) - y)) <= 1e-10 * (1 + np.max(np.abs(y)))
+        J = np.column_stack([(np.array(_Pa(a, o, y + 1e-7 * e))
+                              - np.array(_Pa(a, o, y - 1e-7 * e))) / 2e-7
+                             for e in np.eye(2)])
+        assert abs(np.trace(J) + 1.0) <= 1e-4
+
+
 def test_lower_edge_of_the_0117_window_is_a_fold():
     x0, v0 = _settled(0.116)
     ds = continue_orbit(10.0, 0.116, ETA, parameter="Omega", stop=0.125, step=0.002,
@@ -208,13 +221,7 @@ def test_period_doubling_at_a10_and_its_curve_in_a():
                            v0=float(ds.v[0]), step2=0.25, max_step2=0.5)
     assert cv.attrs["end_reason"] == "stop reached" and float(cv.a[-1]) == 11.0
     assert abs(float(cv.Omega[0]) - om_p) <= 1e-8
-    for a, o, x, v in zip(cv.a.values, cv.Omega.values, cv.x.values, cv.v.values):
-        y = np.array([x, v])
-        assert np.max(np.abs(np.array(_Pa(a, o, y)) - y)) <= 1e-10 * (1 + np.max(np.abs(y)))
-        J = np.column_stack([(np.array(_Pa(a, o, np.array([x, v]) + 1e-7 * e))
-                              - np.array(_Pa(a, o, np.array([x, v]) - 1e-7 * e))) / 2e-7
-                             for e in np.eye(2)])
-        assert abs(np.trace(J) + 1.0) <= 1e-4
+    _assert_period_doubling_points(cv.a.values, cv.Omega.values, cv.x.values, cv.v.values)
     # the curve's end agrees with a branch continued at a = 11 independently
     d11 = _pd_branch(11.0, 0.125)
     assert abs(float(_one(d11, "period_doubling").Omega) - float(cv.Omega[-1])) <= 1e-8
@@ -234,13 +241,7 @@ def test_period_doubling_curve_through_its_turning_point_in_a():
     k = int(np.argmax(a))
     assert 0 < k < a.size - 1 and a[-1] < a[k] - 0.01  # up to the turn and back down
     assert np.all(np.diff(om) < 0)  # Omega decreases all the way round
-    for ai, o, x, v in zip(a, om, cv.x.values, cv.v.values):
-        y = np.array([x, v])
-        assert np.max(np.abs(np.array(_Pa(ai, o, y)) - y)) <= 1e-10 * (1 + np.max(np.abs(y)))
-        J = np.column_stack([(np.array(_Pa(ai, o, np.array([x, v]) + 1e-7 * e))
-                              - np.array(_Pa(ai, o, np.array([x, v]) - 1e-7 * e))) / 2e-7
-                             for e in np.eye(2)])
-        assert abs(np.trace(J) + 1.0) <= 1e-4
+    _assert_period_doubling_points(a, om, cv.x.values, cv.v.values)
     # the far side's last point is the second period doubling of a branch continued in
     # Omega at that a, independently
     x1, v1 = _settled_at(float(a[-1]), 0.1205)

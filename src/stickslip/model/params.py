@@ -55,9 +55,7 @@ def validate_model(a, Omega, eta):
     ParameterError
         Naming the first offending parameter and its allowed range.
     """
-    a_ = _as_array("a", a)
-    om_ = _as_array("Omega", Omega)
-    eta_ = _as_array("eta", eta)
+    a_, om_, eta_ = (_as_array(*nv) for nv in (("a", a), ("Omega", Omega), ("eta", eta)))
     if a_.ndim == om_.ndim == eta_.ndim == 0:
         a_f, om_f, eta_f = float(a_), float(om_), float(eta_)
         if a_f >= 0 and om_f > 0 and 0 <= eta_f <= 1:

@@ -1089,6 +1089,12 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     return ds
 
 
+def _verdict_names(ds):
+    """Verdict code -> name, read from the dataset's own CF flags."""
+    return dict(zip(ds["verdict"].attrs["flag_values"].tolist(),
+                    ds["verdict"].attrs["flag_meanings"].split()))
+
+
 def ledger_table(ds):
     """Markdown table of the ledger: claim, section, verdict, evidence, figure, test.
 
@@ -1097,8 +1103,7 @@ def ledger_table(ds):
     KeyError
         If ``ds`` is not a ledger dataset (see :func:`compute_ledger`).
     """
-    verdicts = dict(zip(ds["verdict"].attrs["flag_values"].tolist(),
-                        ds["verdict"].attrs["flag_meanings"].split()))
+    verdicts = _verdict_names(ds)
     lines = ["| claim | Sec. | statement | verdict | evidence (computed) | figure | test |",
              "|---|---|---|---|---|---|---|"]
     for i, c in enumerate(ds["claim_id"].values):
@@ -1182,8 +1187,7 @@ def ledger_csv(ds):
     import csv
     import io as _io
 
-    verdicts = dict(zip(ds["verdict"].attrs["flag_values"].tolist(),
-                        ds["verdict"].attrs["flag_meanings"].split()))
+    verdicts = _verdict_names(ds)
     per_claim = {str(c): (str(ds["section"].values[i]), verdicts[int(ds["verdict"].values[i])])
                  for i, c in enumerate(ds["claim_id"].values)}
     buf = _io.StringIO()
