@@ -151,26 +151,20 @@ def _h_printed_mp(Om, z):
                                       - mpmath.sin(pi * z / Om))
 
 
-def _golden_max_mp(f, lo, hi, n_iter=70):
-    gr = (mpmath.sqrt(5) - 1) / 2
-    c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
-    fc, fd = f(c), f(d)
-    for _ in range(n_iter):
-        if fc > fd:
-            hi, d, fd = d, c, fc
-            c = hi - gr * (hi - lo)
-            fc = f(c)
-        else:
-            lo, c, fc = c, d, fd
-            d = lo + gr * (hi - lo)
-            fd = f(d)
-    return max(fc, fd)
+def _local_max_mp(f, lo, hi):
+    """Largest value of ``f`` near its local maximum in (lo, hi): the zero of f' (mpmath's
+    numerical derivative) by the bracketing Anderson-Bjorck solver, not the golden-section
+    search of the code under test; the bracket ends where f' does not change sign."""
+    df = lambda zz: mpmath.diff(f, zz)  # noqa: E731
+    if df(lo) * df(hi) > 0:
+        return max(f(lo), f(hi))
+    return f(mpmath.findroot(df, (lo, hi), solver="anderson"))
 
 
 @lru_cache(maxsize=None)
 def _sups_mp(Om_float):
     """(sup |h|, sup -h) over (0, 1), each by a scan of the printed formula over the whole
-    interval (no reflection) and golden-section refinement of the leading local maxima."""
+    interval (no reflection) and root-finding refinement of the leading local maxima."""
     with mpmath.workdps(40):
         Om = mpmath.mpf(Om_float)
         n = int(max(1000, 100 / Om_float))
@@ -182,8 +176,8 @@ def _sups_mp(Om_float):
             best = max(f)
             for i in range(1, n - 1):
                 if f[i] >= f[i - 1] and f[i] >= f[i + 1] and f[i] > best - 0.05 * abs(best):
-                    val = _golden_max_mp(lambda zz: fun(_h_printed_mp(Om, zz)),
-                                         z[i - 1], z[i + 1])
+                    val = _local_max_mp(lambda zz: fun(_h_printed_mp(Om, zz)),
+                                        z[i - 1], z[i + 1])
                     best = max(best, val)
             out.append(float(best))
         return tuple(out)
