@@ -11,6 +11,14 @@ import math
 from scipy.optimize import brentq
 
 
+def _cells(t, t_end, h):
+    """The grid cells ``(start, end)`` of step ``h`` from ``t`` to ``t_end`` (last one cut)."""
+    while t < t_end:
+        t2 = min(t + h, t_end)
+        yield t, t2
+        t = t2
+
+
 def reference_events(a, Om, eta, t_end, x0=0.0, v0=0.0, h=2e-3, xtol=1e-14):
     """Return a list of (t, x, v, kind) with kind in stick_start/stick_end/reversal."""
     alpha = a * (1 - Om**2)
@@ -30,14 +38,8 @@ def reference_events(a, Om, eta, t_end, x0=0.0, v0=0.0, h=2e-3, xtol=1e-14):
             def over(tt):
                 return abs(alpha * math.sin(Om * tt) + lam) - 1.0
 
-            tt = t
-            found = None
-            while tt < t_end:
-                t2 = min(tt + h, t_end)
-                if over(t2) > 0:
-                    found = brentq(over, tt, t2, xtol=xtol, rtol=1e-15)
-                    break
-                tt = t2
+            found = next((brentq(over, tt, t2, xtol=xtol, rtol=1e-15)
+                          for tt, t2 in _cells(t, t_end, h) if over(t2) > 0), None)
             if found is None:
                 return events, True
             t = found
@@ -62,10 +64,8 @@ def reference_events(a, Om, eta, t_end, x0=0.0, v0=0.0, h=2e-3, xtol=1e-14):
             return -c1 * math.cos(s) - c2 * math.sin(s) + a * Om**2 * math.sin(Om * tt)
 
         # leave the starting zero: first grid point where sig*vrel > 0
-        tt = t0 + 1e-7
         found = None
-        while tt < t_end:
-            t2 = min(tt + h, t_end)
+        for tt, t2 in _cells(t0 + 1e-7, t_end, h):
             g1, g2 = sig * vrel(tt), sig * vrel(t2)
             if g2 <= 0 < g1 or (g1 <= 0 and tt > t0 + 1e-7):
                 found = brentq(vrel, tt, t2, xtol=xtol, rtol=1e-15)
@@ -76,7 +76,6 @@ def reference_events(a, Om, eta, t_end, x0=0.0, v0=0.0, h=2e-3, xtol=1e-14):
                 if sig * vrel(tm) <= 0:
                     found = brentq(vrel, tt, tm, xtol=xtol, rtol=1e-15)
                     break
-            tt = t2
         if found is None:
             return events, False
         t = found
