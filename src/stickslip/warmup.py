@@ -32,7 +32,7 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
         scene; the optional peers of ``stickslip[peers]`` are not compiled here).
     records : bool
         Also compile the recorded-ground-motion kernel (:func:`stickslip.isolator_response`,
-        both configurations), on a synthetic record.
+        both configurations, and the spectrum's batch drivers), on a synthetic record.
 
     Returns
     -------
@@ -60,9 +60,12 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
         import numpy as np
 
         from stickslip.records import Record, isolator_response
+        from stickslip.records.spectrum import spectrum_points
 
         rec = Record("warmup", 0.01, 2.0 * np.sin(np.linspace(0.0, 20.0, 400)))
         for configuration in ("isolator", "belt"):
             isolator_response(rec, 2.0, 0.05, zeta=0.05, configuration=configuration, dt=0.1)
+        for threads in (1, 2):  # the spectrum's batch: serial and parallel drivers
+            spectrum_points([rec], [0, 0], [2.0, 3.0], [0.05, 0.1], threads=threads)
     record_compile_time()
     return time.perf_counter() - t0

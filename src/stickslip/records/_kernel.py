@@ -34,7 +34,8 @@ from stickslip.kernels.cache import configure as _configure_cache
 
 _configure_cache()
 
-from numba import njit  # noqa: E402
+import numpy as np  # noqa: E402
+from numba import njit, prange  # noqa: E402
 
 from stickslip.kernels.damped_phases import damped_basis, deriv_coeffs  # noqa: E402
 
@@ -826,3 +827,112 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
     res[R_N_POST] = max(kk - n_int + 1, 0)
     res[R_E_GROSS] = e_gross
     return status, n_ev
+
+
+# ---------------------------------------------------------------------------
+# batch driver: many (record, period, friction) points, one run_record each
+# ---------------------------------------------------------------------------
+
+@njit(cache=True)
+def forcing_into(acc, a0, n, scale_a, h, zeta, belt, coef, xcoef):
+    """:func:`stickslip.records.response.forcing_coefficients` into ``coef``, ``xcoef``.
+
+    ``acc[a0:a0 + n]`` are a record's samples in m/s^2 (a zero sample is appended, as
+    there); the same floating-point operations in the same order, so the coefficients
+    are bitwise those of the numpy version (checked by the tests).  Returns
+    ``f_post, x_post, jump``.
+    """
+    for k in range(n):
+        ak = acc[a0 + k] / scale_a
+        a1 = acc[a0 + k + 1] / scale_a if k + 1 < n else 0.0
+        da = a1 - ak
+        coef[k, 0] = -ak
+        coef[k, 1] = -da / h
+        coef[k, 2] = 0.0
+        coef[k, 3] = 0.0
+        for j in range(4):
+            xcoef[k, j] = 0.0
+    if not belt:
+        return 0.0, 0.0, 0.0
+    # exact integration of the piecewise-linear acceleration from rest (sequential
+    # sums, as numpy's cumsum)
+    v = 0.0
+    x = 0.0
+    for k in range(n):
+        ak = acc[a0 + k] / scale_a
+        a1 = acc[a0 + k + 1] / scale_a if k + 1 < n else 0.0
+        da = a1 - ak
+        vk = v
+        xk = x
+        xcoef[k, 0] = xk
+        xcoef[k, 1] = vk
+        xcoef[k, 2] = ak / 2.0
+        xcoef[k, 3] = da / (6.0 * h)
+        coef[k, 0] = -ak - 2.0 * zeta * vk - xk
+        coef[k, 1] = -da / h - 2.0 * zeta * ak - vk
+        coef[k, 2] = -zeta * da / h - ak / 2.0
+        coef[k, 3] = -da / (6.0 * h)
+        dv = h * (ak + 0.5 * da)
+        dx = h * vk + h * h * (ak / 2.0 + da / 6.0)
+        # cumsum's first element is the first increment itself (0.0 + -0.0 is +0.0)
+        v = dv if k == 0 else v + dv
+        x = dx if k == 0 else x + dx
+    return -x, x, v
+
+
+@njit(cache=True)
+def _batch_point(i, acc, start, npts, rec, h, scale_a, eta, zeta, belt, h_post, n_post_max,
+                 root_tol, want_energy, status, res):
+    r = rec[i]
+    n = npts[r]
+    coef = np.zeros((n, 4))
+    xcoef = np.zeros((n, 4))
+    f_post, x_post, jump = forcing_into(acc, start[r], n, scale_a[i], h[i], zeta, belt,
+                                        coef, xcoef)
+    kappa = 0.0 if belt else 1.0
+    st = np.zeros(0)
+    samples = np.zeros((0, 4))
+    prm = np.zeros(N_P)
+    out = np.zeros(N_RES)
+    cap = 4 * n + 10000
+    while True:
+        ev_t = np.zeros(cap)
+        ev_y = np.zeros(cap)
+        ev_k = np.zeros(cap, dtype=np.int64)
+        stt, _ = run_record(coef, xcoef, h[i], kappa, f_post, x_post, jump, h_post,
+                            n_post_max, eta[i], zeta, root_tol, want_energy, st, samples,
+                            ev_t, ev_y, ev_k, out, prm)
+        if stt == ST_EVENT_BUDGET and cap < 10**8:
+            cap *= 8  # the buffer was the limit: grow it (as record_run does)
+            continue
+        break
+    status[i] = stt
+    for j in range(N_RES):
+        res[i, j] = out[j]
+
+
+@njit(cache=True, parallel=True)
+def run_record_batch(acc, start, npts, rec, h, scale_a, eta, zeta, belt, h_post, n_post_max,
+                     root_tol, want_energy, status, res):
+    """Many runs of :func:`run_record` in parallel, one point per ``prange`` item.
+
+    Point ``i`` runs record ``rec[i]`` (samples ``acc[start[r]:start[r] + npts[r]]`` in
+    m/s^2, all records concatenated) with interval length ``h[i] = omega dt``,
+    acceleration unit ``scale_a[i] = mu_s g`` and ``eta[i]``; ``zeta`` and the
+    configuration (``belt``) are shared.  It writes ``status[i]`` and ``res[i]`` only:
+    the result of a point is that of :func:`stickslip.records.record_run` (the same
+    coefficients, the same kernel), whatever the batch or the thread count.
+    """
+    for i in prange(rec.shape[0]):
+        _batch_point(i, acc, start, npts, rec, h, scale_a, eta, zeta, belt, h_post,
+                     n_post_max, root_tol, want_energy, status, res)
+
+
+@njit(cache=True, nogil=True)
+def run_record_batch_serial(acc, start, npts, rec, h, scale_a, eta, zeta, belt, h_post,
+                            n_post_max, root_tol, want_energy, status, res):
+    """:func:`run_record_batch` on the calling thread, with the GIL released (for Python
+    threads running sub-batches side by side: numba's threading layer is never entered)."""
+    for i in range(rec.shape[0]):
+        _batch_point(i, acc, start, npts, rec, h, scale_a, eta, zeta, belt, h_post,
+                     n_post_max, root_tol, want_energy, status, res)

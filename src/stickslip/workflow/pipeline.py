@@ -175,6 +175,8 @@ def caption_of(scene, settings, spec=None):
 def _attrs(title, scene, settings, history):
     attrs = io.cf_attrs(title, scene=scene, config=data_settings(settings), history=history)
     attrs["scene_kind"] = settings["kind"]
+    if "comment" in kind_of(settings).extra:  # e.g. a kind in physical units
+        attrs["comment"] = kind_of(settings).extra["comment"]
     return attrs
 
 

@@ -64,6 +64,7 @@ class SceneKind:
     check: Callable | None = None            # (key, settings) -> None or raise ConfigError
     plot_keys: tuple = ()
     needs_solver: bool = True
+    inputs: Callable | None = None           # (settings) -> JSON-able identity of input files
     extra: dict = field(default_factory=dict)
 
     @property
@@ -114,9 +115,17 @@ def kind_of(settings) -> SceneKind:
 
 
 def data_settings(settings):
-    """The settings a scene's datasets depend on (every setting but the kind's plot keys)."""
+    """The settings a scene's datasets depend on (every setting but the kind's plot keys).
+
+    A kind that reads input files (``inputs``: a ground-motion record) adds their
+    identity (name, path, SHA-256) as ``input_files``: a changed file changes the
+    settings hash, so its datasets are recomputed and old ones refused as stale.
+    """
     kind = kind_of(settings)
-    return canonical({k: v for k, v in settings.items() if k not in kind.plot_keys})
+    out = {k: v for k, v in settings.items() if k not in kind.plot_keys}
+    if kind.inputs is not None:
+        out["input_files"] = kind.inputs(settings)
+    return canonical(out)
 
 
 def settings_hash(settings) -> str:

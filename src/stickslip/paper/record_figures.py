@@ -1,0 +1,166 @@
+"""Figures of recorded ground motions: one response, and isolator spectra (issue 25).
+
+* :func:`record_response_figure` -- ground acceleration, the displacement u(t) relative to
+  the friction surface with the sticking intervals shaded, and the force-displacement loop,
+  from :func:`stickslip.records.isolator_response` with ``dt``;
+* :func:`spectrum_maps` -- filled contours of peak displacement, residual displacement and
+  peak total acceleration over (isolation period, friction), one row per record;
+* :func:`spectrum_lines` -- the classic design chart: peak displacement against the period
+  for several friction coefficients, one panel per record.
+
+Drawn from the datasets alone (never from paths), in the package's style
+(:mod:`stickslip.paper.plotting`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plotting import BLUE, GREY, RED, _plt
+
+__all__ = ["record_response_figure", "spectrum_maps", "spectrum_lines", "SPECTRUM_PANELS"]
+
+G = 9.80665
+
+#: variable -> (panel title, scale to the drawn unit, drawn unit, signed)
+SPECTRUM_PANELS = {
+    "peak_displacement": ("peak displacement", 100.0, "cm", False),
+    "residual_displacement": ("residual displacement", 100.0, "cm", True),
+    "peak_total_acceleration": ("peak total acceleration", 1.0 / G, "g", False),
+}
+
+
+def _record_title(ds):
+    a = ds.attrs
+    eta = a.get("eta", 1.0)
+    mus = (f", $\\mu_s = {a['mu_static']:g}$" if isinstance(a.get("mu_static"), float)
+           and eta != 1.0 else "")
+    return (f"{a.get('record', '')}, {a.get('configuration', 'isolator')}: "
+            f"$T = {a['period']:g}$ s, $\\mu = {a['mu']:g}${mus}, $\\zeta = {a['zeta']:g}$")
+
+
+def record_response_figure(ds):
+    """Ground acceleration, u(t) with sticking shaded, and the force-displacement loop."""
+    plt = _plt()
+    t = ds["time"].values
+    u = ds["displacement"].values
+    stick = ds["sticking"].values.astype(bool)
+    fig = plt.figure(figsize=(9.0, 4.6))
+    gs = fig.add_gridspec(2, 2, width_ratios=(1.7, 1.0))
+    ax_g = fig.add_subplot(gs[0, 0])
+    ax_u = fig.add_subplot(gs[1, 0], sharex=ax_g)
+    ax_f = fig.add_subplot(gs[:, 1])
+    ax_g.plot(t, ds["ground_acceleration"].values / G, color="k", lw=0.6)
+    ax_g.set_ylabel(r"$\ddot{x}_g$ (g)")
+    ax_g.tick_params(labelbottom=False)
+    ax_u.plot(t, 100.0 * u, color="k", lw=0.8)
+    ax_u.fill_between(t, 0, 1, where=stick, color=BLUE, alpha=0.15, lw=0,
+                      transform=ax_u.get_xaxis_transform(), label="sticking")
+    res = float(ds["residual_displacement"])
+    ax_u.axhline(100.0 * res, color=GREY, lw=0.8, ls="--", label="residual")
+    tp = float(ds["time_of_peak_displacement"])
+    up = float(np.interp(tp, t, u)) if t.size else 0.0
+    ax_u.plot([tp], [100.0 * up], "o", ms=3.5, color=RED,
+              label=f"peak {100.0 * float(ds['peak_displacement']):.3g} cm")
+    ax_u.set_ylabel(r"$u = x - x_g$ (cm)")
+    ax_u.set_xlabel("t (s)")
+    ax_u.legend(loc="upper right", frameon=False)
+    # the force on the mass per unit weight, -x''/g (spring + dashpot + friction)
+    force = -ds["total_acceleration"].values / G
+    ax_f.plot(100.0 * u, force, color="k", lw=0.6)
+    ax_f.set_xlabel(r"$u$ (cm)")
+    ax_f.set_ylabel(r"$-\ddot{x}/g$ (force on the mass per weight)")
+    ax_f.axhline(0.0, color=GREY, lw=0.5)
+    ax_f.axvline(0.0, color=GREY, lw=0.5)
+    fig.suptitle(_record_title(ds), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def spectrum_maps(ds, variables=None):
+    """Filled contours over (period, mu): one row per record, one column per quantity."""
+    from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.ticker import MaxNLocator
+
+    plt = _plt()
+    variables = [v for v in (variables or SPECTRUM_PANELS) if v in ds]
+    recs = [str(r) for r in ds["record"].values]
+    T = ds["period"].values
+    mu = ds["mu"].values
+    fig, axes = plt.subplots(len(recs), len(variables), squeeze=False, sharex=True,
+                             sharey=True,
+                             figsize=(3.2 * len(variables), 2.3 * len(recs) + 0.4))
+    for i, rec in enumerate(recs):
+        for j, name in enumerate(variables):
+            title, scale, unit, signed = SPECTRUM_PANELS[name]
+            ax = axes[i, j]
+            z = scale * ds[name].sel(record=rec).values.T  # (mu, period)
+            finite = z[np.isfinite(z)]
+            kw = {"levels": 12}
+            if signed and finite.size:
+                lim = max(float(np.abs(finite).max()), 1e-12)
+                levels = MaxNLocator(12, symmetric=True).tick_values(-lim, lim)
+                kw.update(cmap="RdBu_r", norm=TwoSlopeNorm(0.0, levels[0], levels[-1]),
+                          levels=levels)
+            else:
+                kw["cmap"] = "viridis"
+            if T.size > 1 and mu.size > 1 and finite.size and np.ptp(finite) > 0:
+                cs = ax.contourf(T, mu, z, **kw)
+                fig.colorbar(cs, ax=ax, label=unit)
+            else:
+                ax.text(0.5, 0.5, "constant" if finite.size else "no data",
+                        transform=ax.transAxes, ha="center", va="center")
+            if i == 0:
+                ax.set_title(title)
+            if j == 0:
+                ax.set_ylabel(f"{rec}\n" + r"$\mu$")
+            if i == len(recs) - 1:
+                ax.set_xlabel("T (s)")
+    fig.suptitle(_spectrum_title(ds), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _spectrum_title(ds):
+    a = ds.attrs
+    return (f"exact {a.get('configuration', 'isolator')} response, "
+            f"$\\eta = \\mu/\\mu_s = {a.get('eta', 1.0):g}$, $\\zeta = {a.get('zeta', 0.0):g}$")
+
+
+def mu_line_indices(n_mu, n_lines):
+    """Indices of ``n_lines`` friction coefficients spread over a grid of ``n_mu``."""
+    k = max(1, min(int(n_lines), n_mu))
+    return sorted({int(round(x)) for x in np.linspace(0, n_mu - 1, k)})
+
+
+def spectrum_lines(ds, mu_lines=5):
+    """Peak displacement against the isolation period for several mu, one panel per record."""
+    plt = _plt()
+    recs = [str(r) for r in ds["record"].values]
+    T = ds["period"].values
+    mu = ds["mu"].values
+    idx = mu_line_indices(mu.size, mu_lines)
+    ncol = min(len(recs), 2)
+    nrow = -(-len(recs) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, squeeze=False, sharex=True,
+                             figsize=(3.8 * ncol, 2.7 * nrow + 0.3))
+    cmap = plt.get_cmap("viridis")
+    for i, rec in enumerate(recs):
+        ax = axes[i // ncol, i % ncol]
+        for n, k in enumerate(idx):
+            y = 100.0 * ds["peak_displacement"].sel(record=rec).isel(mu=k).values
+            ax.plot(T, y, color=cmap(n / max(len(idx) - 1, 1)), lw=1.1,
+                    marker="." if T.size < 12 else None, label=rf"$\mu = {mu[k]:.3g}$")
+        ax.set_title(rec)
+        if i % ncol == 0:
+            ax.set_ylabel("peak displacement (cm)")
+        if i + ncol >= len(recs):
+            ax.set_xlabel("T (s)")
+        ax.set_ylim(bottom=0)
+        if i == 0:
+            ax.legend(frameon=False, fontsize=7)
+    for j in range(len(recs), nrow * ncol):
+        axes[j // ncol, j % ncol].set_visible(False)
+    fig.suptitle(_spectrum_title(ds), fontsize=9)
+    fig.tight_layout()
+    return fig
