@@ -12,13 +12,19 @@ the kernels are compiled, the median of ``--repeats`` runs each of
 
 Writes nothing; prints a Markdown table and the machine.
 
-``--opensees`` adds the peer earthquake engineers use (openseespy; on Debian it needs
-``libblas3 liblapack3``): a zeroLength element with an Elastic spring k in parallel with an
-ElasticPP friction analogue (initial stiffness k_i, yield force mu m g), Newmark average
-acceleration with sub-steps of the record's dt (the Path time series interpolates the
-acceleration linearly, the same convention), Newton with the fallbacks a user would try
-(ModifiedNewton, KrylovNewton, ten sub-steps), run 10 s past the record.  At mu_static =
-mu (eta = 1) this is the classical Coulomb isolator; errors are against the exact run.
+``--opensees`` adds the peer earthquake engineers use
+(:func:`stickslip.records.opensees.opensees_isolator_response`, openseespy from the
+``[peers]`` extra; on Debian it needs ``libblas3 liblapack3``): zeroLength with an Elastic
+spring k in parallel with an ElasticPP friction analogue (initial stiffness
+k_i = factor * k, yield force mu m g), Newmark average acceleration with sub-steps of the
+record's dt (the Path series interpolates the acceleration linearly, the same convention),
+Newton with the fallbacks a user would try (ModifiedNewton, KrylovNewton, halved steps),
+10 s past the record.  At mu_static = mu (eta = 1) this is the classical Coulomb isolator;
+errors are against the exact run.  It prints the convergence table (k_i / k x steps per
+sample; a run whose predicted time exceeds ``--opensees-budget`` s is skipped) and the
+cheapest run reaching ``--target`` relative error on the peak, with its cost over the exact
+run's (the equal-accuracy speed ratio).  ``--opensees-model flatSlider`` uses a
+flatSliderBearing with Coulomb friction instead (the same model, ~4x the CPU time).
 """
 
 from __future__ import annotations
@@ -60,6 +66,12 @@ def main(argv=None):
     ap.add_argument("--mu", type=float, default=0.05)
     ap.add_argument("--opensees", action="store_true",
                     help="also run the OpenSees peer (openseespy) on a grid of k_i and steps")
+    ap.add_argument("--opensees-model", default="ElasticPP", choices=("ElasticPP",
+                                                                      "flatSlider"))
+    ap.add_argument("--opensees-budget", type=float, default=60.0,
+                    help="skip OpenSees runs predicted to take longer (s)")
+    ap.add_argument("--target", type=float, default=1e-4,
+                    help="relative error on the peak for the equal-accuracy ratio")
     args = ap.parse_args(argv)
 
     from stickslip.records import G_STANDARD, el_centro, isolator_response, record_run
@@ -107,85 +119,98 @@ def main(argv=None):
     for name, (med, lo, hi) in rows:
         print(f"| {name} | {med:.3f} | {lo:.3f} | {hi:.3f} |")
     if args.opensees:
-        exact_ms = rows[-1][1][0]
-        print()
-        print(f"OpenSees against the exact response (peak {float(ds.peak_displacement):.6f} m, "
-              f"residual {float(ds.residual_displacement):.6f} m; exact run {exact_ms:.2f} ms)")
-        print()
-        print("| k_i / k | steps per sample | peak rel. error | residual error / peak | "
-              "steps needing a fallback | OpenSees ms | / exact |")
-        print("|---:|---:|---:|---:|---:|---:|---:|")
-        for kr in (1e3, 1e4, 1e5):
-            for nsub in (1, 4, 16, 64):
-                out = opensees_run(rec, T, mu, kr, nsub)
-                if out is None:
-                    print(f"| {kr:.0e} | {nsub} | failed | | | | |")
-                    continue
-                peak, res, sec, fails = out
-                pe = (peak - float(ds.peak_displacement)) / float(ds.peak_displacement)
-                re = (res - float(ds.residual_displacement)) / float(ds.peak_displacement)
-                print(f"| {kr:.0e} | {nsub} | {pe:+.2e} | {re:+.2e} | {fails} | "
-                      f"{1e3 * sec:.0f} | {1e3 * sec / exact_ms:.0f} |")
+        opensees_table(rec, T, mu, ds, args)
 
 
-_LOG_DIR = __import__("tempfile").mkdtemp(prefix="stickslip-opensees-")
+# (k_i / k, steps per sample): each k_i from a coarse step to one resolving the friction
+# spring's period T / sqrt(k_i / k) (El Centro at T = 2.5 s: 1e9 -> 79 us)
+OPENSEES_GRID = (
+    (1e3, (1, 4, 16)),
+    (1e4, (1, 4, 16, 64)),
+    (1e5, (1, 4, 16, 64)),
+    (1e6, (4, 16, 64, 256)),
+    (1e7, (16, 64, 256, 1024)),
+    (1e8, (64, 256, 1024, 2048)),
+    (3e8, (256, 512, 1024)),
+    (1e9, (64, 128, 256, 512, 1024, 2048)),
+    (1e10, (64, 256, 1024)),
+)
 
 
-def opensees_run(rec, period, mu, k_ratio, nsub, extra=10.0):
-    """Peak |u|, final u, wall seconds and fallback count of one OpenSees run (or None)."""
-    import openseespy.opensees as ops
+def _median_cpu_ms(fn, repeats):
+    ts = []
+    for _ in range(repeats):
+        c0 = time.process_time()
+        fn()
+        ts.append(time.process_time() - c0)
+    return 1e3 * statistics.median(ts)
 
-    from stickslip.records import G_STANDARD
 
-    om = 2 * math.pi / period
-    k = om * om  # unit mass
-    fy = mu * G_STANDARD
-    ops.wipe()
-    # a log file of its own, not /dev/null: nothing here may write to a device node
-    ops.logFile(os.path.join(_LOG_DIR, "opensees.log"), "-noEcho")
-    ops.model("basic", "-ndm", 1, "-ndf", 1)
-    ops.node(1, 0.0)
-    ops.node(2, 0.0)
-    ops.fix(1, 1)
-    ops.mass(2, 1.0)
-    ops.uniaxialMaterial("Elastic", 1, k)
-    ki = k_ratio * k
-    ops.uniaxialMaterial("ElasticPP", 2, ki, fy / ki)
-    ops.element("zeroLength", 1, 1, 2, "-mat", 1, 2, "-dir", 1, 1)
-    acc = np.concatenate((rec.acceleration, np.zeros(int(extra / rec.dt))))
-    ops.timeSeries("Path", 1, "-dt", rec.dt, "-values", *acc.tolist())
-    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
-    ops.constraints("Plain")
-    ops.numberer("Plain")
-    ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1e-12, 50)
-    ops.algorithm("Newton")
-    ops.integrator("Newmark", 0.5, 0.25)
-    ops.analysis("Transient")
-    dt = rec.dt / nsub
-    n = (acc.size - 1) * nsub
-    peak = 0.0
-    fails = 0
-    t0 = time.perf_counter()
-    for _ in range(n):
-        ok = ops.analyze(1, dt)
-        if ok != 0:
-            fails += 1
-            for alg in ("ModifiedNewton", "KrylovNewton"):
-                ops.algorithm(alg)
-                ok = ops.analyze(1, dt)
-                if ok == 0:
-                    break
-            if ok != 0:
-                ops.algorithm("Newton")
-                ok = ops.analyze(10, dt / 10)
-            ops.algorithm("Newton")
-            if ok != 0:
-                return None
-        u = ops.nodeDisp(2, 1)
-        peak = max(peak, abs(u))
-    sec = time.perf_counter() - t0
-    return peak, ops.nodeDisp(2, 1), sec, fails
+def opensees_table(rec, period, mu, ds, args):
+    """The OpenSees convergence table against the exact run, and the equal-accuracy ratio.
+
+    Costs are CPU times (``time.process_time``) on both sides: the shared machine's load
+    inflates wall times, not these.
+    """
+    from stickslip.records import isolator_response
+    from stickslip.records.opensees import opensees_isolator_response
+
+    peak = float(ds.peak_displacement)
+    res = float(ds.residual_displacement)
+    exact_ms = _median_cpu_ms(lambda: isolator_response(rec, period, mu), args.repeats)
+    print()
+    print(f"OpenSees ({args.opensees_model}, Newmark average acceleration) against the exact "
+          f"response: peak {peak:.6f} m, residual {res:.6f} m; exact run "
+          f"(isolator_response) {exact_ms:.2f} ms CPU (median of {args.repeats})")
+    print()
+    print("| k_i / k | steps per sample | dt (s) | peak rel. error | residual error (m) | "
+          "Newton failures (fallbacks) | OpenSees wall s | CPU s | CPU / exact |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    costs = []  # CPU us per step of the runs without Newton failures (fallbacks cost more)
+    done = []
+    for kf, subs in OPENSEES_GRID:
+        for nsub in subs:
+            n_steps = nsub * (rec.npts + 1000)
+            predicted = statistics.median(costs) * n_steps * 1e-6 if costs else 0.0
+            if predicted > args.opensees_budget:
+                print(f"| {kf:.0e} | {nsub} | {rec.dt / nsub:.3g} | skipped (predicted "
+                      f"{predicted:.0f} s) | | | | | |", flush=True)
+                continue
+            try:
+                r = opensees_isolator_response(rec, period, mu, dt_analysis=rec.dt / nsub,
+                                               k_init_factor=kf, model=args.opensees_model)
+            except RuntimeError as exc:
+                print(f"| {kf:.0e} | {nsub} | {rec.dt / nsub:.3g} | failed: {exc} "
+                      "| | | | | |", flush=True)
+                continue
+            if not r.n_failed_steps:
+                costs.append(1e6 * r.cpu_time / r.n_steps)
+            pe = (r.peak_displacement - peak) / peak
+            re = r.residual_displacement - res
+            fb = ", ".join(f"{k} {v}" for k, v in r.fallbacks.items())
+            fails = f"{r.n_failed_steps} ({fb})" if r.n_failed_steps else "0"
+            ratio = 1e3 * r.cpu_time / exact_ms
+            done.append((kf, nsub, pe, re, r.cpu_time, ratio))
+            print(f"| {kf:.0e} | {nsub} | {r.dt_analysis:.3g} | {pe:+.2e} | {re:+.2e} | "
+                  f"{fails} | {r.wall_time:.3g} | {r.cpu_time:.3g} | {ratio:.3g} |",
+                  flush=True)
+    print()
+    ok = [d for d in done if abs(d[2]) <= args.target]
+    if not ok:
+        best = min(done, key=lambda d: abs(d[2]))
+        print(f"no run reached {args.target:g} on the peak; the best: k_i = {best[0]:.0e} k, "
+              f"{best[1]} steps per sample, error {best[2]:+.2e}, CPU {best[4]:.1f} s = "
+              f"{best[5]:.3g} x the exact run")
+        return
+    # stays there: every finer step at the same k_i is within the target too (a user's
+    # convergence check; an under-resolved run can land inside by chance)
+    stable = [d for d in ok if all(abs(e[2]) <= args.target for e in done
+                                   if e[0] == d[0] and e[1] > d[1])]
+    for what, pick in (("cheapest run within", ok), ("cheapest run staying within", stable)):
+        if pick:
+            kf, nsub, pe, re, sec, ratio = min(pick, key=lambda d: d[4])
+            print(f"{what} {args.target:g} on the peak: k_i = {kf:.0e} k, {nsub} steps per "
+                  f"sample, error {pe:+.2e}, CPU {sec:.1f} s = {ratio:.3g} x the exact run")
 
 
 if __name__ == "__main__":
