@@ -58,7 +58,10 @@ def main(argv=None):
     ap.add_argument("--energy", action="store_true")
     ap.add_argument("--pipeline", action="store_true",
                     help="also time `snakemake --cores 2` on the example config")
+    ap.add_argument("--pipeline-only", action="store_true", help="only the pipeline")
     args = ap.parse_args(argv)
+    if args.pipeline_only:
+        args.pipeline, args.repeats = True, 0
 
     from stickslip.records.spectrum import isolator_spectrum
 
@@ -71,7 +74,7 @@ def main(argv=None):
     n_runs = len(RECORDS) * T.size * mu.size
     rows = []
     ref = None
-    for threads in (2, 1):
+    for threads in (2, 1) if args.repeats else ():
         ts, loads = [], []
         for _ in range(args.repeats):
             loads.append(_load())
@@ -119,15 +122,22 @@ def main(argv=None):
             if r.returncode != 0:
                 print(r.stderr[-3000:], file=sys.stderr)
                 raise SystemExit("the pipeline failed")
-            chunk_s = []
-            for f in (Path(cfg["results"]) / "benchmarks/chunks/spectrum").glob("*.tsv"):
-                chunk_s.append(float(f.read_text().splitlines()[1].split("\t")[0]))
+            bench = Path(cfg["results"]) / "benchmarks"
+            jobs = {}
+            for f in sorted(bench.rglob("*.tsv")):
+                rel = str(f.relative_to(bench).with_suffix(""))
+                jobs[rel] = float(f.read_text().splitlines()[1].split("\t")[0])
+        chunks = sorted(v for k, v in jobs.items() if k.startswith("chunks/"))
         print()
-        print(f"pipeline (`snakemake --cores 2`, config/examples/isolator_spectrum.yaml, "
-              f"chunk_size {cfg['chunk_size']}, threads {cfg['threads']}, clean results, "
-              f"warm kernel cache; load average {load:.1f} at the start): {wall:.1f} s wall, "
-              f"{len(chunk_s)} chunk jobs of {', '.join(f'{c:.1f}' for c in sorted(chunk_s))} s "
-              "(warm-up, the El Centro record_response scene, reduce and 3 figures included)")
+        print(f"pipeline (`snakemake --cores 2 -q`, config/examples/isolator_spectrum.yaml, "
+              f"chunk_size {cfg['chunk_size']}, threads {cfg['threads']}, clean results; "
+              f"load average {load:.1f} at the start): {wall:.1f} s wall")
+        print()
+        print("| job | s |")
+        print("|---|---:|")
+        for k, v in jobs.items():
+            print(f"| {k} | {v:.1f} |")
+        print(f"| sum of the {len(chunks)} chunk jobs | {sum(chunks):.1f} |")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,9 @@
 
 ``read_record`` reads PEER NGA ``.AT2`` and two-column text/CSV files;
 ``isolator_response`` integrates the exact event-driven response of a friction
-isolator (or a friction belt) to a record.  Derivations: ``docs/records.md``.
+isolator (or a friction belt) to a record; ``isolator_spectrum`` runs it over a grid of
+isolation periods x friction coefficients for several records (one parallel batch).
+Derivations: ``docs/records.md``.
 
 Names are imported lazily (as in :mod:`stickslip`): the CLI registers its
 ``isolator`` command through :mod:`stickslip.records.cli` without loading numpy.
@@ -16,6 +18,7 @@ _LAZY = {
     "isolator_response": "response", "record_run": "response",
     "RecordSimulationError": "response", "CONFIGURATIONS": "response",
     "ground_acceleration": "response",
+    "isolator_spectrum": "spectrum", "locate_record": "spectrum", "NAMED_RECORDS": "spectrum",
 }
 
 __all__ = sorted(_LAZY)
