@@ -480,6 +480,13 @@ def _lsoda_kernel_fn():
             return abs(x - p[0] * p[1] * p[1] * math.sin(p[1] * t)) - 1.0
         return -p[4] * (v - p[0] * p[1] * math.cos(p[1] * t))
 
+    @njit  # not cache=True: numbalsoda's ctypes pointer (cannot be pickled)
+    def lsoda_to(funcptr, y0, t0, t1, p, rtol, atol, tt):
+        # LSODA from (t0, y0) to t1: (success, x(t1), v(t1), event function at t1)
+        tt[0], tt[1] = t0, t1
+        u, success = lsoda(funcptr, y0, tt, p, rtol, atol, 500000)
+        return success, u[1, 0], u[1, 1], g_event(t1, u[1, 0], u[1, 1], p)
+
     @njit  # not cache=True: it holds numbalsoda's ctypes pointer (cannot be pickled)
     def kernel(funcptr, a, Om, eta, t_end, T_s, n_samples, x0, v0, stick0, sig0, rtol, atol,
                cell, cells_per_call, max_calls, ev_buf, smp):
@@ -539,17 +546,15 @@ def _lsoda_kernel_fn():
                 tm = tb
                 for _ in range(50):
                     tm = ta + 0.5 * (tm - ta)
-                    tt[0], tt[1] = ta, tm
-                    um, success = lsoda(funcptr, ya, tt, p, rtol, atol, 500000)
+                    success, xm, vm, gm = lsoda_to(funcptr, ya, ta, tm, p, rtol, atol, tt)
                     calls += 1
                     if not success:
                         return n_ev, calls, t, y[0], y[1], p[3] != 0.0, False
-                    gm = g_event(tm, um[1, 0], um[1, 1], p)
                     if gm < 0.0:
                         ta, fa = tm, gm
                         break
                     tb, fb = tm, gm
-                    yb[0], yb[1] = um[1, 0], um[1, 1]
+                    yb[0], yb[1] = xm, vm
             side = 0
             xtol = max(atol, 4e-16 * max(1.0, abs(tb)))
             for _ in range(100):  # bounded: at the bound the bracket end is used
@@ -558,15 +563,13 @@ def _lsoda_kernel_fn():
                 tc = (ta * fb - tb * fa) / (fb - fa)
                 if not (ta < tc < tb):
                     tc = 0.5 * (ta + tb)
-                tt[0], tt[1] = t0, tc
-                uc, success = lsoda(funcptr, y0, tt, p, rtol, atol, 500000)
+                success, xc, vc, fc = lsoda_to(funcptr, y0, t0, tc, p, rtol, atol, tt)
                 calls += 1
                 if not success:
                     return n_ev, calls, t, y[0], y[1], p[3] != 0.0, False
-                fc = g_event(tc, uc[1, 0], uc[1, 1], p)
                 if fc >= 0.0:
                     tb, fb = tc, fc
-                    yb[0], yb[1] = uc[1, 0], uc[1, 1]
+                    yb[0], yb[1] = xc, vc
                     if side == 1:
                         fa *= 0.5
                     side = 1
