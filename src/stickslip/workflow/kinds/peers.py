@@ -8,7 +8,7 @@ from ..scene_kind import (_A, _A_POS, _ETA, _OMEGA, _PERIODS, ConfigError, Figur
 # --- trade_study ---------------------------------------------------------------
 
 def _trade_study_compute(scene, s, part, log):
-    from stickslip.peers.simulators import trade_study
+    from stickslip.peers import trade_study
 
     quick = s["quick"]
     ds = trade_study.run_trade_study(cases=trade_study.CASES[1:2] if quick else None,
@@ -22,7 +22,7 @@ def _trade_study_compute(scene, s, part, log):
 
 
 def _trade_study_tables(scene, s, datasets, out_dir, log):
-    from stickslip.peers.simulators import trade_study
+    from stickslip.peers import trade_study
 
     trade_study.to_csv(datasets["main"], out_dir / "trade_study.csv")
     for row in trade_study.speedups(datasets["main"]):
