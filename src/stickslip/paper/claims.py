@@ -966,8 +966,7 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     """
     import xarray as xr
 
-    from stickslip.analysis.classification import RESPONSES
-    from stickslip.model.metadata import PARAM_ATTRS, flag_attrs
+    from stickslip.model.metadata import PARAM_ATTRS
 
     s = _resolve(settings)
     rng = np.random.default_rng(int(seed))
@@ -999,76 +998,11 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     missing = [c for c in ids if c not in L.verdict]
     if missing:  # a programming error, never a user error
         raise RuntimeError(f"claims without a verdict: {missing}")
-    text = {c: "; ".join(f"{q} = {_fmt(v)}" for cc, q, v in L.rows if cc == c) for c in ids}
-    resp_attrs = flag_attrs(RESPONSES, "long-term response (classify)")
-    one = {"units": "1"}
     ds = xr.Dataset(
-        {
-            "section": ("claim", [CLAIMS[c][0] for c in ids],
-                        {"long_name": "section of the paper"}),
-            "figure": ("claim", [CLAIMS[c][1] for c in ids],
-                       {"long_name": "figure showing the claim"}),
-            "statement": ("claim", [CLAIMS[c][3 - 1] for c in ids],
-                          {"long_name": "the claim in one line"}),
-            "test": ("claim", [CLAIMS[c][3] for c in ids],
-                     {"long_name": "test in tests/test_claims.py checking the numbers"}),
-            "verdict": ("claim", np.array([L.verdict[c] for c in ids], dtype=np.int8),
-                        flag_attrs(VERDICTS, "verdict derived from the evidence")),
-            "evidence": ("claim", [text[c] for c in ids],
-                         {"long_name": "the evidence: computed quantities and values"}),
-            "evidence_claim": ("evidence_row", [r[0] for r in L.rows],
-                               {"long_name": "claim the row belongs to"}),
-            "evidence_quantity": ("evidence_row", [r[1] for r in L.rows],
-                                  {"long_name": "quantity computed"}),
-            "evidence_value": ("evidence_row", np.array([r[2] for r in L.rows]),
-                               {"long_name": "value of the quantity", **one}),
-            "floquet_max": (("floquet_eta", "floquet_a", "floquet_Omega"), fmap,
-                            {"long_name": "largest |Floquet multiplier| of the symmetric "
-                                          "sliding cycle (NaN outside (17))", **one}),
-            **{k: ("check_point", np.asarray(v, dtype=float),
-                   {"long_name": f"Floquet check point: {k[6:]}", **one})
-               for k, v in samples.items()},
-            "omega_sweep_response": (("sweep_eta", "omega_sweep"), resp_o.astype(np.int8),
-                                     resp_attrs),
-            "omega_sweep_lyapunov": (("sweep_eta", "omega_sweep"), lyap_o,
-                                     {"long_name": "largest Lyapunov exponent at a = 10 "
-                                                   "(per forcing period)", **one}),
-            "a_sweep_response": (("sweep_eta", "a_sweep"), resp_a.astype(np.int8), resp_attrs),
-            "a_sweep_lyapunov": (("sweep_eta", "a_sweep"), lyap_a,
-                                 {"long_name": "largest Lyapunov exponent at Omega = 1/3 "
-                                               "(per forcing period)", **one}),
-            "omega_sweep_rerun": (("sweep_eta", "omega_sweep"), rerun_o.astype(np.int8),
-                                  _RERUN_ATTRS),
-            "a_sweep_rerun": (("sweep_eta", "a_sweep"), rerun_a.astype(np.int8), _RERUN_ATTRS),
-            "fifth_rerun": ("fifth_sweep", fifth[3].astype(np.int8), _RERUN_ATTRS),
-            "near1_rerun": ("near1_sweep", near1[3].astype(np.int8), _RERUN_ATTRS),
-            "fifth_response": ("fifth_sweep", fifth[1].astype(np.int8),
-                               flag_attrs(RESPONSES, "long-term response at a = 10, eta = 1/3")),
-            "fifth_lyapunov": ("fifth_sweep", fifth[2],
-                               {"long_name": "largest Lyapunov exponent at a = 10, eta = 1/3 "
-                                             "(per forcing period)", **one}),
-            "near1_response": ("near1_sweep", near1[1].astype(np.int8),
-                               flag_attrs(RESPONSES, "long-term response at a = 10, eta = 1")),
-            "near1_lyapunov": ("near1_sweep", near1[2],
-                               {"long_name": "largest Lyapunov exponent at a = 10, eta = 1 "
-                                             "(per forcing period)", **one}),
-            "boundary_eta": ("boundary", np.array([b[0] for b in bounds]),
-                             {"long_name": "eta of the analytic boundary", **one}),
-            "boundary_condition": ("boundary", [b[1] for b in bounds],
-                                   {"long_name": "condition changing truth: (11), (12), (17)"}),
-            "boundary_Omega": ("boundary", np.array([b[2] for b in bounds]),
-                               {"long_name": "Omega of the analytic boundary at a = 10",
-                                **one}),
-            "transition_eta": ("transition", np.array([t[0] for t in trans], dtype=float),
-                               {"long_name": "eta of the simulated transition", **one}),
-            "transition_Omega": ("transition", np.array([t[1] for t in trans], dtype=float),
-                                 {"long_name": "Omega where the simulated response changes "
-                                               "type at a = 10 (grid midpoint)", **one}),
-            "transition_before": ("transition", np.array([t[2] for t in trans], dtype=np.int8),
-                                  flag_attrs(RESPONSES, "response below the transition")),
-            "transition_after": ("transition", np.array([t[3] for t in trans], dtype=np.int8),
-                                 flag_attrs(RESPONSES, "response above the transition")),
-        },
+        {**_claim_variables(L, ids),
+         **_sweep_variables(fmap, samples, (resp_o, lyap_o, rerun_o), (resp_a, lyap_a, rerun_a),
+                            fifth, near1),
+         **_boundary_variables(bounds, trans)},
         coords={
             # the identifiers label the claim dimension as an auxiliary coordinate (CF:
             # a coordinate variable must be numeric and monotonic)
@@ -1087,6 +1021,103 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
         # it (the log says how long each part took)
         attrs={"ledger_settings": repr(s), "seed": int(seed)})
     return ds
+
+
+def _claim_variables(L, ids):
+    """The ledger's variables along ``claim`` and ``evidence_row``."""
+    from stickslip.model.metadata import flag_attrs
+
+    text = {c: "; ".join(f"{q} = {_fmt(v)}" for cc, q, v in L.rows if cc == c) for c in ids}
+    one = {"units": "1"}
+    return {
+        "section": ("claim", [CLAIMS[c][0] for c in ids],
+                    {"long_name": "section of the paper"}),
+        "figure": ("claim", [CLAIMS[c][1] for c in ids],
+                   {"long_name": "figure showing the claim"}),
+        "statement": ("claim", [CLAIMS[c][3 - 1] for c in ids],
+                      {"long_name": "the claim in one line"}),
+        "test": ("claim", [CLAIMS[c][3] for c in ids],
+                 {"long_name": "test in tests/test_claims.py checking the numbers"}),
+        "verdict": ("claim", np.array([L.verdict[c] for c in ids], dtype=np.int8),
+                    flag_attrs(VERDICTS, "verdict derived from the evidence")),
+        "evidence": ("claim", [text[c] for c in ids],
+                     {"long_name": "the evidence: computed quantities and values"}),
+        "evidence_claim": ("evidence_row", [r[0] for r in L.rows],
+                           {"long_name": "claim the row belongs to"}),
+        "evidence_quantity": ("evidence_row", [r[1] for r in L.rows],
+                              {"long_name": "quantity computed"}),
+        "evidence_value": ("evidence_row", np.array([r[2] for r in L.rows]),
+                           {"long_name": "value of the quantity", **one}),
+    }
+
+
+def _sweep_variables(fmap, samples, omega_sweeps, a_sweeps, fifth, near1):
+    """The Floquet map, its check points and the sweeps' responses and exponents."""
+    from stickslip.analysis.classification import RESPONSES
+    from stickslip.model.metadata import flag_attrs
+
+    resp_o, lyap_o, rerun_o = omega_sweeps
+    resp_a, lyap_a, rerun_a = a_sweeps
+    resp_attrs = flag_attrs(RESPONSES, "long-term response (classify)")
+    one = {"units": "1"}
+    return {
+        "floquet_max": (("floquet_eta", "floquet_a", "floquet_Omega"), fmap,
+                        {"long_name": "largest |Floquet multiplier| of the symmetric "
+                                      "sliding cycle (NaN outside (17))", **one}),
+        **{k: ("check_point", np.asarray(v, dtype=float),
+               {"long_name": f"Floquet check point: {k[6:]}", **one})
+           for k, v in samples.items()},
+        "omega_sweep_response": (("sweep_eta", "omega_sweep"), resp_o.astype(np.int8),
+                                 resp_attrs),
+        "omega_sweep_lyapunov": (("sweep_eta", "omega_sweep"), lyap_o,
+                                 {"long_name": "largest Lyapunov exponent at a = 10 "
+                                               "(per forcing period)", **one}),
+        "a_sweep_response": (("sweep_eta", "a_sweep"), resp_a.astype(np.int8), resp_attrs),
+        "a_sweep_lyapunov": (("sweep_eta", "a_sweep"), lyap_a,
+                             {"long_name": "largest Lyapunov exponent at Omega = 1/3 "
+                                           "(per forcing period)", **one}),
+        "omega_sweep_rerun": (("sweep_eta", "omega_sweep"), rerun_o.astype(np.int8),
+                              _RERUN_ATTRS),
+        "a_sweep_rerun": (("sweep_eta", "a_sweep"), rerun_a.astype(np.int8), _RERUN_ATTRS),
+        "fifth_rerun": ("fifth_sweep", fifth[3].astype(np.int8), _RERUN_ATTRS),
+        "near1_rerun": ("near1_sweep", near1[3].astype(np.int8), _RERUN_ATTRS),
+        "fifth_response": ("fifth_sweep", fifth[1].astype(np.int8),
+                           flag_attrs(RESPONSES, "long-term response at a = 10, eta = 1/3")),
+        "fifth_lyapunov": ("fifth_sweep", fifth[2],
+                           {"long_name": "largest Lyapunov exponent at a = 10, eta = 1/3 "
+                                         "(per forcing period)", **one}),
+        "near1_response": ("near1_sweep", near1[1].astype(np.int8),
+                           flag_attrs(RESPONSES, "long-term response at a = 10, eta = 1")),
+        "near1_lyapunov": ("near1_sweep", near1[2],
+                           {"long_name": "largest Lyapunov exponent at a = 10, eta = 1 "
+                                         "(per forcing period)", **one}),
+    }
+
+
+def _boundary_variables(bounds, trans):
+    """The analytic boundaries at a = 10 and the simulated transitions."""
+    from stickslip.analysis.classification import RESPONSES
+    from stickslip.model.metadata import flag_attrs
+
+    one = {"units": "1"}
+    return {
+        "boundary_eta": ("boundary", np.array([b[0] for b in bounds]),
+                         {"long_name": "eta of the analytic boundary", **one}),
+        "boundary_condition": ("boundary", [b[1] for b in bounds],
+                               {"long_name": "condition changing truth: (11), (12), (17)"}),
+        "boundary_Omega": ("boundary", np.array([b[2] for b in bounds]),
+                           {"long_name": "Omega of the analytic boundary at a = 10",
+                            **one}),
+        "transition_eta": ("transition", np.array([t[0] for t in trans], dtype=float),
+                           {"long_name": "eta of the simulated transition", **one}),
+        "transition_Omega": ("transition", np.array([t[1] for t in trans], dtype=float),
+                             {"long_name": "Omega where the simulated response changes "
+                                           "type at a = 10 (grid midpoint)", **one}),
+        "transition_before": ("transition", np.array([t[2] for t in trans], dtype=np.int8),
+                              flag_attrs(RESPONSES, "response below the transition")),
+        "transition_after": ("transition", np.array([t[3] for t in trans], dtype=np.int8),
+                             flag_attrs(RESPONSES, "response above the transition")),
+    }
 
 
 def _verdict_names(ds):
