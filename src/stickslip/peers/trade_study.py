@@ -113,7 +113,7 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
 
     cases = CASES if cases is None else cases
     settings = DEFAULT_SETTINGS if settings is None else settings
-    from .simulators import simulators as peers
+    from . import simulators as peers
 
     rows = []
     absent = {m for m in settings if m in PEER_METHODS
