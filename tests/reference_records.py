@@ -204,3 +204,16 @@ def reference_response(acc, dt, period, mu, mu_static=None, zeta=0.0,
         "n_stick_end": kinds.count("stick_end"),
         "n_reversal": kinds.count("reversal"),
     }
+
+
+def synthetic_record(n=1500, dt=0.01, seed=3, pga=3.0):
+    """A band-limited random acceleration with an envelope (not a real record), in m/s2."""
+    from stickslip.records import Record
+
+    rng = np.random.default_rng(seed)
+    t = dt * np.arange(n)
+    w = rng.standard_normal(n)
+    kern = np.exp(-0.5 * (np.arange(-30, 31) / 8.0) ** 2)
+    a = np.convolve(w, kern / kern.sum(), mode="same")
+    a *= (t / t[-1]) ** 1.5 * np.exp(-6 * t / t[-1]) * 40
+    return Record.from_array(a / np.max(np.abs(a)) * pga, dt, name="synthetic")

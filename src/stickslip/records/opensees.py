@@ -43,6 +43,7 @@ import numpy as np
 from stickslip.model.params import ParameterError
 
 from .io import G_STANDARD, Record, read_record
+from .response import _check_real as _real
 
 __all__ = ["opensees_isolator_response", "OpenSeesResult", "OpenSeesError",
            "import_opensees", "MODELS"]
@@ -110,15 +111,6 @@ def _default_log():
         _LOG.append(path)
     return _LOG[0]
 
-
-def _real(name, value, cond, rng):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(v) or not cond(v):
-        raise ParameterError(f"{name} must be {rng}, got {value!r}")
-    return v
 
 
 def _build_elasticpp(ops, k, c, fy, ki):
