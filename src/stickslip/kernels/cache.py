@@ -111,6 +111,41 @@ def configure() -> str:
     return path
 
 
+#: ``@njit`` options of a kernel that only other kernels call: no Python entry point
+#: (``no_cpython_wrapper``: the wrapper unboxes and boxes every argument, half the
+#: compile time of a small kernel taking tuples and arrays) and no C entry point
+#: (``no_cfunc_wrapper``: for first-class function objects, never used here).
+INNER = {"cache": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+#: ``@njit`` options of a kernel called from Python (no C entry point either).
+OUTER = {"cache": True, "no_cfunc_wrapper": True}
+
+
+def plain_types(dispatcher):
+    """One compiled specialisation of a kernel however its callers type their arguments.
+
+    A kernel called from another kernel is compiled for the types at the call site,
+    literal constants included: ``f(x, 0)`` and ``f(x, 1)`` are two compilations
+    (``Literal[int](0)``, ``Literal[int](1)``), and so is every intermediate type the
+    caller's type inference tries (a counter ``n = 0`` is ``Literal[int](0)`` before it
+    is ``int64``).  Each compilation is a whole function, its callees' code linked
+    in and optimised again.  With this decorator (over ``@njit``) nested calls are
+    compiled for the plain types of their arguments (``int64``, ``bool``), which every
+    call site converts to; calls from Python already are.  The code is the same
+    (constants are still constants at the call site, where LLVM inlines), the
+    compilations fewer (measured in ``benchmarks/REPORT-first-use.md``).
+    """
+    from numba.core import types
+
+    get_call_template = dispatcher.get_call_template
+
+    def plain_call_template(args, kws):
+        return get_call_template(tuple(types.unliteral(a) for a in args),
+                                 {k: types.unliteral(v) for k, v in kws.items()})
+
+    dispatcher.get_call_template = plain_call_template
+    return dispatcher
+
+
 # ---------------------------------------------------------------------------
 # the compile notice: a cache miss is said once per process, never a silent minute
 # ---------------------------------------------------------------------------

@@ -15,6 +15,7 @@ from collections import namedtuple
 
 import numpy as np
 from .cache import configure as _configure_cache
+from .cache import INNER, OUTER, plain_types
 
 # numba's cache directory, named after a hash of the kernels' sources, is set
 # before numba loads (an edited kernel is never served from a stale cache)
@@ -87,7 +88,8 @@ Outputs = namedtuple("Outputs", ["events", "slide_ends", "strobe", "dense_t", "d
 Model = namedtuple("Model", ["a", "om", "eta", "alpha", "a_om", "a_om2"])
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _phase_flow_trig(phase, s, sin_s, cos_s, J):
     """Apply the fundamental matrix of a phase over local time ``s`` to J (in place).
 
@@ -106,13 +108,15 @@ def _phase_flow_trig(phase, s, sin_s, cos_s, J):
             J[0, j] = J[0, j] + s * J[1, j]
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _phase_flow(phase, s, J):
     """:func:`_phase_flow_trig` with fresh trig of ``s``."""
     _phase_flow_trig(phase, s, math.sin(s), math.cos(s), J)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _grow(buf, n, max_store):
     """``buf`` with room for row ``n``: doubled (at most ``max_store`` rows) when full.
 
@@ -123,7 +127,11 @@ def _grow(buf, n, max_store):
     if n < cap or cap == 0 or cap >= max_store:
         return buf
     new = np.empty((min(2 * cap, max_store), buf.shape[1]))
-    new[:cap] = buf
+    # an explicit copy: the slice assignment ``new[:cap] = buf`` compiles numba's
+    # shape-mismatch error message (string formatting), seconds of compile time
+    for i in range(cap):
+        for j in range(buf.shape[1]):
+            new[i, j] = buf[i, j]
     return new
 
 
@@ -137,7 +145,8 @@ Span = namedtuple("Span", ["phase", "k0", "th0", "tau0", "s_len", "x0", "v0", "s
 Cursor = namedtuple("Cursor", ["n_st", "i_dense", "t_next"])
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _state_in_phase(span, s, th, md):
     """(x, v) at local time ``s`` of a phase (``th``: the forcing phase there)."""
     if span.phase == PHASE_STICK:
@@ -145,7 +154,8 @@ def _state_in_phase(span, s, th, md):
     return slide_state(s, span.sig, span.x0, span.v0, md.eta)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _strobe_samples(span, is_last, slack, md, win, st_k_first, n_st, st_buf, jac_buf, cnt_buf,
                     J, cnt):
     """Stroboscopic samples (with their tangent maps and counts) inside one phase.
@@ -187,7 +197,8 @@ def _strobe_samples(span, is_last, slack, md, win, st_k_first, n_st, st_buf, jac
     return n_st, s_anchor, math.inf
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _dense_samples(span, is_last, slack, md, i_dense, dense_t, dense_buf):
     """Dense samples inside one phase; returns the new index and the next pending time."""
     while i_dense < dense_t.shape[0]:
@@ -205,7 +216,8 @@ def _dense_samples(span, is_last, slack, md, i_dense, dense_t, dense_buf):
     return i_dense, math.inf
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _sample_phase(span, is_last, md, win, st_k_first, cur, st_buf, dense_t, dense_buf, jac_buf,
                   cnt_buf, J, cnt):
     """Write the stroboscopic and dense samples that fall inside one phase.
@@ -239,7 +251,8 @@ def _sample_phase(span, is_last, md, win, st_k_first, cur, st_buf, dense_t, dens
     return Cursor(n_st, i_dense, t_next), s_anchor
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _sample_due(tau0, s_len, t_next):
     """Whether the phase [tau0, tau0 + s_len] may hold the next sample at ``t_next``.
 
@@ -249,7 +262,8 @@ def _sample_due(tau0, s_len, t_next):
     return t_next <= tau0 + s_len + 1e-9 * (1.0 + abs(tau0) + s_len)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _start_phase(md, x0, v0, th_start, sin_t, cos_t, sig_start):
     """Phase and sliding sign at tau = 0 from v_rel(0) and f_req(0).
 
@@ -270,7 +284,8 @@ def _start_phase(md, x0, v0, th_start, sin_t, cos_t, sig_start):
     return PHASE_SLIDE, 1.0 if w > 0.0 else -1.0
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def _slide_end_event(md, th, sin_th, cos_th, x, sig, touch):
     """Classify the end of a sliding phase at phase ``th`` (v_rel = 0 there).
 
@@ -289,7 +304,8 @@ def _slide_end_event(md, th, sin_th, cos_th, x, sig, touch):
     return EV_REVERSAL, -1.0 if f_req > 0.0 else 1.0, 0.0, 0.0, 0.0, 0.0
 
 
-@njit(cache=True, inline='always')
+@plain_types
+@njit(**INNER, inline='always')
 def _break_loose(md, k, th, lam, dth, b, sin_e, cos_e, s_rest, J, want_jac):
     """End of a sticking phase (closed form): |f_req| reaches ``b = +-1`` after ``dth``.
 
@@ -308,7 +324,8 @@ def _break_loose(md, k, th, lam, dth, b, sin_e, cos_e, s_rest, J, want_jac):
     return k + dk, th, md.a * sin_e + lam, md.a_om * cos_e, -b
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _slide_end_saltation(md, code, x, sin_th, sig_old, sig, J):
     """Tangent map across the event that ends a sliding phase (in place on J).
 
@@ -327,7 +344,8 @@ def _slide_end_saltation(md, code, x, sin_th, sig_old, sig, J):
         J[1, 1] *= zp / zm
 
 
-@njit(cache=True, inline='always')
+@plain_types
+@njit(**INNER, inline='always')
 def _slide_to_event(md, k, th, x, v, sig, s_end, touch, sin_s, cos_s, sin_e, cos_e, s_anchor,
                     J, want_jac):
     """End of a sliding phase of length ``s_end`` (found by the root search).
@@ -354,13 +372,15 @@ def _slide_to_event(md, k, th, x, v, sig, s_end, touch, sin_s, cos_s, sin_e, cos
     return k + dk, th, x, v, code, sig_new, dth, b, s_e, c_e
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _abs_time(k, th, th_start, om):
     """Absolute time tau of forcing period ``k``, phase ``th`` (runs start at ``th_start``)."""
     return ((k * TWO_PI - th_start) + th) / om
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events, max_store,
               out):
     """Simulate one parameter point from tau = 0 to the horizon.
@@ -414,8 +434,16 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     want_jac = jac_buf.shape[0] > 0
     want_times = ev_buf.shape[0] > 0 or se_buf.shape[0] > 0  # event times stored
     want_samples = st_buf.shape[0] > 0 or dense_t.shape[0] > 0
-    J = np.eye(2)  # tangent map since the last stroboscopic sample
-    cnt = np.zeros(3)  # stick starts, reversals, time sticking since the last sample
+    # np.empty and explicit stores: np.eye and np.zeros compile constructors of their own
+    J = np.empty((2, 2))  # tangent map since the last stroboscopic sample
+    J[0, 0] = 1.0
+    J[0, 1] = 0.0
+    J[1, 0] = 0.0
+    J[1, 1] = 1.0
+    cnt = np.empty(3)  # stick starts, reversals, time sticking since the last sample
+    cnt[0] = 0.0
+    cnt[1] = 0.0
+    cnt[2] = 0.0
     # first stroboscopic period at or after the window start
     st_k_first = win.k_rec if win.st_phase >= win.th_rec else win.k_rec + 1
 
@@ -568,7 +596,8 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     return status, n_ev, n_se, cur.n_st, cur.i_dense, ev_buf, se_buf
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def fill_event_records(ev_buf, n, records):
     """Copy ``n`` rows (t, x, v, code) of ``ev_buf`` into the structured ``records``.
 
@@ -595,9 +624,10 @@ BatchBuffers = namedtuple("BatchBuffers", ["se", "n_se", "st", "final", "status"
                                            "cnt"])
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
-    """Run point ``i`` of a batch into its own rows of ``buf`` (both batch kernels' body).
+    """Run point ``i`` of a batch into its own rows of ``buf`` (the batch kernels' body).
 
     The buffers never grow here: truncation is flagged by ``buf.n_se``.
     """
@@ -609,7 +639,8 @@ def _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
     buf.status[i] = st
 
 
-@njit(cache=True, parallel=True)
+@plain_types
+@njit(**OUTER, parallel=True)
 def run_batch(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
     """Run many parameter points in parallel (one point per ``prange`` item).
 
@@ -622,7 +653,8 @@ def run_batch(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
         _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)
 
 
-@njit(cache=True, nogil=True)
+@plain_types
+@njit(**OUTER, nogil=True)
 def run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
     """:func:`run_batch` on the calling thread, with the GIL released.
 
@@ -630,5 +662,14 @@ def run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
     threads run side by side: numba's default threading layer must not be
     entered from two threads at once, this kernel never enters it.
     """
+    # _batch_point's body, written out: a call would make one more compiled module
+    # holding all of run_point's code, optimised and emitted once more (a second of
+    # the first classify's compilation).  (Inlining it, inline='always', loses the
+    # buffer writes inside run_batch's prange in numba 0.68.)
     for i in range(a.shape[0]):
-        _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)
+        out = Outputs(np.empty((0, 4)), buf.se[i], buf.st[i], np.empty(0), np.empty((0, 3)),
+                      buf.jac[i], buf.cnt[i], buf.final[i])
+        st, _, n_se, _, _, _, _ = run_point(a[i], om[i], eta[i], x0[i], v0[i], th0[i], 0.0,
+                                            win, root_tol, max_events, 0, out)
+        buf.n_se[i] = n_se
+        buf.status[i] = st

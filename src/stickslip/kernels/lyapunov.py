@@ -12,13 +12,15 @@ import math
 
 import numpy as np
 from .cache import configure as _configure_cache
+from .cache import INNER, OUTER, plain_types
 
 _configure_cache()
 
 from numba import njit  # noqa: E402
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _window(jac, i, lo, hi, u0, u1):
     """Mean log stretch per map of point i's maps ``jac[i, lo:hi]`` from (u0, u1).
 
@@ -55,7 +57,8 @@ def _window(jac, i, lo, hi, u0, u1):
     return total / max(hi - lo, 1)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def exponents(jac, windows, u0, u1):
     """Exponents of ``jac`` (n, N, 2, 2) over each window ``(lo, hi)``; (n, n_windows)."""
     n = jac.shape[0]

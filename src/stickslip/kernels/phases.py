@@ -23,6 +23,7 @@ import math
 from collections import namedtuple
 
 from .cache import configure as _configure_cache
+from .cache import INNER, OUTER, plain_types
 
 # numba's cache directory, named after a hash of the kernels' sources, is set
 # before numba loads (an edited kernel is never served from a stale cache)
@@ -60,7 +61,8 @@ MAX_REFINE_STEPS = 200
 STEP_STRETCH = 2.0
 
 
-@njit(cache=True, fastmath=False)
+@plain_types
+@njit(**OUTER, fastmath=False)
 def wrap_phase(theta):
     """Reduce a forcing phase to [0, 2 pi); returns (whole periods, reduced phase)."""
     n = math.floor(theta * INV_TWO_PI)
@@ -75,7 +77,8 @@ def wrap_phase(theta):
     return n, r
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def stick_end_phase(theta0, sin_t0, cos_t0, lam, alpha):
     """Forcing-phase advance until a sticking phase started at ``theta0`` ends.
 
@@ -142,13 +145,15 @@ def stick_end_phase(theta0, sin_t0, cos_t0, lam, alpha):
     return best, boundary, sin_end, cos_end
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def slide_state(s, sig, x0, v0, eta):
     """Position and velocity ``s`` time units into a sliding phase (eq. 7)."""
     return slide_state_trig(math.sin(s), math.cos(s), sig, x0, v0, eta)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def slide_state_trig(sin_s, cos_s, sig, x0, v0, eta):
     """:func:`slide_state` from ``sin s`` and ``cos s`` already at hand."""
     c1 = x0 + eta * sig
@@ -169,7 +174,8 @@ SlidePoint = namedtuple(
     "SlidePoint", ["s", "g", "d1", "d2", "d3", "sin_s", "cos_s", "sin_th", "cos_th"])
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _norm(p, q):
     """hypot(p, q): a plain square root unless p^2 + q^2 under- or overflows."""
     n2 = p * p + q * q
@@ -178,7 +184,8 @@ def _norm(p, q):
     return math.hypot(p, q)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def slide_phase(sin_t0, cos_t0, x0, v0, sig, a, om, eta, vscale):
     """The coefficient bundle of a sliding phase started at (x0, v0), phase theta0."""
     # one division, unless 1 / vscale would overflow (subnormal scales)
@@ -198,7 +205,8 @@ def slide_phase(sin_t0, cos_t0, x0, v0, sig, a, om, eta, vscale):
     return SlidePhase(sig, c1, w0, u0, u0 + w0, a_om, a_om2, a_om2 * om, sin_t0, cos_t0, om)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def slide_point(s, ph):
     """g = sig v_rel, g' and g'' at local time ``s``, free of cancellation at s -> 0.
 
@@ -230,13 +238,15 @@ def slide_point(s, ph):
     return SlidePoint(s, sg * vrel, sg * d1, sg * d2, sg * d3, sin_s, cos_s, sin_th, cos_th)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _with(pt, g, d1):
     """``pt`` with g and g' replaced (a proven bound, or a clipped slope)."""
     return SlidePoint(pt.s, g, d1, pt.d2, pt.d3, pt.sin_s, pt.cos_s, pt.sin_th, pt.cos_th)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def _rotate(pt, t, om):
     """Trig at ``pt.s + t`` by angle addition, for |t|, |om t| <= 1e-3.
 
@@ -254,7 +264,8 @@ def _rotate(pt, t, om):
             pt.sin_th * cw + pt.cos_th * sw, pt.cos_th * cw - pt.sin_th * sw)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _first_root(g, d, c):
     """First positive root of ``g + d t + c t^2 / 2`` for g > 0 (``inf`` if none).
 
@@ -270,19 +281,22 @@ def _first_root(g, d, c):
     return math.inf
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _end(s, status, n_eval, pt):
     """Result tuple of :func:`slide_end_time` at an evaluated point."""
     return s, status, n_eval, pt.sin_s, pt.cos_s, pt.sin_th, pt.cos_th
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _end_no_trig(s, status, n_eval):
     """Result tuple where the driver needs no trig (horizon, failures)."""
     return s, status, n_eval, math.nan, math.nan, math.nan, math.nan
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
     """First zero of v_rel after the start of a sliding phase.
 
@@ -481,7 +495,8 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
     return _end_no_trig(pt.s, SLIDE_BUDGET, n_eval)
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _refine(pt, lo, hi, ph, b4, root_tol, touch_tol):
     """Zero of g = sig * v_rel in a bracket with g(lo) >= 0 >= g(hi).
 

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from .cache import configure as _configure_cache
+from .cache import INNER, OUTER, plain_types
 
 _configure_cache()
 
@@ -23,7 +24,8 @@ from numba import njit  # noqa: E402
 DBL_MAX = float(np.finfo(np.float64).max)  # where numpy's nan_to_num puts +-inf
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
 def _repeats(P, i, p, thr):
     """Whether point i's record repeats after p samples: |P[n+p] - P[n]| <= thr for all n."""
     for n in range(P.shape[1] - p):
@@ -34,7 +36,8 @@ def _repeats(P, i, p, thr):
     return True
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def smallest_periods(P, thr, p_max):
     """Smallest p <= p_max (and <= N - 1) at which each record repeats; 0 if none.
 
@@ -42,8 +45,9 @@ def smallest_periods(P, thr, p_max):
     """
     n, N = P.shape[0], P.shape[1]
     top = min(p_max, N - 1)
-    period = np.zeros(n, dtype=np.int64)
+    period = np.empty(n, dtype=np.int64)  # np.empty + a loop: np.zeros compiles more
     for i in range(n):
+        period[i] = 0
         for p in range(1, top + 1):
             if _repeats(P, i, p, thr[i]):
                 period[i] = p
@@ -51,7 +55,8 @@ def smallest_periods(P, thr, p_max):
     return period
 
 
-@njit(cache=True)
+@plain_types
+@njit(**OUTER)
 def record_extent(P):
     """Per record: the largest |P| (0 for an all-NaN record) and the spread.
 
@@ -61,9 +66,11 @@ def record_extent(P):
     without their masked copies of the record.
     """
     n, N, d = P.shape
-    size = np.zeros(n)
-    spread = np.full(n, np.nan)
+    size = np.empty(n)  # np.empty + a loop: np.zeros and np.full compile more
+    spread = np.empty(n)
     for i in range(n):
+        size[i] = 0.0
+        spread[i] = np.nan
         for c in range(d):
             hi = -np.inf
             lo = np.inf
@@ -82,7 +89,8 @@ def record_extent(P):
     return size, spread
 
 
-@njit(cache=True, error_model="numpy")  # x / 0 is +-inf or NaN, as in numpy, not an error
+@plain_types
+@njit(**INNER, error_model="numpy")  # x / 0 is +-inf or NaN, as in numpy, not an error
 def _cell(x, res):
     """Index of the cell of size ``res`` holding x, as numpy's floor + nan_to_num(nan=-1e300)."""
     c = np.floor(x / res)  # a float (math.floor would be an int64, undefined for NaN, inf)
@@ -95,40 +103,62 @@ def _cell(x, res):
     return c
 
 
-@njit(cache=True)
+@plain_types
+@njit(**INNER)
+def _sift(cx, cv, root, end):
+    """Sift pair ``root`` down the max-heap of the pairs ``k < end`` (by cx, then cv)."""
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and (cx[child] < cx[child + 1] or (
+                cx[child] == cx[child + 1] and cv[child] < cv[child + 1])):
+            child += 1
+        if not (cx[root] < cx[child] or (cx[root] == cx[child] and cv[root] < cv[child])):
+            return
+        cx[root], cx[child] = cx[child], cx[root]
+        cv[root], cv[child] = cv[child], cv[root]
+        root = child
+
+
+@plain_types
+@njit(**INNER)
+def _sort_cells(cx, cv, n):
+    """Sort the pairs ``(cx[k], cv[k])``, ``k < n``, by cx then cv, in place (heapsort).
+
+    Written out rather than ``np.argsort`` and ``ndarray.sort``: those compile numba's
+    quicksort for each array type, seconds of compile time for a record of a few
+    hundred cells.  The keys are finite (:func:`_cell`), so ``<`` is a total order.
+    """
+    for root in range(n // 2 - 1, -1, -1):
+        _sift(cx, cv, root, n)
+    for end in range(n - 1, 0, -1):  # the heap's largest pair goes to the end
+        cx[0], cx[end] = cx[end], cx[0]
+        cv[0], cv[end] = cv[end], cv[0]
+        _sift(cx, cv, 0, end)
+
+
+@plain_types
+@njit(**OUTER)
 def distinct_cells(P, res):
     """Distinct (x, v) cells of size ``res[i]`` visited by each record ``P[i]`` (n, N, 2).
 
-    Sorted by the x cell, then each run of equal x cells by its v cells (in
-    place, no allocation per run); every change of either counts a new cell.
-    NaN samples share one cell (a record cut short counts its missing part once).
+    The cells are sorted by x cell, then v cell (:func:`_sort_cells`, in place, no
+    allocation per record); every change of either between neighbours counts a new
+    cell.  NaN samples share one cell (a record cut short counts its missing part once).
     """
     n, N = P.shape[0], P.shape[1]
-    out = np.ones(n, dtype=np.int64)
+    out = np.empty(n, dtype=np.int64)  # every entry written below
     cx = np.empty(N)
     cv = np.empty(N)
-    run = np.empty(N)
     for i in range(n):
         for k in range(N):
             cx[k] = _cell(P[i, k, 0], res[i])
             cv[k] = _cell(P[i, k, 1], res[i])
-        order = np.argsort(cx)
-        count = 0
-        k = 0
-        while k < N:
-            # the run of samples sharing the x cell of order[k]
-            m = 0
-            x_cell = cx[order[k]]
-            while k < N and cx[order[k]] == x_cell:
-                run[m] = cv[order[k]]
-                m += 1
-                k += 1
-            count += 1
-            if m > 1:
-                vs = run[:m]
-                vs.sort()
-                for j in range(1, m):
-                    if vs[j] != vs[j - 1]:
-                        count += 1
+        _sort_cells(cx, cv, N)
+        count = 1 if N > 0 else 0
+        for k in range(1, N):
+            if cx[k] != cx[k - 1] or cv[k] != cv[k - 1]:
+                count += 1
         out[i] = max(count, 1)
     return out
