@@ -549,7 +549,7 @@ $defs:
       energy:
         type: boolean
         default: false
-        description: also store input, friction and damping energy (~1.7x the cost)
+        description: also store input, friction and damping energy (~2x the cost)
       plot:
         type: object
         additionalProperties: false

@@ -214,7 +214,7 @@ def spectrum_points(records, rec, period, mu, *, eta=1.0, zeta=0.0, configuratio
     zeta : float
         Damping ratio (>= 0).  ``configuration``: ``"isolator"`` or ``"belt"``.
     energy : bool
-        Also integrate the energies (input, friction, damping; ~1.7x the cost).
+        Also integrate the energies (input, friction, damping; ~2x the cost).
     threads : int or None
         1: the calling thread (GIL released); more: numba's parallel batch; None: all.
 

@@ -201,7 +201,7 @@ register(SceneKind(
               "zeta": _ZETA, "configuration": _CONFIGURATION,
               "energy": {"type": "boolean", "default": False,
                          "description": "also store input, friction and damping energy "
-                                        "(~1.7x the cost)"},
+                                        "(~2x the cost)"},
               "plot": {"type": "object", "additionalProperties": False, "default": {},
                        "description": "what the figures draw (figure only)",
                        "properties": {"mu_lines": {"type": "integer", "minimum": 1,
