@@ -58,10 +58,12 @@ properties:
           - attractor_map
           - basins
           - bifurcation
+          - boundary_curves
           - claims_ledger
           - den_hartog_viscous
           - isolator_spectrum
           - map_comparison
+          - orbit_branch
           - phase_portrait
           - record_response
           - reference_maps
@@ -93,6 +95,12 @@ properties:
       - if:
           properties:
             kind:
+              const: boundary_curves
+        then:
+          $ref: '#/$defs/boundary_curves'
+      - if:
+          properties:
+            kind:
               const: claims_ledger
         then:
           $ref: '#/$defs/claims_ledger'
@@ -114,6 +122,12 @@ properties:
               const: map_comparison
         then:
           $ref: '#/$defs/map_comparison'
+      - if:
+          properties:
+            kind:
+              const: orbit_branch
+        then:
+          $ref: '#/$defs/orbit_branch'
       - if:
           properties:
             kind:
@@ -370,6 +384,157 @@ $defs:
         minimum: 8
         maximum: 1000000
         default: 100
+  boundary_curves:
+    type: object
+    additionalProperties: false
+    description: existence boundaries of periodic orbits continued in (a, Omega) for one eta (stickslip.continue_boundary),
+      over the Fig. 6 maps
+    required:
+    - kind
+    - eta
+    - curves
+    properties:
+      kind:
+        const: boundary_curves
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+      curves:
+        type: array
+        minItems: 1
+        maxItems: 32
+        items:
+          type: object
+          additionalProperties: false
+          required:
+          - a
+          - Omega
+          - parameter
+          - toward
+          - stop
+          properties:
+            a:
+              type: number
+              minimum: 0
+              description: a of a point on the orbit's branch
+            Omega:
+              type: number
+              exclusiveMinimum: 0
+              description: Omega of that point
+            parameter:
+              enum:
+              - a
+              - Omega
+              description: the parameter the boundary is located in at each curve point (the other one
+                is stepped)
+            toward:
+              type: number
+              description: the orbit is continued in parameter towards this value to its boundary
+            stop:
+              type: number
+              description: end value of the other parameter
+            kind:
+              enum:
+              - event
+              - fold
+              - branch_point
+              - period_doubling
+              - neimark_sacker
+              default: event
+              description: 'the boundary followed: the first event-structure end (event) or a smooth bifurcation'
+            x0:
+              type: number
+            v0:
+              type: number
+            period:
+              type: integer
+              minimum: 1
+              maximum: 64
+            step2:
+              type: number
+              exclusiveMinimum: 0
+              description: initial step in the curve parameter
+            min_step2:
+              type: number
+              exclusiveMinimum: 0
+            max_step2:
+              type: number
+              exclusiveMinimum: 0
+            max_points:
+              type: integer
+              minimum: 1
+              maximum: 100000
+            label:
+              type: string
+              description: legend text
+        description: the curves, each from a point on an orbit's branch
+      a:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: a > 0 (log axis)
+        description: a range of the maps (log axis)
+        default:
+        - 0.1
+        - 100.0
+      Omega:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+          description: Omega = omega_b/omega, > 0
+        description: Omega range of the maps (log axis)
+        default:
+        - 0.05
+        - 10.0
+      n_a:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 300
+        description: grid size
+      n_Omega:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 400
+        description: grid size
+      classified_map:
+        type: string
+        default: ''
+        description: 'a map_comparison scene of this config whose classified responses the curves are
+          drawn over too (empty: none)'
+      zoom:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          a:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items:
+              type: number
+              exclusiveMinimum: 0
+              description: a > 0 (log axis)
+            description: a range
+          Omega:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items:
+              type: number
+              exclusiveMinimum: 0
+              description: Omega = omega_b/omega, > 0
+            description: Omega range
+        description: 'a further panel over this window (linear axes); empty: none'
   claims_ledger:
     type: object
     additionalProperties: false
@@ -667,6 +832,107 @@ $defs:
         default:
         - 0.1
         - 1.0
+  orbit_branch:
+    type: object
+    additionalProperties: false
+    description: 'a periodic orbit continued in one parameter (stickslip.continue_orbit): branch diagram
+      with stability and the located bifurcations'
+    required:
+    - kind
+    - a
+    - Omega
+    - eta
+    - parameter
+    - stop
+    properties:
+      kind:
+        const: orbit_branch
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+      Omega:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+      zeta:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: dashpot ratio zeta (extended model)
+      a_A:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: spring-support amplitude (extended model, Omega_A = Omega)
+      phi_A:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 6.283185307179586
+        default: 0.0
+        description: spring-support phase
+      parameter:
+        enum:
+        - Omega
+        - a
+        - a_A
+        - eta
+        - zeta
+        description: the continuation parameter
+      stop:
+        type: number
+        description: end value of the parameter
+      x0:
+        type: number
+        description: 'guess of the orbit''s position at forcing phase 0 (default: the response settled
+          from rest)'
+      v0:
+        type: number
+        description: guess of its velocity
+      period:
+        type: integer
+        minimum: 1
+        maximum: 64
+        description: 'period in forcing periods (default: the classifier''s, or 1 with x0, v0)'
+      step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 0.01
+        description: initial pseudo-arclength step in (x, v, parameter)
+      max_step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 0.05
+        description: largest step
+      min_step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 1.0e-07
+        description: smallest step
+      max_steps:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 2000
+        description: bound on continuation steps (accepted or refused)
+      double_at_period_doubling:
+        type: boolean
+        default: false
+        description: switch to the doubled orbit at each located period doubling and continue it too
+      max_doublings:
+        type: integer
+        minimum: 1
+        maximum: 8
+        default: 2
+        description: at most this many doubled branches
   phase_portrait:
     type: object
     additionalProperties: false

@@ -5,12 +5,16 @@
   period doublings, Neimark-Sacker points and event-structure boundaries
   (grazing, reversal <-> stick) located on the way;
 * :func:`continue_boundary` -- a located event-structure boundary continued in a
-  second parameter.
+  second parameter;
+* :func:`continue_doubled` -- the branch switch at a located period doubling: the
+  doubled orbit, continued.
 
 Method, limits and cost: ``docs/continuation.md``.
 """
 
 from .boundary import continue_boundary
 from .branch import BIFURCATIONS, ContinuationError, continue_orbit
+from .switch import continue_doubled
 
-__all__ = ["continue_orbit", "continue_boundary", "BIFURCATIONS", "ContinuationError"]
+__all__ = ["continue_orbit", "continue_boundary", "continue_doubled", "BIFURCATIONS",
+           "ContinuationError"]

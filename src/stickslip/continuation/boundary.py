@@ -322,7 +322,8 @@ def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
         "boundary": ("point", np.array([c.name for c in curve], dtype=object),
                      {"long_name": "vanishing event-structure margin (graze: a sliding phase "
                                    "touches v_rel = 0; reversal: a reversal turns into a "
-                                   "stick start; stick_start; slide_length; stick_graze), "
+                                   "stick start; stick_start; slide_length; stick_graze; "
+                                   "stick_end), "
                                    "or the smooth bifurcation continued"}),
         "bifurcation": ("point", flags, {
             "long_name": "kind of boundary",
@@ -336,7 +337,7 @@ def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
                       {"long_name": "event sequence of the orbit over its period"}),
         "residual": ("point", resid, {**f, "long_name": "max|P^p(y) - y| / (1 + max|y|) from "
                                                         "an independent stickslip.simulate run"}),
-    }, coords={"point": ("point", np.arange(n), {"long_name": "curve point"}),
+    }, coords={"point": ("point", np.arange(n), {"long_name": "curve point", "units": "1"}),
                parameter2: ("point", [c.vals[parameter2] for c in curve],
                             {**f, "long_name": PARAMETERS[parameter2][3]})})
     ds.attrs.update({"Conventions": "CF-1.10", "parameter": parameter, "parameter2": parameter2,

@@ -52,7 +52,8 @@ _FLAG = {v: k for k, v in BIFURCATIONS.items()}
 
 #: Which bifurcation a vanishing event-structure margin is.
 _MARGIN_FLAG = {"graze": "grazing", "reversal": "grazing", "stick_start": "signature_change",
-                "slide_length": "signature_change", "stick_graze": "grazing"}
+                "slide_length": "signature_change", "stick_graze": "grazing",
+                "stick_end": "grazing"}
 
 
 class ContinuationError(RuntimeError):
@@ -692,16 +693,24 @@ def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None
     return ds
 
 
-def _verify(model, u):
-    """Scaled residual of ``P^p(y) - y`` from :func:`stickslip.simulate` (not the batch kernel)."""
+def _verify(model, u, section=False):
+    """Scaled residual of ``P^p(y) - y`` from :func:`stickslip.simulate` (not the batch kernel).
+
+    With ``section``: also the orbit's ``p`` states at forcing phase 0 (``x``, ``v``
+    arrays, the first one ``y`` itself) from the same run.
+    """
     from stickslip.solve.trajectory import simulate
 
     q = model.at(u[2])
     kw = {k: q[k] for k in _MODEL_KEYS if k in q}
     tr = simulate(q["a"], q["Omega"], q["eta"], model.p * 2 * math.pi / q["Omega"],
-                  x0=float(u[0]), v0=float(u[1]), outputs=(), as_xarray=False, **kw)
+                  x0=float(u[0]), v0=float(u[1]), outputs=("strobe",) if section else (),
+                  strobe_phase=0.0 if section else None, as_xarray=False, **kw)
     fs = tr.final_state
-    return max(abs(fs["x"] - u[0]), abs(fs["v"] - u[1])) / (1.0 + max(abs(u[0]), abs(u[1])))
+    res = max(abs(fs["x"] - u[0]), abs(fs["v"] - u[1])) / (1.0 + max(abs(u[0]), abs(u[1])))
+    if not section:
+        return res
+    return res, np.asarray(tr.strobe["x"][:model.p]), np.asarray(tr.strobe["v"][:model.p])
 
 
 def _dataset(br, m, params, parameter):
@@ -712,6 +721,7 @@ def _dataset(br, m, params, parameter):
     n = len(pts)
     mu = np.array([np.sort_complex(p.mu)[::-1] for p in pts]).reshape(n, 2)
     mx = np.abs(mu).max(axis=1)
+    checked = [_verify(m, p.u, section=True) for p in pts]
     dims = ("step",)
     f = {"units": "1"}
     data = {
@@ -737,13 +747,19 @@ def _dataset(br, m, params, parameter):
             "flag_meanings": " ".join(BIFURCATIONS[k] for k in sorted(BIFURCATIONS))}),
         "event_boundary": (dims, np.array(notes, dtype=object),
                            {"long_name": "event-structure margin that vanishes here "
-                                         "(graze, reversal, stick_start, slide_length; "
+                                         "(graze, reversal, stick_start, slide_length, "
+                                         "stick_graze, stick_end; "
                                          "empty elsewhere)"}),
-        "residual": (dims, [_verify(m, p.u) for p in pts],
+        "residual": (dims, [c[0] for c in checked],
                      {**f, "long_name": "max|P^p(y) - y| / (1 + max|y|) from an independent "
                                         "stickslip.simulate run"}),
         "newton_iterations": (dims, np.array([p.iters for p in pts], np.int32),
                               {"units": "1", "long_name": "corrector iterations"}),
+        "x_orbit": (("step", "section"), np.array([c[1] for c in checked]).reshape(n, m.p),
+                    {**f, "long_name": "position at forcing phase 0 after k forcing periods "
+                                       "(the orbit's p points on the section; k = 0: x)"}),
+        "v_orbit": (("step", "section"), np.array([c[2] for c in checked]).reshape(n, m.p),
+                    {**f, "long_name": "velocity at forcing phase 0 after k forcing periods"}),
         "arclength": (dims, [p.pos for p in pts],
                       {**f, "long_name": "pseudo-arclength in (x, v, parameter)"}),
     }
@@ -754,10 +770,12 @@ def _dataset(br, m, params, parameter):
     lam = [p.u[2] for p in pts]
     meaning = PARAMETERS[parameter][3]
     ds = xr.Dataset(data, coords={
-        "step": ("step", np.arange(n), {"long_name": "continuation step"}),
+        "step": ("step", np.arange(n), {"long_name": "continuation step", "units": "1"}),
         parameter: ("step", lam, {"units": _UNITS[parameter], "long_name": meaning}),
         "multiplier": ("multiplier", [0, 1], {"long_name": "multiplier index, by decreasing "
-                                                          "real part"})})
+                                                          "real part", "units": "1"}),
+        "section": ("section", np.arange(m.p), {"long_name": "forcing periods from the "
+                                                             "orbit's point x, v", "units": "1"})})
     ds.attrs.update({
         "Conventions": "CF-1.10",
         "title": f"period-{m.p} orbit continued in {parameter}",

@@ -42,7 +42,7 @@ EVENT_LETTERS = {eng.EV_STICK_START: "S", eng.EV_STICK_END: "E", eng.EV_REVERSAL
 
 #: Event-structure margins (test functions of the non-smooth boundaries); each is
 #: positive on the branch and zero where the event sequence changes.
-MARGIN_NAMES = ("graze", "reversal", "stick_start", "slide_length", "stick_graze")
+MARGIN_NAMES = ("graze", "reversal", "stick_start", "slide_length", "stick_graze", "stick_end")
 
 
 def canonical(signature):
@@ -224,7 +224,12 @@ class Model:
           the next stick start (0: two sticking phases merge);
         * ``stick_graze``: smallest ``1 - |f_req|`` at an interior extremum of
           ``f_req = alpha sin(theta) + lam`` inside a sticking phase (0: the
-          sticking phase touches the static limit inside and splits).
+          sticking phase touches the static limit inside and splits);
+        * ``stick_end``: smallest ``|f_req| - 1`` at the first extremum of the
+          sticking phase's ``f_req`` at or after its end (0: the phase ends at a
+          tangential touch of the static limit; beyond, ``f_req`` no longer
+          reaches it there and the phase lasts until a later crossing -- the
+          mirror of ``stick_graze``, and as there the map jumps).
 
         Returns
         -------
@@ -260,6 +265,9 @@ class Model:
                         ext = al * (1.0 if k % 2 == 0 else -1.0) + lam_
                         margins["stick_graze"] = min(margins["stick_graze"], 1.0 - abs(ext))
                         k += 1
+                    if int(codes[i + 1]) == eng.EV_STICK_END:
+                        ext = al * (1.0 if k % 2 == 0 else -1.0) + lam_
+                        margins["stick_end"] = min(margins["stick_end"], abs(ext) - 1.0)
                 continue
             if i + 1 >= t.size:
                 continue  # the phase runs past the simulated horizon (never for p >= 1 orbits)
@@ -400,6 +408,10 @@ def _margins_extended(ev, one, q):
                     ext = A * math.sin(tk) + B * math.cos(tk) + lam_
                     margins["stick_graze"] = min(margins["stick_graze"], 1.0 - abs(ext))
                     k += 1
+                if int(codes[i + 1]) == eng.EV_STICK_END:
+                    tk = th_ext + k * math.pi
+                    ext = A * math.sin(tk) + B * math.cos(tk) + lam_
+                    margins["stick_end"] = min(margins["stick_end"], abs(ext) - 1.0)
             continue
         if i + 1 >= t.size:
             continue

@@ -142,8 +142,16 @@ def plan(config):
         for spec in kind.figures:
             fid = f"{scene}{spec.suffix}"
             parts = tuple(p for p in spec.parts(s) if p in ids)
+            dids = tuple(ids[p] for p in parts)
+            # datasets of other scenes a figure draws over (``extra["figure_inputs"]``:
+            # (scene, settings, config) -> {label: (other scene, its part)}; it raises
+            # ConfigError for a bad reference)
+            links = kind.extra.get("figure_inputs")
+            for label, (other, opart) in (links(scene, s, config) if links else {}).items():
+                parts += (label,)
+                dids += (dataset_ids_of(config, other)[opart],)
             figures[fid] = FigurePlan(id=fid, scene=scene, suffix=spec.suffix,
-                                      datasets=tuple(ids[p] for p in parts), parts=parts,
+                                      datasets=dids, parts=parts,
                                       settings=s, caption=caption_of(scene, s, spec))
         if kind.tables is not None:
             parts = tuple(ids)
@@ -438,8 +446,11 @@ def plot_figure(config, figure, data_paths, out_stem):
         raise ConfigError(f"no figure {figure!r}; the config draws {', '.join(p.figures)}")
     f = p.figures[figure]
     spec = next(x for x in kind_of(f.settings).figures if x.suffix == f.suffix)
-    datasets = {part: open_scene_dataset(path, f.scene, f.settings)
-                for part, path in zip(f.parts, data_paths)}
+    # each dataset is checked against the settings of the scene that writes it (another
+    # scene's, for a dataset the figure draws over)
+    owners = [p.datasets[d].scene for d in f.datasets]
+    datasets = {part: open_scene_dataset(path, owner, p.config["scenes"][owner])
+                for part, owner, path in zip(f.parts, owners, data_paths)}
     fig = spec.plot(datasets, f.settings)
     plotting.save(fig, out_stem)
 
