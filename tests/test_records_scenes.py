@@ -225,7 +225,7 @@ def _snakemake(cfg_path, *extra):
 def test_tiny_study_end_to_end_and_a_changed_record_reruns(tmp_path):
     rec = _write_record(tmp_path / "quake.csv", n=400)
     results = tmp_path / "results"
-    cfg = {"results": str(results), "chunk_size": 8, "threads": 1, "scenes": {
+    cfg = {"results": str(results), "chunk_size": 16, "threads": 1, "scenes": {
         "spec": _spectrum_scene([str(rec)], n_period=3, n_mu=3, plot={"mu_lines": 2}),
         "resp": {"kind": "record_response", "record": str(rec), "period": 2.0, "mu": 0.03,
                  "dt": 0.05}}}
