@@ -9,8 +9,13 @@ repeats of:
   the same process; its kernel call must match today's kernel);
 * the extended kernel (``stickslip.damped.simulate_extended``) at zeta = 0, a_A = 0 (the
   price of its generality), zeta = 0.05, zeta = 0.05 with a_A = 1 at Omega_A = Omega
-  (one frequency: arcsin), and a_A = 1 at Omega_A = sqrt(2) Omega (two frequencies:
-  safe-step search of the sticking end).
+  (one frequency: arcsin), zeta = 0.2 with a_A = 1 at Omega_A = 0.6 (one frequency at
+  Omega = 0.6, two at 0.09), and a_A = 1 at Omega_A = sqrt(2) Omega (two frequencies:
+  safe-step search of the sticking end);
+* optionally (``--ext-before REV``) the extended kernel as it was at git revision REV
+  (``kernels/damped_*.py`` loaded from git into the same process, run through the same
+  wrapper), for the same extended cases: its time next to today's and the largest
+  difference of the final (x, v).
 
 Medians over repeats; writes a Markdown report.
 """
@@ -31,11 +36,64 @@ import numpy as np
 from stickslip.kernels import engine as eng
 from stickslip import simulate
 
-def _ext(a, om, eta, zeta, a_A, om_A, k_end, buf):
+def _ext(a, om, eta, zeta, a_A, om_A, k_end, buf, kern=None, final=None):
+    """A run of the extended kernel (today's, or the module ``kern``) through the wrapper."""
     from stickslip.damped import simulate_extended
+    from stickslip.model.system import System
+    from stickslip.solve import trajectory as tj
 
-    return _simulate_with(lambda *args, **kw: simulate_extended(
-        *args, zeta=zeta, a_A=a_A, Omega_A=om_A, **kw), a, om, eta, k_end, buf)
+    if kern is None:
+        fun = (lambda *args, **kw: simulate_extended(*args, zeta=zeta, a_A=a_A, Omega_A=om_A,
+                                                     **kw))
+    else:
+        def fun(a, om, eta, t_end, outputs):
+            system = System(a, om, eta, zeta=zeta, a_A=a_A, Omega_A=om_A)
+            req = tj._run_request(om, t_end, transient=0.0, phase0=0.0, start_sliding=None,
+                                  x0=0.0, v0=0.0, root_tol=tj.DEFAULT_ROOT_TOL,
+                                  max_events=10**9, max_stored_events=10**7, dt=None,
+                                  sample_times=None, strobe_phase=0.0, outputs=outputs)
+            return tj._simulate(system, req, _runner(kern), False)
+    return _simulate_with(fun, a, om, eta, k_end, buf, final)
+
+
+def _runner(kern):
+    """``trajectory._run_extended`` with the kernel module ``kern`` (no stored events)."""
+    def run(system, req):
+        w = req.window
+        final = np.zeros(eng.N_FINAL)
+        status, n_ev, n_se, n_st, n_d = kern.run_point_ext(
+            system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
+            system.phi_A, req.x0, req.v0, req.phase0, req.sig_start, w.k_end, w.th_end,
+            w.k_rec, w.th_rec, req.root_tol, req.max_events, np.zeros((0, 4)),
+            np.zeros((0, 3)), w.st_phase, req.st_buf, req.dense_t, req.dense_buf, final,
+            np.zeros((0, 2, 2)), np.zeros((0, 3)))
+        return status, n_ev, n_se, n_st, n_d, np.zeros((0, 4)), np.zeros((0, 3)), final
+    return run
+
+
+def _kernel_before(rev):
+    """``kernels/damped_phases.py`` and ``damped_engine.py`` at ``rev``, as a package.
+
+    Written into a temporary folder (numba caches by file); their relative imports of the
+    paper's kernels point at today's package, so only the extended kernel is old.
+    """
+    import importlib
+    import re
+    import subprocess
+    import tempfile
+
+    root = Path(tempfile.mkdtemp(prefix="bench_damped_"))
+    pkg = root / "damped_before"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    for name in ("damped_phases", "damped_engine"):
+        src = subprocess.run(["git", "show", f"{rev}:src/stickslip/kernels/{name}.py"],
+                             check=True, capture_output=True, text=True).stdout
+        src = re.sub(r"^from \.(?!damped_| import damped_)(\w+) import",
+                     r"from stickslip.kernels.\1 import", src, flags=re.MULTILINE)
+        (pkg / f"{name}.py").write_text(src)
+    sys.path.insert(0, str(root))
+    return importlib.import_module("damped_before.damped_engine")
 
 
 def _simulate(a, om, eta, k_end, buf, **kw):
@@ -64,15 +122,40 @@ def _simulate_before(rev):
     return mod.simulate
 
 
-def _simulate_with(fun, a, om, eta, k_end, buf):
+def _simulate_with(fun, a, om, eta, k_end, buf, final=None):
     t_end = 2 * math.pi * k_end / om
 
     def run():
         tr = fun(a, om, eta, t_end, outputs=())
         buf[eng.FINAL_EVENTS] = tr.n_events
         buf[eng.FINAL_EVALS] = tr.n_vrel_evals
+        if final is not None:
+            final[:] = tr.final_state["x"], tr.final_state["v"]
 
     return run
+
+
+EXT_CASES = (  # (name, zeta, a_A, Omega_A as a function of Omega)
+    ("extended kernel, zeta=0, a_A=0", 0.0, 0.0, lambda om: om),
+    ("extended, zeta=0.05", 0.05, 0.0, lambda om: om),
+    ("extended, zeta=0.05, a_A=1, Omega_A=Omega", 0.05, 1.0, lambda om: om),
+    ("extended, zeta=0.2, a_A=1, Omega_A=0.6", 0.2, 1.0, lambda om: 0.6),
+    ("extended, zeta=0.05, a_A=1, Omega_A=sqrt(2) Omega", 0.05, 1.0,
+     lambda om: math.sqrt(2) * om),
+)
+
+
+def _time_cases(cases, repeats):
+    """Seconds per run of each case: warm-up, then ``repeats`` interleaved rounds."""
+    times = {k: [] for k in cases}
+    for f in cases.values():
+        f()  # warm-up (JIT)
+    for _ in range(repeats):  # interleaved: drifts of a shared machine hit all alike
+        for k, f in cases.items():
+            t = time.perf_counter()
+            f()
+            times[k].append(time.perf_counter() - t)
+    return times
 
 
 def main(argv=None):
@@ -85,38 +168,38 @@ def main(argv=None):
                    help="git revision whose simulate (no dispatch) is timed alongside; its "
                         "kernel call must match today's kernel (f7f7e63 did until the "
                         "kernel rewrite that followed)")
+    p.add_argument("--ext-before", default="",
+                   help="git revision whose extended kernel (kernels/damped_*.py) is timed "
+                        "alongside today's, same wrapper")
+    p.add_argument("--only", default="", help="comma-separated Omega values (default: all)")
     args = p.parse_args(argv)
     before = _simulate_before(args.before_rev) if args.before_rev else None
+    kern_before = _kernel_before(args.ext_before) if args.ext_before else None
     numba.set_num_threads(1)
     a, eta = 10.0, 1 / 3
+    oms = [float(v) for v in args.only.split(",")] if args.only else [0.09, 0.6]
     rows = []
-    for om in (0.09, 0.6):
+    for om in oms:
         cases = {}
         bufs = {}
+        finals = {}
 
-        def add(name, make, **kw):
+        def add(name, make):
             bufs[name] = np.zeros(eng.N_FINAL)
-            cases[name] = make(bufs[name], **kw)
+            finals[name] = np.zeros(2)
+            cases[name] = make(bufs[name], finals[name])
 
-        add("today: simulate(zeta=0, a_A=0)", lambda b: _simulate(a, om, eta, args.periods, b))
+        add("today: simulate(zeta=0, a_A=0)", lambda b, f: _simulate(a, om, eta, args.periods, b))
         if before is not None:
             add(f"simulate before the extension ({args.before_rev})",
-                lambda b: _simulate_with(before, a, om, eta, args.periods, b))
-        add("extended kernel, zeta=0, a_A=0",
-            lambda b: _ext(a, om, eta, 0.0, 0.0, om, args.periods, b))
-        add("extended, zeta=0.05", lambda b: _ext(a, om, eta, 0.05, 0.0, om, args.periods, b))
-        add("extended, zeta=0.05, a_A=1, Omega_A=Omega",
-            lambda b: _ext(a, om, eta, 0.05, 1.0, om, args.periods, b))
-        add("extended, zeta=0.05, a_A=1, Omega_A=sqrt(2) Omega",
-            lambda b: _ext(a, om, eta, 0.05, 1.0, math.sqrt(2) * om, args.periods, b))
-        times = {k: [] for k in cases}
-        for f in cases.values():
-            f()  # warm-up (JIT)
-        for _ in range(args.repeats):  # interleaved: drifts of a shared machine hit all alike
-            for k, f in cases.items():
-                t = time.perf_counter()
-                f()
-                times[k].append(time.perf_counter() - t)
+                lambda b, f: _simulate_with(before, a, om, eta, args.periods, b))
+        for name, z, aa, oa in EXT_CASES:
+            add(name, lambda b, f: _ext(a, om, eta, z, aa, oa(om), args.periods, b, final=f))
+            if kern_before is not None:
+                add(f"{name} [{args.ext_before}]",
+                    lambda b, f: _ext(a, om, eta, z, aa, oa(om), args.periods, b,
+                                      kern=kern_before, final=f))
+        times = _time_cases(cases, args.repeats)
         base = None
         for k in cases:
             med = statistics.median(times[k])
@@ -125,8 +208,14 @@ def main(argv=None):
             ns_min = min(times[k]) / n_ev * 1e9
             if base is None:
                 base = (ns, ns_min)
+            diff = ""
+            if k.endswith(f"[{args.ext_before}]"):
+                now = k[:-len(f" [{args.ext_before}]")]
+                t_now = statistics.median(times[now])
+                diff = (f"today/before {t_now / med:.2f}; final (x, v) diff "
+                        f"{np.abs(finals[now] - finals[k]).max():.1e}")
             rows.append((om, k, n_ev, ns, ns / base[0], ns_min / base[1],
-                         bufs[k][eng.FINAL_EVALS] / n_ev))
+                         bufs[k][eng.FINAL_EVALS] / n_ev, diff))
     lines = [
         "# Extended kernel (dashpot + moving spring support): cost per event",
         "",
@@ -137,21 +226,23 @@ def main(argv=None):
         "",
         *([args.note, ""] if args.note else []),
         "| Omega | run | events | ns/event (median) | ratio to today's kernel (median) "
-        "| ratio (fastest repeat) | evaluations per event |",
-        "|---|---|---|---|---|---|---|",
+        "| ratio (fastest repeat) | evaluations per event | against the revision before |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for om, k, n_ev, ns, ratio, ratio_min, ev in rows:
+    for om, k, n_ev, ns, ratio, ratio_min, ev, diff in rows:
         lines.append(f"| {om} | {k} | {n_ev} | {ns:.0f} | {ratio:.2f} | {ratio_min:.2f} | "
-                     f"{ev:.1f} |")
+                     f"{ev:.1f} | {diff} |")
     lines += [
         "",
         "Every row goes through the Python wrapper (validation, buffers: the same for "
         "all, negligible over these runs). `simulate(zeta=0, a_A=0)` dispatches to "
         "today's kernel. Evaluations: v_rel (sliding) and 1 - b f_req (two-frequency "
-        "sticking) evaluations of the searches.",
+        "sticking) evaluations of the searches. Rows marked [REV]: the extended kernel "
+        "of that revision, same process and wrapper.",
         "",
         f"Command: `python benchmarks/bench_damped.py --repeats {args.repeats} "
-        f"--periods {args.periods}`",
+        f"--periods {args.periods}"
+        + (f" --ext-before {args.ext_before}" if args.ext_before else "") + "`",
     ]
     text = "\n".join(lines) + "\n"
     Path(args.report).write_text(text)

@@ -17,7 +17,7 @@ from reference_damped import Model, reference_events_damped
 from scipy.optimize import minimize_scalar
 
 from stickslip import ParameterError, simulate
-from stickslip.kernels.damped_engine import make_model, stick_end
+from stickslip.kernels.damped_engine import At, make_model, stick_end
 from stickslip.kernels.damped_phases import N_CF, damped_basis
 from stickslip.damped import run_sweep_extended, simulate_extended
 
@@ -220,7 +220,9 @@ def test_two_frequency_stick_end_grazing_decided(delta):
     s_peak, f_peak = res.x, -res.fun
     assert vals.min() > f_peak - 2.0  # the lower boundary is never reached
     lam = 1.0 + delta - f_peak
-    s_len, b, st, _ = stick_end(md, 0.0, 0.0, lam, 30.0, 1e-13, np.zeros(N_CF))
+    # the start: forcing phases 0 (their sin and cos), lam = x - x_B
+    at = At(0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, lam, a * om)
+    s_len, b, st, _, _, _ = stick_end(md, at, lam, 30.0, 1e-13)
     if delta > 0:
         assert st == 0 and b == 1.0
         assert abs(s_len - s_peak) <= 3 * math.sqrt(delta) + 1e-6
@@ -282,16 +284,30 @@ def test_overdamped_creep_reaches_the_horizon():
 
 
 def test_step_budget_continues_the_phase():
-    """Past 1e5 safe steps (t ~ 4500 of the creep) the driver continues the same phase.
+    """Past 1e5 safe steps the driver continues the same phase (zeta = 10: t ~ 3000).
 
     By then x - eta is far below one ulp of x, so the restarted phase sees x = eta
     exactly, v_rel reaches zero at the rounding level and the block sticks at x = eta
     (|f_req| = eta): the physical limit, reached with a clear outcome, and the
     continuation is counted in n_events.
     """
-    tr = simulate(0.0, 0.5, 1 / 3, 6000.0, zeta=5.0, x0=3.0)
+    tr = simulate(0.0, 0.5, 1 / 3, 6000.0, zeta=10.0, x0=3.0)
+    assert tr.n_vrel_evals > 100_000  # the budget of one search call was spent
     assert tr.status == "stuck_forever"
     assert tr.n_events == len(tr.events) + 1  # one continuation, one stick start
+    assert list(tr.events["kind"]) == ["stick_start"] and tr.events["t"][0] > 3000
+    assert tr.final_state["x"] == 1 / 3
+
+
+def test_creep_ends_at_the_rounding_level():
+    """zeta = 5: the creep's search reaches v_rel = 0 at the rounding level (x = eta).
+
+    The block sticks there, within one search call (no continuation), at the same
+    physical limit as a continued phase does.
+    """
+    tr = simulate(0.0, 0.5, 1 / 3, 8000.0, zeta=5.0, x0=3.0)
+    assert tr.status == "stuck_forever"
+    assert tr.n_events == len(tr.events) == 1
     assert list(tr.events["kind"]) == ["stick_start"] and tr.events["t"][0] > 4000
     assert tr.final_state["x"] == 1 / 3
 
@@ -302,15 +318,11 @@ def _slide_signal(base):
 
     zeta = 0.3
     cf = np.zeros(N_CF)
-    q = (1 - zeta) * (1 + zeta)
-    k3, k4 = dp.deriv_coeffs(zeta)
     harm = [(0.7, 0.3, 0.1), (1.3, -0.2, 0.05)]
+    # the coefficients; first_zero derives the bounds (K3 R + sum w^2 amp, ...) itself
     vals = {dp.CF_ZETA: zeta, dp.CF_BASE: base, dp.CF_SGN: 1.0, dp.CF_Y0: 0.4,
-            dp.CF_Y1: -0.2, dp.CF_Q: q, dp.CF_RT: math.sqrt(q), dp.CF_K3: k3, dp.CF_K4: k4,
-            dp.CF_HOM: 1.0, dp.CF_W1: 0.7, dp.CF_P1: 0.3, dp.CF_Q1: 0.1, dp.CF_W2: 1.3,
-            dp.CF_P2: -0.2, dp.CF_Q2: 0.05,
-            dp.CF_B2H: sum(w**2 * math.hypot(p, qq) for w, p, qq in harm),
-            dp.CF_B3H: sum(w**3 * math.hypot(p, qq) for w, p, qq in harm)}
+            dp.CF_Y1: -0.2, dp.CF_HOM: 1.0, dp.CF_W1: 0.7, dp.CF_P1: 0.3, dp.CF_Q1: 0.1,
+            dp.CF_W2: 1.3, dp.CF_P2: -0.2, dp.CF_Q2: 0.05}
     for i, v in vals.items():
         cf[i] = v
     return cf, zeta, harm

@@ -1,6 +1,6 @@
 """Event-driven driver of the extended model (dashpot + moving spring support), numba.
 
-The same contract as ``_engine.run_point`` / ``run_batch`` (buffers, event and
+The same contract as ``engine.run_point`` / ``run_batch`` (buffers, event and
 status codes, time as whole forcing periods + phase), with four more parameters:
 ``zeta`` (dashpot), ``a_A``, ``om_A``, ``phi_A`` (the spring support
 ``x_A = a_A sin(om_A tau + phi_A)``).  Imported only when a call asks for the
@@ -8,10 +8,15 @@ extended model, so today's kernels never pay for it.
 
 The phase of A, ``psi``, is carried reduced to [0, 2 pi) and advanced by each
 phase's local duration; when ``om_A == om`` it is ``theta + (phi_A - phase0)``
-exactly and everything has one frequency.
+exactly and everything has one frequency.  The sin and cos of both phases travel
+with them (:data:`At`): a sliding phase's search delivers them at its end (from
+the trig of its last evaluation), a one-frequency sticking phase from its closed
+form, so the driver calls no fresh trig per event (two-frequency sticking, whose
+windowed search gives none, recomputes them).
 """
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from .cache import configure as _configure_cache
@@ -23,6 +28,7 @@ _configure_cache()
 from numba import njit, prange  # noqa: E402
 
 from . import damped_phases as dp  # noqa: E402
+from .common import advance_tangent, close_period  # noqa: E402
 from .engine import (  # noqa: E402
     EV_REVERSAL,
     EV_STICK_END,
@@ -46,12 +52,8 @@ from .engine import (  # noqa: E402
 )
 from .phases import TWO_PI, stick_end_phase, wrap_phase  # noqa: E402
 
-# Layout of the model array built by make_model.
-(MD_A, MD_OM, MD_ETA, MD_ZETA, MD_AA, MD_OMA, MD_PR, MD_PI, MD_Q, MD_RT, MD_K3, MD_K4,
- MD_SAME, MD_DPHI, MD_PS, MD_QS, MD_TWO, MD_ALPHA) = range(18)
-N_MD = 18
-
-# Outcomes of _stick_end.
+# Outcomes of the search for the end of a phase (stick_end; a slide's search maps
+# onto them in _slide_end).
 ST_FOUND = 0
 ST_HORIZON = 1
 ST_CONTINUE = 2
@@ -59,18 +61,35 @@ ST_DEGENERATE = 3
 # Windows of one two-frequency sticking search (each half the shorter forcing period);
 # past them the driver continues the same phase, counting against max_events.
 MAX_STICK_WINDOWS = 4096
+# 2^600: lifts a subnormal velocity scale exactly, so that its reciprocal is finite.
+LIFT = 2.0 ** 600
+
+#: Constants of one parameter point (:func:`make_model`).  ``(pr, pi)`` the forced
+#: response to the spring support, ``P``; ``qb = 2 zeta a om``, ``zoa = 2 zeta om_A``;
+#: ``same`` (om_A == om) and ``two`` (two frequencies while sticking); ``cd, sd`` the
+#: cos and sin of ``dphi = phi_A - phase0``; one frequency: ``f_req = ps sin(theta) +
+#: qs cos(theta) + lam = rs sin(theta + delta) + lam`` (``cdel, sdel``: cos and sin of
+#: delta; ``delta = 0, rs = ps`` when ``qs = 0``); ``edge`` the rounding level of
+#: ``|f_req| = 1``; ``dm`` the damper (``damped_phases.Damper``).
+ExtModel = namedtuple("ExtModel", [
+    "a", "om", "eta", "zeta", "a_A", "om_A", "pr", "pi", "a_om", "a_om2", "alpha", "qb", "zoa",
+    "same", "two", "dphi", "cd", "sd", "ps", "qs", "rs", "delta", "cdel", "sdel", "edge", "dm"])
+
+#: Where the driver is: forcing period ``k`` and phase ``th`` (its sin and cos),
+#: the phase of A ``ps`` (its sin and cos; with one frequency they follow from th),
+#: and the state.
+At = namedtuple("At", ["k", "th", "sth", "cth", "ps", "sps", "cps", "x", "v"])
+
+#: One phase as the sampler sees it: its kind, start (period, phase, absolute time,
+#: phase of A), length, ``lam = x - x_B`` while sticking, and the sliding solution
+#: ``x = cst + y + x_p`` (``y0, y1`` the free part at the start).
+Span = namedtuple("Span", ["phase", "k0", "th0", "tau0", "ps0", "s_len", "lam", "cst", "y0",
+                           "y1"])
 
 
 @njit(cache=True)
 def make_model(a, om, eta, zeta, a_A, om_A, phase0, phi_A):
-    """Constants of one parameter point (see the MD_* layout)."""
-    md = np.zeros(N_MD)
-    md[MD_A] = a
-    md[MD_OM] = om
-    md[MD_ETA] = eta
-    md[MD_ZETA] = zeta
-    md[MD_AA] = a_A
-    md[MD_OMA] = om_A
+    """The :data:`ExtModel` of one parameter point."""
     # forced response to the spring support: P = a_A (1 + 2i zeta om_A) / D,
     # D = 1 - om_A^2 + 2i zeta om_A (1 - om_A^2 as a product: exact near 1)
     dr = (1.0 - om_A) * (1.0 + om_A)
@@ -78,549 +97,553 @@ def make_model(a, om, eta, zeta, a_A, om_A, phase0, phi_A):
     nr = a_A
     ni = a_A * di
     den = dr * dr + di * di
+    pr = 0.0
+    pi_ = 0.0
     if a_A != 0.0:
-        md[MD_PR] = (nr * dr + ni * di) / den
-        md[MD_PI] = (ni * dr - nr * di) / den
-    q = (1.0 - zeta) * (1.0 + zeta)
-    md[MD_Q] = q
-    md[MD_RT] = math.sqrt(abs(q))
-    k3, k4 = dp.deriv_coeffs(zeta)
-    md[MD_K3] = k3
-    md[MD_K4] = k4
+        pr = (nr * dr + ni * di) / den
+        pi_ = (ni * dr - nr * di) / den
     same = om_A == om
-    md[MD_SAME] = 1.0 if same else 0.0
     dphi = phi_A - phase0
-    md[MD_DPHI] = dphi
+    cd = math.cos(dphi)
+    sd = math.sin(dphi)
     alpha = a * (1.0 - om * om)
-    md[MD_ALPHA] = alpha
-    # f_req while sticking = P_s sin(theta) + Q_s cos(theta) + lam (one frequency)
+    # f_req while sticking = ps sin(theta) + qs cos(theta) + lam (one frequency)
     ps_ = alpha
     qs_ = 2.0 * zeta * a * om
     if same and a_A != 0.0:
-        cd = math.cos(dphi)
-        sd = math.sin(dphi)
         ps_ += -a_A * cd + 2.0 * zeta * a_A * om * sd
         qs_ += -a_A * sd - 2.0 * zeta * a_A * om * cd
-    md[MD_PS] = ps_
-    md[MD_QS] = qs_
-    md[MD_TWO] = 1.0 if (a_A != 0.0 and not same) else 0.0
-    return md
+    delta = 0.0
+    rs = ps_
+    if qs_ != 0.0:
+        delta = math.atan2(qs_, ps_)
+        rs = math.hypot(ps_, qs_)
+    return ExtModel(a, om, eta, zeta, a_A, om_A, pr, pi_, a * om, a * om * om, alpha,
+                    2.0 * zeta * a * om, 2.0 * zeta * om_A, same, a_A != 0.0 and not same,
+                    dphi, cd, sd, ps_, qs_, rs, delta, math.cos(delta), math.sin(delta),
+                    4.0 * dp.EPS * (1.0 + a + a_A), dp.damper(zeta))
+
+
+@njit(cache=True)
+def _psi_trig(md, sth, cth, sps, cps):
+    """sin, cos of A's phase: from theta's with one frequency, else the carried ones."""
+    if md.same:
+        return sth * md.cd + cth * md.sd, cth * md.cd - sth * md.sd
+    return sps, cps
 
 
 @njit(cache=True)
 def _psi(md, th, ps):
     """Phase of A at forcing phase th (ps is the carried one when frequencies differ)."""
-    if md[MD_SAME] != 0.0:
-        return th + md[MD_DPHI]
+    if md.same:
+        return th + md.dphi
     return ps
 
 
 @njit(cache=True)
 def slide_xv(s, md, ps0, cst, y0, y1):
-    """State s into a sliding phase: x = cst + y + x_p, v = y' + x_p'."""
-    y, yp = dp.free_state(s, md[MD_ZETA], md[MD_Q], md[MD_RT], y0, y1)
+    """State s into a sliding phase: x = cst + y + x_p, v = y' + x_p' (fresh trig)."""
+    y, yp = dp.free_state(s, md.zeta, md.dm.q, md.dm.rt, y0, y1)
     x = cst + y
     v = yp
-    if md[MD_AA] != 0.0:
-        psi = ps0 + md[MD_OMA] * s
+    if md.a_A != 0.0:
+        psi = ps0 + md.om_A * s
         sp = math.sin(psi)
         cp = math.cos(psi)
-        x += md[MD_PR] * sp + md[MD_PI] * cp
-        v += md[MD_OMA] * (md[MD_PR] * cp - md[MD_PI] * sp)
+        x += md.pr * sp + md.pi * cp
+        v += md.om_A * (md.pr * cp - md.pi * sp)
     return x, v
 
 
 @njit(cache=True)
-def f_req_at(md, x, th, psi):
+def f_req_trig(md, x, sth, cth, sps, cps):
     """Force needed to stick at state x, v = u: x_B'' + 2 zeta (u - x_A') + x - x_A."""
-    a = md[MD_A]
-    om = md[MD_OM]
-    f = -a * om * om * math.sin(th) + x
-    if md[MD_ZETA] != 0.0:
-        f += 2.0 * md[MD_ZETA] * a * om * math.cos(th)
-    if md[MD_AA] != 0.0:
-        f -= md[MD_AA] * (math.sin(psi) + 2.0 * md[MD_ZETA] * md[MD_OMA] * math.cos(psi))
+    f = -md.a_om2 * sth + x
+    if md.zeta != 0.0:
+        f += md.qb * cth
+    if md.a_A != 0.0:
+        f -= md.a_A * (sps + md.zoa * cps)
     return f
 
 
 @njit(cache=True)
-def f_req_rate(md, th, psi):
+def f_req_rate_trig(md, sth, cth, sps, cps):
     """d f_req / d tau while sticking (x = x_B + lam)."""
-    a = md[MD_A]
-    om = md[MD_OM]
-    zeta = md[MD_ZETA]
-    r = om * (md[MD_ALPHA] * math.cos(th) - 2.0 * zeta * a * om * math.sin(th))
-    if md[MD_AA] != 0.0:
-        oa = md[MD_OMA]
-        r -= oa * md[MD_AA] * (math.cos(psi) - 2.0 * zeta * oa * math.sin(psi))
+    r = md.om * (md.alpha * cth - md.qb * sth)
+    if md.a_A != 0.0:
+        r -= md.om_A * md.a_A * (cps - md.zoa * sps)
     return r
 
 
-@njit(cache=True)
-def slide_setup(md, x0, v0, th0, ps0, sig, cf):
-    """Fill the signal ``sig * v_rel`` of a sliding phase; returns (cst, y0, y1, ok)."""
-    a = md[MD_A]
-    om = md[MD_OM]
-    eta = md[MD_ETA]
-    oa = md[MD_OMA]
+@njit(cache=True, inline='always')
+def slide_setup(md, at, sig):
+    """The signal ``sig * v_rel`` of a sliding phase from ``at``: (cst, y0, y1, signal, ok)."""
+    eta = md.eta
+    oa = md.om_A
     cst = -eta * sig
     xp = 0.0
     xpd = 0.0
     pa = 0.0
     qa = 0.0
-    if md[MD_AA] != 0.0:
-        sp = math.sin(ps0)
-        cp = math.cos(ps0)
-        pr = md[MD_PR]
-        pi_ = md[MD_PI]
-        xp = pr * sp + pi_ * cp
-        xpd = oa * (pr * cp - pi_ * sp)
-        pa = -oa * (pi_ * cp + pr * sp)  # local sine coefficient of x_p'
+    if md.a_A != 0.0:
+        xp = md.pr * at.sps + md.pi * at.cps
+        xpd = oa * (md.pr * at.cps - md.pi * at.sps)
+        pa = -oa * (md.pi * at.cps + md.pr * at.sps)  # local sine coefficient of x_p'
         qa = xpd
-    y0 = x0 - cst - xp
-    y1 = v0 - xpd
-    st = math.sin(th0)
-    ct = math.cos(th0)
-    w0 = v0 - (a * om) * ct  # exactly 0 after an event (the driver puts v on u)
-    pb = a * om * st  # -a om cos(th0 + om s) = pb sin(om s) + qb cos(om s)
-    qb = -a * om * ct
-    if md[MD_SAME] != 0.0:
-        p1 = pb + pa
-        q1 = qb + qa
+    y0 = at.x - cst - xp
+    y1 = at.v - xpd
+    w0 = at.v - md.a_om * at.cth  # exactly 0 after an event (the driver puts v on u)
+    pb = md.a_om * at.sth  # -a om cos(th0 + om s) = pb sin(om s) + qb cos(om s)
+    qb = -md.a_om * at.cth
+    p2 = pa
+    q2 = qa
+    if md.same:
+        pb += pa
+        qb += qa
         p2 = 0.0
         q2 = 0.0
-    else:
-        p1 = pb
-        q1 = qb
-        p2 = pa
-        q2 = qa
-    amp1 = math.hypot(p1, q1)
-    amp2 = math.hypot(p2, q2)
+    amp1 = dp._norm(pb, qb)
+    amp2 = dp._norm(p2, q2)
     # zeros do not depend on the scale of v_rel: divide by an upper bound of
     # |v_rel| + eta so that tiny or huge forcing neither under- nor overflows
-    vs = math.hypot(y0, y1) + amp1 + amp2 + eta
-    if vs == 0.0 or not math.isfinite(vs):
-        return cst, y0, y1, False
-    cf[dp.CF_ZETA] = md[MD_ZETA]
-    cf[dp.CF_BASE] = sig * w0 / vs
-    cf[dp.CF_SGN] = sig
-    cf[dp.CF_Y0] = y0 / vs
-    cf[dp.CF_Y1] = y1 / vs
-    cf[dp.CF_W1] = om
-    cf[dp.CF_P1] = p1 / vs
-    cf[dp.CF_Q1] = q1 / vs
-    cf[dp.CF_W2] = oa
-    cf[dp.CF_P2] = p2 / vs
-    cf[dp.CF_Q2] = q2 / vs
-    cf[dp.CF_Q] = md[MD_Q]
-    cf[dp.CF_RT] = md[MD_RT]
-    cf[dp.CF_K3] = md[MD_K3]
-    cf[dp.CF_K4] = md[MD_K4]
-    cf[dp.CF_HOM] = 1.0
-    a1 = amp1 / vs
-    a2 = amp2 / vs
-    cf[dp.CF_B2H] = om * om * a1 + oa * oa * a2
-    cf[dp.CF_B3H] = om * om * om * a1 + oa * oa * oa * a2
-    return cst, y0, y1, True
+    # (a subnormal scale is first lifted by 2^600, exactly, so that 1/vs is finite)
+    vs = dp._norm(y0, y1) + amp1 + amp2 + eta
+    ok = vs != 0.0 and math.isfinite(vs)
+    lift = LIFT if vs < 1e-290 else 1.0
+    inv = 1.0 / (vs * lift) if ok else 1.0
+    sg = dp.signal_bundle(md.dm, True, True, sig * (w0 * lift) * inv, sig, (y0 * lift) * inv,
+                          (y1 * lift) * inv, md.om, (pb * lift) * inv, (qb * lift) * inv,
+                          (amp1 * lift) * inv, oa, (p2 * lift) * inv, (q2 * lift) * inv,
+                          (amp2 * lift) * inv)
+    return cst, y0, y1, sg, ok
 
 
 @njit(cache=True)
-def _stick_signal(md, th0, ps0, lam, b, cf):
-    """Fill the signal ``1 - b f_req`` of a two-frequency sticking phase."""
-    a = md[MD_A]
-    om = md[MD_OM]
-    zeta = md[MD_ZETA]
-    oa = md[MD_OMA]
-    pB = md[MD_ALPHA]
-    qB = 2.0 * zeta * a * om
-    pA = -md[MD_AA]
-    qA = -2.0 * zeta * md[MD_AA] * oa
-    st = math.sin(th0)
-    ct = math.cos(th0)
-    sp = math.sin(ps0)
-    cp = math.cos(ps0)
-    p1 = pB * ct - qB * st
-    q1 = pB * st + qB * ct
-    p2 = pA * cp - qA * sp
-    q2 = pA * sp + qA * cp
+def _stick_signal(md, at, lam, b):
+    """The signal ``1 - b f_req`` of a two-frequency sticking phase, and |f_req|'s reach."""
+    om = md.om
+    oa = md.om_A
+    pB = md.alpha
+    qB = md.qb
+    pA = -md.a_A
+    qA = -2.0 * md.zeta * md.a_A * oa
+    p1 = pB * at.cth - qB * at.sth
+    q1 = pB * at.sth + qB * at.cth
+    p2 = pA * at.cps - qA * at.sps
+    q2 = pA * at.sps + qA * at.cps
     amp1 = math.hypot(pB, qB)
     amp2 = math.hypot(pA, qA)
-    fs = 1.0 + abs(lam) + amp1 + amp2  # force scale: the search is scale-free
+    inv = 1.0 / (1.0 + abs(lam) + amp1 + amp2)  # force scale: the search is scale-free
     f0 = lam + q1 + q2
-    for i in range(dp.N_CF):
-        cf[i] = 0.0
-    cf[dp.CF_BASE] = (1.0 - b * f0) / fs
-    cf[dp.CF_SGN] = -b
-    cf[dp.CF_W1] = om
-    cf[dp.CF_P1] = p1 / fs
-    cf[dp.CF_Q1] = q1 / fs
-    cf[dp.CF_W2] = oa
-    cf[dp.CF_P2] = p2 / fs
-    cf[dp.CF_Q2] = q2 / fs
-    cf[dp.CF_B2H] = (om * om * amp1 + oa * oa * amp2) / fs
-    cf[dp.CF_B3H] = (om * om * om * amp1 + oa * oa * oa * amp2) / fs
-    return abs(lam) + amp1 + amp2
+    sg = dp.signal_bundle(md.dm, False, False, (1.0 - b * f0) * inv, -b, 0.0, 0.0, om, p1 * inv,
+                          q1 * inv, amp1 * inv, oa, p2 * inv, q2 * inv, amp2 * inv)
+    return sg, abs(lam) + amp1 + amp2
 
 
 @njit(cache=True)
-def stick_end(md, th0, ps0, lam, s_max, root_tol, cf):
-    """End of a sticking phase: (s_len, boundary b, ST_* outcome, evaluations).
+def _stick_end_one(md, at, lam, s_max):
+    """One frequency: the arcsin closed form after the phase shift delta.
 
-    One frequency: the arcsin closed form after the phase shift ``delta`` with
-    ``P_s sin(theta) + Q_s cos(theta) = R sin(theta + delta)`` (with ``Q_s = 0``
-    exactly the kernel of the paper's model).  Two frequencies: the safe-step
-    search of ``1 - b f_req`` for b = +1, then for b = -1 up to the first.
+    Returns (s_len, b, outcome, sin and cos of the forcing phase at the end).
+    """
+    _, th2 = wrap_phase(at.th + md.delta)
+    s2 = at.sth * md.cdel + at.cth * md.sdel
+    c2 = at.cth * md.cdel - at.sth * md.sdel
+    dth, b, se2, ce2 = stick_end_phase(th2, s2, c2, lam, md.rs)
+    s_len = dth / md.om
+    if s_len < s_max:
+        return (s_len, b, ST_FOUND, se2 * md.cdel - ce2 * md.sdel,
+                ce2 * md.cdel + se2 * md.sdel)
+    return (math.inf if dth == math.inf else s_max), 0.0, ST_HORIZON, math.nan, math.nan
+
+
+@njit(cache=True)
+def stick_end(md, at, lam, s_max, root_tol):
+    """End of a sticking phase: (s_len, boundary b, ST_* outcome, evaluations, sin, cos).
+
+    One frequency: :func:`_stick_end_one` (``P_s sin(theta) + Q_s cos(theta) = R
+    sin(theta + delta)``; with ``Q_s = 0`` exactly the kernel of the paper's model),
+    which also gives sin and cos of the forcing phase at the end.  Two
+    frequencies: the safe-step search of ``1 - b f_req`` for b = +1 and b = -1,
+    window by window (half the shorter forcing period), so that neither search runs
+    far past the other's crossing; sin and cos are NaN (the driver computes them).
     ``s_len = inf`` for endless sticking.
     """
-    om = md[MD_OM]
-    if md[MD_TWO] == 0.0:
-        ps_ = md[MD_PS]
-        qs_ = md[MD_QS]
-        if qs_ == 0.0:
-            dth, b, _, _ = stick_end_phase(th0, math.sin(th0), math.cos(th0), lam, ps_)
-        else:
-            _, th2 = wrap_phase(th0 + math.atan2(qs_, ps_))
-            dth, b, _, _ = stick_end_phase(th2, math.sin(th2), math.cos(th2), lam,
-                                           math.hypot(ps_, qs_))
-        s_len = dth / om
-        if s_len < s_max:
-            return s_len, b, ST_FOUND, 0
-        return (math.inf if dth == math.inf else s_max), 0.0, ST_HORIZON, 0
-    reach = _stick_signal(md, th0, ps0, lam, 1.0, cf)
+    if not md.two:
+        s_len, b, st, se, ce = _stick_end_one(md, at, lam, s_max)
+        return s_len, b, st, 0, se, ce
+    sg1, reach = _stick_signal(md, at, lam, 1.0)
     if reach <= 1.0:
         # |f_req| <= |lam| + both amplitudes <= 1: at most a touch, never a crossing
-        return math.inf, 0.0, ST_HORIZON, 0
-    cf2 = np.empty(dp.N_CF)
-    cf2[:] = cf[:]
-    _stick_signal(md, th0, ps0, lam, -1.0, cf2)
-    # Search both boundaries window by window (half the shorter forcing period), so
-    # that neither search runs far past the other's crossing.
-    win = math.pi / max(om, md[MD_OMA])
+        return math.inf, 0.0, ST_HORIZON, 0, math.nan, math.nan
+    sg2, _ = _stick_signal(md, at, lam, -1.0)
+    win = math.pi / max(md.om, md.om_A)
     s_lo = 0.0
     ne = 0
     for _ in range(MAX_STICK_WINDOWS):
         hz = min(s_lo + win, s_max)
-        r1, st1, n1 = dp.first_zero(cf, s_lo, hz, root_tol, False)
+        r1, st1, n1, _ = dp.find_zero(sg1, s_lo, hz, root_tol)
         ne += n1
         if st1 == dp.Z_DEGENERATE:
-            return r1, 0.0, ST_DEGENERATE, ne
+            return r1, 0.0, ST_DEGENERATE, ne, math.nan, math.nan
         h2 = r1 if (st1 == dp.Z_ROOT or st1 == dp.Z_BUDGET) else hz
-        r2, st2, n2 = dp.first_zero(cf2, s_lo, h2, root_tol, False)
+        r2, st2, n2, _ = dp.find_zero(sg2, s_lo, h2, root_tol)
         ne += n2
         if st2 == dp.Z_DEGENERATE:
-            return r2, 0.0, ST_DEGENERATE, ne
+            return r2, 0.0, ST_DEGENERATE, ne, math.nan, math.nan
         if st2 == dp.Z_ROOT and (r2 < h2 or st1 != dp.Z_ROOT):
-            return r2, -1.0, ST_FOUND, ne
+            return r2, -1.0, ST_FOUND, ne, math.nan, math.nan
         if st2 == dp.Z_BUDGET:
-            return r2, 0.0, ST_CONTINUE, ne
+            return r2, 0.0, ST_CONTINUE, ne, math.nan, math.nan
         if st1 == dp.Z_ROOT:
-            return r1, 1.0, ST_FOUND, ne
+            return r1, 1.0, ST_FOUND, ne, math.nan, math.nan
         if st1 == dp.Z_BUDGET:
-            return r1, 0.0, ST_CONTINUE, ne
+            return r1, 0.0, ST_CONTINUE, ne, math.nan, math.nan
         if hz >= s_max:
-            return s_max, 0.0, ST_HORIZON, ne
+            return s_max, 0.0, ST_HORIZON, ne, math.nan, math.nan
         s_lo = hz
-    return s_lo, 0.0, ST_CONTINUE, ne  # window budget: the driver continues the phase
+    # window budget: the driver continues the phase
+    return s_lo, 0.0, ST_CONTINUE, ne, math.nan, math.nan
+
+
+@njit(cache=True, inline='always')
+def _slide_end(md, at, sig, s_max, root_tol):
+    """Where a sliding phase ends: (s_len, ST_* outcome, touch, evaluations, point, span
+    coefficients cst, y0, y1)."""
+    cst, y0, y1, sg, ok = slide_setup(md, at, sig)
+    if not ok:
+        return 0.0, ST_DEGENERATE, False, 0, dp.blank_point(0.0), cst, y0, y1
+    s_end, st, ne, pe = dp.find_zero(sg, 0.0, s_max, root_tol)
+    if st == dp.Z_HORIZON:
+        out = ST_HORIZON
+    elif st == dp.Z_DEGENERATE:
+        out = ST_DEGENERATE
+    elif st == dp.Z_BUDGET:
+        out = ST_CONTINUE
+    else:
+        out = ST_FOUND
+    return s_end, out, st == dp.Z_TOUCH, ne, pe, cst, y0, y1
+
+
+@njit(cache=True, inline='always')
+def _after_stick(md, at, lam, s_len, sin_e, cos_e):
+    """Where the driver is at the end of a sticking phase of length ``s_len``."""
+    dk, th = wrap_phase(at.th + md.om * s_len)
+    ps = at.ps
+    if not md.same:
+        _, ps = wrap_phase(ps + md.om_A * s_len)
+    if md.two:
+        sin_e = math.sin(th)
+        cos_e = math.cos(th)
+        sps = math.sin(ps)
+        cps = math.cos(ps)
+    else:
+        sps, cps = _psi_trig(md, sin_e, cos_e, at.sps, at.cps)
+    return At(at.k + dk, th, sin_e, cos_e, ps, sps, cps, md.a * sin_e + lam, md.a_om * cos_e)
+
+
+@njit(cache=True, inline='always')
+def _after_slide(md, at, pe, s_end, cst, y0, y1):
+    """Where the driver is at the end of a sliding phase: the point ``pe`` of the search
+    at ``s_end`` gives the damped basis and the trig of both forcing phases there."""
+    dk, th = wrap_phase(at.th + md.om * s_end)
+    sth = at.sth * pe.cs1 + at.cth * pe.sn1
+    cth = at.cth * pe.cs1 - at.sth * pe.sn1
+    ps = at.ps
+    if md.same:
+        sps, cps = _psi_trig(md, sth, cth, at.sps, at.cps)
+    else:
+        _, ps = wrap_phase(ps + md.om_A * s_end)
+        sps = at.sps * pe.cs2 + at.cps * pe.sn2
+        cps = at.cps * pe.cs2 - at.sps * pe.sn2
+    z = md.zeta
+    c = pe.c
+    ss = pe.ss
+    x = cst + ((c + z * ss) * y0 + ss * y1)
+    v = -ss * y0 + (c - z * ss) * y1
+    if md.a_A != 0.0:
+        x += md.pr * sps + md.pi * cps
+        v += md.om_A * (md.pr * cps - md.pi * sps)
+    return At(at.k + dk, th, sth, cth, ps, sps, cps, x, v)
+
+
+@njit(cache=True, inline='always')
+def _slide_end_event(md, at, sig, touch):
+    """Classify the end of a sliding phase (v_rel = 0): (event code, new sign, f_req)."""
+    f_req = f_req_trig(md, at.x, at.sth, at.cth, at.sps, at.cps)
+    if touch or abs(f_req) <= md.eta:
+        b1 = 1.0 if f_req > 0.0 else -1.0
+        if abs(f_req) >= 1.0 - md.edge and \
+                b1 * f_req_rate_trig(md, at.sth, at.cth, at.sps, at.cps) > 0.0:
+            return EV_REVERSAL, -b1, f_req  # eta = 1 with f_req on +-1 moving outward
+        return EV_STICK_START, 0.0, f_req
+    return EV_REVERSAL, -1.0 if f_req > 0.0 else 1.0, f_req
+
+
+@njit(cache=True)
+def _slide_end_saltation(md, code, f_req, sig_old, sig, J):
+    """Tangent map across the end of a sliding phase (in place on J).
+
+    Sticking collapses the velocity perturbation; a reversal scales it by
+    ``z''+ / z''-`` with ``z'' = -eta sig - f_req``.
+    """
+    if code == EV_STICK_START:
+        J[1, 0] = 0.0
+        J[1, 1] = 0.0
+        return
+    zm = -md.eta * sig_old - f_req
+    zp = -md.eta * sig - f_req
+    if zm != 0.0:
+        J[1, 0] *= zp / zm
+        J[1, 1] *= zp / zm
+
+
+@njit(cache=True)
+def _stick_end_saltation(md, at, b, J):
+    """Saltation at f_req = b (end of sticking): dv += -b (1 - eta) / f_req' * dx."""
+    rate = f_req_rate_trig(md, at.sth, at.cth, at.sps, at.cps)
+    if rate != 0.0:
+        kfac = -b * (1.0 - md.eta) / rate
+        J[1, 0] += kfac * J[0, 0]
+        J[1, 1] += kfac * J[0, 1]
 
 
 @njit(cache=True)
 def _flow(phase, s, J, md):
-    """Fundamental matrix of a phase over local time s, applied to J in place.
-
-    Sliding: the damped propagator [[c + zeta S, S], [-S, c - zeta S]] (c, S the
-    damped cosine and sine of ``damped_basis``).  Sticking: [[1, s], [0, 1]] (dv is
-    collapsed at the start, dx constant), as in the paper's model.
-    """
-    if phase == PHASE_SLIDE:
-        zeta = md[MD_ZETA]
-        c, ss, _ = dp.damped_basis(s, zeta, md[MD_Q], md[MD_RT])
-        m00 = c + zeta * ss
-        m11 = c - zeta * ss
-        for j in range(2):
-            p = J[0, j]
-            q = J[1, j]
-            J[0, j] = m00 * p + ss * q
-            J[1, j] = -ss * p + m11 * q
-    else:
-        for j in range(2):
-            J[0, j] = J[0, j] + s * J[1, j]
+    """Fundamental matrix of a phase over local time s, applied to J (fresh basis)."""
+    z = md.zeta
+    c, ss, _ = dp.damped_basis(s, z, md.dm.q, md.dm.rt)
+    advance_tangent(J, phase == PHASE_SLIDE, s, c + z * ss, ss, -ss, c - z * ss)
 
 
 @njit(cache=True)
-def _sample(phase, k0, th0, ps0, s_len, lam, cst, y0, y1, md, is_last, st_phase, st_k_first,
-            st_buf, n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J, s_anchor, cnt_buf,
+def _state_in(md, span, s, th):
+    """(x, v) at local time ``s`` of a phase (``th``: the forcing phase there)."""
+    if span.phase == PHASE_STICK:
+        return md.a * math.sin(th) + span.lam, md.a_om * math.cos(th)
+    return slide_xv(s, md, span.ps0, span.cst, span.y0, span.y1)
+
+
+@njit(cache=True)
+def _strobe(md, span, is_last, slack, st_phase, st_k_first, st_buf, n_st, jac_buf, J, cnt_buf,
             cnt):
-    """Stroboscopic and dense samples inside one phase (contract of _engine._sample_phase)."""
-    a = md[MD_A]
-    om = md[MD_OM]
-    want_jac = jac_buf.shape[0] > 0
-    slack = 8.0 * 2.220446049250313e-16 * (abs(tau0) + s_len) if is_last else 0.0
-    if st_buf.shape[0] > n_st:
-        n = k0 if st_phase >= th0 else k0 + 1
-        if n < st_k_first:
-            n = st_k_first
-        while n_st < st_buf.shape[0]:
-            s = ((n - k0) * TWO_PI + st_phase - th0) / om
-            if s > s_len + slack or (s == s_len and not is_last):
-                break
-            if s > s_len:
-                s = s_len
-            if phase == PHASE_STICK:
-                st_buf[n_st, 0] = a * math.sin(st_phase) + lam
-                st_buf[n_st, 1] = a * om * math.cos(st_phase)
-            else:
-                xs, vs = slide_xv(s, md, ps0, cst, y0, y1)
-                st_buf[n_st, 0] = xs
-                st_buf[n_st, 1] = vs
-            if want_jac:
-                _flow(phase, s - s_anchor, J, md)
-                s_anchor = s
-                for i in range(2):
-                    for j in range(2):
-                        jac_buf[n_st, i, j] = J[i, j]
-                J[0, 0] = 1.0
-                J[0, 1] = 0.0
-                J[1, 0] = 0.0
-                J[1, 1] = 1.0 if phase == PHASE_SLIDE else 0.0
-            if cnt_buf.shape[0] > 0:
-                for i in range(3):
-                    cnt_buf[n_st, i] = cnt[i]
-                    cnt[i] = 0.0
-            n_st += 1
-            n += 1
-    nd = dense_t.shape[0]
-    while i_dense < nd:
-        s = dense_t[i_dense] - tau0
-        if s > s_len + slack or (s == s_len and not is_last):
+    """Stroboscopic samples (with their tangent maps and counts) inside one phase.
+
+    Returns the new sample count and the local time up to which J has been advanced.
+    """
+    s_anchor = 0.0
+    n = span.k0 if st_phase >= span.th0 else span.k0 + 1
+    if n < st_k_first:
+        n = st_k_first
+    while n_st < st_buf.shape[0]:
+        s = ((n - span.k0) * TWO_PI + st_phase - span.th0) / md.om
+        if s > span.s_len + slack or (s == span.s_len and not is_last):
             break
-        if s > s_len:
-            s = s_len
-        if s < 0.0:
-            s = 0.0
-        if phase == PHASE_STICK:
-            th = th0 + om * s
-            dense_buf[i_dense, 0] = a * math.sin(th) + lam
-            dense_buf[i_dense, 1] = a * om * math.cos(th)
-            dense_buf[i_dense, 2] = 1.0
-        else:
-            xs, vs = slide_xv(s, md, ps0, cst, y0, y1)
-            dense_buf[i_dense, 0] = xs
-            dense_buf[i_dense, 1] = vs
-            dense_buf[i_dense, 2] = 0.0
+        if s > span.s_len:
+            s = span.s_len
+        st_buf[n_st, 0], st_buf[n_st, 1] = _state_in(md, span, s, st_phase)
+        if jac_buf.shape[0] > 0:
+            _flow(span.phase, s - s_anchor, J, md)
+            s_anchor = s
+        close_period(n_st, span.phase == PHASE_SLIDE, jac_buf, J, cnt_buf, cnt)
+        n_st += 1
+        n += 1
+    return n_st, s_anchor
+
+
+@njit(cache=True)
+def _dense(md, span, is_last, slack, dense_t, dense_buf, i_dense):
+    """Dense samples inside one phase; returns the new index."""
+    while i_dense < dense_t.shape[0]:
+        s = dense_t[i_dense] - span.tau0
+        if s > span.s_len + slack or (s == span.s_len and not is_last):
+            break
+        s = max(0.0, min(s, span.s_len))  # rounding of tau0 at a phase boundary
+        th = span.th0 + md.om * s
+        dense_buf[i_dense, 0], dense_buf[i_dense, 1] = _state_in(md, span, s, th)
+        dense_buf[i_dense, 2] = 1.0 if span.phase == PHASE_STICK else 0.0
         i_dense += 1
+    return i_dense
+
+
+@njit(cache=True)
+def _sample(md, span, is_last, st_phase, st_k_first, st_buf, n_st, dense_t, dense_buf, i_dense,
+            jac_buf, J, cnt_buf, cnt):
+    """Stroboscopic and dense samples inside one phase (contract of engine._sample_phase).
+
+    Returns (n_st, i_dense, s_anchor).
+    """
+    # the last phase owns the horizon, with a few ulps of slack for its roundings
+    slack = 8.0 * dp.EPS * (abs(span.tau0) + span.s_len) if is_last else 0.0
+    s_anchor = 0.0
+    if st_buf.shape[0] > n_st:
+        n_st, s_anchor = _strobe(md, span, is_last, slack, st_phase, st_k_first, st_buf, n_st,
+                                 jac_buf, J, cnt_buf, cnt)
+    if dense_t.shape[0] > i_dense:
+        i_dense = _dense(md, span, is_last, slack, dense_t, dense_buf, i_dense)
     return n_st, i_dense, s_anchor
+
+
+@njit(cache=True)
+def _start(md, x0, v0, th_start, phi_A, sig_start):
+    """Where the run starts (:data:`At`), its phase and sliding sign.
+
+    Default rule: stick iff v_rel = 0 and |f_req| <= 1 (and the sticking phase
+    lasts); ``sig_start = +-1`` starts sliding in that direction when v_rel = 0.
+    """
+    sth = math.sin(th_start)
+    cth = math.cos(th_start)
+    sps, cps = _psi_trig(md, sth, cth, math.sin(phi_A), math.cos(phi_A))
+    at = At(0, th_start, sth, cth, phi_A, sps, cps, x0, v0)
+    w = v0 - md.a_om * cth
+    f0 = f_req_trig(md, x0, sth, cth, sps, cps)
+    if w == 0.0 and sig_start != 0.0:
+        return at, PHASE_SLIDE, sig_start
+    if w == 0.0 and abs(f0) <= 1.0:
+        b0 = 1.0 if f0 > 0.0 else -1.0
+        if abs(f0) >= 1.0 - md.edge and b0 * f_req_rate_trig(md, sth, cth, sps, cps) > 0.0:
+            return at, PHASE_SLIDE, -b0  # on |f_req| = 1 moving outward: slides at once
+        return at, PHASE_STICK, 0.0
+    if w == 0.0:
+        return at, PHASE_SLIDE, -1.0 if f0 > 0.0 else 1.0
+    return at, PHASE_SLIDE, 1.0 if w > 0.0 else -1.0
+
+
+@njit(cache=True)
+def _abs_time(at, th_start, om):
+    """Absolute time tau at ``at`` (runs start at forcing phase ``th_start``)."""
+    return ((at.k * TWO_PI - th_start) + at.th) / om
+
+
+@njit(cache=True)
+def _record(ev_buf, se_buf, n_ev, n_se, t_ev, x, v, code):
+    """Store an event (and a slide end) in the window; rows past a buffer are counted."""
+    if ev_buf.shape[0] > 0:
+        if n_ev < ev_buf.shape[0]:
+            ev_buf[n_ev, 0] = t_ev
+            ev_buf[n_ev, 1] = x
+            ev_buf[n_ev, 2] = v
+            ev_buf[n_ev, 3] = code
+        n_ev += 1
+    if code != EV_STICK_END and se_buf.shape[0] > 0:
+        if n_se < se_buf.shape[0]:
+            se_buf[n_se, 0] = t_ev
+            se_buf[n_se, 1] = x
+            se_buf[n_se, 2] = code
+        n_se += 1
+    return n_ev, n_se
+
+
+@njit(cache=True, inline='always')
+def _phase_end(md, phase, at, sig, s_max, root_tol):
+    """Where the current phase ends (closed form or search).
+
+    Returns (s_len, ST_* outcome, evaluations, the phase's :data:`Span` pieces lam,
+    cst, y0, y1; for sticking: the boundary b and sin, cos at the end; for sliding:
+    whether the end is a touch and the search's point there).
+    """
+    if phase == PHASE_STICK:
+        lam = at.x - md.a * at.sth
+        s_len, b, out, ne, sin_e, cos_e = stick_end(md, at, lam, s_max, root_tol)
+        return s_len, out, ne, lam, 0.0, 0.0, 0.0, b, sin_e, cos_e, False, dp.blank_point(s_len)
+    s_len, out, touch, ne, pe, cst, y0, y1 = _slide_end(md, at, sig, s_max, root_tol)
+    return s_len, out, ne, 0.0, cst, y0, y1, 0.0, 0.0, 0.0, touch, pe
 
 
 @njit(cache=True)
 def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_start, k_end,
                   th_end, k_rec, th_rec, root_tol, max_events, ev_buf, se_buf, st_phase,
                   st_buf, dense_t, dense_buf, final_buf, jac_buf, cnt_buf):
-    """Simulate one point of the extended model (arguments as ``_engine.run_point``).
+    """Simulate one point of the extended model (arguments as ``engine.run_point``).
 
     ``phi_A`` is the phase of A at tau = 0.  Phases continued past a search budget
     (no event) count against ``max_events`` too, so every run ends.
     """
     md = make_model(a, om, eta, zeta, a_A, om_A, th_start, phi_A)
-    cf = np.zeros(dp.N_CF)
-    a_om = a * om
-    n_ev = 0
-    n_se = 0
-    n_st = 0
-    i_dense = 0
-    n_events = 0
-    n_evals = 0
+    want_jac = jac_buf.shape[0] > 0
+    want_samples = st_buf.shape[0] > 0 or dense_t.shape[0] > 0
+    J = np.eye(2)
+    cnt = np.zeros(3)
     st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
+    at, phase, sig = _start(md, x0, v0, th_start, phi_A, sig_start)
+    status = RUN_OK
+    n_ev = n_se = n_st = i_dense = n_events = n_evals = 0
     last_se_x = math.nan
     last_se_code = -1.0
     max_abs_se = math.nan
-    want_jac = jac_buf.shape[0] > 0
-    J = np.eye(2)
-    cnt = np.zeros(3)
-
-    k = 0
-    th = th_start
-    ps = phi_A
-    x = x0
-    v = v0
-    w = v0 - a_om * math.cos(th_start)
-    f0 = f_req_at(md, x0, th_start, _psi(md, th, ps))
-    sig = 0.0
-    phase = PHASE_SLIDE
-    if w == 0.0 and sig_start != 0.0:
-        sig = sig_start
-    elif w == 0.0 and abs(f0) <= 1.0:
-        b0 = 1.0 if f0 > 0.0 else -1.0
-        if abs(f0) >= 1.0 - 4.0 * dp.EPS * (1.0 + a + a_A) and \
-                b0 * f_req_rate(md, th, _psi(md, th, ps)) > 0.0:
-            sig = -b0  # on |f_req| = 1 moving outward: sliding starts at once
-        else:
-            phase = PHASE_STICK
-    elif w == 0.0:
-        sig = -1.0 if f0 > 0.0 else 1.0
-    else:
-        sig = 1.0 if w > 0.0 else -1.0
-
-    status = RUN_OK
-    s_anchor = 0.0
-    sig_old = 0.0
-    cst = 0.0
-    y0 = 0.0
-    y1 = 0.0
     while True:
+        tau0 = _abs_time(at, th_start, om)
+        s_max = max(0.0, ((k_end - at.k) * TWO_PI + (th_end - at.th)) / om)
+        s_len, out, ne, lam, cst, y0, y1, b, sin_e, cos_e, touch, pe = _phase_end(
+            md, phase, at, sig, s_max, root_tol)
+        n_evals += ne
+        if out == ST_DEGENERATE:
+            status = RUN_DEGENERATE
+            break
+        span = Span(phase, at.k, at.th, tau0, _psi(md, at.th, at.ps),
+                    s_max if out == ST_HORIZON else s_len, lam, cst, y0, y1)
         s_anchor = 0.0
-        tau0 = ((k * TWO_PI - th_start) + th) / om
-        s_max = ((k_end - k) * TWO_PI + (th_end - th)) / om
-        if s_max < 0.0:
-            s_max = 0.0
-        psi0 = _psi(md, th, ps)
-        code = -1
+        if want_samples:
+            n_st, i_dense, s_anchor = _sample(md, span, out == ST_HORIZON, st_phase, st_k_first,
+                                              st_buf, n_st, dense_t, dense_buf, i_dense,
+                                              jac_buf, J, cnt_buf, cnt)
+        if out == ST_HORIZON:
+            if s_len == math.inf:
+                status = RUN_STUCK_FOREVER
+            x_f, v_f = _state_in(md, span, s_max, at.th + om * s_max)
+            at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, x_f, v_f)
+            tau0 += s_max
+            break
+        code = -1  # a continued phase (search budget): no event
         if phase == PHASE_STICK:
-            lam = x - a * math.sin(th)
-            s_len, b, st, ne = stick_end(md, th, psi0, lam, s_max, root_tol, cf)
-            n_evals += ne
-            if st == ST_DEGENERATE:
-                status = RUN_DEGENERATE
-                final_buf[FINAL_T] = tau0
-                break
-            if st == ST_HORIZON:
-                n_st, i_dense, s_anchor = _sample(
-                    phase, k, th, psi0, s_max, lam, 0.0, 0.0, 0.0, md, True, st_phase,
-                    st_k_first, st_buf, n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J,
-                    0.0, cnt_buf, cnt)
-                if s_len == math.inf:
-                    status = RUN_STUCK_FOREVER
-                th_f = th + om * s_max
-                x = a * math.sin(th_f) + lam
-                v = a_om * math.cos(th_f)
-                final_buf[FINAL_T] = tau0 + s_max
-                break
-            n_st, i_dense, s_anchor = _sample(
-                phase, k, th, psi0, s_len, lam, 0.0, 0.0, 0.0, md, False, st_phase,
-                st_k_first, st_buf, n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J, 0.0,
-                cnt_buf, cnt)
             cnt[2] += s_len
-            dk, th = wrap_phase(th + om * s_len)
-            k += dk
-            if md[MD_SAME] == 0.0:
-                _, ps = wrap_phase(ps + om_A * s_len)
-            x = a * math.sin(th) + lam
-            v = a_om * math.cos(th)
+            at = _after_stick(md, at, lam, s_len, sin_e, cos_e)
             if want_jac:
-                _flow(PHASE_STICK, s_len - s_anchor, J, md)
-            if st == ST_CONTINUE:
-                # budget of one search spent with no crossing: same phase, go on
-                n_events += 1
-                if n_events >= max_events:
-                    status = RUN_EVENT_BUDGET
-                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
-                    break
-                continue
-            sig = -b
-            phase = PHASE_SLIDE
-            code = EV_STICK_END
-            if want_jac:
-                # saltation at f_req = b: dv += -b (1 - eta) / f_req' * dx
-                rate = f_req_rate(md, th, _psi(md, th, ps))
-                if rate != 0.0:
-                    kfac = -b * (1.0 - eta) / rate
-                    J[1, 0] += kfac * J[0, 0]
-                    J[1, 1] += kfac * J[0, 1]
+                advance_tangent(J, False, s_len - s_anchor, 1.0, 0.0, 0.0, 1.0)
+            if out == ST_FOUND:
+                sig = -b
+                phase = PHASE_SLIDE
+                code = EV_STICK_END
+                if want_jac:
+                    _stick_end_saltation(md, at, b, J)
         else:
-            cst, y0, y1, ok = slide_setup(md, x, v, th, psi0, sig, cf)
-            if ok:
-                s_end, st, ne = dp.first_zero(cf, 0.0, s_max, root_tol, True)
-            else:
-                s_end, st, ne = 0.0, dp.Z_DEGENERATE, 0
-            n_evals += ne
-            if st == dp.Z_HORIZON:
-                n_st, i_dense, s_anchor = _sample(
-                    phase, k, th, psi0, s_max, 0.0, cst, y0, y1, md, True, st_phase,
-                    st_k_first, st_buf, n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J,
-                    0.0, cnt_buf, cnt)
-                x, v = slide_xv(s_max, md, psi0, cst, y0, y1)
-                final_buf[FINAL_T] = tau0 + s_max
-                break
-            if st == dp.Z_DEGENERATE:
-                status = RUN_DEGENERATE
-                final_buf[FINAL_T] = tau0
-                break
-            n_st, i_dense, s_anchor = _sample(
-                phase, k, th, psi0, s_end, 0.0, cst, y0, y1, md, False, st_phase, st_k_first,
-                st_buf, n_st, tau0, dense_t, dense_buf, i_dense, jac_buf, J, 0.0, cnt_buf, cnt)
-            x, v = slide_xv(s_end, md, psi0, cst, y0, y1)
+            at = _after_slide(md, at, pe, s_len, cst, y0, y1)
             if want_jac:
-                _flow(PHASE_SLIDE, s_end - s_anchor, J, md)
-            dk, th = wrap_phase(th + om * s_end)
-            k += dk
-            if md[MD_SAME] == 0.0:
-                _, ps = wrap_phase(ps + om_A * s_end)
-            if st == dp.Z_BUDGET:
-                n_events += 1
-                if n_events >= max_events:
-                    status = RUN_EVENT_BUDGET
-                    final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
-                    break
-                continue
-            # the event *is* v_rel = 0: put v on the support's velocity
-            v = a_om * math.cos(th)
-            psi = _psi(md, th, ps)
-            f_req = f_req_at(md, x, th, psi)
-            if st == dp.Z_TOUCH or abs(f_req) <= eta:
-                b1 = 1.0 if f_req > 0.0 else -1.0
-                if abs(f_req) >= 1.0 - 4.0 * dp.EPS * (1.0 + a + a_A) and \
-                        b1 * f_req_rate(md, th, psi) > 0.0:
-                    # eta = 1 with f_req on +-1 moving outward: no sticking
-                    sig_old = sig
-                    sig = -b1
-                    code = EV_REVERSAL
+                if s_anchor == 0.0:  # the basis at the end is at hand
+                    advance_tangent(J, True, s_len, pe.c + zeta * pe.ss, pe.ss, -pe.ss,
+                                    pe.c - zeta * pe.ss)
                 else:
+                    _flow(PHASE_SLIDE, s_len - s_anchor, J, md)
+            if out == ST_FOUND:
+                # the event *is* v_rel = 0: put v on the support's velocity
+                at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, at.x,
+                        md.a_om * at.cth)
+                code, sig_new, f_req = _slide_end_event(md, at, sig, touch)
+                if want_jac:
+                    _slide_end_saltation(md, code, f_req, sig, sig_new, J)
+                sig = sig_new
+                if code == EV_STICK_START:
                     phase = PHASE_STICK
-                    code = EV_STICK_START
-                    if want_jac:
-                        J[1, 0] = 0.0  # the velocity perturbation collapses
-                        J[1, 1] = 0.0
-                    sig = 0.0
-            else:
-                sig_old = sig
-                sig = -1.0 if f_req > 0.0 else 1.0
-                code = EV_REVERSAL
-            if code == EV_REVERSAL and want_jac:
-                zm = -eta * sig_old - f_req  # saltation diag(1, z''+ / z''-)
-                zp = -eta * sig - f_req
-                if zm != 0.0:
-                    J[1, 0] *= zp / zm
-                    J[1, 1] *= zp / zm
-            if code == EV_STICK_START:
-                cnt[0] += 1.0
-            elif code == EV_REVERSAL:
-                cnt[1] += 1.0
+                    cnt[0] += 1.0
+                else:
+                    cnt[1] += 1.0
         n_events += 1
-        if code != EV_STICK_END:
-            last_se_x = x
-            last_se_code = code
-        if k > k_rec or (k == k_rec and th >= th_rec):
-            t_ev = ((k * TWO_PI - th_start) + th) / om
-            if n_ev < ev_buf.shape[0]:
-                ev_buf[n_ev, 0] = t_ev
-                ev_buf[n_ev, 1] = x
-                ev_buf[n_ev, 2] = v
-                ev_buf[n_ev, 3] = code
-            if ev_buf.shape[0] > 0:
-                n_ev += 1
-            if code != EV_STICK_END and not (abs(x) <= max_abs_se):
-                max_abs_se = abs(x)
-            if code != EV_STICK_END and se_buf.shape[0] > 0:
-                if n_se < se_buf.shape[0]:
-                    se_buf[n_se, 0] = t_ev
-                    se_buf[n_se, 1] = x
-                    se_buf[n_se, 2] = code
-                n_se += 1
+        if code >= 0:
+            if code != EV_STICK_END:
+                last_se_x = at.x
+                last_se_code = code
+            if at.k > k_rec or (at.k == k_rec and at.th >= th_rec):
+                if code != EV_STICK_END and not (abs(at.x) <= max_abs_se):
+                    max_abs_se = abs(at.x)
+                n_ev, n_se = _record(ev_buf, se_buf, n_ev, n_se, _abs_time(at, th_start, om),
+                                     at.x, at.v, code)
         if n_events >= max_events:
             status = RUN_EVENT_BUDGET
-            final_buf[FINAL_T] = ((k * TWO_PI - th_start) + th) / om
+            tau0 = _abs_time(at, th_start, om)
             break
-    final_buf[FINAL_X] = x
-    final_buf[FINAL_V] = v
+    final_buf[FINAL_T] = tau0
+    final_buf[FINAL_X] = at.x
+    final_buf[FINAL_V] = at.v
     final_buf[FINAL_PHASE] = phase
     final_buf[FINAL_SIGN] = sig
     final_buf[FINAL_EVENTS] = n_events
@@ -647,7 +670,7 @@ def _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, ro
 @njit(cache=True, parallel=True)
 def run_batch_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol, max_events,
                   buf):
-    """Many points of the extended model in parallel (contract of ``_engine.run_batch``)."""
+    """Many points of the extended model in parallel (contract of ``engine.run_batch``)."""
     for i in prange(a.shape[0]):
         _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
                          max_events, buf)
@@ -656,7 +679,7 @@ def run_batch_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol
 @njit(cache=True, nogil=True)
 def run_batch_ext_serial(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
                          max_events, buf):
-    """:func:`run_batch_ext` on the calling thread, GIL released (``_engine.run_batch_serial``)."""
+    """:func:`run_batch_ext` on the calling thread, GIL released (``engine.run_batch_serial``)."""
     for i in range(a.shape[0]):
         _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
                          max_events, buf)
