@@ -61,3 +61,63 @@ scenes:
     n: 241
     n_transient: 300
     n_record: 60
+  # continuation (issue 26, docs/continuation.md): orbits followed, not sampled.
+  # the classified map at eta = 1/3 that the boundary curves are drawn over (the default
+  # map_comparison grid of config/config.yaml, one eta: ~25 600 points)
+  map_eta13:
+    kind: map_comparison
+    a: [0.1, 100.0]
+    Omega: [0.05, 10.0]
+    n_a: 160
+    n_Omega: 160
+    eta: [0.3333333333333333]
+  # the symmetric sliding cycle from Omega = 0.6 down: neutral at Omega = 1/2, ends where
+  # a sliding phase grazes v_rel = 0, exactly where (17) a = eta g(Omega) stops holding
+  sliding_cycle_branch:
+    kind: orbit_branch
+    a: 10.0
+    Omega: 0.6
+    eta: 0.3333333333333333
+    parameter: Omega
+    stop: 0.3
+  # the period-1 stick-slip orbit SESER from Omega = 0.125 down through its period doubling
+  # at 0.1223247, and the doubled (period-2) orbit switched to there; x0, v0: the orbit at
+  # forcing phase 0 (800 periods from rest at Omega = 0.125)
+  seser_period_doubling:
+    kind: orbit_branch
+    a: 10.0
+    Omega: 0.125
+    eta: 0.3333333333333333
+    parameter: Omega
+    stop: 0.118
+    x0: 0.05193308254918988
+    v0: 0.1010879826911531
+    step: 0.002
+    max_step: 0.01
+    double_at_period_doubling: true
+  # existence boundaries in (a, Omega) at eta = 1/3 over Fig. 6 and the classified map:
+  # where the sliding cycle ends (both sides of the pole at Omega = 1), the fold bounding
+  # the chaotic window at Omega = 0.1166 and the period-doubling tongue of SESER
+  existence_boundaries:
+    kind: boundary_curves
+    eta: 0.3333333333333333
+    curves:
+      - {a: 10.0, Omega: 0.6, parameter: a, toward: 0.1, stop: 0.345,
+         label: "sliding cycle ends (17)"}
+      - {a: 10.0, Omega: 0.6, parameter: a, toward: 0.1, stop: 0.95,
+         label: "sliding cycle ends (17)"}
+      - {a: 10.0, Omega: 2.0, parameter: a, toward: 0.01, stop: 1.1, step2: 0.05,
+         max_step2: 0.5, label: "sliding cycle ends (17)"}
+      - {a: 10.0, Omega: 2.0, parameter: a, toward: 0.01, stop: 9.5, step2: 0.05,
+         max_step2: 0.5, label: "sliding cycle ends (17)"}
+      - {a: 10.0, Omega: 0.116, parameter: Omega, toward: 0.125, stop: 9.0, kind: fold,
+         x0: 0.4706917131315765, v0: -0.2203026836851769, step2: 0.05, max_step2: 0.2,
+         label: "fold of the SESER orbit (lower edge of the chaotic window)"}
+      - {a: 10.0, Omega: 0.116, parameter: Omega, toward: 0.125, stop: 10.6, kind: fold,
+         x0: 0.4706917131315765, v0: -0.2203026836851769, step2: 0.05, max_step2: 0.2,
+         label: "fold of the SESER orbit (lower edge of the chaotic window)"}
+      - {a: 10.0, Omega: 0.125, parameter: Omega, toward: 0.118, stop: 14.5,
+         kind: period_doubling, x0: 0.05193308254918988, v0: 0.1010879826911531,
+         step2: 0.25, max_step2: 0.5, label: "period doubling of the SESER orbit"}
+    classified_map: map_eta13
+    zoom: {a: [8.5, 15.0], Omega: [0.112, 0.126]}

@@ -31,3 +31,5 @@ scenes:
   trade_study: {kind: trade_study, quick: true, repeats: 1}
   den_hartog_viscous: {kind: den_hartog_viscous, a: [0.5, 20.0], Omega: [0.3, 1.5], n_a: 4, n_Omega: 3, eta: 0.3333333333333333, zeta: [0.0, 0.2], n_transient: 40, n_record: 16}
   claims: {kind: claims_ledger, level: quick}
+  branch: {kind: orbit_branch, a: 10.0, Omega: 0.6, eta: 0.3333333333333333, parameter: Omega, stop: 0.57}
+  curves: {kind: boundary_curves, eta: 0.3333333333333333, n_a: 24, n_Omega: 30, classified_map: map_comparison, curves: [{a: 10.0, Omega: 0.6, parameter: a, toward: 0.1, stop: 0.58, step2: 0.01, label: "(17)"}]}

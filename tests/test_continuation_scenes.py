@@ -285,6 +285,11 @@ def test_scenes_compute_write_and_draw(tmp_path):
 
         assert np.allclose(c.a.values, ETA * maps.g(c.Omega.values), rtol=1e-9)
         assert c.sticking_possible.dims == ("map_a", "map_Omega")
+    from test_pipeline import cf_checker_problems, undeclared_missing_values
+
+    for scene in ("branch", "curves"):  # IOOS compliance-checker at cf:1.10, as the pipeline's
+        assert cf_checker_problems(paths[scene]) == []
+        assert undeclared_missing_values(paths[scene]) == []
     for fid in ("branch", "curves"):
         data = [str(paths[plan.datasets[d].scene]) for d in plan.figures[fid].datasets]
         pipeline.plot_figure(cfg, fid, data, tmp_path / fid)

@@ -99,7 +99,8 @@ def branch_diagram(ds):
                       for k in ("a", "Omega", "eta") if k in ds.attrs and k != par)
     ax.set_title(f"Continued orbit, {fixed}")
     axm.axhline(1.0, color="k", lw=0.6, ls=":")
-    axm.set_yscale("log")
+    if np.nanmax(ds["max_multiplier"].values) > 3.0:
+        axm.set_yscale("log")
     axm.set_ylabel(r"max $|\mu|$")
     axm.set_xlabel(SYMBOLS.get(par, par))
     fig.tight_layout()
