@@ -3,30 +3,106 @@
 Each rule of the workflow writes a `benchmark:` TSV (wall seconds, peak RSS, CPU
 time); this script groups them per rule and prints the table of the report,
 optionally beside a baseline run (another revision, timed in the same session).
+Where the jobs' logs have their ``job times:`` line (stickslip.workflow.support),
+the table also splits each rule's time into the solver and classifier (the scene
+kinds' compute steps), the analytic maps, and the rest (start-up, imports, I/O,
+figures).
 
 Usage (after the runs; the wall times are measured around `make paper`):
 
     python benchmarks/bench_paper.py --results results --wall-cold 216 --wall-warm 155 \
         --baseline-results /tmp/base/results --baseline-wall-cold 367 \
         --baseline-wall-warm 368 --baseline-rev f7f7e63 --report /tmp/table.md
+
+Alternating warm runs of two clones (each `make clean && make paper`, timed):
+
+    python benchmarks/bench_paper.py --alternate /tmp/base /tmp/new --runs 3
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import re
+import statistics
+import subprocess
+import time
 from collections import defaultdict
 from pathlib import Path
+
+_TIMES = re.compile(r"job times: wall (?P<wall>[\d.naNinf]+) s, cpu (?P<cpu>[\d.naNinf]+) s, "
+                    r"body wall [\d.naNinf]+ s, solver wall (?P<solver>[\d.]+) s, "
+                    r"solver cpu (?P<solver_cpu>[\d.]+) s, analytic wall (?P<analytic>[\d.]+) s, "
+                    r"analytic cpu (?P<analytic_cpu>[\d.]+) s, server (?P<server>\w+)")
+
+
+def _rule_of(rel):
+    rule = rel.parts[0].removesuffix(".tsv") if len(rel.parts) > 1 else rel.stem
+    return f"sweep_chunk ({rel.parts[1]})" if rule == "chunks" else rule
+
+
+def collect_times(results):
+    """{rule: [dict of the job's ``job times:`` line, ...]} from ``results/logs``."""
+    per_rule = defaultdict(list)
+    root = Path(results, "logs")
+    for log in root.rglob("*.log"):
+        found = list(_TIMES.finditer(log.read_text(errors="replace")))
+        if found:
+            m = found[-1]
+            d = {k: (v if k == "server" else float(v)) for k, v in m.groupdict().items()}
+            per_rule[_rule_of(log.relative_to(root).with_suffix(".tsv"))].append(d)
+    return per_rule
+
+
+def physics_table(per_rule, times):
+    """Per rule: jobs, summed job wall, its solver/classifier, analytic and other parts."""
+    lines = ["| rule | jobs | job wall s | solver + classifier s | analytic maps s | "
+             "rest s | in solver + classifier | job CPU s | solver + classifier CPU s |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    tot = defaultdict(float)
+    for rule, v in sorted(per_rule.items(), key=lambda kv: -sum(w for w, _, _ in kv[1])):
+        wall = sum(w for w, _, _ in v)
+        t = times.get(rule, [])
+        solver = sum(d["solver"] for d in t)
+        analytic = sum(d["analytic"] for d in t)
+        cpu = sum(d["cpu"] for d in t)
+        solver_cpu = sum(d["solver_cpu"] for d in t)
+        for k, x in (("wall", wall), ("solver", solver), ("analytic", analytic),
+                     ("cpu", cpu), ("solver_cpu", solver_cpu)):
+            tot[k] += x
+        lines.append(f"| {rule} | {len(v)} | {wall:.1f} | {solver:.1f} | {analytic:.1f} | "
+                     f"{wall - solver - analytic:.1f} | {100 * solver / wall:.0f}% | "
+                     f"{cpu:.1f} | {solver_cpu:.1f} |")
+    w = tot["wall"] or float("nan")
+    lines.append(f"| **all** | {sum(len(v) for v in per_rule.values())} | {tot['wall']:.1f} | "
+                 f"{tot['solver']:.1f} | {tot['analytic']:.1f} | "
+                 f"{tot['wall'] - tot['solver'] - tot['analytic']:.1f} | "
+                 f"**{100 * tot['solver'] / w:.0f}%** | {tot['cpu']:.1f} | "
+                 f"{tot['solver_cpu']:.1f} |")
+    return lines
+
+
+def alternate(trees, runs, target="paper"):
+    """Time ``make clean && make <target>`` in each tree in turn, ``runs`` rounds."""
+    walls = defaultdict(list)
+    for r in range(runs):
+        for tree in (trees if r % 2 == 0 else trees[::-1]):
+            subprocess.run(["make", "clean"], cwd=tree, check=True, capture_output=True)
+            t0 = time.perf_counter()
+            subprocess.run(["make", target], cwd=tree, check=True, capture_output=True)
+            walls[tree].append(time.perf_counter() - t0)
+            print(f"round {r + 1}: {tree}: {walls[tree][-1]:.1f} s", flush=True)
+    for tree in trees:
+        print(f"{tree}: median {statistics.median(walls[tree]):.1f} s of "
+              f"{', '.join(f'{w:.1f}' for w in walls[tree])}")
+    return walls
 
 
 def collect(results):
     """{rule: [(wall s, max_rss MB, cpu s), ...]} from ``results/benchmarks``."""
     per_rule = defaultdict(list)
     for tsv in Path(results, "benchmarks").rglob("*.tsv"):
-        rel = tsv.relative_to(Path(results, "benchmarks"))
-        rule = rel.parts[0].removesuffix(".tsv") if len(rel.parts) > 1 else rel.stem
-        if rule == "chunks":
-            rule = f"sweep_chunk ({rel.parts[1]})"
+        rule = _rule_of(tsv.relative_to(Path(results, "benchmarks")))
         with open(tsv) as fh:
             rows = list(csv.DictReader(fh, delimiter="\t"))
         if rows:
@@ -67,23 +143,36 @@ def table(per_rule, base=None):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--results", default="results")
-    p.add_argument("--wall-cold", type=float, required=True)
-    p.add_argument("--wall-warm", type=float, required=True)
+    p.add_argument("--wall-cold", type=float)
+    p.add_argument("--wall-warm", type=float)
     p.add_argument("--baseline-results")
     p.add_argument("--baseline-wall-cold", type=float)
     p.add_argument("--baseline-wall-warm", type=float)
     p.add_argument("--baseline-rev", default="baseline")
     p.add_argument("--report", default="-")
+    p.add_argument("--alternate", nargs="+", metavar="TREE",
+                   help="time `make clean && make paper` in these clones, alternating")
+    p.add_argument("--runs", type=int, default=3)
     a = p.parse_args(argv)
+    if a.alternate:
+        alternate(a.alternate, a.runs)
+        return
     base = collect(a.baseline_results) if a.baseline_results else None
-    lines = [f"* this revision: cold numba cache **{a.wall_cold:.0f} s**, warm "
-             f"**{a.wall_warm:.0f} s**"]
-    if base is not None:
-        lines.append(f"* `{a.baseline_rev}`: cold **{a.baseline_wall_cold:.0f} s**, warm "
-                     f"**{a.baseline_wall_warm:.0f} s**")
+    lines = []
+    if a.wall_warm is not None:
+        lines.append(f"* this revision: cold numba cache **{a.wall_cold or float('nan'):.0f} "
+                     f"s**, warm **{a.wall_warm:.0f} s**")
+    if base is not None and a.baseline_wall_warm is not None:
+        lines.append(f"* `{a.baseline_rev}`: cold **{a.baseline_wall_cold or float('nan'):.0f}"
+                     f" s**, warm **{a.baseline_wall_warm:.0f} s**")
     lines += ["", "Per-rule job times of the warm runs, from Snakemake's `benchmark:` files "
               "(wall seconds per job; peak RSS is the largest of the rule's jobs):", ""]
-    lines += table(collect(a.results), base)
+    per_rule = collect(a.results)
+    lines += table(per_rule, base)
+    times = collect_times(a.results)
+    if times:
+        lines += ["", "Where the job time goes (the jobs' `job times:` log lines):", ""]
+        lines += physics_table(per_rule, times)
     text = "\n".join(lines) + "\n"
     if a.report == "-":
         print(text, end="")

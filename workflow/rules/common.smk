@@ -84,3 +84,32 @@ def scene_dataset_files(scene):
     return at_results(
         PLAN.datasets[i].path for i in PLAN.scene_datasets(scene).values()
     )
+
+
+# One warm process per local run serves the jobs (stickslip.workflow.support.serve):
+# each job's script runs in a fork of it, without ~2 s of imports per job.  The jobs
+# compute the same things either way; STICKSLIP_JOB_SERVER=0 turns it off, and
+# cluster runs (jobs on other machines) never use it.
+JOB_SERVER = []
+
+
+onstart:
+    if workflow.local_exec and os.environ.get("STICKSLIP_JOB_SERVER") != "0":
+        from stickslip.workflow.support import start_server
+
+        JOB_SERVER.append(start_server())
+
+
+def stop_job_server():
+    from stickslip.workflow.support import stop_server
+
+    while JOB_SERVER:
+        stop_server(*JOB_SERVER.pop())
+
+
+onsuccess:
+    stop_job_server()
+
+
+onerror:
+    stop_job_server()

@@ -1,10 +1,11 @@
 """Adapter: one single-job dataset of a scene (maps, time histories, studies) -> NetCDF."""
-from stickslip.model import io
-from stickslip.workflow import pipeline
 from stickslip.workflow.support import run
 
 
 def body(log):
+    from stickslip.model import io
+    from stickslip.workflow import pipeline
+
     sm = snakemake  # noqa: F821
     ds = pipeline.compute_dataset(sm.config, sm.params.scene, sm.params.part, log=log.info)
     io.write_netcdf(ds, sm.output[0])

@@ -35,14 +35,64 @@ def _plt():
 
 
 def save(fig, stem):
-    """Write ``stem.png`` and ``stem.pdf``."""
+    """Write ``stem.png`` and ``stem.pdf``.
+
+    The PDF embeds its fonts as Type 42 (TrueType) subsets, without the OpenType
+    layout tables (GSUB, GPOS, ...): a PDF viewer draws each glyph where the PDF
+    puts it and never reads them, and subsetting them was half of the PDF's time.
+    """
     from pathlib import Path
 
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(stem.with_suffix(".png"), dpi=200)
-    fig.savefig(stem.with_suffix(".pdf"))
+    with _lean_font_subsets():
+        fig.savefig(stem.with_suffix(".pdf"))
     _plt().close(fig)
+
+
+#: tables of an embedded font subset that only text layout reads (matplotlib lays the
+#: text out itself, from the full font; the PDF holds the positioned glyphs)
+LAYOUT_TABLES = ("GSUB", "GPOS", "GDEF", "BASE", "JSTF", "MATH", "kern")
+
+
+class _lean_font_subsets:
+    """While active, matplotlib's PDF font subsets drop :data:`LAYOUT_TABLES`.
+
+    matplotlib subsets the fonts through ``fontTools.subset`` as imported by
+    ``matplotlib.backends._backend_pdf_ps``; that name is swapped for a view of the
+    module whose ``Options`` drops those tables too.  Where matplotlib does not
+    subset that way (another version), nothing is changed.
+    """
+
+    def __enter__(self):
+        import importlib
+        import types
+
+        try:
+            self.mod = importlib.import_module("matplotlib.backends._backend_pdf_ps")
+        except ImportError:
+            self.mod = None
+        real = getattr(self.mod, "subset", None)
+        self.real = real
+        if real is None or not hasattr(real, "Options"):
+            return self
+
+        class Options(real.Options):
+            def __init__(self, **kwargs):
+                super().__init__(**kwargs)
+                self.drop_tables = [*self.drop_tables, *LAYOUT_TABLES]
+
+        view = types.ModuleType(real.__name__)
+        view.__dict__.update(real.__dict__)
+        view.Options = Options
+        self.mod.subset = view
+        return self
+
+    def __exit__(self, *exc):
+        if self.real is not None and hasattr(self.real, "Options"):
+            self.mod.subset = self.real
+        return False
 
 
 def fig05(ds):

@@ -29,6 +29,29 @@ __all__ = ["ConfigError", "StaleDatasetError", "resolve_config", "plan", "Plan",
 
 
 # ---------------------------------------------------------------------------
+# where a job's time goes (logged by stickslip.workflow.support at a job's end)
+# ---------------------------------------------------------------------------
+
+#: wall and CPU seconds of this process inside the scene kinds' compute steps:
+#: ``"solver"`` for kinds that run the solver (and the classifier), ``"analytic"``
+#: for the analytic maps
+TIME_INSIDE = {"solver": [0.0, 0.0], "analytic": [0.0, 0.0]}
+
+
+class _inside:
+    def __init__(self, kind):
+        self.acc = TIME_INSIDE["solver" if kind.needs_solver else "analytic"]
+
+    def __enter__(self):
+        self.t = (time.perf_counter(), time.process_time())
+
+    def __exit__(self, *exc):
+        self.acc[0] += time.perf_counter() - self.t[0]
+        self.acc[1] += time.process_time() - self.t[1]
+        return False
+
+
+# ---------------------------------------------------------------------------
 # the plan: every file a config asks for
 # ---------------------------------------------------------------------------
 
@@ -200,7 +223,8 @@ def compute_dataset(config, scene, part="main", log=None):
     kind = kind_of(s)
     if kind.chunked:
         raise ConfigError(f"scene {scene}: kind {kind.name} is computed in chunks")
-    ds = kind.compute(scene, s, part, log or (lambda msg: None))
+    with _inside(kind):
+        ds = kind.compute(scene, s, part, log or (lambda msg: None))
     ds.attrs.update(_attrs(f"stickslip scene {scene}: {kind.name}", scene, s,
                            f"compute {scene} ({part})"))
     return ds
@@ -260,8 +284,9 @@ def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
 
     def piece(j):
         idx = np.arange(j, n, n_sub)
-        ds = kind.compute_points(scene, settings, part, {k: v[idx] for k, v in points.items()},
-                                 1 if pool else threads)
+        with _inside(kind):
+            ds = kind.compute_points(scene, settings, part,
+                                     {k: v[idx] for k, v in points.items()}, 1 if pool else threads)
         return ds.assign_coords(point=("point", first + idx,
                                        {"long_name": "index of the point in the flattened "
                                                      "grid", "units": "1"}))

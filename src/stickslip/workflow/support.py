@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import logging
 import os
+import socket
+import struct
 import sys
+import time
 
 from stickslip.model.extras import require
 
@@ -59,22 +63,305 @@ def _size_numba(threads):
 def run(snakemake, body):
     """Run ``body(log)`` with the log set up; log a traceback before re-raising.
 
+    Where the workflow started a job server (:func:`serve`, named by
+    ``$STICKSLIP_JOB_SERVER``), the job's script is handed to it instead and run in
+    a fork of that warm process (this process only waits for its exit status):
+    the same code on the same inputs, without ~2 s of imports per job.  Without
+    a server, or when it cannot be reached, the job runs here.
+
     A job that succeeded leaves without the interpreter's teardown: unloading the
     ~1500 modules of xarray/pandas, matplotlib and numba takes 0.3-0.4 s per job on
     the 2-core benchmark machine, a tenth of a figure's job.  Every output is closed
     by its writer when ``body`` returns; the log and the standard streams are flushed
     first.  A failure raises as usual (its traceback is in the log).
     """
+    if _CHILD is None and os.environ.get(SERVER_VAR, "0") not in ("", "0"):
+        code = _delegate(os.environ[SERVER_VAR])
+        if code is not None:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+    t_body = time.perf_counter()
     log = setup(snakemake)
     try:
         body(log)
     except BaseException:
         log.exception("rule %s failed", snakemake.rule)
         raise
+    _log_times(log, t_body)
     logging.shutdown()
     sys.stdout.flush()
     sys.stderr.flush()
-    os._exit(0)
+    _exit(0)
+
+
+# ---------------------------------------------------------------------------
+# where a job's time goes: logged at its end, read by benchmarks/bench_paper.py
+# ---------------------------------------------------------------------------
+
+def _process_wall():
+    """Seconds since this process started (``/proc``; ``nan`` elsewhere)."""
+    try:
+        with open("/proc/self/stat") as fh:
+            start = int(fh.read().rsplit(")", 1)[1].split()[19])
+        with open("/proc/uptime") as fh:
+            up = float(fh.read().split()[0])
+        return up - start / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return float("nan")
+
+
+def _log_times(log, t_body):
+    """One line: the job's wall and CPU seconds, and how much of it was physics."""
+    t = os.times()
+    if _CHILD is None:
+        since, cpu = _process_wall(), t.user + t.system
+    else:  # the job process's wall and CPU, and this fork's
+        since, cpu = time.time() - _CLIENT["started"], _CLIENT["cpu"] + t.user + t.system
+    inside = getattr(sys.modules.get("stickslip.workflow.pipeline"), "TIME_INSIDE", {})
+    solver, analytic = inside.get("solver", (0.0, 0.0)), inside.get("analytic", (0.0, 0.0))
+    log.info("job times: wall %.3f s, cpu %.3f s, body wall %.3f s, solver wall %.3f s, "
+             "solver cpu %.3f s, analytic wall %.3f s, analytic cpu %.3f s, server %s",
+             since, cpu, time.perf_counter() - t_body, solver[0], solver[1], analytic[0],
+             analytic[1], "yes" if _CHILD is not None else "no")
+
+
+# ---------------------------------------------------------------------------
+# the job server: one warm process per workflow run, a fork per job
+# ---------------------------------------------------------------------------
+
+SERVER_VAR = "STICKSLIP_JOB_SERVER"
+SERVER_PID_VAR = "STICKSLIP_JOB_SERVER_PID"
+_CHILD = None      # in a forked job: the connection to the waiting job process
+_CLIENT = {}       # in a forked job: the job process's start (epoch s) and CPU s so far
+# what every job imports anyway (xarray probes dask.array; numba's CPU target is
+# ~0.75 s to set up); nothing here starts a thread, so forking stays safe
+PRELOAD = ("numpy", "pandas", "xarray", "netCDF4", "dask", "dask.array", "scipy.optimize",
+           "matplotlib", "matplotlib.pyplot", "matplotlib.backends.backend_agg",
+           "matplotlib.backends.backend_pdf", "fontTools.subset", "snakemake.script",
+           "stickslip.model.io", "stickslip.workflow.pipeline", "stickslip.workflow.archive",
+           "stickslip.paper.plotting", "stickslip.solve.sweep", "stickslip.analysis.classification",
+           "numba")
+
+
+def _exit(code):
+    """Leave at once; a forked job first tells its waiting job process the status."""
+    if _CHILD is not None:
+        try:
+            _CHILD.sendall(struct.pack("!i", code))
+        except OSError:
+            pass
+    os._exit(code)
+
+
+def _send(sock, obj, fds=()):
+    data = json.dumps(obj).encode()
+    socket.send_fds(sock, [struct.pack("!I", len(data)) + data], list(fds))
+
+
+def _delegate(path, wait=30.0):
+    """Hand this job's script to the server at ``path``; its exit status, or None.
+
+    A server that is still starting (its process alive, no socket yet: it preloads
+    for a few seconds) is waited for, up to ``wait`` seconds.
+    """
+    try:
+        pid = int(os.environ.get(SERVER_PID_VAR, ""))
+    except ValueError:
+        pid = None
+    t0 = time.monotonic()
+    while (not os.path.exists(path) and pid is not None and _alive(pid)
+           and time.monotonic() - t0 < wait):
+        time.sleep(0.05)
+    try:
+        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        sock.connect(path)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        t = os.times()
+        _send(sock, {"argv": sys.argv, "cwd": os.getcwd(), "env": dict(os.environ),
+                     "script": os.path.abspath(sys.argv[0]),
+                     "started": time.time() - _process_wall(), "cpu": t.user + t.system},
+              (0, 1, 2))
+    except OSError:
+        return None  # no server (not started yet, or gone): run here
+    got = b""
+    while len(got) < 4:
+        try:
+            part = sock.recv(4 - len(got))
+        except InterruptedError:
+            continue
+        if not part:
+            print("stickslip job server: the job's process ended without a status",
+                  file=sys.stderr)
+            return 1
+        got += part
+    return struct.unpack("!i", got)[0]
+
+
+def _recv_request(conn):
+    msg, fds, _, _ = socket.recv_fds(conn, 1 << 20, 3)
+    size = struct.unpack("!I", msg[:4])[0]
+    while len(msg) < 4 + size:
+        more = conn.recv(4 + size - len(msg))
+        if not more:
+            raise ConnectionError("request cut short")
+        msg += more
+    return json.loads(msg[4:4 + size]), fds
+
+
+def _serve_job(conn):
+    """In the fork: become the job (its streams, directory, environment), run its script."""
+    global _CHILD
+    import runpy
+    import signal
+    import threading
+    import traceback
+
+    code = 1
+    try:
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGCHLD):
+            signal.signal(sig, signal.SIG_DFL)
+        req, fds = _recv_request(conn)
+        for i, fd in enumerate(fds):
+            os.dup2(fd, i)
+            os.close(fd)
+        sys.stdin, sys.stdout, sys.stderr = (os.fdopen(0, "r", closefd=False),
+                                             os.fdopen(1, "w", closefd=False),
+                                             os.fdopen(2, "w", closefd=False))
+        os.chdir(req["cwd"])
+        os.environ.clear()
+        os.environ.update(req["env"])
+        sys.argv = list(req["argv"])
+        _CLIENT.update(started=float(req["started"]), cpu=float(req["cpu"]))
+        _CHILD = conn
+
+        def watch():  # the job process gone (cancelled, killed): stop the job
+            try:
+                while conn.recv(64):
+                    pass
+            except OSError:
+                pass
+            os._exit(1)
+
+        threading.Thread(target=watch, daemon=True).start()
+        runpy.run_path(req["script"], run_name="__main__")
+        code = 0
+    except SystemExit as exc:
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+        if not isinstance(exc.code, (int, type(None))):
+            print(exc.code, file=sys.stderr)
+    except BaseException:
+        traceback.print_exc()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except OSError:
+        pass
+    _exit(code)
+
+
+def serve(path, parent, idle=3600.0):
+    """The job server: preload :data:`PRELOAD`, then fork one process per job.
+
+    Listens on the Unix socket ``path`` (its folder should be private); ends when
+    the process ``parent`` (the workflow) is gone, on SIGTERM, or after ``idle``
+    seconds without a job.
+    """
+    import importlib
+
+    for name in PRELOAD:
+        try:
+            importlib.import_module(name)
+        except Exception:  # noqa: BLE001 -- an optional module: the job imports it itself
+            pass
+    if "matplotlib" in sys.modules:
+        sys.modules["matplotlib"].use("Agg", force=False)
+    if "numba" in sys.modules:
+        from numba.core.registry import cpu_target
+
+        cpu_target.target_context  # noqa: B018 -- sets up the compiler target once
+    tmp = f"{path}.{os.getpid()}"
+    sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    sock.bind(tmp)
+    sock.listen(64)
+    os.replace(tmp, path)  # clients see the socket only once it listens
+    sock.settimeout(1.0)
+    last = time.monotonic()
+    while True:
+        try:
+            while os.waitpid(-1, os.WNOHANG)[0]:
+                pass
+        except ChildProcessError:
+            pass
+        if not _alive(parent) or time.monotonic() - last > idle:
+            break
+        try:
+            conn, _ = sock.accept()
+        except TimeoutError:
+            continue
+        last = time.monotonic()
+        conn.setblocking(True)
+        pid = os.fork()
+        if pid == 0:
+            sock.close()
+            _serve_job(conn)  # never returns
+        conn.close()
+    sock.close()
+    try:
+        os.unlink(path)
+    except OSError:
+        pass
+
+
+def _alive(pid):
+    """Whether process ``pid`` runs (a zombie, exited but not yet reaped, does not)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True
+
+
+def start_server(folder=None):
+    """Start a job server for this process (the workflow); returns (process, socket path).
+
+    Called by the Snakefile's ``onstart`` for local runs; jobs find it through
+    ``$STICKSLIP_JOB_SERVER``, which this sets.  Jobs that start before it listens
+    (it preloads for a few seconds) run in their own process.
+    """
+    import subprocess
+    import tempfile
+
+    folder = tempfile.mkdtemp(prefix="stickslip-jobs-", dir=folder)
+    path = os.path.join(folder, "server.sock")
+    proc = subprocess.Popen([sys.executable, "-m", "stickslip.workflow.support", "serve",
+                             path, str(os.getpid())], stdin=subprocess.DEVNULL,
+                            start_new_session=True)
+    os.environ[SERVER_VAR] = path
+    os.environ[SERVER_PID_VAR] = str(proc.pid)
+    return proc, path
+
+
+def stop_server(proc, path):
+    """Stop the server of :func:`start_server` and remove its socket folder."""
+    import shutil
+
+    os.environ.pop(SERVER_VAR, None)
+    os.environ.pop(SERVER_PID_VAR, None)
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except Exception:  # noqa: BLE001
+            proc.kill()
+    shutil.rmtree(os.path.dirname(path), ignore_errors=True)
 
 
 def sized_dask(config, threads, log=None):
@@ -87,3 +374,13 @@ def sized_dask(config, threads, log=None):
         log.info("dask scheduler %s with %d workers", dask_cfg.get("scheduler", "threads"),
                  dask_cfg["workers"])
     return cfg
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 4 and sys.argv[1] == "serve":
+        # the module's own copy, not __main__'s: the forked jobs import it by name
+        from stickslip.workflow import support as _support
+
+        _support.serve(sys.argv[2], int(sys.argv[3]))
+    else:
+        sys.exit("usage: python -m stickslip.workflow.support serve SOCKET PARENT_PID")

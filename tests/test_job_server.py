@@ -1,0 +1,169 @@
+"""The workflow's job server (stickslip.workflow.support.serve): one warm process per local
+run, each job's script run in a fork of it.  A job behaves as in its own process: its
+streams, exit status, log, failure and cancellation; and the pipeline's results do not
+depend on the server (same datasets and figures with STICKSLIP_JOB_SERVER=0).
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from stickslip.workflow import support
+
+ROOT = Path(__file__).resolve().parents[1]
+
+JOB = """
+import os, sys, time
+from types import SimpleNamespace
+from stickslip.workflow import support
+out, log, mode = sys.argv[1], sys.argv[2], sys.argv[3]
+sm = SimpleNamespace(log=[log], threads=1, rule="demo")
+def body(log):
+    open(out, "w").write(f"{os.getpid()} {os.getppid()} {os.getcwd()} {os.environ.get('DEMO')}")
+    print("job stdout", end="")
+    print("job stderr", file=sys.stderr)
+    log.info("body ran")
+    if mode == "fail":
+        raise ValueError("bad chunk")
+    if mode == "exit3":
+        raise SystemExit(3)
+    if mode == "sleep":
+        time.sleep(120)
+support.run(sm, body)
+raise SystemExit("unreachable: run() returned")
+"""
+
+
+def _wait(cond, timeout=60.0):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        if cond():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    proc, path = support.start_server(str(tmp_path_factory.mktemp("server")))
+    try:
+        assert _wait(lambda: os.path.exists(path), 300), "the server never listened"
+        yield proc, path
+    finally:
+        support.stop_server(proc, path)
+        assert not os.path.exists(os.path.dirname(path))
+
+
+def _job(tmp_path, mode, server=None, wait=True):
+    script = tmp_path / "job.py"
+    script.write_text(JOB)
+    env = {k: v for k, v in os.environ.items()
+           if k not in (support.SERVER_VAR, support.SERVER_PID_VAR)}
+    env["DEMO"] = "from the job"
+    if server is not None:
+        env[support.SERVER_VAR] = server[1]
+        env[support.SERVER_PID_VAR] = str(server[0].pid)
+    args = [sys.executable, str(script), str(tmp_path / "out.txt"), str(tmp_path / "job.log"),
+            mode]
+    if not wait:
+        return subprocess.Popen(args, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+    return subprocess.run(args, cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_a_job_runs_in_a_fork_of_the_server_with_its_streams_and_environment(server, tmp_path):
+    r = _job(tmp_path, "ok", server)
+    assert r.returncode == 0, r.stderr[-2000:]
+    pid, ppid, cwd, demo = (tmp_path / "out.txt").read_text().split(" ", 3)
+    assert int(ppid) == server[0].pid  # forked by the server, not the job's own process
+    assert Path(cwd) == tmp_path and demo == "from the job"
+    assert r.stdout == "job stdout" and "job stderr" in r.stderr
+    log = (tmp_path / "job.log").read_text()
+    assert "body ran" in log and "server yes" in log
+
+
+def test_a_failing_job_exits_non_zero_with_its_traceback(server, tmp_path):
+    r = _job(tmp_path, "fail", server)
+    assert r.returncode == 1
+    assert "ValueError: bad chunk" in r.stderr
+    assert "ValueError: bad chunk" in (tmp_path / "job.log").read_text()
+
+
+def test_a_jobs_exit_status_is_passed_on(server, tmp_path):
+    assert _job(tmp_path, "exit3", server).returncode == 3
+
+
+def test_without_a_server_the_job_runs_in_its_own_process(tmp_path):
+    gone = subprocess.Popen(["true"])
+    gone.wait()
+    r = _job(tmp_path, "ok", (gone, str(tmp_path / "none.sock")))
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "server no" in (tmp_path / "job.log").read_text()
+
+
+def test_a_cancelled_job_stops_its_fork(server, tmp_path):
+    p = _job(tmp_path, "sleep", server, wait=False)
+    out = tmp_path / "out.txt"
+    assert _wait(lambda: out.exists() and out.read_text().count(" ") >= 3)
+    fork = int(out.read_text().split()[0])
+    p.send_signal(signal.SIGTERM)  # what Snakemake does to a job it cancels
+    p.wait(timeout=60)
+    assert _wait(lambda: not support._alive(fork), 30), "the fork outlived its job"
+
+
+def test_the_server_ends_with_the_workflow(tmp_path):
+    code = ("import os, time\nfrom stickslip.workflow import support\n"
+            f"proc, path = support.start_server({str(tmp_path)!r})\n"
+            "print(proc.pid, path, flush=True)\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    pid, path = r.stdout.split()
+    assert _wait(lambda: not support._alive(int(pid)), 300), "the server outlived its parent"
+    assert not os.path.exists(path)
+
+
+@pytest.mark.slow
+def test_results_do_not_depend_on_the_server(tmp_path):
+    """The same datasets (values and metadata) and PNG figures with and without it."""
+    import xarray as xr
+
+    from stickslip.model import io
+
+    cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    cfg["scenes"] = {k: v for k, v in cfg["scenes"].items()
+                     if k in ("fig05", "fig07", "fig11", "map_comparison")}
+    runs = {}
+    for flag in ("1", "0"):
+        res = tmp_path / f"results-{flag}"
+        path = tmp_path / f"cfg-{flag}.yaml"
+        path.write_text(yaml.safe_dump(dict(cfg, results=str(res))))
+        env = dict(os.environ, NUMBA_CACHE_DIR=str(ROOT / ".numba_cache"))
+        env.pop(support.SERVER_VAR, None)
+        if flag == "0":
+            env[support.SERVER_VAR] = "0"
+        r = subprocess.run([sys.executable, "-m", "snakemake", "--configfile", str(path),
+                            "--cores", "2", "-q"], cwd=ROOT, env=env, capture_output=True,
+                           text=True, timeout=900)
+        assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+        logs = [p.read_text() for p in (res / "logs").rglob("*.log")]
+        assert any("server yes" in t for t in logs) == (flag == "1")
+        runs[flag] = res
+    data = sorted(p.relative_to(runs["1"]) for p in runs["1"].rglob("*.nc"))
+    assert len(data) >= 5
+    for rel in data:
+        a, b = (io.open_checked(runs[f] / rel).load() for f in ("1", "0"))
+        for ds in (a, b):
+            ds.attrs.pop("history", None)
+        xr.testing.assert_identical(a, b)
+    figures = sorted(p.relative_to(runs["1"]) for p in runs["1"].rglob("*.png"))
+    assert figures
+    for rel in figures:
+        assert (runs["1"] / rel).read_bytes() == (runs["0"] / rel).read_bytes(), rel
