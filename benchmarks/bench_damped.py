@@ -74,23 +74,35 @@ def _runner(kern):
 def _kernel_before(rev):
     """``kernels/damped_phases.py`` and ``damped_engine.py`` at ``rev``, as a package.
 
-    Written into a temporary folder (numba caches by file); their relative imports of the
-    paper's kernels point at today's package, so only the extended kernel is old.
+    Written into a temporary folder (numba caches by file); their relative imports of
+    the paper's kernels point at today's package, so only the extended kernel is old
+    (a sibling module that today's package no longer has is taken from ``rev`` too).
     """
     import importlib
     import re
     import subprocess
     import tempfile
 
+    today = Path(__file__).resolve().parents[1] / "src" / "stickslip" / "kernels"
     root = Path(tempfile.mkdtemp(prefix="bench_damped_"))
     pkg = root / "damped_before"
     pkg.mkdir()
     (pkg / "__init__.py").write_text("")
-    for name in ("damped_phases", "damped_engine"):
+    todo = ["damped_phases", "damped_engine"]
+    while todo:
+        name = todo.pop()
         src = subprocess.run(["git", "show", f"{rev}:src/stickslip/kernels/{name}.py"],
                              check=True, capture_output=True, text=True).stdout
-        src = re.sub(r"^from \.(?!damped_| import damped_)(\w+) import",
-                     r"from stickslip.kernels.\1 import", src, flags=re.MULTILINE)
+
+        def rewrite(m):
+            mod = m.group(1)
+            if mod.startswith("damped_") or not (today / f"{mod}.py").exists():
+                if not (pkg / f"{mod}.py").exists() and mod not in todo:
+                    todo.append(mod)
+                return m.group(0)
+            return f"from stickslip.kernels.{mod} import"
+
+        src = re.sub(r"^from \.(\w+) import", rewrite, src, flags=re.MULTILINE)
         (pkg / f"{name}.py").write_text(src)
     sys.path.insert(0, str(root))
     return importlib.import_module("damped_before.damped_engine")

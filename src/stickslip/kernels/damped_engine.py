@@ -28,7 +28,6 @@ _configure_cache()
 from numba import njit, prange  # noqa: E402
 
 from . import damped_phases as dp  # noqa: E402
-from .common import advance_tangent, close_period  # noqa: E402
 from .engine import (  # noqa: E402
     EV_REVERSAL,
     EV_STICK_END,
@@ -409,6 +408,42 @@ def _stick_end_saltation(md, at, b, J):
 
 
 @njit(cache=True)
+def advance_tangent(J, sliding, s, m00, m01, m10, m11):
+    """``J <- M J`` (in place) for the fundamental matrix M of a phase of length ``s``.
+
+    Sliding: ``M = [[m00, m01], [m10, m11]]`` (the damped propagator).  Sticking:
+    ``M = [[1, s], [0, 1]]`` (dv is collapsed at the start of sticking, dx constant).
+    """
+    if sliding:
+        j0, j1 = J[0, 0], J[0, 1]
+        J[0, 0] = m00 * j0 + m01 * J[1, 0]
+        J[0, 1] = m00 * j1 + m01 * J[1, 1]
+        J[1, 0] = m10 * j0 + m11 * J[1, 0]
+        J[1, 1] = m10 * j1 + m11 * J[1, 1]
+    else:
+        J[0, 0] += s * J[1, 0]
+        J[0, 1] += s * J[1, 1]
+
+
+@njit(cache=True)
+def close_period(n_st, sliding, jac_buf, J, cnt_buf, cnt):
+    """Store J and the counts of the period that ends at sample ``n_st``; restart both.
+
+    J restarts from the identity on the phase's state space (while sticking, v is
+    slaved to the support, so only dx survives); a buffer of length 0 (not
+    requested) is left alone.
+    """
+    if jac_buf.shape[0] > 0:
+        jac_buf[n_st, 0, 0], jac_buf[n_st, 0, 1] = J[0, 0], J[0, 1]
+        jac_buf[n_st, 1, 0], jac_buf[n_st, 1, 1] = J[1, 0], J[1, 1]
+        J[0, 0], J[0, 1], J[1, 0] = 1.0, 0.0, 0.0
+        J[1, 1] = 1.0 if sliding else 0.0
+    if cnt_buf.shape[0] > 0:
+        for i in range(3):
+            cnt_buf[n_st, i], cnt[i] = cnt[i], 0.0
+
+
+@njit(cache=True)
 def _flow(phase, s, J, md):
     """Fundamental matrix of a phase over local time s, applied to J (fresh basis)."""
     z = md.zeta
@@ -520,16 +555,11 @@ def _record(ev_buf, se_buf, n_ev, n_se, t_ev, x, v, code):
     """Store an event (and a slide end) in the window; rows past a buffer are counted."""
     if ev_buf.shape[0] > 0:
         if n_ev < ev_buf.shape[0]:
-            ev_buf[n_ev, 0] = t_ev
-            ev_buf[n_ev, 1] = x
-            ev_buf[n_ev, 2] = v
-            ev_buf[n_ev, 3] = code
+            ev_buf[n_ev, 0], ev_buf[n_ev, 1], ev_buf[n_ev, 2], ev_buf[n_ev, 3] = t_ev, x, v, code
         n_ev += 1
     if code != EV_STICK_END and se_buf.shape[0] > 0:
         if n_se < se_buf.shape[0]:
-            se_buf[n_se, 0] = t_ev
-            se_buf[n_se, 1] = x
-            se_buf[n_se, 2] = code
+            se_buf[n_se, 0], se_buf[n_se, 1], se_buf[n_se, 2] = t_ev, x, code
         n_se += 1
     return n_ev, n_se
 
@@ -550,6 +580,66 @@ def _phase_end(md, phase, at, sig, s_max, root_tol):
     return s_len, out, ne, 0.0, cst, y0, y1, 0.0, 0.0, 0.0, touch, pe
 
 
+@njit(cache=True, inline='always')
+def _event_at_end(md, phase, at, sig, out, s_len, lam, cst, y0, y1, b, sin_e, cos_e, touch, pe,
+                  s_anchor, J, cnt, want_jac):
+    """The end of a phase (not at the horizon): where the driver is, the phase and sign
+    that follow, and the event code (-1: a continued phase, no event).
+
+    With ``want_jac`` J is advanced from ``s_anchor`` over the rest of the phase and
+    the event's saltation applied; ``cnt`` counts stick starts, reversals and time
+    sticking.
+    """
+    code = -1
+    if phase == PHASE_STICK:
+        cnt[2] += s_len
+        at = _after_stick(md, at, lam, s_len, sin_e, cos_e)
+        if want_jac:
+            advance_tangent(J, False, s_len - s_anchor, 1.0, 0.0, 0.0, 1.0)
+        if out == ST_FOUND:
+            sig = -b
+            phase = PHASE_SLIDE
+            code = EV_STICK_END
+            if want_jac:
+                _stick_end_saltation(md, at, b, J)
+        return at, phase, sig, code
+    at = _after_slide(md, at, pe, s_len, cst, y0, y1)
+    if want_jac:
+        if s_anchor == 0.0:  # the basis at the end is at hand
+            z = md.zeta
+            advance_tangent(J, True, s_len, pe.c + z * pe.ss, pe.ss, -pe.ss, pe.c - z * pe.ss)
+        else:
+            _flow(PHASE_SLIDE, s_len - s_anchor, J, md)
+    if out != ST_FOUND:
+        return at, phase, sig, code
+    # the event *is* v_rel = 0: put v on the support's velocity
+    at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, at.x, md.a_om * at.cth)
+    code, sig_new, f_req = _slide_end_event(md, at, sig, touch)
+    if want_jac:
+        _slide_end_saltation(md, code, f_req, sig, sig_new, J)
+    if code == EV_STICK_START:
+        phase = PHASE_STICK
+        cnt[0] += 1.0
+    else:
+        cnt[1] += 1.0
+    return at, phase, sig_new, code
+
+
+@njit(cache=True)
+def _write_final(final_buf, t, at, phase, sig, n_events, n_evals, last, max_abs_se):
+    """The final-state record (layout ``engine.FINAL_*``)."""
+    final_buf[FINAL_T] = t
+    final_buf[FINAL_X] = at.x
+    final_buf[FINAL_V] = at.v
+    final_buf[FINAL_PHASE] = phase
+    final_buf[FINAL_SIGN] = sig
+    final_buf[FINAL_EVENTS] = n_events
+    final_buf[FINAL_EVALS] = n_evals
+    final_buf[FINAL_LAST_SLIDE_END_X] = last[0]
+    final_buf[FINAL_LAST_SLIDE_END_CODE] = last[1]
+    final_buf[FINAL_MAX_ABS_SLIDE_END_X] = max_abs_se
+
+
 @njit(cache=True)
 def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_start, k_end,
                   th_end, k_rec, th_rec, root_tol, max_events, ev_buf, se_buf, st_phase,
@@ -562,24 +652,25 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
     md = make_model(a, om, eta, zeta, a_A, om_A, th_start, phi_A)
     want_jac = jac_buf.shape[0] > 0
     want_samples = st_buf.shape[0] > 0 or dense_t.shape[0] > 0
-    J = np.eye(2)
-    cnt = np.zeros(3)
+    J = np.eye(2)  # tangent map since the last stroboscopic sample
+    cnt = np.zeros(3)  # stick starts, reversals, time sticking since the last sample
     st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
     at, phase, sig = _start(md, x0, v0, th_start, phi_A, sig_start)
     status = RUN_OK
     n_ev = n_se = n_st = i_dense = n_events = n_evals = 0
-    last_se_x = math.nan
-    last_se_code = -1.0
+    last = (math.nan, -1.0)  # x and code of the last slide end
     max_abs_se = math.nan
     while True:
         tau0 = _abs_time(at, th_start, om)
         s_max = max(0.0, ((k_end - at.k) * TWO_PI + (th_end - at.th)) / om)
+        # -- where does this phase end? (closed form / search) --
         s_len, out, ne, lam, cst, y0, y1, b, sin_e, cos_e, touch, pe = _phase_end(
             md, phase, at, sig, s_max, root_tol)
         n_evals += ne
         if out == ST_DEGENERATE:
             status = RUN_DEGENERATE
             break
+        # -- samples inside the phase; the last one owns the horizon --
         span = Span(phase, at.k, at.th, tau0, _psi(md, at.th, at.ps),
                     s_max if out == ST_HORIZON else s_len, lam, cst, y0, y1)
         s_anchor = 0.0
@@ -594,44 +685,14 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
             at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, x_f, v_f)
             tau0 += s_max
             break
-        code = -1  # a continued phase (search budget): no event
-        if phase == PHASE_STICK:
-            cnt[2] += s_len
-            at = _after_stick(md, at, lam, s_len, sin_e, cos_e)
-            if want_jac:
-                advance_tangent(J, False, s_len - s_anchor, 1.0, 0.0, 0.0, 1.0)
-            if out == ST_FOUND:
-                sig = -b
-                phase = PHASE_SLIDE
-                code = EV_STICK_END
-                if want_jac:
-                    _stick_end_saltation(md, at, b, J)
-        else:
-            at = _after_slide(md, at, pe, s_len, cst, y0, y1)
-            if want_jac:
-                if s_anchor == 0.0:  # the basis at the end is at hand
-                    advance_tangent(J, True, s_len, pe.c + zeta * pe.ss, pe.ss, -pe.ss,
-                                    pe.c - zeta * pe.ss)
-                else:
-                    _flow(PHASE_SLIDE, s_len - s_anchor, J, md)
-            if out == ST_FOUND:
-                # the event *is* v_rel = 0: put v on the support's velocity
-                at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, at.x,
-                        md.a_om * at.cth)
-                code, sig_new, f_req = _slide_end_event(md, at, sig, touch)
-                if want_jac:
-                    _slide_end_saltation(md, code, f_req, sig, sig_new, J)
-                sig = sig_new
-                if code == EV_STICK_START:
-                    phase = PHASE_STICK
-                    cnt[0] += 1.0
-                else:
-                    cnt[1] += 1.0
+        # -- the event at its end --
+        at, phase, sig, code = _event_at_end(md, phase, at, sig, out, s_len, lam, cst, y0, y1,
+                                             b, sin_e, cos_e, touch, pe, s_anchor, J, cnt,
+                                             want_jac)
         n_events += 1
         if code >= 0:
             if code != EV_STICK_END:
-                last_se_x = at.x
-                last_se_code = code
+                last = (at.x, float(code))
             if at.k > k_rec or (at.k == k_rec and at.th >= th_rec):
                 if code != EV_STICK_END and not (abs(at.x) <= max_abs_se):
                     max_abs_se = abs(at.x)
@@ -641,16 +702,7 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
             status = RUN_EVENT_BUDGET
             tau0 = _abs_time(at, th_start, om)
             break
-    final_buf[FINAL_T] = tau0
-    final_buf[FINAL_X] = at.x
-    final_buf[FINAL_V] = at.v
-    final_buf[FINAL_PHASE] = phase
-    final_buf[FINAL_SIGN] = sig
-    final_buf[FINAL_EVENTS] = n_events
-    final_buf[FINAL_EVALS] = n_evals
-    final_buf[FINAL_LAST_SLIDE_END_X] = last_se_x
-    final_buf[FINAL_LAST_SLIDE_END_CODE] = last_se_code
-    final_buf[FINAL_MAX_ABS_SLIDE_END_X] = max_abs_se
+    _write_final(final_buf, tau0, at, phase, sig, n_events, n_evals, last, max_abs_se)
     return status, n_ev, n_se, n_st, i_dense
 
 

@@ -264,6 +264,24 @@ def _point0(sg):
                  1.0)
 
 
+@njit(cache=True)
+def _harmonic(s, w, p, q):
+    """One harmonic increment ``D h = p sin(w s) - 2 q sin^2(w s / 2)`` at ``s``.
+
+    Returns ``sin(w s)``, ``cos(w s)`` (from the half angle: one sincos), ``D h`` and
+    its first three derivatives: ``u = w (p cos - q sin)``, ``-w^2 (p sin + q cos)``
+    and ``-w^2 u``.
+    """
+    hw = 0.5 * w * s
+    sh = math.sin(hw)
+    ch = math.cos(hw)
+    sn = 2.0 * sh * ch
+    cs = 1.0 - 2.0 * sh * sh
+    u = w * (p * cs - q * sn)
+    w2 = w * w
+    return sn, cs, p * sn - 2.0 * q * sh * sh, u, -w2 * (p * sn + q * cs), -w2 * u
+
+
 @njit(cache=True, inline='always')
 def evaluate(s, sg):
     """The :data:`Point` of ``sg`` at ``s``: one sincos per rate and one exponential.
@@ -292,31 +310,13 @@ def evaluate(s, sg):
         d2 = sg.c2 * yp + 2.0 * z * y
         d3 = sg.c3a * yp + sg.c3b * y
         r = _norm(y, yp)
-    w = sg.w1
-    hw = 0.5 * w * s
-    sh = math.sin(hw)
-    ch = math.cos(hw)
-    sn1 = 2.0 * sh * ch
-    cs1 = 1.0 - 2.0 * sh * sh
-    g += sg.p1 * sn1 - 2.0 * sg.q1 * sh * sh
-    u = w * (sg.p1 * cs1 - sg.q1 * sn1)
-    d1 += u
-    d2 -= w * w * (sg.p1 * sn1 + sg.q1 * cs1)
-    d3 -= w * w * u
+    sn1, cs1, h, e1, e2, e3 = _harmonic(s, sg.w1, sg.p1, sg.q1)
+    g, d1, d2, d3 = g + h, d1 + e1, d2 + e2, d3 + e3
     sn2 = 0.0
     cs2 = 1.0
     if sg.two:
-        w = sg.w2
-        hw = 0.5 * w * s
-        sh = math.sin(hw)
-        ch = math.cos(hw)
-        sn2 = 2.0 * sh * ch
-        cs2 = 1.0 - 2.0 * sh * sh
-        g += sg.p2 * sn2 - 2.0 * sg.q2 * sh * sh
-        u = w * (sg.p2 * cs2 - sg.q2 * sn2)
-        d1 += u
-        d2 -= w * w * (sg.p2 * sn2 + sg.q2 * cs2)
-        d3 -= w * w * u
+        sn2, cs2, h, e1, e2, e3 = _harmonic(s, sg.w2, sg.p2, sg.q2)
+        g, d1, d2, d3 = g + h, d1 + e1, d2 + e2, d3 + e3
     sgn = sg.sgn
     return Point(s, sg.base + sgn * g, sgn * d1, sgn * d2, sgn * d3, r, y, yp, c, ss, sn1, cs1,
                  sn2, cs2)
@@ -388,36 +388,78 @@ def _rotate(x, t, sg):
 
 
 @njit(cache=True)
+def _cubic_root(g, d1, d2, d3):
+    """Descending root of the local cubic Taylor model ``P(t) = g + g' t + g'' t^2 / 2 +
+    g''' t^3 / 6`` (g > 0, g' < 0): the root of its quadratic part plus one Newton
+    correction on P.  Returns ``(t, P(t), P'(t))``; NaN when the quadratic part has
+    no such root."""
+    disc = d1 * d1 - 2.0 * g * d2
+    if disc < 0.0:
+        return math.nan, math.nan, math.nan
+    t = 2.0 * g / (math.sqrt(disc) - d1)
+    h3 = d3 * ONE_SIXTH
+    p = g + t * (d1 + t * (0.5 * d2 + t * h3))
+    dp = d1 + t * (d2 + 3.0 * h3 * t)
+    if dp < 0.0:
+        t -= p / dp
+        p = g + t * (d1 + t * (0.5 * d2 + t * h3))
+        dp = d1 + t * (d2 + 3.0 * h3 * t)
+    return t, p, dp
+
+
+@njit(cache=True)
+def _sign_change_proven(t, p, dp, d2, d3, b4, e, noise):
+    """Whether g changes sign within ``e`` of the cubic model's root ``t`` (P(t) = p,
+    P'(t) = dp < 0): ``|g(u) - P(u)| <= B4 u^4 / 24``, so it does when ``|P'(t)| e >
+    |P(t)| + (|g''| + |g'''| c) e^2 / 2 + B4 c^4 / 24 + noise``, ``c = |t| + e``."""
+    c = abs(t) + e
+    c2 = c * c
+    bound = abs(p) + 0.5 * (abs(d2) + abs(d3) * c) * e * e + b4 * c2 * c2 * ONE_24TH + noise
+    return -dp * e > bound
+
+
+@njit(cache=True)
 def _model_step(x, lo, hi, sg, b4, e, noise):
     """A step of :func:`_refine` from ``x`` by the local cubic Taylor model.
 
-    Returns the next iterate (NaN when the model has no descending root), the
-    step to it, and whether it is *certified*: inside the bracket, close enough for the rotation,
-    and with a sign change of g proven within ``e`` of it (see :func:`_refine`).
+    Returns the next iterate (NaN when the model has no descending root), the step
+    to it, and whether it is *certified*: inside the bracket, short enough for the
+    rotation, and with a sign change of g proven within ``e`` of it.
     """
     if not (x.d1 < 0.0):
         return math.nan, 0.0, False
-    disc = x.d1 * x.d1 - 2.0 * x.g * x.d2
-    if disc < 0.0:
-        return math.nan, 0.0, False
-    t = 2.0 * x.g / (math.sqrt(disc) - x.d1)
-    # one Newton correction on the cubic model
-    h3 = x.d3 * ONE_SIXTH
-    p = x.g + t * (x.d1 + t * (0.5 * x.d2 + t * h3))
-    dp = x.d1 + t * (x.d2 + 3.0 * h3 * t)
-    if dp < 0.0:
-        t -= p / dp
-        p = x.g + t * (x.d1 + t * (0.5 * x.d2 + t * h3))
-        dp = x.d1 + t * (x.d2 + 3.0 * h3 * t)
+    t, p, dp = _cubic_root(x.g, x.d1, x.d2, x.d3)
     xn = x.s + t
-    at = abs(t)
-    if not (lo <= xn <= hi and dp < 0.0 and at * sg.wrot <= ROT_MAX):
+    if not (lo <= xn <= hi and dp < 0.0 and abs(t) * sg.wrot <= ROT_MAX):
         return xn, t, False
-    c = at + e
-    c2 = c * c
-    bound = (abs(p) + 0.5 * (abs(x.d2) + abs(x.d3) * c) * e * e + b4 * c2 * c2 * ONE_24TH
-             + noise)
-    return xn, t, -dp * e > bound
+    return xn, t, _sign_change_proven(t, p, dp, x.d2, x.d3, b4, e, noise)
+
+
+@njit(cache=True)
+def _safeguard(xn, s, g, d1, lo, hi):
+    """The next iterate of a bracketed search: ``xn`` (the model's) if inside the open
+    bracket, else Newton from ``(s, g, g')`` if that is, else the bisection point."""
+    if not (lo < xn < hi) and d1 < 0.0:
+        xn = s - g / d1
+    if not (lo < xn < hi):
+        xn = 0.5 * (lo + hi)
+    return xn
+
+
+@njit(cache=True)
+def _shrink(lo, hi, s, xn, gn, dn, root_tol, touch_tol):
+    """The bracket after evaluating ``g(xn) = gn, g'(xn) = dn`` (the previous iterate at
+    ``s``), and whether the search is done: a step or a bracket below ``root_tol``, an
+    exact zero, or g at its rounding level with a Newton correction below the tolerance
+    (where the model's target is the bracket end itself and bisection would take ~30
+    more steps)."""
+    if gn > 0.0:
+        lo = xn
+    else:
+        hi = xn
+    done = (abs(xn - s) <= root_tol or hi - lo <= root_tol or gn == 0.0
+            or (abs(gn) <= touch_tol and abs(gn) <= root_tol * abs(dn)))
+    return lo, hi, done
 
 
 @njit(cache=True)
@@ -446,22 +488,12 @@ def _refine(pt, lo, hi, sg, b4, root_tol, touch_tol):
         xn, t, certified = _model_step(x, lo, hi, sg, b4, e, noise)
         if certified:
             return xn, n_eval, _rotate(x, t, sg)
-        if not (lo < xn < hi) and x.d1 < 0.0:
-            xn = x.s - x.g / x.d1
-        if not (lo < xn < hi):
-            xn = 0.5 * (lo + hi)
+        xn = _safeguard(xn, x.s, x.g, x.d1, lo, hi)
         new = evaluate(xn, sg)
         n_eval += 1
-        step = abs(xn - x.s)
-        if new.g > 0.0:
-            lo = xn
-        else:
-            hi = xn
+        lo, hi, done = _shrink(lo, hi, x.s, xn, new.g, new.d1, root_tol, touch_tol)
         x = new
-        if step <= root_tol or hi - lo <= root_tol or new.g == 0.0:
-            break
-        # g at its rounding level and a Newton correction below the tolerance: done
-        if abs(new.g) <= touch_tol and abs(new.g) <= root_tol * abs(new.d1):
+        if done:
             break
     # the zero lies in [lo, hi]; x is the last iterate
     return x.s, n_eval, x
@@ -575,11 +607,7 @@ def _safe_step(pt, sg, b2, b3):
         dn = pt.d1 / b2
         cn = pt.d2 / b2
         c3 = b3 / b2
-    sq = math.sqrt(dn * dn + 2.0 * gn)
-    if dn >= 0.0:
-        t_lo = dn + sq
-    else:
-        t_lo = 2.0 * gn / (sq - dn)
+    t_lo = _first_root(gn, dn, -1.0)  # the B2 step: first root of g + g' t - B2 t^2 / 2
     t_cap = STEP_STRETCH * t_lo
     curv = cn - c3 * t_cap * ONE_THIRD  # (g'' - B3 T / 3) / B2
     if curv > -1.0:  # else the B2 step is the better bound
@@ -611,6 +639,24 @@ def _past_touch(sg, pm, s_max, touch_tol):
 
 
 @njit(cache=True)
+def _minimum(sg, pt, root_tol):
+    """The minimum of g from ``pt`` by Newton on g' (g'' from the same evaluation).
+
+    Returns the last point, the evaluations and whether Newton converged (a step
+    below ``root_tol``) before g'' stopped being positive or the iterations ran out.
+    """
+    pm = pt
+    for k in range(MAX_MIN_STEPS):
+        if not (pm.d2 > 0.0):
+            return pm, k, False
+        step = -pm.d1 / pm.d2
+        pm = evaluate(pm.s + step, sg)
+        if abs(step) <= root_tol:
+            return pm, k + 1, True
+    return pm, MAX_MIN_STEPS, False
+
+
+@njit(cache=True)
 def _tangential(sg, pt, b4, s_max, root_tol, touch_tol):
     """Decide a tangential approach (safe steps below the grazing scale) from ``pt``.
 
@@ -621,18 +667,7 @@ def _tangential(sg, pt, b4, s_max, root_tol, touch_tol):
     with the point to go on from (a near miss, or past a touch), ``_Z_STEP`` when
     the minimum was not found ahead (the caller takes a safe step from ``pt``).
     """
-    pm = pt
-    n_eval = 0
-    ok = False
-    for _ in range(MAX_MIN_STEPS):
-        if not (pm.d2 > 0.0):
-            break
-        step = -pm.d1 / pm.d2
-        pm = evaluate(pm.s + step, sg)
-        n_eval += 1
-        if abs(step) <= root_tol:
-            ok = True
-            break
+    pm, n_eval, ok = _minimum(sg, pt, root_tol)
     if not (ok and pm.s >= pt.s):
         return pt.s, _Z_STEP, n_eval, pt
     if pm.s >= s_max:
