@@ -11,7 +11,7 @@ CORES  ?= all
 # ~9 s.  An empty SLURM config makes it answer at once.
 SNAKEMAKE = SLURM_CONF=/dev/null $(BIN)/snakemake
 
-.PHONY: test paper venv benchmark lint clean clean-cache archive figures-from-archive \
+.PHONY: test test-slow test-all paper venv benchmark lint clean clean-cache archive figures-from-archive \
         trade-study study cluster-test
 
 $(BIN)/python:
@@ -38,7 +38,16 @@ venv: $(STAMP)
 
 # Numba's on-disk cache does not track edits to functions called from other
 # modules; clearing it before the suite keeps a stale kernel from hiding a change.
+# `make test` runs every test but the slow set (end-to-end pipeline runs, marked
+# `slow`: tests/conftest.py lists them); `make test-slow` runs that set, as .ci/run
+# does right after `make test`; `make test-all` both.
 test: $(STAMP) clean-cache
+	$(BIN)/python -m pytest -q -m "not slow"
+
+test-slow: $(STAMP)
+	$(BIN)/python -m pytest -q -m slow
+
+test-all: $(STAMP) clean-cache
 	$(BIN)/python -m pytest -q
 
 # profiles/default (the workflow profile) is applied by Snakemake itself

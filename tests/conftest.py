@@ -38,6 +38,33 @@ def assert_event_conditions(ev, a, Om, eta, scale, tol=1e-12):
     return fr
 
 
+# ---------------------------------------------------------------------------
+# the slow set: end-to-end runs of the pipeline (Snakemake, make), seconds to minutes
+# each.  `make test` runs everything else (-m "not slow"); `make test-slow` and .ci/run,
+# right after `make test`, run these (-m slow): together, every test.  Marked here
+# (besides the @pytest.mark.slow in the test files) so that the whole set is listed in
+# one place.  A test selected by name (benchmarks/mutation_check.py) runs whatever
+# its mark.
+# ---------------------------------------------------------------------------
+
+SLOW_MODULES = {
+    "test_workflow_support.py",  # determinism across chunks/cores/executors, resume, archives
+    "test_studies.py",           # a user's study: reruns, archive, CLI sweep
+    "test_makefile.py",          # the Makefile's targets, each in a fresh virtual environment
+}
+SLOW_TESTS = {
+    "test_records_scenes.py::test_tiny_study_end_to_end_and_a_changed_record_reruns",
+    "test_job_server.py::test_results_do_not_depend_on_the_server",
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        name = item.nodeid.rsplit("/", 1)[-1]
+        if name.split("::", 1)[0] in SLOW_MODULES or name.split("[", 1)[0] in SLOW_TESTS:
+            item.add_marker(pytest.mark.slow)
+
+
 @pytest.fixture
 def paper():
     """The paper's Sec. 4 cases: a = 10, eta = 1/3."""
