@@ -54,7 +54,7 @@ CHILD = r"""
 import json, os, sys, time
 t_start = time.perf_counter()
 PROFILE = os.environ.get("BENCH_FIRST_USE_PROFILE") == "1"
-compile_s = [0.0]
+compile_s = [0.0, 0.0]  # CPU and wall seconds in numba's compiler (the package's kernels)
 records = []
 if True:  # (a block: the listener's names stay out of the timed script's way)
     # a listener on numba's compile events (cache misses only), registered before
@@ -72,18 +72,21 @@ if True:  # (a block: the listener's names stay out of the timed script's way)
                             "name": getattr(f, "__qualname__", "?"),
                             "args": str(ev.data.get("args")), "ours": ours,
                             "parent": stack[-1] if stack else -1, "depth": len(stack),
-                            "t0": time.process_time(), "inner": 0.0, "llvm": 0.0})
+                            "t0": time.process_time(), "w0": time.perf_counter(),
+                            "inner": 0.0, "llvm": 0.0})
             stack.append(len(records) - 1)
 
         def on_end(self, ev):
             rec = records[stack.pop()]
             dt = time.process_time() - rec.pop("t0")
+            wall = time.perf_counter() - rec.pop("w0")
             rec["incl"] = dt
             rec["own"] = dt - rec.pop("inner")
             if stack:
                 records[stack[-1]]["inner"] += dt
             if rec["ours"] and not any(records[k]["ours"] for k in stack):
                 compile_s[0] += dt
+                compile_s[1] += wall
 
     class LLVM(event.Listener):
         # LLVM's lock is taken around every call into LLVM: its time, per compile
@@ -114,7 +117,7 @@ if not PROFILE:
 print("BENCH-RESULT " + json.dumps({
     "numba_import": t_numba - t_start, "import": t_import - t_numba,
     "simulate": t_sim - t_import, "classify": t_cls - t_sim,
-    "calls": t_cls - t_import, "compile": compile_s[0],
+    "calls": t_cls - t_import, "compile_cpu": compile_s[0], "compile": compile_s[1],
     "simulate_cpu": c_sim - c_import, "classify_cpu": c_cls - c_sim,
     "calls_cpu": c_cls - c_import,
     "check": [len(tr.events), float(tr.events["x"][-1]), c.response, c.period,
@@ -216,7 +219,8 @@ def main(argv=None):
                     runs[name, mode].append(r)
                     print(f"round {i + 1} {name:6s} {mode}: calls {r['calls']:.1f} s "
                           f"(simulate {r['simulate']:.1f}, classify {r['classify']:.1f}), "
-                          f"compile {r['compile']:.1f} s, process {r['wall']:.1f} s; "
+                          f"compile {r['compile']:.1f} s ({r['compile_cpu']:.1f} CPU), "
+                          f"process {r['wall']:.1f} s ({r['cpu']:.1f} CPU); "
                           f"{r['notice']}", flush=True)
             finally:
                 shutil.rmtree(cache, ignore_errors=True)
@@ -235,27 +239,34 @@ def main(argv=None):
 
     lines = [
         "| tree | cache | first simulate s | first classify s | **both calls s** | "
-        "numba compile s | whole process s |",
-        "|---|---|---|---|---|---|---|"]
+        "both calls, CPU s | numba compile s (CPU) | whole process s (CPU) |",
+        "|---|---|---|---|---|---|---|---|"]
     for name in trees:
         for mode in ("cold", "warm"):
             lines.append(
                 f"| {name} | {mode} | {med(name, mode, 'simulate'):.2f} | "
                 f"{med(name, mode, 'classify'):.2f} | **{med(name, mode, 'calls'):.2f}** | "
-                f"{med(name, mode, 'compile'):.2f} | {med(name, mode, 'wall'):.2f} |")
-    ratio = med("after", "cold", "calls") / med("before", "cold", "calls")
-    ratio_w = med("after", "cold", "wall") / med("before", "cold", "wall")
+                f"{med(name, mode, 'calls_cpu'):.2f} | {med(name, mode, 'compile'):.2f} "
+                f"({med(name, mode, 'compile_cpu'):.2f}) | {med(name, mode, 'wall'):.2f} "
+                f"({med(name, mode, 'cpu'):.2f}) |")
+
+    def ratio(key, mode="cold"):
+        return med("after", mode, key) / med("before", mode, key)
+
     checks = {name: runs[name, "cold"][0]["check"] for name in trees}
     head = [
         f"Machine: {platform.machine()}, {os.cpu_count()} cores shared with other work "
         f"(load average {load0:.1f} at the start, {load1:.1f} at the end); Python "
         f"{platform.python_version()}. Medians of {args.repeats} alternating rounds, each a "
-        f"fresh process; *before* = git revision `{args.baseline}`, *after* = this tree.",
+        f"fresh process; *before* = git revision `{args.baseline}`, *after* = this tree. "
+        "Wall seconds, CPU seconds of the process beside them.",
         "",
         *lines,
         "",
-        f"Empty cache, after/before: **{ratio:.2f}** for the two calls, {ratio_w:.2f} for "
-        f"the whole process.",
+        f"Empty cache, after/before: **{ratio('calls'):.2f}** for the two calls "
+        f"({ratio('calls_cpu'):.2f} in CPU time), {ratio('wall'):.2f} for the whole process "
+        f"({ratio('cpu'):.2f}). Warm cache: {ratio('calls', 'warm'):.2f} for the two calls, "
+        f"{ratio('wall', 'warm'):.2f} for the process.",
         "",
         f"Results (events, last x, response, period, lyapunov, settled by, periods): "
         f"before `{checks['before']}`, after `{checks['after']}`.",
@@ -266,7 +277,8 @@ def main(argv=None):
     ]
     for name, prof in profiles.items():
         head += ["", f"### Where the compile time goes: {name} (one cold run, "
-                 f"{prof['compile']:.1f} s in numba's compiler)", "",
+                 f"{prof['compile_cpu']:.1f} CPU s in numba's compiler, "
+                 f"{prof['compile']:.1f} s wall)", "",
                  *profile_table(prof["records"])]
     text = "\n".join(head) + "\n"
     print(text)

@@ -111,13 +111,20 @@ def configure() -> str:
     return path
 
 
-#: ``@njit`` options of a kernel that only other kernels call: no Python entry point
-#: (``no_cpython_wrapper``: the wrapper unboxes and boxes every argument, half the
-#: compile time of a small kernel taking tuples and arrays) and no C entry point
-#: (``no_cfunc_wrapper``: for first-class function objects, never used here).
-INNER = {"cache": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
-#: ``@njit`` options of a kernel called from Python (no C entry point either).
-OUTER = {"cache": True, "no_cfunc_wrapper": True}
+#: ``@njit`` options of a kernel called from Python.  No C entry point
+#: (``no_cfunc_wrapper``: one for first-class function objects, never used here),
+#: and numpy's error model: a float division by zero gives inf or NaN instead of
+#: a branch to a ZeroDivisionError after every division (code to compile, and to
+#: run).  Every division in the kernels has a non-zero divisor for valid input
+#: (guarded, or Omega > 0 as validated), so no result changes.
+OUTER = {"cache": True, "no_cfunc_wrapper": True, "error_model": "numpy"}
+#: ``@njit`` options of a kernel that only other kernels call: :data:`OUTER` without
+#: a Python entry point (``no_cpython_wrapper``: the wrapper unboxes and boxes every
+#: argument, half the compile time of a small kernel taking tuples and arrays), and
+#: not cached on its own: a cached caller holds its code, so only a compilation of a
+#: new caller in a later process could load it, and looking it up and saving it cost
+#: more (about 15 ms a kernel) than compiling such a helper again.
+INNER = {**OUTER, "cache": False, "no_cpython_wrapper": True}
 
 
 def plain_types(dispatcher):
@@ -144,6 +151,41 @@ def plain_types(dispatcher):
 
     dispatcher.get_call_template = plain_call_template
     return dispatcher
+
+
+class python_entry:
+    """An :data:`INNER` kernel (no Python wrapper) that Python may call all the same.
+
+    Kernels calling it see the wrapper-less dispatcher (numba types this object by
+    its ``_numba_type_``), so compiling a caller compiles no Python entry point for
+    it.  A call from Python (tests, benchmarks, a debugging session) compiles, on
+    first use, a second dispatcher of the same function with one (:data:`OUTER`).
+    For kernels that the package calls only from other kernels; one the package
+    calls from Python too would compile twice.
+    """
+
+    def __init__(self, kernel):
+        self.kernel = kernel
+        self._entry = None
+        self.__doc__ = kernel.py_func.__doc__
+        self.__name__ = kernel.py_func.__name__
+        self.__qualname__ = kernel.py_func.__qualname__
+        self.__module__ = kernel.py_func.__module__
+        self.__wrapped__ = kernel.py_func
+
+    @property
+    def _numba_type_(self):
+        return self.kernel._numba_type_
+
+    def __call__(self, *args, **kws):
+        if self._entry is None:
+            from numba import njit
+
+            self._entry = njit(**OUTER)(self.kernel.py_func)
+        return self._entry(*args, **kws)
+
+    def __getattr__(self, name):  # py_func, overloads, ... of the kernel
+        return getattr(self.kernel, name)
 
 
 # ---------------------------------------------------------------------------

@@ -15,7 +15,7 @@ from collections import namedtuple
 
 import numpy as np
 from .cache import configure as _configure_cache
-from .cache import INNER, OUTER, plain_types
+from .cache import INNER, OUTER, plain_types, python_entry
 
 # numba's cache directory, named after a hash of the kernels' sources, is set
 # before numba loads (an edited kernel is never served from a stale cache)
@@ -126,7 +126,10 @@ def _grow(buf, n, max_store):
     cap = buf.shape[0]
     if n < cap or cap == 0 or cap >= max_store:
         return buf
-    new = np.empty((min(2 * cap, max_store), buf.shape[1]))
+    # (conditional expressions for min and max in the kernels: each builtin min/max
+    # on a new type compiles an overload of its own; Python's min(a, b) is
+    # ``b if b < a else a``, max(a, b) ``b if b > a else a``, NaN included)
+    new = np.empty((max_store if max_store < 2 * cap else 2 * cap, buf.shape[1]))
     # an explicit copy: the slice assignment ``new[:cap] = buf`` compiles numba's
     # shape-mismatch error message (string formatting), seconds of compile time
     for i in range(cap):
@@ -247,7 +250,7 @@ def _sample_phase(span, is_last, md, win, st_k_first, cur, st_buf, dense_t, dens
     i_dense = cur.i_dense
     if dense_t.shape[0] > i_dense:
         i_dense, t_dense = _dense_samples(span, is_last, slack, md, i_dense, dense_t, dense_buf)
-        t_next = min(t_next, t_dense)
+        t_next = t_dense if t_dense < t_next else t_next  # min(t_next, t_dense)
     return Cursor(n_st, i_dense, t_next), s_anchor
 
 
@@ -284,8 +287,9 @@ def _start_phase(md, x0, v0, th_start, sin_t, cos_t, sig_start):
     return PHASE_SLIDE, 1.0 if w > 0.0 else -1.0
 
 
+@python_entry  # (called from Python by tests only)
 @plain_types
-@njit(**OUTER)
+@njit(**INNER)
 def _slide_end_event(md, th, sin_th, cos_th, x, sig, touch):
     """Classify the end of a sliding phase at phase ``th`` (v_rel = 0 there).
 
@@ -380,7 +384,7 @@ def _abs_time(k, th, th_start, om):
 
 
 @plain_types
-@njit(**OUTER)
+@njit(**OUTER, nogil=True)  # (run_batch_serial runs one point through it, GIL released)
 def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events, max_store,
               out):
     """Simulate one parameter point from tau = 0 to the horizon.
@@ -492,7 +496,8 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
         while True:
             if n_ev == ev_cap or n_se == se_cap:
                 break  # room for one more event first
-            s_max = max(0.0, ((win.k_end - k) * TWO_PI + (win.th_end - th)) / om)
+            s_max = ((win.k_end - k) * TWO_PI + (win.th_end - th)) / om
+            s_max = s_max if s_max > 0.0 else 0.0  # max(0.0, s_max)
             if want_samples:
                 tau0 = _abs_time(k, th, th_start, om)
             # -- where does this phase end? (closed form / root search) --
@@ -653,19 +658,38 @@ def run_batch(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
         _batch_point(i, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)
 
 
-@plain_types
-@njit(**OUTER, nogil=True)
 def run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
     """:func:`run_batch` on the calling thread, with the GIL released.
 
     For one thread (no thread pool to wake), and for batches that Python
     threads run side by side: numba's default threading layer must not be
-    entered from two threads at once, this kernel never enters it.
+    entered from two threads at once, this never enters it.
+
+    A batch of one point (every run of :func:`stickslip.classify`) calls
+    :func:`run_point` itself, the kernel :func:`stickslip.simulate` compiles, instead
+    of the batch loop: a first ``classify`` after a first ``simulate`` compiles no
+    driver of its own (the loop is one more compiled module holding all of
+    run_point's code, optimised and emitted once more).  Same arithmetic, same results.
     """
+    if a.shape[0] == 1:
+        out = Outputs(np.empty((0, 4)), buf.se[0], buf.st[0], np.empty(0), np.empty((0, 3)),
+                      buf.jac[0], buf.cnt[0], buf.final[0])
+        st, _, n_se, _, _, _, _ = run_point(a[0], om[0], eta[0], x0[0], v0[0], th0[0], 0.0, win,
+                                            root_tol, max_events, 0, out)
+        buf.n_se[0] = n_se
+        buf.status[0] = st
+        return
+    _run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)
+
+
+@plain_types
+@njit(**OUTER, nogil=True)
+def _run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
+    """:func:`run_batch_serial`'s compiled loop, the GIL released."""
     # _batch_point's body, written out: a call would make one more compiled module
     # holding all of run_point's code, optimised and emitted once more (a second of
-    # the first classify's compilation).  (Inlining it, inline='always', loses the
-    # buffer writes inside run_batch's prange in numba 0.68.)
+    # compilation).  (Inlining it, inline='always', loses the buffer writes inside
+    # run_batch's prange in numba 0.68.)
     for i in range(a.shape[0]):
         out = Outputs(np.empty((0, 4)), buf.se[i], buf.st[i], np.empty(0), np.empty((0, 3)),
                       buf.jac[i], buf.cnt[i], buf.final[i])

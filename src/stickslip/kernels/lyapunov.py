@@ -54,7 +54,7 @@ def _window(jac, i, lo, hi, u0, u1):
             total += math.nan  # NaN map (a failed run)
             u0 = w0
             u1 = w1
-    return total / max(hi - lo, 1)
+    return total / (hi - lo if hi - lo > 1 else 1)  # max(hi - lo, 1), no max overload
 
 
 @plain_types

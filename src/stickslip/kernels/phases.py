@@ -23,7 +23,7 @@ import math
 from collections import namedtuple
 
 from .cache import configure as _configure_cache
-from .cache import INNER, OUTER, plain_types
+from .cache import INNER, OUTER, plain_types, python_entry
 
 # numba's cache directory, named after a hash of the kernels' sources, is set
 # before numba loads (an edited kernel is never served from a stale cache)
@@ -77,8 +77,9 @@ def wrap_phase(theta):
     return n, r
 
 
+@python_entry  # (called from Python by tests only)
 @plain_types
-@njit(**OUTER)
+@njit(**INNER)
 def stick_end_phase(theta0, sin_t0, cos_t0, lam, alpha):
     """Forcing-phase advance until a sticking phase started at ``theta0`` ends.
 
@@ -205,8 +206,9 @@ def slide_phase(sin_t0, cos_t0, x0, v0, sig, a, om, eta, vscale):
     return SlidePhase(sig, c1, w0, u0, u0 + w0, a_om, a_om2, a_om2 * om, sin_t0, cos_t0, om)
 
 
+@python_entry  # (called from Python by tests only)
 @plain_types
-@njit(**OUTER)
+@njit(**INNER)
 def slide_point(s, ph):
     """g = sig v_rel, g' and g'' at local time ``s``, free of cancellation at s -> 0.
 
@@ -245,8 +247,9 @@ def _with(pt, g, d1):
     return SlidePoint(pt.s, g, d1, pt.d2, pt.d3, pt.sin_s, pt.cos_s, pt.sin_th, pt.cos_th)
 
 
+@python_entry  # (called from Python by tests only)
 @plain_types
-@njit(**OUTER)
+@njit(**INNER)
 def _rotate(pt, t, om):
     """Trig at ``pt.s + t`` by angle addition, for |t|, |om t| <= 1e-3.
 
@@ -295,8 +298,9 @@ def _end_no_trig(s, status, n_eval):
     return s, status, n_eval, math.nan, math.nan, math.nan, math.nan
 
 
+@python_entry  # (called from Python by tests only)
 @plain_types
-@njit(**OUTER)
+@njit(**INNER)
 def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
     """First zero of v_rel after the start of a sliding phase.
 
@@ -412,7 +416,7 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
 
     # Below this step the approach is tangential (grazing): the cubic Taylor
     # term over such a step, B3 * step^3 / 6, is far below touch_tol.
-    step_floor = 1e-6 / max(1.0, om)
+    step_floor = 1e-6 / (om if om > 1.0 else 1.0)  # max(1.0, om), no min/max overloads
     for _ in range(MAX_SAFE_STEPS):
         s = pt.s
         # Work with g/B2 and g'/B2 (time units): no under/overflow at any scale.
@@ -432,7 +436,7 @@ def slide_end_time(sin_t0, cos_t0, x0, v0, sig, a, om, eta, s_max, root_tol):
         if curv > -b2:  # else the B2 step is the better bound
             t_c = _first_root(gn, dn, curv * inv_b2)
             if t_c > t_lo:
-                t_lo = min(t_c, t_cap)
+                t_lo = t_cap if t_cap < t_c else t_c  # min(t_c, t_cap)
         if dn < 0.0:
             disc = dn * dn - 2.0 * gn
             if disc >= 0.0:

@@ -44,7 +44,9 @@ def smallest_periods(P, thr, p_max):
     ``P`` is (n, N, d) float64, ``thr`` (n,) the absolute tolerance per point.
     """
     n, N = P.shape[0], P.shape[1]
-    top = min(p_max, N - 1)
+    # (conditional expressions, not min/max: a builtin min/max on a new type compiles
+    # an overload of its own; min(a, b) is ``b if b < a else a``, NaN included)
+    top = N - 1 if N - 1 < p_max else p_max
     period = np.empty(n, dtype=np.int64)  # np.empty + a loop: np.zeros compiles more
     for i in range(n):
         period[i] = 0
@@ -79,9 +81,10 @@ def record_extent(P):
                 x = P[i, k, c]
                 if x == x:  # not NaN
                     seen = True
-                    hi = max(hi, x)
-                    lo = min(lo, x)
-                    size[i] = max(size[i], abs(x))
+                    hi = x if x > hi else hi  # max(hi, x)
+                    lo = x if x < lo else lo  # min(lo, x)
+                    ax = abs(x)
+                    size[i] = ax if ax > size[i] else size[i]  # max(size[i], |x|)
             if seen:
                 s = hi - lo  # NaN when the coordinate is +inf (or -inf) throughout
                 if s == s and not spread[i] >= s:  # nanmax over the coordinates
@@ -90,7 +93,7 @@ def record_extent(P):
 
 
 @plain_types
-@njit(**INNER, error_model="numpy")  # x / 0 is +-inf or NaN, as in numpy, not an error
+@njit(**INNER)  # (numpy's error model: x / 0 is +-inf or NaN, as in numpy, not an error)
 def _cell(x, res):
     """Index of the cell of size ``res`` holding x, as numpy's floor + nan_to_num(nan=-1e300)."""
     c = np.floor(x / res)  # a float (math.floor would be an int64, undefined for NaN, inf)
@@ -160,5 +163,5 @@ def distinct_cells(P, res):
         for k in range(1, N):
             if cx[k] != cx[k - 1] or cv[k] != cv[k - 1]:
                 count += 1
-        out[i] = max(count, 1)
+        out[i] = count if count > 1 else 1  # max(count, 1)
     return out
