@@ -20,12 +20,14 @@ $(BIN)/python:
 
 # one stamp per installed extra; a new pyproject.toml reinstalls.  [test] and
 # [cluster] hold everything of [workflow]: either one, up to date, stands for it.
+# --no-compile: Python compiles each module the first time it is imported instead of
+# pip compiling every file of every package up front (half of the install's time).
 $(VENV)/.installed-%: pyproject.toml | $(BIN)/python
 	@if [ "$*" = workflow ] && { [ $(VENV)/.installed-test -nt pyproject.toml ] || \
 	    [ $(VENV)/.installed-cluster -nt pyproject.toml ]; }; then \
 	  echo "[workflow] is installed (part of [test] or [cluster])"; \
-	else echo "$(BIN)/python -m pip install --quiet -e '.[$*]'"; \
-	  $(BIN)/python -m pip install --quiet -e '.[$*]'; fi
+	else echo "$(BIN)/python -m pip install --quiet --no-compile -e '.[$*]'"; \
+	  $(BIN)/python -m pip install --quiet --no-compile -e '.[$*]'; fi
 	touch $@
 
 STAMP          := $(VENV)/.installed-test

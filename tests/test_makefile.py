@@ -64,7 +64,7 @@ def test_workflow_targets_do_not_reinstall_what_test_installed(tmp_path):
     # without [test] or [cluster], [workflow] is installed (shown by a dry run only)
     bare, _ = _venv(tmp_path / "bare", stamps=())
     r = _make("-n", "paper", venv=bare)
-    assert "pip install --quiet -e '.[workflow]'" in r.stdout, r.stdout
+    assert "pip install --quiet --no-compile -e '.[workflow]'" in r.stdout, r.stdout
 
 
 def test_local_runs_skip_the_slurm_probe(tmp_path):
