@@ -17,7 +17,9 @@ repeats of:
   wrapper), for the same extended cases: its time next to today's and the largest
   difference of the final (x, v).
 
-Medians over repeats; writes a Markdown report.
+Times are thread CPU time by default (``--clock wall`` for wall time): on a shared
+machine it is less disturbed by other processes.  Medians over repeats; writes a
+Markdown report.
 """
 
 from __future__ import annotations
@@ -157,16 +159,16 @@ EXT_CASES = (  # (name, zeta, a_A, Omega_A as a function of Omega)
 )
 
 
-def _time_cases(cases, repeats):
+def _time_cases(cases, repeats, clock=time.thread_time):
     """Seconds per run of each case: warm-up, then ``repeats`` interleaved rounds."""
     times = {k: [] for k in cases}
     for f in cases.values():
         f()  # warm-up (JIT)
     for _ in range(repeats):  # interleaved: drifts of a shared machine hit all alike
         for k, f in cases.items():
-            t = time.perf_counter()
+            t = clock()
             f()
-            times[k].append(time.perf_counter() - t)
+            times[k].append(clock() - t)
     return times
 
 
@@ -184,6 +186,9 @@ def main(argv=None):
                    help="git revision whose extended kernel (kernels/damped_*.py) is timed "
                         "alongside today's, same wrapper")
     p.add_argument("--only", default="", help="comma-separated Omega values (default: all)")
+    p.add_argument("--clock", choices=("thread", "wall"), default="thread",
+                   help="thread CPU time (default: least disturbed by other processes on a "
+                        "shared machine) or wall time")
     args = p.parse_args(argv)
     before = _simulate_before(args.before_rev) if args.before_rev else None
     kern_before = _kernel_before(args.ext_before) if args.ext_before else None
@@ -211,7 +216,8 @@ def main(argv=None):
                 add(f"{name} [{args.ext_before}]",
                     lambda b, f: _ext(a, om, eta, z, aa, oa(om), args.periods, b,
                                       kern=kern_before, final=f))
-        times = _time_cases(cases, args.repeats)
+        times = _time_cases(cases, args.repeats,
+                            time.thread_time if args.clock == "thread" else time.perf_counter)
         base = None
         for k in cases:
             med = statistics.median(times[k])
@@ -233,6 +239,7 @@ def main(argv=None):
         "",
         f"Machine: {platform.machine()}, {platform.processor() or 'unknown CPU'}, "
         f"Python {platform.python_version()}, numba {numba.__version__}; one thread; "
+        f"{'thread CPU' if args.clock == 'thread' else 'wall'} time, "
         f"median of {args.repeats} interleaved repeats after JIT warm-up; a = 10, eta = 1/3, "
         f"{args.periods} forcing periods from x0 = v0 = 0; only the final state is stored.",
         "",
@@ -254,7 +261,8 @@ def main(argv=None):
         "",
         f"Command: `python benchmarks/bench_damped.py --repeats {args.repeats} "
         f"--periods {args.periods}"
-        + (f" --ext-before {args.ext_before}" if args.ext_before else "") + "`",
+        + (f" --ext-before {args.ext_before}" if args.ext_before else "")
+        + (" --clock wall" if args.clock == "wall" else "") + "`",
     ]
     text = "\n".join(lines) + "\n"
     Path(args.report).write_text(text)

@@ -210,7 +210,7 @@ def slide_setup(md, at, sig):
     ok = vs != 0.0 and math.isfinite(vs)
     lift = LIFT if vs < 1e-290 else 1.0
     inv = 1.0 / (vs * lift) if ok else 1.0
-    sg = dp.signal_bundle(md.dm, True, True, sig * (w0 * lift) * inv, sig, (y0 * lift) * inv,
+    sg = dp.signal_bundle(md.dm, 1.0, 1.0, sig * (w0 * lift) * inv, sig, (y0 * lift) * inv,
                           (y1 * lift) * inv, md.om, (pb * lift) * inv, (qb * lift) * inv,
                           (amp1 * lift) * inv, oa, (p2 * lift) * inv, (q2 * lift) * inv,
                           (amp2 * lift) * inv)
@@ -234,7 +234,7 @@ def _stick_signal(md, at, lam, b):
     amp2 = math.hypot(pA, qA)
     inv = 1.0 / (1.0 + abs(lam) + amp1 + amp2)  # force scale: the search is scale-free
     f0 = lam + q1 + q2
-    sg = dp.signal_bundle(md.dm, False, False, (1.0 - b * f0) * inv, -b, 0.0, 0.0, om, p1 * inv,
+    sg = dp.signal_bundle(md.dm, 0.0, 0.0, (1.0 - b * f0) * inv, -b, 0.0, 0.0, om, p1 * inv,
                           q1 * inv, amp1 * inv, oa, p2 * inv, q2 * inv, amp2 * inv)
     return sg, abs(lam) + amp1 + amp2
 
@@ -281,12 +281,12 @@ def stick_end(md, at, lam, s_max, root_tol):
     ne = 0
     for _ in range(MAX_STICK_WINDOWS):
         hz = min(s_lo + win, s_max)
-        r1, st1, n1, _ = dp.find_zero(sg1, s_lo, hz, root_tol)
+        r1, st1, n1, _ = dp.find_zero_call(sg1, s_lo, hz, root_tol)
         ne += n1
         if st1 == dp.Z_DEGENERATE:
             return r1, 0.0, ST_DEGENERATE, ne, math.nan, math.nan
         h2 = r1 if (st1 == dp.Z_ROOT or st1 == dp.Z_BUDGET) else hz
-        r2, st2, n2, _ = dp.find_zero(sg2, s_lo, h2, root_tol)
+        r2, st2, n2, _ = dp.find_zero_call(sg2, s_lo, h2, root_tol)
         ne += n2
         if st2 == dp.Z_DEGENERATE:
             return r2, 0.0, ST_DEGENERATE, ne, math.nan, math.nan
@@ -595,7 +595,7 @@ def _event_at_end(md, phase, at, sig, out, s_len, lam, cst, y0, y1, b, sin_e, co
         cnt[2] += s_len
         at = _after_stick(md, at, lam, s_len, sin_e, cos_e)
         if want_jac:
-            advance_tangent(J, False, s_len - s_anchor, 1.0, 0.0, 0.0, 1.0)
+            advance_tangent(J, phase == PHASE_SLIDE, s_len - s_anchor, 1.0, 0.0, 0.0, 1.0)
         if out == ST_FOUND:
             sig = -b
             phase = PHASE_SLIDE
@@ -607,9 +607,10 @@ def _event_at_end(md, phase, at, sig, out, s_len, lam, cst, y0, y1, b, sin_e, co
     if want_jac:
         if s_anchor == 0.0:  # the basis at the end is at hand
             z = md.zeta
-            advance_tangent(J, True, s_len, pe.c + z * pe.ss, pe.ss, -pe.ss, pe.c - z * pe.ss)
+            advance_tangent(J, phase == PHASE_SLIDE, s_len, pe.c + z * pe.ss, pe.ss, -pe.ss,
+                            pe.c - z * pe.ss)
         else:
-            _flow(PHASE_SLIDE, s_len - s_anchor, J, md)
+            _flow(phase, s_len - s_anchor, J, md)
     if out != ST_FOUND:
         return at, phase, sig, code
     # the event *is* v_rel = 0: put v on the support's velocity
@@ -657,7 +658,9 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
     st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
     at, phase, sig = _start(md, x0, v0, th_start, phi_A, sig_start)
     status = RUN_OK
-    n_ev = n_se = n_st = i_dense = n_events = n_evals = 0
+    # counters typed int64 from the start (a literal 0 would first compile the helpers
+    # they are passed to for Literal[int](0), then again for int64)
+    n_ev = n_se = n_st = i_dense = n_events = n_evals = np.int64(0)
     last = (math.nan, -1.0)  # x and code of the last slide end
     max_abs_se = math.nan
     while True:

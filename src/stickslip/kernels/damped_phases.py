@@ -60,6 +60,7 @@ Z_TOUCH = 3  # g touched zero tangentially (only reported when touches end the p
 Z_DEGENERATE = 4  # g cannot leave zero, or a touch of higher order than two
 _Z_ON = -1  # internal: no outcome yet, the search goes on from the point returned
 _Z_STEP = -2  # internal: no outcome yet, the search takes a safe step from where it is
+_Z_BRACKET = -3  # internal: a zero is bracketed, to be refined
 
 # Safe steps per call.  A safe step is at least ~sqrt(2 g / B2): about a radian of
 # the fastest frequency while g is of its own scale, so 100000 steps cover
@@ -188,19 +189,24 @@ def damper(zeta):
 
 @njit(cache=True)
 def signal_bundle(dm, hom, touch, base, sgn, y0, y1, w1, p1, q1, amp1, w2, p2, q2, amp2):
-    """The :data:`Signal` of these coefficients (``amp_k = hypot(p_k, q_k)``, given)."""
+    """The :data:`Signal` of these coefficients (``amp_k = hypot(p_k, q_k)``, given).
+
+    ``hom`` (a free part) and ``touch`` (a touch ends the phase) come as 1.0 or 0.0:
+    floats are never typed as literals, so the call sites share one compilation.
+    """
+    free = hom != 0.0
     wmax = max(1.0, max(w1, w2))
     wrot = wmax
-    if hom:
+    if free:
         wmax = max(wmax, 1.0 + dm.zeta)
         wrot = max(wrot, 1.0 + 2.0 * dm.zeta)
     w1s = w1 * w1
     w2s = w2 * w2
     return Signal(dm.zeta, dm.q, dm.rt, dm.inv_rt, dm.c2, dm.c3a, dm.c3b, dm.k3, dm.k4, dm.k5,
-                  hom, p2 != 0.0 or q2 != 0.0, base, sgn, y0, y1, w1, p1, q1, w2, p2, q2,
+                  free, p2 != 0.0 or q2 != 0.0, base, sgn, y0, y1, w1, p1, q1, w2, p2, q2,
                   w1s * amp1 + w2s * amp2, w1s * w1 * amp1 + w2s * w2 * amp2,
                   w1s * w1s * amp1 + w2s * w2s * amp2, wmax, wrot,
-                  1.0 / dm.q if (hom and dm.zeta < 1.0) else 0.0, touch)
+                  1.0 / dm.q if (free and dm.zeta < 1.0) else 0.0, touch != 0.0)
 
 
 @njit(cache=True)
@@ -462,7 +468,7 @@ def _shrink(lo, hi, s, xn, gn, dn, root_tol, touch_tol):
     return lo, hi, done
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _refine(pt, lo, hi, sg, b4, root_tol, touch_tol):
     """Zero of g in a bracket with g(lo) >= 0 >= g(hi), from the point ``pt`` (g > 0).
 
@@ -657,15 +663,16 @@ def _minimum(sg, pt, root_tol):
 
 
 @njit(cache=True)
-def _tangential(sg, pt, b4, s_max, root_tol, touch_tol):
+def _tangential(sg, pt, s_max, root_tol, touch_tol):
     """Decide a tangential approach (safe steps below the grazing scale) from ``pt``.
 
     The minimum of g by Newton on g' (g'' from the same evaluation).  A minimum at
     or below the rounding level ``touch_tol`` is a touch: it ends sliding
     (``sg.touch``, ``Z_TOUCH``), sticking steps past it; a minimum below zero
-    brackets the first zero.  Returns (s, outcome, evaluations, point); ``_Z_ON``
-    with the point to go on from (a near miss, or past a touch), ``_Z_STEP`` when
-    the minimum was not found ahead (the caller takes a safe step from ``pt``).
+    brackets the first zero in ``[pt.s, s]`` (``_Z_BRACKET``).  Returns (s, outcome,
+    evaluations, point); ``_Z_ON`` with the point to go on from (a near miss, or past
+    a touch), ``_Z_STEP`` when the minimum was not found ahead (the caller takes a
+    safe step from ``pt``).
     """
     pm, n_eval, ok = _minimum(sg, pt, root_tol)
     if not (ok and pm.s >= pt.s):
@@ -673,9 +680,7 @@ def _tangential(sg, pt, b4, s_max, root_tol, touch_tol):
     if pm.s >= s_max:
         return s_max, Z_HORIZON, n_eval, pm
     if (sg.touch and pm.g < 0.0) or (not sg.touch and pm.g < -touch_tol):
-        # two close transversal zeros: take the first
-        root, ne, pr = _refine(pt, pt.s, pm.s, sg, b4, root_tol, touch_tol)
-        return root, Z_ROOT, n_eval + ne, pr
+        return pm.s, _Z_BRACKET, n_eval, pm  # two close transversal zeros: the first
     if sg.touch and pm.g <= touch_tol:
         return pm.s, Z_TOUCH, n_eval, pm
     if pm.g <= touch_tol:
@@ -685,7 +690,7 @@ def _tangential(sg, pt, b4, s_max, root_tol, touch_tol):
     return pm.s, _Z_ON, n_eval, _with_g(pm, pm.g, 0.0 if pm.d1 < 0.0 else pm.d1)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def find_zero(sg, s0, s_max, root_tol):
     """First zero of a signal ``g`` (``g >= 0`` inside the phase) in ``(s0, s_max]``.
 
@@ -695,13 +700,16 @@ def find_zero(sg, s0, s_max, root_tol):
     Never skips a zero: from a point with value ``g > 0``, slope ``g'`` and
     ``|g''| <= B2`` (``B2 = K3 R + sum w_k^2 amp_k``, refreshed at every step since
     R never grows), the safe step (:func:`_safe_step`) stays where g is provably
-    positive.  When the upper bound ``g + g' t + B2 t^2/2`` reaches zero a zero is
-    bracketed and refined (:func:`_refine`).  Near a tangential approach (steps
+    positive.  When the upper bound ``g + g' t + B2 t^2/2`` reaches zero, or g is
+    found below zero, a zero is bracketed and refined (:func:`_refine`, once, from
+    the last point before the bracket).  Near a tangential approach (steps
     below ``1e-6 / w_max``) :func:`_tangential` decides.  ``sg.touch`` says what a
     touch means: True (end of sliding: the block reaches the support's velocity, the
     phase ends, ``Z_TOUCH``) or False (end of sticking: a tangential touch of
     ``|f_req| = 1`` does not end sticking).  A phase starting on ``g = 0`` leaves it
     by the lower bound of its first non-zero derivative (:func:`_leave_start`).
+    Inlined into its caller (the driver's sliding search, once per event);
+    :func:`find_zero_call` is the compiled function for the other callers.
 
     Returns
     -------
@@ -722,7 +730,7 @@ def find_zero(sg, s0, s_max, root_tol):
     else:
         pt = _point0(sg)
         n_eval = 0
-    b2, b3, b4 = _bounds(sg, pt.r)
+    b2, b3, _ = _bounds(sg, pt.r)
     if b2 == 0.0:
         return s0, Z_DEGENERATE, n_eval, pt
     if pt.g <= 0.0:
@@ -733,28 +741,31 @@ def find_zero(sg, s0, s_max, root_tol):
         if st != _Z_ON:
             return s, st, n_eval, pt
     step_floor = 1e-6 / sg.wmax
+    lo = hi = 0.0
+    bracketed = False
     for _ in range(MAX_SAFE_STEPS):
-        b2, b3, b4 = _bounds(sg, pt.r)
+        b2, b3, _ = _bounds(sg, pt.r)
         s = pt.s
         t_lo, gn, dn = _safe_step(pt, sg, b2, b3)
         if dn < 0.0:
             disc = dn * dn - 2.0 * gn
             if disc >= 0.0:
                 # g + g' t + B2 t^2/2 <= 0 at t_hi: a zero lies in [t_lo, t_hi]
-                t_hi = 2.0 * gn / (-dn + math.sqrt(disc))
                 if s + t_lo >= s_max:
                     return s_max, Z_HORIZON, n_eval, pt
-                root, ne, pr = _refine(pt, s + t_lo, s + t_hi, sg, b4, root_tol, touch_tol)
-                n_eval += ne
-                if root > s_max:
-                    return s_max, Z_HORIZON, n_eval, pt
-                return root, Z_ROOT, n_eval, pr
+                lo, hi = s + t_lo, s + 2.0 * gn / (-dn + math.sqrt(disc))
+                bracketed = True
+                break
             if t_lo < step_floor:
-                s_t, st, ne, pn = _tangential(sg, pt, b4, s_max, root_tol, touch_tol)
+                s_t, st, ne, pn = _tangential(sg, pt, s_max, root_tol, touch_tol)
                 n_eval += ne
                 if st == _Z_ON:
                     pt = pn
                     continue
+                if st == _Z_BRACKET:
+                    lo, hi = s, s_t
+                    bracketed = True
+                    break
                 if st != _Z_STEP:
                     return s_t, st, n_eval, pn
         s_new = s + t_lo
@@ -771,10 +782,25 @@ def find_zero(sg, s0, s_max, root_tol):
                 # tiny positive value (the next safe step leaves it via g' >= 0)
                 pt = _with_g(pn, touch_tol, pn.d1)
                 continue
-            root, ne, pr = _refine(pt, s, s_new, sg, b4, root_tol, touch_tol)
-            return root, Z_ROOT, n_eval + ne, pr
+            lo, hi = s, s_new
+            bracketed = True
+            break
         pt = pn
-    return pt.s, Z_BUDGET, n_eval, pt
+    if not bracketed:
+        return pt.s, Z_BUDGET, n_eval, pt
+    # one refinement for every way of bracketing, from the point before the bracket
+    root, ne, pr = _refine(pt, lo, hi, sg, _bounds(sg, pt.r)[2], root_tol, touch_tol)
+    if root > s_max:
+        return s_max, Z_HORIZON, n_eval + ne, pt
+    return root, Z_ROOT, n_eval + ne, pr
+
+
+@njit(cache=True)
+def find_zero_call(sg, s0, s_max, root_tol):
+    """:func:`find_zero` compiled as a function of its own (``find_zero`` is inlined
+    into its caller: the driver's sliding search).  One copy serves the
+    two-frequency sticking search and :func:`first_zero`."""
+    return find_zero(sg, s0, s_max, root_tol)
 
 
 @njit(cache=True)
@@ -784,9 +810,9 @@ def first_zero(cf, s0, s_max, root_tol, touch_ends):
     Returns ``(s, status, n_eval)``; the bounds are derived from the coefficients.
     """
     zeta = cf[CF_ZETA]
-    sg = signal_bundle(damper(zeta), cf[CF_HOM] != 0.0, touch_ends, cf[CF_BASE], cf[CF_SGN],
-                       cf[CF_Y0], cf[CF_Y1], cf[CF_W1], cf[CF_P1], cf[CF_Q1],
+    sg = signal_bundle(damper(zeta), cf[CF_HOM], 1.0 if touch_ends else 0.0, cf[CF_BASE],
+                       cf[CF_SGN], cf[CF_Y0], cf[CF_Y1], cf[CF_W1], cf[CF_P1], cf[CF_Q1],
                        math.hypot(cf[CF_P1], cf[CF_Q1]), cf[CF_W2], cf[CF_P2], cf[CF_Q2],
                        math.hypot(cf[CF_P2], cf[CF_Q2]))
-    s, st, n_eval, _ = find_zero(sg, s0, s_max, root_tol)
+    s, st, n_eval, _ = find_zero_call(sg, s0, s_max, root_tol)
     return s, st, n_eval
