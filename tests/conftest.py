@@ -53,6 +53,8 @@ SLOW_MODULES = {
     "test_makefile.py",          # the Makefile's targets, each in a fresh virtual environment
 }
 SLOW_TESTS = {
+    # a dry run of Snakemake for every shipped config (~10 runs of its start-up)
+    "test_pipeline.py::test_archive_of_every_config_holds_every_scene",
     "test_records_scenes.py::test_tiny_study_end_to_end_and_a_changed_record_reruns",
     "test_job_server.py::test_results_do_not_depend_on_the_server",
 }

@@ -51,7 +51,8 @@ def _wait(cond, timeout=60.0):
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    proc, path = support.start_server(str(tmp_path_factory.mktemp("server")))
+    # nothing preloaded: the jobs import what they use (the pipeline's runs preload)
+    proc, path = support.start_server(str(tmp_path_factory.mktemp("server")), preload=False)
     try:
         assert _wait(lambda: os.path.exists(path), 300), "the server never listened"
         yield proc, path
@@ -120,7 +121,7 @@ def test_a_cancelled_job_stops_its_fork(server, tmp_path):
 
 def test_the_server_ends_with_the_workflow(tmp_path):
     code = ("import os, time\nfrom stickslip.workflow import support\n"
-            f"proc, path = support.start_server({str(tmp_path)!r})\n"
+            f"proc, path = support.start_server({str(tmp_path)!r}, preload=False)\n"
             "print(proc.pid, path, flush=True)\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        timeout=120)

@@ -261,8 +261,8 @@ def _serve_job(conn):
     _exit(code)
 
 
-def serve(path, parent, idle=3600.0):
-    """The job server: preload :data:`PRELOAD`, then fork one process per job.
+def serve(path, parent, idle=3600.0, preload=PRELOAD):
+    """The job server: import ``preload``, then fork one process per job.
 
     Listens on the Unix socket ``path`` (its folder should be private); ends when
     the process ``parent`` (the workflow) is gone, on SIGTERM, or after ``idle``
@@ -270,7 +270,7 @@ def serve(path, parent, idle=3600.0):
     """
     import importlib
 
-    for name in PRELOAD:
+    for name in preload:
         try:
             importlib.import_module(name)
         except Exception:  # noqa: BLE001 -- an optional module: the job imports it itself
@@ -329,12 +329,13 @@ def _alive(pid):
         return True
 
 
-def start_server(folder=None):
+def start_server(folder=None, preload=True):
     """Start a job server for this process (the workflow); returns (process, socket path).
 
     Called by the Snakefile's ``onstart`` for local runs; jobs find it through
-    ``$STICKSLIP_JOB_SERVER``, which this sets.  Jobs that start before it listens
-    (it preloads for a few seconds) run in their own process.
+    ``$STICKSLIP_JOB_SERVER``, which this sets.  Jobs that start while it preloads
+    wait for it (:func:`_delegate`).  ``preload=False``: nothing imported up front
+    (the tests of the server itself).
     """
     import subprocess
     import tempfile
@@ -342,8 +343,8 @@ def start_server(folder=None):
     folder = tempfile.mkdtemp(prefix="stickslip-jobs-", dir=folder)
     path = os.path.join(folder, "server.sock")
     proc = subprocess.Popen([sys.executable, "-m", "stickslip.workflow.support", "serve",
-                             path, str(os.getpid())], stdin=subprocess.DEVNULL,
-                            start_new_session=True)
+                             path, str(os.getpid()), *([] if preload else ["--no-preload"])],
+                            stdin=subprocess.DEVNULL, start_new_session=True)
     os.environ[SERVER_VAR] = path
     os.environ[SERVER_PID_VAR] = str(proc.pid)
     return proc, path
@@ -377,10 +378,13 @@ def sized_dask(config, threads, log=None):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 4 and sys.argv[1] == "serve":
+    if len(sys.argv) in (4, 5) and sys.argv[1] == "serve" and sys.argv[4:] in ([],
+                                                                            ["--no-preload"]):
         # the module's own copy, not __main__'s: the forked jobs import it by name
         from stickslip.workflow import support as _support
 
-        _support.serve(sys.argv[2], int(sys.argv[3]))
+        _support.serve(sys.argv[2], int(sys.argv[3]),
+                       preload=() if sys.argv[4:] else _support.PRELOAD)
     else:
-        sys.exit("usage: python -m stickslip.workflow.support serve SOCKET PARENT_PID")
+        sys.exit("usage: python -m stickslip.workflow.support serve SOCKET PARENT_PID "
+                 "[--no-preload]")
