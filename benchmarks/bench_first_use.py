@@ -22,7 +22,11 @@ compile time goes.
 The baseline is extracted with ``git archive <rev> src/stickslip`` into a
 temporary directory and put first on the child's ``PYTHONPATH`` (the flat layout
 of 707b9b1 and the layered one import the same way: ``from stickslip import
-classify, simulate``).
+classify, simulate``); this tree is copied there at the start (an edit of any
+kernel module during the run would change the cache key under a warm run).
+Seconds are wall time, with the CPU time of the process beside them: on a
+shared 2-core VM the wall times of alternating runs differ by 2x with the
+load, the CPU times by ~10 %.
 
 Usage::
 
@@ -206,7 +210,12 @@ def main(argv=None):
     p.add_argument("--report", default=None, help="write the tables to this Markdown file")
     p.add_argument("--json", default=None, help="write the raw results to this file")
     args = p.parse_args(argv)
-    trees = {"before": extract(args.baseline), "after": ROOT / "src"}
+    # this tree as it is now, copied: others editing a kernel module meanwhile would
+    # change its cache key between a cold run and its warm run
+    after = Path(tempfile.mkdtemp(prefix="first_use_after_")) / "src"
+    shutil.copytree(ROOT / "src" / "stickslip", after / "stickslip",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    trees = {"before": extract(args.baseline), "after": after}
     runs = {(t, m): [] for t in trees for m in ("cold", "warm")}
     load0 = os.getloadavg()[0]
     for i in range(args.repeats):

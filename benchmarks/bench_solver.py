@@ -15,6 +15,15 @@ are timed interleaved, in one process, under the same machine load.  Times
 are thread CPU time (``time.thread_time``): on a shared machine it is less
 disturbed by other processes than wall time.  Medians over repeats; writes a
 Markdown report.
+
+Two copies of the kernels in one process do not run alike: measured on the
+development VM, the copy compiled first ran up to 20 % faster than the same
+source compiled second (the kernels of one tree loaded twice), whichever tree it
+was.  ``--alternate N`` therefore adds a table from separate processes: N
+rounds, each tree (baseline and this one) in a fresh process of its own in
+alternating order, the kernel's time per event the median over the rounds of
+each process's fastest of ``--repeats`` runs.  That table is the gate for a
+kernel change (``no slower in steady state``).
 """
 
 from __future__ import annotations
@@ -22,6 +31,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import io
+import json
 import math
 import os
 import platform
@@ -130,6 +140,80 @@ def median_times(calls, repeats):
             {k: min(v) for k, v in times.items()})
 
 
+#: One tree's kernels timed in a process of their own (``--alternate``): the tree's
+#: ``src`` is first on ``PYTHONPATH``; prints ``RESULT <json>`` (ns per event).
+CHILD = r"""
+import json, math, sys, time
+import numba
+import numpy as np
+numba.set_num_threads(1)
+try:
+    from stickslip.kernels import engine as eng
+except ImportError:  # the flat layout of older revisions
+    from stickslip import _engine as eng
+A, ETA = 10.0, 1 / 3
+periods, repeats = int(sys.argv[1]), int(sys.argv[2])
+res = {}
+for om in (0.09, 0.6):
+    for tangent in (False, True):
+        p = periods if tangent else 0
+        final = np.zeros(eng.N_FINAL)
+        if hasattr(eng, "Window"):
+            out = eng.Outputs(np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((p, 2)), np.zeros(0),
+                              np.zeros((0, 3)), np.zeros((p, 2, 2)), np.zeros((0, 3)), final)
+            win = eng.Window(periods, 0.0, 0, 0.0, 0.0)
+            def once():
+                eng.run_point(A, om, ETA, 0.0, 0.0, 0.0, 0.0, win, 1e-13, 10**9, 0, out)
+        else:  # version 0.1's signature
+            e0, e1, t0 = np.zeros((0, 4)), np.zeros((0, 3)), np.zeros(0)
+            st, jac, cnt = np.zeros((p, 2)), np.zeros((p, 2, 2)), np.zeros((0, 3))
+            def once():
+                eng.run_point(A, om, ETA, 0.0, 0.0, 0.0, 0.0, periods, 0.0, 0, 0.0, 1e-13,
+                              10**9, e0, e1, 0.0, st, t0, e1, final, jac, cnt)
+        once()
+        ts = []
+        for _ in range(repeats):
+            t = time.thread_time()
+            once()
+            ts.append(time.thread_time() - t)
+        n = int(final[eng.FINAL_EVENTS])
+        res[f"{om} {tangent}"] = [min(ts) / n * 1e9, [float(final[eng.FINAL_X]),
+                                                      float(final[eng.FINAL_V])]]
+print("RESULT " + json.dumps(res))
+"""
+
+
+def alternate(rev, rounds, periods, repeats):
+    """Kernel ns/event of ``rev`` and of this tree, each in fresh processes, alternating.
+
+    Returns {(tree, omega, tangent): median over the rounds of each process's
+    fastest run} and whether the final states agree bit for bit.
+    """
+    blob = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src/stickslip"],
+                          capture_output=True, check=True).stdout
+    tmp = Path(tempfile.mkdtemp(prefix="stickslip_alt_"))
+    with tarfile.open(fileobj=io.BytesIO(blob)) as tar:
+        tar.extractall(tmp, filter="data")
+    trees = {"before": tmp / "src", "after": ROOT / "src"}
+    caches = {name: tempfile.mkdtemp(prefix=f"bench_solver_{name}_") for name in trees}
+    got = {name: [] for name in trees}
+    for r in range(rounds + 1):  # round 0 compiles into each tree's own cache, untimed
+        for name in (list(trees) if r % 2 == 0 else list(trees)[::-1]):
+            env = {k: v for k, v in os.environ.items() if k != "STICKSLIP_NUMBA_CACHE_BASE"}
+            env.update(PYTHONPATH=str(trees[name]), NUMBA_CACHE_DIR=caches[name])
+            out = subprocess.run([sys.executable, "-c", CHILD, str(periods), str(repeats)],
+                                 env=env, capture_output=True, text=True, check=True,
+                                 cwd=tempfile.gettempdir()).stdout
+            res = json.loads([ln for ln in out.splitlines()
+                              if ln.startswith("RESULT ")][-1].split(" ", 1)[1])
+            if r:
+                got[name].append(res)
+    med = {(name, *key.split()): statistics.median(x[key][0] for x in got[name])
+           for name in trees for key in got[name][0]}
+    same = all(got["before"][0][k][1] == got["after"][0][k][1] for k in got["after"][0])
+    return med, same
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--report", default="benchmarks/REPORT-solver.md")
@@ -137,10 +221,19 @@ def main(argv=None):
     p.add_argument("--periods", type=int, default=2000)
     p.add_argument("--baseline", default="f7f7e63",
                    help="git revision timed as 'before' (default: version 0.1's kernels)")
+    p.add_argument("--alternate", type=int, default=0, metavar="ROUNDS",
+                   help="also time both trees in separate processes, alternating, ROUNDS "
+                        "rounds (the unbiased comparison; see the module docs)")
     args = p.parse_args(argv)
     numba.set_num_threads(1)
     old_pkg = load_baseline(args.baseline)
-    old_eng = importlib.import_module("stickslip_before._engine") if old_pkg else None
+    old_eng = None
+    for name in ("stickslip_before.kernels.engine", "stickslip_before._engine"):
+        try:  # the layered layout, else the flat one of older revisions
+            old_eng = importlib.import_module(name) if old_pkg else None
+            break
+        except ImportError:
+            pass
     T = 2 * math.pi
     calls, finals = {}, {}
     for om in (0.09, 0.6):
@@ -221,8 +314,27 @@ def main(argv=None):
         "the repeats (the least disturbed runs).",
         "",
         f"Command: `python benchmarks/bench_solver.py --repeats {args.repeats} "
-        f"--periods {args.periods} --baseline {args.baseline}`",
+        f"--periods {args.periods} --baseline {args.baseline}"
+        + (f" --alternate {args.alternate}`" if args.alternate else "`"),
     ]
+    if args.alternate:
+        alt, same = alternate(args.baseline, args.alternate, args.periods, args.repeats)
+        lines += [
+            "",
+            f"Separate processes (`--alternate {args.alternate}`): each tree in a fresh "
+            f"process of its own, alternating, {args.alternate} rounds; kernel ns/event, the "
+            f"median over the rounds of each process's fastest of {args.repeats} runs. Final "
+            f"states {'identical' if same else 'DIFFERENT'} bit for bit.",
+            "",
+            "| Omega | tangent | before | after | after/before |",
+            "|---|---|---|---|---|",
+        ]
+        for om in ("0.09", "0.6"):
+            for tangent in ("False", "True"):
+                b, a = alt["before", om, tangent], alt["after", om, tangent]
+                lines.append(f"| {om} | {'yes' if tangent == 'True' else 'no'} | {b:.0f} | "
+                             f"{a:.0f} | **{a / b:.3f}** |")
+        lines.append("")
     if NOTES.exists():
         lines.append(NOTES.read_text().rstrip())
     text = "\n".join(lines) + "\n"

@@ -26,9 +26,14 @@ module never imports numba: :func:`configure` sets the environment for
 numba's import (and numba's config too when numba is already loaded), then
 installs the compile notice: the first time in a process that numba actually
 compiles a kernel (a cache miss), one line on stderr says so, with the time the
-last full compilation took; nothing is printed when the cache is warm.
+last compilation measured here took (:func:`estimated_compile_seconds`); nothing
+is printed when the cache is warm.
 :func:`stickslip.warmup.warm_kernels` compiles every kernel the pipeline runs, ahead of time
 (``stickslip warmup`` and the workflow's ``warm_numba_cache`` rule).
+
+It also holds what makes the kernels compile little (issue 27; measured in
+``benchmarks/REPORT-first-use.md``): the options :data:`OUTER` and :data:`INNER`,
+:func:`plain_types` (one specialisation per kernel) and :class:`python_entry`.
 """
 
 from __future__ import annotations
@@ -56,9 +61,15 @@ def kernel_sources(pkg: Path = _PKG) -> list[Path]:
 
 
 def source_key(pkg: Path = _PKG) -> str:
-    """Hex SHA-256 (16 digits) of the names and contents of :func:`kernel_sources`."""
+    """Hex SHA-256 (16 digits) of the names and contents of :func:`kernel_sources`.
+
+    This module is hashed too: the kernels' compile options (:data:`OUTER`,
+    :data:`INNER`) live here, and a kernel compiled with other options must not be
+    served either.
+    """
     h = hashlib.sha256()
-    for p in kernel_sources(pkg):
+    options = pkg / "kernels" / "cache.py"
+    for p in kernel_sources(pkg) + ([options] if options.is_file() else []):
         h.update(p.relative_to(pkg).as_posix().encode())
         h.update(b"\0")
         h.update(p.read_bytes())
@@ -193,9 +204,12 @@ class python_entry:
 # ---------------------------------------------------------------------------
 
 #: The estimate shown before any compilation was ever timed under the cache base:
-#: the first simulate + classify of the README's quick start took 62 s on the
-#: 2-core development VM (issue 27); replaced by the measured time once one ran.
-FIRST_COMPILE_ESTIMATE_S = 60.0
+#: numba's compile time (wall) of the README quick start's first simulate + classify
+#: on the 2-core development VM, 9.5 s, median of 3 at load 5-6
+#: (``benchmarks/REPORT-first-use.md``; 62 s before issue 27 cut the compilation);
+#: replaced by the measured time once one ran.  ``stickslip warmup`` (every kernel,
+#: the extended model's, the baselines' and the records' included) takes longer.
+FIRST_COMPILE_ESTIMATE_S = 10.0
 _TIMES_FILE = "compile-seconds.json"
 _KEEP_KEYS = 3
 _notice = None
@@ -211,14 +225,16 @@ def _read_times(base: str) -> dict:
 
 
 def estimated_compile_seconds(base: str | None = None) -> float:
-    """Seconds a compilation of every kernel takes here (an estimate).
+    """Seconds a compilation of the kernels takes here (an estimate).
 
-    The longest compilation recorded in ``<base>/compile-seconds.json`` for the
-    last :data:`_KEEP_KEYS` versions of the kernels (one process's total time in
-    numba's compiler), else :data:`FIRST_COMPILE_ESTIMATE_S`.
+    The compilation recorded last in ``<base>/compile-seconds.json``: the longest
+    process (its total time in numba's compiler) of the most recent version of the
+    kernels that compiled here, else :data:`FIRST_COMPILE_ESTIMATE_S`.  Not the
+    longest over the versions kept: a version that compiles faster (issue 27 cut
+    a minute to seconds) would go on announcing the old time.
     """
     times = _read_times(base or os.environ.get(BASE_VAR) or _default_base())
-    return max(times.values()) if times else FIRST_COMPILE_ESTIMATE_S
+    return list(times.values())[-1] if times else FIRST_COMPILE_ESTIMATE_S
 
 
 def _record_compile_seconds(base: str, key: str, seconds: float) -> None:

@@ -8,6 +8,13 @@ right p is one of the first few.  Same comparisons, same verdicts (a NaN
 difference is not within any tolerance).  The record's extent (largest |P|, spread) and
 its count of distinct cells are single passes too, where numpy made masked copies
 and a lexsort.
+
+A single record (every call of :func:`stickslip.classify`, one point) goes through
+numpy instead, the same comparisons on one record: microseconds more per call and
+nothing to compile, where the three kernels and their helpers take about a second
+of a first ``classify``'s compilation (``benchmarks/REPORT-first-use.md``).  The
+verdicts are the same either way (exact comparisons, ``floor``, max and min;
+``tests/test_recurrence_kernel.py`` draws one to twelve records).
 """
 
 import math
@@ -36,13 +43,25 @@ def _repeats(P, i, p, thr):
     return True
 
 
-@plain_types
-@njit(**OUTER)
 def smallest_periods(P, thr, p_max):
     """Smallest p <= p_max (and <= N - 1) at which each record repeats; 0 if none.
 
     ``P`` is (n, N, d) float64, ``thr`` (n,) the absolute tolerance per point.
     """
+    if P.shape[0] != 1:
+        return _smallest_periods(P, thr, p_max)
+    x = P[0]
+    with np.errstate(invalid="ignore"):  # inf - inf: NaN, within no tolerance
+        for p in range(1, min(p_max, x.shape[0] - 1) + 1):
+            if np.all(np.abs(x[p:] - x[:-p]) <= thr[0]):
+                return np.array([p], dtype=np.int64)
+    return np.zeros(1, dtype=np.int64)
+
+
+@plain_types
+@njit(**OUTER)
+def _smallest_periods(P, thr, p_max):
+    """:func:`smallest_periods`, compiled (any number of records)."""
     n, N = P.shape[0], P.shape[1]
     # (conditional expressions, not min/max: a builtin min/max on a new type compiles
     # an overload of its own; min(a, b) is ``b if b < a else a``, NaN included)
@@ -57,8 +76,6 @@ def smallest_periods(P, thr, p_max):
     return period
 
 
-@plain_types
-@njit(**OUTER)
 def record_extent(P):
     """Per record: the largest |P| (0 for an all-NaN record) and the spread.
 
@@ -67,6 +84,26 @@ def record_extent(P):
     and for a record that is NaN throughout) -- numpy's ``nanmax``/``nanmin``
     without their masked copies of the record.
     """
+    if P.shape[0] != 1:
+        return _record_extent(P)
+    x = P[0]
+    seen = x == x  # not NaN
+    size = np.abs(x[seen]).max(initial=0.0)
+    spread = math.nan
+    for c in range(x.shape[1]):
+        col = x[seen[:, c], c]
+        if col.size:
+            with np.errstate(invalid="ignore"):  # inf - inf: NaN
+                s = col.max() - col.min()
+            if s == s and not spread >= s:  # nanmax over the coordinates
+                spread = s
+    return np.array([size], dtype=np.float64), np.array([spread], dtype=np.float64)
+
+
+@plain_types
+@njit(**OUTER)
+def _record_extent(P):
+    """:func:`record_extent`, compiled (any number of records)."""
     n, N, d = P.shape
     size = np.empty(n)  # np.empty + a loop: np.zeros and np.full compile more
     spread = np.empty(n)
@@ -141,15 +178,29 @@ def _sort_cells(cx, cv, n):
         _sift(cx, cv, 0, end)
 
 
-@plain_types
-@njit(**OUTER)
 def distinct_cells(P, res):
     """Distinct (x, v) cells of size ``res[i]`` visited by each record ``P[i]`` (n, N, 2).
 
-    The cells are sorted by x cell, then v cell (:func:`_sort_cells`, in place, no
-    allocation per record); every change of either between neighbours counts a new
-    cell.  NaN samples share one cell (a record cut short counts its missing part once).
+    The cells are sorted by x cell, then v cell; every change of either between
+    neighbours counts a new cell.  NaN samples share one cell (a record cut short
+    counts its missing part once).
     """
+    if P.shape[0] != 1:
+        return _distinct_cells(P, res)
+    with np.errstate(invalid="ignore", divide="ignore"):  # x / 0: +-inf, 0 / 0: NaN
+        cx = np.nan_to_num(np.floor(P[0, :, 0] / res[0]), nan=-1e300)  # as _cell
+        cv = np.nan_to_num(np.floor(P[0, :, 1] / res[0]), nan=-1e300)
+    order = np.lexsort((cv, cx))
+    cx, cv = cx[order], cv[order]
+    new = np.count_nonzero((cx[1:] != cx[:-1]) | (cv[1:] != cv[:-1]))
+    return np.array([1 + new], dtype=np.int64)
+
+
+@plain_types
+@njit(**OUTER)
+def _distinct_cells(P, res):
+    """:func:`distinct_cells`, compiled (any number of records): sorted in place by
+    :func:`_sort_cells`, no allocation per record."""
     n, N = P.shape[0], P.shape[1]
     out = np.empty(n, dtype=np.int64)  # every entry written below
     cx = np.empty(N)
