@@ -84,17 +84,25 @@ def physics_table(per_rule, times):
 
 def alternate(trees, runs, target="paper"):
     """Time ``make clean && make <target>`` in each tree in turn, ``runs`` rounds."""
-    walls = defaultdict(list)
+    import resource
+
+    walls, cpus = defaultdict(list), defaultdict(list)
     for r in range(runs):
         for tree in (trees if r % 2 == 0 else trees[::-1]):
             subprocess.run(["make", "clean"], cwd=tree, check=True, capture_output=True)
+            u0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             subprocess.run(["make", target], cwd=tree, check=True, capture_output=True)
             walls[tree].append(time.perf_counter() - t0)
-            print(f"round {r + 1}: {tree}: {walls[tree][-1]:.1f} s", flush=True)
+            u1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            # every process of the run that was waited for (jobs, forks, Snakemake)
+            cpus[tree].append(u1.ru_utime + u1.ru_stime - u0.ru_utime - u0.ru_stime)
+            print(f"round {r + 1}: {tree}: {walls[tree][-1]:.1f} s wall, "
+                  f"{cpus[tree][-1]:.1f} s CPU", flush=True)
     for tree in trees:
-        print(f"{tree}: median {statistics.median(walls[tree]):.1f} s of "
-              f"{', '.join(f'{w:.1f}' for w in walls[tree])}")
+        print(f"{tree}: median {statistics.median(walls[tree]):.1f} s wall of "
+              f"{', '.join(f'{w:.1f}' for w in walls[tree])}; median CPU "
+              f"{statistics.median(cpus[tree]):.1f} s")
     return walls
 
 

@@ -53,8 +53,11 @@ SLOW_MODULES = {
     "test_makefile.py",          # the Makefile's targets, each in a fresh virtual environment
 }
 SLOW_TESTS = {
-    # a dry run of Snakemake for every shipped config (~10 runs of its start-up)
+    # a dry run of Snakemake for every shipped config (~10 runs of its start-up), and
+    # one for each bad config (6; the registry's own tests check the same errors in
+    # process, tests/test_newcomer.py one run through Snakemake)
     "test_pipeline.py::test_archive_of_every_config_holds_every_scene",
+    "test_pipeline.py::test_bad_config_fails_at_validation_naming_the_key",
     "test_records_scenes.py::test_tiny_study_end_to_end_and_a_changed_record_reruns",
     "test_job_server.py::test_results_do_not_depend_on_the_server",
 }
