@@ -672,12 +672,8 @@ def run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf):
     run_point's code, optimised and emitted once more).  Same arithmetic, same results.
     """
     if a.shape[0] == 1:
-        out = Outputs(np.empty((0, 4)), buf.se[0], buf.st[0], np.empty(0), np.empty((0, 3)),
-                      buf.jac[0], buf.cnt[0], buf.final[0])
-        st, _, n_se, _, _, _, _ = run_point(a[0], om[0], eta[0], x0[0], v0[0], th0[0], 0.0, win,
-                                            root_tol, max_events, 0, out)
-        buf.n_se[0] = n_se
-        buf.status[0] = st
+        # the point's body, run by Python: its run_point call is the compiled kernel
+        _batch_point.py_func(0, a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)
         return
     _run_batch_serial(a, om, eta, x0, v0, th0, win, root_tol, max_events, buf)
 
