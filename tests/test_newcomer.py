@@ -38,7 +38,8 @@ def test_compiling_is_said_once_and_a_warm_cache_says_nothing(tmp_path):
     assert cold.returncode == 0, cold.stderr
     lines = cold.stderr.splitlines()
     assert [line for line in lines if NOTICE in line] == lines and len(lines) == 1, lines
-    assert lines[0].endswith(" s)...") and "(~60 s)" in lines[0]  # nothing timed here yet
+    # nothing timed here yet: the first-compile estimate
+    assert lines[0].endswith(f"(~{_kernel_cache.FIRST_COMPILE_ESTIMATE_S:.0f} s)..."), lines[0]
     times = json.loads((tmp_path / "compile-seconds.json").read_text())
     assert list(times) == [_kernel_cache.source_key()] and times[_kernel_cache.source_key()] > 0
     warm = _python(code, env)
