@@ -202,6 +202,22 @@ def _check_pair(key, pair, lo=None, lo_open=False, hi=None):
             _need(v <= hi, key, f"values must be <= {hi}, got {pair}")
 
 
+def _draw(module, function):
+    """A figure's ``plot``: ``module.function`` of the scene's one dataset.
+
+    The module is imported when the figure is drawn, so declaring a kind loads no
+    plotting code.
+    """
+
+    def plot(datasets, s):
+        import importlib
+
+        return getattr(importlib.import_module(module), function)(_one(datasets))
+
+    plot.__qualname__ = f"draw:{module}.{function}"
+    return plot
+
+
 def _one(datasets):
     return datasets["main"]
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..scene_kind import (_A, _A_POS, _ETA, _OMEGA, _PERIODS, ConfigError, FigureSpec,  # noqa: F401
-                          SceneKind, _check_pair, _n, _need, _num, _one, _pair, register)
+                          SceneKind, _check_pair, _n, _need, _num, _one, _pair, register, _draw)
 
 # --- coexisting attractors (issue 11) ---------------------------------------------
 
@@ -37,10 +37,7 @@ def _basins_compute(scene, s, part, log):
     return ds
 
 
-def _plot_basins(datasets, s):
-    from stickslip.paper.attractor_plots import basins_figure
-
-    return basins_figure(_one(datasets))
+_plot_basins = _draw("stickslip.paper.attractor_plots", "basins_figure")
 
 
 register(SceneKind(
@@ -75,10 +72,7 @@ def _attractor_map_tables(scene, s, datasets, out_dir, log):
         log(f"{name}: {table[name].values.tolist()}")
 
 
-def _plot_attractor_map(datasets, s):
-    from stickslip.paper.attractor_plots import attractor_count_figure
-
-    return attractor_count_figure(_one(datasets))
+_plot_attractor_map = _draw("stickslip.paper.attractor_plots", "attractor_count_figure")
 
 
 register(SceneKind(

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..scene_kind import (_A, _A_POS, _ETA, _OMEGA, _PERIODS, ConfigError, FigureSpec,  # noqa: F401
-                          SceneKind, _check_pair, _n, _need, _num, _one, _pair, _run_lengths,
+                          SceneKind, _check_pair, _n, _need, _num, _one, _draw, _pair, _run_lengths,
                           register)
 
 # --- beyond the paper: dashpot and moving spring support (eq. 1) ---------------
@@ -45,10 +45,7 @@ def _den_hartog_check(key, s):
     _check_pair(f"{key}.Omega", s["Omega"], lo=0, lo_open=True)
 
 
-def _plot_den_hartog(datasets, s):
-    from stickslip.paper.beyond import plot_viscous_maps
-
-    return plot_viscous_maps(_one(datasets))
+_plot_den_hartog = _draw("stickslip.paper.beyond", "plot_viscous_maps")
 
 
 def _den_hartog_tables(scene, s, datasets, out_dir, log):
@@ -124,10 +121,7 @@ def _spring_check(key, s):
     _no_undamped_resonance(f"{key}.Omega_A", s, _spring_grid_omega_a(s))
 
 
-def _plot_spring(datasets, s):
-    from stickslip.paper.beyond import plot_spring_support_study
-
-    return plot_spring_support_study(_one(datasets))
+_plot_spring = _draw("stickslip.paper.beyond", "plot_spring_support_study")
 
 
 register(SceneKind(
@@ -167,10 +161,7 @@ def _spring_bifurcation_check(key, s):
     _no_undamped_resonance(f"{key}.Omega_A", s, s["Omega_A"])
 
 
-def _plot_spring_bifurcation(datasets, s):
-    from stickslip.paper.beyond import plot_spring_support_bifurcation
-
-    return plot_spring_support_bifurcation(_one(datasets))
+_plot_spring_bifurcation = _draw("stickslip.paper.beyond", "plot_spring_support_bifurcation")
 
 
 register(SceneKind(

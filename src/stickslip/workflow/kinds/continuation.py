@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from ..scene_kind import (_A, _A_POS, _ETA, _OMEGA, _PERIODS, ConfigError, FigureSpec,  # noqa: F401
-                          SceneKind, _check_pair, _n, _need, _num, _one, _pair, register)
+                          SceneKind, _check_pair, _n, _need, _num, _one, _pair, register, _draw)
 
 #: Continuation parameters a scene may name: (lower bound, included, upper bound).
 #: (The same ranges as stickslip.continuation.orbit.PARAMETERS, which imports numba.)
@@ -74,10 +74,7 @@ def _branch_compute(scene, s, part, log):
     return ds
 
 
-def _plot_branch(datasets, s):
-    from stickslip.paper.continuation_figures import branch_diagram
-
-    return branch_diagram(_one(datasets))
+_plot_branch = _draw("stickslip.paper.continuation_figures", "branch_diagram")
 
 
 register(SceneKind(

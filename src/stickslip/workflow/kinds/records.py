@@ -11,7 +11,7 @@ edited record file reruns the scene.
 from __future__ import annotations
 
 from ..scene_kind import (ConfigError, FigureSpec, SceneKind, _check_pair, _n, _need, _num,
-                          _one, _pair, register)
+                          _one, _pair, register, _draw)
 
 _COMMENT = ("Physical units (SI, as each variable's units attribute says): times in s, "
             "displacements in m, accelerations in m s-2, energies per unit mass in J kg-1.")
@@ -79,10 +79,7 @@ def _response_compute(scene, s, part, log):
     return ds
 
 
-def _plot_response(datasets, s):
-    from stickslip.paper.record_figures import record_response_figure
-
-    return record_response_figure(_one(datasets))
+_plot_response = _draw("stickslip.paper.record_figures", "record_response_figure")
 
 
 register(SceneKind(
@@ -173,10 +170,7 @@ def _spectrum_check(key, s):
     _need(n <= 10_000_000, f"{key}.n_period", f"asks for {n:.3g} runs; the limit is 1e7")
 
 
-def _plot_spectrum_maps(datasets, s):
-    from stickslip.paper.record_figures import spectrum_maps
-
-    return spectrum_maps(_one(datasets))
+_plot_spectrum_maps = _draw("stickslip.paper.record_figures", "spectrum_maps")
 
 
 def _plot_spectrum_lines(datasets, s):
