@@ -121,6 +121,17 @@ def locate_orbit(model, y, lam, *, tol, max_iter=30):
     return None
 
 
+def _evaluated(model, u):
+    """The orbit model evaluated at ``u = (x, v, parameter)``; None where the parameter
+    leaves its range or the run does not end cleanly."""
+    try:
+        check_parameter(model.parameter, u[2])
+    except ParameterError:
+        return None
+    ev = model.evaluate(u[:2], u[2])
+    return ev if ev.ok else None
+
+
 def _correct(model, u_pred, t, *, tol, max_iter, lam_fixed=None):
     """Newton on ``[R(u); t . (u - u_pred)] = 0`` (or at ``lam = lam_fixed``).
 
@@ -131,12 +142,8 @@ def _correct(model, u_pred, t, *, tol, max_iter, lam_fixed=None):
         u[2] = lam_fixed
     last = math.inf
     for it in range(max_iter + 1):
-        try:
-            check_parameter(model.parameter, u[2])
-        except ParameterError:
-            return None
-        ev = model.evaluate(u[:2], u[2])
-        if not ev.ok:
+        ev = _evaluated(model, u)
+        if ev is None:
             return None
         rn = ev.rnorm(u[:2])
         J = _jacobian(model, u, ev.monodromy, ev.counts)

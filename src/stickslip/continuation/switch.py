@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from stickslip.model.params import ParameterError
-from .branch import _FLAG, ContinuationError, continue_orbit
+from .branch import _FLAG, ContinuationError, _evaluated, continue_orbit
 from .orbit import Model, check_parameter
 
 __all__ = ["continue_doubled"]
@@ -32,12 +32,8 @@ def _bordered(model, y_pd, lam_pd, e, s, tol, max_iter=30):
     u = np.r_[y_pd + s * e, lam_pd]
     last = math.inf
     for it in range(max_iter):
-        try:
-            check_parameter(model.parameter, u[2])
-        except ParameterError:
-            return None
-        ev = model.evaluate(u[:2], u[2])
-        if not ev.ok:
+        ev = _evaluated(model, u)
+        if ev is None:
             return None
         rn = ev.rnorm(u[:2])
         g = float(e @ (u[:2] - y_pd) - s)
