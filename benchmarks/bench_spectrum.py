@@ -28,19 +28,12 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_records import _cpu  # noqa: E402  (one reading of the CPU model)
+
 ROOT = Path(__file__).resolve().parents[1]
 RECORDS = ["el_centro", "loma_prieta", "northridge", "san_fernando"]
 
-
-def _cpu():
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def _load():
