@@ -42,8 +42,9 @@ import numpy as np
 
 from stickslip.model.params import ParameterError
 
-from .io import G_STANDARD, Record, read_record
+from .io import G_STANDARD
 from .response import _check_real as _real
+from .response import as_record
 
 __all__ = ["opensees_isolator_response", "OpenSeesResult", "OpenSeesError",
            "import_opensees", "MODELS"]
@@ -216,11 +217,7 @@ def opensees_isolator_response(record, period, mu, *, dt_analysis=None, k_init_f
     OpenSeesError
         A step failed after every fallback.
     """
-    if isinstance(record, (str, bytes)) or hasattr(record, "__fspath__"):
-        record = read_record(record)
-    if not isinstance(record, Record):
-        raise ParameterError(f"record must be a stickslip Record or a path, got "
-                             f"{type(record).__name__}")
+    record = as_record(record)
     period = _real("period", period, lambda v: v > 0, "a finite number > 0 (s)")
     mu = _real("mu", mu, lambda v: v > 0, "a finite number > 0")
     zeta = _real("zeta", zeta, lambda v: v >= 0, "a finite number >= 0")

@@ -71,12 +71,26 @@ def _check_real(name, value, cond, rng):
     return v
 
 
-def _validate(record, period, mu, mu_static, zeta, configuration, dt):
+def as_record(record):
+    """``record`` itself, or the record read from a path.
+
+    Raises
+    ------
+    ParameterError
+        If it is neither a :class:`Record` nor a path.
+    RecordError
+        If the file cannot be read as a record (see :func:`read_record`).
+    """
     if isinstance(record, (str, bytes)) or hasattr(record, "__fspath__"):
         record = read_record(record)
     if not isinstance(record, Record):
         raise ParameterError(f"record must be a stickslip Record or a path, got "
                              f"{type(record).__name__}")
+    return record
+
+
+def _validate(record, period, mu, mu_static, zeta, configuration, dt):
+    record = as_record(record)
     period = _check_real("period", period, lambda v: v > 0, "a finite number > 0 (s)")
     mu = _check_real("mu", mu, lambda v: v > 0, "a finite number > 0")
     if mu_static is None:

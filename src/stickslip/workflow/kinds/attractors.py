@@ -37,9 +37,6 @@ def _basins_compute(scene, s, part, log):
     return ds
 
 
-_plot_basins = _draw("stickslip.paper.attractor_plots", "basins_figure")
-
-
 register(SceneKind(
     name="basins", description="coexisting attractors of one point and their basins",
     settings={"a": _A, "Omega": _OMEGA, "eta": _ETA, **_SETTLE_SETTINGS},
@@ -49,7 +46,8 @@ register(SceneKind(
             "representative state of each; white: unsettled).",
     required_variables=frozenset({"basin", "attractor_response", "attractor_period",
                                   "basin_size"}),
-    compute=_basins_compute, figures=(FigureSpec(plot=_plot_basins),)))
+    compute=_basins_compute,
+    figures=(FigureSpec(plot=_draw("stickslip.paper.attractor_plots", "basins_figure")),)))
 
 
 def _attractor_map_compute(scene, s, part, log):
@@ -72,9 +70,6 @@ def _attractor_map_tables(scene, s, datasets, out_dir, log):
         log(f"{name}: {table[name].values.tolist()}")
 
 
-_plot_attractor_map = _draw("stickslip.paper.attractor_plots", "attractor_count_figure")
-
-
 register(SceneKind(
     name="attractor_map",
     description="number of coexisting attractors over the Fig. 6 plane, against the overlap",
@@ -91,4 +86,4 @@ register(SceneKind(
                    "overlap, per eta.",
     required_variables=frozenset({"n_attractors", "overlap"}),
     compute=_attractor_map_compute, tables=_attractor_map_tables,
-    figures=(FigureSpec(plot=_plot_attractor_map),)))
+    figures=(FigureSpec(plot=_draw("stickslip.paper.attractor_plots", "attractor_count_figure")),)))

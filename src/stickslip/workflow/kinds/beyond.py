@@ -45,9 +45,6 @@ def _den_hartog_check(key, s):
     _check_pair(f"{key}.Omega", s["Omega"], lo=0, lo_open=True)
 
 
-_plot_den_hartog = _draw("stickslip.paper.beyond", "plot_viscous_maps")
-
-
 def _den_hartog_tables(scene, s, datasets, out_dir, log):
     from stickslip.paper.beyond import den_hartog_disagreements, den_hartog_summary
 
@@ -80,7 +77,7 @@ register(SceneKind(
     required_variables=frozenset({"response", "nonstop_predicted", "a_boundary"}),
     grid=_den_hartog_grid, compute_points=_den_hartog_points, reduce=_den_hartog_reduce,
     check=_den_hartog_check, tables=_den_hartog_tables,
-    figures=(FigureSpec(plot=_plot_den_hartog),)))
+    figures=(FigureSpec(plot=_draw("stickslip.paper.beyond", "plot_viscous_maps")),)))
 
 
 _SPRING_BASE = {"a": {**_A, "default": 10.0}, "Omega": {**_OMEGA, "default": 0.6},
@@ -121,9 +118,6 @@ def _spring_check(key, s):
     _no_undamped_resonance(f"{key}.Omega_A", s, _spring_grid_omega_a(s))
 
 
-_plot_spring = _draw("stickslip.paper.beyond", "plot_spring_support_study")
-
-
 register(SceneKind(
     name="spring_support",
     description="long-term response against the spring support's amplitude a_A and "
@@ -142,7 +136,7 @@ register(SceneKind(
             "(quasi-periodic) responses.",
     required_variables=frozenset({"response", "lyapunov", "stick_fraction"}),
     compute=_spring_compute, check=_spring_check,
-    figures=(FigureSpec(plot=_plot_spring),)))
+    figures=(FigureSpec(plot=_draw("stickslip.paper.beyond", "plot_spring_support_study")),)))
 
 
 def _spring_bifurcation_compute(scene, s, part, log):
@@ -161,9 +155,6 @@ def _spring_bifurcation_check(key, s):
     _no_undamped_resonance(f"{key}.Omega_A", s, s["Omega_A"])
 
 
-_plot_spring_bifurcation = _draw("stickslip.paper.beyond", "plot_spring_support_bifurcation")
-
-
 register(SceneKind(
     name="spring_support_bifurcation",
     description="slide-end positions against the spring support's amplitude a_A",
@@ -178,4 +169,4 @@ register(SceneKind(
             "eta = 1/3, from rest.",
     required_variables=frozenset({"x_tilde", "sticks", "n_slide_ends", "status"}),
     compute=_spring_bifurcation_compute, check=_spring_bifurcation_check,
-    figures=(FigureSpec(plot=_plot_spring_bifurcation),)))
+    figures=(FigureSpec(plot=_draw("stickslip.paper.beyond", "plot_spring_support_bifurcation")),)))

@@ -74,9 +74,6 @@ def _branch_compute(scene, s, part, log):
     return ds
 
 
-_plot_branch = _draw("stickslip.paper.continuation_figures", "branch_diagram")
-
-
 register(SceneKind(
     name="orbit_branch",
     description="a periodic orbit continued in one parameter (stickslip.continue_orbit): "
@@ -118,7 +115,7 @@ register(SceneKind(
     required_variables=frozenset({"x", "v", "period", "x_orbit", "max_multiplier", "stable",
                                   "signature", "bifurcation", "residual", "branch"}),
     compute=_branch_compute, check=_branch_check,
-    figures=(FigureSpec(plot=_plot_branch),)))
+    figures=(FigureSpec(plot=_draw("stickslip.paper.continuation_figures", "branch_diagram")),)))
 
 
 # --- boundary_curves -----------------------------------------------------------------

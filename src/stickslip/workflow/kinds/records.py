@@ -79,9 +79,6 @@ def _response_compute(scene, s, part, log):
     return ds
 
 
-_plot_response = _draw("stickslip.paper.record_figures", "record_response_figure")
-
-
 register(SceneKind(
     name="record_response",
     description="exact response of a friction isolator (or belt) to one ground-motion record, "
@@ -106,7 +103,8 @@ register(SceneKind(
                                   "displacement", "velocity", "total_acceleration",
                                   "sticking", "ground_acceleration"}),
     compute=_response_compute, check=_response_check, inputs=_response_inputs,
-    figures=(FigureSpec(plot=_plot_response),), extra={"comment": _COMMENT}))
+    figures=(FigureSpec(plot=_draw("stickslip.paper.record_figures", "record_response_figure")),),
+    extra={"comment": _COMMENT}))
 
 
 # --- isolator_spectrum ------------------------------------------------------------
@@ -170,9 +168,6 @@ def _spectrum_check(key, s):
     _need(n <= 10_000_000, f"{key}.n_period", f"asks for {n:.3g} runs; the limit is 1e7")
 
 
-_plot_spectrum_maps = _draw("stickslip.paper.record_figures", "spectrum_maps")
-
-
 def _plot_spectrum_lines(datasets, s):
     from stickslip.paper.record_figures import spectrum_lines
 
@@ -213,7 +208,7 @@ register(SceneKind(
                                   "peak_total_acceleration", "status", "record_sha256"}),
     grid=_spectrum_grid, compute_points=_spectrum_points, reduce=_spectrum_reduce,
     check=_spectrum_check, inputs=_spectrum_inputs,
-    figures=(FigureSpec(plot=_plot_spectrum_maps),
+    figures=(FigureSpec(plot=_draw("stickslip.paper.record_figures", "spectrum_maps")),
              FigureSpec(plot=_plot_spectrum_lines, suffix="_lines",
                         caption="Peak displacement against the isolation period T for "
                                 "several friction coefficients mu (the classic design "
