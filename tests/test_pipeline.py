@@ -172,12 +172,17 @@ def test_time_history_dataset(pipeline_run):
     np.testing.assert_allclose(ds["v"].values[st], ds["v_base"].values[st], atol=1e-12)
 
 
+def _again(cfg, tmp_path, *args):
+    """Snakemake once more on the finished run's config (written to a file), one core."""
+    cfg_path = tmp_path / "again.yaml"
+    cfg_path.write_text(yaml.safe_dump(cfg))
+    return run_snakemake(["--configfile", str(cfg_path), "--cores", "1", *args])
+
+
 @pytest.mark.slow
 def test_rerun_is_a_no_op(pipeline_run, tmp_path):
     results, cfg = pipeline_run
-    cfg_path = tmp_path / "again.yaml"
-    cfg_path.write_text(yaml.safe_dump(cfg))
-    r = run_snakemake(["--configfile", str(cfg_path), "--cores", "1", "-n"])
+    r = _again(cfg, tmp_path, "-n")
     assert r.returncode == 0
     assert "Nothing to be done" in r.stdout + r.stderr
 
@@ -269,9 +274,7 @@ def test_archive_of_the_test_config_verifies(pipeline_run, tmp_path):
     from stickslip.workflow.archive import archive_name, verify_archive
 
     results, cfg = pipeline_run
-    cfg_path = tmp_path / "again.yaml"
-    cfg_path.write_text(yaml.safe_dump(cfg))
-    r = run_snakemake(["--configfile", str(cfg_path), "--cores", "1", "archive"])
+    r = _again(cfg, tmp_path, "archive")
     assert r.returncode == 0, r.stderr[-3000:]
     arc = results / "archive" / f"{archive_name(cfg)}.tar.gz"
     assert verify_archive(arc) == []  # the trade study's dataset is in it too
