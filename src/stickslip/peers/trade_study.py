@@ -109,8 +109,6 @@ def _compare(ref, kinds, t, x, samp_x, ref_samp_x):
 
 def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
     """Run every method at every setting on every case; returns an ``xarray.Dataset``."""
-    import xarray as xr
-
     cases = CASES if cases is None else cases
     settings = DEFAULT_SETTINGS if settings is None else settings
     from . import simulators as peers
@@ -136,49 +134,8 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
             if method in absent:
                 continue
             for val in values:
-                compile_s = math.nan
-                if method in PEER_METHODS:
-                    fun_name, _, compiled = PEER_METHODS[method]
-                    peer_fun = getattr(peers, fun_name)
-
-                    def run(val=val, f=peer_fun):
-                        return f(a, Om, eta, t_end, rtol=val, sample_t=samp)
-                    if compiled:
-                        w0 = time.perf_counter()
-                        run()  # JIT compile (diffrax: per rtol and sample count)
-                        compile_s = time.perf_counter() - w0
-                    r, cpu = _timed(run, repeats if compiled else 1)
-                    res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
-                           r.final_sticking, r.ok, r.message)
-                elif method == "exact":
-                    def run(val=val):
-                        return simulate(a, Om, eta, t_end, sample_times=samp, root_tol=val,
-                                        as_xarray=False)
-                    tr, cpu = _timed(run, max(repeats, 7))
-                    ev = tr.events
-                    res = (ev["code"], ev["t"], ev["x"], tr.dense["x"], tr.n_vrel_evals,
-                           tr.stuck_forever, True, "")
-                elif method.startswith("solve_ivp"):
-                    integrator = method.split("-")[1]
-
-                    def run(val=val, m=integrator):
-                        return switch_ivp(a, Om, eta, t_end, method=m, rtol=val, sample_t=samp)
-                    r, cpu = _timed(run, repeats)
-                    res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
-                           r.final_sticking, r.ok, r.message)
-                elif method == "moreau-jean":
-                    def run(val=val):
-                        return moreau_jean(a, Om, eta, t_end, h=T / val, sample_t=samp)
-                    run()  # JIT warm-up
-                    r, cpu = _timed(run, repeats)
-                    res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
-                           r.final_sticking, r.ok, r.message)
-                else:
-                    def run(val=val):
-                        return smoothed_radau(a, Om, eta, t_end, eps=val, sample_t=samp)
-                    r, cpu = _timed(run, 1)  # seconds per run: one repeat
-                    res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
-                           r.final_sticking, r.ok, r.message)
+                res, cpu, compile_s = _run_method(method, val, (a, Om, eta, t_end), samp,
+                                                  T, repeats, peers)
                 kinds, t, x, sx, cost, fstick, ok, msg = res
                 kinds = np.asarray(kinds).astype(int)
                 if ok:
@@ -198,6 +155,65 @@ def run_trade_study(*, cases=None, settings=None, repeats=3, log=None):
                 if log:
                     log(f"{name:20s} {method:18s} {val:8.0e} cpu={cpu:.2e}s "
                         f"strobe_err={st:.2e} match={match} {msg}")
+    return _trade_dataset(rows)
+
+
+def _run_method(method, val, point, samp, T, repeats, peers):
+    """One method at one setting on one case: ``(results, cpu seconds, compile seconds)``.
+
+    ``results`` is ``(kinds, t, x, strobe x, cost, final sticking, ok, message)``.
+    """
+    a, Om, eta, t_end = point
+    compile_s = math.nan
+    if method in PEER_METHODS:
+        fun_name, _, compiled = PEER_METHODS[method]
+        peer_fun = getattr(peers, fun_name)
+
+        def run(val=val, f=peer_fun):
+            return f(a, Om, eta, t_end, rtol=val, sample_t=samp)
+        if compiled:
+            w0 = time.perf_counter()
+            run()  # JIT compile (diffrax: per rtol and sample count)
+            compile_s = time.perf_counter() - w0
+        r, cpu = _timed(run, repeats if compiled else 1)
+        res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
+               r.final_sticking, r.ok, r.message)
+    elif method == "exact":
+        def run(val=val):
+            return simulate(a, Om, eta, t_end, sample_times=samp, root_tol=val,
+                            as_xarray=False)
+        tr, cpu = _timed(run, max(repeats, 7))
+        ev = tr.events
+        res = (ev["code"], ev["t"], ev["x"], tr.dense["x"], tr.n_vrel_evals,
+               tr.stuck_forever, True, "")
+    elif method.startswith("solve_ivp"):
+        integrator = method.split("-")[1]
+
+        def run(val=val, m=integrator):
+            return switch_ivp(a, Om, eta, t_end, method=m, rtol=val, sample_t=samp)
+        r, cpu = _timed(run, repeats)
+        res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
+               r.final_sticking, r.ok, r.message)
+    elif method == "moreau-jean":
+        def run(val=val):
+            return moreau_jean(a, Om, eta, t_end, h=T / val, sample_t=samp)
+        run()  # JIT warm-up
+        r, cpu = _timed(run, repeats)
+        res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
+               r.final_sticking, r.ok, r.message)
+    else:
+        def run(val=val):
+            return smoothed_radau(a, Om, eta, t_end, eps=val, sample_t=samp)
+        r, cpu = _timed(run, 1)  # seconds per run: one repeat
+        res = (r.events_kind, r.events_t, r.events_x, r.sample_x, r.cost,
+               r.final_sticking, r.ok, r.message)
+    return res, cpu, compile_s
+
+
+def _trade_dataset(rows):
+    """The trade study's rows as a CF Dataset along ``run``."""
+    import xarray as xr
+
     n = len(rows)
 
     def col(k, dtype=float):
