@@ -65,8 +65,9 @@ SLOW_TESTS = {
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
-        name = item.nodeid.rsplit("/", 1)[-1]
-        if name.split("::", 1)[0] in SLOW_MODULES or name.split("[", 1)[0] in SLOW_TESTS:
+        module = item.path.name  # (a parameter's id may hold a "/": not from the node id)
+        name = f"{module}::{getattr(item, 'originalname', item.name)}"
+        if module in SLOW_MODULES or name in SLOW_TESTS:
             item.add_marker(pytest.mark.slow)
 
 
