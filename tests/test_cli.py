@@ -14,8 +14,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def run(*args):
+    # a bound, not a speed check: a command whose kernels are not cached yet compiles them
+    # first (the extended kernel's first compile alone took ~110 s on a loaded 2-core VM)
     return subprocess.run([sys.executable, "-m", "stickslip.cli", *args], capture_output=True,
-                          text=True, timeout=120)
+                          text=True, timeout=600)
 
 
 def test_help_explains_every_command():
