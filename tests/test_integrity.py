@@ -98,3 +98,19 @@ def test_interrupted_write_keeps_the_earlier_complete_file(tmp_path, monkeypatch
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.nc"]
     monkeypatch.undo()
     io.verify_file(path)
+
+
+@pytest.mark.parametrize("dtype", ["<U40", object])
+def test_string_variables_verify_after_a_round_trip(tmp_path, dtype):
+    """A string variable held wider than its text (or as objects) comes back from the
+    file as the narrowest unicode: the checksum must not depend on that."""
+    ds = _dataset()
+    ds["reason"] = ("m", np.array(["grazing", ""], dtype=dtype),
+                    {"long_name": "why the branch ended"})
+    path = tmp_path / "strings.nc"
+    io.write_netcdf(ds, path)
+    io.verify_file(path)
+    with netCDF4.Dataset(path, "a") as nc:  # and a changed string is still caught
+        nc["reason"][0] = "fold"
+    with pytest.raises(io.CorruptDatasetError, match="checksum mismatch"):
+        io.verify_file(path)

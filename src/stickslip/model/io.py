@@ -165,6 +165,8 @@ def data_checksum(ds) -> str:
     for name in sorted(ds.variables):
         var = ds.variables[name]
         vals = np.asarray(var.values)
+        if vals.dtype.kind in "OU":  # as a file gives strings back: narrowest unicode
+            vals = np.array(vals.tolist(), dtype=str).reshape(vals.shape)
         h.update(name.encode())
         h.update(str(vals.dtype).encode())
         h.update(str(vals.shape).encode())
