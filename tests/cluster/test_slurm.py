@@ -27,6 +27,7 @@ pytestmark = pytest.mark.cluster
 
 # Values that measure the machine, not the physics: they differ between any two runs.
 TIMINGS = {"trade_study.nc": ["cpu_seconds", "compile_seconds"]}  # measured times
+MEASURED_ATTRS = ("wall_time_s",)  # the continuation datasets' run time, an attribute
 
 
 def slurm_missing():
@@ -72,7 +73,7 @@ def running_jobs():
 
 def comparable(path):
     ds = io.open_checked(path).load()
-    for k in ("history", "data_sha256"):
+    for k in ("history", "data_sha256", *MEASURED_ATTRS):
         ds.attrs.pop(k, None)
     return ds.drop_vars(TIMINGS.get(path.name, []))
 
