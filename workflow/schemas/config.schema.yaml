@@ -452,6 +452,12 @@ $defs:
               type: integer
               minimum: 1
               maximum: 64
+            step:
+              type: number
+              exclusiveMinimum: 0
+              default: 0.01
+              description: initial step in parameter while the orbit is continued to its boundary (smaller
+                for a narrow window)
             step2:
               type: number
               exclusiveMinimum: 0

@@ -64,7 +64,7 @@ def _to_boundary(model, pt, direction, stop, tol, step, max_steps, kind="event")
 
 def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2, stop,
                       kind="event",
-                      x0=None, v0=None, period=None, step2=0.01, min_step2=1e-5,
+                      x0=None, v0=None, period=None, step=0.01, step2=0.01, min_step2=1e-5,
                       max_step2=0.05, max_points=400, tol=1e-12, **model):
     """Locate a boundary of an orbit's branch in ``parameter``; follow it in ``parameter2``.
 
@@ -87,6 +87,11 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         that kind, towards ``toward``.
     x0, v0, period
         As in :func:`continue_orbit`.
+    step : float
+        Initial step in ``parameter`` while the orbit is continued to its
+        boundary (adapted between 1e-5 and 10 times it); a window narrower than
+        a few steps, such as a period-5 window 1e-4 wide in ``Omega``, needs a
+        smaller one.
     step2, min_step2, max_step2 : float
         Initial, smallest and largest step in ``parameter2`` (halved on a
         failed point, grown by 1.5 after easy ones).
@@ -132,7 +137,8 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
     if stop == params[parameter2]:
         raise ParameterError(f"stop must differ from the start value {parameter2}="
                              f"{params[parameter2]!r}")
-    for k, v in (("step2", step2), ("min_step2", min_step2), ("max_step2", max_step2)):
+    for k, v in (("step", step), ("step2", step2), ("min_step2", min_step2),
+                 ("max_step2", max_step2)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ParameterError(f"{k} must be a finite number > 0, got {v!r}")
     if not min_step2 <= step2 <= max_step2:
@@ -145,7 +151,7 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
     m = Model(params, parameter, period or 0)
     start = _start(m, params, parameter, x0, v0, tol, 30)
     direction = 1.0 if toward > params[parameter] else -1.0
-    pt, name, _ = _to_boundary(m, start, direction, toward, tol, 0.01, 2000, kind)
+    pt, name, _ = _to_boundary(m, start, direction, toward, tol, float(step), 2000, kind)
     if pt is None:
         what = "event-structure boundary" if kind == "event" else kind
         raise ContinuationError(f"no {what} found continuing {parameter} "
@@ -182,7 +188,8 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         nxt = last.vals[drive] + dir_d * h
         if drive == parameter2 and dir_d == dir2 and (stop - nxt) * dir_d <= 0:
             nxt = stop
-        got = _curve_point(m, drive, free, curve, nxt, side, tol, kind)
+        got = _curve_point(m, drive, free, curve, nxt, side, tol, kind,
+                           min(1e-4, step) if drive == parameter2 else 1e-4)
         if got is not None:
             pt, name, side_found = got
             curve.append(_Entry({drive: nxt, free: pt.u[2]}, pt, name))
@@ -240,11 +247,23 @@ def _swapped(curve, drive, free, unit):
     return free, drive, (1.0 if d > 0 else -1.0), abs(d), unit
 
 
-def _curve_point(m, drive, free, curve, val, side, tol, kind):
+def _section_stuck(m, entry, drive, free):
+    """Whether the curve point ``entry``'s section point sticks to the support."""
+    saved = m.params[drive]
+    m.params[drive] = entry.vals[drive]
+    try:
+        return m.stuck(entry.pt.u[:2], entry.vals[free])
+    finally:
+        m.params[drive] = saved
+
+
+def _curve_point(m, drive, free, curve, val, side, tol, kind, offset):
     """The boundary point at ``drive = val`` with ``free`` solved for (None if not found).
 
     ``side``: the boundary lies in this direction of ``free`` from the branch's
-    orbits; ``None`` (after a swap of roles) tries both.  Returns
+    orbits; ``None`` (after a swap of roles) tries both.  ``offset``: the first
+    distance in ``free`` (relative to max(1, |free|)) of the start orbit from the
+    boundary: at most the window's width.  Returns
     ``(point, name, side)``.
     """
     try:
@@ -266,7 +285,8 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind):
     lam1 = u_pred[2]
     scale = max(1.0, abs(lam1))
     # the offset covers the predictor's likely error (a quarter of its extrapolation)
-    base = 1e-4 * scale + 0.25 * abs(lam1 - ya[2])
+    base = offset * scale + 0.25 * abs(lam1 - ya[2])
+    stuck = _section_stuck(m, ea, drive, free)
     for direction in ((side,) if side is not None else (1.0, -1.0)):
         for k in range(8):  # offsets base ... 128 base; bounded
             off = base * 2.0 ** k
@@ -275,7 +295,11 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind):
                 check_parameter(free, lam_s)
             except ParameterError:
                 break
-            got = locate_orbit(m, u_pred[:2], lam_s, tol=tol)
+            guess = u_pred[:2].copy()
+            if stuck:  # a stuck section point moves with the support's velocity a Omega
+                q = m.at(lam_s)
+                guess[1] = q["a"] * q["Omega"]
+            got = locate_orbit(m, guess, lam_s, tol=tol)
             if got is None:
                 continue
             y, ev = got

@@ -41,7 +41,7 @@ import numpy as np
 import xarray as xr
 
 from stickslip.model.params import ParameterError
-from .orbit import MARGIN_NAMES, PARAMETERS, Model, canonical, check_parameter
+from .orbit import MARGIN_NAMES, PARAMETERS, Model, canonical, check_parameter, start_velocity
 
 __all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError", "locate_orbit"]
 
@@ -711,7 +711,8 @@ def _verify(model, u, section=False):
     q = model.at(u[2])
     kw = {k: q[k] for k in _MODEL_KEYS if k in q}
     tr = simulate(q["a"], q["Omega"], q["eta"], model.p * 2 * math.pi / q["Omega"],
-                  x0=float(u[0]), v0=float(u[1]), outputs=("strobe",) if section else (),
+                  x0=float(u[0]), v0=start_velocity(u[1], q),
+                  outputs=("strobe",) if section else (),
                   strobe_phase=0.0 if section else None, as_xarray=False, **kw)
     fs = tr.final_state
     res = max(abs(fs["x"] - u[0]), abs(fs["v"] - u[1])) / (1.0 + max(abs(u[0]), abs(u[1])))

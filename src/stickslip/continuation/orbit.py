@@ -54,6 +54,9 @@ def canonical(signature):
 
 #: Relative step of the central differences in the parameter.
 FD_STEP = 1e-6
+# |v - v_B(0)| <= STUCK_SNAP (1 + |v_B(0)|): the section point sticks to the support
+# (Newton's v equation is linear there, v = a Omega, so its iterates land on it to rounding)
+STUCK_SNAP = 1e-9
 
 
 def check_parameter(name, value, label=None):
@@ -79,6 +82,18 @@ def check_parameter(name, value, label=None):
                (f">= {lo:g}" if lo_in else f"> {lo:g}"))
         raise ParameterError(f"{label} ({meaning}) must be finite and {rng}, got {value!r}")
     return v
+
+
+def _is_stuck(v, q):
+    """``v`` within STUCK_SNAP of the friction support's phase-0 velocity ``a Omega``."""
+    v_b = q["a"] * q["Omega"]
+    return abs(v - v_b) <= STUCK_SNAP * (1.0 + abs(v_b))
+
+
+def start_velocity(v, q):
+    """The velocity a run from a section point starts with: ``a Omega`` if stuck (see
+    ``Model._run``), else ``v``."""
+    return q["a"] * q["Omega"] if _is_stuck(v, q) else float(v)
 
 
 class Model:
@@ -113,9 +128,19 @@ class Model:
             q.pop("Omega_A", None)
         return q
 
+    def stuck(self, y, lam):
+        """Whether section point ``y`` sticks to the support at ``lam`` (see ``_run``)."""
+        return _is_stuck(y[1], self.at(lam))
+
     def _run(self, y, q, n_periods, outputs):
         self.n_runs += 1
-        return run_sweep(q["a"], q["Omega"], q["eta"], x0=y[0], v0=y[1], n_transient=0,
+        # A section point that sticks to the support (v = v_B(0) = a Omega, the friction
+        # support's velocity at phase 0) stays stuck when the parameter moves v_B: the
+        # modified Coulomb law makes "stuck" and "sliding with v_rel = 0+" different
+        # states (a sliding block can start to stick only where |f_req| <= eta), so a
+        # stuck orbit's image at a neighbouring a or Omega must start stuck as well.
+        return run_sweep(q["a"], q["Omega"], q["eta"], x0=y[0], v0=start_velocity(y[1], q),
+                         n_transient=0,
                          n_record=n_periods + 1, outputs=outputs, threads=1,
                          **{k: q[k] for k in ("zeta", "a_A", "Omega_A", "phi_A") if k in q})
 
@@ -168,11 +193,20 @@ class Model:
         h = FD_STEP * max(1.0, abs(lam))
         lo, lo_in, hi, _ = PARAMETERS[self.parameter]
         f0 = None
+        tied = self.stuck(y, lam)
+
+        def img(at):
+            # a stuck section point moves with the support's velocity (see _run)
+            if not tied:
+                return self.image(y, at)
+            q = self.at(at)
+            return self.image((y[0], q["a"] * q["Omega"]), at)
+
         for _ in range(7):
             up = lam + 2 * h <= hi
             dn = lam - 2 * h > lo or (lam - 2 * h == lo and lo_in)
-            fp = self.image(y, lam + h) if up else (None, None)
-            fm = self.image(y, lam - h) if dn else (None, None)
+            fp = img(lam + h) if up else (None, None)
+            fm = img(lam - h) if dn else (None, None)
             ok_p, ok_m = fp[1] == counts, fm[1] == counts
             if f0 is None and (ok_p or ok_m):
                 f0 = self.image(y, lam)[0]
@@ -186,11 +220,11 @@ class Model:
                 h /= 10.0
                 continue
             if ok_p:
-                f2 = self.image(y, lam + 2 * h)
+                f2 = img(lam + 2 * h)
                 if f2[1] == counts:
                     return (-3.0 * f0 + 4.0 * fp[0] - f2[0]) / (2.0 * h)
             if ok_m:
-                f2 = self.image(y, lam - 2 * h)
+                f2 = img(lam - 2 * h)
                 if f2[1] == counts:
                     return (3.0 * f0 - 4.0 * fm[0] + f2[0]) / (2.0 * h)
             h /= 10.0
@@ -203,7 +237,8 @@ class Model:
         n = 2 * self.p if n_periods is None else n_periods
         kw = {k: q[k] for k in ("zeta", "a_A", "Omega_A", "phi_A") if k in q}
         tr = simulate(q["a"], q["Omega"], q["eta"], n * 2.0 * math.pi / q["Omega"],
-                      x0=float(y[0]), v0=float(y[1]), outputs=("events",), as_xarray=False,
+                      x0=float(y[0]), v0=start_velocity(y[1], q), outputs=("events",),
+                      as_xarray=False,
                       **kw)
         return tr.events, q
 

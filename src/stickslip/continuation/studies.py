@@ -142,7 +142,7 @@ def _concat(branches, parameter):
 
 #: Keys of one curve of :func:`boundary_study` (required first).
 CURVE_KEYS = ("a", "Omega", "parameter", "toward", "stop", "kind", "x0", "v0", "period",
-              "step2", "min_step2", "max_step2", "max_points", "label")
+              "step", "step2", "min_step2", "max_step2", "max_points", "label")
 
 
 def boundary_study(eta, curves, **model):
@@ -155,7 +155,7 @@ def boundary_study(eta, curves, **model):
         Each: ``a``, ``Omega`` (a point on the orbit's branch), ``parameter`` (``"a"``
         or ``"Omega"``: the one the boundary is located in; the other is the curve
         parameter), ``toward``, ``stop`` and optionally ``kind``, ``x0``, ``v0``,
-        ``period``, ``step2``, ``min_step2``, ``max_step2``, ``max_points``,
+        ``period``, ``step``, ``step2``, ``min_step2``, ``max_step2``, ``max_points``,
         ``label``.
     **model
         ``zeta``, ``a_A``, ``Omega_A``, ``phi_A``.
@@ -187,7 +187,7 @@ def boundary_study(eta, curves, **model):
             raise ParameterError(f"curves[{i}].parameter must be 'a' or 'Omega' (the curve "
                                  f"lies in the (a, Omega) plane), got {c.get('parameter')!r}")
         p2 = "Omega" if c["parameter"] == "a" else "a"
-        kw = {k: c[k] for k in ("kind", "x0", "v0", "period", "step2", "min_step2",
+        kw = {k: c[k] for k in ("kind", "x0", "v0", "period", "step", "step2", "min_step2",
                                 "max_step2", "max_points") if c.get(k) is not None}
         try:
             ds = continue_boundary(c["a"], c["Omega"], eta, parameter=c["parameter"],

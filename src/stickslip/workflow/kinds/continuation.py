@@ -138,6 +138,9 @@ _CURVE = {
                                 "(event) or a smooth bifurcation"},
         "x0": {"type": "number"}, "v0": {"type": "number"},
         "period": {"type": "integer", "minimum": 1, "maximum": 64},
+        "step": {**_POS, "default": 0.01,
+                 "description": "initial step in parameter while the orbit is continued "
+                                "to its boundary (smaller for a narrow window)"},
         "step2": {**_POS, "description": "initial step in the curve parameter"},
         "min_step2": {**_POS}, "max_step2": {**_POS},
         "max_points": {"type": "integer", "minimum": 1, "maximum": 100000},
