@@ -121,3 +121,48 @@ scenes:
          step2: 0.25, max_step2: 0.5, label: "period doubling of the SESER orbit"}
     classified_map: map_eta13
     zoom: {a: [8.5, 15.0], Omega: [0.112, 0.126]}
+  # the period-3, -5 and -7 windows at a = 10 (each 2e-5 ... 1.4e-4 wide in Omega, found
+  # by a fine classify sweep): both edges of each, continued in a until the window closes
+  # (the edges meet or turn); the period-3 orbit sticks to the support at phase 0
+  window_boundaries:
+    kind: boundary_curves
+    eta: 0.3333333333333333
+    curves:
+      - {a: 10.0, Omega: 0.08881, parameter: Omega, toward: 0.0887, stop: 9.5,
+         period: 3, x0: 0.48646847599701093, v0: 0.8881, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-3 window: grazing edge"}
+      - {a: 10.0, Omega: 0.08881, parameter: Omega, toward: 0.0887, stop: 10.25,
+         period: 3, x0: 0.48646847599701093, v0: 0.8881, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-3 window: grazing edge"}
+      - {a: 10.0, Omega: 0.08881, parameter: Omega, toward: 0.0889, stop: 9.5,
+         period: 3, x0: 0.48646847599701093, v0: 0.8881, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-3 window: stick-start edge"}
+      - {a: 10.0, Omega: 0.08881, parameter: Omega, toward: 0.0889, stop: 10.25,
+         period: 3, x0: 0.48646847599701093, v0: 0.8881, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-3 window: stick-start edge"}
+      - {a: 10.0, Omega: 0.09244, parameter: Omega, toward: 0.0922, stop: 9.5,
+         period: 5, x0: 0.47473568414047, v0: 0.714349189150129, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-5 window: grazing edge"}
+      - {a: 10.0, Omega: 0.09244, parameter: Omega, toward: 0.0922, stop: 10.25,
+         period: 5, x0: 0.47473568414047, v0: 0.714349189150129, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-5 window: grazing edge"}
+      - {a: 10.0, Omega: 0.09244, parameter: Omega, toward: 0.0927, stop: 9.5, kind: period_doubling,
+         period: 5, x0: 0.47473568414047, v0: 0.714349189150129, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-5 window: period doubling"}
+      - {a: 10.0, Omega: 0.09244, parameter: Omega, toward: 0.0927, stop: 10.25, kind: period_doubling,
+         period: 5, x0: 0.47473568414047, v0: 0.714349189150129, step: 1.0e-5, step2: 0.02,
+         max_step2: 0.2, label: "period-5 window: period doubling"}
+      - {a: 10.0, Omega: 0.09264, parameter: Omega, toward: 0.0925, stop: 9.5,
+         period: 7, x0: 0.5221944143272834, v0: 0.6992559705135609, step: 1.0e-6, step2: 0.02,
+         max_step2: 0.2, label: "period-7 window: grazing edge"}
+      - {a: 10.0, Omega: 0.09264, parameter: Omega, toward: 0.0925, stop: 10.25,
+         period: 7, x0: 0.5221944143272834, v0: 0.6992559705135609, step: 1.0e-6, step2: 0.02,
+         max_step2: 0.2, label: "period-7 window: grazing edge"}
+      - {a: 10.0, Omega: 0.09264, parameter: Omega, toward: 0.0928, stop: 9.5, kind: period_doubling,
+         period: 7, x0: 0.5221944143272834, v0: 0.6992559705135609, step: 1.0e-6, step2: 0.02,
+         max_step2: 0.2, label: "period-7 window: period doubling"}
+      - {a: 10.0, Omega: 0.09264, parameter: Omega, toward: 0.0928, stop: 10.25, kind: period_doubling,
+         period: 7, x0: 0.5221944143272834, v0: 0.6992559705135609, step: 1.0e-6, step2: 0.02,
+         max_step2: 0.2, label: "period-7 window: period doubling"}
+    classified_map: map_eta13
+    zoom: {a: [9.5, 10.25], Omega: [0.0878, 0.0930]}
