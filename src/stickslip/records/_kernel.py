@@ -82,12 +82,14 @@ N_RES = 15
  P_C0, P_C1, P_C2, P_C3) = range(17)
 N_P = 17
 
-# 6-point Gauss-Legendre nodes/weights on [-1, 1] (exact for degree 11)
-GL_X = (-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
-        0.2386191860831969, 0.6612093864662645, 0.9324695142031521)
-GL_W = (0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
-        0.4679139345726910, 0.3607615730481386, 0.1713244923791704)
-GL_MAX = 0.25  # longest quadrature panel in tau: error ~ (0.125)^12, below rounding
+# 3-point Gauss-Legendre nodes/weights on [-1, 1] (exact for degree 5).  The integrands
+# are cubics times the homogeneous solution, whose rates are at most r = max(1, 2 zeta)
+# (unit frequency; an over-damped root -zeta - sqrt(zeta^2 - 1) > -2 zeta), so a panel of
+# length w errs by w^7 (3!)^4 / (7 (6!)^3) |f^(6)| ~ 5e-7 (r w)^7 |f|: ~5e-14 relative at
+# r w = 0.1 (a record's sample interval is shorter still: 0.025 at dt = 0.01 s, T = 2.5 s).
+GL_X = (-0.7745966692414834, 0.0, 0.7745966692414834)
+GL_W = (0.5555555555555556, 0.8888888888888888, 0.5555555555555556)
+GL_MAX = 0.1  # longest quadrature panel in tau, divided by r
 
 
 @njit(cache=True)
@@ -333,11 +335,11 @@ def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2,
     length = sb - sa
     if length <= 0.0:
         return 0.0, 0.0
-    n = int(math.ceil(length / GL_MAX))
+    n = int(math.ceil(length * max(1.0, 2.0 * zeta) / GL_MAX))
     w = length / n
     for j in range(n):
         a = sa + j * w
-        for i in range(6):
+        for i in range(3):
             s = a + 0.5 * w * (GL_X[i] + 1.0)
             _, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
             fz = ((c3 * s + c2) * s + c1) * s + c0
