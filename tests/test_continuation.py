@@ -222,3 +222,27 @@ def test_system_value_accepted():
         continue_orbit(10.0, parameter="a", stop=5.0)
     with pytest.raises(ParameterError, match="Omega_A must equal Omega"):
         continue_orbit(System(10.0, 0.6, ETA, a_A=0.5, Omega_A=1.2), parameter="a", stop=5.0)
+
+
+def test_classical_coulomb_sliding_cycle_continues_past_its_grazing_as_stick_slip():
+    # at eta = 1 a sliding phase grazing v_rel = 0 may start to stick (|f_req| <= 1 = eta):
+    # the orbit persists with a new signature, two stick phases per period
+    from stickslip import classify
+
+    ds = continue_orbit(10.0, 0.6, 1.0, parameter="Omega", stop=0.36)
+    assert float(ds.Omega[-1]) == 0.36 and "stop" in ds.attrs["end_reason"]
+    k = int(np.nonzero(ds.bifurcation.values == FLAG["grazing"])[0][0])
+    ref = _end_reference(a=10.0, eta=1.0, bracket=(0.37, 0.40))
+    assert abs(float(ds.Omega[k]) - ref) <= 1e-8  # where (17) stops holding at eta = 1
+    sig = ds.signature.values
+    assert set(sig[:k]) == {"RR"} and set(sig[k + 1:]) == {"RSERSE"}
+    after = ds.isel(step=slice(k + 1, None))
+    for om, x, v in zip(after.Omega.values, after.x.values, after.v.values):
+        assert _sim_residual(10.0, om, 1.0, x, v) <= 1e-10
+    # the settled response there is that orbit: period 1 with two stick phases
+    j = after.sizes["step"] // 2
+    om, x, v = (float(after[n][j]) for n in ("Omega", "x", "v"))
+    assert float(after.max_multiplier[j]) < 1.0
+    c = classify(10.0, om, 1.0)
+    assert c.period == 1 and c.n_stick_per_period == 2
+    assert abs(float(c.strobe["x"][-1]) - x) <= 1e-6 and abs(float(c.strobe["v"][-1]) - v) <= 1e-6
