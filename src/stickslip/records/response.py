@@ -256,13 +256,54 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
     _raise_status(run, record)
     om = run.omega
     x_s = run.x_s
+    t_rest = run.res[K.R_TAU_REST] / om
+    t_rec_end = run.tau_end / om
+    data = _summary_variables(run.res, configuration, x_s, om)
+    kinds = run.event_kind.astype(np.int8)
+    coords = {}
+    data["event_time"] = xr.Variable(("event",), run.event_tau / om,
+                                     {"units": "s", "long_name": "time of the event"})
+    data["event_displacement"] = xr.Variable(("event",), run.event_y * x_s,
+                                             {"units": "m", "long_name": "u at the event"})
+    data["event_kind"] = xr.Variable(("event",), kinds, {
+        "units": "1", "long_name": "kind of event", "flag_values": np.arange(3, dtype=np.int8),
+        "flag_meanings": " ".join(EVENT_NAMES)})
+    if dt is not None:
+        t_last = max(t_rest, t_rec_end)
+        nt = int(math.floor(t_last / dt + 1e-9)) + 1
+        t = dt * np.arange(nt)
+        hist = record_run(record, period, mu, mu_static, zeta, configuration,
+                          sample_times=t, energy=False, max_events=max_events,
+                          max_post=max_post)
+        _raise_status(hist, record)
+        coords["time"] = xr.Variable(("time",), t, {"units": "s", "long_name": "time",
+                                                    "standard_name": "time"})
+        data.update(_history_variables(hist.samples, record, t, x_s, om))
+    attrs = {
+        "Conventions": "CF-1.8",
+        "title": f"exact {configuration} response to {record.name}",
+        "record": record.name, "record_source": str(record.source),
+        "record_dt": record.dt, "record_npts": record.npts,
+        "period": period, "mu": mu, "mu_static": mu_static, "zeta": zeta, "eta": run.eta,
+        "configuration": configuration, "x_s": x_s, "g": G_STANDARD,
+        "record_end_time": t_rec_end,
+        "source": "stickslip.records (exact piecewise closed forms, event-driven)",
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _summary_variables(r, configuration, x_s, om):
+    """The 0-d CF variables (peaks, residual, counts, energies) from the kernel's results."""
+    import xarray as xr
+
+    from . import _kernel as K
+
     v_s = om * x_s
     a_s = om * om * x_s
     e_s = v_s * v_s
-    r = run.res
     t_rest = r[K.R_TAU_REST] / om
-    t_rec_end = run.tau_end / om
     data = {}
+
 
     def var(name, value, units, long_name, **extra):
         data[name] = xr.Variable((), value, {"units": units, "long_name": long_name, **extra})
@@ -295,49 +336,29 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
     var("gross_input_energy", r[K.R_E_GROSS] * e_s, "J kg-1",
         "sum over phases and sample intervals of |input energy| (the scale of the "
         "energy balance's rounding)")
-    kinds = run.event_kind.astype(np.int8)
-    coords = {}
-    data["event_time"] = xr.Variable(("event",), run.event_tau / om,
-                                     {"units": "s", "long_name": "time of the event"})
-    data["event_displacement"] = xr.Variable(("event",), run.event_y * x_s,
-                                             {"units": "m", "long_name": "u at the event"})
-    data["event_kind"] = xr.Variable(("event",), kinds, {
-        "units": "1", "long_name": "kind of event", "flag_values": np.arange(3, dtype=np.int8),
-        "flag_meanings": " ".join(EVENT_NAMES)})
-    if dt is not None:
-        t_last = max(t_rest, t_rec_end)
-        nt = int(math.floor(t_last / dt + 1e-9)) + 1
-        t = dt * np.arange(nt)
-        hist = record_run(record, period, mu, mu_static, zeta, configuration,
-                          sample_times=t, energy=False, max_events=max_events,
-                          max_post=max_post)
-        _raise_status(hist, record)
-        smp = hist.samples
-        coords["time"] = xr.Variable(("time",), t, {"units": "s", "long_name": "time",
-                                                    "standard_name": "time"})
-        data["displacement"] = xr.Variable(("time",), smp[:, 0] * x_s, {
-            "units": "m", "long_name": "u = x - x_g, relative to the friction surface"})
-        data["velocity"] = xr.Variable(("time",), smp[:, 1] * v_s, {
-            "units": "m s-1", "long_name": "u', velocity relative to the friction surface"})
-        data["total_acceleration"] = xr.Variable(("time",), smp[:, 2] * a_s, {
-            "units": "m s-2", "long_name": "absolute acceleration of the mass"})
-        data["sticking"] = xr.Variable(("time",), smp[:, 3].astype(np.int8), {
+    return data
+
+
+def _history_variables(smp, record, t, x_s, om):
+    """The time history's CF variables along ``time`` from the kernel's samples
+    (dimensionless ``u, u', total acceleration, sticking`` per row)."""
+    import xarray as xr
+
+    v_s, a_s = om * x_s, om * om * x_s
+    return {
+        "displacement": xr.Variable(("time",), smp[:, 0] * x_s, {
+            "units": "m", "long_name": "u = x - x_g, relative to the friction surface"}),
+        "velocity": xr.Variable(("time",), smp[:, 1] * v_s, {
+            "units": "m s-1", "long_name": "u', velocity relative to the friction surface"}),
+        "total_acceleration": xr.Variable(("time",), smp[:, 2] * a_s, {
+            "units": "m s-2", "long_name": "absolute acceleration of the mass"}),
+        "sticking": xr.Variable(("time",), smp[:, 3].astype(np.int8), {
             "units": "1", "long_name": "mass sticking to the friction surface",
             "flag_values": np.array([0, 1], dtype=np.int8),
-            "flag_meanings": "sliding sticking"})
-        data["ground_acceleration"] = xr.Variable(("time",), ground_acceleration(record, t), {
-            "units": "m s-2", "long_name": "ground acceleration (linear between samples)"})
-    attrs = {
-        "Conventions": "CF-1.8",
-        "title": f"exact {configuration} response to {record.name}",
-        "record": record.name, "record_source": str(record.source),
-        "record_dt": record.dt, "record_npts": record.npts,
-        "period": period, "mu": mu, "mu_static": mu_static, "zeta": zeta, "eta": run.eta,
-        "configuration": configuration, "x_s": x_s, "g": G_STANDARD,
-        "record_end_time": t_rec_end,
-        "source": "stickslip.records (exact piecewise closed forms, event-driven)",
+            "flag_meanings": "sliding sticking"}),
+        "ground_acceleration": xr.Variable(("time",), ground_acceleration(record, t), {
+            "units": "m s-2", "long_name": "ground acceleration (linear between samples)"}),
     }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 def ground_acceleration(record, t):
