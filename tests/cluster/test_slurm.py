@@ -25,9 +25,10 @@ from stickslip.model import io
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.cluster
 
-# Values that measure the machine, not the physics: they differ between any two runs.
-TIMINGS = {"trade_study.nc": ["cpu_seconds", "compile_seconds"]}  # measured times
-MEASURED_ATTRS = ("wall_time_s",)  # the continuation datasets' run time, an attribute
+# Values that measure the machine, not the physics: they differ between any two runs
+# (the trade study's costs; the continuation datasets' run times, per curve and overall).
+MEASURED_VARS = ["cpu_seconds", "compile_seconds", "curve_wall_time"]
+MEASURED_ATTRS = ("wall_time_s",)
 
 
 def slurm_missing():
@@ -75,7 +76,7 @@ def comparable(path):
     ds = io.open_checked(path).load()
     for k in ("history", "data_sha256", *MEASURED_ATTRS):
         ds.attrs.pop(k, None)
-    return ds.drop_vars(TIMINGS.get(path.name, []))
+    return ds.drop_vars(MEASURED_VARS, errors="ignore")
 
 
 @pytest.mark.skipif(slurm_missing() is not None, reason=str(slurm_missing()))
