@@ -158,10 +158,14 @@ def opensees_table(rec, period, mu, ds, args):
     peak = float(ds.peak_displacement)
     res = float(ds.residual_displacement)
     exact_ms = _median_cpu_ms(lambda: isolator_response(rec, period, mu), args.repeats)
+    # like for like: OpenSees gives displacements and accelerations, no energy budget
+    lean_ms = _median_cpu_ms(lambda: isolator_response(rec, period, mu, energy=False),
+                             args.repeats)
     print()
     print(f"OpenSees ({args.opensees_model}, Newmark average acceleration) against the exact "
           f"response: peak {peak:.6f} m, residual {res:.6f} m; exact run "
-          f"(isolator_response) {exact_ms:.2f} ms CPU (median of {args.repeats})")
+          f"(isolator_response) {exact_ms:.2f} ms CPU, {lean_ms:.2f} ms with energy=False "
+          f"(medians of {args.repeats}); the ratios are to the first")
     print()
     print("| k_i / k | steps per sample | dt (s) | peak rel. error | residual error (m) | "
           "Newton failures (fallbacks) | OpenSees wall s | CPU s | CPU / exact |")
@@ -210,7 +214,8 @@ def opensees_table(rec, period, mu, ds, args):
         if pick:
             kf, nsub, pe, re, sec, ratio = min(pick, key=lambda d: d[4])
             print(f"{what} {args.target:g} on the peak: k_i = {kf:.0e} k, {nsub} steps per "
-                  f"sample, error {pe:+.2e}, CPU {sec:.1f} s = {ratio:.3g} x the exact run")
+                  f"sample, error {pe:+.2e}, CPU {sec:.1f} s = {ratio:.3g} x the exact run, "
+                  f"{1e3 * sec / lean_ms:.3g} x the exact run with energy=False")
 
 
 if __name__ == "__main__":

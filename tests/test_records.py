@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 import pytest
+import xarray as xr
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -446,3 +447,15 @@ def test_required_force_touching_the_static_limit_on_a_sample_does_not_release(e
     assert abs(r.event_tau[0] / r.omega - 0.02) < 1e-8
     r = run(mu_s * 1.01)
     assert r.status == K.ST_REST and abs(r.res[K.R_Y_FINAL]) > 0
+
+
+def test_energy_off_leaves_out_only_the_integrated_energies():
+    rec = Record.from_array(np.sin(np.linspace(0.0, 20.0, 400)) * 0.3, 0.01, units="g",
+                            name="sine")
+    full = isolator_response(rec, 2.0, 0.05, 0.06, 0.05)
+    lean = isolator_response(rec, 2.0, 0.05, 0.06, 0.05, energy=False)
+    dropped = {"input_energy", "damping_energy", "gross_input_energy"}
+    assert set(full.data_vars) - set(lean.data_vars) == dropped
+    xr.testing.assert_identical(full.drop_vars(sorted(dropped)), lean)
+    with pytest.raises(ParameterError, match="energy must be True or False"):
+        isolator_response(rec, 2.0, 0.05, energy="no")

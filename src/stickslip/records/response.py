@@ -202,7 +202,7 @@ def _raise_status(run, record):
 
 
 def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuration="isolator",
-                      dt=None, *, max_events=None, max_post=DEFAULT_MAX_POST):
+                      dt=None, *, energy=True, max_events=None, max_post=DEFAULT_MAX_POST):
     """Exact response of a friction isolator to a ground-motion record.
 
     Parameters
@@ -223,6 +223,11 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
     dt : float, optional
         Step of a time history (s) from 0 to the later of the record's end and the
         instant the mass comes to rest for ever.
+    energy : bool
+        Integrate the input and dashpot energies (Gauss-Legendre on every piece,
+        ~40 % of a run).  With False, ``input_energy``, ``damping_energy`` and
+        ``gross_input_energy`` are left out; every other variable is the same
+        (friction and final energies are closed forms either way).
 
     Returns
     -------
@@ -249,9 +254,11 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
 
     from . import _kernel as K
 
+    if not isinstance(energy, (bool, np.bool_)):
+        raise ParameterError(f"energy must be True or False, got {energy!r}")
     record, period, mu, mu_static, zeta, configuration, dt = _validate(
         record, period, mu, mu_static, zeta, configuration, dt)
-    run = record_run(record, period, mu, mu_static, zeta, configuration, energy=True,
+    run = record_run(record, period, mu, mu_static, zeta, configuration, energy=bool(energy),
                      max_events=max_events, max_post=max_post)
     _raise_status(run, record)
     om = run.omega
@@ -259,6 +266,9 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
     t_rest = run.res[K.R_TAU_REST] / om
     t_rec_end = run.tau_end / om
     data = _summary_variables(run.res, configuration, x_s, om)
+    if not energy:  # not integrated: left out rather than stored as zeros
+        for name in ("input_energy", "damping_energy", "gross_input_energy"):
+            del data[name]
     kinds = run.event_kind.astype(np.int8)
     coords = {}
     data["event_time"] = xr.Variable(("event",), run.event_tau / om,
