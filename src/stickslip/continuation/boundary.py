@@ -137,15 +137,7 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
     if stop == params[parameter2]:
         raise ParameterError(f"stop must differ from the start value {parameter2}="
                              f"{params[parameter2]!r}")
-    for k, v in (("step", step), ("step2", step2), ("min_step2", min_step2),
-                 ("max_step2", max_step2)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise ParameterError(f"{k} must be a finite number > 0, got {v!r}")
-    if not min_step2 <= step2 <= max_step2:
-        raise ParameterError(f"need min_step2 <= step2 <= max_step2, got {min_step2!r}, "
-                             f"{step2!r}, {max_step2!r}")
-    if int(max_points) != max_points or not 1 <= max_points <= 100_000:
-        raise ParameterError(f"max_points must be an integer in [1, 1e5], got {max_points!r}")
+    _check_curve_options(step, step2, min_step2, max_step2, max_points)
 
     t0 = time.perf_counter()
     m = Model(params, parameter, period or 0)
@@ -214,6 +206,19 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         break
     return _curve_dataset(m, params, parameter, parameter2, curve, end_reason,
                           time.perf_counter() - t0)
+
+
+def _check_curve_options(step, step2, min_step2, max_step2, max_points):
+    """Raise :class:`ParameterError` naming the first step option out of its range."""
+    for k, v in (("step", step), ("step2", step2), ("min_step2", min_step2),
+                 ("max_step2", max_step2)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ParameterError(f"{k} must be a finite number > 0, got {v!r}")
+    if not min_step2 <= step2 <= max_step2:
+        raise ParameterError(f"need min_step2 <= step2 <= max_step2, got {min_step2!r}, "
+                             f"{step2!r}, {max_step2!r}")
+    if int(max_points) != max_points or not 1 <= max_points <= 100_000:
+        raise ParameterError(f"max_points must be an integer in [1, 1e5], got {max_points!r}")
 
 
 class _Entry:
