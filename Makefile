@@ -42,9 +42,13 @@ venv: $(STAMP)
 # modules; clearing it before the suite keeps a stale kernel from hiding a change.
 # `make test` runs every test but the slow set (end-to-end pipeline runs, marked
 # `slow`: tests/conftest.py lists them); `make test-slow` runs that set, as .ci/run
-# does right after `make test`; `make test-all` both.
+# does right after `make test`; `make test-all` both.  `make test` spreads the test
+# files over TEST_WORKERS processes (pytest-xdist; a file's tests stay together, so
+# module fixtures are built once; TEST_WORKERS=0: one process, in order).  The slow
+# set stays in one process: each of its tests runs Snakemake on all cores itself.
+TEST_WORKERS ?= 2
 test: $(STAMP) clean-cache
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(BIN)/python -m pytest -q -m "not slow" -n $(TEST_WORKERS) --dist loadfile
 
 test-slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
