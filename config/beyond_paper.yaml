@@ -121,6 +121,21 @@ scenes:
          step2: 0.25, max_step2: 0.5, label: "period doubling of the SESER orbit"}
     classified_map: map_eta13
     zoom: {a: [8.5, 15.0], Omega: [0.112, 0.126]}
+  # the period-1 stick-slip orbit with one stick phase per period (SER, settled at a = 10,
+  # Omega = 0.15; it exists for Omega in [0.1404, 0.1827] there): its grazing edge and its
+  # stick-start edge continued up in a (the two-stick SESER orbit's are in
+  # existence_boundaries; downward both turn near a = 7-8, where the curve's steps after
+  # the turn grow to 0.06 in Omega: left out until that is resolved)
+  stick_slip_boundaries:
+    kind: boundary_curves
+    eta: 0.3333333333333333
+    curves:
+      - {a: 10.0, Omega: 0.15, parameter: Omega, toward: 0.12, stop: 20.0, step: 0.002,
+         step2: 0.05, max_step2: 0.1, label: "one-stick orbit SER: grazing edge"}
+      - {a: 10.0, Omega: 0.15, parameter: Omega, toward: 0.2, stop: 20.0, step: 0.002,
+         step2: 0.05, max_step2: 0.1, label: "one-stick orbit SER: stick-start edge"}
+    classified_map: map_eta13
+    zoom: {a: [9.0, 20.0], Omega: [0.13, 0.19]}
   # the period-3, -5 and -7 windows at a = 10 (each 2e-5 ... 1.4e-4 wide in Omega, found
   # by a fine classify sweep): both edges of each, continued in a until the window closes
   # (the edges meet or turn); the period-3 orbit sticks to the support at phase 0
