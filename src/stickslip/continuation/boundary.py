@@ -26,7 +26,8 @@ from stickslip.model.params import ParameterError
 from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
                      _jacobian, _start, _tangent, _validated, _verify, locate_orbit,
                      unpack_system)
-from .orbit import PARAMETERS, Model, canonical, check_parameter
+from .orbit import (PARAMETERS, Model, canonical, check_parameter, stuck_to_support,
+                    support_velocity)
 
 __all__ = ["continue_boundary"]
 
@@ -252,16 +253,6 @@ def _swapped(curve, drive, free, unit):
     return free, drive, (1.0 if d > 0 else -1.0), abs(d), unit
 
 
-def _section_stuck(m, entry, drive, free):
-    """Whether the curve point ``entry``'s section point sticks to the support."""
-    saved = m.params[drive]
-    m.params[drive] = entry.vals[drive]
-    try:
-        return m.stuck(entry.pt.u[:2], entry.vals[free])
-    finally:
-        m.params[drive] = saved
-
-
 def _curve_point(m, drive, free, curve, val, side, tol, kind, offset):
     """The boundary point at ``drive = val`` with ``free`` solved for (None if not found).
 
@@ -291,7 +282,7 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind, offset):
     scale = max(1.0, abs(lam1))
     # the offset covers the predictor's likely error (a quarter of its extrapolation)
     base = offset * scale + 0.25 * abs(lam1 - ya[2])
-    stuck = _section_stuck(m, ea, drive, free)
+    stuck = stuck_to_support(ea.pt.u[1], {**m.params, **ea.vals})  # at that curve point
     for direction in ((side,) if side is not None else (1.0, -1.0)):
         for k in range(8):  # offsets base ... 128 base; bounded
             off = base * 2.0 ** k
@@ -301,9 +292,8 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind, offset):
             except ParameterError:
                 break
             guess = u_pred[:2].copy()
-            if stuck:  # a stuck section point moves with the support's velocity a Omega
-                q = m.at(lam_s)
-                guess[1] = q["a"] * q["Omega"]
+            if stuck:  # a stuck section point moves with the support's velocity
+                guess[1] = support_velocity(m.at(lam_s))
             got = locate_orbit(m, guess, lam_s, tol=tol)
             if got is None:
                 continue

@@ -84,16 +84,21 @@ def check_parameter(name, value, label=None):
     return v
 
 
-def _is_stuck(v, q):
-    """``v`` within STUCK_SNAP of the friction support's phase-0 velocity ``a Omega``."""
-    v_b = q["a"] * q["Omega"]
+def support_velocity(q):
+    """The friction support's velocity at forcing phase 0, ``a Omega`` (parameters ``q``)."""
+    return q["a"] * q["Omega"]
+
+
+def stuck_to_support(v, q):
+    """``v`` within STUCK_SNAP of :func:`support_velocity`: the section point sticks."""
+    v_b = support_velocity(q)
     return abs(v - v_b) <= STUCK_SNAP * (1.0 + abs(v_b))
 
 
 def start_velocity(v, q):
-    """The velocity a run from a section point starts with: ``a Omega`` if stuck (see
+    """The velocity a run from a section point starts with: the support's if stuck (see
     ``Model._run``), else ``v``."""
-    return q["a"] * q["Omega"] if _is_stuck(v, q) else float(v)
+    return support_velocity(q) if stuck_to_support(v, q) else float(v)
 
 
 class Model:
@@ -130,7 +135,7 @@ class Model:
 
     def stuck(self, y, lam):
         """Whether section point ``y`` sticks to the support at ``lam`` (see ``_run``)."""
-        return _is_stuck(y[1], self.at(lam))
+        return stuck_to_support(y[1], self.at(lam))
 
     def _run(self, y, q, n_periods, outputs):
         self.n_runs += 1
@@ -199,8 +204,7 @@ class Model:
             # a stuck section point moves with the support's velocity (see _run)
             if not tied:
                 return self.image(y, at)
-            q = self.at(at)
-            return self.image((y[0], q["a"] * q["Omega"]), at)
+            return self.image((y[0], support_velocity(self.at(at))), at)
 
         for _ in range(7):
             up = lam + 2 * h <= hi
