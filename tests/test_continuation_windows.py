@@ -42,12 +42,15 @@ def _edge(ds):
             float(ds.v[k]))
 
 
+def _both_ways(Omega, period, stops, step, max_step):
+    """The window's orbit continued in Omega from ``Omega`` down and up to ``stops``."""
+    kw = dict(parameter="Omega", period=period, step=step, max_step=max_step, max_steps=400)
+    return tuple(continue_orbit(10.0, Omega, ETA, stop=s, **kw) for s in stops)
+
+
 @pytest.fixture(scope="module")
 def period3():
-    kw = dict(parameter="Omega", period=3, step=1e-5, max_step=1e-4, max_steps=400)
-    lo = continue_orbit(10.0, 0.08881, ETA, stop=0.0887, **kw)
-    hi = continue_orbit(10.0, 0.08881, ETA, stop=0.0889, **kw)
-    return lo, hi
+    return _both_ways(0.08881, 3, (0.0887, 0.0889), 1e-5, 1e-4)
 
 
 def test_period3_orbit_sticks_at_the_section(period3):
@@ -73,10 +76,7 @@ def test_period3_window_edges_separate_the_classified_periods(period3):
 
 @pytest.fixture(scope="module")
 def period5():
-    kw = dict(parameter="Omega", period=5, step=1e-5, max_step=2e-4, max_steps=400)
-    lo = continue_orbit(10.0, 0.09244, ETA, stop=0.0920, **kw)
-    hi = continue_orbit(10.0, 0.09244, ETA, stop=0.0927, **kw)
-    return lo, hi
+    return _both_ways(0.09244, 5, (0.0920, 0.0927), 1e-5, 2e-4)
 
 
 def test_period5_window_is_a_grazing_then_a_period_doubling(period5):
@@ -124,3 +124,14 @@ def test_period3_window_edge_continued_in_a_with_a_stuck_section():
         d = 1e-6
         assert _periods(ai, [oi + d])[0] == 3
         assert _periods(ai, [oi - d])[0] != 3
+
+
+def test_period7_window_edge_in_a_needs_an_offset_below_its_width():
+    # the window is 2.2e-5 wide in Omega: the first offset from the boundary is bounded
+    # by ``step`` (a fixed 1e-4 left the window and found no second curve point)
+    ds = continue_boundary(10.0, 0.09264, ETA, parameter="Omega", toward=0.0925,
+                           parameter2="a", stop=9.9, period=7, step=1e-6, step2=0.02,
+                           max_step2=0.05, max_points=3)
+    assert ds.sizes["point"] >= 3 and float(ds.a[-1]) < 10.0
+    assert np.all(ds.residual.values <= 1e-10)
+    assert set(ds.boundary.values) == {"stick_graze"}
