@@ -459,3 +459,19 @@ def test_energy_off_leaves_out_only_the_integrated_energies():
     xr.testing.assert_identical(full.drop_vars(sorted(dropped)), lean)
     with pytest.raises(ParameterError, match="energy must be True or False"):
         isolator_response(rec, 2.0, 0.05, energy="no")
+
+
+def test_the_direct_dataset_is_the_public_constructors():
+    from stickslip.records.response import dataset_without_coordinates
+
+    rec = Record.from_array(np.sin(np.linspace(0.0, 20.0, 400)) * 0.3, 0.01, units="g",
+                            name="sine")
+    for energy in (True, False):
+        ds = isolator_response(rec, 2.0, 0.05, 0.06, 0.05, energy=energy)
+        public = xr.Dataset({k: v.variable for k, v in ds.data_vars.items()},
+                            attrs=ds.attrs)
+        xr.testing.assert_identical(ds, public)
+        assert dict(ds.sizes) == dict(public.sizes) and ds.sizes["event"] > 0
+    bad = {"a": xr.Variable(("event",), np.zeros(2)), "b": xr.Variable(("event",), np.zeros(3))}
+    with pytest.raises(ValueError, match="dimension 'event' has size 3, not 2"):
+        dataset_without_coordinates(bad, {})

@@ -299,7 +299,38 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
         "record_end_time": t_rec_end,
         "source": "stickslip.records (exact piecewise closed forms, event-driven)",
     }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    if coords:
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+    return dataset_without_coordinates(data, attrs)
+
+
+def dataset_without_coordinates(data, attrs):
+    """An ``xarray.Dataset`` of ``data`` (name -> ``xarray.Variable``) with no coordinates.
+
+    The public constructor aligns and merges every variable (~0.3 ms for the 20 of a
+    response, a quarter of an exact run); with no coordinates there is nothing to align,
+    so the dataset is built directly from the variables and their dimension sizes
+    (``xarray.Dataset._construct_direct``, xarray's own fast path).  Falls back to the
+    public constructor if that is missing.  Identical to ``xr.Dataset(data, attrs=attrs)``
+    (a test).
+
+    Raises
+    ------
+    ValueError
+        Two variables disagree on a dimension's size.
+    """
+    import xarray as xr
+
+    construct = getattr(xr.Dataset, "_construct_direct", None)
+    if construct is None:  # pragma: no cover - an xarray without the fast path
+        return xr.Dataset(data, attrs=attrs)
+    dims = {}
+    for name, var in data.items():
+        for dim, size in zip(var.dims, var.shape):
+            if dims.setdefault(dim, size) != size:
+                raise ValueError(f"variable {name!r}: dimension {dim!r} has size {size}, "
+                                 f"not {dims[dim]}")
+    return construct(dict(data), set(), dims=dims, attrs=dict(attrs))
 
 
 def _summary_variables(r, configuration, x_s, om):
