@@ -168,3 +168,20 @@ def test_results_do_not_depend_on_the_server(tmp_path):
     assert figures
     for rel in figures:
         assert (runs["1"] / rel).read_bytes() == (runs["0"] / rel).read_bytes(), rel
+
+
+def test_the_servers_matplotlib_warm_up_writes_nothing_and_leaves_no_figure(tmp_path,
+                                                                           monkeypatch):
+    import matplotlib.pyplot as plt
+
+    from stickslip.paper import plotting
+
+    monkeypatch.chdir(tmp_path)
+    import matplotlib.mathtext as mathtext
+
+    before = set(plt.get_fignums())
+    plotting.warm_matplotlib()
+    assert set(plt.get_fignums()) == before
+    assert list(tmp_path.iterdir()) == []
+    # the mathtext grammar is built: a job's fork inherits it instead of building it
+    assert mathtext.MathTextParser._parser is not None

@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["STYLE", "fig05", "fig06", "bifurcation", "sweep_1d", "sweep_map", "sweep_figure",
-           "time_history", "phase_portrait", "map_comparison", "locus_fit", "pareto", "save"]
+           "time_history", "phase_portrait", "map_comparison", "locus_fit", "pareto", "save",
+           "warm_matplotlib"]
 
 BLUE = "#1f5fbf"
 PINK = "#f4a6c6"
@@ -93,6 +94,30 @@ class _lean_font_subsets:
         if self.real is not None and hasattr(self.real, "Options"):
             self.mod.subset = self.real
         return False
+
+
+def warm_matplotlib():
+    """Draw and save (to memory) one small figure with what the figures use.
+
+    The pipeline's job server calls it once before it forks the jobs: the fonts'
+    FreeType objects, the mathtext parser (pyparsing builds its grammar on first use)
+    and the PDF writer's font subsetting are then set up in every job's fork, ~0.2 s
+    CPU less per figure job.  Nothing is written to disk; no figure stays open.
+    """
+    import io
+
+    plt = _plt()
+    fig, (ax_m, ax_l) = plt.subplots(1, 2, figsize=(4.0, 2.0))
+    mesh = ax_m.pcolormesh(np.arange(4.0), np.arange(3.0), np.ones((2, 3)), rasterized=True)
+    fig.colorbar(mesh, ax=ax_m, label="duration")
+    ax_l.semilogx([0.1, 1.0, 10.0], [0.0, 1.0, 0.5], "o-", color=BLUE, label=r"$\eta = 1/3$")
+    ax_l.set_xlabel(r"$\Omega$")
+    ax_l.set_title(r"$a = 10$, $\Omega\tau_0 = 0$")
+    ax_l.legend()
+    fig.savefig(io.BytesIO(), format="png", dpi=200)
+    with _lean_font_subsets():
+        fig.savefig(io.BytesIO(), format="pdf")
+    plt.close(fig)
 
 
 def fig05(ds):

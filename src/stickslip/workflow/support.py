@@ -277,6 +277,11 @@ def serve(path, parent, idle=3600.0, preload=PRELOAD):
             pass
     if "matplotlib" in sys.modules:
         sys.modules["matplotlib"].use("Agg", force=False)
+    if "stickslip.paper.plotting" in sys.modules:
+        try:
+            sys.modules["stickslip.paper.plotting"].warm_matplotlib()
+        except Exception:  # noqa: BLE001 -- a speed-up only: a figure job draws anyway
+            pass
     if "numba" in sys.modules:
         from numba.core.registry import cpu_target
 
