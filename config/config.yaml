@@ -7,6 +7,7 @@ chunk_size: 20000           # parameter points per chunk job (the batching knob 
                             # job pays ~3 s of start-up (imports, numba target, kernel loads)
 threads: 1                  # threads per compute job (numba); one job per core is fastest here
 numba_cache_dir: .numba_cache
+# figure_formats: [png]     # the default draws PNG and PDF; PNG only halves a figure job
 dask:
   scheduler: threads        # "threads", "synchronous", "local_cluster" or a scheduler address
   workers: 1                # the paper's reduces are one pass each (CPU time = wall time at 2

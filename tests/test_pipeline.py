@@ -310,3 +310,12 @@ def test_archive_of_every_config_holds_every_scene(config, tmp_path):
     for d in p.datasets.values():
         assert d.path in text, d.path
     assert not (tmp_path / "results").exists()
+
+
+def test_a_config_asking_for_pdf_only_plans_no_png(tmp_path):
+    cfg_path, cfg = write_config(tmp_path, lambda c: c.update(figure_formats=["pdf"]))
+    r = run_snakemake(["--configfile", str(cfg_path), "--cores", "1", "-n"])
+    assert r.returncode == 0, r.stderr[-3000:]
+    text = r.stdout + r.stderr
+    assert "figures/fig07.pdf" in text and ".png" not in text
+    assert not Path(cfg["results"]).exists()  # a dry run writes nothing

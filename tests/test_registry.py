@@ -92,3 +92,39 @@ def test_stale_dataset_is_refused_naming_the_scene(tmp_path):
     with pytest.raises(StaleDatasetError, match="scene tiny"):
         pipeline.plot_figure(changed, "tiny", [str(path)], tmp_path / "fig")
     assert not (tmp_path / "fig.png").exists()
+
+
+def test_figure_formats_default_to_both_in_drawing_order_and_are_validated():
+    cfg = {"scenes": {"m": {"kind": "stick_map"}}}
+    assert resolve_config(cfg)["figure_formats"] == ["png", "pdf"]
+    assert resolve_config({**cfg, "figure_formats": ["pdf", "png"]})["figure_formats"] == \
+        ["png", "pdf"]
+    assert resolve_config({**cfg, "figure_formats": ["pdf"]})["figure_formats"] == ["pdf"]
+    for bad, what in (([], "should be non-empty"), (["svg"], "'svg' is not one of"),
+                      (["png", "png"], "non-unique"), ("png", "is not of type 'array'")):
+        with pytest.raises(ConfigError, match=f"config key figure_formats.*{what}"):
+            resolve_config({**cfg, "figure_formats": bad})
+    # the plan draws, lists and archives only those formats
+    p = pipeline.plan({**cfg, "figure_formats": ["pdf"]})
+    assert p.targets() == ["figures/m.pdf"]
+    assert p.manifest()["m"]["figures"] == ["figures/m.pdf"]
+    assert pipeline.plan(cfg).targets() == ["figures/m.png", "figures/m.pdf"]
+
+
+def test_save_writes_only_the_formats_asked_for(tmp_path):
+    import matplotlib.pyplot as plt
+
+    from stickslip.paper import plotting
+
+    for formats in (["png"], ["pdf"], ["png", "pdf"]):
+        fig, ax = plt.subplots()
+        ax.plot([0, 1], [0, 1])
+        stem = tmp_path / "-".join(formats) / "f"
+        plotting.save(fig, stem, formats)
+        assert sorted(q.suffix for q in stem.parent.iterdir()) == sorted(f".{x}" for x in formats)
+        assert not plt.fignum_exists(fig.number)
+    fig = plt.figure()
+    with pytest.raises(ValueError, match="non-empty subset of png, pdf"):
+        plotting.save(fig, tmp_path / "g", ["svg"])
+    plt.close(fig)
+    assert not (tmp_path / "g.png").exists()

@@ -72,6 +72,23 @@ def all_targets():
     return at_results(PLAN.targets())
 
 
+def figure_outputs():
+    """The plot rule's outputs: a file per format of ``figure_formats`` (the first one
+    shows in the report)."""
+    out = {}
+    for i, ext in enumerate(CFG["figure_formats"]):
+        path = f"{RESULTS}/figures/{{figure}}.{ext}"
+        if i == 0:
+            path = report(
+                path,
+                caption="../report/figure.rst",
+                category="Figures",
+                labels=lambda wc: {"figure": wc.figure},
+            )
+        out[ext] = path
+    return out
+
+
 def warm_marker(dataset):
     return [f"{RESULTS}/.numba_warm"] if dataset.needs_solver else []
 

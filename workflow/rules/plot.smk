@@ -7,13 +7,7 @@ rule plot_figure:
             PLAN.datasets[i].path for i in PLAN.figures[wc.figure].datasets
         ),
     output:
-        png=report(
-            f"{RESULTS}/figures/{{figure}}.png",
-            caption="../report/figure.rst",
-            category="Figures",
-            labels=lambda wc: {"figure": wc.figure},
-        ),
-        pdf=f"{RESULTS}/figures/{{figure}}.pdf",
+        **figure_outputs(),
     log:
         f"{RESULTS}/logs/plot/{{figure}}.log",
     benchmark:

@@ -27,6 +27,19 @@ properties:
   numba_cache_dir:
     type: string
     default: .numba_cache
+  figure_formats:
+    type: array
+    items:
+      enum:
+      - png
+      - pdf
+    minItems: 1
+    uniqueItems: true
+    default:
+    - png
+    - pdf
+    description: 'files drawn per figure: PNG (200 dpi; the report shows it) and PDF (vector, Type 42
+      fonts); leaving PDF out halves a figure job'
   dask:
     type: object
     additionalProperties: false

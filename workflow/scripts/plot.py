@@ -8,9 +8,9 @@ def body(log):
     from stickslip.workflow import pipeline
 
     sm = snakemake  # noqa: F821
-    stem = Path(sm.output.png).with_suffix("")
+    stem = Path(sm.output[0]).with_suffix("")
     pipeline.plot_figure(sm.config, sm.wildcards.figure, list(sm.input), stem)
-    log.info("wrote %s.png and .pdf", stem)
+    log.info("wrote %s", ", ".join(sm.output))
 
 
 run(snakemake, body)  # noqa: F821

@@ -35,20 +35,31 @@ def _plt():
     return plt
 
 
-def save(fig, stem):
-    """Write ``stem.png`` and ``stem.pdf``.
+def save(fig, stem, formats=("png", "pdf")):
+    """Write ``stem.png`` and/or ``stem.pdf`` (``formats``), then close the figure.
 
-    The PDF embeds its fonts as Type 42 (TrueType) subsets, without the OpenType
-    layout tables (GSUB, GPOS, ...): a PDF viewer draws each glyph where the PDF
-    puts it and never reads them, and subsetting them was half of the PDF's time.
+    The PNG is drawn at 200 dpi.  The PDF embeds its fonts as Type 42 (TrueType)
+    subsets, without the OpenType layout tables (GSUB, GPOS, ...): a PDF viewer draws
+    each glyph where the PDF puts it and never reads them, and subsetting them was
+    half of the PDF's time.
+
+    Raises
+    ------
+    ValueError
+        If ``formats`` is empty or names a format other than png and pdf.
     """
     from pathlib import Path
 
+    unknown = sorted(set(formats) - {"png", "pdf"})
+    if unknown or not formats:
+        raise ValueError(f"formats must be a non-empty subset of png, pdf; got {formats!r}")
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(stem.with_suffix(".png"), dpi=200)
-    with _lean_font_subsets():
-        fig.savefig(stem.with_suffix(".pdf"))
+    if "png" in formats:
+        fig.savefig(stem.with_suffix(".png"), dpi=200)
+    if "pdf" in formats:
+        with _lean_font_subsets():
+            fig.savefig(stem.with_suffix(".pdf"))
     _plt().close(fig)
 
 

@@ -10,7 +10,7 @@ Layout of ``stickslip-<version>-<confighash>.tar.gz``::
         pip-freeze.txt       the Python packages of the run
         data/...             every scene's datasets (sweeps, maps, histories, studies)
         tables/...           comparison tables
-        figures/...          PNG and PDF figures
+        figures/...          the figures (PNG and PDF unless figure_formats says)
 """
 
 from __future__ import annotations
@@ -262,5 +262,5 @@ def figures_from_archive(archive, out_dir):
             stem = out_dir / fid
             plot_figure(config, fid, [str(root / p.datasets[d].path) for d in f.datasets],
                         stem)
-            made.append(stem.with_suffix(".png"))
+            made += [stem.with_suffix(f".{ext}") for ext in p.config["figure_formats"]]
     return made

@@ -109,7 +109,7 @@ class Plan:
     def targets(self):
         out = []
         for f in self.figures.values():
-            out += [f"figures/{f.id}.png", f"figures/{f.id}.pdf"]
+            out += [f"figures/{f.id}.{ext}" for ext in self.config["figure_formats"]]
         out += [t.path for t in self.tables.values()]
         return out
 
@@ -120,8 +120,9 @@ class Plan:
             out[scene] = {"kind": s["kind"], "settings_hash": settings_hash(s),
                           "data": [self.datasets[i].path for i in
                                    dataset_ids_of(self.config, scene).values()],
-                          "figures": [f"figures/{f.id}.png" for f in self.figures.values()
-                                      if f.scene == scene],
+                          "figures": [f"figures/{f.id}.{ext}" for f in self.figures.values()
+                                      if f.scene == scene
+                                      for ext in self.config["figure_formats"]],
                           "tables": [t.path for t in self.tables.values() if t.scene == scene]}
         return out
 
@@ -454,7 +455,8 @@ def open_scene_dataset(path, scene, settings):
 
 
 def plot_figure(config, figure, data_paths, out_stem):
-    """Draw one figure of a scene from its NetCDF file(s) only; writes PNG and PDF.
+    """Draw one figure of a scene from its NetCDF file(s) only; writes ``out_stem`` with
+    each of the config's ``figure_formats`` (PNG and PDF by default) as suffix.
 
     ``figure`` is a figure id (``scene`` or ``scene + suffix``); ``data_paths``
     the datasets of its parts, in the order of :attr:`FigurePlan.parts`.
@@ -477,7 +479,7 @@ def plot_figure(config, figure, data_paths, out_stem):
     datasets = {part: open_scene_dataset(path, owner, p.config["scenes"][owner])
                 for part, owner, path in zip(f.parts, owners, data_paths)}
     fig = spec.plot(datasets, f.settings)
-    plotting.save(fig, out_stem)
+    plotting.save(fig, out_stem, p.config["figure_formats"])
 
 
 def write_tables(config, scene, data_paths, out_dir, log=None):

@@ -38,7 +38,8 @@ from .scene_kind import (KINDS, FigureSpec, SceneKind, StaleDatasetError, canoni
                          check_settings_hash, data_settings, kind_of, register, settings_hash)
 
 __all__ = ["ConfigError", "StaleDatasetError", "SceneKind", "FigureSpec", "KINDS", "register",
-           "GLOBAL_SETTINGS", "config_schema", "resolve_config", "scene_settings",
+           "GLOBAL_SETTINGS", "FIGURE_FORMATS", "config_schema", "resolve_config",
+           "scene_settings",
            "data_settings", "settings_hash", "check_settings_hash", "kind_of", "canonical"]
 
 SCENE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -48,6 +49,9 @@ SCENE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 # global settings and the config schema
 # ---------------------------------------------------------------------------
 
+#: the formats a figure can be written in, in the order they are drawn
+FIGURE_FORMATS = ("png", "pdf")
+
 GLOBAL_SETTINGS = {
     "results": {"type": "string", "default": "results", "description": "output root"},
     "chunk_size": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 250,
@@ -56,6 +60,11 @@ GLOBAL_SETTINGS = {
                 "description": "numba threads per compute job (1: one job per core keeps the "
                                "classifier's numpy part parallel as well)"},
     "numba_cache_dir": {"type": "string", "default": ".numba_cache"},
+    "figure_formats": {"type": "array", "items": {"enum": list(FIGURE_FORMATS)},
+                       "minItems": 1, "uniqueItems": True, "default": list(FIGURE_FORMATS),
+                       "description": "files drawn per figure: PNG (200 dpi; the report shows "
+                                      "it) and PDF (vector, Type 42 fonts); leaving PDF out "
+                                      "halves a figure job"},
     "dask": {
         "type": "object", "additionalProperties": False,
         "default": {"scheduler": "threads", "workers": 2},
@@ -152,6 +161,8 @@ def resolve_config(config):
         if prop.get("type") == "object" and isinstance(val, dict):
             val = {**{k: p["default"] for k, p in prop["properties"].items()}, **val}
         out[key] = val
+    # the formats in drawing order, so [pdf, png] and [png, pdf] are one config
+    out["figure_formats"] = [f for f in FIGURE_FORMATS if f in out["figure_formats"]]
     scenes = config.get("scenes")
     if not isinstance(scenes, dict) or not scenes:
         raise ConfigError("config key scenes: at least one scene is required")

@@ -28,7 +28,8 @@ class StaleDatasetError(ConfigError):
 
 @dataclass(frozen=True)
 class FigureSpec:
-    """One figure of a scene: ``{results}/figures/{scene}{suffix}.png`` and ``.pdf``.
+    """One figure of a scene: ``{results}/figures/{scene}{suffix}.png`` and/or ``.pdf``
+    (the config's ``figure_formats``).
 
     ``plot(datasets, settings)`` gets the scene's datasets (``{part: Dataset}``,
     only the parts in ``parts(settings)``) and returns a matplotlib figure.
