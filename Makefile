@@ -20,14 +20,18 @@ $(BIN)/python:
 
 # one stamp per installed extra; a new pyproject.toml reinstalls.  [test] and
 # [cluster] hold everything of [workflow]: either one, up to date, stands for it.
-# --no-compile: Python compiles each module the first time it is imported instead of
-# pip compiling every file of every package up front (half of the install's time).
+# --no-compile: pip does not compile every file of every package up front (half of the
+# install's time); the modules the jobs, Snakemake and the CLI import are compiled by
+# importing them once with bytecode writing on (where PYTHONDONTWRITEBYTECODE is set,
+# every process would otherwise compile ~1000 files again: 2.7 s CPU each).
 $(VENV)/.installed-%: pyproject.toml | $(BIN)/python
 	@if [ "$*" = workflow ] && { [ $(VENV)/.installed-test -nt pyproject.toml ] || \
 	    [ $(VENV)/.installed-cluster -nt pyproject.toml ]; }; then \
 	  echo "[workflow] is installed (part of [test] or [cluster])"; \
 	else echo "$(BIN)/python -m pip install --quiet --no-compile -e '.[$*]'"; \
-	  $(BIN)/python -m pip install --quiet --no-compile -e '.[$*]'; fi
+	  $(BIN)/python -m pip install --quiet --no-compile -e '.[$*]' && \
+	  env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -c \
+	    "from stickslip.warmup import warm_bytecode; warm_bytecode()"; fi
 	touch $@
 
 STAMP          := $(VENV)/.installed-test

@@ -184,3 +184,25 @@ def test_a_users_own_kernel_is_not_announced(tmp_path):
     assert r.returncode == 0 and r.stdout == "2\n" and r.stderr == "", r.stderr
     r = _python(code + "; print(_phases.wrap_phase(7.0))", _env(NUMBA_CACHE_DIR=str(tmp_path)))
     assert r.returncode == 0 and r.stderr.count(NOTICE) == 1, r.stderr
+
+
+def test_warm_bytecode_writes_it_even_where_the_environment_forbids_it(tmp_path):
+    """`make` installs with pip --no-compile; where PYTHONDONTWRITEBYTECODE is set every
+    process would compile the sources again, unless warm_bytecode wrote them once."""
+    def run(code, prefix):
+        env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1",
+               "PYTHONPYCACHEPREFIX": str(prefix)}  # a fresh, empty bytecode tree
+        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                           text=True, timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+        return {p.relative_to(prefix).as_posix().split(".cpython")[0]
+                for p in Path(prefix).rglob("*.pyc")}
+
+    plain = run("import xarray, stickslip.cli", tmp_path / "plain")
+    assert plain == set()  # the control: nothing is written
+    warmed = run("from stickslip.warmup import warm_bytecode; warm_bytecode()",
+                 tmp_path / "warm")
+    # the prefix tree mirrors the source folders: match on the paths' last parts
+    for tail in ("xarray/core/dataset", "stickslip/workflow/support", "stickslip/cli",
+                 "snakemake/script/__init__", "snakemake/cli"):
+        assert any(w.endswith(tail) for w in warmed), tail

@@ -118,8 +118,9 @@ def _cmd_sweep(args):
 
 def _cmd_warmup(args):
     from stickslip.kernels.cache import configure
-    from stickslip.warmup import warm_kernels
+    from stickslip.warmup import warm_bytecode, warm_kernels
 
+    warm_bytecode()  # a cluster image's later processes import from bytecode
     cache = configure()
     seconds = warm_kernels(extended=not args.paper_only, baselines=not args.paper_only,
                            records=not args.paper_only)

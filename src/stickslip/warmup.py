@@ -10,7 +10,7 @@ import time
 
 from stickslip.kernels.cache import record_compile_time
 
-__all__ = ["warm_kernels"]
+__all__ = ["warm_kernels", "warm_bytecode"]
 
 
 def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = False) -> float:
@@ -69,3 +69,38 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
             spectrum_points([rec], [0, 0], [2.0, 3.0], [0.05, 0.1], threads=threads)
     record_compile_time()
     return time.perf_counter() - t0
+
+
+#: besides what a pipeline job imports (:data:`stickslip.workflow.support.PRELOAD`):
+#: Snakemake's own process and a job's script preamble, the CLI, the records layer
+BYTECODE_MODULES = ("snakemake.cli", "snakemake.script", "stickslip.cli", "stickslip.records",
+                    "stickslip.records.spectrum", "stickslip.continuation")
+
+
+def warm_bytecode() -> int:
+    """Write the bytecode (``.pyc``) of every module a pipeline job, Snakemake and the CLI
+    import; returns the number of modules imported.
+
+    ``make`` installs with ``pip --no-compile`` (half of an install's time), so the
+    environment starts without bytecode and Python writes it on first import -- except
+    where ``PYTHONDONTWRITEBYTECODE`` is set: there every process compiles some 1000
+    source files again (2.7 s CPU per process on a 2-core VM).  Importing them once
+    here, with writing on, costs that once.  Modules this process imported before the
+    call get no bytecode from it (run it in a fresh process, as ``make`` does).
+    """
+    import importlib
+    import sys
+
+    before = sys.dont_write_bytecode
+    sys.dont_write_bytecode = False
+    try:
+        from stickslip.workflow.support import PRELOAD
+
+        for name in (*PRELOAD, *BYTECODE_MODULES):
+            try:
+                importlib.import_module(name)
+            except ImportError:  # an optional extra that is not installed
+                pass
+    finally:
+        sys.dont_write_bytecode = before
+    return len(sys.modules)
