@@ -77,10 +77,19 @@ T_GRAZE = 1e-7
  R_E_GROSS) = range(15)
 N_RES = 15
 
-# parameter layout of a signal (see _eval)
+# parameter layout of a signal (see _eval) ...
 (P_SIG, P_S0, P_YH0, P_YH1, P_YP0, P_D0, P_D1, P_D2, P_D3, P_ZETA, P_Q, P_RT, P_LAM,
  P_C0, P_C1, P_C2, P_C3) = range(17)
-N_P = 17
+# ... then, in run_record's prm, the run's constants,
+(W_ETA, W_ZETA, W_KAPPA, W_Q, W_RT, W_K3, W_K4, W_ROOT_TOL, W_H, W_H_POST, W_JUMP,
+ W_F_POST, W_X_POST, W_ENERGY) = range(17, 31)
+# the current interval's forcing and support cubics, its length and start,
+(W_F0, W_F1, W_F2, W_F3, W_X0, W_X1, W_X2, W_X3, W_HK, W_TAU0) = range(31, 41)
+# the oscillator's state (flags 1.0 / 0.0) and the local time s of the current piece,
+(W_Y, W_YP, W_LAM, W_SIG, W_STICKING, W_FROM_EVENT, W_S) = range(41, 48)
+# and the result slots accumulated (prm[W_RES + R_*])
+W_RES = 48
+N_P = W_RES + N_RES
 
 # 3-point Gauss-Legendre nodes/weights on [-1, 1] (exact for degree 5).  The integrands
 # are cubics times the homogeneous solution, whose rates are at most r = max(1, 2 zeta)
@@ -356,12 +365,19 @@ def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2,
 
 
 @njit(cache=True)
+def _slide_accel(y, yp, sig, s, eta, zeta, x0, x1, x2, x3):
+    """:func:`_accel` while sliding, from the state ``y, y'`` at ``s`` (computed once)."""
+    xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
+    return -eta * sig - 2.0 * zeta * (yp + xp) - (y + xx)
+
+
+@njit(cache=True)
 def _accel(mode, p, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
     """Total (absolute) acceleration of the mass ``A = f - 2 zeta q' - q``, ``q = y + X``."""
-    xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
     if mode == 0:
         y, yp, _, _ = _slide_state(p, s)
-        return -eta * p[P_SIG] - 2.0 * zeta * (yp + xp) - (y + xx)
+        return _slide_accel(y, yp, p[P_SIG], s, eta, zeta, x0, x1, x2, x3)
+    xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
     fz = ((c3 * s + c2) * s + c1) * s + c0
     lam = p[P_LAM]
     return (lam - fz) - 2.0 * zeta * xp - (lam + xx)
@@ -406,6 +422,515 @@ def _slide_peak_accel(p, sa, sb, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
     return abs(_accel(0, p, x, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)), x
 
 
+# ---------------------------------------------------------------------------
+# run_record and its steps.  The run's state lives in prm after a signal's
+# parameters (the W_* slots), its counters in a small int64 array iv (I_*).
+# The steps run on every interval (_rest_interval, _stick_search, _slide_search,
+# _slide_piece, _piece_outputs, _creeps_to_rest) take prm as their only array,
+# return once and are inlined (inline="always"): numba's reference-count pruning
+# copes with one array passed into an inlined function, not with several (the
+# state spread over several arrays ran 2x slower).  The steps of an event (a few
+# per event) and of dense output take the buffers too and are plain calls.
+# ---------------------------------------------------------------------------
+
+# iv slots; the three event counts sit in the order of the kind codes (I_N_SS + kind)
+(I_N_EV, I_JS, I_N_SS, I_N_SE, I_N_RV, I_LAST_KIND, I_STATUS, I_DONE) = range(8)
+N_I = 8
+
+
+@njit(cache=True)
+def _peak_y(prm, y, tau):
+    """Keep the largest ``|y|`` and its time."""
+    if abs(y) > prm[W_RES + R_PEAK_Y]:
+        prm[W_RES + R_PEAK_Y] = abs(y)
+        prm[W_RES + R_TAU_PEAK_Y] = tau
+
+
+@njit(cache=True)
+def _push_event(prm, iv, ev_tau, ev_y, ev_kind, tau, y, kind, peak):
+    """Append an event and count it (``peak``: then offer ``|y|`` to the peak).
+
+    False, with status ST_EVENT_BUDGET and nothing written, when the buffer is full.
+    """
+    n = iv[I_N_EV]
+    if n >= ev_tau.shape[0]:
+        iv[I_STATUS] = ST_EVENT_BUDGET
+        return False
+    ev_tau[n] = tau
+    ev_y[n] = y
+    ev_kind[n] = kind
+    iv[I_N_EV] = n + 1
+    iv[I_N_SS + kind] += 1
+    iv[I_LAST_KIND] = kind
+    if peak:
+        _peak_y(prm, y, tau)
+    return True
+
+
+@njit(cache=True)
+def _stop(prm, iv, status, tau):
+    """End the run on a failed search, at ``tau`` (a diagnostic)."""
+    iv[I_STATUS] = status
+    prm[W_RES + R_TAU_REST] = tau
+    iv[I_DONE] = 1
+
+
+@njit(cache=True, inline="always")
+def _rest_interval(prm, kk, n_int):
+    """Interval ``kk`` after the record: the support rests (F = f_post, X = x_post)."""
+    prm[W_F0] = prm[W_F_POST]
+    prm[W_F1] = 0.0
+    prm[W_F2] = 0.0
+    prm[W_F3] = 0.0
+    prm[W_X0] = prm[W_X_POST]
+    prm[W_X1] = 0.0
+    prm[W_X2] = 0.0
+    prm[W_X3] = 0.0
+    prm[W_HK] = prm[W_H_POST]
+    prm[W_TAU0] = n_int * prm[W_H] + (kk - n_int) * prm[W_H_POST]
+
+
+@njit(cache=True)
+def _record_end(prm, iv, ev_tau, ev_y, ev_kind):
+    """The record has ended: the support stops (``y' += jump``) and rests from here on.
+
+    False when the event buffer is full (the run stops there).
+    """
+    jump = prm[W_JUMP]
+    tau0 = prm[W_TAU0]
+    y = prm[W_Y]
+    if jump != 0.0:
+        if prm[W_STICKING] != 0.0:
+            prm[W_STICKING] = 0.0
+            prm[W_YP] = jump
+            prm[W_SIG] = 1.0 if jump > 0.0 else -1.0
+            prm[W_FROM_EVENT] = 0.0
+            if not _push_event(prm, iv, ev_tau, ev_y, ev_kind, tau0, y, K_STICK_END, False):
+                return False
+        else:
+            yp_old = prm[W_YP]
+            yp = yp_old + jump
+            prm[W_YP] = yp
+            if abs(yp) <= 64.0 * EPS * (abs(yp_old) + abs(jump)):
+                # the support stops at the mass's own (absolute) velocity 0, e.g. a
+                # mass resting at -eta sig while the belt slid under it: v_rel = 0
+                # within rounding, an end of sliding
+                prm[W_YP] = 0.0
+                fr = y - prm[W_F0]
+                sticks = abs(fr) <= prm[W_ETA]
+                kind = K_STICK_START if sticks else K_REVERSAL
+                if not _push_event(prm, iv, ev_tau, ev_y, ev_kind, tau0, y, kind, True):
+                    return False
+                if sticks:
+                    prm[W_STICKING] = 1.0
+                    prm[W_LAM] = y
+                else:
+                    prm[W_SIG] = -1.0 if fr > 0.0 else 1.0
+                    prm[W_FROM_EVENT] = 1.0
+            else:
+                prm[W_SIG] = 1.0 if yp > 0.0 else -1.0
+    if prm[W_STICKING] != 0.0 and abs(prm[W_LAM] - prm[W_F0]) <= 1.0:
+        prm[W_RES + R_TAU_REST] = tau0
+        iv[I_DONE] = 1
+    return True
+
+
+@njit(cache=True)
+def _start_rule(prm):
+    """At rest relative to the surface, stick iff ``|f_req(0)| <= 1``."""
+    y = prm[W_Y]
+    yp = prm[W_YP]
+    fr = y - prm[W_F0]
+    if yp == 0.0 and abs(fr) <= 1.0:
+        prm[W_STICKING] = 1.0
+        prm[W_LAM] = y
+    elif yp == 0.0:
+        prm[W_STICKING] = 0.0
+        prm[W_SIG] = -1.0 if fr > 0.0 else 1.0
+        prm[W_FROM_EVENT] = 1.0
+    else:
+        prm[W_SIG] = 1.0 if yp > 0.0 else -1.0
+
+
+@njit(cache=True)
+def _dense_samples(mode, prm, iv, s, s_b, sample_tau, samples):
+    """Dense output (y, y', A, stick) at the sample times in the piece ``[s, s_b]``."""
+    tau0 = prm[W_TAU0]
+    js = iv[I_JS]
+    m = sample_tau.shape[0]
+    while js < m and sample_tau[js] <= tau0 + s_b:
+        sx = max(sample_tau[js] - tau0, s)
+        if mode == 0:
+            yy, yyp, _, _ = _slide_state(prm, sx)
+            samples[js, 0] = yy
+            samples[js, 1] = yyp
+            samples[js, 2] = _slide_accel(yy, yyp, prm[P_SIG], sx, prm[W_ETA], prm[W_ZETA],
+                                          prm[W_X0], prm[W_X1], prm[W_X2], prm[W_X3])
+            samples[js, 3] = 0.0
+        else:
+            samples[js, 0] = prm[W_LAM]
+            samples[js, 1] = 0.0
+            samples[js, 2] = _accel(1, prm, sx, prm[W_ETA], prm[W_ZETA], prm[W_X0],
+                                    prm[W_X1], prm[W_X2], prm[W_X3], prm[W_F0], prm[W_F1],
+                                    prm[W_F2], prm[W_F3])
+            samples[js, 3] = 1.0
+        js += 1
+    iv[I_JS] = js
+
+
+@njit(cache=True, inline="always")
+def _piece_outputs(mode, prm, s, s_b, a_s, a_b):
+    """Energies and acceleration peak of the piece ``[s, s_b]`` (mode 0 slide, 1 stick).
+
+    The peak |A| of a piece is at an end or, sliding, at an interior stationary point.
+    Sliding, ``a_s`` and ``a_b`` are A at the ends (from the end states the caller
+    has); sticking they are computed here (A is the ground's acceleration, linear on
+    an interval).
+    """
+    eta = prm[W_ETA]
+    zeta = prm[W_ZETA]
+    x0, x1, x2, x3 = prm[W_X0], prm[W_X1], prm[W_X2], prm[W_X3]
+    c0, c1, c2, c3 = prm[W_F0], prm[W_F1], prm[W_F2], prm[W_F3]
+    tau0 = prm[W_TAU0]
+    if prm[W_ENERGY] != 0.0:
+        a_in, a_d = _energy_piece(mode, prm, s, s_b, prm[W_KAPPA], zeta, eta, x0, x1, x2,
+                                  x3, c0, c1, c2, c3)
+        prm[W_RES + R_E_IN] += a_in
+        prm[W_RES + R_E_GROSS] += abs(a_in)  # the scale of the balance's rounding
+        prm[W_RES + R_E_DAMP] += a_d
+    if mode == 1:
+        a_s = _accel(1, prm, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)
+        a_b = _accel(1, prm, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)
+    for sx, av in ((s, abs(a_s)), (s_b, abs(a_b))):
+        if av > prm[W_RES + R_PEAK_A]:
+            prm[W_RES + R_PEAK_A] = av
+            prm[W_RES + R_TAU_PEAK_A] = tau0 + sx
+    if mode == 0:
+        av, sx = _slide_peak_accel(prm, s, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)
+        if av > prm[W_RES + R_PEAK_A]:
+            prm[W_RES + R_PEAK_A] = av
+            prm[W_RES + R_TAU_PEAK_A] = tau0 + sx
+
+
+@njit(cache=True, inline="always")
+def _stick_search(prm, post, fn1):
+    """First release of sticking in ``[s, hk]``: ``(outcome, s_hit, b_hit)``.
+
+    ``b_hit`` is the sign of ``f_req`` at the release (``f_req = b_hit``); each side
+    ``1 - b f_req`` is searched up to the earliest release found so far.  ``fn1``:
+    the next interval's forcing slope ``F'``.
+    """
+    lam = prm[W_LAM]
+    s = prm[W_S]
+    c0, c1, c2, c3 = prm[W_F0], prm[W_F1], prm[W_F2], prm[W_F3]
+    hk = prm[W_HK]
+    root_tol = prm[W_ROOT_TOL]
+    prm[P_LAM] = lam
+    prm[P_C0] = c0
+    prm[P_C1] = c1
+    prm[P_C2] = c2
+    prm[P_C3] = c3
+    # |F| <= bound on [0, hk]: no release while |lam| + bound < 1
+    bound = abs(c0) + (abs(c1) + (abs(c2) + abs(c3) * hk) * hk) * hk
+    out = Z_NONE
+    s_hit = hk
+    b_hit = 0.0
+    if abs(lam) + bound >= 1.0:
+        b2 = 2.0 * abs(c2) + 6.0 * abs(c3) * hk
+        b3 = 6.0 * abs(c3)
+        tolg = 64.0 * EPS * (1.0 + abs(lam) + bound)
+        for bi in range(2):
+            b = 1.0 if bi == 0 else -1.0
+            prm[P_SIG] = b
+            sa = s
+            for _t in range(64):
+                o, sr = _first_zero(1, prm, sa, s_hit, b2, b3, tolg, root_tol)
+                if o == Z_TOUCH:
+                    # a tangential touch of |f_req| = 1 does not end sticking
+                    g, g1, g2 = _eval(1, prm, sr)
+                    tt = math.inf if b3 == 0.0 else 1.5 * max(g2, 0.0) / b3
+                    if g2 <= 0.0 or sr + tt >= s_hit:
+                        o = Z_NONE
+                        break
+                    sa = sr + tt
+                    continue
+                break
+            if o == Z_ROOT and sr <= s_hit:
+                out = Z_ROOT
+                s_hit = sr
+                b_hit = b
+            elif o == Z_BUDGET or o == Z_DEGENERATE:
+                out = o
+                s_hit = sr
+                break
+    if out == Z_ROOT and not post and s_hit >= hk - root_tol:
+        # |f_req| reaches 1 on the sample instant ending the interval, where the
+        # forcing's slope changes: it is a release only if f_req goes on outward in
+        # the next interval (else |f_req| touched 1 at a kink)
+        if b_hit * fn1 >= 0.0:  # d(1 - b f_req)/ds = b F' >= 0: not outward
+            out = Z_NONE
+            s_hit = hk
+    return out, s_hit, b_hit
+
+
+@njit(cache=True)
+def _stick_end(prm, iv, ev_tau, ev_y, ev_kind, s_b, b_hit):
+    """Stick end at ``f_req = b_hit``: slide with ``sig = -b``.  False if the run stops."""
+    lam = prm[W_LAM]
+    if not _push_event(prm, iv, ev_tau, ev_y, ev_kind, prm[W_TAU0] + s_b, lam, K_STICK_END,
+                       False):
+        iv[I_DONE] = 1
+        return False
+    prm[W_STICKING] = 0.0
+    prm[W_SIG] = -b_hit
+    prm[W_Y] = lam
+    prm[W_YP] = 0.0
+    prm[W_FROM_EVENT] = 1.0
+    prm[W_S] = s_b
+    return True
+
+
+@njit(cache=True, inline="always")
+def _slide_search(prm):
+    """Set up the sliding piece from ``s`` and find its first ``v_rel = 0``: ``(o, s)``."""
+    s = prm[W_S]
+    eta = prm[W_ETA]
+    hk = prm[W_HK]
+    from_event = prm[W_FROM_EVENT] != 0.0
+    r, d1, d2, d3 = _setup_slide(prm, prm[W_SIG], s, prm[W_Y], prm[W_YP], prm[W_F0],
+                                 prm[W_F1], prm[W_F2], prm[W_F3], eta, prm[W_ZETA],
+                                 prm[W_Q], prm[W_RT])
+    if from_event:
+        prm[P_YP0] = 0.0  # v_rel = 0 exactly at an event
+    # certified bounds of |g''|, |g'''| on the interval, and g's rounding level
+    b2 = prm[W_K3] * r + 6.0 * abs(d3)
+    b3 = prm[W_K4] * r
+    scale = r + abs(d1) + (2.0 * abs(d2) + 3.0 * abs(d3) * hk) * hk + eta + 1e-300
+    tolg = 64.0 * EPS * scale
+    return _first_zero(0, prm, s, hk, b2, b3, tolg, prm[W_ROOT_TOL], from_event)
+
+
+@njit(cache=True)
+def _slide_failed(prm, iv, ev_kind, o, sr, post):
+    """The slide search found no zero (Z_BUDGET, Z_DEGENERATE): does the interval go on?
+
+    A slide from an event it cannot leave sticks instead.  After a reversal,
+    ``|f_req| = eta +`` (rounding): the tangential case, it sticks (``|f_req| <= 1``
+    as ``eta <= 1``) and the reversal becomes a stick start.  After a stick end at
+    ``eta = 1`` (e.g. on a sample instant where ``f_req'`` turns inward, the
+    forcing's slope jumping there) ``|f_req|`` only touched 1: the stick end is
+    dropped and sticking goes on (a repeat is bounded by the interval budget).
+    Otherwise the run stops.
+    """
+    n_ev = iv[I_N_EV]
+    kind = iv[I_LAST_KIND]
+    if o == Z_DEGENERATE and prm[W_FROM_EVENT] != 0.0 and n_ev > 0 and \
+            (kind == K_REVERSAL or kind == K_STICK_END):
+        if kind == K_REVERSAL:
+            ev_kind[n_ev - 1] = K_STICK_START
+            iv[I_N_RV] -= 1
+            iv[I_N_SS] += 1
+        else:
+            iv[I_N_EV] = n_ev - 1
+            iv[I_N_SE] -= 1
+        iv[I_LAST_KIND] = K_STICK_START
+        prm[W_STICKING] = 1.0
+        prm[W_LAM] = prm[W_Y]
+        prm[W_FROM_EVENT] = 0.0
+        if kind == K_REVERSAL and post:
+            prm[W_RES + R_TAU_REST] = prm[W_TAU0] + prm[W_S]
+            iv[I_DONE] = 1
+            return False
+        return True
+    _stop(prm, iv, ST_SEARCH_BUDGET if o == Z_BUDGET else ST_DEGENERATE, prm[W_TAU0] + sr)
+    return False
+
+
+@njit(cache=True, inline="always")
+def _slide_piece(prm, o, s, s_b):
+    """The sliding piece ``[s, s_b]``: outputs, and the state at its end.
+
+    The end states are evaluated once, for the friction work, A at the ends and the
+    next state.  False (nothing done) when the state at ``s_b`` is not finite.
+    """
+    ya, ypa, _, _ = _slide_state(prm, s)
+    yb, ypb, _, _ = _slide_state(prm, s_b)
+    finite = math.isfinite(yb) and math.isfinite(ypb)
+    if finite:
+        eta = prm[W_ETA]
+        prm[W_RES + R_E_FRIC] += eta * abs(yb - ya)  # closed form: eta |dy|
+        sig = prm[P_SIG]
+        zeta = prm[W_ZETA]
+        x0, x1, x2, x3 = prm[W_X0], prm[W_X1], prm[W_X2], prm[W_X3]
+        _piece_outputs(0, prm, s, s_b, _slide_accel(ya, ypa, sig, s, eta, zeta, x0, x1, x2, x3),
+                       _slide_accel(yb, ypb, sig, s_b, eta, zeta, x0, x1, x2, x3))
+        prm[W_Y] = yb
+        # a zero-length piece (an event on the interval's end) hands its event on to
+        # the next interval, where the forcing's slope may differ
+        keep = prm[W_FROM_EVENT] != 0.0 and o == Z_NONE and s_b == s
+        prm[W_FROM_EVENT] = 1.0 if keep else 0.0
+        if o == Z_NONE:
+            prm[W_YP] = ypb
+    return finite
+
+
+@njit(cache=True, inline="always")
+def _creeps_to_rest(prm):
+    """After the record, still sliding at an interval's end: within rounding of rest?
+
+    Over- or critically damped creep can approach the equilibrium
+    ``y* = f_post - eta sig`` without ``v_rel`` ever reaching 0; there
+    ``|f_req| = eta <= 1``, so within rounding of ``y*`` it is at rest for ever.
+    """
+    ystar = prm[W_F_POST] - prm[W_ETA] * prm[W_SIG]
+    return math.hypot(prm[W_Y] - ystar, prm[W_YP]) <= 64.0 * EPS * (abs(ystar) + 1.0)
+
+
+@njit(cache=True)
+def _creep_rest(prm, iv, ev_tau, ev_y, ev_kind):
+    """At rest for ever after creeping (:func:`_creeps_to_rest`): a stick start."""
+    y = prm[W_Y]
+    tau = prm[W_TAU0] + prm[W_HK]
+    iv[I_DONE] = 1
+    if _push_event(prm, iv, ev_tau, ev_y, ev_kind, tau, y, K_STICK_START, True):
+        prm[W_YP] = 0.0
+        prm[W_STICKING] = 1.0
+        prm[W_LAM] = y
+        prm[W_RES + R_TAU_REST] = tau
+
+
+@njit(cache=True)
+def _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
+    """End of sliding at ``sr`` (``v_rel = 0`` exactly): a stick start or a reversal.
+
+    Modified Coulomb law: sticking starts iff ``|f_req| <= eta`` (a tangential touch
+    has ``|f_req| = eta``: it sticks).  Returns whether the interval goes on.
+    """
+    y = prm[W_Y]
+    tau0 = prm[W_TAU0]
+    prm[W_YP] = 0.0
+    fr = y - (((prm[W_F3] * sr + prm[W_F2]) * sr + prm[W_F1]) * sr + prm[W_F0])
+    _peak_y(prm, y, tau0 + sr)
+    sticks = abs(fr) <= prm[W_ETA] or (o == Z_TOUCH and abs(fr) <= 1.0)
+    kind = K_STICK_START if sticks else K_REVERSAL
+    if not _push_event(prm, iv, ev_tau, ev_y, ev_kind, tau0 + sr, y, kind, False):
+        iv[I_DONE] = 1
+        return False
+    prm[W_S] = sr
+    if sticks:
+        prm[W_STICKING] = 1.0
+        prm[W_LAM] = y
+        if post:
+            # no forcing left: |f_req| = |lam - f_post| <= eta <= 1 for ever
+            prm[W_RES + R_TAU_REST] = tau0 + sr
+            iv[I_DONE] = 1
+            return False
+    else:
+        prm[W_SIG] = -1.0 if fr > 0.0 else 1.0
+        prm[W_FROM_EVENT] = 1.0
+    return True
+
+
+@njit(cache=True)
+def _finish(prm, iv, res, sample_tau, samples, kk, n_int):
+    """Final state, the dense samples after the rest, and ``res``."""
+    # a run that neither came to rest nor hit another budget ran out of post-record
+    # intervals
+    if iv[I_STATUS] == ST_REST and not iv[I_DONE]:
+        iv[I_STATUS] = ST_POST_BUDGET
+    sticking = prm[W_STICKING] != 0.0
+    lam = prm[W_LAM]
+    yp = prm[W_YP]
+    yf = lam if sticking else prm[W_Y]
+    x_post = prm[W_X_POST]
+    # dense samples after the rest: the mass sits at lam, the support at x_post
+    for js in range(iv[I_JS], sample_tau.shape[0]):
+        samples[js, 0] = yf
+        samples[js, 1] = 0.0 if sticking else yp
+        samples[js, 2] = (lam - prm[W_F_POST]) - (lam + x_post) if sticking else math.nan
+        samples[js, 3] = 1.0 if sticking else 0.0
+    iv[I_JS] = sample_tau.shape[0]
+    for i in range(N_RES):
+        res[i] = prm[W_RES + i]  # the peaks, energies and rest time accumulated
+    qf = yf + x_post
+    qpf = (0.0 if sticking else yp)
+    res[R_E_FINAL] = 0.5 * (qf * qf + qpf * qpf) if prm[W_KAPPA] == 0.0 else \
+        0.5 * (yf * yf + qpf * qpf)
+    res[R_Y_FINAL] = yf
+    res[R_N_STICK_START] = iv[I_N_SS]
+    res[R_N_STICK_END] = iv[I_N_SE]
+    res[R_N_REVERSAL] = iv[I_N_RV]
+    res[R_N_POST] = max(kk - n_int + 1, 0)
+
+
+@njit(cache=True)
+def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm, iv):
+    """The intervals of :func:`run_record`, each split at events into pieces."""
+    n_int = coef.shape[0]
+    m = sample_tau.shape[0]
+    kk = 0
+    for kk in range(n_int + n_post_max):
+        post = kk >= n_int
+        if post:
+            _rest_interval(prm, kk, n_int)
+        else:
+            for j in range(4):
+                prm[W_F0 + j] = coef[kk, j]
+                prm[W_X0 + j] = xcoef[kk, j]
+            prm[W_HK] = prm[W_H]
+            prm[W_TAU0] = kk * prm[W_H]
+        if kk == n_int and not _record_end(prm, iv, ev_tau, ev_y, ev_kind):
+            break
+        if kk == 0:
+            _start_rule(prm)
+        if iv[I_DONE]:
+            break
+        fn1 = coef[kk + 1, 1] if kk + 1 < n_int else 0.0  # after the record: F constant
+        prm[W_S] = 0.0
+        n_here = 0
+        while True:
+            n_here += 1
+            if n_here > MAX_EVENTS_PER_INTERVAL:
+                iv[I_STATUS] = ST_INTERVAL_BUDGET
+                iv[I_DONE] = 1
+                break
+            s = prm[W_S]
+            if prm[W_STICKING] != 0.0:
+                out, s_b, b_hit = _stick_search(prm, post, fn1)
+                if out == Z_BUDGET or out == Z_DEGENERATE:
+                    _stop(prm, iv, ST_SEARCH_BUDGET if out == Z_BUDGET else ST_DEGENERATE,
+                          prm[W_TAU0] + s_b)
+                    break
+                _piece_outputs(1, prm, s, s_b, 0.0, 0.0)
+                if iv[I_JS] < m and sample_tau[iv[I_JS]] <= prm[W_TAU0] + s_b:
+                    _dense_samples(1, prm, iv, s, s_b, sample_tau, samples)
+                if out == Z_NONE or not _stick_end(prm, iv, ev_tau, ev_y, ev_kind, s_b,
+                                                   b_hit):
+                    break
+                continue
+            o, sr = _slide_search(prm)
+            if o == Z_BUDGET or o == Z_DEGENERATE:
+                if _slide_failed(prm, iv, ev_kind, o, sr, post):
+                    continue
+                break
+            s_b = prm[W_HK] if o == Z_NONE else sr
+            if not _slide_piece(prm, o, s, s_b):
+                iv[I_STATUS] = ST_NONFINITE
+                iv[I_DONE] = 1
+                break
+            if iv[I_JS] < m and sample_tau[iv[I_JS]] <= prm[W_TAU0] + s_b:
+                _dense_samples(0, prm, iv, s, s_b, sample_tau, samples)
+            if o == Z_NONE:
+                if post and _creeps_to_rest(prm):
+                    _creep_rest(prm, iv, ev_tau, ev_y, ev_kind)
+                break
+            if not _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
+                break
+        if iv[I_DONE]:
+            break
+    _finish(prm, iv, res, sample_tau, samples, kk, n_int)
+
+
 @njit(cache=True)
 def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, eta, zeta,
                root_tol, want_energy, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm):
@@ -424,411 +949,35 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
     eta, zeta, root_tol : model and tolerance.  want_energy : bool.
     sample_tau : sorted times for dense output; samples : (m, 4) out (y, y', A, stick).
     ev_tau, ev_y, ev_kind : event buffers (their length is the event budget).
-    res : (N_RES,) out.  prm : (N_P,) work array (a signal's parameters).
+    res : (N_RES,) out.  prm : (N_P,) work array (a signal's parameters, the state).
 
     Returns
     -------
     (status, n_events)
     """
-    n_int = coef.shape[0]
-    cap = ev_tau.shape[0]
-    m = sample_tau.shape[0]
+    for i in range(N_P):
+        prm[i] = 0.0  # at rest, y = y' = 0, at the start; no output yet
+    prm[W_ETA] = eta
+    prm[W_ZETA] = zeta
+    prm[W_KAPPA] = kappa
     q = (1.0 - zeta) * (1.0 + zeta)
-    rt = math.sqrt(abs(q))
+    prm[W_Q] = q
+    prm[W_RT] = math.sqrt(abs(q))
     k3, k4 = deriv_coeffs(zeta)
-    for i in range(N_RES):
-        res[i] = 0.0
-    n_ev = 0
-    js = 0
-    peak_y = 0.0
-    tau_peak_y = 0.0
-    peak_a = 0.0
-    tau_peak_a = 0.0
-    e_in = 0.0
-    e_fric = 0.0
-    e_damp = 0.0
-    e_gross = 0.0  # sum of |input| over pieces: the scale of the balance's rounding
-    n_ss = 0
-    n_se = 0
-    n_rv = 0
-    # state at the start of an interval
-    y = 0.0
-    yp = 0.0
-    lam = 0.0
-    sig = 0.0
-    sticking = False
-    from_event = False
-    last_kind = -1
-    status = ST_REST
-    tau_rest = 0.0
-    done = False
-    n_total = n_int + n_post_max
-    kk = 0
-    for kk in range(n_total):
-        post = kk >= n_int
-        if post:
-            c0 = f_post
-            c1 = 0.0
-            c2 = 0.0
-            c3 = 0.0
-            x0 = x_post
-            x1 = 0.0
-            x2 = 0.0
-            x3 = 0.0
-            hk = h_post
-            tau0 = n_int * h + (kk - n_int) * h_post
-        else:
-            c0 = coef[kk, 0]
-            c1 = coef[kk, 1]
-            c2 = coef[kk, 2]
-            c3 = coef[kk, 3]
-            x0 = xcoef[kk, 0]
-            x1 = xcoef[kk, 1]
-            x2 = xcoef[kk, 2]
-            x3 = xcoef[kk, 3]
-            hk = h
-            tau0 = kk * h
-        if kk == n_int:
-            # the record has ended: the support is at rest from here on
-            if jump != 0.0:
-                if sticking:
-                    sticking = False
-                    yp = jump
-                    sig = 1.0 if yp > 0.0 else -1.0
-                    from_event = False
-                    if n_ev >= cap:
-                        status = ST_EVENT_BUDGET
-                        break
-                    ev_tau[n_ev] = tau0
-                    ev_y[n_ev] = y
-                    ev_kind[n_ev] = K_STICK_END
-                    n_ev += 1
-                    n_se += 1
-                    last_kind = K_STICK_END
-                else:
-                    yp_old = yp
-                    yp += jump
-                    if abs(yp) <= 64.0 * EPS * (abs(yp_old) + abs(jump)):
-                        # the support stops at the mass's own (absolute) velocity 0,
-                        # e.g. a mass resting at -eta sig while the belt slid under it:
-                        # v_rel = 0 within rounding, an end of sliding
-                        yp = 0.0
-                        fr = y - c0
-                        if n_ev >= cap:
-                            status = ST_EVENT_BUDGET
-                            break
-                        ev_tau[n_ev] = tau0
-                        ev_y[n_ev] = y
-                        if abs(fr) <= eta:
-                            ev_kind[n_ev] = K_STICK_START
-                            n_ss += 1
-                            last_kind = K_STICK_START
-                            sticking = True
-                            lam = y
-                        else:
-                            ev_kind[n_ev] = K_REVERSAL
-                            n_rv += 1
-                            last_kind = K_REVERSAL
-                            sig = -1.0 if fr > 0.0 else 1.0
-                            from_event = True
-                        n_ev += 1
-                        if abs(y) > peak_y:
-                            peak_y = abs(y)
-                            tau_peak_y = tau0
-                    else:
-                        sig = 1.0 if yp > 0.0 else -1.0
-            if sticking and abs(lam - c0) <= 1.0:
-                tau_rest = tau0
-                done = True
-        if kk == 0:
-            # start rule: at rest relative to the surface, stick iff |f_req(0)| <= 1
-            fr = y - c0
-            if yp == 0.0 and abs(fr) <= 1.0:
-                sticking = True
-                lam = y
-            elif yp == 0.0:
-                sticking = False
-                sig = -1.0 if fr > 0.0 else 1.0
-                from_event = True
-            else:
-                sig = 1.0 if yp > 0.0 else -1.0
-        if done:
-            break
-        s = 0.0
-        n_here = 0
-        while True:
-            n_here += 1
-            if n_here > MAX_EVENTS_PER_INTERVAL:
-                status = ST_INTERVAL_BUDGET
-                done = True
-                break
-            if sticking:
-                prm[P_LAM] = lam
-                prm[P_C0] = c0
-                prm[P_C1] = c1
-                prm[P_C2] = c2
-                prm[P_C3] = c3
-                bound = abs(c0) + (abs(c1) + (abs(c2) + abs(c3) * hk) * hk) * hk
-                out = Z_NONE
-                s_hit = hk
-                b_hit = 0.0
-                if abs(lam) + bound >= 1.0:
-                    b2 = 2.0 * abs(c2) + 6.0 * abs(c3) * hk
-                    b3 = 6.0 * abs(c3)
-                    tolg = 64.0 * EPS * (1.0 + abs(lam) + bound)
-                    for bi in range(2):
-                        b = 1.0 if bi == 0 else -1.0
-                        prm[P_SIG] = b
-                        sa = s
-                        for _t in range(64):
-                            o, sr = _first_zero(1, prm, sa, s_hit, b2, b3, tolg, root_tol)
-                            if o == Z_TOUCH:
-                                # a tangential touch of |f_req| = 1 does not end sticking
-                                g, g1, g2 = _eval(1, prm, sr)
-                                tt = math.inf if b3 == 0.0 else 1.5 * max(g2, 0.0) / b3
-                                if g2 <= 0.0 or sr + tt >= s_hit:
-                                    o = Z_NONE
-                                    break
-                                sa = sr + tt
-                                continue
-                            break
-                        if o == Z_ROOT and sr <= s_hit:
-                            out = Z_ROOT
-                            s_hit = sr
-                            b_hit = b
-                        elif o == Z_BUDGET or o == Z_DEGENERATE:
-                            out = o
-                            s_hit = sr
-                            break
-                if out == Z_ROOT and not post and s_hit >= hk - root_tol:
-                    # |f_req| reaches 1 on the sample instant ending the interval, where
-                    # the forcing's slope changes: it is a release only if f_req goes on
-                    # outward in the next interval (else |f_req| touched 1 at a kink)
-                    if kk + 1 < n_int:
-                        fn1 = coef[kk + 1, 1]
-                    else:
-                        fn1 = 0.0  # the support rests after the record: F constant
-                    if b_hit * fn1 >= 0.0:  # d(1 - b f_req)/ds = b F' >= 0: not outward
-                        out = Z_NONE
-                        s_hit = hk
-                if out == Z_BUDGET or out == Z_DEGENERATE:
-                    status = ST_SEARCH_BUDGET if out == Z_BUDGET else ST_DEGENERATE
-                    tau_rest = tau0 + s_hit  # where the run stopped (a diagnostic)
-                    done = True
-                    break
-                s_b = s_hit
-                # outputs over [s, s_b] while sticking
-                if want_energy:
-                    a_in, a_d = _energy_piece(1, prm, s, s_b, kappa, zeta, eta, x0, x1, x2,
-                                              x3, c0, c1, c2, c3)
-                    e_in += a_in
-                    e_gross += abs(a_in)
-                    e_damp += a_d
-                for sx in (s, s_b):
-                    av = abs(_accel(1, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3))
-                    if av > peak_a:
-                        peak_a = av
-                        tau_peak_a = tau0 + sx
-                while js < m and sample_tau[js] <= tau0 + s_b:
-                    sx = max(sample_tau[js] - tau0, s)
-                    samples[js, 0] = lam
-                    samples[js, 1] = 0.0
-                    samples[js, 2] = _accel(1, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1,
-                                            c2, c3)
-                    samples[js, 3] = 1.0
-                    js += 1
-                if out == Z_NONE:
-                    break
-                # stick end at f_req = b_hit: slide with sig = -b
-                if n_ev >= cap:
-                    status = ST_EVENT_BUDGET
-                    done = True
-                    break
-                ev_tau[n_ev] = tau0 + s_b
-                ev_y[n_ev] = lam
-                ev_kind[n_ev] = K_STICK_END
-                n_ev += 1
-                n_se += 1
-                last_kind = K_STICK_END
-                sticking = False
-                sig = -b_hit
-                y = lam
-                yp = 0.0
-                from_event = True
-                s = s_b
-                continue
-            # sliding
-            r, d1, d2, d3 = _setup_slide(prm, sig, s, y, yp, c0, c1, c2, c3, eta, zeta, q,
-                                         rt)
-            if from_event:
-                prm[P_YP0] = 0.0
-            b2 = k3 * r + 6.0 * abs(d3)
-            b3 = k4 * r
-            scale = r + abs(d1) + (2.0 * abs(d2) + 3.0 * abs(d3) * hk) * hk + eta + 1e-300
-            tolg = 64.0 * EPS * scale
-            o, sr = _first_zero(0, prm, s, hk, b2, b3, tolg, root_tol, from_event)
-            if o == Z_DEGENERATE and from_event and last_kind == K_REVERSAL and n_ev > 0:
-                # a reversal with |f_req| = eta + (rounding) whose block cannot leave:
-                # the tangential case, it sticks (|f_req| <= 1 as eta <= 1)
-                ev_kind[n_ev - 1] = K_STICK_START
-                n_rv -= 1
-                n_ss += 1
-                last_kind = K_STICK_START
-                sticking = True
-                lam = y
-                from_event = False
-                if post:
-                    tau_rest = tau0 + s
-                    done = True
-                    break
-                continue
-            if o == Z_DEGENERATE and from_event and last_kind == K_STICK_END and n_ev > 0:
-                # a stick end at eta = 1 the block cannot leave, e.g. on a sample instant
-                # where f_req' turns inward (the forcing's slope jumps there): |f_req| only
-                # touched 1, sticking goes on (a repeat is bounded by the interval budget)
-                n_ev -= 1
-                n_se -= 1
-                last_kind = K_STICK_START
-                sticking = True
-                lam = y
-                from_event = False
-                continue
-            if o == Z_BUDGET or o == Z_DEGENERATE:
-                status = ST_SEARCH_BUDGET if o == Z_BUDGET else ST_DEGENERATE
-                tau_rest = tau0 + sr  # where the run stopped (a diagnostic)
-                done = True
-                break
-            s_b = hk if o == Z_NONE else sr
-            ya, _, _, _ = _slide_state(prm, s)
-            yb, ypb, _, _ = _slide_state(prm, s_b)
-            if not (math.isfinite(yb) and math.isfinite(ypb)):
-                status = ST_NONFINITE
-                done = True
-                break
-            e_fric += eta * abs(yb - ya)
-            if want_energy:
-                a_in, a_d = _energy_piece(0, prm, s, s_b, kappa, zeta, eta, x0, x1, x2, x3,
-                                          c0, c1, c2, c3)
-                e_in += a_in
-                e_gross += abs(a_in)
-                e_damp += a_d
-            for sx in (s, s_b):
-                av = abs(_accel(0, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3))
-                if av > peak_a:
-                    peak_a = av
-                    tau_peak_a = tau0 + sx
-            av, sx = _slide_peak_accel(prm, s, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2,
-                                       c3)
-            if av > peak_a:
-                peak_a = av
-                tau_peak_a = tau0 + sx
-            while js < m and sample_tau[js] <= tau0 + s_b:
-                sx = max(sample_tau[js] - tau0, s)
-                yy, yyp, _, _ = _slide_state(prm, sx)
-                samples[js, 0] = yy
-                samples[js, 1] = yyp
-                samples[js, 2] = _accel(0, prm, sx, eta, zeta, x0, x1, x2, x3, c0, c1, c2,
-                                        c3)
-                samples[js, 3] = 0.0
-                js += 1
-            y = yb
-            # a zero-length piece (an event on the interval's end) hands its event on to
-            # the next interval, where the forcing's slope may differ
-            from_event = from_event and o == Z_NONE and s_b == s
-            if o == Z_NONE:
-                yp = ypb
-                if post:
-                    # over- or critically damped creep: the free motion can approach
-                    # its equilibrium y* = f_post - eta sig without v_rel ever reaching
-                    # 0; there |f_req| = eta <= 1, so within rounding of y* it is at
-                    # rest for ever (recorded as a stick start)
-                    ystar = f_post - eta * sig
-                    if math.hypot(y - ystar, yp) <= 64.0 * EPS * (abs(ystar) + 1.0):
-                        if n_ev >= cap:
-                            status = ST_EVENT_BUDGET
-                            done = True
-                            break
-                        ev_tau[n_ev] = tau0 + hk
-                        ev_y[n_ev] = y
-                        ev_kind[n_ev] = K_STICK_START
-                        n_ev += 1
-                        n_ss += 1
-                        if abs(y) > peak_y:
-                            peak_y = abs(y)
-                            tau_peak_y = tau0 + hk
-                        yp = 0.0
-                        sticking = True
-                        lam = y
-                        tau_rest = tau0 + hk
-                        done = True
-                break
-            # end of sliding: v_rel = 0 exactly
-            yp = 0.0
-            fr = y - (((c3 * sr + c2) * sr + c1) * sr + c0)
-            if abs(y) > peak_y:
-                peak_y = abs(y)
-                tau_peak_y = tau0 + sr
-            if n_ev >= cap:
-                status = ST_EVENT_BUDGET
-                done = True
-                break
-            ev_tau[n_ev] = tau0 + sr
-            ev_y[n_ev] = y
-            s = sr
-            if abs(fr) <= eta or (o == Z_TOUCH and abs(fr) <= 1.0):
-                # modified Coulomb law: sticking starts iff |f_req| <= eta
-                # (a tangential touch has |f_req| = eta: it sticks)
-                ev_kind[n_ev] = K_STICK_START
-                n_ss += 1
-                n_ev += 1
-                last_kind = K_STICK_START
-                sticking = True
-                lam = y
-                if post:
-                    # no forcing left: |f_req| = |lam - f_post| <= eta <= 1 for ever
-                    tau_rest = tau0 + sr
-                    done = True
-                    break
-            else:
-                ev_kind[n_ev] = K_REVERSAL
-                n_rv += 1
-                n_ev += 1
-                last_kind = K_REVERSAL
-                sig = -1.0 if fr > 0.0 else 1.0
-                from_event = True
-        if done:
-            break
-    # final state: a run that neither came to rest nor hit another budget ran out of
-    # post-record intervals
-    if status == ST_REST and not done:
-        status = ST_POST_BUDGET
-    yf = lam if sticking else y
-    # dense samples after the rest: the mass sits at lam, the support at x_post
-    while js < m:
-        samples[js, 0] = yf
-        samples[js, 1] = 0.0 if sticking else yp
-        samples[js, 2] = (lam - f_post) - (lam + x_post) if sticking else math.nan
-        samples[js, 3] = 1.0 if sticking else 0.0
-        js += 1
-    res[R_PEAK_Y] = peak_y
-    res[R_TAU_PEAK_Y] = tau_peak_y
-    res[R_PEAK_A] = peak_a
-    res[R_TAU_PEAK_A] = tau_peak_a
-    res[R_E_IN] = e_in
-    res[R_E_FRIC] = e_fric
-    res[R_E_DAMP] = e_damp
-    qf = yf + x_post
-    qpf = (0.0 if sticking else yp)
-    res[R_E_FINAL] = 0.5 * (qf * qf + qpf * qpf) if kappa == 0.0 else \
-        0.5 * (yf * yf + qpf * qpf)
-    res[R_Y_FINAL] = yf
-    res[R_TAU_REST] = tau_rest
-    res[R_N_STICK_START] = n_ss
-    res[R_N_STICK_END] = n_se
-    res[R_N_REVERSAL] = n_rv
-    res[R_N_POST] = max(kk - n_int + 1, 0)
-    res[R_E_GROSS] = e_gross
-    return status, n_ev
+    prm[W_K3] = k3
+    prm[W_K4] = k4
+    prm[W_ROOT_TOL] = root_tol
+    prm[W_H] = h
+    prm[W_H_POST] = h_post
+    prm[W_JUMP] = jump
+    prm[W_F_POST] = f_post
+    prm[W_X_POST] = x_post
+    prm[W_ENERGY] = 1.0 if want_energy else 0.0
+    iv = np.zeros(N_I, dtype=np.int64)
+    iv[I_LAST_KIND] = -1
+    iv[I_STATUS] = ST_REST
+    _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm, iv)
+    return iv[I_STATUS], iv[I_N_EV]
 
 
 # ---------------------------------------------------------------------------
