@@ -10,6 +10,9 @@ rule scene_dataset:
         f"{RESULTS}/logs/{{group}}/{{single}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/{{group}}/{{single}}.tsv"
+    # before the chunks: a study (the claims ledger, ~12 s) is the longest single job, and
+    # started last it would run alone on one core at the end
+    priority: 20
     conda:
         "../../environment.yml"
     threads: 1
