@@ -141,7 +141,8 @@ def test_archive_of_a_user_study_verifies_and_redraws(study, tmp_path):
     arc = results / "archive" / f"{archive_name(config)}.tar.gz"
     assert verify_archive(arc) == []
     made = figures_from_archive(arc, tmp_path / "figs")
-    assert {p.name for p in made} == {f"{s}.png" for s in config["scenes"]}
+    assert {p.name for p in made} == {f"{s}.{ext}" for s in config["scenes"]
+                                      for ext in ("png", "pdf")}
 
 
 def test_cli_sweep_writes_the_workflow_dataset(study, tmp_path, capsys):
