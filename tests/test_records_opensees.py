@@ -146,3 +146,55 @@ def test_inputs_are_validated_before_openseespy_is_needed(kw, match):
 
     with pytest.raises(ParameterError, match=match):
         opensees_isolator_response(_synthetic(n=100), T, MU, **kw)
+
+
+@needs_opensees
+def test_the_isolator_trade_study_scene_measures_error_against_cost(tmp_path):
+    """The trade study's OpenSees part: each run's errors are against the exact response
+    of the same problem, they shrink as k_i grows at a resolving step, and the scene
+    writes its CF dataset, figure and table."""
+    import numpy as np
+
+    from stickslip.model import io
+    from stickslip.workflow import pipeline
+    from stickslip.workflow.registry import KINDS
+
+    t = np.arange(800) * 0.01
+    acc = 0.3 * np.sin(2.0 * t) * np.exp(-t / 3.0)  # a decaying pulse train, in g
+    path = tmp_path / "pulse.txt"
+    path.write_text("\n".join(f"{a:.10e} {b:.10e}" for a, b in zip(t, acc)))
+    cfg = {"scenes": {"ts": {"kind": "isolator_trade_study",
+                             "record": {"path": str(path), "units": "g"},
+                             "period": 2.0, "k_init_factors": [1e3, 1e5],
+                             "steps_per_sample": [1, 16], "repeats": 2}}}
+    ds = pipeline.compute_dataset(cfg, "ts")
+    kind = KINDS["isolator_trade_study"]
+    assert kind.required_variables <= set(ds.variables)
+    method = ds["method"].values
+    from stickslip import read_record
+
+    rec = read_record(path, units="g")
+    exact = isolator_response(rec, 2.0, 0.05)
+    assert ds.attrs["exact_peak_displacement"] == float(exact.peak_displacement)
+    assert list(method) == ["exact", "exact_no_energy"] + ["opensees"] * 4
+    assert np.all(ds["peak_rel_error"].values[:2] == 0) and np.all(ds["ok"].values == 1)
+    osr = ds.where(ds["method"] == "opensees", drop=True)
+    fine = osr.where(osr["steps_per_sample"] == 16, drop=True)
+    err = np.abs(fine["peak_rel_error"].values)
+    assert err[1] < err[0] / 3 and err[1] < 2e-3  # k_i 1e5 k against 1e3 k
+    # OpenSees at a resolving step costs more than the exact run
+    assert float(fine["cpu_seconds"].min()) > float(ds["cpu_seconds"].values[0])
+    out = tmp_path / "ts.nc"
+    io.write_netcdf(ds, out)
+    with io.open_checked(out) as back:  # CF metadata and provenance
+        assert back.sizes["run"] == 6 and back.attrs["record_sha256"]
+    pipeline.write_tables(cfg, "ts", [str(out)], tmp_path / "tables")
+    rows = (tmp_path / "tables" / "ts.csv").read_text().splitlines()
+    assert rows[0].startswith("method,k_init_factor") and len(rows) == 7
+    pipeline.plot_figure(cfg, "ts", [str(out)], tmp_path / "ts")
+    assert (tmp_path / "ts.png").stat().st_size > 0 and (tmp_path / "ts.pdf").exists()
+    with pytest.raises(ParameterError, match="steps_per_sample must be a non-empty list"):
+        from stickslip.records.trade import isolator_trade_study
+
+        isolator_trade_study(rec, 2.0, 0.05, steps_per_sample=[0])
+    assert pipeline.plan(cfg).targets()[0] == "figures/ts.png"

@@ -18,7 +18,8 @@ import numpy as np
 
 from .plotting import BLUE, GREY, RED, _plt
 
-__all__ = ["record_response_figure", "spectrum_maps", "spectrum_lines", "SPECTRUM_PANELS"]
+__all__ = ["record_response_figure", "spectrum_maps", "spectrum_lines", "SPECTRUM_PANELS",
+           "isolator_trade_figure"]
 
 G = 9.80665
 
@@ -162,5 +163,46 @@ def spectrum_lines(ds, mu_lines=5):
     for j in range(len(recs), nrow * ncol):
         axes[j // ncol, j % ncol].set_visible(False)
     fig.suptitle(_spectrum_title(ds), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def isolator_trade_figure(ds):
+    """OpenSees against the exact isolator: |error| of the peak (relative) and of the
+    residual displacement (mm) against CPU seconds, one line per initial stiffness
+    k_i through its steps per sample (in that order: Newton's failures make a coarse step
+    cost more); the exact runs' CPU times as vertical lines."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    method = ds["method"].values
+    ok = ds["ok"].values == 1
+    cpu = ds["cpu_seconds"].values
+    kfs = ds["k_init_factor"].values
+    steps = ds["steps_per_sample"].values
+    panels = ((axes[0], np.abs(ds["peak_rel_error"].values), "|peak error| / peak"),
+              (axes[1], 1e3 * np.abs(ds["residual_error"].values), "|residual error| (mm)"))
+    colours = plt.get_cmap("viridis")
+    opensees_kfs = sorted({float(k) for k, m in zip(kfs, method) if m == "opensees"})
+    for ax, err, label in panels:
+        for i, kf in enumerate(opensees_kfs):
+            m = ok & (method == "opensees") & (kfs == kf)
+            if m.any():
+                order = np.argsort(steps[m])  # along the refinement of the step
+                ax.plot(cpu[m][order], np.maximum(err[m][order], 1e-16), "o-", ms=4,
+                        color=colours(i / max(1, len(opensees_kfs) - 1) * 0.85),
+                        label=f"OpenSees $k_i = 10^{{{np.log10(kf):.3g}}}\\,k$")
+        for name, ls in (("exact", "-"), ("exact_no_energy", ":")):
+            m = method == name
+            if m.any():
+                ax.axvline(float(cpu[m][0]), color=RED, ls=ls,
+                           label="exact" + (" (no energy budget)" if ls == ":" else ""))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("CPU seconds")
+        ax.set_ylabel(label)
+    axes[0].legend(fontsize=6)
+    a = ds.attrs
+    fig.suptitle(f"{a.get('record', '')}: $T = {a['period']:g}$ s, $\\mu = {a['mu']:g}$ "
+                 f"(exact peak {100 * a['exact_peak_displacement']:.3g} cm)", fontsize=9)
     fig.tight_layout()
     return fig

@@ -214,3 +214,73 @@ register(SceneKind(
                                 "several friction coefficients mu (the classic design "
                                 "chart), one panel per record.")),
     extra={"comment": _COMMENT}))
+
+
+# --- isolator_trade_study -----------------------------------------------------------
+
+def _trade_check(key, s):
+    import importlib.util
+
+    _locate(f"{key}.record", s["record"])
+    _need(importlib.util.find_spec("openseespy") is not None, f"{key}.kind",
+          "isolator_trade_study runs OpenSees: pip install 'stickslip[peers]' (on Debian "
+          "also apt-get install libblas3 liblapack3)")
+
+
+def _trade_compute(scene, s, part, log):
+    from stickslip.records.trade import isolator_trade_study
+
+    src, rec = _locate("record", s["record"])
+    ds = isolator_trade_study(rec, s["period"], s["mu"], k_init_factors=s["k_init_factors"],
+                              steps_per_sample=s["steps_per_sample"], repeats=s["repeats"],
+                              log=log)
+    ds.attrs.update({"record_path": src.origin or src.path, "record_sha256": src.sha256})
+    return ds
+
+
+def _trade_tables(scene, s, datasets, out_dir, log):
+    ds = datasets["main"]
+    cols = ("method", "k_init_factor", "steps_per_sample", "cpu_seconds", "peak_rel_error",
+            "residual_error", "newton_failures", "ok")
+    lines = [",".join(cols)]
+    for i in range(ds.sizes["run"]):
+        lines.append(",".join(str(ds[c].values[i]) for c in cols))
+    from stickslip.model.io import write_text_atomic
+
+    write_text_atomic(out_dir / f"{scene}.csv", "\n".join(lines) + "\n")
+    log(f"wrote {scene}.csv ({ds.sizes['run']} runs)")
+
+
+register(SceneKind(
+    name="isolator_trade_study",
+    description="speed against accuracy on a recorded earthquake: OpenSees (zeroLength + "
+                "ElasticPP, Newmark) over initial stiffness x step against the exact isolator",
+    settings={"record": {**_RECORD, "default": "el_centro"},
+              "period": {**_POS, "default": 2.5,
+                         "description": "isolation period 2 pi sqrt(m/k) (s)"},
+              "mu": {**_POS, "default": 0.05,
+                     "description": "friction coefficient (static = kinetic: OpenSees has one)"},
+              "k_init_factors": {"type": "array", "minItems": 1,
+                                 "items": {"type": "number", "minimum": 1},
+                                 "default": [1e4, 1e6, 1e8],
+                                 "description": "OpenSees initial stiffness over k"},
+              "steps_per_sample": {"type": "array", "minItems": 1,
+                                   "items": {"type": "integer", "minimum": 1,
+                                             "maximum": 4096},
+                                   "default": [1, 4, 16, 64],
+                                   "description": "OpenSees analysis steps per record sample"},
+              "repeats": {"type": "integer", "minimum": 1, "maximum": 100, "default": 3,
+                          "description": "timing repeats of the exact run (median)"}},
+    group="studies",
+    caption="Speed against accuracy on a recorded earthquake: the error of OpenSees's peak "
+            "displacement (relative) and residual displacement against its CPU time, one line "
+            "per initial stiffness k_i through its steps per record sample; vertical lines: "
+            "the exact run's CPU time, with and without its energy budget.",
+    tables_caption="Every run: method, k_i / k, steps per sample, CPU seconds, peak and "
+                   "residual errors against the exact response, Newton failures.",
+    required_variables=frozenset({"method", "cpu_seconds", "peak_rel_error", "residual_error",
+                                  "ok"}),
+    compute=_trade_compute, check=_trade_check, tables=_trade_tables,
+    inputs=_response_inputs,
+    figures=(FigureSpec(plot=_draw("stickslip.paper.record_figures", "isolator_trade_figure")),),
+    extra={"comment": _COMMENT}))
