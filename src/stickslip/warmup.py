@@ -99,8 +99,8 @@ def warm_bytecode() -> int:
         for name in (*PRELOAD, *BYTECODE_MODULES):
             try:
                 importlib.import_module(name)
-            except ImportError:  # an optional extra that is not installed
-                pass
+            except Exception:  # noqa: BLE001 -- an extra not installed, or a module that
+                pass           # fails here: its bytecode is a speed-up, never a need
     finally:
         sys.dont_write_bytecode = before
     return len(sys.modules)
