@@ -194,7 +194,7 @@ def test_the_isolator_trade_study_scene_measures_error_against_cost(tmp_path):
     pipeline.plot_figure(cfg, "ts", [str(out)], tmp_path / "ts")
     assert (tmp_path / "ts.png").stat().st_size > 0 and (tmp_path / "ts.pdf").exists()
     with pytest.raises(ParameterError, match="steps_per_sample must be a non-empty list"):
-        from stickslip.records.trade import isolator_trade_study
+        from stickslip.peers.isolator_trade import isolator_trade_study
 
         isolator_trade_study(rec, 2.0, 0.05, steps_per_sample=[0])
     assert pipeline.plan(cfg).targets()[0] == "figures/ts.png"

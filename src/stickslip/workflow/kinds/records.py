@@ -228,7 +228,7 @@ def _trade_check(key, s):
 
 
 def _trade_compute(scene, s, part, log):
-    from stickslip.records.trade import isolator_trade_study
+    from stickslip.peers.isolator_trade import isolator_trade_study
 
     src, rec = _locate("record", s["record"])
     ds = isolator_trade_study(rec, s["period"], s["mu"], k_init_factors=s["k_init_factors"],

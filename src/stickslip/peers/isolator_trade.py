@@ -12,27 +12,16 @@ OpenSees's friction has one coefficient, so the study is at ``mu_static = mu`` (
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from stickslip.model.params import ParameterError
+
+from .trade_study import _timed
 
 __all__ = ["isolator_trade_study", "DEFAULT_K_INIT_FACTORS", "DEFAULT_STEPS_PER_SAMPLE"]
 
 DEFAULT_K_INIT_FACTORS = (1e4, 1e6, 1e8)
 DEFAULT_STEPS_PER_SAMPLE = (1, 4, 16, 64)
-
-
-def _median_cpu(fn, repeats):
-    """Median CPU seconds of ``repeats`` calls of ``fn`` (after one untimed call)."""
-    fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.process_time()
-        fn()
-        times.append(time.process_time() - t0)
-    return float(np.median(times))
 
 
 def _check_grid(name, values, low, integer):
@@ -80,8 +69,8 @@ def isolator_trade_study(record, period, mu, *, k_init_factors=DEFAULT_K_INIT_FA
     """
     import xarray as xr
 
-    from .opensees import import_opensees, opensees_isolator_response
-    from .response import isolator_response
+    from stickslip.records import isolator_response
+    from stickslip.records.opensees import import_opensees, opensees_isolator_response
 
     kfs = _check_grid("k_init_factors", k_init_factors, 1.0, False)
     subs = _check_grid("steps_per_sample", steps_per_sample, 1, True)
@@ -94,8 +83,9 @@ def isolator_trade_study(record, period, mu, *, k_init_factors=DEFAULT_K_INIT_FA
     say = log or (lambda msg: None)
     rows = []
     for method, energy in (("exact", True), ("exact_no_energy", False)):
-        cpu = _median_cpu(lambda e=energy: isolator_response(record, period, mu, energy=e),
-                          repeats)
+        run = (lambda e=energy: isolator_response(record, period, mu, energy=e))
+        run()  # untimed: loads the kernel
+        _, cpu = _timed(run, repeats)
         rows.append((method, np.nan, 0, cpu, 0.0, 0.0, 0, 1))
         say(f"{method}: {1e3 * cpu:.3f} ms CPU (median of {repeats})")
     for kf in kfs:
