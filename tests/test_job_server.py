@@ -179,6 +179,8 @@ def test_the_servers_matplotlib_warm_up_writes_nothing_and_leaves_no_figure(tmp_
     monkeypatch.chdir(tmp_path)
     import matplotlib.mathtext as mathtext
 
+    # unbuilt, as in a fresh server (another test in this process may have drawn)
+    monkeypatch.setattr(mathtext.MathTextParser, "_parser", None)
     before = set(plt.get_fignums())
     plotting.warm_matplotlib()
     assert set(plt.get_fignums()) == before
