@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from stickslip import ParameterError, PhysicalSystem, simulate
-from stickslip.model.params import validate_model, validate_phase
+from stickslip.model.params import validate_extended, validate_model, validate_phase
 
 
 def test_dimensionless_groups_and_scales():
@@ -69,3 +69,19 @@ def test_scalar_fast_path_refuses_exactly_what_the_array_path_refuses(name, valu
     for bad in (-1e-300, 2 * math.pi, float("nan"), 7):
         with pytest.raises(ParameterError, match="phase0"):
             validate_phase("phase0", bad)
+
+
+class _NoRepr(np.ndarray):
+    """An array whose repr fails: a check that formats its message eagerly breaks."""
+
+    def __repr__(self):
+        raise AssertionError("repr of a valid parameter array was built")
+
+
+def test_valid_arrays_are_checked_without_formatting_their_message():
+    # a sweep chunk validates ~100 batches; each eager repr cost ~0.4 ms
+    arr = np.linspace(0.1, 1.0, 50).view(_NoRepr)
+    validate_model(arr, arr, arr)
+    validate_extended(arr, arr, arr + 2.0, arr)
+    with pytest.raises(ParameterError, match=r"a \(dimensionless.*got array\(\[-1"):
+        validate_model(np.array([-1.0, 2.0]), 1.0, 0.5)

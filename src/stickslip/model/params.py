@@ -60,17 +60,21 @@ def validate_model(a, Omega, eta):
         a_f, om_f, eta_f = float(a_), float(om_), float(eta_)
         if a_f >= 0 and om_f > 0 and 0 <= eta_f <= 1:
             return a_, om_, eta_  # in range: skip the element-wise reductions
-    _refuse(a_ < 0, f"a (dimensionless base amplitude A/x_s) must be >= 0, got {a!r}")
-    _refuse(om_ <= 0, f"Omega (frequency ratio omega_b/omega) must be > 0, got {Omega!r}")
+    _refuse(a_ < 0, "a (dimensionless base amplitude A/x_s) must be >= 0, got {!r}", a)
+    _refuse(om_ <= 0, "Omega (frequency ratio omega_b/omega) must be > 0, got {!r}", Omega)
     _refuse((eta_ < 0) | (eta_ > 1),
-            f"eta (kinetic/static friction ratio F_k/F_s) must lie in [0, 1], got {eta!r}")
+            "eta (kinetic/static friction ratio F_k/F_s) must lie in [0, 1], got {!r}", eta)
     return a_, om_, eta_
 
 
-def _refuse(bad, message):
-    """Raise ParameterError(message) where any element of ``bad`` is true."""
+def _refuse(bad, message, value):
+    """Raise ParameterError(message.format(value)) where any element of ``bad`` is true.
+
+    The message is formatted only then: the repr of a sweep's parameter arrays costs
+    ~0.4 ms each, and a sweep chunk validates ~100 batches.
+    """
     if np.any(bad):
-        raise ParameterError(message)
+        raise ParameterError(message.format(value))
 
 
 def validate_extended(zeta, a_A, Omega_A, phi_A):
@@ -92,10 +96,10 @@ def validate_extended(zeta, a_A, Omega_A, phi_A):
     aa = _as_array("a_A", a_A)
     oa = _as_array("Omega_A", Omega_A)
     ph = validate_phase("phi_A", phi_A, "spring support phase at tau = 0")
-    _refuse(z < 0, f"zeta (damping ratio c/(2 sqrt(k m))) must be >= 0, got {zeta!r}")
-    _refuse(aa < 0, f"a_A (spring support amplitude A_A/x_s) must be >= 0, got {a_A!r}")
-    _refuse(oa <= 0, f"Omega_A (spring support frequency ratio omega_A/omega) must be > 0, "
-                     f"got {Omega_A!r}")
+    _refuse(z < 0, "zeta (damping ratio c/(2 sqrt(k m))) must be >= 0, got {!r}", zeta)
+    _refuse(aa < 0, "a_A (spring support amplitude A_A/x_s) must be >= 0, got {!r}", a_A)
+    _refuse(oa <= 0, "Omega_A (spring support frequency ratio omega_A/omega) must be > 0, "
+                     "got {!r}", Omega_A)
     z, aa, oa = np.broadcast_arrays(z, aa, oa)
     if np.any((z == 0) & (aa > 0) & (np.abs((1 - oa) * (1 + oa)) < 1e-6)):
         raise ParameterError(
