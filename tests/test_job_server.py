@@ -131,6 +131,58 @@ def test_the_server_ends_with_the_workflow(tmp_path):
     assert not os.path.exists(path)
 
 
+JOB_MODULES = """
+import sys, time
+from types import SimpleNamespace
+from stickslip.workflow import support
+sm = SimpleNamespace(log=[sys.argv[2]], threads=1, rule="demo")
+def body(log):
+    have = [m for m in ("slow_first", "slow_a", "slow_b") if m in sys.modules]
+    open(sys.argv[1], "w").write(" ".join([repr(time.time()), *have]))
+support.run(sm, body)
+"""
+
+
+def test_the_figure_modules_load_after_the_server_listens_and_never_before_a_waiting_job(
+        tmp_path):
+    # modules that take a second to import, and write when they start
+    for name, pause in (("slow_first", 0.5), ("slow_a", 1.0), ("slow_b", 1.0)):
+        (tmp_path / f"{name}.py").write_text(
+            f"import time\nopen({str(tmp_path / name)!r} + '.t', 'w').write(repr(time.time()))"
+            f"\ntime.sleep({pause})\n")
+    sock = str(tmp_path / "s" / "server.sock")
+    os.mkdir(tmp_path / "s")
+    code = (f"import sys; sys.path.insert(0, {str(tmp_path)!r})\n"
+            "from stickslip.workflow import support\n"
+            f"support.serve({sock!r}, {os.getpid()}, idle=120, preload=('slow_first',),"
+            " later=('slow_a', 'slow_b'))\n")
+    srv = subprocess.Popen([sys.executable, "-c", code])
+    script = tmp_path / "job.py"
+    script.write_text(JOB_MODULES)
+    env = {**os.environ, support.SERVER_VAR: sock, support.SERVER_PID_VAR: str(srv.pid)}
+
+    def job(name):  # started before the server listens: it waits for the socket
+        return subprocess.Popen([sys.executable, str(script), str(tmp_path / name),
+                                 str(tmp_path / f"{name}.log")], env=env)
+
+    try:
+        first = job("first")
+        assert first.wait(timeout=120) == 0
+        seen = (tmp_path / "first").read_text().split()[1:]
+        # the first stage was in before the server listened; the fork came before the
+        # last module's import began (a module is in sys.modules from its first line)
+        assert "slow_first" in seen and "slow_b" not in seen
+        assert _wait(lambda: (tmp_path / "slow_b.t").exists(), 60)
+        time.sleep(1.5)  # slow_b imported
+        assert job("later").wait(timeout=120) == 0
+        assert (tmp_path / "later").read_text().split()[1:] == ["slow_first", "slow_a",
+                                                                "slow_b"]
+        assert "server yes" in (tmp_path / "later.log").read_text()
+    finally:
+        srv.terminate()
+        srv.wait(timeout=60)
+
+
 @pytest.mark.slow
 def test_results_do_not_depend_on_the_server(tmp_path):
     """The same datasets (values and metadata) and PNG figures with and without it."""

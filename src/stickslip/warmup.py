@@ -71,7 +71,8 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
     return time.perf_counter() - t0
 
 
-#: besides what a pipeline job imports (:data:`stickslip.workflow.support.PRELOAD`):
+#: besides what a pipeline job imports (:data:`stickslip.workflow.support.PRELOAD` and
+#: :data:`~stickslip.workflow.support.PRELOAD_FIGURES`):
 #: Snakemake's own process and a job's script preamble, the CLI, the records layer
 BYTECODE_MODULES = ("snakemake.cli", "snakemake.script", "stickslip.cli", "stickslip.records",
                     "stickslip.records.spectrum", "stickslip.continuation")
@@ -94,9 +95,9 @@ def warm_bytecode() -> int:
     before = sys.dont_write_bytecode
     sys.dont_write_bytecode = False
     try:
-        from stickslip.workflow.support import PRELOAD
+        from stickslip.workflow.support import PRELOAD, PRELOAD_FIGURES
 
-        for name in (*PRELOAD, *BYTECODE_MODULES):
+        for name in (*PRELOAD, *PRELOAD_FIGURES, *BYTECODE_MODULES):
             try:
                 importlib.import_module(name)
             except Exception:  # noqa: BLE001 -- an extra not installed, or a module that

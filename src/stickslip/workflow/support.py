@@ -135,13 +135,20 @@ SERVER_PID_VAR = "STICKSLIP_JOB_SERVER_PID"
 _CHILD = None      # in a forked job: the connection to the waiting job process
 _CLIENT = {}       # in a forked job: the job process's start (epoch s) and CPU s so far
 # what every job imports anyway (xarray probes dask.array; numba's CPU target is
-# ~0.75 s to set up); nothing here starts a thread, so forking stays safe
-PRELOAD = ("numpy", "pandas", "xarray", "netCDF4", "dask", "dask.array", "scipy.optimize",
-           "matplotlib", "matplotlib.pyplot", "matplotlib.backends.backend_agg",
-           "matplotlib.backends.backend_pdf", "fontTools.subset", "snakemake.script",
-           "stickslip.model.io", "stickslip.workflow.pipeline", "stickslip.workflow.archive",
-           "stickslip.paper.plotting", "stickslip.solve.sweep", "stickslip.analysis.classification",
-           "numba")
+# ~0.75 s to set up; every NetCDF write asks dask for its scheduler, which imports
+# distributed where it is installed, ~0.35 s); nothing here starts a thread, so
+# forking stays safe.  Imported before the server listens: the first jobs, which
+# compute datasets, wait for it.
+PRELOAD = ("numpy", "pandas", "xarray", "netCDF4", "dask", "dask.array", "distributed",
+           "scipy.optimize", "snakemake.script", "stickslip.model.io",
+           "stickslip.workflow.pipeline", "stickslip.workflow.archive",
+           "stickslip.solve.sweep", "stickslip.analysis.classification", "numba")
+# what only figure jobs need (~2.5 s with the warm-up drawing): imported once the
+# server listens, one module at a time while no job is waiting, so no dataset job
+# waits for matplotlib; the figure jobs come after their datasets
+PRELOAD_FIGURES = ("matplotlib", "matplotlib.pyplot", "matplotlib.backends.backend_agg",
+                   "matplotlib.backends.backend_pdf", "fontTools.subset",
+                   "stickslip.paper.plotting")
 
 
 def _exit(code):
@@ -261,37 +268,26 @@ def _serve_job(conn):
     _exit(code)
 
 
-def serve(path, parent, idle=3600.0, preload=PRELOAD):
+def serve(path, parent, idle=3600.0, preload=PRELOAD, later=PRELOAD_FIGURES):
     """The job server: import ``preload``, then fork one process per job.
 
     Listens on the Unix socket ``path`` (its folder should be private); ends when
     the process ``parent`` (the workflow) is gone, on SIGTERM, or after ``idle``
-    seconds without a job.
+    seconds without a job.  ``later`` is imported once it listens, a step at a
+    time while no job waits, then matplotlib is warmed up (:func:`_preload_steps`).
     """
-    import importlib
-
-    for name in preload:
-        try:
-            importlib.import_module(name)
-        except Exception:  # noqa: BLE001 -- an optional module: the job imports it itself
-            pass
-    if "matplotlib" in sys.modules:
-        sys.modules["matplotlib"].use("Agg", force=False)
-    if "stickslip.paper.plotting" in sys.modules:
-        try:
-            sys.modules["stickslip.paper.plotting"].warm_matplotlib()
-        except Exception:  # noqa: BLE001 -- a speed-up only: a figure job draws anyway
-            pass
+    for step in _preload_steps(preload):
+        step()
     if "numba" in sys.modules:
         from numba.core.registry import cpu_target
 
         cpu_target.target_context  # noqa: B018 -- sets up the compiler target once
+    pending = _preload_steps(later)
     tmp = f"{path}.{os.getpid()}"
     sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     sock.bind(tmp)
     sock.listen(64)
     os.replace(tmp, path)  # clients see the socket only once it listens
-    sock.settimeout(1.0)
     last = time.monotonic()
     while True:
         try:
@@ -301,9 +297,13 @@ def serve(path, parent, idle=3600.0, preload=PRELOAD):
             pass
         if not _alive(parent) or time.monotonic() - last > idle:
             break
+        # a job that waits is served first; with none, the next import step
+        sock.settimeout(0.0 if pending else 1.0)
         try:
             conn, _ = sock.accept()
-        except TimeoutError:
+        except (TimeoutError, BlockingIOError):
+            if pending:
+                pending.pop(0)()
             continue
         last = time.monotonic()
         conn.setblocking(True)
@@ -317,6 +317,34 @@ def serve(path, parent, idle=3600.0, preload=PRELOAD):
         os.unlink(path)
     except OSError:
         pass
+
+
+def _preload_steps(names):
+    """One callable per module of ``names`` (a failed import is skipped: the job
+    imports it itself); where ``names`` hold the plotting module, a last one that
+    selects matplotlib's Agg backend and runs
+    :func:`stickslip.paper.plotting.warm_matplotlib`."""
+    import importlib
+
+    def load(name):
+        try:
+            importlib.import_module(name)
+        except Exception:  # noqa: BLE001 -- an optional module: the job imports it itself
+            pass
+
+    def warm():
+        if "matplotlib" in sys.modules:
+            sys.modules["matplotlib"].use("Agg", force=False)
+        if "stickslip.paper.plotting" in sys.modules:
+            try:
+                sys.modules["stickslip.paper.plotting"].warm_matplotlib()
+            except Exception:  # noqa: BLE001 -- a speed-up only: a figure job draws anyway
+                pass
+
+    steps = [lambda n=name: load(n) for name in names]
+    if "stickslip.paper.plotting" in names:
+        steps.append(warm)
+    return steps
 
 
 def _alive(pid):
@@ -389,7 +417,8 @@ if __name__ == "__main__":
         from stickslip.workflow import support as _support
 
         _support.serve(sys.argv[2], int(sys.argv[3]),
-                       preload=() if sys.argv[4:] else _support.PRELOAD)
+                       preload=() if sys.argv[4:] else _support.PRELOAD,
+                       later=() if sys.argv[4:] else _support.PRELOAD_FIGURES)
     else:
         sys.exit("usage: python -m stickslip.workflow.support serve SOCKET PARENT_PID "
                  "[--no-preload]")
