@@ -183,6 +183,29 @@ def test_the_figure_modules_load_after_the_server_listens_and_never_before_a_wai
         srv.wait(timeout=60)
 
 
+def test_a_job_inherits_numbas_registries_from_the_server(tmp_path):
+    # numba loads its typing and lowering registries at the first kernel call (~0.3 s);
+    # the server loads them before it forks, so a job's first call does not
+    sock = str(tmp_path / "s" / "server.sock")
+    os.mkdir(tmp_path / "s")
+    code = ("from stickslip.workflow import support\n"
+            f"support.serve({sock!r}, {os.getpid()}, idle=120, preload=('numba',), later=())\n")
+    srv = subprocess.Popen([sys.executable, "-c", code])
+    script = tmp_path / "job.py"
+    script.write_text(JOB_MODULES.replace('("slow_first", "slow_a", "slow_b")',
+                                          '("numba", "numba.cpython.mathimpl")'))
+    env = {**os.environ, support.SERVER_VAR: sock, support.SERVER_PID_VAR: str(srv.pid)}
+    try:
+        r = subprocess.run([sys.executable, str(script), str(tmp_path / "out"),
+                            str(tmp_path / "job.log")], env=env, timeout=300)
+        assert r.returncode == 0
+        assert (tmp_path / "out").read_text().split()[1:] == ["numba", "numba.cpython.mathimpl"]
+        assert "server yes" in (tmp_path / "job.log").read_text()
+    finally:
+        srv.terminate()
+        srv.wait(timeout=60)
+
+
 @pytest.mark.slow
 def test_results_do_not_depend_on_the_server(tmp_path):
     """The same datasets (values and metadata) and PNG figures with and without it."""

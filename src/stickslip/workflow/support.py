@@ -136,19 +136,20 @@ _CHILD = None      # in a forked job: the connection to the waiting job process
 _CLIENT = {}       # in a forked job: the job process's start (epoch s) and CPU s so far
 # what every job imports anyway (xarray probes dask.array; numba's CPU target is
 # ~0.75 s to set up; every NetCDF write asks dask for its scheduler, which imports
-# distributed where it is installed, ~0.35 s); nothing here starts a thread, so
+# distributed where it is installed, ~0.35 s; every job validates its config with
+# jsonschema, ~0.14 s to import); nothing here starts a thread, so
 # forking stays safe.  Imported before the server listens: the first jobs, which
 # compute datasets, wait for it.
 PRELOAD = ("numpy", "pandas", "xarray", "netCDF4", "dask", "dask.array", "distributed",
-           "scipy.optimize", "snakemake.script", "stickslip.model.io",
+           "scipy.optimize", "snakemake.script", "jsonschema", "stickslip.model.io",
            "stickslip.workflow.pipeline", "stickslip.workflow.archive",
            "stickslip.solve.sweep", "stickslip.analysis.classification", "numba")
 # what only figure jobs need (~2.5 s with the warm-up drawing): imported once the
 # server listens, one module at a time while no job is waiting, so no dataset job
 # waits for matplotlib; the figure jobs come after their datasets
 PRELOAD_FIGURES = ("matplotlib", "matplotlib.pyplot", "matplotlib.backends.backend_agg",
-                   "matplotlib.backends.backend_pdf", "fontTools.subset",
-                   "stickslip.paper.plotting")
+                   "matplotlib.backends.backend_pdf", "fontTools.subset", "PIL.PngImagePlugin",
+                   "contourpy", "stickslip.paper.plotting")
 
 
 def _exit(code):
@@ -282,6 +283,10 @@ def serve(path, parent, idle=3600.0, preload=PRELOAD, later=PRELOAD_FIGURES):
         from numba.core.registry import cpu_target
 
         cpu_target.target_context  # noqa: B018 -- sets up the compiler target once
+        # the typing and lowering registries, which numba otherwise loads at a job's
+        # first kernel call, even one read from the cache (~0.3 s)
+        cpu_target.typing_context.refresh()
+        cpu_target.target_context.refresh()
     pending = _preload_steps(later)
     tmp = f"{path}.{os.getpid()}"
     sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
