@@ -167,6 +167,151 @@ def _build_flat_slider(ops, k, c, mu, ki, tol):
     ops.wipeAnalysis()
 
 
+def _checked_inputs(record, period, mu, zeta, k_init_factor, extra_time, model,
+                    dt_analysis):
+    """The inputs checked, in the order of the signature, and the analysis substeps.
+
+    Returns ``(record, period, mu, zeta, k_init_factor, extra_time, nsub)``, the reals as
+    floats and ``nsub`` the whole number of analysis steps per record sample.
+
+    Raises
+    ------
+    ParameterError
+        An input out of range.
+    """
+    record = as_record(record)
+    period = _real("period", period, lambda v: v > 0, "a finite number > 0 (s)")
+    mu = _real("mu", mu, lambda v: v > 0, "a finite number > 0")
+    zeta = _real("zeta", zeta, lambda v: v >= 0, "a finite number >= 0")
+    k_init_factor = _real("k_init_factor", k_init_factor, lambda v: v > 1,
+                          "a finite number > 1")
+    extra_time = _real("extra_time", extra_time, lambda v: v >= 0, "a finite number >= 0 (s)")
+    if model not in MODELS:
+        raise ParameterError(f"model must be one of {MODELS}, got {model!r}")
+    if dt_analysis is None:
+        dt_analysis = record.dt
+    dt_analysis = _real("dt_analysis", dt_analysis, lambda v: 0 < v <= record.dt,
+                        f"a finite number in (0, {record.dt}] (s)")
+    nsub = round(record.dt / dt_analysis)
+    if abs(nsub * dt_analysis - record.dt) > 1e-9 * record.dt:
+        raise ParameterError(f"dt_analysis must divide the record's dt = {record.dt} s into "
+                             f"whole steps, got {dt_analysis!r}")
+    return record, period, mu, zeta, k_init_factor, extra_time, nsub
+
+
+def _isolator_constants(period, mu, zeta, k_init_factor):
+    """``(k, c, fy, ki)``: spring, dashpot, friction force and initial stiffness."""
+    omega = 2.0 * math.pi / period
+    k = omega * omega  # unit mass
+    c = 2.0 * zeta * omega
+    fy = mu * G_STANDARD
+    ki = k_init_factor * k
+    return k, c, fy, ki
+
+
+def _build_transient(ops, model, record, nsub, extra_time, k, c, mu, fy, ki, tol,
+                     max_iter):
+    """The model, the ground motion and the transient analysis; the number of steps."""
+    if model == "ElasticPP":
+        _build_elasticpp(ops, k, c, fy, ki)
+    else:
+        _build_flat_slider(ops, k, c, mu, ki, min(1e-12, tol))
+    n_extra = int(math.ceil(extra_time / record.dt - 1e-9))
+    acc = np.concatenate((record.acceleration, np.zeros(n_extra + 1)))
+    ops.timeSeries("Path", 1, "-dt", record.dt, "-values", *acc.tolist())
+    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
+    ops.constraints("Plain")
+    ops.numberer("Plain")
+    ops.system("FullGeneral")
+    ops.test("NormDispIncr", tol, int(max_iter))
+    ops.algorithm("Newton")
+    ops.integrator("Newmark", 0.5, 0.25)
+    ops.analysis("Transient")
+    return (acc.size - 1) * nsub
+
+
+def _envelope_recorders(ops):
+    """The envelopes a user records: ``(folder, |u| file, |u'' + a_g| file)``."""
+    # |u| relative; |u'' + a_g| total (-timeSeries)
+    env_dir = tempfile.mkdtemp(prefix="stickslip-opensees-")
+    env_u = os.path.join(env_dir, "disp.txt")
+    env_a = os.path.join(env_dir, "accel.txt")
+    ops.recorder("EnvelopeNode", "-file", env_u, "-precision", 17, "-node", 2, "-dof", 1,
+                 "disp")
+    ops.recorder("EnvelopeNode", "-file", env_a, "-precision", 17, "-timeSeries", 1,
+                 "-node", 2, "-dof", 1, "accel")
+    return env_dir, env_u, env_a
+
+
+def _solve_step(ops, step, depth, max_halvings, counts):
+    """One step of length ``step`` from the committed state, with fallbacks."""
+    for alg in FALLBACKS[:2]:
+        ops.algorithm(alg)
+        ok = ops.analyze(1, step)
+        ops.algorithm("Newton")
+        if ok == 0:
+            counts[alg] += 1
+            return True
+    if depth >= max_halvings:
+        return False
+    counts["halved_step"] += 1
+    for _ in range(2):
+        if (ops.analyze(1, 0.5 * step) != 0
+                and not _solve_step(ops, 0.5 * step, depth + 1, max_halvings, counts)):
+            return False
+    return True
+
+
+def _analyze_steps(ops, n_steps, dt, max_halvings, counts, run, log_path):
+    """Every step, by Newton or else a fallback; the number of steps Newton failed on.
+
+    ``counts`` counts the fallbacks used; ``run`` names the run in the error message.
+
+    Raises
+    ------
+    OpenSeesError
+        A step failed after every fallback (the model is wiped first).
+    """
+    failed = 0
+    done = 0
+    while done < n_steps:
+        # all remaining steps in one call; on a failure OpenSees reverts the step
+        ok = ops.analyze(n_steps - done, dt)
+        done = round(ops.getTime() / dt)
+        if ok == 0:
+            break
+        failed += 1
+        if not _solve_step(ops, dt, 0, max_halvings, counts):
+            ops.wipe()
+            raise OpenSeesError(f"OpenSees ({run}) failed at t = {done * dt:.6g} s after "
+                                f"every fallback (log: {log_path})")
+        done += 1
+    return failed
+
+
+def _read_envelopes(env_dir, env_u, env_a):
+    """``(peak |u|, peak |u'' + a_g|)`` from the envelope files, which it removes."""
+    try:
+        peak_u = float(np.loadtxt(env_u)[-1])
+        peak_a = float(np.loadtxt(env_a)[-1])
+    finally:
+        for f in (env_u, env_a):
+            if os.path.exists(f):
+                os.remove(f)
+        os.rmdir(env_dir)
+    return peak_u, peak_a
+
+
+def _fallbacks_used(counts, failed, n_steps, model, k_init_factor, dt):
+    """The fallbacks that solved a step (name: count), logged when there were any."""
+    used = {name: n for name, n in counts.items() if n}
+    if failed:
+        log.info("OpenSees %s (k_init = %g k, dt = %g s): Newton failed on %d of %d steps; "
+                 "solved by %s", model, k_init_factor, dt, failed, n_steps,
+                 ", ".join(f"{name} x{n}" for name, n in used.items()))
+    return used
+
+
 def opensees_isolator_response(record, period, mu, *, dt_analysis=None, k_init_factor=1e4,
                                model="ElasticPP", zeta=0.0, extra_time=10.0, tol=None,
                                max_iter=50, max_halvings=8, log_path=None):
@@ -217,118 +362,31 @@ def opensees_isolator_response(record, period, mu, *, dt_analysis=None, k_init_f
     OpenSeesError
         A step failed after every fallback.
     """
-    record = as_record(record)
-    period = _real("period", period, lambda v: v > 0, "a finite number > 0 (s)")
-    mu = _real("mu", mu, lambda v: v > 0, "a finite number > 0")
-    zeta = _real("zeta", zeta, lambda v: v >= 0, "a finite number >= 0")
-    k_init_factor = _real("k_init_factor", k_init_factor, lambda v: v > 1,
-                          "a finite number > 1")
-    extra_time = _real("extra_time", extra_time, lambda v: v >= 0, "a finite number >= 0 (s)")
-    if model not in MODELS:
-        raise ParameterError(f"model must be one of {MODELS}, got {model!r}")
-    if dt_analysis is None:
-        dt_analysis = record.dt
-    dt_analysis = _real("dt_analysis", dt_analysis, lambda v: 0 < v <= record.dt,
-                        f"a finite number in (0, {record.dt}] (s)")
-    nsub = round(record.dt / dt_analysis)
-    if abs(nsub * dt_analysis - record.dt) > 1e-9 * record.dt:
-        raise ParameterError(f"dt_analysis must divide the record's dt = {record.dt} s into "
-                             f"whole steps, got {dt_analysis!r}")
+    record, period, mu, zeta, k_init_factor, extra_time, nsub = _checked_inputs(
+        record, period, mu, zeta, k_init_factor, extra_time, model, dt_analysis)
     dt = record.dt / nsub
     max_halvings = int(max_halvings)
-
     ops = import_opensees()
-    omega = 2.0 * math.pi / period
-    k = omega * omega  # unit mass
-    c = 2.0 * zeta * omega
-    fy = mu * G_STANDARD
-    x_s = fy / k
-    ki = k_init_factor * k
-    tol = 1e-12 * x_s if tol is None else _real("tol", tol, lambda v: v > 0, "> 0")
-    if log_path is None:
-        log_path = _default_log()
-    log_path = os.fspath(log_path)
-
+    k, c, fy, ki = _isolator_constants(period, mu, zeta, k_init_factor)
+    # default tolerance 1e-12 x_s, x_s = mu g / omega^2 = fy / k
+    tol = 1e-12 * (fy / k) if tol is None else _real("tol", tol, lambda v: v > 0, "> 0")
+    log_path = os.fspath(_default_log() if log_path is None else log_path)
     ops.wipe()
     ops.logFile(log_path, "-append", "-noEcho")  # a file, never a device node
-    if model == "ElasticPP":
-        _build_elasticpp(ops, k, c, fy, ki)
-    else:
-        _build_flat_slider(ops, k, c, mu, ki, min(1e-12, tol))
-    n_extra = int(math.ceil(extra_time / record.dt - 1e-9))
-    acc = np.concatenate((record.acceleration, np.zeros(n_extra + 1)))
-    ops.timeSeries("Path", 1, "-dt", record.dt, "-values", *acc.tolist())
-    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
-    ops.constraints("Plain")
-    ops.numberer("Plain")
-    ops.system("FullGeneral")
-    ops.test("NormDispIncr", tol, int(max_iter))
-    ops.algorithm("Newton")
-    ops.integrator("Newmark", 0.5, 0.25)
-    ops.analysis("Transient")
-
+    n_steps = _build_transient(ops, model, record, nsub, extra_time, k, c, mu, fy, ki, tol,
+                               max_iter)
+    env = _envelope_recorders(ops)
     counts = dict.fromkeys(FALLBACKS, 0)
-
-    def solve(step, depth):
-        """One step of length ``step`` from the committed state, with fallbacks."""
-        for alg in FALLBACKS[:2]:
-            ops.algorithm(alg)
-            ok = ops.analyze(1, step)
-            ops.algorithm("Newton")
-            if ok == 0:
-                counts[alg] += 1
-                return True
-        if depth >= max_halvings:
-            return False
-        counts["halved_step"] += 1
-        for _ in range(2):
-            if ops.analyze(1, 0.5 * step) != 0 and not solve(0.5 * step, depth + 1):
-                return False
-        return True
-
-    n_steps = (acc.size - 1) * nsub
-    # the envelopes a user records: |u| (relative) and |u'' + a_g| (total, -timeSeries)
-    env_dir = tempfile.mkdtemp(prefix="stickslip-opensees-")
-    env_u = os.path.join(env_dir, "disp.txt")
-    env_a = os.path.join(env_dir, "accel.txt")
-    ops.recorder("EnvelopeNode", "-file", env_u, "-precision", 17, "-node", 2, "-dof", 1,
-                 "disp")
-    ops.recorder("EnvelopeNode", "-file", env_a, "-precision", 17, "-timeSeries", 1,
-                 "-node", 2, "-dof", 1, "accel")
-    failed = 0
-    done = 0
     t0 = time.perf_counter()
     c0 = time.process_time()
-    while done < n_steps:
-        # all remaining steps in one call; on a failure OpenSees reverts the step
-        ok = ops.analyze(n_steps - done, dt)
-        done = round(ops.getTime() / dt)
-        if ok == 0:
-            break
-        failed += 1
-        if not solve(dt, 0):
-            ops.wipe()
-            raise OpenSeesError(
-                f"OpenSees ({model}, k_init = {k_init_factor:g} k, dt = {dt:g} s) failed "
-                f"at t = {done * dt:.6g} s after every fallback (log: {log_path})")
-        done += 1
+    failed = _analyze_steps(ops, n_steps, dt, max_halvings, counts,
+                            f"{model}, k_init = {k_init_factor:g} k, dt = {dt:g} s", log_path)
     wall = time.perf_counter() - t0
     cpu = time.process_time() - c0
     residual = ops.nodeDisp(2, 1)
     ops.wipe()  # closes the recorders
-    try:
-        peak_u = float(np.loadtxt(env_u)[-1])
-        peak_a = float(np.loadtxt(env_a)[-1])
-    finally:
-        for f in (env_u, env_a):
-            if os.path.exists(f):
-                os.remove(f)
-        os.rmdir(env_dir)
-    used = {name: n for name, n in counts.items() if n}
-    if failed:
-        log.info("OpenSees %s (k_init = %g k, dt = %g s): Newton failed on %d of %d steps; "
-                 "solved by %s", model, k_init_factor, dt, failed, n_steps,
-                 ", ".join(f"{name} x{n}" for name, n in used.items()))
+    peak_u, peak_a = _read_envelopes(*env)
+    used = _fallbacks_used(counts, failed, n_steps, model, k_init_factor, dt)
     return OpenSeesResult(peak_displacement=peak_u, residual_displacement=residual,
                           peak_total_acceleration=peak_a, wall_time=wall, cpu_time=cpu,
                           n_failed_steps=failed, n_steps=n_steps, dt_analysis=dt, k_init=ki,
