@@ -120,6 +120,31 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
     ContinuationError
         No orbit at the start, or no event-structure boundary towards ``toward``.
     """
+    params, toward, period, stop = _validated_curve(
+        a, Omega, eta, model, parameter, toward, parameter2, stop, kind, x0, v0, period,
+        step, step2, min_step2, max_step2, max_points, tol)
+    t0 = time.perf_counter()
+    m = Model(params, parameter, period or 0)
+    pt, name, side = _first_boundary(m, params, parameter, toward, x0, v0, tol, step, kind)
+    curve = [_Entry({parameter: pt.u[2], parameter2: params[parameter2]}, pt, name)]
+    end_reason = _follow_curve(m, params, parameter, parameter2, stop, curve, side, step,
+                               step2, min_step2, max_step2, max_points, tol, kind)
+    return _curve_dataset(m, params, parameter, parameter2, curve, end_reason,
+                          time.perf_counter() - t0)
+
+
+def _validated_curve(a, Omega, eta, model, parameter, toward, parameter2, stop, kind, x0,
+                     v0, period, step, step2, min_step2, max_step2, max_points, tol):
+    """:func:`continue_boundary`'s inputs checked: ``(params, toward, period, stop)``.
+
+    ``params`` holds the start value of ``parameter2`` (its default where the
+    system leaves it out).
+
+    Raises
+    ------
+    ParameterError
+        The first parameter or option outside its range (named in the message).
+    """
     if parameter2 not in PARAMETERS:
         raise ParameterError(f"parameter2 must be one of {sorted(PARAMETERS)}, got "
                              f"{parameter2!r}")
@@ -139,9 +164,20 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         raise ParameterError(f"stop must differ from the start value {parameter2}="
                              f"{params[parameter2]!r}")
     _check_curve_options(step, step2, min_step2, max_step2, max_points)
+    return params, toward, period, stop
 
-    t0 = time.perf_counter()
-    m = Model(params, parameter, period or 0)
+
+def _first_boundary(m, params, parameter, toward, x0, v0, tol, step, kind):
+    """The boundary located in ``parameter`` from the start orbit: ``(point, name, side)``.
+
+    ``side`` is the direction of ``parameter`` in which the boundary lies from the
+    branch's orbits.
+
+    Raises
+    ------
+    ContinuationError
+        No orbit at the start, or no boundary of ``kind`` towards ``toward``.
+    """
     start = _start(m, params, parameter, x0, v0, tol, 30)
     direction = 1.0 if toward > params[parameter] else -1.0
     pt, name, _ = _to_boundary(m, start, direction, toward, tol, float(step), 2000, kind)
@@ -150,11 +186,21 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         raise ContinuationError(f"no {what} found continuing {parameter} "
                                 f"from {params[parameter]!r} towards {toward!r}")
     m.structure(pt.u[:2], pt.u[2])
+    return pt, name, direction
+
+
+def _follow_curve(m, params, parameter, parameter2, stop, curve, side, step, step2,
+                  min_step2, max_step2, max_points, tol, kind):
+    """Follow the boundary curve from ``curve``'s one point to ``stop``; the end reason.
+
+    Natural continuation in the drive parameter (``parameter2`` first), the roles of
+    the two parameters swapped where the curve is steep or turns; ``curve`` is
+    extended in place.
+    """
     lo2, hi2 = sorted((params[parameter2], stop))
-    curve = [_Entry({parameter: pt.u[2], parameter2: params[parameter2]}, pt, name)]
     drive, free = parameter2, parameter
     dir2 = dir_d = 1.0 if stop > params[parameter2] else -1.0
-    side = direction  # the boundary lies on this side of the orbits in ``free`` (None: unknown)
+    # side: the boundary lies on this side of the orbits in ``free`` (None: unknown)
     h = step2
     unit = 1.0  # step limits are in parameter2; after a swap, scaled to the drive
     since_swap = 0
@@ -205,8 +251,7 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         end_reason = (f"no boundary point at {drive}={float(nxt)!r} with a step of "
                       f"min_step2={min_step2:g}")
         break
-    return _curve_dataset(m, params, parameter, parameter2, curve, end_reason,
-                          time.perf_counter() - t0)
+    return end_reason
 
 
 def _check_curve_options(step, step2, min_step2, max_step2, max_points):
