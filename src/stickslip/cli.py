@@ -168,6 +168,14 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser():
+    """The ``stickslip`` command line's parser, one subcommand per task.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Its subcommands set ``func``, the function that runs them, on the parsed
+        arguments.
+    """
     p = _Parser(
         prog="stickslip",
         description=(
@@ -179,6 +187,16 @@ def build_parser():
     p.add_argument("--version", action="version", version=f"stickslip {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
+    for add in (_add_simulate, _add_classify, _add_warmup, _add_sweep, _add_verify,
+                _add_figures_from_archive):
+        add(sub)
+    from stickslip.records.cli import register as _register_records  # stickslip isolator
+    _register_records(sub)
+    return p
+
+
+def _add_simulate(sub):
+    """The ``simulate`` subcommand."""
     s = sub.add_parser("simulate", help="simulate one trajectory and write its events as CSV",
                        description="Simulate from t=0 to --t-end and write every event "
                                    "(stick_start, stick_end, reversal) as CSV with the "
@@ -196,6 +214,9 @@ def build_parser():
                    help="output CSV ('-' for standard output)")
     s.set_defaults(func=_cmd_simulate)
 
+
+def _add_classify(sub):
+    """The ``classify`` subcommand."""
     c = sub.add_parser("classify", help="classify the long-term response of one point",
                        description="Run one point past its transient and print its long-term "
                                    "response (stick, slide, stick-slip, quasi-periodic, "
@@ -215,6 +236,9 @@ def build_parser():
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=_cmd_classify)
 
+
+def _add_warmup(sub):
+    """The ``warmup`` subcommand."""
     u = sub.add_parser("warmup", help="compile every kernel ahead of time (cluster images)",
                        description="Compile (or load from numba's cache) every kernel the "
                                    "solver, the classifier and the pipeline run, so that no "
@@ -225,6 +249,9 @@ def build_parser():
                         "and the trade study's baseline")
     u.set_defaults(func=_cmd_warmup)
 
+
+def _add_sweep(sub):
+    """The ``sweep`` subcommand."""
     w = sub.add_parser("sweep", help="run one sweep scene of a config in-process",
                        description="Run one chunked scene (kind sweep, bifurcation or "
                                    "map_comparison) of a config through the workflow's code, "
@@ -236,12 +263,18 @@ def build_parser():
                    help="numba threads (default: the config's threads)")
     w.set_defaults(func=_cmd_sweep)
 
+
+def _add_verify(sub):
+    """The ``verify`` subcommand."""
     v = sub.add_parser("verify", help="check an archive's checksums and datasets",
                        description="Check the SHA-256 sums and the NetCDF schema of an "
                                    "archive made by 'make archive'.")
     v.add_argument("archive", help="path to the .tar.gz archive")
     v.set_defaults(func=_cmd_verify)
 
+
+def _add_figures_from_archive(sub):
+    """The ``figures-from-archive`` subcommand."""
     f = sub.add_parser("figures-from-archive",
                        help="redraw every figure from an archive, without solving",
                        description="Verify an archive, then redraw each scene's figure from "
@@ -250,9 +283,6 @@ def build_parser():
     f.add_argument("--out", default="results/figures-from-archive",
                    help="output folder (default results/figures-from-archive)")
     f.set_defaults(func=_cmd_figures_from_archive)
-    from stickslip.records.cli import register as _register_records  # stickslip isolator
-    _register_records(sub)
-    return p
 
 
 def _cmd_figures_from_archive(args):
