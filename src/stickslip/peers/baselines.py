@@ -63,6 +63,30 @@ def switch_ivp(a, Om, eta, t_end, *, method="DOP853", rtol=1e-9, atol=None,
     Sliding: ``y = (x, v)``, ``v' = -x - eta sig``, terminal event ``v_rel = 0``.
     Sticking: integrate ``y = (x, v)`` with ``x' = u``, ``v' = u'`` (what a user
     would write), terminal event ``|f_req| = 1``.
+
+    Parameters
+    ----------
+    a, Om, eta, t_end : float
+        The model's parameters and the horizon (tau).
+    method, rtol, atol
+        ``solve_ivp``'s method and tolerances (``atol`` default ``rtol * 1e-3``).
+    sample_t : array_like, optional
+        Times at which the state is sampled (from the dense output).
+    x0, v0 : float
+        Initial state.
+    max_phases : int
+        Bound on the phases integrated.
+
+    Returns
+    -------
+    BaselineResult
+        ``ok`` False, with the reason in ``message``, when ``solve_ivp`` fails or
+        the phases chatter without advancing time.
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range.
     """
     from scipy.integrate import solve_ivp
 
@@ -84,67 +108,75 @@ def switch_ivp(a, Om, eta, t_end, *, method="DOP853", rtol=1e-9, atol=None,
             # The classic failure of the switch model: at a loose tolerance the event
             # that ends a phase is found again at the start of the next one, and the
             # integrator chatters between phases without advancing time.
-            return BaselineResult(f"solve_ivp-{method}", np.array(ev_t), np.array(ev_x),
-                                  np.array(ev_k, dtype=int), sample_t, samples[:, 0],
-                                  samples[:, 1], cost, sticking, False,
-                                  f"chattering (Zeno) at t={t:.6g}: 50 events without "
-                                  "advancing time")
+            return _ivp_result(method, ev_t, ev_x, ev_k, sample_t, samples, cost, sticking,
+                               f"chattering (Zeno) at t={t:.6g}: 50 events without "
+                               "advancing time")
         todo = sample_t[(sample_t >= t) & (sample_t <= t_end)]
-        if sticking:
-            def rhs(tt, y):
-                return [a * Om * math.cos(Om * tt), -a * Om**2 * math.sin(Om * tt)]
-
-            def ev(tt, y):
-                return abs(y[0] - a * Om**2 * math.sin(Om * tt)) - 1.0
-        else:
-            s = sig
-
-            def rhs(tt, y, s=s):
-                return [y[1], -y[0] - eta * s]
-
-            def ev(tt, y, s=s):
-                return s * (y[1] - a * Om * math.cos(Om * tt))
-        ev.terminal = True
-        ev.direction = 1 if sticking else -1
+        rhs, ev = _phase_rhs(sticking, sig, a, Om, eta)
         sol = solve_ivp(rhs, (t, t_end), [x, v], method=method, rtol=rtol, atol=atol,
                         events=ev, dense_output=todo.size > 0)
         cost += sol.nfev
         if not sol.success:
-            return BaselineResult(f"solve_ivp-{method}", np.array(ev_t), np.array(ev_x),
-                                  np.array(ev_k, dtype=int), sample_t, samples[:, 0],
-                                  samples[:, 1], cost, sticking, False, sol.message)
+            return _ivp_result(method, ev_t, ev_x, ev_k, sample_t, samples, cost, sticking,
+                               sol.message)
         t_stop = sol.t_events[0][0] if sol.t_events[0].size else sol.t[-1]
         if todo.size:
             m = (sample_t >= t) & (sample_t <= t_stop)
             if m.any():
                 samples[m] = sol.sol(sample_t[m]).T
-        if not sol.t_events[0].size:
-            x, v = sol.y[0, -1], sol.y[1, -1]
-            t = t_end
+        if not sol.t_events[0].size:  # no event: the phase ran to t_end
             break
         zeno = zeno + 1 if t_stop - t < 1e-9 else 0
         t = t_stop
         x, v = sol.y_events[0][0]
-        if sticking:
-            fr = x - a * Om**2 * math.sin(Om * t)
-            sig = -math.copysign(1.0, fr)
-            sticking = False
-            kind = 1
-        else:
-            v = a * Om * math.cos(Om * t)
-            fr = x - a * Om**2 * math.sin(Om * t)
-            if abs(fr) <= eta:
-                sticking = True
-                kind = 0
-            else:
-                sig = -math.copysign(1.0, fr)
-                kind = 2
+        v, sticking, sig, kind = _after_event(t, x, v, sticking, sig, a, Om, eta)
         ev_t.append(t)
         ev_x.append(x)
         ev_k.append(kind)
+    return _ivp_result(method, ev_t, ev_x, ev_k, sample_t, samples, cost, sticking)
+
+
+def _phase_rhs(sticking, sig, a, Om, eta):
+    """``(rhs, event)`` of one phase for ``solve_ivp``, the event terminal."""
+    if sticking:
+        def rhs(tt, y):
+            return [a * Om * math.cos(Om * tt), -a * Om**2 * math.sin(Om * tt)]
+
+        def ev(tt, y):
+            return abs(y[0] - a * Om**2 * math.sin(Om * tt)) - 1.0
+    else:
+        def rhs(tt, y):
+            return [y[1], -y[0] - eta * sig]
+
+        def ev(tt, y):
+            return sig * (y[1] - a * Om * math.cos(Om * tt))
+    ev.terminal = True
+    ev.direction = 1 if sticking else -1
+    return rhs, ev
+
+
+def _after_event(t, x, v, sticking, sig, a, Om, eta):
+    """The phase after the event at ``(t, x, v)``: ``(v, sticking, sig, kind)``.
+
+    The modified Coulomb law: a stick ends into sliding against the required force;
+    a slide ends in a stick if the force needed to hold is at most ``eta``, else in a
+    reversal.
+    """
+    fr = x - a * Om**2 * math.sin(Om * t)
+    if sticking:
+        return v, False, -math.copysign(1.0, fr), 1
+    v = a * Om * math.cos(Om * t)
+    if abs(fr) <= eta:
+        return v, True, sig, 0
+    return v, False, -math.copysign(1.0, fr), 2
+
+
+def _ivp_result(method, ev_t, ev_x, ev_k, sample_t, samples, cost, sticking, failure=None):
+    """The :class:`BaselineResult` of :func:`switch_ivp`; ``failure``: why it stopped."""
     return BaselineResult(f"solve_ivp-{method}", np.array(ev_t), np.array(ev_x),
                           np.array(ev_k, dtype=int), sample_t, samples[:, 0], samples[:, 1],
-                          cost, sticking)
+                          cost, sticking, ok=failure is None,
+                          message="" if failure is None else failure)
 
 
 @njit(cache=True)
