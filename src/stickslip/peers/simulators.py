@@ -134,19 +134,36 @@ def pathsim_switch(a, Om, eta, t_end, *, rtol=1e-6, sample_t=None, x0=0.0, v0=0.
     """
     _check(a, Om, eta, t_end)  # bad input is refused first, installed or not
     _require("pathsim")
-    from pathsim import Connection, Simulation, solvers
-    from pathsim.blocks import Adder, Amplifier, Function, Integrator, Source, Switch
-    from pathsim.events import Schedule, ZeroCrossingDown, ZeroCrossingUp
+    from pathsim import Simulation, solvers
 
     sample_t = np.asarray([] if sample_t is None else sample_t, dtype=float)
     samples = np.full((sample_t.size, 2), np.nan)
     if sample_t.size:
-        dts = sample_t[0]
-        if not np.allclose(sample_t, dts * np.arange(1, sample_t.size + 1), rtol=1e-12,
-                           atol=0):
-            raise ValueError("sample_t must be k * dt, k = 1, 2, ... for the PathSim peer")
+        _check_equally_spaced(sample_t, " for the PathSim peer")
     sticking, sig = _start_mode(a, Om, x0, v0)
     mode = {"sig": sig}
+    blocks, connections = _pathsim_diagram(a, Om, eta, x0, v0, sticking, mode)
+    Iv, Ix, Sw = blocks[1], blocks[2], blocks[6]
+    ev = []
+    events = _pathsim_switch_events(a, Om, eta, rtol * 1e-3, sticking, mode, Iv, Ix, Sw, ev)
+    if sample_t.size:
+        events.append(_pathsim_sampler(a, Om, sample_t, samples, Iv, Ix, Sw))
+    Solver = getattr(solvers, solver)
+    sim = Simulation(blocks, connections, events, dt=0.01, dt_max=1.0, log=False,
+                     Solver=Solver, tolerance_lte_rel=rtol, tolerance_lte_abs=rtol * 1e-3)
+    n_steps = 0
+    stats = sim.run(t_end)
+    if isinstance(stats, dict):
+        n_steps = int(stats.get("successful_steps", stats.get("total_steps", 0)))
+    return _result(f"pathsim-{solver}", ev, sample_t, samples, n_steps,
+                   Sw.switch_state == 1)
+
+
+def _pathsim_diagram(a, Om, eta, x0, v0, sticking, mode):
+    """``(blocks, connections)``: ``blocks`` are ``[Sr, Iv, Ix, Ak, Ff, Ad, Sw]``."""
+    from pathsim import Connection
+    from pathsim.blocks import Adder, Amplifier, Function, Integrator, Source, Switch
+
     Sr = Source(lambda t: a * Om * math.cos(Om * t))  # support velocity u'
     Iv = Integrator(float(v0))  # block velocity (sliding only)
     Ix = Integrator(float(x0))  # block position
@@ -158,7 +175,16 @@ def pathsim_switch(a, Om, eta, t_end, *, rtol=1e-6, sample_t=None, x0=0.0, v0=0.
     connections = [Connection(Iv, Sw[0]), Connection(Sr, Sw[1]), Connection(Sw, Ix, Ff),
                    Connection(Ix, Ak), Connection(Ak, Ad[0]), Connection(Ff, Ad[1]),
                    Connection(Ad, Iv)]
-    ev = []
+    return blocks, connections
+
+
+def _pathsim_switch_events(a, Om, eta, tol_evt, sticking, mode, Iv, Ix, Sw, ev):
+    """The slide-end and stick-end zero crossings; their actions append to ``ev``.
+
+    Only the event of the current mode is on; each action switches the diagram
+    (``Sw``, ``Iv``, ``mode``) and the events.
+    """
+    from pathsim.events import ZeroCrossingDown, ZeroCrossingUp
 
     def x_now():
         return float(Ix.state.item())
@@ -193,33 +219,28 @@ def pathsim_switch(a, Om, eta, t_end, *, rtol=1e-6, sample_t=None, x0=0.0, v0=0.
         e_slide.on()
         ev.append((t, x_now(), _EV_STICK_END))
 
-    tol_evt = rtol * 1e-3
     e_slide = ZeroCrossingDown(func_evt=slide_evt, func_act=slide_act, tolerance=tol_evt)
     e_stick = ZeroCrossingUp(func_evt=stick_evt, func_act=stick_act, tolerance=tol_evt)
     (e_slide.off if sticking else e_stick.off)()
-    events = [e_slide, e_stick]
-    if sample_t.size:
-        count = {"k": 0}
+    return [e_slide, e_stick]
 
-        def sample_act(t):
-            k = count["k"]
-            if k < sample_t.size:
-                v = a * Om * math.cos(Om * t) if Sw.switch_state == 1 else \
-                    float(Iv.state.item())
-                samples[k] = (x_now(), v)
-            count["k"] = k + 1
 
-        events.append(Schedule(t_start=float(sample_t[0]), t_period=float(sample_t[0]),
-                               func_act=sample_act))
-    Solver = getattr(solvers, solver)
-    sim = Simulation(blocks, connections, events, dt=0.01, dt_max=1.0, log=False,
-                     Solver=Solver, tolerance_lte_rel=rtol, tolerance_lte_abs=rtol * 1e-3)
-    n_steps = 0
-    stats = sim.run(t_end)
-    if isinstance(stats, dict):
-        n_steps = int(stats.get("successful_steps", stats.get("total_steps", 0)))
-    return _result(f"pathsim-{solver}", ev, sample_t, samples, n_steps,
-                   Sw.switch_state == 1)
+def _pathsim_sampler(a, Om, sample_t, samples, Iv, Ix, Sw):
+    """A periodic ``Schedule`` that writes the state at ``sample_t`` into ``samples``."""
+    from pathsim.events import Schedule
+
+    count = {"k": 0}
+
+    def sample_act(t):
+        k = count["k"]
+        if k < sample_t.size:
+            v = a * Om * math.cos(Om * t) if Sw.switch_state == 1 else \
+                float(Iv.state.item())
+            samples[k] = (float(Ix.state.item()), v)
+        count["k"] = k + 1
+
+    return Schedule(t_start=float(sample_t[0]), t_period=float(sample_t[0]),
+                    func_act=sample_act)
 
 
 # ---------------------------------------------------------------------------
@@ -387,10 +408,15 @@ def _diffrax_failure(out):
 def _sample_spacing(sample_t, t_end):
     if not sample_t.size:
         return float(t_end) * 2.0  # no samples: one segment to t_end
+    _check_equally_spaced(sample_t)
+    return float(sample_t[0])
+
+
+def _check_equally_spaced(sample_t, suffix=""):
+    """Raise ValueError unless ``sample_t`` is ``k * sample_t[0]``, ``k = 1, 2, ...``."""
     dts = float(sample_t[0])
     if not np.allclose(sample_t, dts * np.arange(1, sample_t.size + 1), rtol=1e-12, atol=0):
-        raise ValueError("sample_t must be k * dt, k = 1, 2, ...")
-    return dts
+        raise ValueError("sample_t must be k * dt, k = 1, 2, ..." + suffix)
 
 
 def diffrax_sweep(a, Om, eta, *, n_periods, rtol=1e-8, max_segments=None, max_steps=100000):
