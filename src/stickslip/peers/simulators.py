@@ -250,21 +250,13 @@ def _pathsim_sampler(a, Om, sample_t, samples, Iv, Ix, Sw):
 _DIFFRAX_CACHE = {}
 
 
-def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
-    """Build (once per static setting) the jitted single-point run of the switch model.
+def _diffrax_parts(diffrax, rtol):
+    """``(term, solver, controller, event)`` of the switch model's ``diffeqsolve``.
 
-    The run is a ``lax.while_loop`` over segments; a segment is one ``diffeqsolve``
-    from the current time to the next sample time, terminated early by the event
-    of the current mode.  Modes: sliding with sign ``sig`` (``y' = (v, -x - eta
-    sig)``, event ``-sig v_rel`` crossing zero upwards) or sticking (``y' = (u',
-    u'')``, what a user writes; event ``|f_req| - 1`` crossing zero upwards).
+    The vector field and the event function take ``args = (a, Om, eta, sticking,
+    sig)``; both modes are evaluated and the current one selected (``jnp.where``),
+    so that one traced function serves every mode.
     """
-    key = (rtol, max_segments, max_steps, n_samples)
-    if key in _DIFFRAX_CACHE:
-        return _DIFFRAX_CACHE[key]
-    jax = _require("jax")
-    jax.config.update("jax_enable_x64", True)  # float64 throughout, as the exact solver
-    diffrax = _require("diffrax")
     import jax.numpy as jnp
     import optimistix as optx
 
@@ -292,6 +284,27 @@ def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
     # an event, whose interval holds no root; unexpanded, bisection raises there)
     bisect = optx.Bisection(rtol=0.0, atol=root_tol, expand_if_necessary=True)
     event = diffrax.Event(cond, bisect, direction=True)
+    return term, solver, controller, event
+
+
+def _diffrax_run_fn(rtol, max_segments, max_steps, n_samples):
+    """Build (once per static setting) the jitted single-point run of the switch model.
+
+    The run is a ``lax.while_loop`` over segments; a segment is one ``diffeqsolve``
+    from the current time to the next sample time, terminated early by the event
+    of the current mode.  Modes: sliding with sign ``sig`` (``y' = (v, -x - eta
+    sig)``, event ``-sig v_rel`` crossing zero upwards) or sticking (``y' = (u',
+    u'')``, what a user writes; event ``|f_req| - 1`` crossing zero upwards).
+    """
+    key = (rtol, max_segments, max_steps, n_samples)
+    if key in _DIFFRAX_CACHE:
+        return _DIFFRAX_CACHE[key]
+    jax = _require("jax")
+    jax.config.update("jax_enable_x64", True)  # float64 throughout, as the exact solver
+    diffrax = _require("diffrax")
+    import jax.numpy as jnp
+
+    term, solver, controller, event = _diffrax_parts(diffrax, rtol)
 
     def run(a, Om, eta, t_end, T_sample, x0, v0, stick0, sig0):
         ev_buf = jnp.full((max_segments, 3), jnp.nan)
