@@ -34,6 +34,8 @@ from stickslip.kernels.cache import configure as _configure_cache
 # numba's cache directory, keyed by the kernels' sources, is set before numba loads
 _configure_cache()
 
+from numba import njit  # noqa: E402
+
 from .baselines import BaselineResult, _check  # noqa: E402
 
 __all__ = ["PEERS", "peer_available", "pathsim_switch", "diffrax_switch", "diffrax_sweep",
@@ -488,43 +490,129 @@ def diffrax_sweep(a, Om, eta, *, n_periods, rtol=1e-8, max_segments=None, max_st
 _LSODA = {}
 
 
+def _lsoda_rhs(t, u, du, p):
+    """The switch model's right-hand side for numbalsoda (compiled as a cfunc)."""
+    # p = (a, Omega, eta, sticking, sig)
+    if p[3] != 0.0:  # sticking: the block moves with the support (x' = u', v' = u'')
+        du[0] = p[0] * p[1] * math.cos(p[1] * t)
+        du[1] = -p[0] * p[1] * p[1] * math.sin(p[1] * t)
+    else:  # sliding: x'' + x = -eta sig
+        du[0] = u[1]
+        du[1] = -u[0] - p[2] * p[4]
+
+
+@njit(cache=True)
+def _lsoda_event(t, x, v, p):
+    """The event function of the current mode: it crosses zero upwards at the event."""
+    if p[3] != 0.0:
+        return abs(x - p[0] * p[1] * p[1] * math.sin(p[1] * t)) - 1.0
+    return -p[4] * (v - p[0] * p[1] * math.cos(p[1] * t))
+
+
+@njit(cache=True)
+def _lsoda_first_crossing(grid, y, usol, n, p):
+    """The first grid cell end ``i`` where the event function turns >= 0 (-1: none)."""
+    ga = _lsoda_event(grid[0], y[0], y[1], p)
+    for i in range(1, n + 1):
+        gb = _lsoda_event(grid[i], usol[i, 0], usol[i, 1], p)
+        if ga <= 0.0 and gb >= 0.0 and (ga < 0.0 or i == 1):
+            return i
+        ga = gb
+    return -1
+
+
+@njit  # not cache=True: ``lsoda`` holds numbalsoda's ctypes pointer (cannot be pickled)
+def _lsoda_to(lsoda, funcptr, y0, t0, t1, p, rtol, atol, tt):
+    """LSODA from (t0, y0) to t1: (success, x(t1), v(t1), event function at t1)."""
+    tt[0], tt[1] = t0, t1
+    u, success = lsoda(funcptr, y0, tt, p, rtol, atol, 500000)
+    return success, u[1, 0], u[1, 1], _lsoda_event(t1, u[1, 0], u[1, 1], p)
+
+
+@njit  # not cache=True: ``lsoda`` holds numbalsoda's ctypes pointer (cannot be pickled)
+def _lsoda_locate(lsoda, funcptr, ta, tb, ya, yb, p, rtol, atol, tt):
+    """The event in the cell ``[ta, tb]`` (states ``ya``, ``yb``), re-integrating from ``ta``.
+
+    Returns ``(success, LSODA calls, event time, x at the event)``; ``yb`` is
+    overwritten.
+    """
+    calls = 0
+    fa = _lsoda_event(ta, ya[0], ya[1], p)
+    fb = _lsoda_event(tb, yb[0], yb[1], p)
+    t0, y0 = ta, ya.copy()
+    if fa >= 0.0:
+        # restart on an event (g = 0 there) and g >= 0 again at the first cell's
+        # end: a phase shorter than a cell.  Halve towards the start until g < 0
+        # to bracket its end (bounded; at the bound the event is taken at once).
+        tm = tb
+        for _ in range(50):
+            tm = ta + 0.5 * (tm - ta)
+            success, xm, vm, gm = _lsoda_to(lsoda, funcptr, ya, ta, tm, p, rtol, atol, tt)
+            calls += 1
+            if not success:
+                return False, calls, tb, yb[0]
+            if gm < 0.0:
+                ta, fa = tm, gm
+                break
+            tb, fb = tm, gm
+            yb[0], yb[1] = xm, vm
+    # Illinois regula falsi on the bracket
+    side = 0
+    xtol = max(atol, 4e-16 * max(1.0, abs(tb)))
+    for _ in range(100):  # bounded: at the bound the bracket end is used
+        if tb - ta <= xtol:
+            break
+        tc = (ta * fb - tb * fa) / (fb - fa)
+        if not (ta < tc < tb):
+            tc = 0.5 * (ta + tb)
+        success, xc, vc, fc = _lsoda_to(lsoda, funcptr, y0, t0, tc, p, rtol, atol, tt)
+        calls += 1
+        if not success:
+            return False, calls, tb, yb[0]
+        if fc >= 0.0:
+            tb, fb = tc, fc
+            yb[0], yb[1] = xc, vc
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        else:
+            ta, fa = tc, fc
+            if side == -1:
+                fb *= 0.5
+            side = -1
+    return True, calls, tb, yb[0]
+
+
+@njit(cache=True)
+def _lsoda_next_mode(t, x, a, Om, eta, p):
+    """The modified Coulomb law at the event ``(t, x)``: sets the mode in ``p``; the kind."""
+    f = x - a * Om * Om * math.sin(Om * t)
+    if p[3] != 0.0:
+        p[3] = 0.0
+        p[4] = -1.0 if f > 0 else 1.0
+        return 1
+    if abs(f) <= eta:
+        p[3] = 1.0
+        return 0
+    p[4] = -1.0 if f > 0 else 1.0
+    return 2
+
+
 def _lsoda_kernel_fn():
     """Compile (once per process) the rhs cfunc and the numba driver loop.
 
-    The rhs and the event function are cached on disk; the driver is not: it calls
-    numbalsoda's LSODA through a ctypes pointer into its shared library, which numba
-    cannot pickle (it is compiled once per process, ~5-20 s).
+    The rhs, the event function and the driver's pieces that do not call LSODA are
+    cached on disk; the driver and its LSODA calls are not: they call numbalsoda's
+    LSODA through a ctypes pointer into its shared library, which numba cannot pickle
+    (they are compiled once per process, ~5-20 s).
     """
     if _LSODA:
         return _LSODA["rhs"], _LSODA["kernel"]
     nbl = _require("numbalsoda")
-    from numba import cfunc, njit
+    from numba import cfunc
 
     lsoda = nbl.lsoda
-
-    @cfunc(nbl.lsoda_sig, cache=True)
-    def rhs(t, u, du, p):
-        # p = (a, Omega, eta, sticking, sig)
-        if p[3] != 0.0:  # sticking: the block moves with the support (x' = u', v' = u'')
-            du[0] = p[0] * p[1] * math.cos(p[1] * t)
-            du[1] = -p[0] * p[1] * p[1] * math.sin(p[1] * t)
-        else:  # sliding: x'' + x = -eta sig
-            du[0] = u[1]
-            du[1] = -u[0] - p[2] * p[4]
-
-    @njit(cache=True)
-    def g_event(t, x, v, p):
-        # crosses zero upwards at the event of the current mode
-        if p[3] != 0.0:
-            return abs(x - p[0] * p[1] * p[1] * math.sin(p[1] * t)) - 1.0
-        return -p[4] * (v - p[0] * p[1] * math.cos(p[1] * t))
-
-    @njit  # not cache=True: numbalsoda's ctypes pointer (cannot be pickled)
-    def lsoda_to(funcptr, y0, t0, t1, p, rtol, atol, tt):
-        # LSODA from (t0, y0) to t1: (success, x(t1), v(t1), event function at t1)
-        tt[0], tt[1] = t0, t1
-        u, success = lsoda(funcptr, y0, tt, p, rtol, atol, 500000)
-        return success, u[1, 0], u[1, 1], g_event(t1, u[1, 0], u[1, 1], p)
+    rhs = cfunc(nbl.lsoda_sig, cache=True)(_lsoda_rhs)
 
     @njit  # not cache=True: it holds numbalsoda's ctypes pointer (cannot be pickled)
     def kernel(funcptr, a, Om, eta, t_end, T_s, n_samples, x0, v0, stick0, sig0, rtol, atol,
@@ -556,14 +644,7 @@ def _lsoda_kernel_fn():
             calls += 1
             if not success:
                 return n_ev, calls, t, y[0], y[1], p[3] != 0.0, False
-            hit = -1
-            ga = g_event(grid[0], y[0], y[1], p)
-            for i in range(1, n + 1):
-                gb = g_event(grid[i], usol[i, 0], usol[i, 1], p)
-                if ga <= 0.0 and gb >= 0.0 and (ga < 0.0 or i == 1):
-                    hit = i
-                    break
-                ga = gb
+            hit = _lsoda_first_crossing(grid, y, usol, n, p)
             if hit < 0:
                 t = grid[n]
                 y[0], y[1] = usol[n, 0], usol[n, 1]
@@ -571,67 +652,17 @@ def _lsoda_kernel_fn():
                     smp[k, 0], smp[k, 1] = y[0], y[1]
                     k += 1
                 continue
-            # Illinois regula falsi on the cell, re-integrating from its start
-            ta, tb = grid[hit - 1], grid[hit]
-            ya = usol[hit - 1].copy()
-            fa = g_event(ta, ya[0], ya[1], p)
-            fb = g_event(tb, usol[hit, 0], usol[hit, 1], p)
-            yb = usol[hit].copy()
-            t0, y0 = ta, ya.copy()
-            if fa >= 0.0:
-                # restart on an event (g = 0 there) and g >= 0 again at the first cell's
-                # end: a phase shorter than a cell.  Halve towards the start until g < 0
-                # to bracket its end (bounded; at the bound the event is taken at once).
-                tm = tb
-                for _ in range(50):
-                    tm = ta + 0.5 * (tm - ta)
-                    success, xm, vm, gm = lsoda_to(funcptr, ya, ta, tm, p, rtol, atol, tt)
-                    calls += 1
-                    if not success:
-                        return n_ev, calls, t, y[0], y[1], p[3] != 0.0, False
-                    if gm < 0.0:
-                        ta, fa = tm, gm
-                        break
-                    tb, fb = tm, gm
-                    yb[0], yb[1] = xm, vm
-            side = 0
-            xtol = max(atol, 4e-16 * max(1.0, abs(tb)))
-            for _ in range(100):  # bounded: at the bound the bracket end is used
-                if tb - ta <= xtol:
-                    break
-                tc = (ta * fb - tb * fa) / (fb - fa)
-                if not (ta < tc < tb):
-                    tc = 0.5 * (ta + tb)
-                success, xc, vc, fc = lsoda_to(funcptr, y0, t0, tc, p, rtol, atol, tt)
-                calls += 1
-                if not success:
-                    return n_ev, calls, t, y[0], y[1], p[3] != 0.0, False
-                if fc >= 0.0:
-                    tb, fb = tc, fc
-                    yb[0], yb[1] = xc, vc
-                    if side == 1:
-                        fa *= 0.5
-                    side = 1
-                else:
-                    ta, fa = tc, fc
-                    if side == -1:
-                        fb *= 0.5
-                    side = -1
+            success, n_calls, t_ev, x_ev = _lsoda_locate(
+                lsoda, funcptr, grid[hit - 1], grid[hit], usol[hit - 1].copy(),
+                usol[hit].copy(), p, rtol, atol, tt)
+            calls += n_calls
+            if not success:
+                return n_ev, calls, t, y[0], y[1], p[3] != 0.0, False
             # the event: the modified Coulomb law decides the next mode
-            t = tb
-            y[0] = yb[0]
-            f = y[0] - a * Om * Om * math.sin(Om * t)
+            t = t_ev
+            y[0] = x_ev
             y[1] = a * Om * math.cos(Om * t)  # events lie on v_rel = 0
-            if p[3] != 0.0:
-                kind = 1
-                p[3] = 0.0
-                p[4] = -1.0 if f > 0 else 1.0
-            elif abs(f) <= eta:
-                kind = 0
-                p[3] = 1.0
-            else:
-                kind = 2
-                p[4] = -1.0 if f > 0 else 1.0
+            kind = _lsoda_next_mode(t, y[0], a, Om, eta, p)
             if n_ev < ev_buf.shape[0]:
                 ev_buf[n_ev, 0], ev_buf[n_ev, 1], ev_buf[n_ev, 2] = t, y[0], kind
             n_ev += 1
