@@ -10,6 +10,8 @@ CORES  ?= all
 # configured and no controller running (e.g. after `make cluster-test`) that waits
 # ~9 s.  An empty SLURM config makes it answer at once.
 SNAKEMAKE = SLURM_CONF=/dev/null $(BIN)/snakemake
+# local runs: a job server started before Snakemake (stickslip.workflow.support)
+SNAKEMAKE_LOCAL = SLURM_CONF=/dev/null $(BIN)/python -m stickslip.workflow.support with-server $(BIN)/snakemake
 
 .PHONY: test test-slow test-all paper venv benchmark lint clean clean-cache archive figures-from-archive \
         trade-study study cluster-test
@@ -62,10 +64,10 @@ test-all: $(STAMP) clean-cache
 
 # profiles/default (the workflow profile) is applied by Snakemake itself
 paper: $(STAMP_WORKFLOW)
-	$(SNAKEMAKE) --cores $(CORES)
+	$(SNAKEMAKE_LOCAL) --cores $(CORES)
 
 archive: $(STAMP_WORKFLOW)
-	$(SNAKEMAKE) --cores $(CORES) archive
+	$(SNAKEMAKE_LOCAL) --cores $(CORES) archive
 
 figures-from-archive: $(STAMP_WORKFLOW)
 	@test -n "$(ARCHIVE)" || { echo "usage: make figures-from-archive ARCHIVE=results/archive/....tar.gz"; exit 2; }
@@ -89,11 +91,11 @@ clean:
 # The target comes before --configfile, which takes every word after it as a file.
 study: $(STAMP_WORKFLOW)
 	@test -n "$(CONFIG)" || { echo "usage: make study CONFIG=config/examples/response_cube.yaml"; exit 2; }
-	$(SNAKEMAKE) --cores $(CORES) --configfile "$(CONFIG)"
-	$(SNAKEMAKE) --cores $(CORES) archive --configfile "$(CONFIG)"
+	$(SNAKEMAKE_LOCAL) --cores $(CORES) --configfile "$(CONFIG)"
+	$(SNAKEMAKE_LOCAL) --cores $(CORES) archive --configfile "$(CONFIG)"
 
 trade-study: $(STAMP_WORKFLOW)
-	$(SNAKEMAKE) --cores $(CORES) --configfile config/trade_study.yaml
+	$(SNAKEMAKE_LOCAL) --cores $(CORES) --configfile config/trade_study.yaml
 
 # the test config through a real single-node SLURM (Debian's slurm-wlm, started and
 # stopped by tests/cluster; needs root or sudo for apt-get on first use)

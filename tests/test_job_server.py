@@ -206,6 +206,45 @@ def test_a_job_inherits_numbas_registries_from_the_server(tmp_path):
         srv.wait(timeout=60)
 
 
+def test_with_server_runs_the_command_beside_a_server_it_stops_after(tmp_path):
+    # what `make paper` does: the server is up before Snakemake starts, and the
+    # workflow's onstart sees it (server_running) instead of starting its own
+    probe = ("import os, sys\nfrom stickslip.workflow import support\n"
+             "open(sys.argv[1], 'w').write(f'{support.server_running()} '"
+             " f'{os.environ[support.SERVER_PID_VAR]} {os.environ[support.SERVER_VAR]}')\n"
+             "sys.exit(7)\n")
+    env = {k: v for k, v in os.environ.items()
+           if k not in (support.SERVER_VAR, support.SERVER_PID_VAR)}
+    r = subprocess.run([sys.executable, "-m", "stickslip.workflow.support", "with-server",
+                        sys.executable, "-c", probe, str(tmp_path / "seen")], env=env,
+                       timeout=300)
+    assert r.returncode == 7  # the command's status
+    running, pid, path = (tmp_path / "seen").read_text().split()
+    assert running == "True"
+    assert not support._alive(int(pid)) and not os.path.exists(os.path.dirname(path))
+    # turned off: no server, the command still runs
+    r = subprocess.run([sys.executable, "-m", "stickslip.workflow.support", "with-server",
+                        sys.executable, "-c", "import os, sys; sys.exit("
+                        f"0 if os.environ.get({support.SERVER_VAR!r}) == '0' "
+                        f"and {support.SERVER_PID_VAR!r} not in os.environ else 1)"],
+                       env={**env, support.SERVER_VAR: "0"}, timeout=120)
+    assert r.returncode == 0
+
+
+def test_server_running_needs_a_live_server_process(monkeypatch):
+    gone = subprocess.Popen(["true"])
+    gone.wait()
+    monkeypatch.setenv(support.SERVER_VAR, "/nonexistent/server.sock")
+    monkeypatch.setenv(support.SERVER_PID_VAR, str(gone.pid))
+    assert not support.server_running()
+    monkeypatch.setenv(support.SERVER_PID_VAR, str(os.getpid()))
+    assert support.server_running()
+    monkeypatch.setenv(support.SERVER_VAR, "0")
+    assert not support.server_running()
+    support.forget_server()
+    assert support.SERVER_VAR not in os.environ and not support.server_running()
+
+
 @pytest.mark.slow
 def test_results_do_not_depend_on_the_server(tmp_path):
     """The same datasets (values and metadata) and PNG figures with and without it."""

@@ -1,7 +1,7 @@
 """The Makefile's targets as a user calls them (``make study CONFIG=...``).
 
 Each test runs ``make`` on the real Makefile with ``VENV`` pointing at a stand-in
-environment: its ``python`` is this interpreter and its ``snakemake`` a wrapper that
+environment: its ``python`` runs this interpreter and its ``snakemake`` is a wrapper that
 records its arguments and environment, then runs the real Snakemake as a dry run
 (``-n`` first, so the rest of the command line is parsed exactly as the user's).
 """
@@ -24,7 +24,11 @@ pytestmark = pytest.mark.skipif(
 def _venv(tmp_path, stamps=("test",)):
     venv = tmp_path / "venv"
     (venv / "bin").mkdir(parents=True)
-    (venv / "bin" / "python").symlink_to(sys.executable)
+    # a script, not a symlink: a symlinked interpreter outside its environment loses
+    # the environment's packages (the Makefile runs `python -m stickslip...`)
+    python = venv / "bin" / "python"
+    python.write_text(f'#!/bin/sh\nexec "{sys.executable}" "$@"\n')
+    python.chmod(0o755)
     log = tmp_path / "calls.log"
     wrapper = venv / "bin" / "snakemake"
     wrapper.write_text(f'#!/bin/sh\necho "SLURM_CONF=$SLURM_CONF $*" >> "{log}"\n'

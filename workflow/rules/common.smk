@@ -106,15 +106,21 @@ def scene_dataset_files(scene):
 # One warm process per local run serves the jobs (stickslip.workflow.support.serve):
 # each job's script runs in a fork of it, without ~2 s of imports per job.  The jobs
 # compute the same things either way; STICKSLIP_JOB_SERVER=0 turns it off, and
-# cluster runs (jobs on other machines) never use it.
+# cluster runs (jobs on other machines) never use it.  `make` starts one before
+# Snakemake (support.run_with_server), so it preloads while the DAG is built.
 JOB_SERVER = []
 
 
 onstart:
-    if workflow.local_exec and os.environ.get("STICKSLIP_JOB_SERVER") != "0":
-        from stickslip.workflow.support import start_server
+    from stickslip.workflow import support
 
-        JOB_SERVER.append(start_server())
+    if not workflow.local_exec:
+        support.forget_server()
+    elif (
+        os.environ.get("STICKSLIP_JOB_SERVER") != "0"
+        and not support.server_running()
+    ):
+        JOB_SERVER.append(support.start_server())
 
 
 def stop_job_server():

@@ -403,6 +403,54 @@ def stop_server(proc, path):
     shutil.rmtree(os.path.dirname(path), ignore_errors=True)
 
 
+def server_running():
+    """Whether ``$STICKSLIP_JOB_SERVER`` names a server whose process runs (one started
+    before the workflow, by :func:`run_with_server`)."""
+    try:
+        pid = int(os.environ.get(SERVER_PID_VAR, ""))
+    except ValueError:
+        return False
+    return os.environ.get(SERVER_VAR, "0") not in ("", "0") and _alive(pid)
+
+
+def forget_server():
+    """Drop the server's variables from this process's environment (a cluster run: its
+    jobs, on other machines, must not wait for a local socket)."""
+    os.environ.pop(SERVER_VAR, None)
+    os.environ.pop(SERVER_PID_VAR, None)
+
+
+def run_with_server(argv):
+    """Run the command ``argv`` (a workflow) beside a job server started first; its
+    exit status.
+
+    ``make paper`` runs Snakemake so: the server imports the jobs' modules (~2 s)
+    while Snakemake starts and builds its DAG, instead of after, when the first jobs
+    wait for it.  The workflow's ``onstart`` finds it (:func:`server_running`) and
+    starts none; the server ends with this process.  SIGTERM and SIGHUP are passed
+    on to the command.
+    """
+    import signal
+    import subprocess
+
+    if not argv:
+        raise SystemExit("usage: python -m stickslip.workflow.support with-server "
+                         "COMMAND [ARG ...]")
+    proc, path = (None, None) if os.environ.get(SERVER_VAR) == "0" else start_server()
+    try:
+        child = subprocess.Popen(argv)
+        for sig in (signal.SIGTERM, signal.SIGHUP):
+            signal.signal(sig, lambda signum, _frame: child.send_signal(signum))
+        while True:
+            try:
+                return child.wait()
+            except KeyboardInterrupt:  # the command has the same terminal: it stops too
+                continue
+    finally:
+        if proc is not None:
+            stop_server(proc, path)
+
+
 def sized_dask(config, threads, log=None):
     """A copy of ``config`` whose dask workers never exceed the job's ``threads``."""
     cfg = dict(config)
@@ -416,6 +464,8 @@ def sized_dask(config, threads, log=None):
 
 
 if __name__ == "__main__":
+    if sys.argv[1:2] == ["with-server"]:
+        sys.exit(run_with_server(sys.argv[2:]))
     if len(sys.argv) in (4, 5) and sys.argv[1] == "serve" and sys.argv[4:] in ([],
                                                                             ["--no-preload"]):
         # the module's own copy, not __main__'s: the forked jobs import it by name
@@ -426,4 +476,4 @@ if __name__ == "__main__":
                        later=() if sys.argv[4:] else _support.PRELOAD_FIGURES)
     else:
         sys.exit("usage: python -m stickslip.workflow.support serve SOCKET PARENT_PID "
-                 "[--no-preload]")
+                 "[--no-preload] | with-server COMMAND [ARG ...]")
