@@ -167,6 +167,37 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"stickslip: error: {message} (see '{self.prog} --help')\n")
 
 
+#: each subcommand's one-line help (the command list) and its description (its --help)
+_COMMAND_TEXTS = {
+    "simulate": ("simulate one trajectory and write its events as CSV",
+                 "Simulate from t=0 to --t-end and write every event (stick_start, stick_end, "
+                 "reversal) as CSV with the header t,x,v,kind."),
+    "classify": ("classify the long-term response of one point",
+                 "Run one point past its transient and print its long-term response (stick, "
+                 "slide, stick-slip, quasi-periodic, chaotic), period and largest Lyapunov "
+                 "exponent."),
+    "warmup": ("compile every kernel ahead of time (cluster images)",
+               "Compile (or load from numba's cache) every kernel the solver, the classifier "
+               "and the pipeline run, so that no later call or job compiles.  The cache is "
+               "the one the package uses (NUMBA_CACHE_DIR when set)."),
+    "sweep": ("run one sweep scene of a config in-process",
+              "Run one chunked scene (kind sweep, bifurcation or map_comparison) of a config "
+              "through the workflow's code, without Snakemake, and write its dataset."),
+    "verify": ("check an archive's checksums and datasets",
+               "Check the SHA-256 sums and the NetCDF schema of an archive made by "
+               "'make archive'."),
+    "figures-from-archive": ("redraw every figure from an archive, without solving",
+                             "Verify an archive, then redraw each scene's figure from its "
+                             "archived NetCDF dataset only."),
+}
+
+
+def _subcommand(sub, name):
+    """The parser of subcommand ``name``, with its texts from :data:`_COMMAND_TEXTS`."""
+    help_, description = _COMMAND_TEXTS[name]
+    return sub.add_parser(name, help=help_, description=description)
+
+
 def build_parser():
     """The ``stickslip`` command line's parser, one subcommand per task.
 
@@ -197,10 +228,7 @@ def build_parser():
 
 def _add_simulate(sub):
     """The ``simulate`` subcommand."""
-    s = sub.add_parser("simulate", help="simulate one trajectory and write its events as CSV",
-                       description="Simulate from t=0 to --t-end and write every event "
-                                   "(stick_start, stick_end, reversal) as CSV with the "
-                                   "header t,x,v,kind.")
+    s = _subcommand(sub, "simulate")
     _add_point_arguments(s)
     s.add_argument("--t-end", type=float, required=True, help="horizon in tau = omega t (> 0)")
     s.add_argument("--transient", type=float, default=0.0,
@@ -217,10 +245,7 @@ def _add_simulate(sub):
 
 def _add_classify(sub):
     """The ``classify`` subcommand."""
-    c = sub.add_parser("classify", help="classify the long-term response of one point",
-                       description="Run one point past its transient and print its long-term "
-                                   "response (stick, slide, stick-slip, quasi-periodic, "
-                                   "chaotic), period and largest Lyapunov exponent.")
+    c = _subcommand(sub, "classify")
     _add_point_arguments(c)
     _add_model_arguments(c)
     c.add_argument("--n-transient", type=int, default=CLASSIFY_DEFAULTS["n_transient"],
@@ -239,11 +264,7 @@ def _add_classify(sub):
 
 def _add_warmup(sub):
     """The ``warmup`` subcommand."""
-    u = sub.add_parser("warmup", help="compile every kernel ahead of time (cluster images)",
-                       description="Compile (or load from numba's cache) every kernel the "
-                                   "solver, the classifier and the pipeline run, so that no "
-                                   "later call or job compiles.  The cache is the one the "
-                                   "package uses (NUMBA_CACHE_DIR when set).")
+    u = _subcommand(sub, "warmup")
     u.add_argument("--paper-only", action="store_true",
                    help="skip the extended model's kernels (dashpot, spring support) "
                         "and the trade study's baseline")
@@ -252,10 +273,7 @@ def _add_warmup(sub):
 
 def _add_sweep(sub):
     """The ``sweep`` subcommand."""
-    w = sub.add_parser("sweep", help="run one sweep scene of a config in-process",
-                       description="Run one chunked scene (kind sweep, bifurcation or "
-                                   "map_comparison) of a config through the workflow's code, "
-                                   "without Snakemake, and write its dataset.")
+    w = _subcommand(sub, "sweep")
     w.add_argument("config", help="the YAML config (as for make study)")
     w.add_argument("--scene", required=True, help="the scene's name in the config")
     w.add_argument("--out", required=True, metavar="FILE.nc", help="output NetCDF file")
@@ -266,19 +284,14 @@ def _add_sweep(sub):
 
 def _add_verify(sub):
     """The ``verify`` subcommand."""
-    v = sub.add_parser("verify", help="check an archive's checksums and datasets",
-                       description="Check the SHA-256 sums and the NetCDF schema of an "
-                                   "archive made by 'make archive'.")
+    v = _subcommand(sub, "verify")
     v.add_argument("archive", help="path to the .tar.gz archive")
     v.set_defaults(func=_cmd_verify)
 
 
 def _add_figures_from_archive(sub):
     """The ``figures-from-archive`` subcommand."""
-    f = sub.add_parser("figures-from-archive",
-                       help="redraw every figure from an archive, without solving",
-                       description="Verify an archive, then redraw each scene's figure from "
-                                   "its archived NetCDF dataset only.")
+    f = _subcommand(sub, "figures-from-archive")
     f.add_argument("archive", help="path to the .tar.gz archive")
     f.add_argument("--out", default="results/figures-from-archive",
                    help="output folder (default results/figures-from-archive)")
