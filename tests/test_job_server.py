@@ -229,6 +229,11 @@ def test_with_server_runs_the_command_beside_a_server_it_stops_after(tmp_path):
                         f"and {support.SERVER_PID_VAR!r} not in os.environ else 1)"],
                        env={**env, support.SERVER_VAR: "0"}, timeout=120)
     assert r.returncode == 0
+    # a command killed by a signal: the shell's 128 + N, as make expects
+    r = subprocess.run([sys.executable, "-m", "stickslip.workflow.support", "with-server",
+                        "sh", "-c", "kill -TERM $$"], env={**env, support.SERVER_VAR: "0"},
+                       timeout=120)
+    assert r.returncode == 128 + signal.SIGTERM
 
 
 def test_server_running_needs_a_live_server_process(monkeypatch):

@@ -436,16 +436,25 @@ def run_with_server(argv):
     if not argv:
         raise SystemExit("usage: python -m stickslip.workflow.support with-server "
                          "COMMAND [ARG ...]")
-    proc, path = (None, None) if os.environ.get(SERVER_VAR) == "0" else start_server()
+    proc = path = None
+    if os.environ.get(SERVER_VAR) != "0":
+        try:
+            proc, path = start_server()
+        except OSError as exc:  # a speed-up only: the workflow starts its own, or none
+            print(f"stickslip: no job server ({exc}); the workflow starts its own",
+                  file=sys.stderr)
+            forget_server()
     try:
         child = subprocess.Popen(argv)
         for sig in (signal.SIGTERM, signal.SIGHUP):
             signal.signal(sig, lambda signum, _frame: child.send_signal(signum))
         while True:
             try:
-                return child.wait()
+                code = child.wait()
+                break
             except KeyboardInterrupt:  # the command has the same terminal: it stops too
                 continue
+        return 128 - code if code < 0 else code  # killed by signal N: 128 + N, as a shell
     finally:
         if proc is not None:
             stop_server(proc, path)
