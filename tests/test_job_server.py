@@ -145,8 +145,8 @@ support.run(sm, body)
 
 def test_the_figure_modules_load_after_the_server_listens_and_never_before_a_waiting_job(
         tmp_path):
-    # modules that take a second to import, and write when they start
-    for name, pause in (("slow_first", 0.5), ("slow_a", 1.0), ("slow_b", 1.0)):
+    # modules that take a second or more to import, and write when they start
+    for name, pause in (("slow_first", 0.5), ("slow_a", 1.5), ("slow_b", 1.0)):
         (tmp_path / f"{name}.py").write_text(
             f"import time\nopen({str(tmp_path / name)!r} + '.t', 'w').write(repr(time.time()))"
             f"\ntime.sleep({pause})\n")
@@ -156,25 +156,29 @@ def test_the_figure_modules_load_after_the_server_listens_and_never_before_a_wai
             "from stickslip.workflow import support\n"
             f"support.serve({sock!r}, {os.getpid()}, idle=120, preload=('slow_first',),"
             " later=('slow_a', 'slow_b'))\n")
-    srv = subprocess.Popen([sys.executable, "-c", code])
     script = tmp_path / "job.py"
     script.write_text(JOB_MODULES)
-    env = {**os.environ, support.SERVER_VAR: sock, support.SERVER_PID_VAR: str(srv.pid)}
 
-    def job(name):  # started before the server listens: it waits for the socket
+    def job(name, server_pid):
+        env = {**os.environ, support.SERVER_VAR: sock, support.SERVER_PID_VAR: server_pid}
         return subprocess.Popen([sys.executable, str(script), str(tmp_path / name),
                                  str(tmp_path / f"{name}.log")], env=env)
 
+    # the first job waits for the socket before the server even starts (a live process
+    # as its server: this test's), as Snakemake's first jobs wait for the server
+    first = job("first", str(os.getpid()))
+    time.sleep(1.0)
+    srv = subprocess.Popen([sys.executable, "-c", code])
     try:
-        first = job("first")
         assert first.wait(timeout=120) == 0
         seen = (tmp_path / "first").read_text().split()[1:]
         # the first stage was in before the server listened; the fork came before the
         # last module's import began (a module is in sys.modules from its first line)
         assert "slow_first" in seen and "slow_b" not in seen
+        assert "server yes" in (tmp_path / "first.log").read_text()
         assert _wait(lambda: (tmp_path / "slow_b.t").exists(), 60)
         time.sleep(1.5)  # slow_b imported
-        assert job("later").wait(timeout=120) == 0
+        assert job("later", str(srv.pid)).wait(timeout=120) == 0
         assert (tmp_path / "later").read_text().split()[1:] == ["slow_first", "slow_a",
                                                                 "slow_b"]
         assert "server yes" in (tmp_path / "later.log").read_text()
