@@ -174,7 +174,8 @@ def _time_cases(cases, repeats, clock=time.thread_time):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default="benchmarks/REPORT-damped.md")
+    p.add_argument("--report", default=None,
+                   help="also write the report to this Markdown file (default: print only)")
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--periods", type=int, default=10000)
     p.add_argument("--note", default="", help="a sentence about the machine's load")
@@ -265,7 +266,8 @@ def main(argv=None):
         + (" --clock wall" if args.clock == "wall" else "") + "`",
     ]
     text = "\n".join(lines) + "\n"
-    Path(args.report).write_text(text)
+    if args.report:
+        Path(args.report).write_text(text)
     print(text)
 
 

@@ -117,7 +117,8 @@ def wall(f, repeats):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default="benchmarks/REPORT-scaling.md")
+    p.add_argument("--report", default=None,
+                   help="also write the report to this Markdown file (default: print only)")
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args(argv)
     import numba
@@ -219,7 +220,8 @@ def main(argv=None):
               "measured here is a lower bound of the quiet-machine figure.", "",
               "Command: `python benchmarks/bench_scaling.py`"]
     text = "\n".join(lines) + "\n"
-    Path(args.report).write_text(text)
+    if args.report:
+        Path(args.report).write_text(text)
     print(text)
 
 

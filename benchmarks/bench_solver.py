@@ -216,7 +216,8 @@ def alternate(rev, rounds, periods, repeats):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default="benchmarks/REPORT-solver.md")
+    p.add_argument("--report", default=None,
+                   help="also write the report to this Markdown file (default: print only)")
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--periods", type=int, default=2000)
     p.add_argument("--baseline", default="f7f7e63",
@@ -338,7 +339,8 @@ def main(argv=None):
     if NOTES.exists():
         lines.append(NOTES.read_text().rstrip())
     text = "\n".join(lines) + "\n"
-    Path(args.report).write_text(text)
+    if args.report:
+        Path(args.report).write_text(text)
     print(text)
 
 

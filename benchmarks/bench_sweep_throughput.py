@@ -94,7 +94,8 @@ def row(name, n_pts, periods, first, med, x=None, x_ref=None, note=""):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default="benchmarks/REPORT-sweep.md")
+    p.add_argument("--report", default=None,
+                   help="also write the report to this Markdown file (default: print only)")
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--n-paper", type=int, default=24)
     p.add_argument("--n-common", type=int, default=12)
@@ -175,7 +176,8 @@ def main(argv=None):
               f"{args.periods_common} --n-small {args.n_small} --periods-small "
               f"{args.periods_small} --rtol {args.rtol:g}`"]
     text = "\n".join(lines) + "\n"
-    Path(args.report).write_text(text)
+    if args.report:
+        Path(args.report).write_text(text)
     print(text)
 
 
