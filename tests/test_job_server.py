@@ -254,6 +254,25 @@ def test_server_running_needs_a_live_server_process(monkeypatch):
     assert support.SERVER_VAR not in os.environ and not support.server_running()
 
 
+def test_the_workflow_starts_a_server_only_where_none_runs_and_never_for_a_cluster(
+        monkeypatch):
+    started = []
+    monkeypatch.setattr(support, "start_server", lambda: started.append(1) or ("p", "s"))
+    for var in (support.SERVER_VAR, support.SERVER_PID_VAR):
+        monkeypatch.delenv(var, raising=False)
+    assert support.server_for_workflow(True) == ("p", "s")  # none runs: it starts one
+    # one started before Snakemake (make's with-server) is reused
+    monkeypatch.setenv(support.SERVER_VAR, "/x/server.sock")
+    monkeypatch.setenv(support.SERVER_PID_VAR, str(os.getpid()))
+    assert support.server_for_workflow(True) is None
+    # a cluster run: none, and its jobs do not inherit the local one's variables
+    assert support.server_for_workflow(False) is None
+    assert support.SERVER_VAR not in os.environ and support.SERVER_PID_VAR not in os.environ
+    monkeypatch.setenv(support.SERVER_VAR, "0")  # turned off
+    assert support.server_for_workflow(True) is None
+    assert started == [1]
+
+
 @pytest.mark.slow
 def test_results_do_not_depend_on_the_server(tmp_path):
     """The same datasets (values and metadata) and PNG figures with and without it."""

@@ -112,15 +112,11 @@ JOB_SERVER = []
 
 
 onstart:
-    from stickslip.workflow import support
+    from stickslip.workflow.support import server_for_workflow
 
-    if not workflow.local_exec:
-        support.forget_server()
-    elif (
-        os.environ.get("STICKSLIP_JOB_SERVER") != "0"
-        and not support.server_running()
-    ):
-        JOB_SERVER.append(support.start_server())
+    server = server_for_workflow(workflow.local_exec)
+    if server is not None:
+        JOB_SERVER.append(server)
 
 
 def stop_job_server():

@@ -420,6 +420,23 @@ def forget_server():
     os.environ.pop(SERVER_PID_VAR, None)
 
 
+def server_for_workflow(local_exec):
+    """The job server a workflow run starts at its ``onstart``: ``(process, socket)``, or
+    None where it starts none.
+
+    None for a cluster run (``local_exec`` false: its jobs run elsewhere, and the
+    server's variables are dropped from the environment they inherit), where
+    ``$STICKSLIP_JOB_SERVER`` is ``0``, or where a server already runs (started
+    before Snakemake by :func:`run_with_server`).
+    """
+    if not local_exec:
+        forget_server()
+        return None
+    if os.environ.get(SERVER_VAR) == "0" or server_running():
+        return None
+    return start_server()
+
+
 def run_with_server(argv):
     """Run the command ``argv`` (a workflow) beside a job server started first; its
     exit status.
