@@ -8,6 +8,16 @@ from __future__ import annotations
 
 import numpy as np
 
+# the style, the files and the warm-up live in figure_files; named here too, as before
+from .figure_files import (  # noqa: F401
+    LAYOUT_TABLES,
+    STYLE,
+    _lean_font_subsets,
+    _plt,
+    save,
+    warm_matplotlib,
+)
+
 __all__ = ["STYLE", "fig05", "fig06", "bifurcation", "sweep_1d", "sweep_map", "sweep_figure",
            "time_history", "phase_portrait", "map_comparison", "locus_fit", "pareto", "save",
            "warm_matplotlib"]
@@ -17,118 +27,6 @@ PINK = "#f4a6c6"
 RED = "#d62728"
 GREEN = "#2ca02c"
 GREY = "#bbbbbb"
-STYLE = {
-    "font.size": 9, "axes.labelsize": 10, "axes.titlesize": 10, "legend.fontsize": 8,
-    "xtick.direction": "in", "ytick.direction": "in", "figure.dpi": 150,
-    "savefig.bbox": "tight", "pdf.fonttype": 42,
-}
-
-
-def _plt():
-    from stickslip.model.extras import require
-
-    (matplotlib,) = require("plot", "matplotlib", what="drawing figures")
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    plt.rcParams.update(STYLE)
-    return plt
-
-
-def save(fig, stem, formats=("png", "pdf")):
-    """Write ``stem.png`` and/or ``stem.pdf`` (``formats``), then close the figure.
-
-    The PNG is drawn at 200 dpi.  The PDF embeds its fonts as Type 42 (TrueType)
-    subsets, without the OpenType layout tables (GSUB, GPOS, ...): a PDF viewer draws
-    each glyph where the PDF puts it and never reads them, and subsetting them was
-    half of the PDF's time.
-
-    Raises
-    ------
-    ValueError
-        If ``formats`` is empty or names a format other than png and pdf.
-    """
-    from pathlib import Path
-
-    unknown = sorted(set(formats) - {"png", "pdf"})
-    if unknown or not formats:
-        raise ValueError(f"formats must be a non-empty subset of png, pdf; got {formats!r}")
-    stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
-    if "png" in formats:
-        fig.savefig(stem.with_suffix(".png"), dpi=200)
-    if "pdf" in formats:
-        with _lean_font_subsets():
-            fig.savefig(stem.with_suffix(".pdf"))
-    _plt().close(fig)
-
-
-#: tables of an embedded font subset that only text layout reads (matplotlib lays the
-#: text out itself, from the full font; the PDF holds the positioned glyphs)
-LAYOUT_TABLES = ("GSUB", "GPOS", "GDEF", "BASE", "JSTF", "MATH", "kern")
-
-
-class _lean_font_subsets:
-    """While active, matplotlib's PDF font subsets drop :data:`LAYOUT_TABLES`.
-
-    matplotlib subsets the fonts through ``fontTools.subset`` as imported by
-    ``matplotlib.backends._backend_pdf_ps``; that name is swapped for a view of the
-    module whose ``Options`` drops those tables too.  Where matplotlib does not
-    subset that way (another version), nothing is changed.
-    """
-
-    def __enter__(self):
-        import importlib
-        import types
-
-        try:
-            self.mod = importlib.import_module("matplotlib.backends._backend_pdf_ps")
-        except ImportError:
-            self.mod = None
-        real = getattr(self.mod, "subset", None)
-        self.real = real
-        if real is None or not hasattr(real, "Options"):
-            return self
-
-        class Options(real.Options):
-            def __init__(self, **kwargs):
-                super().__init__(**kwargs)
-                self.drop_tables = [*self.drop_tables, *LAYOUT_TABLES]
-
-        view = types.ModuleType(real.__name__)
-        view.__dict__.update(real.__dict__)
-        view.Options = Options
-        self.mod.subset = view
-        return self
-
-    def __exit__(self, *exc):
-        if self.real is not None and hasattr(self.real, "Options"):
-            self.mod.subset = self.real
-        return False
-
-
-def warm_matplotlib():
-    """Draw and save (to memory) one small figure with what the figures use.
-
-    The pipeline's job server calls it once before it forks the jobs: the fonts'
-    FreeType objects, the mathtext parser (pyparsing builds its grammar on first use)
-    and the PDF writer's font subsetting are then set up in every job's fork, ~0.2 s
-    CPU less per figure job.  Nothing is written to disk; no figure stays open.
-    """
-    import io
-
-    plt = _plt()
-    fig, (ax_m, ax_l) = plt.subplots(1, 2, figsize=(4.0, 2.0))
-    mesh = ax_m.pcolormesh(np.arange(4.0), np.arange(3.0), np.ones((2, 3)), rasterized=True)
-    fig.colorbar(mesh, ax=ax_m, label="duration")
-    ax_l.semilogx([0.1, 1.0, 10.0], [0.0, 1.0, 0.5], "o-", color=BLUE, label=r"$\eta = 1/3$")
-    ax_l.set_xlabel(r"$\Omega$")
-    ax_l.set_title(r"$a = 10$, $\Omega\tau_0 = 0$")
-    ax_l.legend()
-    fig.savefig(io.BytesIO(), format="png", dpi=200)
-    with _lean_font_subsets():
-        fig.savefig(io.BytesIO(), format="pdf")
-    plt.close(fig)
 
 
 def fig05(ds):

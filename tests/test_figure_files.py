@@ -1,0 +1,140 @@
+"""The figures' files: the PDF cropped with the PNG's box, fonts parsed ahead for the
+figure jobs (the same bytes as parsed in the job), and the fall-backs."""
+
+import io
+import re
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib")
+
+from stickslip.paper import figure_files  # noqa: E402
+
+
+def _figure(legend_outside=False, placed=False, colorbar=False):
+    plt = figure_files._plt()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(5.0, 2.5))
+    ax.semilogx([0.1, 1.0, 10.0], [0.0, 1.0, 0.5], "o-", label=r"$\eta = 1/3$, $a\Omega^2$")
+    ax.set_xlabel(r"$\Omega = \omega_b/\omega$")
+    ax.set_title("sticking (11) and sliding (17) — a title")
+    mesh = bx.pcolormesh(np.arange(4.0), np.arange(3.0), np.arange(6.0).reshape(2, 3),
+                         rasterized=True)
+    if colorbar:  # with extensions, which its locator draws from its given position
+        fig.colorbar(mesh, ax=bx, extend="both", label="duration")
+    bx.set_ylabel(r"$x_0/x_s$")
+    fig.tight_layout()
+    if legend_outside:  # as Fig. 7-10 place theirs: outside the axes and the figure
+        ax.legend(loc="upper left", bbox_to_anchor=(2.3, 1.0), frameon=False)
+    if placed:  # an Axes a locator places at each drawing (as axes_grid1's dividers do)
+        from matplotlib.transforms import Bbox
+
+        cx = fig.add_axes([0.0, 0.0, 0.1, 0.1])
+        cx.set_axes_locator(lambda a, renderer: Bbox([[0.4, 0.4], [0.6, 0.6]]))
+    return plt, fig
+
+
+def _pdf_size_in(data):
+    box = re.search(rb"/MediaBox \[\s*([-\d.]+) ([-\d.]+) ([-\d.]+) ([-\d.]+)\s*\]", data)
+    x0, y0, x1, y1 = (float(v) for v in box.groups())
+    return (x1 - x0) / 72.0, (y1 - y0) / 72.0
+
+
+def _png_size_in(path):
+    from PIL import Image
+
+    with Image.open(path) as im:
+        w, h = im.size
+    return w / figure_files.PNG_DPI, h / figure_files.PNG_DPI
+
+
+@pytest.mark.parametrize(("legend_outside", "colorbar"), [(False, False), (True, False),
+                                                         (False, True)])
+def test_the_pdf_reuses_the_pngs_box_and_keeps_everything_drawn(tmp_path, legend_outside,
+                                                                colorbar, monkeypatch):
+    from matplotlib.figure import Figure
+
+    plt, fig = _figure(legend_outside, colorbar=colorbar)
+    own = io.BytesIO()
+    with figure_files._lean_font_subsets():
+        fig.savefig(own, format="pdf")  # the PDF's own tight box, laid out again
+    draws = []
+    real_draw = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda self, r: draws.append(r) or real_draw(self, r))
+    figure_files.save(fig, tmp_path / "f")
+    # the PNG's dry run and drawing, then the PDF's drawing only
+    assert len(draws) == 3
+    png = _png_size_in(tmp_path / "f.png")
+    pdf = _pdf_size_in((tmp_path / "f.pdf").read_bytes())
+    alone = _pdf_size_in(own.getvalue())
+    # the PDF has the PNG's page, which is the PDF's own tight box to within how the two
+    # renderers measure text (~0.02 in), well inside the 0.1 in pad
+    assert pdf == pytest.approx(png, abs=1.5 / figure_files.PNG_DPI)
+    assert pdf == pytest.approx(alone, abs=0.03)
+    if legend_outside:  # the legend is inside the page, which reaches past the axes
+        assert pdf[0] > 5.5
+
+
+def test_a_figure_with_an_axes_placed_by_a_locator_lays_its_pdf_out_itself(tmp_path):
+    plt, fig = _figure(placed=True)
+    assert figure_files._save_keeping_box(fig, tmp_path / "g.png", dpi=100) == "tight"
+    plt.close(fig)
+    plt, fig = _figure()
+    box = figure_files._save_keeping_box(fig, tmp_path / "h.png", dpi=100)
+    assert box != "tight" and box.width > 4.0
+    plt.close(fig)
+
+
+def _pdf_bytes(fig):
+    out = io.BytesIO()
+    with figure_files._lean_font_subsets():
+        fig.savefig(out, format="pdf", metadata={"CreationDate": None})
+    return out.getvalue()
+
+
+def test_fonts_parsed_ahead_give_the_pdf_a_fresh_parse_gives(monkeypatch):
+    monkeypatch.setattr(figure_files, "_FONTS_AHEAD", {})
+    plt, fig = _figure(legend_outside=True)
+    fresh = _pdf_bytes(fig)
+    figure_files.warm_matplotlib()
+    ahead = dict(figure_files._FONTS_AHEAD)
+    # the text font and the mathtext italic, each read from memory (a fork must not
+    # share a file offset with the server it was forked from)
+    assert {k[0].rsplit("/", 1)[-1] for k in ahead} >= {"DejaVuSans.ttf",
+                                                        "DejaVuSans-Oblique.ttf"}
+    assert all(isinstance(font.reader.file, io.BytesIO) for font, _ in ahead.values())
+    with_ahead = _pdf_bytes(fig)
+    assert figure_files._FONTS_AHEAD == {}  # each taken by the first subset of its font
+    again = _pdf_bytes(fig)  # and the next PDF parses the fonts itself
+    plt.close(fig)
+    assert with_ahead == fresh
+    assert again == fresh
+
+
+def test_a_font_parsed_with_other_options_is_not_used(monkeypatch):
+    monkeypatch.setattr(figure_files, "_FONTS_AHEAD", {})
+    figure_files.warm_matplotlib()
+    entries = dict(figure_files._FONTS_AHEAD)
+    kept, other = [], []
+    for key, (font, opts) in entries.items():
+        if key[0].endswith("/DejaVuSans.ttf"):  # parsed as if with other options
+            figure_files._FONTS_AHEAD[key] = (font, (opts[0], not opts[1], opts[2]))
+            other.append(font)
+        else:
+            kept.append(font)
+    full = {id(f): len(f.getGlyphOrder()) for f in kept + other}
+    plt, fig = _figure()
+    _pdf_bytes(fig)
+    plt.close(fig)
+    # the mismatched font was left whole (the PDF parsed its own); the other was subset
+    assert other and all(len(f.getGlyphOrder()) == full[id(f)] for f in other)
+    assert kept and all(len(f.getGlyphOrder()) < full[id(f)] for f in kept)
+
+
+def test_save_refuses_unknown_formats(tmp_path):
+    plt, fig = _figure()
+    with pytest.raises(ValueError, match="formats must be a non-empty subset of png, pdf"):
+        figure_files.save(fig, tmp_path / "x", ["svg"])
+    with pytest.raises(ValueError, match="non-empty"):
+        figure_files.save(fig, tmp_path / "x", [])
+    plt.close(fig)
