@@ -244,3 +244,56 @@ def test_tiny_study_end_to_end_and_a_changed_record_reruns(tmp_path):
     planned = r.stdout + r.stderr
     assert "data/records/resp.nc" in planned
     assert "data/chunks/spec/main_0000.nc" in planned
+
+
+# ---------------------------------------------------------------------------
+# archives carry the record files, and check where the originals are gone
+# ---------------------------------------------------------------------------
+
+def test_an_archive_carries_its_record_and_checks_without_the_original(tmp_path):
+    import json
+    import tarfile
+
+    from stickslip.workflow import archive
+
+    rec = _write_record(tmp_path / "quake.csv", n=300)
+    results = tmp_path / "results"
+    cfg = {"results": str(results), "scenes": {
+        "r": {"kind": "record_response", "record": str(rec), "period": 2.0, "mu": 0.04,
+              "dt": 0.02},
+        "r2": {"kind": "record_response", "record": str(rec), "period": 1.0, "mu": 0.08,
+               "dt": 0.02}}}
+    p = pipeline.plan(cfg)
+    for d in p.datasets.values():  # the scenes' datasets, as the workflow writes them
+        (results / d.path).parent.mkdir(parents=True, exist_ok=True)
+        ds = pipeline.compute_dataset(cfg, d.scene)
+        io.write_netcdf(ds, results / d.path)
+    for fid, f in p.figures.items():
+        pipeline.plot_figure(cfg, fid, [str(results / p.datasets[x].path) for x in f.datasets],
+                             results / "figures" / fid)
+    out = archive.make_archive(cfg, results, tmp_path / "a.tar.gz")
+    with tarfile.open(out) as tar:
+        names = {m.name.split("/", 1)[1]: m for m in tar.getmembers() if m.isfile()}
+        manifest = json.loads(tar.extractfile(names["manifest.json"]).read())
+        (rel,) = manifest["inputs"].values()  # one file, read by both scenes, stored once
+        assert manifest["inputs"] == {str(rec): rel} and rel.endswith("/quake.csv")
+        assert tar.extractfile(names[rel]).read() == rec.read_bytes()
+    assert archive.verify_archive(out) == []
+    # the original moved away: the archive's copy stands in, with the same identity
+    rec.rename(tmp_path / "moved.csv")
+    assert archive.verify_archive(out) == []
+    made = archive.figures_from_archive(out, tmp_path / "redrawn")
+    assert {m.name for m in made} >= {"r.png", "r.pdf"}
+    # a different file at the original's path is not the archived record: it is ignored
+    _write_record(rec, n=300, amp=0.4)
+    assert archive.verify_archive(out) == []
+
+
+def test_an_archive_lists_every_record_of_a_spectrum(rec_files):
+    from stickslip.workflow import archive
+
+    cfg = resolve_config({"scenes": {"s": _spectrum_scene(rec_files)}})
+    got = archive._input_files(cfg)
+    assert set(got) == set(rec_files)
+    assert [Path(f).name for _, f in got.values()] == ["quake_a.csv", "quake_b.csv"]
+    assert all(rel.startswith("inputs/") for rel, _ in got.values())

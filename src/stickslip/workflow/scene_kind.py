@@ -65,7 +65,9 @@ class SceneKind:
     check: Callable | None = None            # (key, settings) -> None or raise ConfigError
     plot_keys: tuple = ()
     needs_solver: bool = True
-    inputs: Callable | None = None           # (settings) -> JSON-able identity of input files
+    # (settings) -> the input files' sources: .provenance() (JSON-able identity), .path
+    # (the file read), .origin (as the config names it); archives bundle the files
+    inputs: Callable | None = None
     extra: dict = field(default_factory=dict)
 
     @property
@@ -125,7 +127,7 @@ def data_settings(settings):
     kind = kind_of(settings)
     out = {k: v for k, v in settings.items() if k not in kind.plot_keys}
     if kind.inputs is not None:
-        out["input_files"] = kind.inputs(settings)
+        out["input_files"] = [src.provenance() for src in kind.inputs(settings)]
     return canonical(out)
 
 

@@ -53,7 +53,7 @@ def _locate(key, spec):
 
 def _response_inputs(s):
     src, _ = _locate("record", s["record"])
-    return [src.provenance()]
+    return [src]
 
 
 def _response_check(key, s):
@@ -153,7 +153,7 @@ def _spectrum_reduce(scene, s, part, ds):
 
 
 def _spectrum_inputs(s):
-    return [src.provenance() for src, _ in _spectrum_records(s)]
+    return [src for src, _ in _spectrum_records(s)]
 
 
 def _spectrum_check(key, s):
