@@ -32,6 +32,8 @@ import sys
 import time
 from pathlib import Path
 
+from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+
 import numba
 import numpy as np
 
@@ -174,8 +176,7 @@ def _time_cases(cases, repeats, clock=time.thread_time):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default=None,
-                   help="also write the report to this Markdown file (default: print only)")
+    add_report_option(p)
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--periods", type=int, default=10000)
     p.add_argument("--note", default="", help="a sentence about the machine's load")
@@ -265,10 +266,7 @@ def main(argv=None):
         + (f" --ext-before {args.ext_before}" if args.ext_before else "")
         + (" --clock wall" if args.clock == "wall" else "") + "`",
     ]
-    text = "\n".join(lines) + "\n"
-    if args.report:
-        Path(args.report).write_text(text)
-    print(text)
+    emit_report(lines, args.report)
 
 
 if __name__ == "__main__":

@@ -51,6 +51,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+
 ROOT = Path(__file__).resolve().parents[1]
 
 #: The child: the quick start's first simulate and classify, timed.
@@ -207,7 +209,7 @@ def main(argv=None):
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--profile", action="store_true",
                    help="also one profiled cold run per tree (compile time per kernel)")
-    p.add_argument("--report", default=None, help="write the tables to this Markdown file")
+    add_report_option(p)
     p.add_argument("--json", default=None, help="write the raw results to this file")
     args = p.parse_args(argv)
     # this tree as it is now, copied: others editing a kernel module meanwhile would
@@ -289,10 +291,7 @@ def main(argv=None):
                  f"{prof['compile_cpu']:.1f} CPU s in numba's compiler, "
                  f"{prof['compile']:.1f} s wall)", "",
                  *profile_table(prof["records"])]
-    text = "\n".join(head) + "\n"
-    print(text)
-    if args.report:
-        Path(args.report).write_text(text)
+    emit_report(head, args.report)
     if args.json:
         Path(args.json).write_text(json.dumps(
             {"runs": {f"{k[0]}-{k[1]}": v for k, v in runs.items()},

@@ -29,6 +29,8 @@ import sys
 import time
 from pathlib import Path
 
+from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -117,8 +119,7 @@ def wall(f, repeats):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default=None,
-                   help="also write the report to this Markdown file (default: print only)")
+    add_report_option(p)
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args(argv)
     import numba
@@ -219,10 +220,7 @@ def main(argv=None):
               "both cores, the second thread competes for a core and the efficiency "
               "measured here is a lower bound of the quiet-machine figure.", "",
               "Command: `python benchmarks/bench_scaling.py`"]
-    text = "\n".join(lines) + "\n"
-    if args.report:
-        Path(args.report).write_text(text)
-    print(text)
+    emit_report(lines, args.report)
 
 
 if __name__ == "__main__":

@@ -43,6 +43,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+
 import numba
 import numpy as np
 from numba import njit
@@ -216,8 +218,7 @@ def alternate(rev, rounds, periods, repeats):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default=None,
-                   help="also write the report to this Markdown file (default: print only)")
+    add_report_option(p)
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--periods", type=int, default=2000)
     p.add_argument("--baseline", default="f7f7e63",
@@ -338,10 +339,7 @@ def main(argv=None):
         lines.append("")
     if NOTES.exists():
         lines.append(NOTES.read_text().rstrip())
-    text = "\n".join(lines) + "\n"
-    if args.report:
-        Path(args.report).write_text(text)
-    print(text)
+    emit_report(lines, args.report)
 
 
 if __name__ == "__main__":

@@ -24,7 +24,8 @@ import math
 import platform
 import statistics
 import time
-from pathlib import Path
+
+from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
 
 import numpy as np
 
@@ -94,8 +95,7 @@ def row(name, n_pts, periods, first, med, x=None, x_ref=None, note=""):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--report", default=None,
-                   help="also write the report to this Markdown file (default: print only)")
+    add_report_option(p)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--n-paper", type=int, default=24)
     p.add_argument("--n-common", type=int, default=12)
@@ -175,10 +175,7 @@ def main(argv=None):
               f"--n-paper {args.n_paper} --n-common {args.n_common} --periods-common "
               f"{args.periods_common} --n-small {args.n_small} --periods-small "
               f"{args.periods_small} --rtol {args.rtol:g}`"]
-    text = "\n".join(lines) + "\n"
-    if args.report:
-        Path(args.report).write_text(text)
-    print(text)
+    emit_report(lines, args.report)
 
 
 if __name__ == "__main__":
