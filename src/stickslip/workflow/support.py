@@ -75,8 +75,8 @@ def run(snakemake, body):
     by its writer when ``body`` returns; the log and the standard streams are flushed
     first.  A failure raises as usual (its traceback is in the log).
     """
-    if _CHILD is None and os.environ.get(SERVER_VAR, "0") not in ("", "0"):
-        code = _delegate(os.environ[SERVER_VAR])
+    if _CHILD is None and _server_socket() is not None:
+        code = _delegate(_server_socket())
         if code is not None:
             sys.stdout.flush()
             sys.stderr.flush()
@@ -410,7 +410,18 @@ def server_running():
         pid = int(os.environ.get(SERVER_PID_VAR, ""))
     except ValueError:
         return False
-    return os.environ.get(SERVER_VAR, "0") not in ("", "0") and _alive(pid)
+    return _server_socket() is not None and _alive(pid)
+
+
+def _server_socket():
+    """The socket ``$STICKSLIP_JOB_SERVER`` names, or None (unset, empty or ``0``)."""
+    value = os.environ.get(SERVER_VAR, "")
+    return None if value in ("", "0") else value
+
+
+def _server_turned_off():
+    """Whether ``$STICKSLIP_JOB_SERVER`` is ``0``: no server is started."""
+    return os.environ.get(SERVER_VAR) == "0"
 
 
 def forget_server():
@@ -432,7 +443,7 @@ def server_for_workflow(local_exec):
     if not local_exec:
         forget_server()
         return None
-    if os.environ.get(SERVER_VAR) == "0" or server_running():
+    if _server_turned_off() or server_running():
         return None
     return start_server()
 
@@ -454,7 +465,7 @@ def run_with_server(argv):
         raise SystemExit("usage: python -m stickslip.workflow.support with-server "
                          "COMMAND [ARG ...]")
     proc = path = None
-    if os.environ.get(SERVER_VAR) != "0":
+    if not _server_turned_off():
         try:
             proc, path = start_server()
         except OSError as exc:  # a speed-up only: the workflow starts its own, or none
