@@ -130,11 +130,3 @@ def test_a_font_parsed_with_other_options_is_not_used(monkeypatch):
     assert other and all(len(f.getGlyphOrder()) == full[id(f)] for f in other)
     assert kept and all(len(f.getGlyphOrder()) < full[id(f)] for f in kept)
 
-
-def test_save_refuses_unknown_formats(tmp_path):
-    plt, fig = _figure()
-    with pytest.raises(ValueError, match="formats must be a non-empty subset of png, pdf"):
-        figure_files.save(fig, tmp_path / "x", ["svg"])
-    with pytest.raises(ValueError, match="non-empty"):
-        figure_files.save(fig, tmp_path / "x", [])
-    plt.close(fig)

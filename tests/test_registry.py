@@ -126,5 +126,7 @@ def test_save_writes_only_the_formats_asked_for(tmp_path):
     fig = plt.figure()
     with pytest.raises(ValueError, match="non-empty subset of png, pdf"):
         plotting.save(fig, tmp_path / "g", ["svg"])
+    with pytest.raises(ValueError, match="non-empty subset of png, pdf"):
+        plotting.save(fig, tmp_path / "g", [])
     plt.close(fig)
     assert not (tmp_path / "g.png").exists()
