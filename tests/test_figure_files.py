@@ -104,7 +104,7 @@ def test_fonts_parsed_ahead_give_the_pdf_a_fresh_parse_gives(monkeypatch):
                                                         "DejaVuSans-Oblique.ttf"}
     assert all(isinstance(font.reader.file, io.BytesIO) for font, _ in ahead.values())
     with_ahead = _pdf_bytes(fig)
-    assert figure_files._FONTS_AHEAD == {}  # each taken by the first subset of its font
+    assert figure_files._FONTS_AHEAD == {}  # each taken by the subset of its font
     again = _pdf_bytes(fig)  # and the next PDF parses the fonts itself
     plt.close(fig)
     assert with_ahead == fresh
@@ -130,3 +130,55 @@ def test_a_font_parsed_with_other_options_is_not_used(monkeypatch):
     assert other and all(len(f.getGlyphOrder()) == full[id(f)] for f in other)
     assert kept and all(len(f.getGlyphOrder()) < full[id(f)] for f in kept)
 
+
+
+def test_a_pdf_embeds_each_font_once_and_parses_none_that_was_parsed_ahead(monkeypatch):
+    import matplotlib
+
+    monkeypatch.setattr(figure_files, "_FONTS_AHEAD", {})
+    figure_files.warm_matplotlib()
+    plt, fig = _figure(legend_outside=True)  # a minus sign and Greek: past code 255
+    loaded = []
+    before = matplotlib.rcParams["ps.fonttype"]
+    out = io.BytesIO()
+    with figure_files._lean_font_subsets(record=loaded):
+        fig.savefig(out, format="pdf")
+    plt.close(fig)
+    # matplotlib sizes the subsets by ps.fonttype; at Type 3's 256 codes a subset, each
+    # font was embedded (and parsed) twice
+    assert out.getvalue().count(b"/FontFile2") == 2  # DejaVu Sans and its oblique
+    assert loaded == []  # both fonts came parsed ahead
+    assert matplotlib.rcParams["ps.fonttype"] == before
+
+
+def test_the_png_measures_each_text_once_and_is_the_same_image(tmp_path, monkeypatch):
+    import matplotlib.mathtext as mathtext
+    from matplotlib.backends.backend_agg import RendererAgg
+
+    plt, fig = _figure(colorbar=True)
+    figure_files._save_keeping_box(fig, tmp_path / "own.png", dpi=figure_files.PNG_DPI)
+    measured, parsed = [], []
+    real_measure = RendererAgg.get_text_width_height_descent
+    real_parse = vars(mathtext.MathTextParser)["_parse_cached"].__wrapped__
+
+    def measure(self, s, prop, ismath):
+        measured.append((self.dpi, s, prop.copy(), ismath))
+        return real_measure(self, s, prop, ismath)
+
+    def parse(self, s, dpi, *args):
+        parsed.append((self._output_type, s, dpi, *args))
+        return real_parse(self, s, dpi, *args)
+
+    own_cache = vars(mathtext.MathTextParser)["_parse_cached"]
+    monkeypatch.setattr(RendererAgg, "get_text_width_height_descent", measure)
+    # the shared cache parses through the function matplotlib's own cache wraps
+    monkeypatch.setattr(own_cache, "__wrapped__", parse)
+    with figure_files._text_measured_once():
+        figure_files._save_keeping_box(fig, tmp_path / "once.png", dpi=figure_files.PNG_DPI)
+    plt.close(fig)
+    # the dry run and the drawing: two renderers at one dpi, each text measured and each
+    # math text parsed once between them
+    assert measured and len(set(measured)) == len(measured)
+    assert parsed and len(set(parsed)) == len(parsed)
+    assert (tmp_path / "once.png").read_bytes() == (tmp_path / "own.png").read_bytes()
+    assert vars(mathtext.MathTextParser)["_parse_cached"] is own_cache  # put back

@@ -34,7 +34,9 @@ def _plt():
 def save(fig, stem, formats=("png", "pdf")):
     """Write ``stem.png`` and/or ``stem.pdf`` (``formats``), then close the figure.
 
-    The PNG is drawn at 200 dpi.  Both files are cropped to the figure's tight bounding
+    The PNG is drawn at 200 dpi; its dry run (which measures the box) and its drawing
+    measure each text and parse each math text once (:class:`_text_measured_once`).
+    Both files are cropped to the figure's tight bounding
     box plus :rc:`savefig.pad_inches`.  Where both are written, the PDF reuses the box
     the PNG was cropped to instead of laying the figure out once more (a dry run of the
     whole drawing); the two renderers measure text to within ~0.02 in, well inside the
@@ -56,11 +58,12 @@ def save(fig, stem, formats=("png", "pdf")):
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
     box = "tight"
-    if "png" in formats:
-        box = _save_keeping_box(fig, stem.with_suffix(".png"), dpi=PNG_DPI)
-    if "pdf" in formats:
-        with _lean_font_subsets(), _no_dry_run(fig, box):
-            fig.savefig(stem.with_suffix(".pdf"), bbox_inches=box)
+    with _text_measured_once():
+        if "png" in formats:
+            box = _save_keeping_box(fig, stem.with_suffix(".png"), dpi=PNG_DPI)
+        if "pdf" in formats:
+            with _lean_font_subsets(), _no_dry_run(fig, box):
+                fig.savefig(stem.with_suffix(".pdf"), bbox_inches=box)
     plt.close(fig)
 
 
@@ -93,6 +96,66 @@ class _no_dry_run:
     def __exit__(self, *exc):
         if self.swap:
             self.fig.set_layout_engine(self.engine)
+        return False
+
+
+class _text_measured_once:
+    """While active, an Agg renderer measures a text, and a math text parser parses a
+    math text, only where no other one of the same resolution has.
+
+    matplotlib keeps a text's size per renderer object, and a math text's parse per
+    parser object (each renderer has its own, and the parses share one cache of 50).
+    A PNG saved to a tight box is drawn by two Agg renderers at one dpi (the dry run
+    that measures the box, then the drawing): each measured every label and parsed
+    every math text (pyparsing, ~1 ms a token) again.  What an Agg renderer measures
+    depends on its dpi, the font and the hinting settings only (all fixed while a
+    figure is saved), and a parse on its parser's kind of output and its arguments:
+    these are the keys here, in caches that last while this is active.  Renderers of
+    other backends keep matplotlib's own caching.  Where matplotlib lacks the private
+    functions this replaces (another version), nothing is changed.
+    """
+
+    def __enter__(self):
+        import matplotlib.mathtext as mathtext
+        import matplotlib.text as text
+        from matplotlib.backends.backend_agg import RendererAgg
+
+        self.text, self.mathtext = text, mathtext
+        self.metrics_function = getattr(text, "_get_text_metrics_function", None)
+        self.parse_cached = vars(mathtext.MathTextParser).get("_parse_cached")
+        parse = getattr(self.parse_cached, "__wrapped__", None)
+        if self.metrics_function is None or parse is None:
+            self.metrics_function = None
+            return self
+        own_metrics_function = self.metrics_function
+        sizes, parses = {}, {}
+
+        def metrics_function(renderer):
+            if type(renderer) is not RendererAgg:
+                return own_metrics_function(renderer)
+
+            def measure(s, fontprop, ismath, dpi):
+                key = (renderer.dpi, dpi, s, fontprop, ismath)
+                if key not in sizes:
+                    sizes[key] = renderer.get_text_width_height_descent(s, fontprop, ismath)
+                return sizes[key]
+
+            return measure
+
+        def parse_cached(parser, s, dpi, prop, antialiased, load_glyph_flags):
+            key = (parser._output_type, s, dpi, prop, antialiased, load_glyph_flags)
+            if key not in parses:
+                parses[key] = parse(parser, s, dpi, prop, antialiased, load_glyph_flags)
+            return parses[key]
+
+        text._get_text_metrics_function = metrics_function
+        mathtext.MathTextParser._parse_cached = parse_cached
+        return self
+
+    def __exit__(self, *exc):
+        if self.metrics_function is not None:
+            self.text._get_text_metrics_function = self.metrics_function
+            self.mathtext.MathTextParser._parse_cached = self.parse_cached
         return False
 
 
@@ -143,7 +206,7 @@ def _placed_at_drawing(ax):
 LAYOUT_TABLES = ("GSUB", "GPOS", "GDEF", "BASE", "JSTF", "MATH", "kern")
 
 #: fonts parsed ahead (:func:`_parse_fonts_ahead`): (path, face) -> (the font, the load
-#: options it was parsed with); each is taken by the first subset of its font
+#: options it was parsed with); each is taken by the subset of its font (one a PDF)
 _FONTS_AHEAD = {}
 
 
@@ -152,14 +215,21 @@ def _load_options(options):
 
 
 class _lean_font_subsets:
-    """While active, matplotlib's PDF font subsets drop :data:`LAYOUT_TABLES`, and the
-    first subset of a font parsed ahead (:func:`_parse_fonts_ahead`) starts from it.
+    """While active, matplotlib's PDF embeds each font as one subset, without
+    :data:`LAYOUT_TABLES`, and the subset of a font parsed ahead
+    (:func:`_parse_fonts_ahead`) starts from it.
+
+    matplotlib (3.11) sizes a PDF's font subsets by :rc:`ps.fonttype`, not
+    :rc:`pdf.fonttype`: with PostScript's default Type 3 (256 glyphs a subset), a
+    Type 42 font whose text reaches past its first 256 character codes (a minus sign,
+    a Greek letter) was embedded as two subsets, each parsing and subsetting the whole
+    font again.  :rc:`ps.fonttype` is set to :rc:`pdf.fonttype` while active.
 
     matplotlib subsets the fonts through ``fontTools.subset`` as imported by
     ``matplotlib.backends._backend_pdf_ps``; that name is swapped for a view of the
     module whose ``Options`` drops those tables too and whose ``load_font`` hands out
     the fonts parsed ahead.  Where matplotlib does not subset that way (another
-    version), nothing is changed.
+    version), the module is left alone.
     """
 
     def __init__(self, record=None):
@@ -170,6 +240,11 @@ class _lean_font_subsets:
         import importlib
         import types
 
+        import matplotlib
+
+        rc = matplotlib.rcParams
+        self.ps_fonttype = rc["ps.fonttype"]
+        rc["ps.fonttype"] = rc["pdf.fonttype"]
         try:
             self.mod = importlib.import_module("matplotlib.backends._backend_pdf_ps")
         except ImportError:
@@ -205,6 +280,9 @@ class _lean_font_subsets:
         return self
 
     def __exit__(self, *exc):
+        import matplotlib
+
+        matplotlib.rcParams["ps.fonttype"] = self.ps_fonttype
         if self.real is not None:
             self.mod.subset = self.real
         return False
