@@ -48,23 +48,40 @@ def _png_size_in(path):
     return w / figure_files.PNG_DPI, h / figure_files.PNG_DPI
 
 
+def _ink_margin_px(path):
+    """The fewest background pixels between anything drawn and an edge of the PNG."""
+    from PIL import Image
+
+    with Image.open(path) as im:
+        rgb = np.asarray(im.convert("RGB")).astype(int)
+    ink = np.nonzero((rgb < 250).any(axis=-1))
+    h, w = rgb.shape[:2]
+    return min(ink[0].min(), ink[1].min(), h - 1 - ink[0].max(), w - 1 - ink[1].max())
+
+
 @pytest.mark.parametrize(("legend_outside", "colorbar"), [(False, False), (True, False),
                                                          (False, True)])
-def test_the_pdf_reuses_the_pngs_box_and_keeps_everything_drawn(tmp_path, legend_outside,
-                                                                colorbar, monkeypatch):
+def test_each_file_is_drawn_once_and_keeps_everything_drawn(tmp_path, legend_outside,
+                                                            colorbar, monkeypatch):
     from matplotlib.figure import Figure
 
     plt, fig = _figure(legend_outside, colorbar=colorbar)
     own = io.BytesIO()
     with figure_files._lean_font_subsets():
         fig.savefig(own, format="pdf")  # the PDF's own tight box, laid out again
+    own_png = tmp_path / "own.png"
+    fig.savefig(own_png, dpi=figure_files.PNG_DPI)  # and the PNG's
     draws = []
     real_draw = Figure.draw
     monkeypatch.setattr(Figure, "draw", lambda self, r: draws.append(r) or real_draw(self, r))
     figure_files.save(fig, tmp_path / "f")
-    # the PNG's dry run and drawing, then the PDF's drawing only
-    assert len(draws) == 3
+    # the PNG's drawing and the PDF's, no dry run: the box was measured without drawing
+    assert len(draws) == 2
     png = _png_size_in(tmp_path / "f.png")
+    # measured at the figure's dpi, not the file's: to within ~0.02 in of savefig's own
+    # box, and nothing drawn reaches into the pad (0.1 in: 20 px)
+    assert png == pytest.approx(_png_size_in(own_png), abs=0.03)
+    assert _ink_margin_px(tmp_path / "f.png") >= 12
     pdf = _pdf_size_in((tmp_path / "f.pdf").read_bytes())
     alone = _pdf_size_in(own.getvalue())
     # the PDF has the PNG's page, which is the PDF's own tight box to within how the two
@@ -75,8 +92,31 @@ def test_the_pdf_reuses_the_pngs_box_and_keeps_everything_drawn(tmp_path, legend
         assert pdf[0] > 5.5
 
 
+def test_a_figure_laid_out_at_drawing_is_measured_by_a_dry_run(tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    plt = figure_files._plt()
+    fig, ax = plt.subplots(figsize=(4.0, 3.0), layout="constrained")
+    ax.plot([0.0, 1.0], [0.0, 2.0], label="a line")
+    ax.set_xlabel(r"$\Omega$")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.05, 1.0))
+    assert figure_files._box_from_layout(fig) is None  # constrained layout lays out at drawing
+    own = tmp_path / "own.png"
+    fig.savefig(own, dpi=figure_files.PNG_DPI)
+    draws = []
+    real_draw = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda self, r: draws.append(r) or real_draw(self, r))
+    figure_files.save(fig, tmp_path / "c")
+    assert len(draws) == 4  # the PNG's dry run and drawing, the PDF's dry run and drawing
+    png = _png_size_in(tmp_path / "c.png")
+    assert png == pytest.approx(_png_size_in(own), abs=1.5 / figure_files.PNG_DPI)
+    pdf = _pdf_size_in((tmp_path / "c.pdf").read_bytes())
+    assert pdf == pytest.approx(_png_size_in(own), abs=0.03)
+
+
 def test_a_figure_with_an_axes_placed_by_a_locator_lays_its_pdf_out_itself(tmp_path):
     plt, fig = _figure(placed=True)
+    assert figure_files._box_from_layout(fig) is None
     assert figure_files._save_keeping_box(fig, tmp_path / "g.png", dpi=100) == "tight"
     plt.close(fig)
     plt, fig = _figure()
@@ -149,36 +189,3 @@ def test_a_pdf_embeds_each_font_once_and_parses_none_that_was_parsed_ahead(monke
     assert out.getvalue().count(b"/FontFile2") == 2  # DejaVu Sans and its oblique
     assert loaded == []  # both fonts came parsed ahead
     assert matplotlib.rcParams["ps.fonttype"] == before
-
-
-def test_the_png_measures_each_text_once_and_is_the_same_image(tmp_path, monkeypatch):
-    import matplotlib.mathtext as mathtext
-    from matplotlib.backends.backend_agg import RendererAgg
-
-    plt, fig = _figure(colorbar=True)
-    figure_files._save_keeping_box(fig, tmp_path / "own.png", dpi=figure_files.PNG_DPI)
-    measured, parsed = [], []
-    real_measure = RendererAgg.get_text_width_height_descent
-    real_parse = vars(mathtext.MathTextParser)["_parse_cached"].__wrapped__
-
-    def measure(self, s, prop, ismath):
-        measured.append((self.dpi, s, prop.copy(), ismath))
-        return real_measure(self, s, prop, ismath)
-
-    def parse(self, s, dpi, *args):
-        parsed.append((self._output_type, s, dpi, *args))
-        return real_parse(self, s, dpi, *args)
-
-    own_cache = vars(mathtext.MathTextParser)["_parse_cached"]
-    monkeypatch.setattr(RendererAgg, "get_text_width_height_descent", measure)
-    # the shared cache parses through the function matplotlib's own cache wraps
-    monkeypatch.setattr(own_cache, "__wrapped__", parse)
-    with figure_files._text_measured_once():
-        figure_files._save_keeping_box(fig, tmp_path / "once.png", dpi=figure_files.PNG_DPI)
-    plt.close(fig)
-    # the dry run and the drawing: two renderers at one dpi, each text measured and each
-    # math text parsed once between them
-    assert measured and len(set(measured)) == len(measured)
-    assert parsed and len(set(parsed)) == len(parsed)
-    assert (tmp_path / "once.png").read_bytes() == (tmp_path / "own.png").read_bytes()
-    assert vars(mathtext.MathTextParser)["_parse_cached"] is own_cache  # put back

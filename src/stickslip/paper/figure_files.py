@@ -34,15 +34,16 @@ def _plt():
 def save(fig, stem, formats=("png", "pdf")):
     """Write ``stem.png`` and/or ``stem.pdf`` (``formats``), then close the figure.
 
-    The PNG is drawn at 200 dpi; its dry run (which measures the box) and its drawing
-    measure each text and parse each math text once (:class:`_text_measured_once`).
-    Both files are cropped to the figure's tight bounding
-    box plus :rc:`savefig.pad_inches`.  Where both are written, the PDF reuses the box
-    the PNG was cropped to instead of laying the figure out once more (a dry run of the
-    whole drawing); the two renderers measure text to within ~0.02 in, well inside the
-    0.1 in pad.  The PDF embeds its fonts as Type 42 (TrueType) subsets, without the
-    OpenType layout tables (:data:`LAYOUT_TABLES`): a PDF viewer draws each glyph where
-    the PDF puts it and never reads them.
+    The PNG is drawn at 200 dpi.  Both files are cropped to the figure's tight bounding
+    box plus :rc:`savefig.pad_inches`, and each is drawn once: the box is measured with
+    the renderer that ``tight_layout()`` measured the figure with
+    (:func:`_box_from_layout`), not by ``savefig``'s dry run of the whole drawing.
+    Where only a dry run can measure it (a layout engine that lays out at drawing, an
+    Axes placed by a locator), the PNG has it and the PDF reuses the PNG's box.  The
+    renderers measure text to within ~0.02 in, well inside the 0.1 in pad.  The PDF
+    embeds each font as one Type 42 (TrueType) subset, without the OpenType layout
+    tables (:data:`LAYOUT_TABLES`): a PDF viewer draws each glyph where the PDF puts it
+    and never reads them.
 
     Raises
     ------
@@ -57,14 +58,42 @@ def save(fig, stem, formats=("png", "pdf")):
     plt = _plt()
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
-    box = "tight"
-    with _text_measured_once():
-        if "png" in formats:
-            box = _save_keeping_box(fig, stem.with_suffix(".png"), dpi=PNG_DPI)
-        if "pdf" in formats:
-            with _lean_font_subsets(), _no_dry_run(fig, box):
-                fig.savefig(stem.with_suffix(".pdf"), bbox_inches=box)
+    box = _box_from_layout(fig)
+    if "png" in formats:
+        png = stem.with_suffix(".png")
+        if box is None:
+            box = _save_keeping_box(fig, png, dpi=PNG_DPI)
+        else:
+            with _no_dry_run(fig, box):
+                fig.savefig(png, dpi=PNG_DPI, bbox_inches=box)
+    if "pdf" in formats:
+        with _lean_font_subsets(), _no_dry_run(fig, box or "tight"):
+            fig.savefig(stem.with_suffix(".pdf"), bbox_inches=box or "tight")
     plt.close(fig)
+
+
+def _box_from_layout(fig):
+    """The box (inches, padded) that ``savefig`` crops ``fig`` to, measured with the
+    renderer of the figure's canvas; None where a dry run of the drawing must measure it.
+
+    ``tight_layout()`` measures every text of the figure with that renderer (at the
+    figure's dpi), which keeps what it measured: measuring the box with it again costs
+    little, where ``savefig`` lays the whole figure out once more at the file's dpi
+    (a dry run) before it measures.  The two measure text to within ~0.01 in.  None
+    where :rc:`savefig.bbox` is not tight, the figure has a layout engine that lays it
+    out at drawing (constrained layout), an Axes is placed by a locator that measures
+    at drawing, or the canvas has no renderer of its own.
+    """
+    import matplotlib
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    engine = fig.get_layout_engine()
+    renderer = getattr(fig.canvas, "get_renderer", None)
+    if (matplotlib.rcParams["savefig.bbox"] != "tight" or renderer is None
+            or not (engine is None or isinstance(engine, PlaceHolderLayoutEngine))
+            or any(_placed_at_drawing(ax) for ax in fig.axes)):
+        return None
+    return fig.get_tightbbox(renderer()).padded(matplotlib.rcParams["savefig.pad_inches"])
 
 
 class _no_dry_run:
@@ -96,66 +125,6 @@ class _no_dry_run:
     def __exit__(self, *exc):
         if self.swap:
             self.fig.set_layout_engine(self.engine)
-        return False
-
-
-class _text_measured_once:
-    """While active, an Agg renderer measures a text, and a math text parser parses a
-    math text, only where no other one of the same resolution has.
-
-    matplotlib keeps a text's size per renderer object, and a math text's parse per
-    parser object (each renderer has its own, and the parses share one cache of 50).
-    A PNG saved to a tight box is drawn by two Agg renderers at one dpi (the dry run
-    that measures the box, then the drawing): each measured every label and parsed
-    every math text (pyparsing, ~1 ms a token) again.  What an Agg renderer measures
-    depends on its dpi, the font and the hinting settings only (all fixed while a
-    figure is saved), and a parse on its parser's kind of output and its arguments:
-    these are the keys here, in caches that last while this is active.  Renderers of
-    other backends keep matplotlib's own caching.  Where matplotlib lacks the private
-    functions this replaces (another version), nothing is changed.
-    """
-
-    def __enter__(self):
-        import matplotlib.mathtext as mathtext
-        import matplotlib.text as text
-        from matplotlib.backends.backend_agg import RendererAgg
-
-        self.text, self.mathtext = text, mathtext
-        self.metrics_function = getattr(text, "_get_text_metrics_function", None)
-        self.parse_cached = vars(mathtext.MathTextParser).get("_parse_cached")
-        parse = getattr(self.parse_cached, "__wrapped__", None)
-        if self.metrics_function is None or parse is None:
-            self.metrics_function = None
-            return self
-        own_metrics_function = self.metrics_function
-        sizes, parses = {}, {}
-
-        def metrics_function(renderer):
-            if type(renderer) is not RendererAgg:
-                return own_metrics_function(renderer)
-
-            def measure(s, fontprop, ismath, dpi):
-                key = (renderer.dpi, dpi, s, fontprop, ismath)
-                if key not in sizes:
-                    sizes[key] = renderer.get_text_width_height_descent(s, fontprop, ismath)
-                return sizes[key]
-
-            return measure
-
-        def parse_cached(parser, s, dpi, prop, antialiased, load_glyph_flags):
-            key = (parser._output_type, s, dpi, prop, antialiased, load_glyph_flags)
-            if key not in parses:
-                parses[key] = parse(parser, s, dpi, prop, antialiased, load_glyph_flags)
-            return parses[key]
-
-        text._get_text_metrics_function = metrics_function
-        mathtext.MathTextParser._parse_cached = parse_cached
-        return self
-
-    def __exit__(self, *exc):
-        if self.metrics_function is not None:
-            self.text._get_text_metrics_function = self.metrics_function
-            self.mathtext.MathTextParser._parse_cached = self.parse_cached
         return False
 
 
