@@ -8,7 +8,7 @@ import pytest
 from stickslip import classify, simulate
 
 from stickslip.analysis import maps
-from stickslip.paper import claims, scenes
+from stickslip.paper import claims, claims_figure, claims_tables, scenes, sliding_cycle
 
 from stickslip.model import io
 from stickslip.analysis.classification import RESPONSES
@@ -101,7 +101,7 @@ def test_stick_duration_map_rejects_bad_ranges():
 
 def test_cycle_start_is_a_fixed_point_inside_17_only(ledger):
     om = 0.6
-    x0, v0 = claims.sliding_cycle_start(A, om, ETA)
+    x0, v0 = sliding_cycle.sliding_cycle_start(A, om, ETA)
     tr = simulate(A, om, ETA, 20 * 2 * np.pi / om, x0=float(x0), v0=float(v0))
     ev = tr.events
     T = float(maps.tan_half_pi_over(om))
@@ -112,7 +112,7 @@ def test_cycle_start_is_a_fixed_point_inside_17_only(ledger):
     # a point where (16) has a root but (17) fails: the candidate does not repeat
     a_out, om_out = 0.6, 0.6  # eta g(0.6) = 0.98
     assert not maps.sliding_possible(a_out, om_out, ETA)
-    x1, v1 = claims.sliding_cycle_start(a_out, om_out, ETA)
+    x1, v1 = sliding_cycle.sliding_cycle_start(a_out, om_out, ETA)
     assert np.isfinite(x1)
     tr = simulate(a_out, om_out, ETA, 4 * 2 * np.pi / om_out, x0=float(x1), v0=float(v1))
     assert np.any(tr.events["kind"] == "stick_start") or \
@@ -126,10 +126,10 @@ def test_floquet_map_matches_kernel_and_simulated_contraction(ledger):
     # closed form against the kernel's monodromy of a run from rest (independent paths)
     c = classify(A, 0.6, ETA)
     assert c.response == "slide"
-    mu = claims.sliding_cycle_multipliers(A, 0.6, ETA)
+    mu = sliding_cycle.sliding_cycle_multipliers(A, 0.6, ETA)
     np.testing.assert_allclose(np.sort(np.abs(mu)), np.sort(np.abs(c.multipliers)), rtol=1e-6)
     # simulated decay of a perturbation: strobe distance shrinks by max|mu| per period
-    x0, v0 = claims.sliding_cycle_start(A, 0.6, ETA)
+    x0, v0 = sliding_cycle.sliding_cycle_start(A, 0.6, ETA)
     tr = simulate(A, 0.6, ETA, 60 * 2 * np.pi / 0.6, x0=float(x0) + 1e-6,
                   v0=float(v0), strobe_phase=0.0, as_xarray=False)
     d = np.hypot(tr.strobe["x"] - x0, tr.strobe["v"] - v0)
@@ -139,9 +139,9 @@ def test_floquet_map_matches_kernel_and_simulated_contraction(ledger):
     assert abs(slope / math.log(np.abs(mu).max()) - 1) < 0.05
     # Omega = 1/2: the half period holds one whole free oscillation, multiplier 1 exactly,
     # and an x-perturbation neither grows nor decays (the family of eq. (21))
-    mu_half = np.abs(claims.sliding_cycle_multipliers(A, 0.5, ETA))
+    mu_half = np.abs(sliding_cycle.sliding_cycle_multipliers(A, 0.5, ETA))
     assert abs(mu_half.max() - 1.0) < 1e-12
-    xh, vh = claims.sliding_cycle_start(A, 0.5, ETA)
+    xh, vh = sliding_cycle.sliding_cycle_start(A, 0.5, ETA)
     tr = simulate(A, 0.5, ETA, 30 * 2 * np.pi / 0.5, x0=float(xh) + 1e-4, v0=float(vh),
                   strobe_phase=0.0, as_xarray=False)
     dh = np.hypot(tr.strobe["x"] - xh, tr.strobe["v"] - vh)
@@ -150,7 +150,8 @@ def test_floquet_map_matches_kernel_and_simulated_contraction(ledger):
     f = ledger["floquet_max"].values
     j, k = 3, 7
     e = float(ledger["floquet_eta"][0])
-    want = claims.floquet_max(float(ledger["floquet_a"][j]), float(ledger["floquet_Omega"][k]), e)
+    want = sliding_cycle.floquet_max(float(ledger["floquet_a"][j]),
+                                     float(ledger["floquet_Omega"][k]), e)
     np.testing.assert_equal(f[0, j, k], want)
     np.testing.assert_allclose(ledger["check_mu_kernel"], ledger["check_mu"], rtol=1e-6)
     assert np.nanmax(f) <= 1.0 + 1e-12
@@ -159,9 +160,9 @@ def test_floquet_map_matches_kernel_and_simulated_contraction(ledger):
 
 def test_cycle_helpers_reject_bad_input():
     with pytest.raises(ValueError, match="eta"):
-        claims.sliding_cycle_start(1.0, 0.6, 1.5)
+        sliding_cycle.sliding_cycle_start(1.0, 0.6, 1.5)
     with pytest.raises(ValueError, match="Omega"):
-        claims.floquet_max(1.0, -0.6, 0.5)
+        sliding_cycle.floquet_max(1.0, -0.6, 0.5)
     with pytest.raises(ValueError, match="settings"):
         claims.compute_ledger("fast")
     with pytest.raises(ValueError, match="unknown keys"):
@@ -306,13 +307,13 @@ def test_ledger_sec4_cases_match_classify(ledger):
 
 
 def test_ledger_table_csv_and_netcdf(ledger, tmp_path):
-    table = claims.ledger_table(ledger)
+    table = claims_tables.ledger_table(ledger)
     lines = table.strip().splitlines()
     assert len(lines) == 2 + len(claims.CLAIMS)
     for c, line in zip(claims.CLAIMS, lines[2:]):
         assert line.startswith(f"| {c} |")
         assert _verdict(ledger, c).replace("_", " ") in line
-    csv_path, md_path, b_path = claims.write_ledger_tables(ledger, tmp_path / "tables")
+    csv_path, md_path, b_path = claims_tables.write_ledger_tables(ledger, tmp_path / "tables")
     rows = b_path.read_text().strip().splitlines()[1:]
     assert len(rows) == ledger.sizes["boundary"]
     for row in rows:  # the distance column is |boundary - nearest transition|
@@ -325,8 +326,8 @@ def test_ledger_table_csv_and_netcdf(ledger, tmp_path):
     ds.attrs.update(io.cf_attrs("claims ledger test"))
     io.write_netcdf(ds, tmp_path / "claims.nc")
     back = io.open_checked(tmp_path / "claims.nc").load()
-    assert claims.ledger_table(back) == table
+    assert claims_tables.ledger_table(back) == table
     from stickslip.paper import plotting
 
-    plotting.save(claims.plot_ledger(back), tmp_path / "claims")
+    plotting.save(claims_figure.plot_ledger(back), tmp_path / "claims")
     assert (tmp_path / "claims.png").stat().st_size > 0

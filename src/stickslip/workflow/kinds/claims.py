@@ -14,16 +14,16 @@ def _claims_compute(scene, s, part, log):
 
 
 def _claims_tables(scene, s, datasets, out_dir, log):
-    from stickslip.paper import claims
+    from stickslip.paper import claims_tables
 
-    for path in claims.write_ledger_tables(datasets["main"], out_dir):
+    for path in claims_tables.write_ledger_tables(datasets["main"], out_dir):
         log(f"wrote {path}")
 
 
 def _plot_claims(datasets, s):
-    from stickslip.paper import claims
+    from stickslip.paper import claims_figure
 
-    return claims.plot_ledger(_one(datasets))
+    return claims_figure.plot_ledger(_one(datasets))
 
 
 register(SceneKind(
