@@ -134,3 +134,14 @@ def test_the_checker_sees_an_upward_import(tmp_path, monkeypatch):
         assert "stickslip.kernels.engine -> stickslip.analysis.classification" in str(e)
     else:
         raise AssertionError("an upward import went unnoticed")
+
+
+def test_no_two_public_functions_share_a_name():
+    """A public function's name names one function of the package, whichever module."""
+    where = {}
+    for path in sorted(PKG.rglob("*.py")):
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+                where.setdefault(node.name, []).append(str(path.relative_to(PKG)))
+    shared = {name: files for name, files in where.items() if len(files) > 1}
+    assert not shared, f"public functions defined in more than one module: {shared}"

@@ -221,8 +221,8 @@ def build_parser():
     for add in (_add_simulate, _add_classify, _add_warmup, _add_sweep, _add_verify,
                 _add_figures_from_archive):
         add(sub)
-    from stickslip.records.cli import register as _register_records  # stickslip isolator
-    _register_records(sub)
+    from stickslip.records.cli import add_isolator_command  # stickslip isolator
+    add_isolator_command(sub)
     return p
 
 

@@ -26,7 +26,7 @@ from stickslip.model.params import ParameterError
 from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
                      _jacobian, _start, _tangent, _validated, _verify, locate_orbit,
                      unpack_system)
-from .orbit import (PARAMETERS, Model, canonical, check_parameter, stuck_to_support,
+from .orbit import (PARAMETERS, Model, canonical_signature, check_parameter, stuck_to_support,
                     support_velocity)
 
 __all__ = ["continue_boundary"]
@@ -344,7 +344,7 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind, offset):
                 continue
             y, ev = got
             sig, _ = m.structure(y, lam_s)
-            if ea.pt.sig is not None and canonical(sig) != canonical(ea.pt.sig):
+            if ea.pt.sig is not None and canonical_signature(sig) != canonical_signature(ea.pt.sig):
                 continue
             u = np.array([y[0], y[1], lam_s])
             t = _tangent(_jacobian(m, u, ev.monodromy, ev.counts))

@@ -41,7 +41,8 @@ import numpy as np
 import xarray as xr
 
 from stickslip.model.params import ParameterError
-from .orbit import MARGIN_NAMES, PARAMETERS, Model, canonical, check_parameter, start_velocity
+from .orbit import (MARGIN_NAMES, PARAMETERS, Model, canonical_signature, check_parameter,
+                    start_velocity)
 
 __all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError", "locate_orbit"]
 
@@ -219,7 +220,7 @@ class _Branch:
             return None
         pt.pos = base.pos + s
         self.structure(pt)
-        if sig is not None and canonical(pt.sig) != canonical(sig):
+        if sig is not None and canonical_signature(pt.sig) != canonical_signature(sig):
             return None
         return pt
 
@@ -324,7 +325,8 @@ class _Branch:
             sig, margins = self.m.structure(y, l_try)
             # (a margin within the tolerance below 0 on the branch's signature is a
             # touch at the rounding level: accepted)
-            if (canonical(sig) != canonical(p0.sig) or not margins[name] >= -self.margin_tol
+            if (canonical_signature(sig) != canonical_signature(p0.sig)
+                    or not margins[name] >= -self.margin_tol
                     or not margins[name] < best.margins[name]):
                 hi = l_try
                 continue
@@ -368,7 +370,7 @@ class _Branch:
                     return
                 self.h = h
             nxt = self.corrected(cur, h)
-            ok = nxt is not None and canonical(nxt.sig) == canonical(cur.sig)
+            ok = nxt is not None and canonical_signature(nxt.sig) == canonical_signature(cur.sig)
             # the tangent may turn by at most ~25 degrees per step -- unless the step
             # cannot be shortened any more (a fold sharper than min_step: accepted,
             # the fold test function then locates it)
@@ -397,7 +399,7 @@ class _Branch:
                 # does the orbit persist with a new signature?
                 after = self.corrected(pt, 1e-6 * (1.0 + np.linalg.norm(pt.u))) \
                     if self.through else None
-                if after is None or canonical(after.sig) == canonical(pt.sig):
+                if after is None or canonical_signature(after.sig) == canonical_signature(pt.sig):
                     self.end_reason = (f"event-structure boundary ({name}) at "
                                        f"{m.parameter}={float(pt.u[2])!r}: the orbit does not "
                                        "persist "
@@ -432,7 +434,7 @@ class _Branch:
         if last is None:
             return False
         self.structure(last)
-        if canonical(last.sig) != canonical(cur.sig):
+        if canonical_signature(last.sig) != canonical_signature(cur.sig):
             return False
         last.pos = cur.pos + float((last.u - cur.u) @ cur.t)
         self._bifurcations(cur, last, float((last.u - cur.u) @ cur.t))

@@ -45,7 +45,7 @@ EVENT_LETTERS = {eng.EV_STICK_START: "S", eng.EV_STICK_END: "E", eng.EV_REVERSAL
 MARGIN_NAMES = ("graze", "reversal", "stick_start", "slide_length", "stick_graze", "stick_end")
 
 
-def canonical(signature):
+def canonical_signature(signature):
     """The signature up to rotation (its smallest rotation): the same orbit whose events
     have moved across the section at forcing phase 0 has the same canonical form."""
     if not signature:

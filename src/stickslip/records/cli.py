@@ -17,7 +17,7 @@ SUMMARY = ("peak_displacement", "time_of_peak_displacement", "residual_displacem
            "final_energy")
 
 
-def register(subparsers):
+def add_isolator_command(subparsers):
     """Add the ``isolator`` sub-command to ``subparsers`` (an argparse action)."""
     p = subparsers.add_parser(
         "isolator", help="exact response of a friction isolator to a ground-motion record",
@@ -41,7 +41,7 @@ def register(subparsers):
                    help="units of a two-column file's acceleration (g, m/s2, cm/s2) when "
                         "the file does not name them")
     p.add_argument("--json", action="store_true", help="print the results as one JSON object")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run_isolator)
     return p
 
 
@@ -50,7 +50,7 @@ def _value(var):
     return int(v) if var.dtype.kind in "iu" else float(v)
 
 
-def run(args):
+def run_isolator(args):
     """Handler: prints the results; returns the exit code.
 
     Bad input (a parameter out of range, an unreadable record) raises

@@ -34,13 +34,13 @@ from stickslip.model.params import ParameterError  # noqa: F401  (light: numpy o
 
 from . import kinds  # noqa: F401  (registers every built-in kind)
 from .errors import ConfigError
-from .scene_kind import (KINDS, FigureSpec, SceneKind, StaleDatasetError, canonical,
+from .scene_kind import (KINDS, FigureSpec, SceneKind, StaleDatasetError, keys_sorted,
                          check_settings_hash, data_settings, kind_of, register, settings_hash)
 
 __all__ = ["ConfigError", "StaleDatasetError", "SceneKind", "FigureSpec", "KINDS", "register",
            "GLOBAL_SETTINGS", "FIGURE_FORMATS", "config_schema", "resolve_config",
            "scene_settings",
-           "data_settings", "settings_hash", "check_settings_hash", "kind_of", "canonical"]
+           "data_settings", "settings_hash", "check_settings_hash", "kind_of", "keys_sorted"]
 
 SCENE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -184,7 +184,7 @@ def resolve_config(config):
         res = {k: _coerce(v, kind.settings.get(k, {})) for k, v in res.items()}
         if kind.check is not None:
             kind.check(key, res)
-        out["scenes"][name] = canonical(res)
+        out["scenes"][name] = keys_sorted(res)
     return out
 
 

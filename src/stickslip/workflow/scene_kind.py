@@ -16,7 +16,7 @@ from stickslip.model.params import ParameterError  # noqa: F401  (light: numpy o
 from .errors import ConfigError
 
 __all__ = ["ConfigError", "StaleDatasetError", "SceneKind", "FigureSpec", "KINDS", "register",
-           "canonical", "kind_of", "data_settings", "settings_hash", "check_settings_hash"]
+           "keys_sorted", "kind_of", "data_settings", "settings_hash", "check_settings_hash"]
 
 class StaleDatasetError(ConfigError):
     """A dataset was computed from other settings than its scene's current ones."""
@@ -104,12 +104,12 @@ def register(kind: SceneKind) -> SceneKind:
     return kind
 
 
-def canonical(obj):
+def keys_sorted(obj):
     """A copy with every mapping's keys sorted (its ``repr`` and JSON are order-free)."""
     if isinstance(obj, dict):
-        return {k: canonical(obj[k]) for k in sorted(obj)}
+        return {k: keys_sorted(obj[k]) for k in sorted(obj)}
     if isinstance(obj, (list, tuple)):
-        return [canonical(v) for v in obj]
+        return [keys_sorted(v) for v in obj]
     return obj
 
 
@@ -128,7 +128,7 @@ def data_settings(settings):
     out = {k: v for k, v in settings.items() if k not in kind.plot_keys}
     if kind.inputs is not None:
         out["input_files"] = [src.provenance() for src in kind.inputs(settings)]
-    return canonical(out)
+    return keys_sorted(out)
 
 
 def settings_hash(settings) -> str:
