@@ -67,8 +67,9 @@ def save(fig, stem, formats=("png", "pdf")):
             with _no_dry_run(fig, box):
                 fig.savefig(png, dpi=PNG_DPI, bbox_inches=box)
     if "pdf" in formats:
-        with _lean_font_subsets(), _no_dry_run(fig, box or "tight"):
-            fig.savefig(stem.with_suffix(".pdf"), bbox_inches=box or "tight")
+        box = "tight" if box is None else box  # a PDF alone measures its own
+        with _lean_font_subsets(), _no_dry_run(fig, box):
+            fig.savefig(stem.with_suffix(".pdf"), bbox_inches=box)
     plt.close(fig)
 
 
