@@ -74,18 +74,21 @@ def test_classify_help_shows_the_classifiers_defaults():
 
 def test_warmup_compiles_through_the_workflows_function(monkeypatch):
     """``stickslip warmup`` and the workflow's warm_numba_cache rule run one function."""
-    from stickslip import warmup
+    import inspect
+
+    from stickslip import kernel_warmup
+    from stickslip.workflow import job
 
     calls = []
-    monkeypatch.setattr(warmup, "warm_kernels",
+    monkeypatch.setattr(kernel_warmup, "warm_kernels",
                         lambda extended=True, baselines=True, records=False:
                         calls.append(extended and baselines and records) or 1.25)
     r = main_run("warmup")
     assert r.returncode == 0 and calls == [True], r.stderr
     assert "kernels ready in 1.2 s" in r.stderr and "numba cache" in r.stderr
     assert main_run("warmup", "--paper-only").returncode == 0 and calls == [True, False]
-    script = (ROOT / "workflow" / "scripts" / "warmup.py").read_text()
-    assert "warm_kernels(" in script and "classify_batch" not in script
+    body = inspect.getsource(job._warm_numba_cache)
+    assert "warm_kernels(" in body and "classify_batch" not in body
     assert "warmup" in run("--help").stdout
 
 

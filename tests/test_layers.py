@@ -24,6 +24,7 @@ RANK = {
     "paper": 6,
     "peers": 7,
     "damped": 8,
+    "kernel_warmup": 8.5,
     "workflow": 9,
     "warmup": 10, "cli": 11,
 }

@@ -93,7 +93,7 @@ def test_outside_a_checkout_the_cache_stays_in_the_package(tmp_path):
 # the pipeline's first words: config errors and job reports
 # ---------------------------------------------------------------------------
 
-def _snakemake_dry_run(tmp_path, mutate=None):
+def _snakemake_dry_run(tmp_path, mutate=None, extra=()):
     import yaml
 
     cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
@@ -102,7 +102,8 @@ def _snakemake_dry_run(tmp_path, mutate=None):
         mutate(cfg)
     path = tmp_path / "cfg.yaml"
     path.write_text(yaml.safe_dump(cfg))
-    return subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile", str(path)],
+    return subprocess.run([sys.executable, "-m", "snakemake", "-n", *extra, "--configfile",
+                           str(path)],
                           cwd=ROOT, capture_output=True, text=True, timeout=300,
                           env=dict(os.environ, SLURM_CONF="/dev/null"))
 
@@ -124,11 +125,22 @@ def test_config_errors_are_one_line_each_without_a_traceback(tmp_path):
 
 
 def test_jobs_are_not_reported_with_shell_command_none(tmp_path):
-    """Every rule runs a script: printshellcmds printed `Shell command: None` per job."""
+    """Every rule ran a script: printshellcmds printed `Shell command: None` per job.
+
+    Now every job is its command, which `-p` shows, and the default prints none."""
     r = _snakemake_dry_run(tmp_path)
     assert r.returncode == 0, r.stderr[-3000:]
     assert "rule warm_numba_cache" in r.stdout + r.stderr
     assert "Shell command" not in r.stdout + r.stderr
+    r = _snakemake_dry_run(tmp_path, extra=["-p"])
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, r.stderr[-3000:]
+    shown = [line for line in out.splitlines() if "Shell command" in line]
+    jobs = out.count("\nrule ") + out.count("\nlocalrule ")
+    assert len(shown) == jobs > 5, out[-3000:]
+    # every job but the target rule `all`, which runs nothing, is its command
+    assert shown[-1] == "Shell command: None" and "\nrule all:" in out
+    assert all("python -m stickslip.workflow.job " in line for line in shown[:-1]), shown[:3]
 
 
 def test_a_2d_map_covers_the_swept_range_only():

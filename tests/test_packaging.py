@@ -62,7 +62,7 @@ def test_ruff_clean():
     import sys
 
     exe = shutil.which("ruff") or str(Path(sys.executable).parent / "ruff")
-    r = subprocess.run([exe, "check", "src", "tests", "benchmarks", "workflow/scripts"],
+    r = subprocess.run([exe, "check", "src", "tests", "benchmarks"],
                        cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout[-3000:]
 

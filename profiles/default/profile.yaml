@@ -6,6 +6,6 @@
 cores: all
 retries: 1
 rerun-incomplete: true
-# no printshellcmds: every rule runs a script, which Snakemake would report as
-# `Shell command: None` after each job
+# no printshellcmds: every job is one long command (`python -m stickslip.workflow.job
+# RULE ...`); `snakemake -p` shows them, to rerun one by hand
 show-failed-logs: true

@@ -9,7 +9,6 @@ finder, so importing :mod:`stickslip` loads none of them.
 from __future__ import annotations
 
 import importlib
-import importlib.abc
 import importlib.util
 import sys
 
@@ -30,7 +29,9 @@ MOVED = {
 }
 
 
-class _Alias(importlib.abc.Loader):
+# duck-typed loader and finder: subclassing importlib.abc would import importlib.resources
+# (~25 ms), a third of `import stickslip`, for every job and CLI call
+class _Alias:
     def __init__(self, target):
         self.target = target
 
@@ -41,7 +42,7 @@ class _Alias(importlib.abc.Loader):
         pass
 
 
-class MovedModuleFinder(importlib.abc.MetaPathFinder):
+class MovedModuleFinder:
     """Resolve ``stickslip.<old name>`` to its module in the layer folders."""
 
     def find_spec(self, fullname, path=None, target=None):

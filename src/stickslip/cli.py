@@ -118,7 +118,8 @@ def _cmd_sweep(args):
 
 def _cmd_warmup(args):
     from stickslip.kernels.cache import configure
-    from stickslip.warmup import warm_bytecode, warm_kernels
+    from stickslip.kernel_warmup import warm_kernels
+    from stickslip.warmup import warm_bytecode
 
     warm_bytecode()  # a cluster image's later processes import from bytecode
     cache = configure()

@@ -1,79 +1,17 @@
-"""Compile every kernel ahead of time: ``stickslip warmup`` and the workflow's warm-up rule.
+"""Bytecode ahead of time: every module a pipeline job, Snakemake and the CLI import.
 
-It sits above every layer it warms (solver, classifier, scenes, baselines), so
-that :mod:`stickslip.kernels.cache`, which every kernel imports, imports none of them.
+The kernels are compiled ahead of time by :func:`stickslip.kernel_warmup.warm_kernels`;
+this module sits above the workflow, whose job server's imports it reads.
 """
 
 from __future__ import annotations
 
-import time
-
-from stickslip.kernels.cache import record_compile_time
-
-__all__ = ["warm_kernels", "warm_bytecode"]
-
-
-def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = False) -> float:
-    """Compile (or load from the cache) every kernel the pipeline runs; returns seconds.
-
-    The solver with every output, the classifier, the bifurcation chunks, with
-    ``extended`` the extended model (dashpot, moving spring support) and with
-    ``baselines`` the trade study's time-stepping baseline.  Called by
-    ``stickslip warmup`` and by the workflow's ``warm_numba_cache`` rule (before
-    any parallel job, which would otherwise race on the cache).
-
-    Parameters
-    ----------
-    extended : bool
-        Also compile the extended model's kernels (the scenes
-        ``den_hartog_viscous``, ``spring_support*`` and ``zeta``/``a_A`` sweeps).
-    baselines : bool
-        Also compile :func:`stickslip.peers.baselines.moreau_jean` (the ``trade_study``
-        scene; the optional peers of ``stickslip[peers]`` are not compiled here).
-    records : bool
-        Also compile the recorded-ground-motion kernel (:func:`stickslip.isolator_response`,
-        both configurations, and the spectrum's batch drivers), on a synthetic record.
-
-    Returns
-    -------
-    float
-        Wall time in seconds.
-    """
-    t0 = time.perf_counter()
-    from stickslip.analysis.classification import classify_batch
-    from stickslip.paper.scenes import bifurcation_chunk
-    from stickslip.solve.trajectory import simulate
-
-    simulate(10.0, 0.6, 1 / 3, 50.0, dt=1.0, strobe_phase=0.0,
-             outputs=("events", "dense", "strobe", "slide_ends"))
-    classify_batch([10.0, 10.0], [0.6, 0.09], 1 / 3, n_transient=2, n_record=16, threads=1)
-    bifurcation_chunk("Omega", [0.6, 0.3], {"a": 10.0, "eta": 1 / 3}, n_transient=2,
-                      n_record=2, threads=1)
-    if extended:
-        simulate(10.0, 0.6, 1 / 3, 50.0, zeta=0.1, a_A=1.0, Omega_A=0.7, dt=1.0)
-        classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1)
-    if baselines:
-        from stickslip.peers.baselines import moreau_jean
-
-        moreau_jean(10.0, 0.6, 1 / 3, 10.0, h=0.1)
-    if records:
-        import numpy as np
-
-        from stickslip.records import Record, isolator_response
-        from stickslip.records.spectrum import spectrum_points
-
-        rec = Record("warmup", 0.01, 2.0 * np.sin(np.linspace(0.0, 20.0, 400)))
-        for configuration in ("isolator", "belt"):
-            isolator_response(rec, 2.0, 0.05, zeta=0.05, configuration=configuration, dt=0.1)
-        for threads in (1, 2):  # the spectrum's batch: serial and parallel drivers
-            spectrum_points([rec], [0, 0], [2.0, 3.0], [0.05, 0.1], threads=threads)
-    record_compile_time()
-    return time.perf_counter() - t0
+__all__ = ["warm_bytecode"]
 
 
 #: besides what a pipeline job imports (:data:`stickslip.workflow.support.PRELOAD` and
 #: :data:`~stickslip.workflow.support.PRELOAD_FIGURES`):
-#: Snakemake's own process and a job's script preamble, the CLI, the records layer
+#: Snakemake's own process, the CLI, the records layer
 BYTECODE_MODULES = ("snakemake.cli", "snakemake.script", "stickslip.cli", "stickslip.records",
                     "stickslip.records.spectrum", "stickslip.continuation")
 

@@ -15,5 +15,5 @@ rule archive:
     resources:
         runtime=10,
         mem_mb=2000,
-    script:
-        "../scripts/archive.py"
+    shell:
+        "python -m stickslip.workflow.job archive --log {log:q} --output {output:q}"

@@ -4,6 +4,7 @@ import os
 import re
 import sys
 
+from stickslip.workflow import job as job_command
 from stickslip.workflow import pipeline as wf
 from stickslip.workflow.archive import archive_name
 from stickslip.workflow.registry import ConfigError, resolve_config
@@ -42,6 +43,16 @@ ARCHIVE_NAME = archive_name(CFG)
 # fan-out, see warmup.smk), and no HDF5 file locks, which fail on NFS/Lustre.
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(CFG["numba_cache_dir"]))
 os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+
+# Every rule's job is one command, `python -m stickslip.workflow.job RULE ...`
+# (stickslip.workflow.job), which reads this run's config from the environment its
+# jobs inherit.  Its `python` is Snakemake's own, as for a `script:` (its folder comes
+# first on the jobs' PATH), or the environment's where the rules run in conda.
+try:
+    job_command.set_job_environment(config, sys.executable)
+except ValueError as exc:
+    print(f"ConfigError: {exc}", file=sys.stderr)
+    sys.exit(2)
 
 
 def _alternatives(names):
@@ -104,7 +115,7 @@ def scene_dataset_files(scene):
 
 
 # One warm process per local run serves the jobs (stickslip.workflow.support.serve):
-# each job's script runs in a fork of it, without ~2 s of imports per job.  The jobs
+# each job's command runs in a fork of it, without ~2 s of imports per job.  The jobs
 # compute the same things either way; STICKSLIP_JOB_SERVER=0 turns it off, and
 # cluster runs (jobs on other machines) never use it.  `make` starts one before
 # Snakemake (support.run_with_server), so it preloads while the DAG is built.

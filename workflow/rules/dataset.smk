@@ -23,5 +23,6 @@ rule scene_dataset:
         scene=lambda wc: SINGLE[wc.single].scene,
         part=lambda wc: SINGLE[wc.single].part,
         settings=lambda wc: SINGLE[wc.single].settings,
-    script:
-        "../scripts/scene_dataset.py"
+    shell:
+        "python -m stickslip.workflow.job scene_dataset --scene {params.scene:q} --part {params.part:q}"
+        " --log {log:q} --output {output:q}"

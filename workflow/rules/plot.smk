@@ -21,5 +21,6 @@ rule plot_figure:
     params:
         settings=lambda wc: PLAN.figures[wc.figure].settings,
         caption=lambda wc: PLAN.figures[wc.figure].caption,
-    script:
-        "../scripts/plot.py"
+    shell:
+        "python -m stickslip.workflow.job plot_figure --figure {wildcards.figure:q} --log {log:q}"
+        " --output {output:q} --input {input:q}"

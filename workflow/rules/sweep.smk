@@ -21,8 +21,9 @@ rule sweep_chunk:
     params:
         settings=lambda wc: chunk_dataset(wc).settings,
         chunk_size=CFG["chunk_size"],
-    script:
-        "../scripts/sweep_chunk.py"
+    shell:
+        "python -m stickslip.workflow.job sweep_chunk --scene {wildcards.scene:q} --part {wildcards.part:q}"
+        " --idx {wildcards.idx} --threads {threads} --log {log:q} --output {output:q}"
 
 
 rule reduce_sweep:
@@ -46,5 +47,6 @@ rule reduce_sweep:
         scene=lambda wc: CHUNKED[wc.swept].scene,
         part=lambda wc: CHUNKED[wc.swept].part,
         settings=lambda wc: CHUNKED[wc.swept].settings,
-    script:
-        "../scripts/reduce.py"
+    shell:
+        "python -m stickslip.workflow.job reduce_sweep --scene {params.scene:q} --part {params.part:q}"
+        " --threads {threads} --log {log:q} --output {output:q} --input {input:q}"

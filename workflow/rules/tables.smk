@@ -24,5 +24,6 @@ rule scene_tables:
     params:
         settings=lambda wc: PLAN.tables[wc.scene].settings,
         caption=lambda wc: PLAN.tables[wc.scene].caption,
-    script:
-        "../scripts/tables.py"
+    shell:
+        "python -m stickslip.workflow.job scene_tables --scene {wildcards.scene:q} --log {log:q}"
+        " --output {output:q} --input {input:q}"

@@ -15,5 +15,5 @@ rule warm_numba_cache:
     resources:
         runtime=30,
         mem_mb=2000,
-    script:
-        "../scripts/warmup.py"
+    shell:
+        "python -m stickslip.workflow.job warm_numba_cache --log {log:q} --output {output:q}"

@@ -28,7 +28,7 @@ installs the compile notice: the first time in a process that numba actually
 compiles a kernel (a cache miss), one line on stderr says so, with the time the
 last compilation measured here took (:func:`estimated_compile_seconds`); nothing
 is printed when the cache is warm.
-:func:`stickslip.warmup.warm_kernels` compiles every kernel the pipeline runs, ahead of time
+:func:`stickslip.kernel_warmup.warm_kernels` compiles every kernel the pipeline runs, ahead of time
 (``stickslip warmup`` and the workflow's ``warm_numba_cache`` rule).
 
 It also holds what makes the kernels compile little (issue 27; measured in

@@ -1,4 +1,4 @@
-"""What the Snakemake rules do, as plain functions (the workflow scripts only adapt).
+"""What the Snakemake rules do, as plain functions (the jobs' command, :mod:`.job`, only adapts).
 
 Everything is driven by the registry of scene kinds
 (:mod:`stickslip.workflow.registry`): :func:`plan` lists the datasets, chunks,

@@ -1,4 +1,10 @@
-"""Small helpers for the Snakemake scripts (logging, threads, atomic outputs)."""
+"""What runs the workflow's jobs: their log and threads, and the job server.
+
+Every rule runs ``python -m stickslip.workflow.job`` (:mod:`.job`), whose process hands
+the job to the server here (:func:`delegate_to_server`) or runs it (:func:`run`).
+Only the standard library is imported at the top: a job's process, which only waits
+for the server's fork, imports nothing else.
+"""
 
 from __future__ import annotations
 
@@ -9,10 +15,6 @@ import socket
 import struct
 import sys
 import time
-
-from stickslip.model.extras import require
-
-require("workflow", "snakemake", what="stickslip.workflow.support")
 
 
 def setup(snakemake):
@@ -60,20 +62,17 @@ def _size_numba(threads):
     return used
 
 
-def run(snakemake, body):
-    """Run ``body(log)`` with the log set up; log a traceback before re-raising.
+def delegate_to_server():
+    """Hand this process's job to the job server, where one runs, and leave with its status.
 
     Where the workflow started a job server (:func:`serve`, named by
-    ``$STICKSLIP_JOB_SERVER``), the job's script is handed to it instead and run in
-    a fork of that warm process (this process only waits for its exit status):
-    the same code on the same inputs, without ~2 s of imports per job.  Without
-    a server, or when it cannot be reached, the job runs here.
-
-    A job that succeeded leaves without the interpreter's teardown: unloading the
-    ~1500 modules of xarray/pandas, matplotlib and numba takes 0.3-0.4 s per job on
-    the 2-core benchmark machine, a tenth of a figure's job.  Every output is closed
-    by its writer when ``body`` returns; the log and the standard streams are flushed
-    first.  A failure raises as usual (its traceback is in the log).
+    ``$STICKSLIP_JOB_SERVER``), the command that started this process is run in a fork
+    of that warm process, with its arguments, directory, environment and standard
+    streams: a module run with ``python -m`` by its ``run_job_command()``
+    (:mod:`stickslip.workflow.job`), a script by running it again.  This process only
+    waits for its exit status: the same code on the same inputs, without ~2 s of
+    imports per job.  Returns (``None``) only where this process runs the job itself:
+    no server, one that cannot be reached, or this process is the server's fork.
     """
     if _CHILD is None and _server_socket() is not None:
         code = _delegate(_server_socket())
@@ -81,6 +80,21 @@ def run(snakemake, body):
             sys.stdout.flush()
             sys.stderr.flush()
             os._exit(code)
+
+
+def run(snakemake, body):
+    """Run ``body(log)`` with the log set up; log a traceback before re-raising.
+
+    ``snakemake`` is the job: its ``rule``, ``log`` (a list of paths) and ``threads``.
+    It is first handed to the job server where one runs (:func:`delegate_to_server`).
+
+    A job that succeeded leaves without the interpreter's teardown: unloading the
+    ~1500 modules of xarray/pandas, matplotlib and numba takes 0.3-0.4 s per job on
+    the 2-core benchmark machine, a tenth of a figure's job.  Every output is closed
+    by its writer when ``body`` returns; the log and the standard streams are flushed
+    first.  A failure raises as usual (its traceback is in the log).
+    """
+    delegate_to_server()
     t_body = time.perf_counter()
     log = setup(snakemake)
     try:
@@ -141,8 +155,8 @@ _CLIENT = {}       # in a forked job: the job process's start (epoch s) and CPU 
 # forking stays safe.  Imported before the server listens: the first jobs, which
 # compute datasets, wait for it.
 PRELOAD = ("numpy", "pandas", "xarray", "netCDF4", "dask", "dask.array", "distributed",
-           "scipy.optimize", "snakemake.script", "jsonschema", "stickslip.model.io",
-           "stickslip.workflow.pipeline", "stickslip.workflow.archive",
+           "scipy.optimize", "argparse", "jsonschema", "stickslip.workflow.job",
+           "stickslip.model.io", "stickslip.workflow.pipeline", "stickslip.workflow.archive",
            "stickslip.solve.sweep", "stickslip.analysis.classification", "numba")
 # what only figure jobs need (~2.5 s with the warm-up drawing): imported once the
 # server listens, one module at a time while no job is waiting, so no dataset job
@@ -187,8 +201,11 @@ def _delegate(path, wait=30.0):
         sys.stdout.flush()
         sys.stderr.flush()
         t = os.times()
+        spec = getattr(sys.modules.get("__main__"), "__spec__", None)
         _send(sock, {"argv": sys.argv, "cwd": os.getcwd(), "env": dict(os.environ),
                      "script": os.path.abspath(sys.argv[0]),
+                     # run with `python -m`: the fork calls its run_job_command()
+                     "module": spec.name if spec is not None else None,
                      "started": time.time() - _process_wall(), "cpu": t.user + t.system},
               (0, 1, 2))
     except OSError:
@@ -221,6 +238,7 @@ def _recv_request(conn):
 def _serve_job(conn):
     """In the fork: become the job (its streams, directory, environment), run its script."""
     global _CHILD
+    import importlib
     import runpy
     import signal
     import threading
@@ -253,7 +271,10 @@ def _serve_job(conn):
             os._exit(1)
 
         threading.Thread(target=watch, daemon=True).start()
-        runpy.run_path(req["script"], run_name="__main__")
+        if req.get("module"):  # run with `python -m`: the module's entry point
+            importlib.import_module(req["module"]).run_job_command()
+        else:
+            runpy.run_path(req["script"], run_name="__main__")
         code = 0
     except SystemExit as exc:
         code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
