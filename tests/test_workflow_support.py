@@ -195,7 +195,8 @@ def test_interrupted_run_resumes_with_only_missing_chunks(reference_run, tmp_pat
     # SIGKILL a running job, then SIGTERM Snakemake itself
     victims = []
     while time.time() < deadline and not victims:
-        victims = _descendants_running(proc.pid, "sweep_chunk.py")
+        # the job's own process (its arguments are NUL-separated in /proc), not its shell
+        victims = _descendants_running(proc.pid, "stickslip.workflow.job\0sweep_chunk")
         time.sleep(0.05)
     assert victims, "no running chunk job to kill"
     for pid in victims:
