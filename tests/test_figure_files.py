@@ -151,6 +151,30 @@ def test_fonts_parsed_ahead_give_the_pdf_a_fresh_parse_gives(monkeypatch):
     assert again == fresh
 
 
+def test_the_server_runs_the_warm_up_a_step_at_a_time_to_the_same_end(monkeypatch):
+    """The job server's figure stage: the warm-up comes as separate steps (a job that
+    arrives waits for one, not for the whole warm-up), which leave what
+    warm_matplotlib leaves: the same fonts parsed ahead, no figure open."""
+    import matplotlib.pyplot as plt
+
+    from stickslip.workflow import support
+
+    monkeypatch.setattr(figure_files, "_FONTS_AHEAD", {})
+    figure_files.warm_matplotlib()
+    whole = {k: opts for k, (_, opts) in figure_files._FONTS_AHEAD.items()}
+    monkeypatch.setattr(figure_files, "_FONTS_AHEAD", {})
+    before = set(plt.get_fignums())
+    steps = support._preload_steps(("stickslip.paper.plotting",))
+    assert len(steps) == 2  # the import, then the warm-up, which adds its own steps
+    ran = 0
+    while steps:
+        steps.pop(0)()
+        ran += 1
+    assert ran == 2 + len(figure_files.warm_matplotlib_steps()) == 5
+    assert {k: opts for k, (_, opts) in figure_files._FONTS_AHEAD.items()} == whole
+    assert whole and set(plt.get_fignums()) == before
+
+
 def test_a_font_parsed_with_other_options_is_not_used(monkeypatch):
     monkeypatch.setattr(figure_files, "_FONTS_AHEAD", {})
     figure_files.warm_matplotlib()

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["STYLE", "LAYOUT_TABLES", "save", "warm_matplotlib"]
+__all__ = ["STYLE", "LAYOUT_TABLES", "save", "warm_matplotlib", "warm_matplotlib_steps"]
 
 STYLE = {
     "font.size": 9, "axes.labelsize": 10, "axes.titlesize": 10, "legend.fontsize": 8,
@@ -288,22 +288,47 @@ def warm_matplotlib():
     FreeType objects, the mathtext parser (pyparsing builds its grammar on first use)
     and the PDF writer's font subsetting are then set up in every job's fork, and the
     first PDF of each job subsets fonts already parsed.  Nothing is written to disk; no
-    figure stays open.
+    figure stays open.  The same as running :func:`warm_matplotlib_steps` in order.
+    """
+    for step in warm_matplotlib_steps():
+        step()
+
+
+def warm_matplotlib_steps():
+    """:func:`warm_matplotlib` as three steps of ~0.3-0.5 s: draw the figure and its PNG,
+    write its PDF, parse its fonts ahead.
+
+    The job server runs one step at a time while no job waits, so a job that arrives
+    waits for one step at most, not for the whole warm-up (~1.2 s).
     """
     import io
 
-    plt = _plt()
-    fig, (ax_m, ax_l) = plt.subplots(1, 2, figsize=(4.0, 2.0))
-    mesh = ax_m.pcolormesh(np.arange(4.0), np.arange(3.0), np.ones((2, 3)), rasterized=True)
-    fig.colorbar(mesh, ax=ax_m, label="duration")
-    ax_l.semilogx([0.1, 1.0, 10.0], [0.0, 1.0, 0.5], "o-", color="#1f5fbf",
-                  label=r"$\eta = 1/3$")
-    ax_l.set_xlabel(r"$\Omega$")
-    ax_l.set_title(r"$a = 10$, $\Omega\tau_0 = 0$")
-    ax_l.legend()
-    fig.savefig(io.BytesIO(), format="png", dpi=PNG_DPI)
-    loaded = []
-    with _lean_font_subsets(record=loaded):
-        fig.savefig(io.BytesIO(), format="pdf")
-    plt.close(fig)
-    _parse_fonts_ahead(loaded)
+    state = {}
+
+    def draw():
+        plt = _plt()
+        fig, (ax_m, ax_l) = plt.subplots(1, 2, figsize=(4.0, 2.0))
+        mesh = ax_m.pcolormesh(np.arange(4.0), np.arange(3.0), np.ones((2, 3)),
+                               rasterized=True)
+        fig.colorbar(mesh, ax=ax_m, label="duration")
+        ax_l.semilogx([0.1, 1.0, 10.0], [0.0, 1.0, 0.5], "o-", color="#1f5fbf",
+                      label=r"$\eta = 1/3$")
+        ax_l.set_xlabel(r"$\Omega$")
+        ax_l.set_title(r"$a = 10$, $\Omega\tau_0 = 0$")
+        ax_l.legend()
+        state["fig"] = fig
+        fig.savefig(io.BytesIO(), format="png", dpi=PNG_DPI)
+
+    def pdf():
+        fig, loaded = state.pop("fig"), []
+        try:
+            with _lean_font_subsets(record=loaded):
+                fig.savefig(io.BytesIO(), format="pdf")
+        finally:
+            _plt().close(fig)
+        state["loaded"] = loaded
+
+    def fonts():
+        _parse_fonts_ahead(state.pop("loaded"))
+
+    return [draw, pdf, fonts]

@@ -16,11 +16,12 @@ from .figure_files import (  # noqa: F401
     _plt,
     save,
     warm_matplotlib,
+    warm_matplotlib_steps,
 )
 
 __all__ = ["STYLE", "fig05", "fig06", "bifurcation", "sweep_1d", "sweep_map", "sweep_figure",
            "time_history", "phase_portrait", "map_comparison", "locus_fit", "pareto", "save",
-           "warm_matplotlib"]
+           "warm_matplotlib", "warm_matplotlib_steps"]
 
 BLUE = "#1f5fbf"
 PINK = "#f4a6c6"

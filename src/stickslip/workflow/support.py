@@ -348,8 +348,9 @@ def serve(path, parent, idle=3600.0, preload=PRELOAD, later=PRELOAD_FIGURES):
 def _preload_steps(names):
     """One callable per module of ``names`` (a failed import is skipped: the job
     imports it itself); where ``names`` hold the plotting module, a last one that
-    selects matplotlib's Agg backend and runs
-    :func:`stickslip.paper.plotting.warm_matplotlib`."""
+    selects matplotlib's Agg backend and puts the steps of
+    :func:`stickslip.paper.plotting.warm_matplotlib_steps` next in the returned list
+    (the server runs them one at a time, as the others)."""
     import importlib
 
     def load(name):
@@ -358,14 +359,20 @@ def _preload_steps(names):
         except Exception:  # noqa: BLE001 -- an optional module: the job imports it itself
             pass
 
+    def guarded(step):
+        def run():
+            try:
+                step()
+            except Exception:  # noqa: BLE001 -- a speed-up only: a figure job draws anyway
+                pass
+        return run
+
     def warm():
         if "matplotlib" in sys.modules:
             sys.modules["matplotlib"].use("Agg", force=False)
-        if "stickslip.paper.plotting" in sys.modules:
-            try:
-                sys.modules["stickslip.paper.plotting"].warm_matplotlib()
-            except Exception:  # noqa: BLE001 -- a speed-up only: a figure job draws anyway
-                pass
+        plotting = sys.modules.get("stickslip.paper.plotting")
+        if plotting is not None:
+            steps[0:0] = [guarded(step) for step in plotting.warm_matplotlib_steps()]
 
     steps = [lambda n=name: load(n) for name in names]
     if "stickslip.paper.plotting" in names:
