@@ -199,11 +199,13 @@ NEEDS = {"scene_dataset": ("scene",), "sweep_chunk": ("scene", "idx"),
          "reduce_sweep": ("scene",), "plot_figure": ("figure",), "scene_tables": ("scene",)}
 
 
-def run_job_command(argv=None):
-    """Run the job the command line names (see the module's docstring).
+def run_job_command():
+    """Run the job this process's command line (``sys.argv``) names (see the module's
+    docstring).
 
     Hands it to the job server first where one runs (this process then only waits for
-    its exit status); parses the command after that, so a fork parses it too.
+    its exit status; the server's fork runs this with the same ``sys.argv``); parses the
+    command after that, so a fork parses it too.
 
     Raises
     ------
@@ -217,7 +219,7 @@ def run_job_command(argv=None):
 
     support.delegate_to_server()  # returns only where this process runs the job itself
     parser = _parser()
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(sys.argv[1:])
     missing = [f"--{k}" for k in NEEDS.get(args.rule, ()) if getattr(args, k) is None]
     if missing:
         parser.error(f"{args.rule} needs {', '.join(missing)}")

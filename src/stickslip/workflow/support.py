@@ -236,7 +236,8 @@ def _recv_request(conn):
 
 
 def _serve_job(conn):
-    """In the fork: become the job (its streams, directory, environment), run its script."""
+    """In the fork: become the job (its streams, directory, environment, arguments), run
+    its module's ``run_job_command()`` or its script."""
     global _CHILD
     import importlib
     import runpy
