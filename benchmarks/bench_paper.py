@@ -54,6 +54,19 @@ def collect_times(results):
     return per_rule
 
 
+def physics_share(results):
+    """(share of the summed job wall, share of the summed job CPU) inside the solver and
+    classifier, for the run whose ``results`` folder is given; None where its logs hold
+    no ``job times:`` lines."""
+    per_rule, times = collect(results), collect_times(results)
+    if not times:
+        return None
+    wall = sum(w for v in per_rule.values() for w, _, _ in v)
+    got = [d for t in times.values() for d in t]
+    return (sum(d["solver"] for d in got) / wall,
+            sum(d["solver_cpu"] for d in got) / sum(d["cpu"] for d in got))
+
+
 def physics_table(per_rule, times):
     """Per rule: jobs, summed job wall, its solver/classifier, analytic and other parts."""
     lines = ["| rule | jobs | job wall s | solver + classifier s | analytic maps s | "
@@ -97,8 +110,12 @@ def alternate(trees, runs, target="paper"):
             u1 = resource.getrusage(resource.RUSAGE_CHILDREN)
             # every process of the run that was waited for (jobs, forks, Snakemake)
             cpus[tree].append(u1.ru_utime + u1.ru_stime - u0.ru_utime - u0.ru_stime)
+            share = physics_share(Path(tree, "results"))
             print(f"round {r + 1}: {tree}: {walls[tree][-1]:.1f} s wall, "
-                  f"{cpus[tree][-1]:.1f} s CPU", flush=True)
+                  f"{cpus[tree][-1]:.1f} s CPU"
+                  + ("" if share is None else
+                     f"; solver + classifier {100 * share[0]:.0f}% of the job wall, "
+                     f"{100 * share[1]:.0f}% of the job CPU"), flush=True)
     for tree in trees:
         print(f"{tree}: median {statistics.median(walls[tree]):.1f} s wall of "
               f"{', '.join(f'{w:.1f}' for w in walls[tree])}; median CPU "
