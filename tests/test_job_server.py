@@ -35,6 +35,9 @@ def body(log):
         raise SystemExit(3)
     if mode == "sleep":
         time.sleep(120)
+    if mode == "gc":
+        import gc
+        open(out, "w").write(str(gc.get_freeze_count()))
 support.run(sm, body)
 raise SystemExit("unreachable: run() returned")
 """
@@ -88,6 +91,17 @@ def test_a_job_runs_in_a_fork_of_the_server_with_its_streams_and_environment(ser
     assert r.stdout == "job stdout" and "job stderr" in r.stderr
     log = (tmp_path / "job.log").read_text()
     assert "body ran" in log and "server yes" in log
+
+
+def test_a_job_finds_what_the_server_held_frozen_out_of_its_garbage_collections(
+        server, tmp_path):
+    # gc.freeze() before the fork: the job's collections skip the server's objects
+    r = _job(tmp_path, "gc", server)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert int((tmp_path / "out.txt").read_text()) > 1000
+    r = _job(tmp_path, "gc")  # in its own process, nothing is frozen
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert int((tmp_path / "out.txt").read_text()) == 0
 
 
 def test_a_failing_job_exits_non_zero_with_its_traceback(server, tmp_path):
