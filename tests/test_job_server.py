@@ -343,30 +343,3 @@ def test_the_servers_matplotlib_warm_up_writes_nothing_and_leaves_no_figure(tmp_
     assert list(tmp_path.iterdir()) == []
     # the mathtext grammar is built: a job's fork inherits it instead of building it
     assert mathtext.MathTextParser._parser is not None
-
-
-def test_numbas_registries_load_in_their_own_steps_after_numba():
-    code = ("import sys\nfrom stickslip.workflow import support\n"
-            "steps = support._preload_steps(('numba',))\n"
-            "steps[0]()\nbefore = 'numba.cpython.mathimpl' in sys.modules\n"
-            "for step in steps[1:]:\n    step()\n"
-            "print(len(steps), before, 'numba.cpython.mathimpl' in sys.modules)")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       timeout=300)
-    assert r.returncode == 0, r.stderr[-2000:]
-    assert r.stdout.split() == ["3", "False", "True"]
-
-
-def test_the_server_listens_before_numba_loads_and_loads_it_before_matplotlib():
-    # a job that runs no kernel (an analytic map, a reduce) never waits for numba (~0.7 s)
-    code = ("import sys\nfrom stickslip.workflow import support\n"
-            "for step in support._preload_steps(support.PRELOAD):\n    step()\n"
-            "print(sorted(m for m in ('numba', 'stickslip.kernels', 'matplotlib')"
-            " if m in sys.modules))")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       timeout=300)
-    assert r.returncode == 0, r.stderr[-2000:]
-    assert r.stdout.strip() == "[]"
-    later = support.PRELOAD_LATER
-    assert later.index("numba") < later.index("stickslip.solve.sweep") < later.index(
-        "matplotlib")

@@ -10,7 +10,7 @@ __all__ = ["warm_bytecode"]
 
 
 #: besides what a pipeline job imports (:data:`stickslip.workflow.support.PRELOAD` and
-#: :data:`~stickslip.workflow.support.PRELOAD_LATER`):
+#: :data:`~stickslip.workflow.support.PRELOAD_FIGURES`):
 #: Snakemake's own process, the CLI, the records layer
 BYTECODE_MODULES = ("snakemake.cli", "snakemake.script", "stickslip.cli", "stickslip.records",
                     "stickslip.records.spectrum", "stickslip.continuation")
@@ -33,9 +33,9 @@ def warm_bytecode() -> int:
     before = sys.dont_write_bytecode
     sys.dont_write_bytecode = False
     try:
-        from stickslip.workflow.support import PRELOAD, PRELOAD_LATER
+        from stickslip.workflow.support import PRELOAD, PRELOAD_FIGURES
 
-        for name in (*PRELOAD, *PRELOAD_LATER, *BYTECODE_MODULES):
+        for name in (*PRELOAD, *PRELOAD_FIGURES, *BYTECODE_MODULES):
             try:
                 importlib.import_module(name)
             except Exception:  # noqa: BLE001 -- an extra not installed, or a module that

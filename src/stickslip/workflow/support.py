@@ -149,28 +149,22 @@ SERVER_VAR = "STICKSLIP_JOB_SERVER"
 SERVER_PID_VAR = "STICKSLIP_JOB_SERVER_PID"
 _CHILD = None      # in a forked job: the connection to the waiting job process
 _CLIENT = {}       # in a forked job: the job process's start (epoch s) and CPU s so far
-# what every job imports anyway (xarray probes dask.array; every NetCDF write asks dask
-# for its scheduler, which imports distributed where it is installed, ~0.35 s; every
-# job validates its config with jsonschema, ~0.14 s to import); nothing here starts a
-# thread, so forking stays safe.  Imported before the server listens: the first jobs
-# wait for it.
+# what every job imports anyway (xarray probes dask.array; numba's CPU target is
+# ~0.75 s to set up; every NetCDF write asks dask for its scheduler, which imports
+# distributed where it is installed, ~0.35 s; every job validates its config with
+# jsonschema, ~0.14 s to import); nothing here starts a thread, so
+# forking stays safe.  Imported before the server listens: the first jobs, which
+# compute datasets, wait for it.
 PRELOAD = ("numpy", "pandas", "xarray", "netCDF4", "dask", "dask.array", "distributed",
            "scipy.optimize", "argparse", "jsonschema", "stickslip.workflow.job",
-           "stickslip.model.io", "stickslip.workflow.pipeline", "stickslip.workflow.archive")
-# what the jobs that run kernels need (numba, the solver and classifier, and numba's
-# typing and lowering registries, ~0.7 s in all, :func:`_preload_steps`): imported
-# first once the server listens, a step at a time while no job waits.  A job that
-# needs no kernel (an analytic map, a reduce, a table) and comes while these load does
-# not wait for them; one that runs kernels then loads what it lacks itself.
-PRELOAD_KERNELS = ("numba", "stickslip.solve.sweep", "stickslip.analysis.classification")
-# what only figure jobs need (~2.5 s with the warm-up drawing): imported after the
-# kernels, one module at a time while no job is waiting, so no dataset job waits for
-# matplotlib; the figure jobs come after their datasets
+           "stickslip.model.io", "stickslip.workflow.pipeline", "stickslip.workflow.archive",
+           "stickslip.solve.sweep", "stickslip.analysis.classification", "numba")
+# what only figure jobs need (~2.5 s with the warm-up drawing): imported once the
+# server listens, one module at a time while no job is waiting, so no dataset job
+# waits for matplotlib; the figure jobs come after their datasets
 PRELOAD_FIGURES = ("matplotlib", "matplotlib.pyplot", "matplotlib.backends.backend_agg",
                    "matplotlib.backends.backend_pdf", "fontTools.subset", "PIL.PngImagePlugin",
                    "contourpy", "stickslip.paper.plotting")
-#: what the server imports once it listens, in this order
-PRELOAD_LATER = PRELOAD_KERNELS + PRELOAD_FIGURES
 
 
 def _exit(code):
@@ -298,17 +292,24 @@ def _serve_job(conn):
     _exit(code)
 
 
-def serve(path, parent, idle=3600.0, preload=PRELOAD, later=PRELOAD_LATER):
+def serve(path, parent, idle=3600.0, preload=PRELOAD, later=PRELOAD_FIGURES):
     """The job server: import ``preload``, then fork one process per job.
 
     Listens on the Unix socket ``path`` (its folder should be private); ends when
     the process ``parent`` (the workflow) is gone, on SIGTERM, or after ``idle``
     seconds without a job.  ``later`` is imported once it listens, a step at a
-    time while no job waits; numba's registries are loaded after numba, and
-    matplotlib is warmed up after the plotting module (:func:`_preload_steps`).
+    time while no job waits, then matplotlib is warmed up (:func:`_preload_steps`).
     """
     for step in _preload_steps(preload):
         step()
+    if "numba" in sys.modules:
+        from numba.core.registry import cpu_target
+
+        cpu_target.target_context  # noqa: B018 -- sets up the compiler target once
+        # the typing and lowering registries, which numba otherwise loads at a job's
+        # first kernel call, even one read from the cache (~0.3 s)
+        cpu_target.typing_context.refresh()
+        cpu_target.target_context.refresh()
     pending = _preload_steps(later)
     tmp = f"{path}.{os.getpid()}"
     sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -352,12 +353,10 @@ def serve(path, parent, idle=3600.0, preload=PRELOAD, later=PRELOAD_LATER):
 
 def _preload_steps(names):
     """One callable per module of ``names`` (a failed import is skipped: the job
-    imports it itself); where ``names`` hold numba, two more right after it: numba's
-    typing registries, then its lowering registries (which numba otherwise loads at a
-    job's first kernel call, even one read from the cache, ~0.3 s); where ``names`` hold
-    the plotting module, a last one that selects matplotlib's Agg backend and puts the
-    steps of :func:`stickslip.paper.plotting.warm_matplotlib_steps` next in the returned
-    list (the server runs them one at a time, as the others)."""
+    imports it itself); where ``names`` hold the plotting module, a last one that
+    selects matplotlib's Agg backend and puts the steps of
+    :func:`stickslip.paper.plotting.warm_matplotlib_steps` next in the returned list
+    (the server runs them one at a time, as the others)."""
     import importlib
 
     def load(name):
@@ -381,19 +380,7 @@ def _preload_steps(names):
         if plotting is not None:
             steps[0:0] = [guarded(step) for step in plotting.warm_matplotlib_steps()]
 
-    def registries(kind):
-        def run():
-            if "numba" in sys.modules:
-                from numba.core.registry import cpu_target
-
-                getattr(cpu_target, kind).refresh()
-        return run
-
-    steps = []
-    for name in names:
-        steps.append(lambda n=name: load(n))
-        if name == "numba":
-            steps += [registries("typing_context"), registries("target_context")]
+    steps = [lambda n=name: load(n) for name in names]
     if "stickslip.paper.plotting" in names:
         steps.append(warm)
     return steps
@@ -557,7 +544,7 @@ if __name__ == "__main__":
 
         _support.serve(sys.argv[2], int(sys.argv[3]),
                        preload=() if sys.argv[4:] else _support.PRELOAD,
-                       later=() if sys.argv[4:] else _support.PRELOAD_LATER)
+                       later=() if sys.argv[4:] else _support.PRELOAD_FIGURES)
     else:
         sys.exit("usage: python -m stickslip.workflow.support serve SOCKET PARENT_PID "
                  "[--no-preload] | with-server COMMAND [ARG ...]")
