@@ -114,8 +114,8 @@ def alternate(trees, runs, target="paper"):
             print(f"round {r + 1}: {tree}: {walls[tree][-1]:.1f} s wall, "
                   f"{cpus[tree][-1]:.1f} s CPU"
                   + ("" if share is None else
-                     f"; solver + classifier {100 * share[0]:.0f}% of the job wall, "
-                     f"{100 * share[1]:.0f}% of the job CPU"), flush=True)
+                     f"; solver + classifier {100 * share[0]:.1f}% of the job wall, "
+                     f"{100 * share[1]:.1f}% of the job CPU"), flush=True)
     for tree in trees:
         print(f"{tree}: median {statistics.median(walls[tree]):.1f} s wall of "
               f"{', '.join(f'{w:.1f}' for w in walls[tree])}; median CPU "
