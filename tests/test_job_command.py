@@ -149,3 +149,43 @@ def test_the_jobs_python_is_snakemakes_own(tmp_path):
     bare.mkdir()
     with pytest.raises(ValueError, match="has no 'python'"):
         job.path_with_python(str(bare / "python3"), path)
+
+
+def _sweep(**grid):
+    return {"kind": "sweep", "grid": {"a": 10.0, "Omega": {"lin": [0.5, 0.7], "n": 3},
+                                      "eta": 1.0, **grid},
+            "outputs": ["response"], "n_transient": 20, "n_record": 16}
+
+
+@pytest.mark.parametrize(("scenes", "families"), [
+    ({"map": _sweep()}, set()),
+    ({"map": _sweep(zeta=0.1)}, {"extended"}),
+    ({"map": _sweep(a_A={"lin": [0.0, 1.0], "n": 2}, Omega_A=0.8)}, {"extended"}),
+    ({"fig05": SCENE, "map": _sweep(phi_A=0.5)}, {"extended"}),
+])
+def test_the_warm_up_compiles_the_kernel_families_its_scenes_declare(monkeypatch, scenes,
+                                                                       families):
+    # each scene kind declares its kernels (SceneKind.kernels); a sweep over the extended
+    # model's parameters runs its kernels, which the hand-kept list of kinds missed
+    from types import SimpleNamespace
+
+    from stickslip import kernel_warmup
+
+    calls = []
+    monkeypatch.setattr(kernel_warmup, "warm_kernels",
+                        lambda **kw: calls.append({k for k, v in kw.items() if v}) or 0.5)
+    log = SimpleNamespace(info=lambda *a: None)
+    job._warm_numba_cache(SimpleNamespace(config={"scenes": scenes}), log)
+    assert calls == [families]
+
+
+def test_every_kind_that_runs_records_or_baselines_says_so():
+    from stickslip.workflow.scene_kind import KINDS
+
+    declared = {name: set(kind.kernels({})) for name, kind in KINDS.items()
+                if name != "sweep"}  # the sweep's depends on its grid (above)
+    assert {n for n, f in declared.items() if "records" in f} == {
+        "record_response", "isolator_spectrum", "isolator_trade_study"}
+    assert {n for n, f in declared.items() if "baselines" in f} == {"trade_study"}
+    assert {n for n, f in declared.items() if "extended" in f} == {
+        "den_hartog_viscous", "spring_support", "spring_support_bifurcation"}

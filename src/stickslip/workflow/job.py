@@ -128,13 +128,13 @@ def _parser():
 
 def _warm_numba_cache(job, log):
     from stickslip.kernel_warmup import warm_kernels
+    from stickslip.workflow import pipeline
 
-    # the extended model's and the baseline's kernels only when a scene asks for them
-    extended = {"den_hartog_viscous", "spring_support", "spring_support_bifurcation"}
-    kinds = {s.get("kind") for s in (job.config.get("scenes") or {}).values()}
-    records = {"record_response", "isolator_spectrum"}
-    seconds = warm_kernels(extended=bool(extended & kinds), baselines="trade_study" in kinds,
-                           records=bool(records & kinds))
+    # the extended model's, the baselines' and the records' kernels only where a scene
+    # runs them (each kind declares which, SceneKind.kernels)
+    families = pipeline.plan(job.config).kernel_families()
+    seconds = warm_kernels(extended="extended" in families, baselines="baselines" in families,
+                           records="records" in families)
     log.info("numba kernels ready in %.1fs", seconds)
 
 

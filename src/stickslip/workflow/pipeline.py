@@ -113,6 +113,12 @@ class Plan:
         out += [t.path for t in self.tables.values()]
         return out
 
+    def kernel_families(self):
+        """The kernel families beyond the base model's that the config's scenes run
+        (``SceneKind.kernels``): a subset of ``{"extended", "baselines", "records"}``."""
+        return frozenset().union(*(kind_of(s).kernels(s)
+                                   for s in self.config["scenes"].values()))
+
     def manifest(self):
         """Scene -> kind, settings hash and dataset files (for the archive)."""
         out = {}

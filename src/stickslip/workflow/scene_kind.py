@@ -65,6 +65,9 @@ class SceneKind:
     check: Callable | None = None            # (key, settings) -> None or raise ConfigError
     plot_keys: tuple = ()
     needs_solver: bool = True
+    # (settings) -> the kernel families beyond the base model's that the kind's jobs
+    # run ('extended', 'baselines', 'records'): the warm-up job compiles them first
+    kernels: Callable = lambda settings: frozenset()
     # (settings) -> the input files' sources: .provenance() (JSON-able identity), .path
     # (the file read), .origin (as the config names it); archives bundle the files
     inputs: Callable | None = None

@@ -58,6 +58,7 @@ def _den_hartog_tables(scene, s, datasets, out_dir, log):
 
 register(SceneKind(
     name="den_hartog_viscous",
+    kernels=lambda s: frozenset({"extended"}),
     description="responses over (a, Omega) for several dashpot ratios zeta with Den Hartog's "
                 "combined Coulomb + viscous non-stop boundary",
     settings={"a": _pair("a range (log axis)", item=_A_POS),
@@ -120,6 +121,7 @@ def _spring_check(key, s):
 
 register(SceneKind(
     name="spring_support",
+    kernels=lambda s: frozenset({"extended"}),
     description="long-term response against the spring support's amplitude a_A and "
                 "frequency Omega_A (x_A = a_A sin(Omega_A tau))",
     settings={**_SPRING_BASE,
@@ -157,6 +159,7 @@ def _spring_bifurcation_check(key, s):
 
 register(SceneKind(
     name="spring_support_bifurcation",
+    kernels=lambda s: frozenset({"extended"}),
     description="slide-end positions against the spring support's amplitude a_A",
     settings={**_SPRING_BASE,
               "Omega_A": {**_OMEGA, "default": 0.85},

@@ -37,6 +37,7 @@ def _plot_pareto(datasets, s):
 
 register(SceneKind(
     name="trade_study", description="speed against accuracy of the exact solver and baselines",
+    kernels=lambda s: frozenset({"baselines"}),
     settings={"repeats": {"type": "integer", "minimum": 1, "maximum": 100, "default": 3,
                           "description": "timing repeats (median)"},
               "quick": {"type": "boolean", "default": False,

@@ -81,6 +81,7 @@ def _response_compute(scene, s, part, log):
 
 register(SceneKind(
     name="record_response",
+    kernels=lambda s: frozenset({"records"}),
     description="exact response of a friction isolator (or belt) to one ground-motion record, "
                 "with its time history",
     settings={"record": _RECORD,
@@ -176,6 +177,7 @@ def _plot_spectrum_lines(datasets, s):
 
 register(SceneKind(
     name="isolator_spectrum",
+    kernels=lambda s: frozenset({"records"}),
     description="peak and residual displacement and peak total acceleration of a friction "
                 "isolator over isolation period x friction coefficient for several records "
                 "(chunked)",
@@ -253,6 +255,7 @@ def _trade_tables(scene, s, datasets, out_dir, log):
 
 register(SceneKind(
     name="isolator_trade_study",
+    kernels=lambda s: frozenset({"records"}),
     description="speed against accuracy on a recorded earthquake: OpenSees (zeroLength + "
                 "ElasticPP, Newmark) over initial stiffness x step against the exact isolator",
     settings={"record": {**_RECORD, "default": "el_centro"},

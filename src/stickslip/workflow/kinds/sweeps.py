@@ -32,6 +32,13 @@ def _sweep_check(key, s):
     sweeps.check_sweep(key, s)
 
 
+def _sweep_kernels(s):
+    """The extended model's kernels where the grid names one of its parameters."""
+    from .. import sweeps
+
+    return frozenset({"extended"}) if set(s["grid"]) & set(sweeps.EXTENDED) else frozenset()
+
+
 def _plot_sweep(datasets, s):
     from stickslip.paper import plotting
 
@@ -54,7 +61,7 @@ def _register_sweep():
         group="sweeps", plot_keys=("plot",), caption=_SWEEP_CAPTION,
         required_variables=frozenset({"status"}),
         grid=_sweep_grid, compute_points=_sweep_points, reduce=_sweep_reduce,
-        check=_sweep_check, figures=(FigureSpec(plot=_plot_sweep),),
+        check=_sweep_check, kernels=_sweep_kernels, figures=(FigureSpec(plot=_plot_sweep),),
         extra={"fill_values": sweeps.PAD_VALUES}))
 
 
