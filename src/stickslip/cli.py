@@ -10,14 +10,21 @@ from stickslip import __version__
 
 
 def _cmd_simulate(args):
+    _check_model_arguments(args)
+    if (args.dense is None) != (args.out is None):
+        raise _usage_error("--dense DT and --out FILE.nc go together (the dense time "
+                           "history is written to FILE.nc)")
     from stickslip.solve.trajectory import simulate
 
-    if args.events != "-":
-        _check_writable(args.events)  # before the (possibly long) run, not after it
+    for path in (args.events, args.out):
+        if path not in (None, "-"):
+            _check_writable(path)  # before the (possibly long) run, not after it
     traj = simulate(args.a, args.Omega, args.eta, args.t_end, x0=args.x0, v0=args.v0,
                     transient=args.transient, root_tol=args.root_tol,
                     max_events=args.max_events, zeta=args.zeta, a_A=args.a_A,
-                    Omega_A=args.Omega_A, phi_A=args.phi_A)
+                    Omega_A=args.Omega_A, phi_A=args.phi_A, dt=args.dense)
+    if args.out is not None:
+        _write_dense(traj, args)
 
     def write(out):
         w = csv.writer(out, lineterminator="\n")  # csv's default is CRLF
@@ -35,10 +42,48 @@ def _cmd_simulate(args):
             write(out)
     fs = traj.final_state
     where = "standard output" if args.events == "-" else args.events
-    print(f"{len(traj.events)} events written to {where}; final state at t={fs['t']:.6g}:"
-          f" x={fs['x']:.6g}, v={fs['v']:.6g} ({fs['phase']}"
+    dense = "" if args.out is None else f", {traj.dense.sizes['t']} samples to {args.out}"
+    print(f"{len(traj.events)} events written to {where}{dense}; final state at "
+          f"t={fs['t']:.6g}: x={fs['x']:.6g}, v={fs['v']:.6g} ({fs['phase']}"
           f"{', sticks forever' if traj.stuck_forever else ''})", file=sys.stderr)
     return 0
+
+
+def _write_dense(traj, args):
+    """Write the run's dense time history (CF NetCDF, units and long names) to ``args.out``."""
+    from stickslip.model.io import cf_attrs, write_netcdf
+
+    ds = traj.dense.copy()
+    ds.attrs.update(cf_attrs("stickslip dense time history", history=(
+        f"stickslip simulate --a {args.a!r} --Omega {args.Omega!r} --eta {args.eta!r} "
+        f"--t-end {args.t_end!r} --dense {args.dense!r}")))
+    ds.attrs.update(t_end=float(traj.t_end), transient=float(traj.transient),
+                    x0=float(args.x0), v0=float(args.v0))
+    write_netcdf(ds, args.out)
+
+
+def _usage_error(message):
+    """A ParameterError for a bad combination of options (one line, exit 2)."""
+    from stickslip.model.params import ParameterError
+
+    return ParameterError(message)
+
+
+def _check_model_arguments(args):
+    """Refuse spring-support options without the support's amplitude ``--a-A``.
+
+    Raises
+    ------
+    ParameterError
+        ``--Omega-A`` or ``--phi-A`` given while ``--a-A`` is 0 (the support is then
+        fixed and they would be ignored).
+    """
+    given = [opt for opt, on in (("--Omega-A", args.Omega_A is not None),
+                                 ("--phi-A", args.phi_A != 0.0)) if on]
+    if given and args.a_A == 0.0:
+        raise _usage_error(f"{' and '.join(given)} set the moving spring support's motion: "
+                           f"give its amplitude --a-A > 0 too (with --a-A 0 the support is "
+                           f"fixed)")
 
 
 def _add_point_arguments(p):
@@ -72,6 +117,7 @@ def _cmd_classify(args):
 
     # the scalar check first: its message quotes the value as given (``got 1.5``)
     validate_model(args.a, args.Omega, args.eta)
+    _check_model_arguments(args)
     from stickslip.analysis.classification import classify
     from stickslip.model.system import System
 
@@ -172,7 +218,8 @@ class _Parser(argparse.ArgumentParser):
 _COMMAND_TEXTS = {
     "simulate": ("simulate one trajectory and write its events as CSV",
                  "Simulate from t=0 to --t-end and write every event (stick_start, stick_end, "
-                 "reversal) as CSV with the header t,x,v,kind."),
+                 "reversal) as CSV with the header t,x,v,kind; with --dense DT --out "
+                 "FILE.nc also the dense time history as CF NetCDF."),
     "classify": ("classify the long-term response of one point",
                  "Run one point past its transient and print its long-term response (stick, "
                  "slide, stick-slip, quasi-periodic, chaotic), period and largest Lyapunov "
@@ -241,6 +288,11 @@ def _add_simulate(sub):
     _add_model_arguments(s)
     s.add_argument("--events", required=True, metavar="FILE.csv",
                    help="output CSV ('-' for standard output)")
+    s.add_argument("--dense", type=float, default=None, metavar="DT",
+                   help="also sample x(t), v(t), sticking(t) and the friction force f(t) "
+                        "every DT (tau units) from --transient to --t-end; needs --out")
+    s.add_argument("--out", default=None, metavar="FILE.nc",
+                   help="write the --dense time history as CF NetCDF (units, long names)")
     s.set_defaults(func=_cmd_simulate)
 
 

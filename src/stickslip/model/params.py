@@ -147,7 +147,12 @@ def validate_finite(name, value):
 
 @dataclass(frozen=True)
 class Scales:
-    """Scales that turn dimensionless results back into SI units."""
+    """Scales that turn dimensionless results back into SI units.
+
+    A dimensionless time ``tau`` is ``tau * time`` seconds, a position ``x`` is
+    ``x * length`` metres, a velocity ``v * velocity`` m/s and a force ``f * force``
+    newtons.
+    """
 
     omega: float  #: natural angular frequency sqrt(k/m), rad/s
     length: float  #: x_s = F_s / k, m
@@ -158,7 +163,14 @@ class Scales:
 
 @dataclass(frozen=True)
 class PhysicalSystem:
-    """The physical system of the paper's Fig. 4 (c = 0, support A fixed), in SI units.
+    """The oscillator of the paper's eq. (1) in SI units (Fig. 4 by default: c = 0, A fixed).
+
+    A block of mass ``m`` on a spring ``k`` (and a dashpot ``c`` beside it) whose far
+    end, the support A, moves as ``A_A sin(omega_A t + phi_A)`` (fixed by default),
+    dragged by dry friction (static ``F_s``, kinetic ``F_k``) over a support B that
+    moves as ``A sin(omega_b t)``.  :meth:`system` is the dimensionless
+    :class:`stickslip.System`; ``simulate(physical_system, t_end)`` takes ``t_end`` in
+    seconds and returns SI results.
 
     Parameters
     ----------
@@ -171,9 +183,23 @@ class PhysicalSystem:
     F_k : float
         Kinetic friction force, N (0 <= F_k <= F_s).
     A : float
-        Amplitude of the support's motion, m (>= 0).
+        Amplitude of the support B's motion, m (>= 0).
     omega_b : float
-        Angular frequency of the support's motion, rad/s (> 0).
+        Angular frequency of the support B's motion, rad/s (> 0).
+    c : float
+        Viscous damping of a dashpot beside the spring, N s/m (>= 0, default 0):
+        ``zeta = c / (2 sqrt(k m))``.
+    A_A : float
+        Amplitude of the spring support A's motion, m (>= 0, default 0: fixed).
+    omega_A : float, optional
+        Its angular frequency, rad/s (> 0; default ``omega_b``).
+    phi_A : float
+        Its phase at t = 0, rad, in [0, 2 pi) (default 0).
+
+    Raises
+    ------
+    ParameterError
+        A parameter outside its range, named with the allowed range.
     """
 
     m: float
@@ -182,12 +208,19 @@ class PhysicalSystem:
     F_k: float
     A: float
     omega_b: float
+    c: float = 0.0
+    A_A: float = 0.0
+    omega_A: float | None = None
+    phi_A: float = 0.0
 
     def __post_init__(self):
         for name in ("m", "k", "F_s", "omega_b"):
             validate_positive(name, getattr(self, name))
-        validate_positive("A", self.A, allow_zero=True)
-        validate_positive("F_k", self.F_k, allow_zero=True)
+        for name in ("A", "F_k", "c", "A_A"):
+            validate_positive(name, getattr(self, name), allow_zero=True)
+        if self.omega_A is not None:
+            validate_positive("omega_A", self.omega_A)
+        validate_phase("phi_A", self.phi_A, "spring support phase at t = 0, rad")
         if self.F_k > self.F_s:
             raise ParameterError(
                 f"F_k must not exceed F_s (eta = F_k/F_s in [0, 1]); got F_k={self.F_k!r}, "
@@ -195,6 +228,7 @@ class PhysicalSystem:
 
     @property
     def scales(self) -> Scales:
+        """The SI scales of time, length, velocity and force (:class:`Scales`)."""
         omega = math.sqrt(self.k / self.m)
         x_s = self.F_s / self.k
         return Scales(omega=omega, length=x_s, velocity=omega * x_s, time=1.0 / omega,
@@ -204,3 +238,42 @@ class PhysicalSystem:
         """Return ``(a, Omega, eta)``."""
         sc = self.scales
         return self.A / sc.length, self.omega_b / sc.omega, self.F_k / self.F_s
+
+    def system(self):
+        """The dimensionless :class:`stickslip.System` of this physical system.
+
+        Raises
+        ------
+        ParameterError
+            The dimensionless system is outside the model (e.g. ``omega_A`` within
+            1e-6 of the natural frequency with ``c = 0`` and ``A_A > 0``).
+        """
+        from .system import System
+
+        sc = self.scales
+        a, Omega, eta = self.dimensionless()
+        return System(a, Omega, eta, zeta=self.c / (2.0 * math.sqrt(self.k * self.m)),
+                      a_A=self.A_A / sc.length,
+                      Omega_A=None if self.omega_A is None else self.omega_A / sc.omega,
+                      phi_A=self.phi_A)
+
+    def attrs(self):
+        """The physical parameters and scales as Dataset attributes (SI units in the names).
+
+        Only the parameters that are set (``c``, ``A_A``, ``omega_A``, ``phi_A`` when
+        not their defaults) are listed beside the paper's six.
+        """
+        sc = self.scales
+        out = {"m_kg": float(self.m), "k_N_per_m": float(self.k), "F_s_N": float(self.F_s),
+               "F_k_N": float(self.F_k), "A_m": float(self.A),
+               "omega_b_rad_per_s": float(self.omega_b)}
+        if self.c:
+            out["c_N_s_per_m"] = float(self.c)
+        if self.A_A:
+            out["A_A_m"] = float(self.A_A)
+            out["omega_A_rad_per_s"] = float(self.omega_b if self.omega_A is None
+                                             else self.omega_A)
+            out["phi_A_rad"] = float(self.phi_A)
+        out.update({"time_scale_s": sc.time, "length_scale_m": sc.length,
+                    "velocity_scale_m_per_s": sc.velocity, "force_scale_N": sc.force})
+        return out

@@ -9,9 +9,10 @@ from typing import NamedTuple
 import numpy as np
 
 from stickslip.kernels import engine as eng
-from stickslip.model.system import as_system
+from stickslip.model.system import System, as_system
 from stickslip.model.params import (
     ParameterError,
+    PhysicalSystem,
     validate_finite,
     validate_phase,
     validate_positive,
@@ -122,8 +123,8 @@ class Trajectory:
 
     @property
     def period(self):
-        """Forcing period ``2 pi / Omega`` in dimensionless time."""
-        return 2 * math.pi / self.Omega
+        """Forcing period ``2 pi / Omega`` in dimensionless time (in s for a physical run)."""
+        return 2 * math.pi / self.Omega * self.attrs.get("time_scale_s", 1.0)
 
 
 def _check_outputs(outputs):
@@ -135,18 +136,30 @@ def _check_outputs(outputs):
     return outs
 
 
-def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
-             x0=0.0, v0=0.0, transient=0.0,
+def simulate(a, Omega=None, eta=None, t_end=None, *, zeta=0.0, a_A=0.0, Omega_A=None,
+             phi_A=0.0, x0=0.0, v0=0.0, transient=0.0,
              phase0=0.0, start_sliding=None, sample_times=None, dt=None,
              strobe_phase=None, outputs=None,
              root_tol=DEFAULT_ROOT_TOL, max_events=DEFAULT_MAX_EVENTS,
              max_stored_events=10_000_000, as_xarray=True):
     """Simulate the block exactly from ``tau = 0`` to ``t_end``.
 
+    Three ways to give the model: ``simulate(a, Omega, eta, t_end)`` (dimensionless),
+    ``simulate(system, t_end)`` with a :class:`stickslip.System`, or
+    ``simulate(physical_system, t_end)`` with a :class:`stickslip.PhysicalSystem`.
+    A physical system's run is in SI units both ways: ``t_end``, ``transient``,
+    ``dt`` and ``sample_times`` in s, ``x0`` in m, ``v0`` in m/s; the events, slide
+    ends, final state and samples come back in s, m, m/s, and the dense output's
+    friction force in N (the datasets' CF ``units`` say so; their attributes hold the
+    physical parameters and the scales, :meth:`stickslip.PhysicalSystem.attrs`).
+    ``phase0``, ``strobe_phase`` stay phases (rad) and ``root_tol`` dimensionless.
+
     Parameters
     ----------
-    a : float
-        Dimensionless base amplitude ``A / x_s``, ``>= 0``.
+    a : float, System or PhysicalSystem
+        Dimensionless base amplitude ``A / x_s``, ``>= 0`` -- or the whole model, the
+        horizon then as the second argument (no ``Omega``/``eta``, nor ``zeta``,
+        ``a_A``, ``Omega_A``, ``phi_A``).
     Omega : float
         Frequency ratio ``omega_b / omega``, ``> 0``.
     eta : float
@@ -195,21 +208,93 @@ def simulate(a, Omega, eta, t_end, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0
     Returns
     -------
     Trajectory
+        Dense output: ``x``, ``v``, ``sticking`` and ``f``, the friction force on the
+        block (``-eta sgn v_rel`` while sliding, the force that holds it while sticking).
 
     Raises
     ------
     ParameterError
-        A parameter outside its range (named in the message), before any work.
+        A parameter outside its range (named in the message), before any work; a
+        system given together with ``eta`` or model keywords, or with the horizon
+        twice; no horizon.
     EventBudgetExceeded, SimulationError
         The run could not reach ``t_end``.
     """
+    phys = None
+    if isinstance(a, _MODELS):  # simulate(system, t_end): the horizon comes second
+        phys, a, t_end = _model_and_horizon(a, Omega, eta, t_end)
+        Omega = eta = None
+        if phys is not None:
+            t_end, transient, dt, sample_times, x0, v0 = _dimensionless_run(
+                phys, t_end, transient, dt, sample_times, x0, v0)
+    elif t_end is None:
+        raise ParameterError("t_end (the horizon) is required: simulate(a, Omega, eta, "
+                             "t_end) or simulate(system, t_end)")
     system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
     req = _run_request(system.Omega, t_end, transient=transient, phase0=phase0,
                        start_sliding=start_sliding, x0=x0, v0=v0, root_tol=root_tol,
                        max_events=max_events, max_stored_events=max_stored_events, dt=dt,
                        sample_times=sample_times, strobe_phase=strobe_phase, outputs=outputs)
-    return _simulate(system, req, _run_paper if system.is_paper_model else _run_extended,
-                     as_xarray)
+    traj = _simulate(system, req, _run_paper if system.is_paper_model else _run_extended,
+                     as_xarray and phys is None)
+    if phys is not None:
+        _to_si(traj, phys, 0.0 if strobe_phase is None else float(strobe_phase), as_xarray)
+    return traj
+
+
+_MODELS = (System, PhysicalSystem)
+
+
+def _model_and_horizon(model, Omega, eta, t_end):
+    """``(physical system or None, System, t_end)`` of ``simulate(model, t_end)``."""
+    if eta is not None or (Omega is not None and t_end is not None):
+        raise ParameterError(
+            f"simulate({type(model).__name__}, t_end) takes the horizon alone after the "
+            f"system, not Omega and eta (they are the system's)")
+    t_end = Omega if t_end is None else t_end
+    if t_end is None:
+        raise ParameterError("t_end (the horizon) is required: simulate(system, t_end)")
+    if isinstance(model, PhysicalSystem):
+        return model, model.system(), t_end
+    return None, model, t_end
+
+
+def _dimensionless_run(phys, t_end, transient, dt, sample_times, x0, v0):
+    """A physical run's SI times (s), position (m) and velocity (m/s) in the core's units."""
+    t_end = validate_positive("t_end", t_end)  # named with its value in s
+    transient = validate_positive("transient", transient, allow_zero=True)
+    sc = phys.scales
+    if dt is not None:
+        dt = validate_positive("dt", dt) / sc.time
+    if sample_times is not None:
+        sample_times = np.asarray(sample_times, dtype=np.float64) / sc.time
+    return (t_end / sc.time, transient / sc.time, dt, sample_times,
+            validate_finite("x0", x0) / sc.length, validate_finite("v0", v0) / sc.velocity)
+
+
+def _to_si(traj, phys, strobe_phase, as_xarray):
+    """Turn a physical system's dimensionless Trajectory (dict samples) into SI, in place."""
+    sc = phys.scales
+    traj.t_end *= sc.time
+    traj.transient *= sc.time
+    for rec in (traj.events, traj.slide_ends):
+        if rec is not None:
+            rec["t"] *= sc.time
+            rec["x"] *= sc.length
+            if "v" in rec.dtype.names:
+                rec["v"] *= sc.velocity
+    fs = traj.final_state
+    fs.update(t=fs["t"] * sc.time, x=fs["x"] * sc.length, v=fs["v"] * sc.velocity)
+    traj.attrs.update(phys.attrs())
+    for d in (traj.strobe, traj.dense):
+        if d is not None:
+            d["t"], d["x"], d["v"] = d["t"] * sc.time, d["x"] * sc.length, d["v"] * sc.velocity
+    if traj.dense is not None:
+        traj.dense["f"] = traj.dense["f"] * sc.force
+    if as_xarray:
+        attrs = {"a": traj.a, "Omega": traj.Omega, "eta": traj.eta, **traj.attrs}
+        traj.strobe, traj.dense = _datasets(traj.strobe, traj.dense, attrs, strobe_phase,
+                                            _SI_ATTRS)
 
 
 def _simulate(system, req, run, as_xarray):
@@ -411,26 +496,69 @@ def _samples(req, n_st, n_d, Omega, attrs, as_xarray):
     if "dense" in req.outs:
         dense = {"t": req.dense_t[:n_d], "x": req.dense_buf[:n_d, 0],
                  "v": req.dense_buf[:n_d, 1], "sticking": req.dense_buf[:n_d, 2] > 0}
+        dense["f"] = _friction_force(dense, Omega, req.phase0, attrs)
     if not as_xarray:
         return strobe, dense
+    return _datasets(strobe, dense, attrs, req.window.st_phase, _DIMENSIONLESS_ATTRS)
+
+
+def _friction_force(dense, Omega, phase0, attrs):
+    """The friction force f on the block at the dense samples (units of F_s).
+
+    Sliding: ``-eta sgn(v - x_B')``; sticking: the force that keeps the block on the
+    support, ``f = x_B'' + 2 zeta (v - x_A') + x - x_A`` (eq. (1) with ``x'' = x_B''``).
+    """
+    t, x, v = dense["t"], dense["x"], dense["v"]
+    a, eta = attrs["a"], attrs["eta"]
+    theta = Omega * t + phase0
+    f = -eta * np.sign(v - a * Omega * np.cos(theta))
+    stick = dense["sticking"]
+    if np.any(stick):
+        ts, th = t[stick], theta[stick]
+        zeta, a_A = attrs.get("zeta", 0.0), attrs.get("a_A", 0.0)
+        om_A, ph_A = attrs.get("Omega_A", Omega), attrs.get("phi_A", 0.0)
+        x_A = a_A * np.sin(om_A * ts + ph_A)
+        v_A = a_A * om_A * np.cos(om_A * ts + ph_A)
+        f[stick] = (-a * Omega**2 * np.sin(th) + 2.0 * zeta * (v[stick] - v_A)
+                    + x[stick] - x_A)
+    return f
+
+
+#: (long_name, units) of the sample variables: dimensionless, and a physical run's SI
+_DIMENSIONLESS_ATTRS = {
+    "t_dense": ("dimensionless time tau", "1"), "t_strobe": ("dimensionless time", "1"),
+    "x_dense": ("position x/x_s", "1"), "v_dense": ("velocity v/(omega x_s)", "1"),
+    "x_strobe": ("position at the section", "1"), "v_strobe": ("velocity at the section", "1"),
+    "f": ("friction force on the block f/F_s", "1")}
+_SI_ATTRS = {
+    "t_dense": ("time", "s"), "t_strobe": ("time", "s"),
+    "x_dense": ("position of the block", "m"), "v_dense": ("velocity of the block", "m s-1"),
+    "x_strobe": ("position of the block at the section", "m"),
+    "v_strobe": ("velocity of the block at the section", "m s-1"),
+    "f": ("friction force on the block", "N")}
+
+
+def _datasets(strobe, dense, attrs, strobe_phase, names):
+    """The strobe and dense dicts as CF-attributed ``xarray.Dataset`` (None stays None)."""
     import xarray as xr
+
+    def cf(key):
+        long_name, units = names[key]
+        return {"long_name": long_name, "units": units}
 
     if strobe is not None:
         strobe = xr.Dataset(
-            {"x": ("n", strobe["x"], {"long_name": "position at the section", "units": "1"}),
-             "v": ("n", strobe["v"], {"long_name": "velocity at the section", "units": "1"})},
+            {"x": ("n", strobe["x"], cf("x_strobe")), "v": ("n", strobe["v"], cf("v_strobe"))},
             coords={"n": ("n", strobe["n"], {"long_name": "forcing period index",
                                              "units": "1"}),
-                    "t": ("n", strobe["t"], {"long_name": "dimensionless time",
-                                             "units": "1"})},
-            attrs={**attrs, "strobe_phase": req.window.st_phase})
+                    "t": ("n", strobe["t"], cf("t_strobe"))},
+            attrs={**attrs, "strobe_phase": strobe_phase})
     if dense is not None:
         dense = xr.Dataset(
-            {"x": ("t", dense["x"], {"long_name": "position x/x_s", "units": "1"}),
-             "v": ("t", dense["v"], {"long_name": "velocity v/(omega x_s)", "units": "1"}),
-             "sticking": ("t", dense["sticking"], {"long_name": "block sticks to the support"})},
-            coords={"t": ("t", dense["t"], {"long_name": "dimensionless time tau",
-                                            "units": "1"})},
+            {"x": ("t", dense["x"], cf("x_dense")), "v": ("t", dense["v"], cf("v_dense")),
+             "sticking": ("t", dense["sticking"], {"long_name": "block sticks to the support"}),
+             "f": ("t", dense["f"], cf("f"))},
+            coords={"t": ("t", dense["t"], cf("t_dense"))},
             attrs=attrs)
     return strobe, dense
 
