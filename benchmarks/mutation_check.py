@@ -35,6 +35,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 T = "tests/"
 TRUTHS = T + "test_independent_truths.py::"
+BASINS = T + "test_basin_grouping.py::"
 
 # (id, target, old, new, tests, what)
 MUTATIONS = [
@@ -147,6 +148,42 @@ MUTATIONS = [
      "        keep = aperiodic & False\n",
      [T + "test_relabel_agrees.py"],
      "relabelling overrides stored labels where the record cannot decide"),
+    # --- attractors and basins (the grouping of located orbits) -------------------------
+    ("B01", "src/stickslip/analysis/basins.py",
+     "same = d.min(axis=1).max() <= match_tol * scale",
+     "same = d.min(axis=1).max() <= 100 * match_tol * scale",
+     [BASINS + "test_two_orbits_a_few_tolerances_apart_are_two"],
+     "orbits grouped at 100 match_tol (two close attractors counted as one)"),
+    ("B02", "src/stickslip/analysis/basins.py",
+     "same = d.min(axis=1).max() <= match_tol * scale",
+     "same = d.min() <= match_tol * scale",
+     [BASINS + "test_a_period_three_orbit_differing_at_one_point_is_another_orbit"],
+     "one shared section point makes two orbits one"),
+    ("B03", "src/stickslip/analysis/basins.py",
+     "same = d.min(axis=1).max() <= match_tol * scale",
+     "same = np.diagonal(d).max() <= match_tol * scale",
+     [BASINS + "test_the_same_orbit_from_other_starts_and_its_cyclic_shifts_is_one"],
+     "section points compared in order, not as a set (a cyclic shift is another orbit)"),
+    ("B04", "src/stickslip/analysis/basins.py",
+     "scale = 1.0 + max(np.abs(pts[i]).max(), np.abs(pts[j]).max())",
+     "scale = 1.0",
+     [BASINS + "test_the_same_orbit_from_other_starts_and_its_cyclic_shifts_is_one"],
+     "match_tol absolute instead of relative to 1 + max|P|"),
+    ("B05", "src/stickslip/analysis/basins.py",
+     "if len(pts[i]) != len(pts[j]):\n                    continue",
+     "if False:\n                    continue",
+     [BASINS + "test_a_period_two_orbit_next_to_a_fixed_point_is_another_attractor"],
+     "orbits of different periods compared point by point"),
+    ("B06", "src/stickslip/analysis/basins.py",
+     "        if not out[\"converged\"][i]:\n            continue",
+     "        if False:\n            continue",
+     [BASINS + "test_unsettled_starts_belong_to_no_attractor"],
+     "unsettled starts grouped into attractors"),
+    ("B07", "src/stickslip/analysis/basins.py",
+     "ids, reps = _group(out, P, pts, sel, match_tol, cover, radius)",
+     "ids, reps = _group(out, P, pts, sel, ATTRACTOR_DEFAULTS[\"match_tol\"], cover, radius)",
+     [BASINS + "test_the_mirror_image_pair_is_two_attractors_until_the_tolerance_spans_it"],
+     "the caller's match_tol ignored (the default used)"),
     # --- analytic maps -----------------------------------------------------------------
     ("M01", "src/stickslip/analysis/maps.py",
      "code = np.where(sp & sl, 4, np.where(sl, 3,",
