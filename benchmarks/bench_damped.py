@@ -62,15 +62,22 @@ def _ext(a, om, eta, zeta, a_A, om_A, k_end, buf, kern=None, final=None):
 
 def _runner(kern):
     """``trajectory._run_extended`` with the kernel module ``kern`` (no stored events)."""
+    import inspect
+
+    # kernels since the one-pass change take max_store (after max_events) and return
+    # the (grown) event buffers
+    grows = "max_store" in inspect.signature(kern.run_point_ext.py_func).parameters
+
     def run(system, req):
         w = req.window
         final = np.zeros(eng.N_FINAL)
-        status, n_ev, n_se, n_st, n_d = kern.run_point_ext(
-            system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
-            system.phi_A, req.x0, req.v0, req.phase0, req.sig_start, w.k_end, w.th_end,
-            w.k_rec, w.th_rec, req.root_tol, req.max_events, np.zeros((0, 4)),
-            np.zeros((0, 3)), w.st_phase, req.st_buf, req.dense_t, req.dense_buf, final,
-            np.zeros((0, 2, 2)), np.zeros((0, 3)))
+        head = (system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
+                system.phi_A, req.x0, req.v0, req.phase0, req.sig_start, w.k_end, w.th_end,
+                w.k_rec, w.th_rec, req.root_tol, req.max_events) + ((0,) if grows else ())
+        res = kern.run_point_ext(*head, np.zeros((0, 4)), np.zeros((0, 3)), w.st_phase,
+                                 req.st_buf, req.dense_t, req.dense_buf, final,
+                                 np.zeros((0, 2, 2)), np.zeros((0, 3)))
+        status, n_ev, n_se, n_st, n_d = res[:5]
         return status, n_ev, n_se, n_st, n_d, np.zeros((0, 4)), np.zeros((0, 3)), final
     return run
 

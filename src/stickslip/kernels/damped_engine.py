@@ -48,6 +48,7 @@ from .engine import (  # noqa: E402
     RUN_EVENT_BUDGET,
     RUN_OK,
     RUN_STUCK_FOREVER,
+    _grow,
 )
 from .phases import TWO_PI, stick_end_phase, wrap_phase  # noqa: E402
 
@@ -550,20 +551,6 @@ def _abs_time(at, th_start, om):
     return ((at.k * TWO_PI - th_start) + at.th) / om
 
 
-@njit(cache=True)
-def _record(ev_buf, se_buf, n_ev, n_se, t_ev, x, v, code):
-    """Store an event (and a slide end) in the window; rows past a buffer are counted."""
-    if ev_buf.shape[0] > 0:
-        if n_ev < ev_buf.shape[0]:
-            ev_buf[n_ev, 0], ev_buf[n_ev, 1], ev_buf[n_ev, 2], ev_buf[n_ev, 3] = t_ev, x, v, code
-        n_ev += 1
-    if code != EV_STICK_END and se_buf.shape[0] > 0:
-        if n_se < se_buf.shape[0]:
-            se_buf[n_se, 0], se_buf[n_se, 1], se_buf[n_se, 2] = t_ev, x, code
-        n_se += 1
-    return n_ev, n_se
-
-
 @njit(cache=True, inline='always')
 def _phase_end(md, phase, at, sig, s_max, root_tol):
     """Where the current phase ends (closed form or search).
@@ -643,12 +630,21 @@ def _write_final(final_buf, t, at, phase, sig, n_events, n_evals, last, max_abs_
 
 @njit(cache=True)
 def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_start, k_end,
-                  th_end, k_rec, th_rec, root_tol, max_events, ev_buf, se_buf, st_phase,
-                  st_buf, dense_t, dense_buf, final_buf, jac_buf, cnt_buf):
+                  th_end, k_rec, th_rec, root_tol, max_events, max_store, ev_buf, se_buf,
+                  st_phase, st_buf, dense_t, dense_buf, final_buf, jac_buf, cnt_buf):
     """Simulate one point of the extended model (arguments as ``engine.run_point``).
 
     ``phi_A`` is the phase of A at tau = 0.  Phases continued past a search budget
-    (no event) count against ``max_events`` too, so every run ends.
+    (no event) count against ``max_events`` too, so every run ends.  The event and
+    slide-end buffers double inside the run up to ``max_store`` rows (no growth
+    when it is not larger than their length), so one pass serves any number of
+    events; ``n_ev`` and ``n_se`` count the events in the window past a full
+    buffer too.
+
+    Returns
+    -------
+    status, n_ev, n_se, n_st, n_dense, events, slide_ends
+        As ``engine.run_point`` (the buffers: the ones passed, or grown copies).
     """
     md = make_model(a, om, eta, zeta, a_A, om_A, th_start, phi_A)
     want_jac = jac_buf.shape[0] > 0
@@ -663,60 +659,92 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
     n_ev = n_se = n_st = i_dense = n_events = n_evals = np.int64(0)
     last = (math.nan, -1.0)  # x and code of the last slide end
     max_abs_se = math.nan
-    while True:
-        tau0 = _abs_time(at, th_start, om)
-        s_max = max(0.0, ((k_end - at.k) * TWO_PI + (th_end - at.th)) / om)
-        # -- where does this phase end? (closed form / search) --
-        s_len, out, ne, lam, cst, y0, y1, b, sin_e, cos_e, touch, pe = _phase_end(
-            md, phase, at, sig, s_max, root_tol)
-        n_evals += ne
-        if out == ST_DEGENERATE:
-            status = RUN_DEGENERATE
-            break
-        # -- samples inside the phase; the last one owns the horizon --
-        span = Span(phase, at.k, at.th, tau0, _psi(md, at.th, at.ps),
-                    s_max if out == ST_HORIZON else s_len, lam, cst, y0, y1)
-        s_anchor = 0.0
-        if want_samples:
-            n_st, i_dense, s_anchor = _sample(md, span, out == ST_HORIZON, st_phase, st_k_first,
-                                              st_buf, n_st, dense_t, dense_buf, i_dense,
-                                              jac_buf, J, cnt_buf, cnt)
-        if out == ST_HORIZON:
-            if s_len == math.inf:
-                status = RUN_STUCK_FOREVER
-            x_f, v_f = _state_in(md, span, s_max, at.th + om * s_max)
-            at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, x_f, v_f)
-            tau0 += s_max
-            break
-        # -- the event at its end --
-        at, phase, sig, code = _event_at_end(md, phase, at, sig, out, s_len, lam, cst, y0, y1,
-                                             b, sin_e, cos_e, touch, pe, s_anchor, J, cnt,
-                                             want_jac)
-        n_events += 1
-        if code >= 0:
-            if code != EV_STICK_END:
-                last = (at.x, float(code))
-            if at.k > k_rec or (at.k == k_rec and at.th >= th_rec):
-                if code != EV_STICK_END and not (abs(at.x) <= max_abs_se):
-                    max_abs_se = abs(at.x)
-                n_ev, n_se = _record(ev_buf, se_buf, n_ev, n_se, _abs_time(at, th_start, om),
-                                     at.x, at.v, code)
-        if n_events >= max_events:
-            status = RUN_EVENT_BUDGET
+    tau0 = 0.0
+    done = False
+    while not done:
+        # the buffers grow out here only (engine.run_point): an array variable
+        # reassigned inside the event loop, or passed to a call there, would be
+        # reference-counted on every event.  The inner loop leaves to grow a full
+        # buffer before the next event.
+        ev_buf = _grow(ev_buf, n_ev, max_store)
+        se_buf = _grow(se_buf, n_se, max_store)
+        # the row count at which to grow (-1: never; not requested, or at most)
+        ev_cap = ev_buf.shape[0] if 0 < ev_buf.shape[0] < max_store else -1
+        se_cap = se_buf.shape[0] if 0 < se_buf.shape[0] < max_store else -1
+        while True:
+            if n_ev == ev_cap or n_se == se_cap:
+                break  # room for one more event first
             tau0 = _abs_time(at, th_start, om)
-            break
+            s_max = max(0.0, ((k_end - at.k) * TWO_PI + (th_end - at.th)) / om)
+            # -- where does this phase end? (closed form / search) --
+            s_len, out, ne, lam, cst, y0, y1, b, sin_e, cos_e, touch, pe = _phase_end(
+                md, phase, at, sig, s_max, root_tol)
+            n_evals += ne
+            if out == ST_DEGENERATE:
+                status = RUN_DEGENERATE
+                done = True
+                break
+            # -- samples inside the phase; the last one owns the horizon --
+            span = Span(phase, at.k, at.th, tau0, _psi(md, at.th, at.ps),
+                        s_max if out == ST_HORIZON else s_len, lam, cst, y0, y1)
+            s_anchor = 0.0
+            if want_samples:
+                n_st, i_dense, s_anchor = _sample(md, span, out == ST_HORIZON, st_phase,
+                                                  st_k_first, st_buf, n_st, dense_t, dense_buf,
+                                                  i_dense, jac_buf, J, cnt_buf, cnt)
+            if out == ST_HORIZON:
+                if s_len == math.inf:
+                    status = RUN_STUCK_FOREVER
+                x_f, v_f = _state_in(md, span, s_max, at.th + om * s_max)
+                at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, x_f, v_f)
+                tau0 += s_max
+                done = True
+                break
+            # -- the event at its end --
+            at, phase, sig, code = _event_at_end(md, phase, at, sig, out, s_len, lam, cst, y0,
+                                                 y1, b, sin_e, cos_e, touch, pe, s_anchor, J,
+                                                 cnt, want_jac)
+            n_events += 1
+            if code >= 0:
+                if code != EV_STICK_END:
+                    last = (at.x, float(code))
+                if at.k > k_rec or (at.k == k_rec and at.th >= th_rec):
+                    if code != EV_STICK_END and not (abs(at.x) <= max_abs_se):
+                        max_abs_se = abs(at.x)
+                    t_ev = _abs_time(at, th_start, om)
+                    # stored here, not in a helper (engine.run_point: the buffers are
+                    # reassigned when they grow); rows past a buffer are counted
+                    if ev_buf.shape[0] > 0:
+                        if n_ev < ev_buf.shape[0]:
+                            ev_buf[n_ev, 0] = t_ev
+                            ev_buf[n_ev, 1] = at.x
+                            ev_buf[n_ev, 2] = at.v
+                            ev_buf[n_ev, 3] = code
+                        n_ev += 1
+                    if code != EV_STICK_END and se_buf.shape[0] > 0:
+                        if n_se < se_buf.shape[0]:
+                            se_buf[n_se, 0] = t_ev
+                            se_buf[n_se, 1] = at.x
+                            se_buf[n_se, 2] = code
+                        n_se += 1
+            if n_events >= max_events:
+                status = RUN_EVENT_BUDGET
+                tau0 = _abs_time(at, th_start, om)
+                done = True
+                break
     _write_final(final_buf, tau0, at, phase, sig, n_events, n_evals, last, max_abs_se)
-    return status, n_ev, n_se, n_st, i_dense
+    return status, n_ev, n_se, n_st, i_dense, ev_buf, se_buf
 
 
 @njit(cache=True)
 def _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, root_tol,
                      max_events, buf):
     """Run point ``i`` of an extended-model batch into its rows of ``buf`` (``BatchBuffers``)."""
-    st, n_ev, n_se, n_st, n_d = run_point_ext(
+    # max_store 0: the batch's buffers never grow (n_se past them flags truncation)
+    st, n_ev, n_se, n_st, n_d, _, _ = run_point_ext(
         a[i], om[i], eta[i], zeta[i], a_A[i], om_A[i], phi_A[i], x0[i], v0[i], th0[i], 0.0,
-        win.k_end, win.th_end, win.k_rec, win.th_rec, root_tol, max_events, np.empty((0, 4)),
-        buf.se[i], win.st_phase, buf.st[i], np.empty(0), np.empty((0, 3)), buf.final[i],
+        win.k_end, win.th_end, win.k_rec, win.th_rec, root_tol, max_events, 0,
+        np.empty((0, 4)), buf.se[i], win.st_phase, buf.st[i], np.empty(0), np.empty((0, 3)), buf.final[i],
         buf.jac[i], buf.cnt[i])
     buf.n_se[i] = n_se
     buf.status[i] = st

@@ -414,13 +414,20 @@ def _dense_times(outs, sample_times, t_end):
     return dense_t
 
 
+def _store_guess(system, req):
+    """Initial rows of the event buffers: 16 events per recorded forcing period.
+
+    ``np.empty`` only reserves; the kernels double a full buffer up to
+    ``max_stored_events``, so the guess costs a pass nothing when it is short.
+    """
+    periods = system.Omega * (req.t_end - req.transient) / (2 * math.pi) + 1
+    return int(min(req.max_store, 1024 + 16 * periods))
+
+
 def _run_paper(system, req):
     """The paper's kernel (closed forms of Sec. 2): one pass, buffers grown in the kernel."""
-    # the event buffers start at a guess (16 events per recorded forcing period;
-    # np.empty only reserves) and double inside the kernel up to max_stored_events
     w = req.window
-    periods = system.Omega * (req.t_end - req.transient) / (2 * math.pi) + 1
-    guess = int(min(req.max_store, 1024 + 16 * periods))
+    guess = _store_guess(system, req)
     final = np.zeros(eng.N_FINAL)
     out = eng.Outputs(np.empty((guess if "events" in req.outs else 0, 4)),
                       np.empty((guess if "slide_ends" in req.outs else 0, 3)), req.st_buf,
@@ -433,26 +440,21 @@ def _run_paper(system, req):
 
 
 def _run_extended(system, req):
-    """The extended kernel (dashpot, moving spring support): reruns with larger buffers."""
+    """The extended kernel (dashpot, moving spring support): one pass, buffers grown in
+    the kernel as in :func:`_run_paper`."""
     from stickslip.kernels import damped_engine as kern
 
     w = req.window
-    cap = 1024 if "events" in req.outs else 0
-    cap_se = 1024 if "slide_ends" in req.outs else 0
-    for _ in range(64):  # each rerun at least doubles a buffer, up to max_stored_events
-        ev_buf, se_buf = np.zeros((cap, 4)), np.zeros((cap_se, 3))
-        final = np.zeros(eng.N_FINAL)
-        status, n_ev, n_se, n_st, n_d = kern.run_point_ext(
-            system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
-            system.phi_A, req.x0, req.v0, req.phase0, req.sig_start, w.k_end, w.th_end,
-            w.k_rec, w.th_rec, req.root_tol, req.max_events, ev_buf, se_buf, w.st_phase,
-            req.st_buf, req.dense_t, req.dense_buf, final, np.zeros((0, 2, 2)),
-            np.zeros((0, 3)))
-        if n_ev <= cap and n_se <= cap_se:
-            break
-        _check_stored(n_ev, n_se, req.max_store)
-        cap = max(n_ev, 2 * cap) if cap else 0
-        cap_se = max(n_se, 2 * cap_se) if cap_se else 0
+    guess = _store_guess(system, req)
+    final = np.zeros(eng.N_FINAL)
+    status, n_ev, n_se, n_st, n_d, ev_buf, se_buf = kern.run_point_ext(
+        system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
+        system.phi_A, req.x0, req.v0, req.phase0, req.sig_start, w.k_end, w.th_end,
+        w.k_rec, w.th_rec, req.root_tol, req.max_events, req.max_store,
+        np.empty((guess if "events" in req.outs else 0, 4)),
+        np.empty((guess if "slide_ends" in req.outs else 0, 3)), w.st_phase, req.st_buf,
+        req.dense_t, req.dense_buf, final, np.zeros((0, 2, 2)), np.zeros((0, 3)))
+    _check_stored(n_ev, n_se, req.max_store)
     return status, n_ev, n_se, n_st, n_d, ev_buf, se_buf, final
 
 
