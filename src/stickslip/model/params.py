@@ -32,7 +32,7 @@ class ParameterError(ValueError):
 
 
 def _as_array(name, value):
-    if type(value) is float or type(value) is int:
+    if isinstance(value, (float, int)):  # Python's and numpy's float64, int, bool
         # the common scalar call: plain float checks, no array reductions
         # (np.all/np.any cost microseconds each, simulate() makes ~14 of them)
         if not math.isfinite(value):
@@ -47,6 +47,44 @@ def _as_array(name, value):
     return arr
 
 
+def _scalar_or_none(value):
+    """``float(value)`` for a finite scalar of the fast path's types, else None."""
+    if isinstance(value, (float, int)):
+        v = float(value)
+        if -math.inf < v < math.inf:
+            return v
+    return None
+
+
+def _in_model_range(a, Omega, eta):
+    """True for floats inside :func:`validate_model`'s ranges (plain float comparisons).
+
+    The scalar fast path: True guarantees that :func:`validate_model` passes; False
+    (NaN and infinities included) says only that it must be asked.
+    """
+    return 0.0 <= a < math.inf and 0.0 < Omega < math.inf and 0.0 <= eta <= 1.0
+
+
+def _in_extended_range(zeta, a_A, Omega_A, phi_A):
+    """True for floats inside :func:`validate_extended`'s ranges (plain float comparisons).
+
+    As :func:`_in_model_range`, for the extended model's parameters (``Omega_A`` a
+    float, not None), the undamped resonance of the spring support included.
+    """
+    if not (0.0 <= zeta < math.inf and 0.0 <= a_A < math.inf and 0.0 < Omega_A < math.inf
+            and 0.0 <= phi_A < 2 * math.pi):
+        return False
+    return not (zeta == 0.0 and a_A > 0.0 and abs((1 - Omega_A) * (1 + Omega_A)) < 1e-6)
+
+
+def _scalars(*values):
+    """The values as floats when every one is a scalar of the fast path's types, else None."""
+    for v in values:
+        if not isinstance(v, (float, int)):
+            return None
+    return [float(v) for v in values]
+
+
 def validate_model(a, Omega, eta):
     """Check (a, Omega, eta) against the model's ranges; arrays are checked element-wise.
 
@@ -55,11 +93,10 @@ def validate_model(a, Omega, eta):
     ParameterError
         Naming the first offending parameter and its allowed range.
     """
+    v = _scalars(a, Omega, eta)
+    if v is not None and _in_model_range(*v):  # scalars in range: no array is checked
+        return np.asarray(v[0]), np.asarray(v[1]), np.asarray(v[2])
     a_, om_, eta_ = (_as_array(*nv) for nv in (("a", a), ("Omega", Omega), ("eta", eta)))
-    if a_.ndim == om_.ndim == eta_.ndim == 0:
-        a_f, om_f, eta_f = float(a_), float(om_), float(eta_)
-        if a_f >= 0 and om_f > 0 and 0 <= eta_f <= 1:
-            return a_, om_, eta_  # in range: skip the element-wise reductions
     _refuse(a_ < 0, "a (dimensionless base amplitude A/x_s) must be >= 0, got {!r}", a)
     _refuse(om_ <= 0, "Omega (frequency ratio omega_b/omega) must be > 0, got {!r}", Omega)
     _refuse((eta_ < 0) | (eta_ > 1),
@@ -92,6 +129,9 @@ def validate_extended(zeta, a_A, Omega_A, phi_A):
     ParameterError
         Naming the first offending parameter and its allowed range.
     """
+    v = _scalars(zeta, a_A, Omega_A, phi_A)
+    if v is not None and _in_extended_range(*v):  # scalars in range: no array is checked
+        return tuple(np.asarray(x) for x in v)
     z = _as_array("zeta", zeta)
     aa = _as_array("a_A", a_A)
     oa = _as_array("Omega_A", Omega_A)
@@ -116,9 +156,10 @@ def validate_phase(name, value, meaning="forcing phase at tau = 0"):
     ParameterError
         Naming the parameter and the allowed range.
     """
+    v = _scalar_or_none(value)
+    if v is not None and 0.0 <= v < 2 * math.pi:  # a scalar in range: no array checks
+        return np.asarray(v)
     ph = _as_array(name, value)
-    if ph.ndim == 0 and 0.0 <= float(ph) < 2 * math.pi:
-        return ph
     if np.any((ph < 0) | (ph >= 2 * math.pi)):
         raise ParameterError(f"{name} ({meaning}) must lie in [0, 2 pi), got {value!r}")
     return ph
@@ -126,6 +167,9 @@ def validate_phase(name, value, meaning="forcing phase at tau = 0"):
 
 def validate_positive(name, value, *, allow_zero=False):
     """A finite positive (or non-negative) scalar, else ParameterError."""
+    v = _scalar_or_none(value)
+    if v is not None and (v > 0.0 or (allow_zero and v == 0.0)):
+        return v  # the common call: a plain float comparison
     v = _as_array(name, value)
     if v.ndim != 0:
         raise ParameterError(f"{name} must be a scalar, got {value!r}")
@@ -139,6 +183,9 @@ def validate_positive(name, value, *, allow_zero=False):
 
 def validate_finite(name, value):
     """A finite scalar, else ParameterError."""
+    v = _scalar_or_none(value)
+    if v is not None:
+        return v
     v = _as_array(name, value)
     if v.ndim != 0:
         raise ParameterError(f"{name} must be a scalar, got {value!r}")

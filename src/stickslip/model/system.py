@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from .metadata import MODEL_ATTRS  # noqa: F401 (re-exported)
-from .params import ParameterError, validate_extended, validate_model
+from .params import (ParameterError, _in_extended_range, _in_model_range, validate_extended,
+                     validate_model)
 
 __all__ = ["System", "as_system", "MODEL_ATTRS", "common_periods", "COMMON_PERIOD_MAX",
            "COMMON_PERIOD_RTOL"]
@@ -29,6 +30,8 @@ __all__ = ["System", "as_system", "MODEL_ATTRS", "common_periods", "COMMON_PERIO
 COMMON_PERIOD_MAX = 64
 #: Relative tolerance of ``Omega_A / Omega = p / q`` for the forcing to count as periodic.
 COMMON_PERIOD_RTOL = 1e-12
+# the fields converted to float and validated when a System is made
+_FIELDS = ("a", "Omega", "eta", "zeta", "a_A", "phi_A", "Omega_A")
 
 
 @dataclass(frozen=True)
@@ -75,8 +78,10 @@ class System:
     _q: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        for name in ("a", "Omega", "eta", "zeta", "a_A", "phi_A", "Omega_A"):
+        for name in _FIELDS:
             value = getattr(self, name)
+            if type(value) is float:
+                continue  # the common call: nothing to convert
             if value is None and name == "Omega_A":
                 continue
             try:
@@ -84,8 +89,12 @@ class System:
             except (TypeError, ValueError):
                 raise ParameterError(f"{name} must be a real number, got {value!r}") from None
             object.__setattr__(self, name, number)
-        validate_model(self.a, self.Omega, self.eta)
-        validate_extended(self.zeta, self.a_A, self.omega_a, self.phi_A)
+        # plain float comparisons first; the validators (their messages, their
+        # array checks) only for a point outside the ranges
+        if not (_in_model_range(self.a, self.Omega, self.eta)
+                and _in_extended_range(self.zeta, self.a_A, self.omega_a, self.phi_A)):
+            validate_model(self.a, self.Omega, self.eta)
+            validate_extended(self.zeta, self.a_A, self.omega_a, self.phi_A)
         object.__setattr__(self, "_q", _common_period(self.a_A, self.Omega, self.omega_a))
 
     @property
