@@ -25,7 +25,7 @@ def test_at2_reads_units_of_g_and_the_header(tmp_path):
     p = _at2(tmp_path / "rec.AT2", vals)
     r = read_record(p)
     assert isinstance(r, Record)
-    assert r.npts == 13 and r.dt == 0.01 and r.name == "rec" and r.units == "g"
+    assert r.npts == 13 and r.dt == 0.01 and r.name == "rec" and r.source_units == "g"
     # the values round-trip through the E15.7 format to 7 digits, then times g
     np.testing.assert_allclose(r.acceleration, vals * G_STANDARD, rtol=1e-6, atol=1e-12)
     assert not r.acceleration.flags.writeable
@@ -87,7 +87,7 @@ def test_two_column_csv_with_units_in_the_header(tmp_path):
     p = tmp_path / "ec.csv"
     p.write_text("time,acc (g)\n" + "".join(f"{ti:g},{ai:g}\n" for ti, ai in zip(t, a)))
     r = read_record(p)
-    assert r.dt == pytest.approx(0.02, rel=1e-15) and r.npts == 6 and r.units == "g"
+    assert r.dt == pytest.approx(0.02, rel=1e-15) and r.npts == 6 and r.source_units == "g"
     np.testing.assert_allclose(r.acceleration, a * G_STANDARD, rtol=1e-15)
     # whitespace-separated with comments, units given by the caller
     q = tmp_path / "ec.txt"

@@ -18,7 +18,8 @@ _LAZY = {
     "isolator_response": "response", "record_run": "response",
     "RecordSimulationError": "response", "CONFIGURATIONS": "response",
     "ground_acceleration": "response",
-    "isolator_spectrum": "spectrum", "locate_record": "spectrum", "NAMED_RECORDS": "spectrum",
+    "isolator_spectrum": "spectrum", "locate_record": "spectrum", "NAMED_RECORDS": "io",
+    "named_record_file": "io", "RecordsExtraMissing": "io",
 }
 
 __all__ = sorted(_LAZY)
