@@ -157,7 +157,8 @@ def _where_the_record_cannot_decide(res, ds, lyap_tol):
     non-negative exponent within it -- and a negative exponent (a contracting
     record: the approach to an orbit it cannot show) leaves the point
     ``undetermined``.  Where the record does recur at a multiple of a stored
-    period, the stored (minimal) period is kept.
+    period, the stored (minimal) period is kept, with the record's stick phases and
+    reversals counted per stored period where the dataset does not store them.
     """
     import xarray as xr
 
@@ -172,9 +173,16 @@ def _where_the_record_cannot_decide(res, ds, lyap_tol):
             keep = keep | (~aperiodic & (stored_p > 0) & (res["period"] != stored_p)
                            & (res["period"] % stored_p.where(stored_p > 0, 1) == 0))
         res["response"] = xr.where(keep, ds["response"], res["response"]).astype(np.int8)
+        rec_p = res["period"]
         for v in ("period", "n_stick_per_period", "n_reversals_per_period"):
             if v in ds:
                 res[v] = xr.where(keep, ds[v], res[v]).astype(np.int32)
+            elif "period" in ds:
+                # counts over the record's period (a multiple of the kept stored one)
+                # become counts over the stored period; none where no period is known
+                per_stored = np.rint(res[v] * ds["period"] / rec_p.where(rec_p > 0, 1))
+                res[v] = xr.where(keep & aperiodic, 0,
+                                  xr.where(keep, per_stored, res[v])).astype(np.int32)
             else:
                 res[v] = xr.where(keep & aperiodic, 0, res[v]).astype(np.int32)
         res["label_source"] = xr.where(keep, 1, source).astype(np.int8)
