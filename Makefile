@@ -88,11 +88,15 @@ clean:
 	rm -rf results/data results/figures results/tables results/logs results/benchmarks .snakemake
 
 # Your own study: any config (e.g. config/examples/response_cube.yaml), archive included.
+# The config is checked first (Snakemake's own message on broken YAML has no line
+# number), and the last line says where the archive went.
 # The target comes before --configfile, which takes every word after it as a file.
 study: $(STAMP_WORKFLOW)
 	@test -n "$(CONFIG)" || { echo "usage: make study CONFIG=config/examples/response_cube.yaml"; exit 2; }
+	@$(BIN)/python -m stickslip.cli check-config "$(CONFIG)"
 	$(SNAKEMAKE_LOCAL) --cores $(CORES) --configfile "$(CONFIG)"
 	$(SNAKEMAKE_LOCAL) --cores $(CORES) archive --configfile "$(CONFIG)"
+	@$(BIN)/python -m stickslip.cli check-config --archive "$(CONFIG)"
 
 trade-study: $(STAMP_WORKFLOW)
 	$(SNAKEMAKE_LOCAL) --cores $(CORES) --configfile config/trade_study.yaml

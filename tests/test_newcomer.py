@@ -38,8 +38,8 @@ def test_compiling_is_said_once_and_a_warm_cache_says_nothing(tmp_path):
     assert cold.returncode == 0, cold.stderr
     lines = cold.stderr.splitlines()
     assert [line for line in lines if NOTICE in line] == lines and len(lines) == 1, lines
-    # nothing timed here yet: the first-compile estimate
-    assert lines[0].endswith(f"(~{_kernel_cache.FIRST_COMPILE_ESTIMATE_S:.0f} s)..."), lines[0]
+    # no time estimate: what a process compiles depends on what it calls
+    assert " s)" not in lines[0] and str(tmp_path) in lines[0], lines[0]
     times = json.loads((tmp_path / "compile-seconds.json").read_text())
     assert list(times) == [_kernel_cache.source_key()] and times[_kernel_cache.source_key()] > 0
     warm = _python(code, env)
@@ -47,11 +47,11 @@ def test_compiling_is_said_once_and_a_warm_cache_says_nothing(tmp_path):
     assert warm.stdout == cold.stdout
 
 
-def test_the_estimate_is_the_last_measured_compilation(tmp_path):
+def test_compile_times_are_recorded_per_version(tmp_path):
     (tmp_path / "compile-seconds.json").write_text(json.dumps({"old": 7.4}))
     r = _python("from stickslip import _phases; _phases.wrap_phase(7.0)",
                 _env(NUMBA_CACHE_DIR=str(tmp_path)))
-    assert r.returncode == 0 and "(~7 s)..." in r.stderr, r.stderr
+    assert r.returncode == 0 and NOTICE in r.stderr and "~7 s" not in r.stderr, r.stderr
     times = json.loads((tmp_path / "compile-seconds.json").read_text())
     assert set(times) == {"old", _kernel_cache.source_key()}  # older versions kept (3)
 

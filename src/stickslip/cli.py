@@ -145,20 +145,30 @@ def _cmd_classify(args):
 
 
 def _cmd_sweep(args):
-    import yaml
-
     from stickslip.workflow.pipeline import run_scene
-    from stickslip.workflow.registry import ConfigError
+    from stickslip.workflow.registry import load_config_file
 
-    try:
-        with open(args.config) as fh:
-            config = yaml.safe_load(fh)
-    except OSError as exc:
-        raise ConfigError(f"{args.config}: {exc.strerror}") from exc
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{args.config}: not valid YAML ({exc})") from exc
-    paths = run_scene(config, args.scene, args.out, threads=args.threads, progress=True)
+    config = load_config_file(args.config)
+    paths = run_scene(config, args.scene, args.out, threads=args.threads, progress=None)
     print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
+    return 0
+
+
+def _cmd_check_config(args):
+    """Validate a config file; print its scenes and where its results and archive go."""
+    from pathlib import Path
+
+    from stickslip.workflow.archive import archive_name
+    from stickslip.workflow.registry import load_config_file, resolve_config
+
+    config = resolve_config(load_config_file(args.config))
+    archive = Path(config["results"]) / "archive" / f"{archive_name(config)}.tar.gz"
+    if args.archive:
+        print(f"stickslip: the archive of {args.config} is {archive}")
+    else:
+        print(f"OK: {args.config}: {len(config['scenes'])} scene(s) "
+              f"({', '.join(config['scenes'])}); results in {config['results']}, "
+              f"archive {archive}")
     return 0
 
 
@@ -231,6 +241,10 @@ _COMMAND_TEXTS = {
     "sweep": ("run one sweep scene of a config in-process",
               "Run one chunked scene (kind sweep, bifurcation or map_comparison) of a config "
               "through the workflow's code, without Snakemake, and write its dataset."),
+    "check-config": ("validate a config file (as make study does first)",
+                     "Read a YAML config (a syntax error is reported with its line and "
+                     "column), validate every scene's settings, and print where its "
+                     "results and its archive go."),
     "verify": ("check an archive's checksums and datasets",
                "Check the SHA-256 sums and the NetCDF schema of an archive made by "
                "'make archive'."),
@@ -266,8 +280,8 @@ def build_parser():
     p.add_argument("--version", action="version", version=f"stickslip {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    for add in (_add_simulate, _add_classify, _add_warmup, _add_sweep, _add_verify,
-                _add_figures_from_archive):
+    for add in (_add_simulate, _add_classify, _add_warmup, _add_sweep, _add_check_config,
+                _add_verify, _add_figures_from_archive):
         add(sub)
     from stickslip.records.cli import add_isolator_command  # stickslip isolator
     add_isolator_command(sub)
@@ -333,6 +347,15 @@ def _add_sweep(sub):
     w.add_argument("--threads", type=int, default=None,
                    help="numba threads (default: the config's threads)")
     w.set_defaults(func=_cmd_sweep)
+
+
+def _add_check_config(sub):
+    """The ``check-config`` subcommand."""
+    c = _subcommand(sub, "check-config")
+    c.add_argument("config", help="the YAML config (as for make study)")
+    c.add_argument("--archive", action="store_true",
+                   help="print only where 'make archive' puts the config's archive")
+    c.set_defaults(func=_cmd_check_config)
 
 
 def _add_verify(sub):

@@ -26,8 +26,8 @@ from stickslip.model.params import ParameterError
 from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
                      _jacobian, _start, _tangent, _validated, _verify, locate_orbit,
                      unpack_system)
-from .orbit import (PARAMETERS, Model, canonical_signature, check_parameter, stuck_to_support,
-                    support_velocity)
+from .orbit import (PARAMETERS, Model, _plain, canonical_signature, check_parameter,
+                    stuck_to_support, support_velocity)
 
 __all__ = ["continue_boundary"]
 
@@ -162,7 +162,7 @@ def _validated_curve(a, Omega, eta, model, parameter, toward, parameter2, stop, 
     stop = check_parameter(parameter2, stop, f"stop (the end value of {parameter2})")
     if stop == params[parameter2]:
         raise ParameterError(f"stop must differ from the start value {parameter2}="
-                             f"{params[parameter2]!r}")
+                             f"{_plain(params[parameter2])}")
     _check_curve_options(step, step2, min_step2, max_step2, max_points)
     return params, toward, period, stop
 
@@ -184,7 +184,7 @@ def _first_boundary(m, params, parameter, toward, x0, v0, tol, step, kind):
     if pt is None:
         what = "event-structure boundary" if kind == "event" else kind
         raise ContinuationError(f"no {what} found continuing {parameter} "
-                                f"from {params[parameter]!r} towards {toward!r}")
+                                f"from {_plain(params[parameter])} towards {_plain(toward)}")
     m.structure(pt.u[:2], pt.u[2])
     return pt, name, direction
 
@@ -220,8 +220,8 @@ def _follow_curve(m, params, parameter, parameter2, stop, curve, side, step, ste
             end_reason = "stop reached"
             break
         if not lo2 <= l2 <= hi2:
-            end_reason = (f"the curve left {parameter2} in [{lo2!r}, {hi2!r}] after a turning "
-                          f"point, at {parameter2}={float(l2)!r}")
+            end_reason = (f"the curve left {parameter2} in [{_plain(lo2)}, {_plain(hi2)}] "
+                          f"after a turning point, at {parameter2}={float(l2)!r}")
             curve.pop()
             break
         nxt = last.vals[drive] + dir_d * h
@@ -259,12 +259,12 @@ def _check_curve_options(step, step2, min_step2, max_step2, max_points):
     for k, v in (("step", step), ("step2", step2), ("min_step2", min_step2),
                  ("max_step2", max_step2)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise ParameterError(f"{k} must be a finite number > 0, got {v!r}")
+            raise ParameterError(f"{k} must be a finite number > 0, got {_plain(v)}")
     if not min_step2 <= step2 <= max_step2:
-        raise ParameterError(f"need min_step2 <= step2 <= max_step2, got {min_step2!r}, "
-                             f"{step2!r}, {max_step2!r}")
+        raise ParameterError(f"need min_step2 <= step2 <= max_step2, got {_plain(min_step2)}, "
+                             f"{_plain(step2)}, {_plain(max_step2)}")
     if int(max_points) != max_points or not 1 <= max_points <= 100_000:
-        raise ParameterError(f"max_points must be an integer in [1, 1e5], got {max_points!r}")
+        raise ParameterError(f"max_points must be an integer in [1, 1e5], got {_plain(max_points)}")
 
 
 class _Entry:

@@ -41,8 +41,8 @@ import numpy as np
 import xarray as xr
 
 from stickslip.model.params import ParameterError
-from .orbit import (MARGIN_NAMES, PARAMETERS, Model, canonical_signature, check_parameter,
-                    start_velocity)
+from .orbit import (MARGIN_NAMES, PARAMETERS, Model, _plain, canonical_signature,
+                    check_parameter, start_velocity)
 
 __all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError", "locate_orbit"]
 
@@ -364,7 +364,7 @@ class _Branch:
                     return
                 h = 0.5 * abs((stop - lam) / cur.t[2])
                 if h < self.min_step:
-                    self.end_reason = (f"no orbit at {m.parameter}={stop!r} (the stop) "
+                    self.end_reason = (f"no orbit at {m.parameter}={_plain(stop)} (the stop) "
                                        f"within min_step={self.min_step:g}")
                     self.flags[-1] = _FLAG["end"]
                     return
@@ -514,6 +514,7 @@ def unpack_system(a, Omega, eta, model):
         if Omega is not None or eta is not None or model:
             raise ParameterError("give either a System or the model parameters (a, Omega, eta, "
                                  "zeta, a_A, Omega_A, phi_A), not both")
+        a.require_linear_spring("continuation")
         kw = {k: v for k, v in a.model_kwargs().items() if v is not None}
         return a.a, a.Omega, a.eta, kw
     if Omega is None or eta is None:
@@ -539,7 +540,7 @@ def _validated(a, Omega, eta, parameter, stop, x0, v0, period, model, options):
         phi = float(model["phi_A"])
         if not (0.0 <= phi < 2 * math.pi):
             raise ParameterError(f"phi_A (spring-support phase) must lie in [0, 2 pi), got "
-                                 f"{model['phi_A']!r}")
+                                 f"{_plain(model['phi_A'])}")
         params["phi_A"] = phi
     if parameter in ("zeta", "a_A", "Omega_A") and parameter not in params:
         params[parameter] = {"zeta": 0.0, "a_A": 0.0, "Omega_A": params["Omega"]}[parameter]
@@ -553,32 +554,33 @@ def _validated(a, Omega, eta, parameter, stop, x0, v0, period, model, options):
         if (params.get("a_A") or parameter == "a_A") and params["Omega_A"] != params["Omega"]:
             raise ParameterError(f"Omega_A must equal Omega when the spring support moves "
                                  f"(a_A > 0): the phase-0 map is then periodic; got Omega_A="
-                                 f"{params['Omega_A']!r}, Omega={params['Omega']!r}")
+                                 f"{_plain(params['Omega_A'])}, Omega={_plain(params['Omega'])}")
         del params["Omega_A"]
     stop = check_parameter(parameter, stop, f"stop (the end value of {parameter})")
     if stop == params[parameter]:
         raise ParameterError(f"stop must differ from the start value {parameter}="
-                             f"{params[parameter]!r}")
+                             f"{_plain(params[parameter])}")
     if (x0 is None) != (v0 is None):
         raise ParameterError("x0 and v0 must be given together (or neither)")
     if x0 is not None and not (math.isfinite(float(x0)) and math.isfinite(float(v0))):
-        raise ParameterError(f"x0 and v0 must be finite, got {x0!r}, {v0!r}")
+        raise ParameterError(f"x0 and v0 must be finite, got {_plain(x0)}, {_plain(v0)}")
     if period is not None:
         if int(period) != period or not 1 <= int(period) <= 64:
-            raise ParameterError(f"period must be an integer in [1, 64], got {period!r}")
+            raise ParameterError(f"period must be an integer in [1, 64], got {_plain(period)}")
         period = int(period)
     for k in ("step", "max_step", "min_step", "tol"):
         v = options[k]
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise ParameterError(f"{k} must be a finite number > 0, got {v!r}")
+            raise ParameterError(f"{k} must be a finite number > 0, got {_plain(v)}")
     if not options["min_step"] <= options["step"] <= options["max_step"]:
-        raise ParameterError(f"need min_step <= step <= max_step, got {options['min_step']!r}, "
-                             f"{options['step']!r}, {options['max_step']!r}")
+        raise ParameterError(f"need min_step <= step <= max_step, got "
+                             f"{_plain(options['min_step'])}, {_plain(options['step'])}, "
+                             f"{_plain(options['max_step'])}")
     if not 1e-15 <= options["tol"] <= 1e-6:
-        raise ParameterError(f"tol must lie in [1e-15, 1e-6], got {options['tol']!r}")
+        raise ParameterError(f"tol must lie in [1e-15, 1e-6], got {_plain(options['tol'])}")
     ms = options["max_steps"]
     if int(ms) != ms or not 1 <= ms <= 1_000_000:
-        raise ParameterError(f"max_steps must be an integer in [1, 1e6], got {ms!r}")
+        raise ParameterError(f"max_steps must be an integer in [1, 1e6], got {_plain(ms)}")
     return params, stop, period
 
 
@@ -593,7 +595,7 @@ def _start(model, params, parameter, x0, v0, tol, max_iter):
         if not c.period or c.period < 1:
             raise ContinuationError(
                 f"no periodic response at the start point ({c.response!r}, period "
-                f"{c.period!r}); give x0, v0 and period")
+                f"{_plain(c.period)}); give x0, v0 and period")
         if model.p == 0:
             model.p = int(c.period)
         y0 = np.array([float(c.strobe["x"][-1]), float(c.strobe["v"][-1])])
@@ -604,15 +606,15 @@ def _start(model, params, parameter, x0, v0, tol, max_iter):
     got = locate_orbit(model, y0, lam, tol=tol, max_iter=max_iter)
     if got is None:
         raise ContinuationError(
-            f"Newton found no period-{model.p} orbit near (x, v) = ({y0[0]!r}, {y0[1]!r}) at "
-            f"{parameter}={lam!r}")
+            f"Newton found no period-{model.p} orbit near (x, v) = ({_plain(y0[0])}, "
+            f"{_plain(y0[1])}) at {parameter}={_plain(lam)}")
     y, ev = got
     u = np.array([y[0], y[1], lam])
     J = _jacobian(model, u, ev.monodromy, ev.counts)
     t = _tangent(J)
     if t is None:
         raise ContinuationError(f"the branch tangent is undefined at the start point "
-                                f"{parameter}={lam!r}")
+                                f"{parameter}={_plain(lam)}")
     return _Point(u, ev.monodromy, t, 0, ev.rnorm(y), ev.counts)
 
 

@@ -59,6 +59,16 @@ FD_STEP = 1e-6
 STUCK_SNAP = 1e-9
 
 
+def _plain(value):
+    """A number as Python writes a float or an int (``0.01``, not ``np.float64(0.01)``).
+
+    Messages quote values with it; anything but a numpy scalar keeps its ``repr``.
+    """
+    if isinstance(value, np.generic):
+        value = value.item()
+    return repr(value)
+
+
 def check_parameter(name, value, label=None):
     """Raise :class:`ParameterError` unless ``value`` is allowed for parameter ``name``.
 
@@ -74,13 +84,13 @@ def check_parameter(name, value, label=None):
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ParameterError(f"{label} ({meaning}) must be a finite number, got {value!r}") \
+        raise ParameterError(f"{label} ({meaning}) must be a finite number, got {_plain(value)}") \
             from None
     ok = math.isfinite(v) and (v >= lo if lo_in else v > lo) and v <= hi
     if not ok:
         rng = (f"[{lo:g}, {hi:g}]" if hi < math.inf else
                (f">= {lo:g}" if lo_in else f"> {lo:g}"))
-        raise ParameterError(f"{label} ({meaning}) must be finite and {rng}, got {value!r}")
+        raise ParameterError(f"{label} ({meaning}) must be finite and {rng}, got {_plain(value)}")
     return v
 
 

@@ -24,10 +24,12 @@ Every kernel module calls :func:`configure` before importing numba (not
 importing the package, and plotting never loads the kernels).  Importing this
 module never imports numba: :func:`configure` sets the environment for
 numba's import (and numba's config too when numba is already loaded), then
-installs the compile notice: the first time in a process that numba actually
-compiles a kernel (a cache miss), one line on stderr says so, with the time the
-last compilation measured here took (:func:`estimated_compile_seconds`); nothing
-is printed when the cache is warm.
+installs the compile notice: the first time numba actually compiles a kernel (a
+cache miss) into a cache directory, in whichever process that happens, one line on
+stderr says so (:data:`NOTICE`; once per cache fill, not once per process: a session
+of several processes, or a study's parallel jobs, say it once); nothing is printed
+when the cache is warm.  Each process's compile time is still recorded
+(:func:`estimated_compile_seconds`).
 :func:`stickslip.kernel_warmup.warm_kernels` compiles every kernel the pipeline runs, ahead of time
 (``stickslip warmup`` and the workflow's ``warm_numba_cache`` rule).
 
@@ -260,8 +262,35 @@ def _record_compile_seconds(base: str, key: str, seconds: float) -> None:
         pass
 
 
+#: The compile notice, said once per cache fill (per version of the kernels and cache).
+#: No time estimate: which kernels a process compiles depends on what it calls (a
+#: quick start's simulate, ~4 s; a classify, ~12 s; ``stickslip warmup``, all of
+#: them), so no one number is true of the process it would be printed by.
+NOTICE = ("stickslip: compiling kernels, once for this version: each kernel compiles on "
+          "its first call (seconds each) into {cache}; later calls and processes load it "
+          "from there...")
+_NOTICE_STAMP = "compile-notice-shown"
+
+
+def _first_notice_in_cache(cache: str) -> bool:
+    """True for the first process to claim ``<cache>/compile-notice-shown`` (atomic).
+
+    Parallel jobs filling one cache race on ``O_EXCL``: exactly one wins.  Where the
+    stamp cannot be written (a read-only cache) every process says it.
+    """
+    try:
+        os.makedirs(cache, exist_ok=True)
+        fd = os.open(os.path.join(cache, _NOTICE_STAMP), os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    except FileExistsError:
+        return False
+    except OSError:
+        return True
+    os.close(fd)
+    return True
+
+
 class _CompileNotice:
-    """Says on stderr, once per process, that numba compiles; times the compilation."""
+    """Says on stderr, once per cache fill, that numba compiles; times the compilation."""
 
     def __init__(self, base: str, key: str):
         self.base, self.key = base, key
@@ -277,9 +306,9 @@ class _CompileNotice:
                 self.t0 = time.perf_counter()
                 if not self.announced:
                     self.announced = True
-                    n = estimated_compile_seconds(self.base)
-                    print(f"stickslip: compiling kernels, once for this version "
-                          f"(~{max(n, 1):.0f} s)...", file=sys.stderr, flush=True)
+                    cache = os.path.join(self.base, "kernels-" + self.key)
+                    if _first_notice_in_cache(cache):
+                        print(NOTICE.format(cache=cache), file=sys.stderr, flush=True)
                     atexit.register(self.record)
             self.depth += 1
 

@@ -11,7 +11,6 @@ hash (``config_hash``) and every consumer checks it
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from stickslip.model import io
+from stickslip.model.progress import progress_bar
 from .registry import (ConfigError, StaleDatasetError, check_settings_hash, data_settings,
                        kind_of, resolve_config, scene_settings, settings_hash)
 
@@ -250,19 +250,11 @@ def chunk_slice(config, n_points, index):
     return slice(index * cs, min((index + 1) * cs, n_points))
 
 
-def _progress(label, done, total, t0, stream=None, force=False):
-    stream = stream or sys.stderr
-    if not (force or stream.isatty()):
-        return
-    frac = done / max(total, 1)
-    bar = "#" * int(30 * frac)
-    el = time.time() - t0
-    eta_s = el / frac - el if frac > 0 else float("nan")
-    stream.write(f"\r{label} [{bar:<30}] {done}/{total} points, {el:5.1f}s elapsed, "
-                 f"~{eta_s:5.1f}s left")
-    if done >= total:
-        stream.write("\n")
-    stream.flush()
+def _bar_reporter(bar):
+    """A ``report(label, done, total, t0)`` callback that moves a progress bar to ``done``."""
+    def report(label, done, total, t0):
+        bar.update(done - bar.n)
+    return report
 
 
 def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
@@ -299,8 +291,21 @@ def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
                                                      "grid", "units": "1"}))
 
     t0 = time.time()
-    report = progress or _progress
+    bar = progress_bar(n, label or scene, None if progress is None else False,
+                       unit="point")
+    report = progress or _bar_reporter(bar)
     pieces = []
+    with bar:
+        _run_pieces(piece, n_sub, pool, threads, pieces, report, label or scene, n, t0)
+    if len(pieces) == 1:
+        return pieces[0]
+    ds = xr.concat(pieces, dim="point", join="outer", combine_attrs="override",
+                   fill_value=kind.extra.get("fill_values", {}))
+    return ds.sortby("point")
+
+
+def _run_pieces(piece, n_sub, pool, threads, pieces, report, label, n, t0):
+    """Run the sub-batches ``piece(j)`` (on a thread pool when ``pool``) into ``pieces``."""
     if pool:
         from concurrent.futures import ThreadPoolExecutor
 
@@ -309,7 +314,7 @@ def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
             try:
                 for fut in futures:
                     pieces.append(fut.result())
-                    report(label or scene, sum(p.sizes["point"] for p in pieces), n, t0)
+                    report(label, sum(p.sizes["point"] for p in pieces), n, t0)
             except BaseException:
                 for fut in futures:
                     fut.cancel()  # a failed sub-batch stops the chunk: no more starts
@@ -317,12 +322,7 @@ def run_points(scene, settings, part, points, *, threads=1, first=0, label=None,
     else:
         for j in range(n_sub):
             pieces.append(piece(j))
-            report(label or scene, sum(p.sizes["point"] for p in pieces), n, t0)
-    if len(pieces) == 1:
-        return pieces[0]
-    ds = xr.concat(pieces, dim="point", join="outer", combine_attrs="override",
-                   fill_value=kind.extra.get("fill_values", {}))
-    return ds.sortby("point")
+            report(label, sum(p.sizes["point"] for p in pieces), n, t0)
 
 
 def compute_chunk(config, scene, index, *, part="main", threads=1, log=None, progress=None):
@@ -507,14 +507,15 @@ def write_tables(config, scene, data_paths, out_dir, log=None):
                                log or (lambda msg: None))
 
 
-def run_scene(config, scene, out, *, threads=None, progress=False):
+def run_scene(config, scene, out, *, threads=None, progress=None):
     """Run one chunked scene in-process through the workflow's own steps; write its dataset.
 
     Each chunk is computed by :func:`compute_chunk` and written as the workflow
     writes it, then :func:`reduce_chunks` combines them, so the file is the one
     ``snakemake`` would make.  Scenes with several parts (a ``map_comparison``
     with a locus study) write ``out`` for the main part and ``<stem>_<part>.nc``
-    for the others.  Everything is validated before any work starts.
+    for the others.  Everything is validated before any work starts.  ``progress``:
+    a bar over the scene's points on stderr (None: only on a terminal; True, False).
 
     Returns
     -------
@@ -542,16 +543,15 @@ def run_scene(config, scene, out, *, threads=None, progress=False):
         raise ConfigError(f"--out {out}: must end in .nc")
     threads = int(threads or config["threads"])
     total = sum(p.datasets[i].n_points for i in ids.values())
-    t0 = time.time()
     done = [0]
+    meter = progress_bar(total, scene, progress, unit="point")
 
     def bar(label, k, n, _t0):
-        if progress:
-            _progress(f"{scene}", done[0] + k, total, t0, force=True)
+        meter.update(done[0] + k - meter.n)
 
     written = []
-    with tempfile.TemporaryDirectory(prefix=".stickslip-", dir=out.parent if
-                                     out.parent.exists() else None) as tmp:
+    with meter, tempfile.TemporaryDirectory(prefix=".stickslip-", dir=out.parent if
+                                            out.parent.exists() else None) as tmp:
         for part, did in ids.items():
             paths = []
             for i, rel in enumerate(p.chunk_files(did)):

@@ -39,7 +39,7 @@ from .scene_kind import (KINDS, FigureSpec, SceneKind, StaleDatasetError, keys_s
 
 __all__ = ["ConfigError", "StaleDatasetError", "SceneKind", "FigureSpec", "KINDS", "register",
            "GLOBAL_SETTINGS", "FIGURE_FORMATS", "config_schema", "resolve_config",
-           "scene_settings",
+           "scene_settings", "load_config_file",
            "data_settings", "settings_hash", "check_settings_hash", "kind_of", "keys_sorted"]
 
 SCENE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -107,13 +107,18 @@ def _validate(instance, schema, prefix):
     errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(instance),
                     key=lambda e: (list(map(str, e.absolute_path)), e.message))
     if errors:
-        e = jsonschema.exceptions.best_match(errors)
+        # an unknown key first: a misspelt required key (``Omgea``) is also a missing one,
+        # and the typo is what the message must name
+        unknown = [err for err in errors if err.validator == "additionalProperties"]
+        e = unknown[0] if unknown else jsonschema.exceptions.best_match(errors)
         key = _path(prefix, e)
         if e.validator == "additionalProperties":
-            extra = sorted(set(e.instance) - set(e.schema.get("properties", {})))
-            key = ".".join(x for x in (key, extra[0] if extra else "") if x)
-            allowed = ", ".join(sorted(e.schema.get("properties", {})))
-            raise ConfigError(f"config key {key}: unknown setting; allowed: {allowed}")
+            props = e.schema.get("properties", {})
+            extra = sorted(set(e.instance) - set(props), key=str)
+            key = ".".join(x for x in (key, str(extra[0]) if extra else "") if x)
+            allowed = ", ".join(sorted(props))
+            hint = _did_you_mean(extra[0], props) if extra else ""
+            raise ConfigError(f"config key {key}: unknown setting{hint}; allowed: {allowed}")
         if e.validator == "oneOf":
             inst = e.instance
             branch = [c for c in e.context if isinstance(inst, dict) and any(
@@ -126,6 +131,14 @@ def _validate(instance, schema, prefix):
                               f"{{lin: [low, high], n: N}} or {{log: [low, high], n: N}}; "
                               f"got {inst!r}")
         raise ConfigError(f"config key {key or '(top level)'}: {e.message}")
+
+
+def _did_you_mean(key, known):
+    """`` 'Omgea' (did you mean 'Omega'?)`` for a key close to a known one, else ``'Omgea'``."""
+    import difflib
+
+    close = difflib.get_close_matches(str(key), [str(k) for k in known], n=1, cutoff=0.6)
+    return f" {str(key)!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
 
 
 def _coerce(value, schema):
@@ -188,6 +201,31 @@ def resolve_config(config):
     return out
 
 
+
+
+def load_config_file(path):
+    """The contents of a YAML config file, not yet validated (:func:`resolve_config` does).
+
+    The one reader of a config file for the command line and ``make study`` (which
+    checks the file with it before Snakemake, whose own message has no line number).
+
+    Raises
+    ------
+    ConfigError
+        The file cannot be read, or is not valid YAML: the message names the file,
+        the line and column, and what the parser expected there.
+    """
+    import yaml
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return yaml.safe_load(fh)
+    except OSError as exc:
+        raise ConfigError(f"{path}: {exc.strerror}") from exc
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise ConfigError(f"{path}: not valid YAML{where} ({exc})") from exc
 
 
 def scene_settings(config, scene):
