@@ -12,6 +12,7 @@ dependencies:
   - scipy=1.17.1
   - xarray=2026.9.0
   - netcdf4=1.7.5
+  - tqdm=4.70.2
   - dask=2026.11.0
   - distributed=2026.11.0
   - matplotlib=3.11.2

@@ -22,7 +22,7 @@ def _names(reqs):
     return names - {"stickslip"}
 
 
-CORE = {"numpy", "numba", "scipy", "xarray", "netcdf4"}
+CORE = {"numpy", "numba", "scipy", "xarray", "netcdf4", "tqdm"}
 WORKFLOW_ONLY = {"snakemake", "dask", "distributed", "pyyaml", "jsonschema", "matplotlib"}
 
 
