@@ -1,0 +1,207 @@
+"""The exact flow of one phase of a piecewise-linear system, and its event roots.
+
+A phase of any system the engine runs is a linear, autonomous system ``Y' = M Y``
+in an augmented state: the mechanical state (positions, velocities, internal
+element states such as a spring's plastic part) followed by the forcing's own
+state (the sin and cos of each harmonic, a constant 1), so that the forcing is
+part of the flow and not a term beside it.  Over a step of length ``h`` with
+``|M| h <= STEP_NORM`` the Taylor series of ``exp(M s) Y0`` is summed to
+``N_TERMS`` terms; its truncation error, ``STEP_NORM**(N+1) / (N+1)!`` relative to
+``|Y0|`` (~4e-24), is far below rounding, so the series *is* the closed-form flow
+to the last bit that matters, for any matrix: defective ones (a free mass, a
+sticking constraint, critical damping) included, which modal forms cannot take.
+
+An event function is a row ``c`` of the augmented state: ``g(s) = c . Y(s)``, so on
+a step it is the polynomial ``sum_j (c . T_j) s**j`` and its derivatives are
+bounded on the whole step by sums of its coefficients' magnitudes
+(:func:`majorant`).  :func:`first_exit` walks a step with steps proven
+free of zeros by the second-derivative bound, so no zero is skipped, however
+close two zeros are: they are found in order, or found to be a touch.
+"""
+
+import math
+
+from stickslip.kernels.cache import configure as _configure_cache
+
+# numba's cache directory is keyed by the kernels' sources (kernels/cache.py)
+_configure_cache()
+
+from numba import njit  # noqa: E402
+
+#: Terms of the Taylor series of the flow over one step.
+N_TERMS = 30
+#: |M|_inf h of a step: the series' tail is below STEP_NORM**N_TERMS / N_TERMS!.
+STEP_NORM = 2.0
+#: Iterations of one root search (each at least halves the distance to a zero or
+#: proves a step free of one); past it the search reports ROOT_BUDGET.
+ROOT_ITERATIONS = 400
+
+# outcomes of first_exit
+NO_EXIT = 0  # g stays > 0 on the whole step
+EXIT = 1  # g reaches 0 and leaves the allowed side (or touches it, where a touch counts)
+ROOT_BUDGET = 2  # the iteration budget ran out
+EPS = 2.220446049250313e-16
+
+
+@njit(cache=True)
+def matrix_norm(M, act):
+    """The infinity norm of M restricted to the active states ``act`` (max row sum)."""
+    best = 0.0
+    for i in act:
+        row = 0.0
+        for j in act:
+            row += abs(M[i, j])
+        if row > best:
+            best = row
+    return best
+
+
+@njit(cache=True)
+def taylor_terms(M, act, y0, T):
+    """T[j] = M^j y0 / j!  for j < N_TERMS (the step's state is sum_j T[j] s^j).
+
+    Only the active states ``act`` are computed: the others (a support that does
+    not move) stay zero in every phase, and so do their rows of T.
+    """
+    for i in act:
+        T[0, i] = y0[i]
+    for j in range(1, N_TERMS):
+        inv = 1.0 / j
+        for i in act:
+            acc = 0.0
+            for k in act:
+                acc += M[i, k] * T[j - 1, k]
+            T[j, i] = acc * inv
+
+
+@njit(cache=True)
+def state_at(T, d, s, y):
+    """y = Y(s) = sum_j T[j] s^j (Horner, from the smallest terms up)."""
+    for i in range(d):
+        acc = T[N_TERMS - 1, i]
+        for j in range(N_TERMS - 2, -1, -1):
+            acc = acc * s + T[j, i]
+        y[i] = acc
+
+
+@njit(cache=True)
+def row_coefficients(T, d, c, g):
+    """g[j] = c . T[j]: the polynomial of the event function c over the step."""
+    for j in range(N_TERMS):
+        acc = 0.0
+        for i in range(d):
+            acc += c[i] * T[j, i]
+        g[j] = acc
+
+
+@njit(cache=True)
+def poly_value(g, s):
+    """g(s), g'(s) and g''(s) of the step polynomial g (Horner)."""
+    p = g[N_TERMS - 1]
+    dp = 0.0
+    d2 = 0.0
+    for j in range(N_TERMS - 2, -1, -1):
+        d2 = d2 * s + 2.0 * dp
+        dp = dp * s + p
+        p = p * s + g[j]
+    return p, dp, d2
+
+
+@njit(cache=True)
+def majorant(g, h):
+    """Bounds over [0, h]: (scale, B1, B2, B3), with B_m >= |g^(m)(s)| for every s.
+
+    The polynomial of the coefficients' magnitudes, sum_j |g_j| s^j, and its first
+    three derivatives at s = h (one Horner pass) majorise g's on the whole step;
+    the value is the size of g's terms, the level of its rounding.
+    """
+    p = abs(g[N_TERMS - 1])
+    d1 = 0.0
+    d2 = 0.0
+    d3 = 0.0
+    for j in range(N_TERMS - 2, -1, -1):
+        d3 = d3 * h + 3.0 * d2
+        d2 = d2 * h + 2.0 * d1
+        d1 = d1 * h + p
+        p = p * h + abs(g[j])
+    # the series' tail (j >= N_TERMS) is far below the rounding of these sums
+    w = 1.0 + 1e-12
+    return p * w, d1 * w, d2 * w, d3 * w
+
+
+@njit(cache=True)
+def _fourth_bound(g, h):
+    """A bound on the fourth derivative of g over [0, h] (for zeros of order three)."""
+    acc = 0.0
+    hp = 1.0
+    for j in range(4, N_TERMS):
+        acc += j * (j - 1) * (j - 2) * (j - 3) * abs(g[j]) * hp
+        hp *= h
+    return acc * (1.0 + 1e-12)
+
+
+@njit(cache=True)
+def departure(g, h, tol_g):
+    """How g leaves a zero at s = 0: (sign, s_clear).
+
+    ``sign`` is the sign of the first derivative of order 1..3 above its rounding
+    level (0 if none is: g vanishes to third order), ``s_clear`` a time up to which
+    that sign is proven (g has no zero in (0, s_clear]).
+    """
+    for k in range(1, 4):
+        dk = g[k]
+        fk = 1.0
+        for i in range(2, k + 1):
+            fk *= i
+        dk *= fk  # the k-th derivative at 0
+        if abs(dk) * h ** k > tol_g * fk:
+            _, _, b2, b3 = majorant(g, h)
+            bk1 = b2 if k == 1 else (b3 if k == 2 else _fourth_bound(g, h))
+            # |g(s) - g^(k) s^k / k!| <= bound s^(k+1)/(k+1)! (lower orders ~ 0)
+            s_clear = h if bk1 == 0.0 else min(h, 0.5 * (k + 1) * abs(dk) / bk1)
+            return (1.0 if dk > 0 else -1.0), s_clear
+    return 0.0, 0.0
+
+
+@njit(cache=True)
+def _safe_step(p, dp, b2):
+    """The longest step over which g > 0 is proven from g, g' and |g''| <= b2."""
+    if b2 <= 0.0:
+        return math.inf if dp >= 0.0 else p / -dp
+    return (dp + math.sqrt(dp * dp + 2.0 * b2 * p)) / b2
+
+
+@njit(cache=True)
+def first_exit(g, s0, h, b2, b3, touch_counts, root_tol, tol_g):
+    """The first s in [s0, h] where the step polynomial g (> 0 at s0) reaches 0.
+
+    Returns ``(outcome, s)``: ``EXIT`` with the root (to ``root_tol``, then one
+    Newton step), ``NO_EXIT`` with ``h``, or ``ROOT_BUDGET``.  A touch (g comes
+    within its rounding level of 0 and turns back) is an exit only where
+    ``touch_counts``; else the walk steps over it.  ``b2, b3`` bound the second and
+    third derivatives on [0, h] (:func:`majorant`).
+    """
+    s = s0
+    for _ in range(ROOT_ITERATIONS):
+        p, dp, d2 = poly_value(g, s)
+        if p <= tol_g:
+            if dp < 0.0 and dp * dp >= b2 * tol_g:
+                # a transversal zero within rounding of s: one Newton step
+                return EXIT, min(h, s + max(p, 0.0) / -dp)
+            if touch_counts:
+                return EXIT, s
+            if d2 > 0.0 and b3 > 0.0:
+                # a touch: past s + 1.5 g''/B3 the curvature carries g up again
+                s = s + max(1.5 * d2 / b3, root_tol)
+            else:
+                s = s + root_tol
+            if s >= h:
+                return NO_EXIT, h
+            continue
+        step = _safe_step(p, dp, b2)
+        if s + step >= h:
+            return NO_EXIT, h
+        if step < root_tol and dp < 0.0:
+            return EXIT, min(h, s + p / -dp)
+        s = s + step
+    return ROOT_BUDGET, s

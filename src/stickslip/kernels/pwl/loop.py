@@ -1,0 +1,280 @@
+"""The one event loop for piecewise-linear systems given as data.
+
+A system is its parameters and its elements (``elements/``): each element owns
+its phase, the rows it adds to the phase matrix, its event rows and its
+transition rule.  The loop only does what is the same for every system:
+
+1. assemble the phase matrix ``M`` of the current element phases (the forces of
+   the spring-like elements, then the contact, which either adds the kinetic
+   force or replaces the block's acceleration by its support's);
+2. step the exact flow (``flow``): on each step every event row's
+   polynomial is searched for its first exit, only up to the earliest found so far;
+3. at the earliest exit, advance the state there, let the owning element's rule
+   set its next phase (and any reset: ``v = x_B'``, ``z = +-u_y``), record the
+   event, and reassemble.
+
+Simultaneous events: the rule of the first element in element order fires; the
+others' functions are then zero at the new phase's start and are decided by how
+they leave zero in the *new* phase (:func:`flow.departure`), which is the
+consistent outcome of both transitions.  Time is absolute (float64) and the
+forcing's phases are carried reduced and reset at every step, so nothing drifts.
+"""
+
+import numpy as np
+from stickslip.kernels.cache import configure as _configure_cache
+
+# numba's cache directory is keyed by the kernels' sources (kernels/cache.py)
+_configure_cache()
+
+from numba import njit  # noqa: E402
+
+from . import layout as L  # noqa: E402
+from . import flow as F  # noqa: E402
+from .elements import dashpot, friction_contact, harmonic_forcing, hysteretic_spring  # noqa: E402,E501
+
+RUN_OK = 0
+RUN_EVENT_BUDGET = 2
+RUN_ROOT_BUDGET = 3
+RUN_DEGENERATE = 4
+
+MAX_EVENT_ROWS = 4
+# fields of the final buffer
+FIN_T, FIN_X, FIN_V, FIN_Z, FIN_CONTACT, FIN_SIGMA, FIN_SPRING, FIN_RHO, FIN_EVENTS = range(9)
+N_FIN = 9
+N_EV_COLS = 5  # t, x, v, z, code
+N_DENSE_COLS = 6  # x, v, z, r, f, sticking
+N_STROBE_COLS = 3  # x, v, z
+
+
+@njit(cache=True)
+def _internal_force(par, f_int):
+    """F_int: the forces of the spring-like elements on the block, as a row."""
+    for i in range(L.DIM):
+        f_int[i] = 0.0
+    hysteretic_spring.spring_force_row(par, f_int)
+    dashpot.dashpot_force_row(par, f_int)
+
+
+@njit(cache=True)
+def _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner):
+    """The phase matrix and the event rows of the current phases; the rows' count."""
+    for i in range(L.DIM):
+        M[L.X, i] = 0.0
+    M[L.X, L.V] = 1.0
+    friction_contact.contact_velocity_row(par, ph[0], sg[0], f_int, M)
+    hysteretic_spring.plastic_row(par, ph[1], M)
+    harmonic_forcing.forcing_rows(par, M)
+    n = friction_contact.contact_events(par, ph[0], sg[0], f_int, rows, touch, ids, 0)
+    for k in range(n):
+        owner[k] = 0
+    m = hysteretic_spring.spring_events(par, ph[1], sg[1], rows, touch, ids, n)
+    for k in range(n, m):
+        owner[k] = 1
+    return m
+
+
+@njit(cache=True)
+def _active_states(par):
+    """The states that can be non-zero: z only with a yielding part, A only moving."""
+    act = np.empty(L.DIM, dtype=np.int64)
+    n = 0
+    for i in range(L.DIM):
+        if i == L.Z and par[L.P_ALPHA] == 1.0:
+            continue
+        if (i == L.PB or i == L.QB) and par[L.P_A] == 0.0:
+            continue
+        if (i == L.PA or i == L.QA) and par[L.P_AA] == 0.0:
+            continue
+        act[n] = i
+        n += 1
+    return act[:n]
+
+
+@njit(cache=True)
+def _dot(row, y):
+    acc = 0.0
+    for i in range(L.DIM):
+        acc += row[i] * y[i]
+    return acc
+
+
+@njit(cache=True)
+def _spring_force(par, y):
+    """r = alpha (x - x_A) + (1 - alpha) z."""
+    al = par[L.P_ALPHA]
+    return al * (y[L.X] - y[L.PA]) + (1.0 - al) * y[L.Z]
+
+
+@njit(cache=True)
+def _grow(buf, n):
+    if n < buf.shape[0]:
+        return buf
+    new = np.empty((max(16, 2 * buf.shape[0]), buf.shape[1]))
+    new[:n] = buf[:n]
+    return new
+
+
+@njit(cache=True)
+def _search(T, rows, touch, n_rows, starting, h, root_tol, g):
+    """(status, s, index) of the earliest event exit in [0, h] (index -1: none)."""
+    best = h
+    who = -1
+    for k in range(n_rows):
+        F.row_coefficients(T, L.DIM, rows[k], g)
+        scale, _, b2, b3 = F.majorant(g, best)
+        tol_g = 64.0 * F.EPS * scale
+        s0 = 0.0
+        if g[0] <= tol_g:
+            if not starting and g[0] < -tol_g:
+                return F.EXIT, 0.0, k  # already past: rounding at a reset
+            sgn, s_clear = F.departure(g, best, tol_g)
+            if sgn < 0.0 or (sgn == 0.0 and touch[k]):
+                return F.EXIT, 0.0, k
+            if sgn == 0.0:
+                continue  # vanishes to third order and a touch is no event
+            s0 = s_clear
+            if s0 >= best:
+                continue
+        out, s = F.first_exit(g, s0, best, b2, b3, touch[k], root_tol, tol_g)
+        if out == F.ROOT_BUDGET:
+            return F.ROOT_BUDGET, s, k
+        if out == F.EXIT and s < best:
+            best = s
+            who = k
+    return F.EXIT if who >= 0 else F.NO_EXIT, best, who
+
+
+@njit(cache=True)
+def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, root_tol, max_events,
+        ev_buf, dense_t, dense_buf, strobe_t, strobe_buf, final):
+    """Run the one-mass system from tau = 0 to t_end.
+
+    ``par`` holds the parameters (``layout.P_*``); the start is ``(x0, v0, z0)`` at
+    forcing phases ``th_b0`` (B) and ``th_a0`` (A); ``start_sliding`` (+-1, 0: the
+    start rule) as :func:`stickslip.simulate`.  Events at ``t >= t_rec`` go into
+    ``ev_buf`` (t, x, v, z, code; doubled as needed, the returned array holds them);
+    samples at the sorted times ``dense_t`` and ``strobe_t`` into ``dense_buf``
+    (``N_DENSE_COLS``) and ``strobe_buf`` (``N_STROBE_COLS``); ``final`` gets the end
+    state (``FIN_*``).  Every loop is bounded: ``max_events`` transitions, and each
+    root search ``flow.ROOT_ITERATIONS``.
+
+    Returns ``(status, n_stored_events, ev_buf, n_dense, n_strobe)``.
+    """
+    M = np.zeros((L.DIM, L.DIM))
+    T = np.zeros((F.N_TERMS, L.DIM))
+    y = np.zeros(L.DIM)
+    ys = np.zeros(L.DIM)
+    g = np.zeros(F.N_TERMS)
+    f_int = np.zeros(L.DIM)
+    frow = np.zeros(L.DIM)
+    rows = np.zeros((MAX_EVENT_ROWS, L.DIM))
+    touch = np.zeros(MAX_EVENT_ROWS, dtype=np.bool_)
+    ids = np.zeros(MAX_EVENT_ROWS, dtype=np.int64)
+    owner = np.zeros(MAX_EVENT_ROWS, dtype=np.int64)
+    ph = np.zeros(2, dtype=np.int64)
+    sg = np.zeros(2)
+    edge = 4.0 * F.EPS * (1.0 + par[L.P_A] + par[L.P_AA] + abs(z0))
+    act = _active_states(par)
+    y[L.X] = x0
+    y[L.V] = v0
+    y[L.Z] = z0
+    th_b = th_b0
+    th_a = th_a0
+    cb = 0.0  # compensations of the phases' and the time's sums
+    ca = 0.0
+    ct = 0.0
+    harmonic_forcing.set_forcing_state(par, th_b, th_a, y)
+    _internal_force(par, f_int)
+    ph[0], sg[0] = friction_contact.contact_start(par, y, f_int, frow, start_sliding)
+    ph[1], sg[1] = hysteretic_spring.spring_start(par, y)
+    t = 0.0
+    n_ev = 0
+    n_all = 0
+    i_d = 0
+    i_s = 0
+    status = RUN_OK
+    starting = True
+    n_rows = _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner)
+    h_max = F.STEP_NORM / max(F.matrix_norm(M, act), 1e-300)
+    while t < t_end:
+        h = min(h_max, t_end - t)
+        F.taylor_terms(M, act, y, T)
+        out, s, k = _search(T, rows, touch, n_rows, starting, h, root_tol, g)
+        if out == F.ROOT_BUDGET:
+            status = RUN_ROOT_BUDGET
+            break
+        i_d = _sample_into(par, T, t, s, dense_t, dense_buf, i_d, ph, sg, f_int, frow, ys)
+        i_s = _sample_into(par, T, t, s, strobe_t, strobe_buf, i_s, ph, sg, f_int, frow,
+                           ys)
+        F.state_at(T, L.DIM, s, y)
+        if k < 0 and h == t_end - t:
+            t = t_end
+        else:
+            inc = s - ct
+            t_new = t + inc
+            ct = (t_new - t) - inc
+            t = t_new
+        th_b, cb = harmonic_forcing.advance_phase(th_b, cb, par[L.P_OM], s)
+        th_a, ca = harmonic_forcing.advance_phase(th_a, ca, par[L.P_OMA], s)
+        harmonic_forcing.set_forcing_state(par, th_b, th_a, y)
+        if k < 0:
+            starting = False
+            continue
+        # an event: the owner's rule sets its next phase
+        if owner[k] == 0:
+            ph[0], sg[0], code = friction_contact.contact_transition(par, ids[k], y, f_int,
+                                                                     frow, edge)
+        else:
+            ph[1], sg[1], code = hysteretic_spring.spring_transition(par, ids[k], y)
+        n_all += 1
+        if t >= t_rec:
+            ev_buf = _grow(ev_buf, n_ev)
+            ev_buf[n_ev, 0] = t
+            ev_buf[n_ev, 1] = y[L.X]
+            ev_buf[n_ev, 2] = y[L.V]
+            ev_buf[n_ev, 3] = y[L.Z]
+            ev_buf[n_ev, 4] = code
+            n_ev += 1
+        if n_all >= max_events:
+            status = RUN_EVENT_BUDGET
+            break
+        n_rows = _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner)
+        h_max = F.STEP_NORM / max(F.matrix_norm(M, act), 1e-300)
+        starting = True
+    final[FIN_T] = t
+    final[FIN_X] = y[L.X]
+    final[FIN_V] = y[L.V]
+    final[FIN_Z] = y[L.Z]
+    final[FIN_CONTACT] = ph[0]
+    final[FIN_SIGMA] = sg[0]
+    final[FIN_SPRING] = ph[1]
+    final[FIN_RHO] = sg[1]
+    final[FIN_EVENTS] = n_all
+    return status, n_ev, ev_buf, i_d, i_s
+
+
+@njit(cache=True)
+def _sample_into(par, T, t0, s_hi, times, buf, i, ph, sg, f_int, frow, y):
+    """Samples at times in [t0, t0 + s_hi] from the step's series; the next index.
+
+    Columns (x, v, z) for a section, and (x, v, z, r, f, sticking) for dense output,
+    with the spring force r and the friction force f (the force that keeps the block
+    on B while sticking, -eta sigma while sliding).
+    """
+    n = times.shape[0]
+    while i < n and times[i] <= t0 + s_hi:
+        F.state_at(T, L.DIM, max(times[i] - t0, 0.0), y)
+        buf[i, 0] = y[L.X]
+        buf[i, 1] = y[L.V]
+        buf[i, 2] = y[L.Z]
+        if buf.shape[1] > 3:
+            buf[i, 3] = _spring_force(par, y)
+            if ph[0] == L.STICK:
+                friction_contact.required_force_row(par, f_int, frow)
+                buf[i, 4] = _dot(frow, y)
+                buf[i, 5] = 1.0
+            else:
+                buf[i, 4] = -par[L.P_ETA] * sg[0]
+                buf[i, 5] = 0.0
+        i += 1
+    return i
