@@ -18,7 +18,9 @@ def sliding_sign_after(ev, a, Om):
 
 
 def test_event_kinds_mapping():
-    assert set(EVENT_KINDS.values()) == {"stick_start", "stick_end", "reversal"}
+    """The linear model's three kinds keep their codes; the yielding spring adds two."""
+    assert EVENT_KINDS == {0: "stick_start", 1: "stick_end", 2: "reversal",
+                           3: "yield_start", 4: "yield_end"}
 
 
 @pytest.mark.parametrize("a,Om,eta,x0,v0", [
@@ -180,10 +182,12 @@ def test_against_independent_reference(seed):
 
 
 def test_reference_comparison_covers_every_event_kind():
+    """Every kind of the linear spring (the yield kinds: tests/test_pwl_engine.py)."""
+    linear = {"stick_start", "stick_end", "reversal"}
     for seed in REFERENCE_SEEDS:
-        if not _kinds_seen >= set(EVENT_KINDS.values()):
+        if not _kinds_seen >= linear:
             test_against_independent_reference(seed)
-    assert _kinds_seen >= set(EVENT_KINDS.values())
+    assert _kinds_seen >= linear
 
 
 def test_event_conditions_hold():

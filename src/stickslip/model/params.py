@@ -324,3 +324,41 @@ class PhysicalSystem:
         out.update({"time_scale_s": sc.time, "length_scale_m": sc.length,
                     "velocity_scale_m_per_s": sc.velocity, "force_scale_N": sc.force})
         return out
+
+
+def validate_spring(alpha, u_y, z0):
+    """Check the bilinear hysteretic spring's parameters; returns them as floats.
+
+    ``alpha`` in ``[0, 1]`` (post-yield stiffness ratio; 1 is the linear spring),
+    ``u_y > 0`` (yield displacement in x_s; ``inf`` is the linear spring) and
+    ``|z0| <= u_y`` (the plastic part's initial state; it must be 0 for a linear
+    spring, where it would have no effect).
+
+    Raises
+    ------
+    ParameterError
+        Naming the offending parameter and its allowed range.
+    """
+    values = []
+    for name, value in (("alpha", alpha), ("u_y", u_y), ("z0", z0)):
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(f"{name} must be a real number, got {value!r}") from None
+        if math.isnan(number):
+            raise ParameterError(f"{name} must be a number, got {value!r}")
+        values.append(number)
+    alpha, u_y, z0 = values
+    if not 0.0 <= alpha <= 1.0:
+        raise ParameterError(f"alpha (post-yield stiffness ratio) must lie in [0, 1], "
+                             f"got {alpha!r}")
+    if not u_y > 0.0:
+        raise ParameterError(f"u_y (yield displacement in x_s) must be > 0 (inf: a linear "
+                             f"spring), got {u_y!r}")
+    if not math.isfinite(z0) or abs(z0) > u_y:
+        raise ParameterError(f"z0 (initial plastic state) must satisfy |z0| <= u_y = {u_y!r}, "
+                             f"got {z0!r}")
+    if z0 != 0.0 and (alpha == 1.0 or math.isinf(u_y)):
+        raise ParameterError(f"z0 must be 0 for a linear spring (alpha = 1 or u_y = inf), "
+                             f"got {z0!r}")
+    return alpha, u_y, z0

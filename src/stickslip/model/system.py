@@ -16,12 +16,13 @@ can key caches and travel to worker processes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 
 from .metadata import MODEL_ATTRS  # noqa: F401 (re-exported)
 from .params import (ParameterError, _in_extended_range, _in_model_range, validate_extended,
-                     validate_model)
+                     validate_model, validate_spring)
 
 __all__ = ["System", "as_system", "MODEL_ATTRS", "common_periods", "COMMON_PERIOD_MAX",
            "COMMON_PERIOD_RTOL"]
@@ -54,6 +55,14 @@ class System:
         Its frequency ratio (``> 0``; default ``Omega``).
     phi_A : float
         Its phase at ``tau = 0``, in ``[0, 2 pi)``.
+    alpha : float
+        Post-yield stiffness ratio of a bilinear hysteretic spring, in ``[0, 1]``
+        (1: the linear spring).  The spring force is ``alpha u + (1 - alpha) z``,
+        ``u = x - x_A``, with the elasto-plastic part ``|z| <= u_y``.
+    u_y : float
+        Yield displacement ``> 0`` in ``x_s`` (``inf``: the linear spring).
+    z0 : float
+        The plastic part's state at ``tau = 0``, ``|z0| <= u_y`` (0 for a linear spring).
 
     Raises
     ------
@@ -75,6 +84,9 @@ class System:
     a_A: float = 0.0
     Omega_A: float | None = None
     phi_A: float = 0.0
+    alpha: float = 1.0
+    u_y: float = math.inf
+    z0: float = 0.0
     _q: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -95,6 +107,11 @@ class System:
                 and _in_extended_range(self.zeta, self.a_A, self.omega_a, self.phi_A)):
             validate_model(self.a, self.Omega, self.eta)
             validate_extended(self.zeta, self.a_A, self.omega_a, self.phi_A)
+        if not (self.alpha == 1.0 and self.u_y == math.inf and self.z0 == 0.0):
+            alpha, u_y, z0 = validate_spring(self.alpha, self.u_y, self.z0)
+            object.__setattr__(self, "alpha", alpha)
+            object.__setattr__(self, "u_y", u_y)
+            object.__setattr__(self, "z0", z0)
         object.__setattr__(self, "_q", _common_period(self.a_A, self.Omega, self.omega_a))
 
     @property
@@ -103,14 +120,39 @@ class System:
         return self.Omega if self.Omega_A is None else self.Omega_A
 
     @property
+    def is_hysteretic(self):
+        """True when the spring yields (``alpha < 1`` and a finite ``u_y``)."""
+        return self.alpha < 1.0 and self.u_y < math.inf
+
+    @property
     def is_paper_model(self):
-        """True for the paper's model (no dashpot, fixed spring support)."""
-        return self.zeta == 0.0 and self.a_A == 0.0
+        """True for the paper's model (no dashpot, fixed spring support, linear spring)."""
+        return self.zeta == 0.0 and self.a_A == 0.0 and not self.is_hysteretic
 
     @property
     def kernel_kind(self):
-        """``"paper"`` (the closed forms of Sec. 2) or ``"extended"``."""
+        """``"paper"`` (the closed forms of Sec. 2), ``"extended"`` or ``"hysteretic"``.
+
+        The hysteretic spring runs the engine that takes the system as data
+        (``docs/engine.md``); the linear spring its two closed-form fast paths.
+        """
+        if self.is_hysteretic:
+            return "hysteretic"
         return "paper" if self.is_paper_model else "extended"
+
+    def require_linear_spring(self, what):
+        """Refuse a hysteretic system where ``what`` supports only the linear spring.
+
+        Raises
+        ------
+        ParameterError
+            The system's spring yields (``alpha < 1`` and a finite ``u_y``).
+        """
+        if self.is_hysteretic:
+            raise ParameterError(
+                f"{what} supports the linear spring only (alpha = 1 or u_y = inf), got "
+                f"alpha={self.alpha!r}, u_y={self.u_y!r}; simulate() runs the hysteretic "
+                f"spring")
 
     @property
     def common_period(self):
@@ -151,22 +193,34 @@ def common_periods(a_A, Omega, Omega_A):
 
 
 
-def as_system(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0):
+def as_system(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
+              alpha=1.0, u_y=math.inf, z0=0.0, hysteretic=False):
     """The :class:`System` of an entry point's arguments: a system, or today's keywords.
+
+    ``hysteretic=False`` (the analyses that support the linear spring only) refuses a
+    system whose spring yields.
 
     Raises
     ------
     ParameterError
         A system given together with model parameters, a missing ``Omega`` or
-        ``eta``, or a parameter outside its range.
+        ``eta``, a parameter outside its range, or a hysteretic spring where
+        ``hysteretic`` is False.
     """
     if isinstance(a, System):
         if Omega is not None or eta is not None or zeta != 0.0 or a_A != 0.0 \
-                or Omega_A is not None or phi_A != 0.0:
+                or Omega_A is not None or phi_A != 0.0 or alpha != 1.0 or u_y != math.inf \
+                or z0 != 0.0:
             raise ParameterError("give either a System or the model parameters (a, Omega, "
-                                 "eta, zeta, a_A, Omega_A, phi_A), not both")
+                                 "eta, zeta, a_A, Omega_A, phi_A, alpha, u_y, z0), not both")
+        if not hysteretic:
+            a.require_linear_spring("this analysis")
         return a
     if Omega is None or eta is None:
         raise ParameterError("Omega and eta are required (or pass a System as the first "
                              "argument)")
-    return System(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
+    system = System(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A,
+                    alpha=alpha, u_y=u_y, z0=z0)
+    if not hysteretic:
+        system.require_linear_spring("this analysis")
+    return system

@@ -9,6 +9,7 @@ from typing import NamedTuple
 import numpy as np
 
 from stickslip.kernels import engine as eng
+from stickslip.solve.pwl_run import PWL_EVENT_NAMES
 from stickslip.model.system import System, as_system
 from stickslip.model.params import (
     ParameterError,
@@ -31,7 +32,7 @@ __all__ = [
 ]
 
 #: Integer code -> name of an event kind (the ``code`` field of events).
-EVENT_KINDS = dict(enumerate(eng.EVENT_NAMES))
+EVENT_KINDS = dict(enumerate(PWL_EVENT_NAMES))
 #: Name -> integer code.
 EVENT_CODES = {v: k for k, v in EVENT_KINDS.items()}
 #: Integer code -> name of a run's outcome.
@@ -137,7 +138,7 @@ def _check_outputs(outputs):
 
 
 def simulate(a, Omega=None, eta=None, t_end=None, *, zeta=0.0, a_A=0.0, Omega_A=None,
-             phi_A=0.0, x0=0.0, v0=0.0, transient=0.0,
+             phi_A=0.0, alpha=1.0, u_y=math.inf, z0=0.0, x0=0.0, v0=0.0, transient=0.0,
              phase0=0.0, start_sliding=None, sample_times=None, dt=None,
              strobe_phase=None, outputs=None,
              root_tol=DEFAULT_ROOT_TOL, max_events=DEFAULT_MAX_EVENTS,
@@ -199,6 +200,13 @@ def simulate(a, Omega=None, eta=None, t_end=None, *, zeta=0.0, a_A=0.0, Omega_A=
         Return ``dense`` and ``strobe`` as ``xarray.Dataset`` (default) or, for
         speed in tight loops, as dicts of numpy arrays with the same names.
 
+    alpha, u_y, z0 : float
+        A bilinear hysteretic spring (``docs/physics.md``): post-yield stiffness ratio
+        in ``[0, 1]``, yield displacement ``> 0`` (in x_s) and the plastic part's
+        initial state ``|z0| <= u_y``.  ``alpha < 1`` with a finite ``u_y`` runs the
+        engine that takes the system as data (``docs/engine.md``); its events add the
+        kinds ``"yield_start"``/``"yield_end"`` and a field ``z``, its samples ``z``
+        and the spring force ``r``.
     zeta, a_A, Omega_A, phi_A : float
         Extended model of the paper's eq. (1) (see :mod:`stickslip.damped`):
         dashpot ratio ``zeta >= 0`` and spring support ``x_A = a_A sin(Omega_A tau +
@@ -230,11 +238,14 @@ def simulate(a, Omega=None, eta=None, t_end=None, *, zeta=0.0, a_A=0.0, Omega_A=
     elif t_end is None:
         raise ParameterError("t_end (the horizon) is required: simulate(a, Omega, eta, "
                              "t_end) or simulate(system, t_end)")
-    system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
+    system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A,
+                       alpha=alpha, u_y=u_y, z0=z0, hysteretic=True)
     req = _run_request(system.Omega, t_end, transient=transient, phase0=phase0,
                        start_sliding=start_sliding, x0=x0, v0=v0, root_tol=root_tol,
                        max_events=max_events, max_stored_events=max_stored_events, dt=dt,
                        sample_times=sample_times, strobe_phase=strobe_phase, outputs=outputs)
+    if system.is_hysteretic:
+        return _simulate_hysteretic(system, req, as_xarray)
     traj = _simulate(system, req, _run_paper if system.is_paper_model else _run_extended,
                      as_xarray and phys is None)
     if phys is not None:
@@ -295,6 +306,60 @@ def _to_si(traj, phys, strobe_phase, as_xarray):
         attrs = {"a": traj.a, "Omega": traj.Omega, "eta": traj.eta, **traj.attrs}
         traj.strobe, traj.dense = _datasets(traj.strobe, traj.dense, attrs, strobe_phase,
                                             _SI_ATTRS)
+
+
+def _simulate_hysteretic(system, req, as_xarray):
+    """One validated run of a hysteretic ``system`` through the engine; the Trajectory."""
+    from stickslip.kernels.pwl import loop
+
+    from .pwl_run import run_pwl
+
+    run = run_pwl(system, req)
+    final = np.zeros(eng.N_FINAL)
+    final[eng.FINAL_T], final[eng.FINAL_X] = run.final["t"], run.final["x"]
+    if run.status != loop.RUN_OK:
+        _raise_on_failure(run.status, system, req, final)
+    events = run.events
+    slide_ends = None
+    if "slide_ends" in req.outs:
+        ends = events[(events["code"] == eng.EV_STICK_START)
+                      | (events["code"] == eng.EV_REVERSAL)]
+        slide_ends = np.zeros(ends.size, dtype=[("t", "f8"), ("x", "f8"), ("sticks", "?")])
+        slide_ends["t"], slide_ends["x"] = ends["t"], ends["x"]
+        slide_ends["sticks"] = ends["code"] == eng.EV_STICK_START
+    if "events" not in req.outs:
+        events = events[:0]
+    attrs = {"a": system.a, "Omega": system.Omega, "eta": system.eta,
+             **extended_attrs(system.zeta, system.a_A, system.omega_a, system.phi_A),
+             "alpha": system.alpha, "u_y": system.u_y, "z0": system.z0}
+    traj = Trajectory(
+        a=system.a, Omega=system.Omega, eta=system.eta, t_end=req.t_end,
+        transient=req.transient, events=events, stuck_forever=False, final_state=run.final,
+        status=RUN_STATUS[run.status], n_events=run.n_events, n_vrel_evals=0,
+        slide_ends=slide_ends, attrs=dict(attrs))
+    strobe = dense = None
+    if "strobe" in req.outs:
+        n_idx = req.st_first + np.arange(run.n_strobe)
+        strobe = {"n": n_idx, "t": (2 * math.pi * n_idx + req.window.st_phase - req.phase0)
+                  / system.Omega, "x": run.strobe[:run.n_strobe, 0],
+                  "v": run.strobe[:run.n_strobe, 1], "z": run.strobe[:run.n_strobe, 2]}
+    if "dense" in req.outs:
+        d = run.dense[:run.n_dense]
+        dense = {"t": req.dense_t[:run.n_dense], "x": d[:, 0], "v": d[:, 1], "z": d[:, 2],
+                 "r": d[:, 3], "f": d[:, 4], "sticking": d[:, 5] > 0}
+    if as_xarray:
+        strobe_ds, dense_ds = _datasets(strobe, dense, attrs, req.window.st_phase,
+                                        _DIMENSIONLESS_ATTRS)
+        plastic = {"long_name": "plastic part of the spring z/x_s", "units": "1"}
+        if strobe_ds is not None:
+            strobe_ds["z"] = ("n", strobe["z"], plastic)
+        if dense_ds is not None:
+            dense_ds["z"] = ("t", dense["z"], plastic)
+            dense_ds["r"] = ("t", dense["r"], {"long_name": "spring force r/F_s",
+                                               "units": "1"})
+        strobe, dense = strobe_ds, dense_ds
+    traj.strobe, traj.dense = strobe, dense
+    return traj
 
 
 def _simulate(system, req, run, as_xarray):
