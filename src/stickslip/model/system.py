@@ -90,10 +90,30 @@ class System:
     _q: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        a, om, om_A = self.a, self.Omega, self.Omega_A
+        # the common call gives floats: one chain of type checks, nothing to convert
+        if not (type(a) is type(om) is type(self.eta) is type(self.zeta) is type(self.a_A)
+                is type(self.phi_A) is float and (om_A is None or type(om_A) is float)):
+            self._to_floats()
+            a, om, om_A = self.a, self.Omega, self.Omega_A
+        om_A = om if om_A is None else om_A
+        # plain float comparisons first; the validators (their messages, their
+        # array checks) only for a point outside the ranges
+        if not (_in_model_range(a, om, self.eta)
+                and _in_extended_range(self.zeta, self.a_A, om_A, self.phi_A)):
+            validate_model(a, om, self.eta)
+            validate_extended(self.zeta, self.a_A, om_A, self.phi_A)
+        if not (self.alpha == 1.0 and self.u_y == math.inf and self.z0 == 0.0):
+            alpha, u_y, z0 = validate_spring(self.alpha, self.u_y, self.z0)
+            object.__setattr__(self, "alpha", alpha)
+            object.__setattr__(self, "u_y", u_y)
+            object.__setattr__(self, "z0", z0)
+        object.__setattr__(self, "_q", _common_period(self.a_A, self.Omega, self.omega_a))
+
+    def _to_floats(self):
+        """The model's fields as floats (``Omega_A`` may stay None)."""
         for name in _FIELDS:
             value = getattr(self, name)
-            if type(value) is float:
-                continue  # the common call: nothing to convert
             if value is None and name == "Omega_A":
                 continue
             try:
@@ -101,18 +121,6 @@ class System:
             except (TypeError, ValueError):
                 raise ParameterError(f"{name} must be a real number, got {value!r}") from None
             object.__setattr__(self, name, number)
-        # plain float comparisons first; the validators (their messages, their
-        # array checks) only for a point outside the ranges
-        if not (_in_model_range(self.a, self.Omega, self.eta)
-                and _in_extended_range(self.zeta, self.a_A, self.omega_a, self.phi_A)):
-            validate_model(self.a, self.Omega, self.eta)
-            validate_extended(self.zeta, self.a_A, self.omega_a, self.phi_A)
-        if not (self.alpha == 1.0 and self.u_y == math.inf and self.z0 == 0.0):
-            alpha, u_y, z0 = validate_spring(self.alpha, self.u_y, self.z0)
-            object.__setattr__(self, "alpha", alpha)
-            object.__setattr__(self, "u_y", u_y)
-            object.__setattr__(self, "z0", z0)
-        object.__setattr__(self, "_q", _common_period(self.a_A, self.Omega, self.omega_a))
 
     @property
     def omega_a(self):

@@ -370,7 +370,8 @@ def _simulate(system, req, run, as_xarray):
                                                           system.omega_a, system.phi_A)
     traj = Trajectory(
         a=system.a, Omega=system.Omega, eta=system.eta, t_end=req.t_end,
-        transient=req.transient, events=event_records(ev_buf, n_ev),
+        transient=req.transient,
+        events=event_records(ev_buf, n_ev) if n_ev else np.empty(0, dtype=EVENT_DTYPE),
         stuck_forever=status == eng.RUN_STUCK_FOREVER, final_state=_final_state(final),
         status=RUN_STATUS[status], n_events=int(final[eng.FINAL_EVENTS]),
         n_vrel_evals=int(final[eng.FINAL_EVALS]), attrs=dict(ext))
@@ -446,7 +447,7 @@ def _run_request(Omega, t_end, *, transient, phase0, start_sliding, x0, v0, root
     dense_t = _dense_times(outs, sample_times, t_end)
     k_end, th_end = _split(phase0 + Omega * t_end)
     k_rec, th_rec = _split(phase0 + Omega * transient)
-    st_first, st_buf = 0, np.zeros((0, 2))
+    st_first, st_buf = 0, _NO_ROWS_2
     if "strobe" in outs:
         strobe_phase = validate_finite("strobe_phase",
                                        0.0 if strobe_phase is None else strobe_phase)
@@ -462,7 +463,7 @@ def _run_request(Omega, t_end, *, transient, phase0, start_sliding, x0, v0, root
                     validate_finite("v0", v0), root_tol, int(max_events),
                     int(max_stored_events), outs,
                     eng.Window(k_end, th_end, k_rec, th_rec, strobe_phase), st_first, st_buf,
-                    dense_t, np.zeros((dense_t.size, 3)))
+                    dense_t, np.zeros((dense_t.size, 3)) if dense_t.size else _NO_ROWS_3)
 
 
 def _dense_times(outs, sample_times, t_end):
@@ -477,6 +478,13 @@ def _dense_times(outs, sample_times, t_end):
                          or np.any(np.diff(dense_t) < 0)):
         raise ParameterError("sample_times must be sorted and lie in [0, t_end]")
     return dense_t
+
+
+# Zero-length buffers of the outputs not asked for (nothing is ever written into them,
+# so every run shares these; a fresh np.zeros costs ~0.15 us each, a call makes five)
+_NO_ROWS_2 = np.zeros((0, 2))
+_NO_ROWS_3 = np.zeros((0, 3))
+_NO_MAPS = np.zeros((0, 2, 2))
 
 
 def _store_guess(system, req):
@@ -496,7 +504,7 @@ def _run_paper(system, req):
     final = np.zeros(eng.N_FINAL)
     out = eng.Outputs(np.empty((guess if "events" in req.outs else 0, 4)),
                       np.empty((guess if "slide_ends" in req.outs else 0, 3)), req.st_buf,
-                      req.dense_t, req.dense_buf, np.zeros((0, 2, 2)), np.zeros((0, 3)), final)
+                      req.dense_t, req.dense_buf, _NO_MAPS, _NO_ROWS_3, final)
     status, n_ev, n_se, n_st, n_d, ev_buf, se_buf = eng.run_point(
         system.a, system.Omega, system.eta, req.x0, req.v0, req.phase0, req.sig_start, w,
         req.root_tol, req.max_events, req.max_store, out)
@@ -518,7 +526,7 @@ def _run_extended(system, req):
         w.k_rec, w.th_rec, req.root_tol, req.max_events, req.max_store,
         np.empty((guess if "events" in req.outs else 0, 4)),
         np.empty((guess if "slide_ends" in req.outs else 0, 3)), w.st_phase, req.st_buf,
-        req.dense_t, req.dense_buf, final, np.zeros((0, 2, 2)), np.zeros((0, 3)))
+        req.dense_t, req.dense_buf, final, _NO_MAPS, _NO_ROWS_3)
     _check_stored(n_ev, n_se, req.max_store)
     return status, n_ev, n_se, n_st, n_d, ev_buf, se_buf, final
 
@@ -531,6 +539,8 @@ def _check_stored(n_ev, n_se, max_store):
 
 
 def _raise_on_failure(status, system, req, final):
+    if status == eng.RUN_OK or status == eng.RUN_STUCK_FOREVER:
+        return  # (the message below is built only for a failure)
     model = "" if system.is_paper_model else (f", zeta={system.zeta}, a_A={system.a_A}, "
                                               f"Omega_A={system.omega_a}")
     where = (f"(a={system.a}, Omega={system.Omega}, eta={system.eta}{model}, stopped at "
