@@ -4,12 +4,13 @@ A phase of any system the engine runs is a linear, autonomous system ``Y' = M Y`
 in an augmented state: the mechanical state (positions, velocities, internal
 element states such as a spring's plastic part) followed by the forcing's own
 state (the sin and cos of each harmonic, a constant 1), so that the forcing is
-part of the flow and not a term beside it.  Over a step of length ``h`` with
-``|M| h <= STEP_NORM`` the Taylor series of ``exp(M s) Y0`` is summed to
-``N_TERMS`` terms; its truncation error, ``STEP_NORM**(N+1) / (N+1)!`` relative to
-``|Y0|`` (~4e-24), is far below rounding, so the series *is* the closed-form flow
-to the last bit that matters, for any matrix: defective ones (a free mass, a
-sticking constraint, critical damping) included, which modal forms cannot take.
+part of the flow and not a term beside it.  Over a step the Taylor series of
+``exp(M s) Y0`` is summed to ``N_TERMS`` terms, the step chosen from the series
+itself (:func:`step_length`) so that the truncated tail is below ``TAIL`` of the
+state and no term outgrows it by more than ``GROWTH``: the series *is* the
+closed-form flow to the last bit that matters, for any matrix -- defective ones
+(a free mass, a sticking constraint, critical damping) included, which modal forms
+cannot take.
 
 An event function is a row ``c`` of the augmented state: ``g(s) = c . Y(s)``, so on
 a step it is the polynomial ``sum_j (c . T_j) s**j`` and its derivatives are
@@ -30,8 +31,13 @@ from numba import njit  # noqa: E402
 
 #: Terms of the Taylor series of the flow over one step.
 N_TERMS = 30
-#: |M|_inf h of a step: the series' tail is below STEP_NORM**N_TERMS / N_TERMS!.
-STEP_NORM = 2.0
+#: The longest step in units of 1/|M|_inf: with |M| h <= N_TERMS / 2 each term past
+#: the last computed one is at most half the one before.
+STEP_NORM = N_TERMS / 2
+#: A step's terms may grow to GROWTH times the state (rounding then stays ~GROWTH eps).
+GROWTH = 4.0
+#: The last computed term (a bound on the truncated tail) is at most TAIL of the state.
+TAIL = 1e-17
 #: Iterations of one root search (each at least halves the distance to a zero or
 #: proves a step free of one); past it the search reports ROOT_BUDGET.
 ROOT_ITERATIONS = 400
@@ -44,34 +50,88 @@ EPS = 2.220446049250313e-16
 
 
 @njit(cache=True)
-def matrix_norm(M, act):
-    """The infinity norm of M restricted to the active states ``act`` (max row sum)."""
+def compress(M, rows, n_rows, act, Mc, rows_c):
+    """M and the event rows restricted to the active states ``act`` (contiguous copies).
+
+    The states outside ``act`` (a support that does not move) are zero in every
+    phase, so the flow and the rows never need them; the small dense copies keep the
+    series' loops short and contiguous.
+    """
+    na = act.shape[0]
+    for i in range(na):
+        for k in range(na):
+            Mc[i, k] = M[act[i], act[k]]
+    for r in range(n_rows):
+        for k in range(na):
+            rows_c[r, k] = rows[r, act[k]]
+
+
+@njit(cache=True)
+def matrix_norm(Mc, d):
+    """The infinity norm (max row sum) of the d x d matrix Mc."""
     best = 0.0
-    for i in act:
+    for i in range(d):
         row = 0.0
-        for j in act:
-            row += abs(M[i, j])
+        for j in range(d):
+            row += abs(Mc[i, j])
         if row > best:
             best = row
     return best
 
 
 @njit(cache=True)
-def taylor_terms(M, act, y0, T):
-    """T[j] = M^j y0 / j!  for j < N_TERMS (the step's state is sum_j T[j] s^j).
-
-    Only the active states ``act`` are computed: the others (a support that does
-    not move) stay zero in every phase, and so do their rows of T.
-    """
-    for i in act:
+def taylor_terms(Mc, d, y0, T):
+    """T[j] = Mc^j y0 / j!  for j < N_TERMS (the step's state is sum_j T[j] s^j)."""
+    for i in range(d):
         T[0, i] = y0[i]
     for j in range(1, N_TERMS):
         inv = 1.0 / j
-        for i in act:
+        for i in range(d):
             acc = 0.0
-            for k in act:
-                acc += M[i, k] * T[j - 1, k]
+            for k in range(d):
+                acc += Mc[i, k] * T[j - 1, k]
             T[j, i] = acc * inv
+
+
+@njit(cache=True)
+def step_length(T, d, norm_m):
+    """The longest step the computed series ``T`` covers exactly.
+
+    With ``n_j = |T_j|_inf`` (``T_j = M^j y0 / j!``, independent of the step), ``h``
+    keeps the last term ``n_{N-1} h^(N-1) <= TAIL n_0`` -- since
+    ``|T_{j+1}| <= |M| |T_j| / (j + 1)`` and ``|M| h <= N_TERMS / 2``, every term past
+    it is at most half the one before, so the truncated tail is below it -- and every
+    term ``n_j h^j <= GROWTH n_0`` (rounding stays a few ulps).  A slow phase (a block
+    stuck to a slowly moving support) gets long steps, a fast one short, from the
+    state's own series rather than from ``|M|``'s worst case.
+    """
+    h = STEP_NORM / max(norm_m, 1e-300)
+    ref = 0.0
+    for i in range(d):
+        ref = max(ref, abs(T[0, i]))
+    last = 0.0
+    for i in range(d):
+        last = max(last, abs(T[N_TERMS - 1, i]))
+    if ref == 0.0:
+        return h
+    if last > 0.0:
+        h = min(h, (TAIL * ref / last) ** (1.0 / (N_TERMS - 1)))
+    for _ in range(4):  # shrink h while a term outgrows the state (rare: a few times)
+        worst = 0.0
+        j_worst = 1
+        hp = 1.0
+        for j in range(1, N_TERMS):
+            hp *= h
+            nj = 0.0
+            for i in range(d):
+                nj = max(nj, abs(T[j, i]))
+            if nj * hp > worst:
+                worst = nj * hp
+                j_worst = j
+        if worst <= GROWTH * ref:
+            return h
+        h *= 0.99 * (GROWTH * ref / worst) ** (1.0 / j_worst)
+    return h
 
 
 @njit(cache=True)

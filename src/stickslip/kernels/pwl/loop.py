@@ -120,7 +120,7 @@ def _search(T, rows, touch, n_rows, starting, h, root_tol, g):
     best = h
     who = -1
     for k in range(n_rows):
-        F.row_coefficients(T, L.DIM, rows[k], g)
+        F.row_coefficients(T, T.shape[1], rows[k], g)
         scale, _, b2, b3 = F.majorant(g, best)
         tol_g = 64.0 * F.EPS * scale
         s0 = 0.0
@@ -161,7 +161,6 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
     Returns ``(status, n_stored_events, ev_buf, n_dense, n_strobe)``.
     """
     M = np.zeros((L.DIM, L.DIM))
-    T = np.zeros((F.N_TERMS, L.DIM))
     y = np.zeros(L.DIM)
     ys = np.zeros(L.DIM)
     g = np.zeros(F.N_TERMS)
@@ -195,18 +194,30 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
     status = RUN_OK
     starting = True
     n_rows = _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner)
-    h_max = F.STEP_NORM / max(F.matrix_norm(M, act), 1e-300)
+    na = act.shape[0]
+    Mc = np.zeros((na, na))
+    rows_c = np.zeros((MAX_EVENT_ROWS, na))
+    yc = np.zeros(na)
+    ycs = np.zeros(na)
+    T = np.zeros((F.N_TERMS, na))
+    F.compress(M, rows, n_rows, act, Mc, rows_c)
+    norm_m = F.matrix_norm(Mc, na)
     while t < t_end:
-        h = min(h_max, t_end - t)
-        F.taylor_terms(M, act, y, T)
-        out, s, k = _search(T, rows, touch, n_rows, starting, h, root_tol, g)
+        for i in range(na):
+            yc[i] = y[act[i]]
+        F.taylor_terms(Mc, na, yc, T)
+        h = min(F.step_length(T, na, norm_m), t_end - t)
+        out, s, k = _search(T, rows_c, touch, n_rows, starting, h, root_tol, g)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
             break
-        i_d = _sample_into(par, T, t, s, dense_t, dense_buf, i_d, ph, sg, f_int, frow, ys)
-        i_s = _sample_into(par, T, t, s, strobe_t, strobe_buf, i_s, ph, sg, f_int, frow,
-                           ys)
-        F.state_at(T, L.DIM, s, y)
+        i_d = _sample_into(par, T, act, t, s, dense_t, dense_buf, i_d, ph, sg, f_int, frow,
+                           ys, ycs)
+        i_s = _sample_into(par, T, act, t, s, strobe_t, strobe_buf, i_s, ph, sg, f_int,
+                           frow, ys, ycs)
+        F.state_at(T, na, s, yc)
+        for i in range(na):
+            y[act[i]] = yc[i]
         if k < 0 and h == t_end - t:
             t = t_end
         else:
@@ -239,7 +250,8 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
             status = RUN_EVENT_BUDGET
             break
         n_rows = _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner)
-        h_max = F.STEP_NORM / max(F.matrix_norm(M, act), 1e-300)
+        F.compress(M, rows, n_rows, act, Mc, rows_c)
+        norm_m = F.matrix_norm(Mc, na)
         starting = True
     final[FIN_T] = t
     final[FIN_X] = y[L.X]
@@ -254,7 +266,7 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
 
 
 @njit(cache=True)
-def _sample_into(par, T, t0, s_hi, times, buf, i, ph, sg, f_int, frow, y):
+def _sample_into(par, T, act, t0, s_hi, times, buf, i, ph, sg, f_int, frow, y, yc):
     """Samples at times in [t0, t0 + s_hi] from the step's series; the next index.
 
     Columns (x, v, z) for a section, and (x, v, z, r, f, sticking) for dense output,
@@ -263,7 +275,9 @@ def _sample_into(par, T, t0, s_hi, times, buf, i, ph, sg, f_int, frow, y):
     """
     n = times.shape[0]
     while i < n and times[i] <= t0 + s_hi:
-        F.state_at(T, L.DIM, max(times[i] - t0, 0.0), y)
+        F.state_at(T, act.shape[0], max(times[i] - t0, 0.0), yc)
+        for k in range(act.shape[0]):
+            y[act[k]] = yc[k]
         buf[i, 0] = y[L.X]
         buf[i, 1] = y[L.V]
         buf[i, 2] = y[L.Z]

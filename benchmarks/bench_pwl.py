@@ -1,0 +1,89 @@
+"""Cost per event of the engine that takes the system as data, beside the closed forms.
+
+Not a test; run on demand (``python benchmarks/bench_pwl.py --report
+benchmarks/REPORT-pwl.md``).  One process, one thread, after JIT warm-up; a = 10,
+eta = 1/3, Omega in {0.09, 0.6}; every case through :func:`stickslip.simulate` with
+its events stored, as a user gets them (the engine in the linear limit through
+``solve.pwl_run.run_pwl``, which ``simulate`` sends only hysteretic systems to):
+
+* ``paper``: the paper's closed-form kernel (zeta = 0, linear spring);
+* ``extended``: the extended kernel, zeta = 0.05;
+* ``engine, linear``: the engine on the paper's model (alpha = 1): the price of one
+  code for any matrix;
+* ``hysteretic``: alpha = 0.1, u_y = 1, and the same with zeta = 0.05.
+
+Interleaved repeats (every case once per round), thread CPU time (less disturbed by
+the other processes of a shared machine than wall time); medians and the ratios of
+medians from this one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import platform
+import statistics
+import time
+
+from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+
+from stickslip import System, simulate
+from stickslip.solve.pwl_run import run_pwl
+from stickslip.solve.trajectory import _run_request
+
+A, ETA = 10.0, 1 / 3
+CASES = [  # (name, System keywords, through the engine even where simulate would not)
+    ("paper", {}, False),
+    ("extended zeta=0.05", {"zeta": 0.05}, False),
+    ("engine, linear", {}, True),
+    ("hysteretic alpha=0.1 u_y=1", {"alpha": 0.1, "u_y": 1.0}, False),
+    ("hysteretic + zeta=0.05", {"alpha": 0.1, "u_y": 1.0, "zeta": 0.05}, False),
+]
+
+
+def _runner(Om, kw, engine, periods):
+    system = System(A, Om, ETA, **kw)
+    t_end = periods * 2 * math.pi / Om
+    if not engine:
+        return lambda: simulate(system, t_end).n_events
+    req = _run_request(Om, t_end, transient=0.0, phase0=0.0, start_sliding=None, x0=0.0,
+                       v0=0.0, root_tol=1e-13, max_events=10**8, max_stored_events=10**8,
+                       dt=None, sample_times=None, strobe_phase=None, outputs=None)
+    return lambda: run_pwl(system, req).n_events
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--periods", type=int, default=200, help="forcing periods a run")
+    p.add_argument("--repeats", type=int, default=7)
+    add_report_option(p)
+    args = p.parse_args(argv)
+    rows = []
+    for Om in (0.09, 0.6):
+        runs = {name: _runner(Om, kw, eng, args.periods) for name, kw, eng in CASES}
+        n_ev = {name: run() for name, run in runs.items()}  # warm-up (JIT) and counts
+        times = {name: [] for name in runs}
+        for _ in range(args.repeats):
+            for name, run in runs.items():
+                t0 = time.thread_time()
+                run()
+                times[name].append(time.thread_time() - t0)
+        per = {name: statistics.median(ts) / n_ev[name] * 1e9 for name, ts in times.items()}
+        for name, _, _ in CASES:
+            rows.append((Om, name, n_ev[name], per[name], per[name] / per["paper"],
+                         per[name] / per["extended zeta=0.05"]))
+    lines = ["# The engine that takes the system as data: cost per event", "",
+             f"`python benchmarks/bench_pwl.py --periods {args.periods} --repeats "
+             f"{args.repeats}`, {platform.node()} ({platform.processor() or 'cpu'}), "
+             f"{time.strftime('%Y-%m-%d')}; a = {A}, eta = 1/3, {args.periods} forcing periods "
+             f"a run, events stored (through `simulate`); thread CPU time, median of "
+             f"{args.repeats} interleaved rounds.", "",
+             "| Omega | case | events | ns / event | / paper | / extended |",
+             "|---|---|---|---|---|---|"]
+    for Om, name, n, ns, rp, re in rows:
+        lines.append(f"| {Om} | {name} | {n} | {ns:.0f} | {rp:.1f} | {re:.2f} |")
+    emit_report(lines, args.report)
+
+
+if __name__ == "__main__":
+    main()
