@@ -131,9 +131,9 @@ def _events(m, ph):
         sig, g0 = ph.sig, ph.guard_until
         evs.append(("slide_end", lambda t, y: 1.0 if t < g0 else sig * (y[IV] - m.B(t)[1])))
     if m.plastic:
-        if ph.s == 0:
-            evs.append(("yield", lambda t, y: m.u_y - y[IZ]))
-            evs.append(("yield", lambda t, y: m.u_y + y[IZ]))
+        if ph.s == 0:  # z resting on a bound (stuck with x_A = x_B: u' = 0) is inside
+            evs.append(("yield", lambda t, y: (m.u_y - y[IZ]) or 1e-300))
+            evs.append(("yield", lambda t, y: (m.u_y + y[IZ]) or 1e-300))
         else:
             s = ph.s
             evs.append(("unyield", lambda t, y: s * (y[IV] - m.A(t)[1])))
@@ -306,9 +306,10 @@ def reference_run(a, Omega, eta, t_end, *, zeta=0.0, alpha=1.0, u_y=math.inf, z0
     _record(run, stamps, y)
     t = 0.0
     yield_start = (t, y[IX] - m.A(t)[0]) if ph.s else None
+    stalled = 0
     while t < t_end:
-        if len(run.events) > max_events:
-            raise ValueError(f"event budget {max_events} spent at t = {t}")
+        if len(run.events) > max_events or stalled > 8:
+            raise ValueError(f"event budget {max_events} spent, or no progress, at t = {t}")
         evs = _events(m, ph)
         sol = solve_ivp(_rhs(m, ph), (t, t_end), y, method="DOP853", rtol=RTOL, atol=ATOL,
                         events=[fn for _, fn in evs], dense_output=True, max_step=MAX_STEP)
@@ -322,6 +323,7 @@ def reference_run(a, Omega, eta, t_end, *, zeta=0.0, alpha=1.0, u_y=math.inf, z0
         if ph.stick:  # sticking kinematics, exact
             xB, uB, _, _ = m.B(t_new)
             y[IX], y[IV] = xB + ph.lam, uB
+        stalled = stalled + 1 if t_new == t else 0
         t = t_new
         if not hit:
             break
