@@ -89,7 +89,7 @@ def test_dense_friction_force_is_x_double_dot_plus_x():
 
 def test_physical_dashpot_and_spring_support_map_onto_system():
     p = PhysicalSystem(**PHYS, c=8.0, A_A=0.05, omega_A=17.0, phi_A=0.5)
-    s = p.system()
+    s = System(**p.model_parameters())
     assert s.zeta == pytest.approx(8.0 / (2 * math.sqrt(800.0 * 2.0)))  # 0.1
     assert s.a_A == pytest.approx(1.0) and s.Omega_A == pytest.approx(17.0 / OMEGA)
     assert s.phi_A == 0.5 and not s.is_paper_model

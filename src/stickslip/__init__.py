@@ -37,6 +37,7 @@ _LAZY = {
     "ParameterError": "model.params", "PhysicalSystem": "model.params",
     "Scales": "model.params", "System": "model.system",
     "read_record": "records", "isolator_response": "records",
+    "isolator_spectrum": "records.spectrum",
 }
 
 from stickslip import _compat  # noqa: E402  (the flat layout's module names stay importable)

@@ -154,6 +154,43 @@ def _cmd_sweep(args):
     return 0
 
 
+def _cmd_continue(args):
+    """Continue a periodic orbit in one parameter (and, asked, a boundary in a second)."""
+    _check_model_arguments(args)
+    if (args.boundary_in is None) != (args.boundary_stop is None):
+        raise _usage_error("--boundary-in PARAMETER2 and --boundary-stop VALUE go together")
+    if (args.x0 is None) != (args.v0 is None):
+        raise _usage_error("--x0 and --v0 go together (the orbit's state at forcing phase 0)")
+    _check_writable(args.out)
+    from stickslip.continuation import continue_boundary, continue_orbit
+    from stickslip.model.io import cf_attrs, write_netcdf
+
+    model = {"zeta": args.zeta, "a_A": args.a_A, "phi_A": args.phi_A}
+    if args.Omega_A is not None:
+        model["Omega_A"] = args.Omega_A
+    start = dict(parameter=args.parameter, x0=args.x0, v0=args.v0, period=args.period,
+                 step=args.step, **model)
+    if args.boundary_in is None:
+        ds = continue_orbit(args.a, args.Omega, args.eta, stop=args.stop, **start)
+        flags = ds["bifurcation"].attrs["flag_meanings"].split()
+        found = [f"{flags[int(f)]} at {args.parameter}={float(p):.6g}"
+                 for f, p in zip(ds["bifurcation"].values, ds[args.parameter].values)
+                 if 0 < int(f) and flags[int(f)] != "end"]
+        what = f"{ds.sizes['step']} orbits" + (f"; {', '.join(found)}" if found else "")
+    else:
+        ds = continue_boundary(args.a, args.Omega, args.eta, toward=args.stop,
+                               parameter2=args.boundary_in, stop=args.boundary_stop,
+                               **start)
+        what = f"{ds.sizes['point']} boundary points"
+    title = ds.attrs.get("title") or (f"{args.boundary_in} boundary curve of the orbit "
+                                      f"continued in {args.parameter}")
+    for key, value in cf_attrs(title, history="stickslip continue").items():
+        ds.attrs.setdefault(key, value)
+    write_netcdf(ds, args.out)
+    print(f"{what} written to {args.out}; {ds.attrs['end_reason']}", file=sys.stderr)
+    return 0
+
+
 def _cmd_check_config(args):
     """Validate a config file; print its scenes and where its results and archive go."""
     from pathlib import Path
@@ -241,6 +278,13 @@ _COMMAND_TEXTS = {
     "sweep": ("run one sweep scene of a config in-process",
               "Run one chunked scene (kind sweep, bifurcation or map_comparison) of a config "
               "through the workflow's code, without Snakemake, and write its dataset."),
+    "continue": ("continue a periodic orbit (or a boundary) in a parameter",
+                 "Pseudo-arclength continuation of a periodic orbit of the stroboscopic map "
+                 "from the point --a/--Omega/--eta in --parameter up to --stop, with folds, "
+                 "period doublings and event-structure boundaries located on the way; with "
+                 "--boundary-in P2 --boundary-stop S2, the first event-structure boundary "
+                 "found towards --stop is followed in P2 up to S2 instead.  Writes CF NetCDF "
+                 "(stickslip.continuation; docs/continuation.md)."),
     "check-config": ("validate a config file (as make study does first)",
                      "Read a YAML config (a syntax error is reported with its line and "
                      "column), validate every scene's settings, and print where its "
@@ -280,12 +324,46 @@ def build_parser():
     p.add_argument("--version", action="version", version=f"stickslip {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    for add in (_add_simulate, _add_classify, _add_warmup, _add_sweep, _add_check_config,
-                _add_verify, _add_figures_from_archive):
+    for add in (_add_simulate, _add_classify, _add_continue, _add_warmup, _add_sweep,
+                _add_check_config, _add_verify, _add_figures_from_archive):
         add(sub)
     from stickslip.records.cli import add_isolator_command  # stickslip isolator
-    add_isolator_command(sub)
+    add_isolator_command(sub).set_defaults(func=_cmd_isolator)
     return p
+
+
+def _cmd_isolator(args):
+    """``stickslip isolator``: the records layer's handler, with the figure drawn here."""
+    from stickslip.records.cli import run_isolator
+
+    for path in (args.out, args.plot):
+        if path is not None:
+            _check_writable(path)  # before the run
+    return run_isolator(args, plot=_plot_record_response)
+
+
+def _plot_record_response(ds, path):
+    """Draw one record's response at ``path`` (.png or .pdf).
+
+    The figure of :func:`stickslip.paper.record_figures.record_response_figure`.
+
+    Raises
+    ------
+    ImportError
+        matplotlib (the ``[plot]`` extra) is not installed.
+    """
+    from pathlib import Path
+
+    from stickslip.model.extras import require
+
+    require("plot", "matplotlib", what="stickslip isolator --plot")
+
+    from stickslip.paper.figure_files import save
+    from stickslip.paper.record_figures import record_response_figure
+
+    path = Path(path)
+    fig = record_response_figure(ds)
+    save(fig, path.with_suffix(""), formats=(path.suffix.lower().lstrip("."),))
 
 
 def _add_simulate(sub):
@@ -349,6 +427,34 @@ def _add_sweep(sub):
     w.set_defaults(func=_cmd_sweep)
 
 
+def _add_continue(sub):
+    """The ``continue`` subcommand."""
+    c = _subcommand(sub, "continue")
+    for name, help_ in (("a", "base amplitude a = A/x_s (>= 0)"),
+                        ("Omega", "frequency ratio Omega = omega_b/omega (> 0)"),
+                        ("eta", "friction ratio eta = F_k/F_s (0 <= eta <= 1)")):
+        c.add_argument(f"--{name}", type=float, required=True, help=f"start point: {help_}")
+    c.add_argument("--parameter", required=True, choices=("a", "Omega", "eta", "zeta", "a_A"),
+                   help="the continuation parameter")
+    c.add_argument("--stop", type=float, required=True,
+                   help="its end value (with --boundary-in: the direction in which the "
+                        "boundary is looked for)")
+    c.add_argument("--period", type=int, default=None,
+                   help="the orbit's period in forcing periods (default: the classifier's)")
+    c.add_argument("--x0", type=float, default=None, help="guess of the orbit's x at phase 0")
+    c.add_argument("--v0", type=float, default=None, help="guess of the orbit's v at phase 0")
+    c.add_argument("--step", type=float, default=0.01,
+                   help="initial step (default %(default)s)")
+    c.add_argument("--boundary-in", default=None, metavar="PARAMETER2",
+                   choices=("a", "Omega", "eta", "zeta", "a_A", "Omega_A"),
+                   help="follow the first boundary found in this second parameter")
+    c.add_argument("--boundary-stop", type=float, default=None, metavar="VALUE",
+                   help="end value of PARAMETER2")
+    _add_model_arguments(c)
+    c.add_argument("--out", required=True, metavar="FILE.nc", help="output NetCDF file")
+    c.set_defaults(func=_cmd_continue)
+
+
 def _add_check_config(sub):
     """The ``check-config`` subcommand."""
     c = _subcommand(sub, "check-config")
@@ -399,7 +505,7 @@ def _cmd_verify(args):
 #: files), matched by name so that catching them never imports the solver; with
 #: OSError (missing or unwritable paths) they end the CLI with one line on stderr.
 _EXPECTED = {"ParameterError": 2, "ConfigError": 2, "SimulationError": 1,
-             "CorruptDatasetError": 1}
+             "CorruptDatasetError": 1, "ContinuationError": 1}
 
 
 def _exit_code(exc):

@@ -569,7 +569,7 @@ _KEYS_INT = ("response", "period", "n_stick_per_period", "n_reversals_per_period
 
 def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, p_max,
             lyap_tol, threads, root_tol, max_periods, max_events, newton_iters, exp_rtol,
-            phase0=0.0, model=None, q=1):
+            phase0=0.0, model=None, q=1, bar=None):
     """Adaptive settling of every point (see the module docs); returns (out, P, final, status).
 
     The first run is ``n_transient + n_record`` periods; a point its record does
@@ -585,6 +585,8 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
     ``q`` periods (:mod:`stickslip.solve.strobe_map`): run lengths are rounded up to
     whole map steps and periods are multiples of ``q``.  ``q = 0`` (quasi-periodic
     forcing: no map) classifies the first record alone, without Newton's method.
+    ``bar`` (a progress bar, :mod:`stickslip.model.progress`) advances by the points
+    settled.
     """
     if n_record < 8:
         raise ParameterError(f"n_record must be >= 8 for a meaningful record, got {n_record}")
@@ -618,14 +620,27 @@ def _settle(a, Omega, eta, x0, v0, *, n_transient, n_record, strobe_phase, tol, 
                                                          (a.size,)))
                  for k, c in model.items()}
     st = _Settling(StrobeMap(a, Omega, eta, model, q, phase0), opts, x0, v0, phase0)
+    done = _advance(bar, st.settled, 0)
     # every pass either settles a point or spends at least n_record periods of its budget
     for k_pass in range(opts.max_steps // opts.n_record + 1):
         st.newton_pass()
         if not st.extend(k_pass):
             break
+        done = _advance(bar, st.settled, done)
+    if bar is not None:
+        bar.update(a.size - done)  # the rest: settled now, or out of budget
     st.minimal_periods()
     st.orbit_slide_ends()
     return st.finish()
+
+
+def _advance(bar, settled, done):
+    """Move ``bar`` on to the number of settled points; returns it (never moves back)."""
+    if bar is None:
+        return done
+    n = max(done, int(np.count_nonzero(settled)))
+    bar.update(n - done)
+    return n
 
 
 @dataclass(frozen=True)
@@ -875,7 +890,7 @@ def _model_of(system):
 
 
 def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase, tol, p_max,
-                     lyap_tol, threads, root_tol, phase0=0.0, model=None, **settle):
+                     lyap_tol, threads, root_tol, phase0=0.0, model=None, bar=None, **settle):
     """Settle and label every point; returns ``(out, P, r)`` with ``r`` holding the
     final state and status of each point's last run (see :func:`_settle`).
 
@@ -889,7 +904,7 @@ def _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
                                                     "newton_iters", "exp_rtol")}
     common = dict(n_transient=n_transient, n_record=n_record, strobe_phase=strobe_phase,
                   tol=tol, p_max=p_max, lyap_tol=lyap_tol, threads=threads, root_tol=root_tol,
-                  **opts)
+                  bar=bar, **opts)
     if model is None:
         out, P, final, status = _settle(a, Omega, eta, x0, v0, phase0=phase0, **common)
         return out, P, {"final": final, "status": status}
@@ -1027,7 +1042,7 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
                    p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], threads=None,
                    root_tol=None, max_periods=DEFAULTS["max_periods"],
                    max_events=DEFAULTS["max_events"], newton_iters=DEFAULTS["newton_iters"],
-                   exp_rtol=DEFAULTS["exp_rtol"]):
+                   exp_rtol=DEFAULTS["exp_rtol"], progress=None):
     """Classify many points at once; returns an ``xarray.Dataset`` along ``point``.
 
     ``a``, ``Omega``, ``eta``, ``x0``, ``v0``, ``phase0`` broadcast to one set of
@@ -1042,20 +1057,24 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     non-zero ``zeta`` or ``a_A`` runs the extended model for the whole batch,
     settled as in :func:`classify` (points grouped by their common forcing
     period); they are then coordinates along ``point`` too.  ``a`` may be a
-    :class:`stickslip.System`.
+    :class:`stickslip.System`.  ``progress``: a bar over the points settled, on
+    stderr (None: only on a terminal; True; False; :mod:`stickslip.model.progress`).
 
     Raises
     ------
     ParameterError
         As :func:`classify`.
     """
+    from stickslip.model.progress import progress_bar
+
     a_, om_, eta_, x0_, v0_, ph_, model = _batch_points(a, Omega, eta, zeta, a_A, Omega_A,
                                                         phi_A, x0, v0, phase0)
-    out, P, r = _run_and_analyse(a_, om_, eta_, x0_, v0_, n_transient, n_record, strobe_phase,
-                                 tol, p_max, lyap_tol, threads, root_tol, phase0=ph_,
-                                 model=model, max_periods=max_periods,
-                                 max_events=max_events, newton_iters=newton_iters,
-                                 exp_rtol=exp_rtol)
+    with progress_bar(a_.size, "classify_batch", progress, unit="point") as bar:
+        out, P, r = _run_and_analyse(a_, om_, eta_, x0_, v0_, n_transient, n_record,
+                                     strobe_phase, tol, p_max, lyap_tol, threads, root_tol,
+                                     phase0=ph_, model=model, max_periods=max_periods,
+                                     max_events=max_events, newton_iters=newton_iters,
+                                     exp_rtol=exp_rtol, bar=bar)
     ds = _batch_dataset(out, r, a_, om_, eta_)
     ds.attrs.update({"n_transient": n_transient, "n_record": n_record,
                      "strobe_phase": strobe_phase, "tol": tol, "p_max": p_max,

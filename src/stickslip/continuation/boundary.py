@@ -66,7 +66,7 @@ def _to_boundary(model, pt, direction, stop, tol, step, max_steps, kind="event")
 def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2, stop,
                       kind="event",
                       x0=None, v0=None, period=None, step=0.01, step2=0.01, min_step2=1e-5,
-                      max_step2=0.05, max_points=400, tol=1e-12, **model):
+                      max_step2=0.05, max_points=400, tol=1e-12, progress=None, **model):
     """Locate a boundary of an orbit's branch in ``parameter``; follow it in ``parameter2``.
 
     Parameters
@@ -100,6 +100,9 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         Bound on attempted curve points; reaching it ends the curve with that reason.
     tol : float
         Newton's tolerance on the scaled residual.
+    progress : bool or None
+        A bar on stderr of the way covered in ``parameter2`` towards ``stop`` (in %):
+        None (default) only on a terminal, True always, False never.
     **model
         ``zeta``, ``a_A``, ``Omega_A``, ``phi_A``.
 
@@ -123,12 +126,16 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
     params, toward, period, stop = _validated_curve(
         a, Omega, eta, model, parameter, toward, parameter2, stop, kind, x0, v0, period,
         step, step2, min_step2, max_step2, max_points, tol)
+    from stickslip.model.progress import progress_bar
+
     t0 = time.perf_counter()
     m = Model(params, parameter, period or 0)
-    pt, name, side = _first_boundary(m, params, parameter, toward, x0, v0, tol, step, kind)
-    curve = [_Entry({parameter: pt.u[2], parameter2: params[parameter2]}, pt, name)]
-    end_reason = _follow_curve(m, params, parameter, parameter2, stop, curve, side, step,
-                               step2, min_step2, max_step2, max_points, tol, kind)
+    with progress_bar(100, f"continue_boundary in {parameter2}", progress, unit="%") as bar:
+        pt, name, side = _first_boundary(m, params, parameter, toward, x0, v0, tol, step,
+                                         kind)
+        curve = [_Entry({parameter: pt.u[2], parameter2: params[parameter2]}, pt, name)]
+        end_reason = _follow_curve(m, params, parameter, parameter2, stop, curve, side, step,
+                                   step2, min_step2, max_step2, max_points, tol, kind, bar)
     return _curve_dataset(m, params, parameter, parameter2, curve, end_reason,
                           time.perf_counter() - t0)
 
@@ -190,12 +197,13 @@ def _first_boundary(m, params, parameter, toward, x0, v0, tol, step, kind):
 
 
 def _follow_curve(m, params, parameter, parameter2, stop, curve, side, step, step2,
-                  min_step2, max_step2, max_points, tol, kind):
+                  min_step2, max_step2, max_points, tol, kind, bar=None):
     """Follow the boundary curve from ``curve``'s one point to ``stop``; the end reason.
 
     Natural continuation in the drive parameter (``parameter2`` first), the roles of
     the two parameters swapped where the curve is steep or turns; ``curve`` is
-    extended in place.
+    extended in place.  ``bar`` (a progress bar over 100) shows the share of the way
+    from the start to ``stop`` in ``parameter2`` covered so far.
     """
     lo2, hi2 = sorted((params[parameter2], stop))
     drive, free = parameter2, parameter
@@ -232,6 +240,7 @@ def _follow_curve(m, params, parameter, parameter2, stop, curve, side, step, ste
         if got is not None:
             pt, name, side_found = got
             curve.append(_Entry({drive: nxt, free: pt.u[2]}, pt, name))
+            _show_share(bar, curve[0].vals[parameter2], curve[-1].vals[parameter2], stop)
             side = side_found
             since_swap += 1
             h = min(max_step2 * unit, 1.5 * h)
@@ -252,6 +261,15 @@ def _follow_curve(m, params, parameter, parameter2, stop, curve, side, step, ste
                       f"min_step2={min_step2:g}")
         break
     return end_reason
+
+
+def _show_share(bar, start, value, stop):
+    """Move ``bar`` (over 100) to the share of ``start -> stop`` that ``value`` reached."""
+    if bar is None or stop == start:
+        return
+    share = int(100 * min(1.0, max(0.0, (value - start) / (stop - start))))
+    if share > bar.n:
+        bar.update(share - bar.n)
 
 
 def _check_curve_options(step, step2, min_step2, max_step2, max_points):

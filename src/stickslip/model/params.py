@@ -215,9 +215,9 @@ class PhysicalSystem:
     A block of mass ``m`` on a spring ``k`` (and a dashpot ``c`` beside it) whose far
     end, the support A, moves as ``A_A sin(omega_A t + phi_A)`` (fixed by default),
     dragged by dry friction (static ``F_s``, kinetic ``F_k``) over a support B that
-    moves as ``A sin(omega_b t)``.  :meth:`system` is the dimensionless
-    :class:`stickslip.System`; ``simulate(physical_system, t_end)`` takes ``t_end`` in
-    seconds and returns SI results.
+    moves as ``A sin(omega_b t)``.  ``System(**p.model_parameters())`` is its
+    dimensionless :class:`stickslip.System`; ``simulate(physical_system, t_end)`` takes
+    ``t_end`` in seconds and returns SI results.
 
     Parameters
     ----------
@@ -286,23 +286,18 @@ class PhysicalSystem:
         sc = self.scales
         return self.A / sc.length, self.omega_b / sc.omega, self.F_k / self.F_s
 
-    def system(self):
-        """The dimensionless :class:`stickslip.System` of this physical system.
+    def model_parameters(self):
+        """The dimensionless model: ``{a, Omega, eta, zeta, a_A, Omega_A, phi_A}``.
 
-        Raises
-        ------
-        ParameterError
-            The dimensionless system is outside the model (e.g. ``omega_A`` within
-            1e-6 of the natural frequency with ``c = 0`` and ``A_A > 0``).
+        ``zeta = c / (2 sqrt(k m))``, ``a_A = A_A / x_s``, ``Omega_A = omega_A / omega``
+        (None when ``omega_A`` is not given): ``System(**p.model_parameters())``.
         """
-        from .system import System
-
         sc = self.scales
         a, Omega, eta = self.dimensionless()
-        return System(a, Omega, eta, zeta=self.c / (2.0 * math.sqrt(self.k * self.m)),
-                      a_A=self.A_A / sc.length,
-                      Omega_A=None if self.omega_A is None else self.omega_A / sc.omega,
-                      phi_A=self.phi_A)
+        return {"a": a, "Omega": Omega, "eta": eta,
+                "zeta": self.c / (2.0 * math.sqrt(self.k * self.m)), "a_A": self.A_A / sc.length,
+                "Omega_A": None if self.omega_A is None else self.omega_A / sc.omega,
+                "phi_A": self.phi_A}
 
     def attrs(self):
         """The physical parameters and scales as Dataset attributes (SI units in the names).

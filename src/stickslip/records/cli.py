@@ -1,7 +1,9 @@
 """``stickslip isolator RECORD --period T --mu MU ...``: one exact run on a record.
 
-:func:`register` adds the sub-command to the main parser (``stickslip.cli``); nothing
-heavy is imported until the command runs.
+:func:`add_isolator_command` adds the sub-command to the main parser (``stickslip.cli``);
+nothing heavy is imported until the command runs.  ``--out FILE.nc`` writes the run's
+time history (CF NetCDF, SI units); ``--plot FIG.png`` draws it through the plotting
+function the main CLI hands to :func:`run_isolator` (figures live above this layer).
 """
 
 from __future__ import annotations
@@ -41,8 +43,46 @@ def add_isolator_command(subparsers):
                    help="units of a two-column file's acceleration (g, m/s2, cm/s2) when "
                         "the file does not name them")
     p.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    p.add_argument("--out", default=None, metavar="FILE.nc",
+                   help="write the time history (displacement, velocity, total and ground "
+                        "acceleration, sticking; events; results) as CF NetCDF, SI units")
+    p.add_argument("--plot", default=None, metavar="FIG.png",
+                   help="draw ground acceleration, u(t) and the force-displacement loop "
+                        "(.png or .pdf)")
+    p.add_argument("--dt", type=float, default=None,
+                   help="time history step in s for --out/--plot (default: the record's)")
     p.set_defaults(func=run_isolator)
     return p
+
+
+def _check_history_options(args, history, plot):
+    """Refuse ``--dt`` alone, a ``--plot`` that cannot be drawn, a bad suffix or step."""
+    from stickslip.model.params import ParameterError
+
+    if args.dt is not None and not history:
+        raise ParameterError("--dt sets the step of the time history: give --out FILE.nc "
+                             "or --plot FIG.png too")
+    if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
+        raise ParameterError(f"--dt must be a finite number of seconds > 0, got {args.dt:g}")
+    if args.plot is not None:
+        if plot is None:
+            raise ParameterError("--plot needs matplotlib's figures (run through stickslip)")
+        if not args.plot.lower().endswith((".png", ".pdf")):
+            raise ParameterError(f"--plot {args.plot}: the figure must end in .png or .pdf")
+    if args.out is not None and not args.out.endswith(".nc"):
+        raise ParameterError(f"--out {args.out}: the time history must end in .nc")
+
+
+def _write_history(ds, path):
+    """Write the run's dataset as CF NetCDF (atomically, with the project's attributes)."""
+    from stickslip.model.io import cf_attrs, write_netcdf
+
+    ds = ds.copy()
+    cf = cf_attrs(ds.attrs.get("title", "exact isolator response"),
+                  history="stickslip isolator")
+    for key in ("history", "references", "institution"):
+        ds.attrs.setdefault(key, cf[key])
+    write_netcdf(ds, path)
 
 
 def _value(var):
@@ -50,23 +90,39 @@ def _value(var):
     return int(v) if var.dtype.kind in "iu" else float(v)
 
 
-def run_isolator(args):
-    """Handler: prints the results; returns the exit code.
+def run_isolator(args, plot=None):
+    """Handler: prints the results, writes ``--out`` and ``--plot``; returns the exit code.
 
-    Bad input (a parameter out of range, an unreadable record) raises
-    :class:`stickslip.ParameterError`, which the main CLI reports in one line with
-    exit code 2; a run that ends on a budget is reported here with exit code 1.
+    ``plot(ds, path)`` draws the time history (the main CLI passes it); without it
+    ``--plot`` is refused.
+
+    Raises
+    ------
+    ParameterError
+        Bad input (a parameter out of range, an unreadable record, ``--dt`` without
+        ``--out``/``--plot``), which the main CLI reports in one line with exit code 2;
+        a run that ends on a budget is reported here with exit code 1.
     """
     from .io import read_record
     from .response import RecordSimulationError, isolator_response
 
+    history = args.out is not None or args.plot is not None
+    _check_history_options(args, history, plot)
     record = read_record(args.record, units=args.units)
     try:
         ds = isolator_response(record, args.period, args.mu, mu_static=args.mu_static,
-                               zeta=args.zeta, configuration=args.configuration)
+                               zeta=args.zeta, configuration=args.configuration,
+                               dt=(args.dt or record.dt) if history else None)
     except RecordSimulationError as exc:
         print(f"stickslip: error: {exc}", file=sys.stderr)
         return 1
+    if args.out is not None:
+        _write_history(ds, args.out)
+    if args.plot is not None:
+        plot(ds, args.plot)
+    for path, what in ((args.out, "time history"), (args.plot, "figure")):
+        if path is not None:
+            print(f"stickslip: {what} written to {path}", file=sys.stderr)
     out = {name: _value(ds[name]) for name in SUMMARY}
     params = {"record": record.name, "npts": record.npts, "dt": record.dt,
               "period": args.period, "mu": args.mu,

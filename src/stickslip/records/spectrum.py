@@ -366,8 +366,25 @@ def assemble_spectrum(values, records, period, mu, *, sources=None, eta=1.0, zet
     return ds
 
 
+def _points_with_progress(recs, rec, period, mu, progress, **kw):
+    """:func:`spectrum_points` of every point, in about 50 blocks under a progress bar
+    (one call when no bar is shown)."""
+    from stickslip.model.progress import progress_bar, wants_progress
+
+    if not wants_progress(progress) or rec.size < 2:
+        return spectrum_points(recs, rec, period, mu, **kw)
+    step = max(1, -(-rec.size // 50))
+    parts = []
+    with progress_bar(rec.size, "isolator_spectrum", True, unit="run") as bar:
+        for lo in range(0, rec.size, step):
+            sl = slice(lo, lo + step)
+            parts.append(spectrum_points(recs, rec[sl], period[sl], mu[sl], **kw))
+            bar.update(rec[sl].size)
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
 def isolator_spectrum(records, period, mu, *, eta=1.0, zeta=0.0, configuration="isolator",
-                      energy=False, threads=None):
+                      energy=False, threads=None, progress=None):
     """Exact isolator response over isolation period x friction for several records.
 
     Parameters
@@ -378,6 +395,10 @@ def isolator_spectrum(records, period, mu, *, eta=1.0, zeta=0.0, configuration="
         1-D grids of the isolation period (s) and the kinetic friction coefficient.
     eta, zeta, configuration, energy, threads
         As :func:`spectrum_points`.
+    progress : bool or None
+        A progress bar over the runs on stderr: None (default) only on a terminal,
+        True always, False never (:mod:`stickslip.model.progress`).  The points then
+        run in blocks; the results do not depend on it.
 
     Returns
     -------
@@ -399,8 +420,9 @@ def isolator_spectrum(records, period, mu, *, eta=1.0, zeta=0.0, configuration="
     period = np.atleast_1d(np.asarray(period, dtype=np.float64))
     mu = np.atleast_1d(np.asarray(mu, dtype=np.float64))
     R, P, M = np.meshgrid(np.arange(len(recs)), period, mu, indexing="ij")
-    vals = spectrum_points(recs, R.ravel(), P.ravel(), M.ravel(), eta=eta, zeta=zeta,
-                           configuration=configuration, energy=energy, threads=threads)
+    vals = _points_with_progress(recs, R.ravel(), P.ravel(), M.ravel(), progress,
+                                 eta=eta, zeta=zeta, configuration=configuration,
+                                 energy=energy, threads=threads)
     return assemble_spectrum(vals, recs, period, mu,
                              sources=sources if all(s is not None for s in sources) else None,
                              eta=eta, zeta=zeta, configuration=configuration)

@@ -266,7 +266,7 @@ def _model_and_horizon(model, Omega, eta, t_end):
     if t_end is None:
         raise ParameterError("t_end (the horizon) is required: simulate(system, t_end)")
     if isinstance(model, PhysicalSystem):
-        return model, model.system(), t_end
+        return model, System(**model.model_parameters()), t_end
     return None, model, t_end
 
 
