@@ -84,6 +84,13 @@ def test_belt_matches_the_switch_model_reference_on_pacoima_dam():
     _compare_with_reference(rec, 1.5, 0.1, None, 0.0, "belt")
 
 
+def test_belt_with_a_dashpot_matches_the_switch_model_reference():
+    """Belt, zeta = 0.15, mu = 0.4 < mu_s = 0.5: the forcing's dashpot term -2 zeta x_g'
+    (quadratic between samples) against the reference integrating x_g' itself."""
+    rec = _synthetic(n=250, dt=0.02, seed=3, pga=10.0)
+    _compare_with_reference(rec, 1.0, 0.4, 0.5, 0.15, "belt")
+
+
 def test_large_friction_the_mass_rides_with_the_ground():
     rec = _record(EL_CENTRO)
     mu = 1.2 * rec.pga / G_STANDARD  # the needed force never reaches mu_s m g
