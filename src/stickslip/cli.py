@@ -127,7 +127,8 @@ def _cmd_classify(args):
     c = classify(system, x0=args.x0, v0=args.v0, **kw)
     model = {} if system.is_paper_model else {"zeta": system.zeta, "a_A": system.a_A,
                                               "Omega_A": system.omega_a,
-                                              "phi_A": system.phi_A}
+                                              "phi_A": system.phi_A,
+                                              "forcing_period": c.forcing_period}
     out = {"a": c.a, "Omega": c.Omega, "eta": c.eta, **model, "response": c.response,
            "period": c.period, "lyapunov": c.lyapunov, "converged": c.converged,
            "settled_by": c.settled_by, "periods_simulated": c.periods_simulated,

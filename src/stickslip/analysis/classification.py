@@ -15,8 +15,21 @@ Labels
 ``stick``          the run ends sticking forever;
 ``slide``          periodic, no sticking phase;
 ``stick-slip``     periodic, with sticking phases;
-``quasi-periodic`` not periodic, largest exponent ~ 0 (``|lambda| <= lyap_tol``);
-``chaotic``        not periodic, largest exponent ``> lyap_tol``;
+``quasi-periodic`` not periodic (no period ``<= p_max`` recurs within ``tol``), and not
+                   chaotic: largest exponent ``lambda <= lyap_tol``.  Settled
+                   (``settled_by = "exponents"``) only when the exponent is neutral,
+                   ``|lambda| <= lyap_tol`` and not negative on both halves of two
+                   successive records that agree (an invariant torus of periodically
+                   forced motion).  A negative exponent keeps the label with
+                   ``converged = False``: under periodic forcing a slow approach to an
+                   orbit not yet located; under forcing with no common period
+                   (``forcing_period = 0``, a spring support at an incommensurate
+                   frequency) a stable response that follows both forcing frequencies
+                   -- quasi-periodic indeed (e.g. lambda = -0.2 per period), but
+                   there is no stroboscopic map and only one record, so only a stick
+                   or a periodic verdict is ever confirmed there;
+``chaotic``        not periodic, largest exponent ``> lyap_tol`` (settled when it is so
+                   on both halves of two successive records that agree);
 ``undetermined``   the run could not finish (event or step budget) -- never
                    silently given one of the labels above.
 """
@@ -64,26 +77,94 @@ DEFAULTS = {
 
 @dataclass
 class Classification:
-    """What the motion becomes after the transient, and why (see the module docs)."""
+    """What the motion becomes after the transient, and why (see the module docs).
+
+    Periods and exponents are counted in base forcing periods ``T = 2 pi / Omega``;
+    the Poincare section is the forcing phase ``strobe_phase`` of :func:`classify`.
+
+    Attributes
+    ----------
+    a, Omega, eta : float
+        The point (the paper's parameters; a :class:`stickslip.System`'s others are
+        its own).
+    response : str
+        One of :data:`RESPONSES`: ``"stick"`` (ends sticking for ever), ``"slide"``
+        (periodic, no sticking phase), ``"stick-slip"`` (periodic, with sticking
+        phases), ``"quasi-periodic"`` (not periodic, ``lyapunov <= lyap_tol``: see
+        the module docs, "Labels"), ``"chaotic"`` (not periodic, ``lyapunov >
+        lyap_tol``), ``"undetermined"`` (a run ended on an event or step budget).
+    period : int
+        The orbit's period in base forcing periods: the smallest ``p <= p_max``
+        after which the Poincare points repeat within ``tol`` (or the located
+        orbit's minimal period); 1 for ``stick``.  **0 means not periodic** (no such
+        ``p``: quasi-periodic, chaotic or undetermined).  With a moving spring
+        support it is a multiple of ``forcing_period``.
+    lyapunov : float
+        Largest Lyapunov exponent of the stroboscopic map, per base period, from the
+        exact one-period Jacobians of the last record: ``< 0`` contracting (a stable
+        orbit), ``~ 0`` neutral, ``> 0`` chaotic; 0 for ``stick``.
+    lyapunov_per_time : float
+        The same per unit of dimensionless time ``tau`` (``lyapunov / T``).
+    n_stick_per_period, n_reversals_per_period : int
+        Stick phases and reversals in one period of the orbit; 0 when not periodic.
+    multipliers : numpy.ndarray of complex, shape (2,)
+        Floquet multipliers (eigenvalues of the monodromy matrix over ``period``);
+        ``max |m| < 1`` is a stable orbit.  **NaN when not periodic** (quasi-periodic,
+        chaotic, undetermined: no orbit to take them of); for ``stick`` the sticking
+        map's ``1`` and ``0``.
+    n_distinct : int
+        Distinct Poincare points at resolution ``tol`` times the record's scale
+        (about ``period`` for a periodic orbit; about the record's length otherwise).
+    spread : float
+        Largest extent of the Poincare points along x or v (0 for a fixed point).
+    correlation_dimension : float
+        Grassberger-Procaccia estimate of the Poincare points' dimension (about 1
+        on an invariant curve, fractional for a strange attractor); NaN for
+        periodic and stick responses.
+    converged : bool
+        The response is settled: ``settled_by`` is ``stuck_forever``,
+        ``recurrence``, ``newton`` or ``exponents``.  False: the label is the last
+        record's verdict, not confirmed within ``max_periods``/``max_events``.
+    strobe : xarray.Dataset
+        The last record's Poincare points ``x(n)``, ``v(n)`` (not in the repr).
+    periods_simulated : int
+        Base forcing periods simulated in all, Newton's runs included.
+    settled_by : str
+        How the response was settled, one of :data:`SETTLED_BY` (``unsettled``:
+        not within the budget; ``run_failed``: a run ended on a budget).
+    events_simulated : int
+        Events in all the runs.
+    forcing_period : int
+        The forcing's common period in base periods
+        (:attr:`stickslip.System.common_period`): 1 for a fixed spring support,
+        ``q`` where ``Omega_A / Omega = p / q`` with ``q <=``
+        :data:`~stickslip.model.system.COMMON_PERIOD_MAX` (64).  **0: no common
+        period of at most 64 base periods** -- an incommensurate ratio, or a
+        commensurate one with a longer period (68/67 included): there is then no
+        stroboscopic map, and the response is labelled from one record sampled
+        once per base period, without Newton's method (a response repeating only
+        after more than ``p_max`` base periods is then not periodic here).
+    """
 
     a: float
     Omega: float
     eta: float
     response: str
-    period: int  #: forcing periods (0 when not periodic)
-    lyapunov: float  #: largest exponent of the stroboscopic map, per forcing period
-    lyapunov_per_time: float  #: the same per unit dimensionless time tau
-    n_stick_per_period: int  #: stick phases in one period of the orbit (periodic only)
-    n_reversals_per_period: int  #: reversals in one period of the orbit (periodic only)
-    multipliers: np.ndarray  #: Floquet multipliers of the monodromy matrix (periodic only)
-    n_distinct: int  #: distinct Poincare points at resolution ``tol`` * scale
-    spread: float  #: largest extent of the Poincare points along x or v
-    correlation_dimension: float  #: Grassberger-Procaccia estimate (NaN when periodic)
-    converged: bool  #: the response is settled (``settled_by`` is not unsettled/run_failed)
+    period: int
+    lyapunov: float
+    lyapunov_per_time: float
+    n_stick_per_period: int
+    n_reversals_per_period: int
+    multipliers: np.ndarray
+    n_distinct: int
+    spread: float
+    correlation_dimension: float
+    converged: bool
     strobe: object = field(repr=False, default=None)
-    periods_simulated: int = 0  #: forcing periods simulated in all, Newton runs included
-    settled_by: str = "unsettled"  #: one of :data:`SETTLED_BY`
-    events_simulated: int = 0  #: events in all the runs
+    periods_simulated: int = 0
+    settled_by: str = "unsettled"
+    events_simulated: int = 0
+    forcing_period: int = 1
 
 
 #: Start vector of the tangent iteration (any vector off the maps' kernels).
@@ -1033,7 +1114,7 @@ def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=
         correlation_dimension=float(out["correlation_dimension"][0]),
         converged=bool(out["converged"][0]), strobe=strobe,
         periods_simulated=n_end, settled_by=SETTLED_BY[int(out["settled_by"][0])],
-        events_simulated=int(out["events_simulated"][0]))
+        events_simulated=int(out["events_simulated"][0]), forcing_period=system.common_period)
 
 
 def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
