@@ -61,6 +61,42 @@ scenes:
     n: 241
     n_transient: 300
     n_record: 60
+  # the paper's future work, a bilinear hysteretic spring (docs/engine.md, docs/physics.md):
+  # Fig. 7's diagram with the spring yielding, and against the yield displacement at the
+  # paper's two sample frequencies
+  hysteretic_fig7:
+    kind: hysteretic_bifurcation
+    a: 10.0
+    eta: 0.3333333333333333
+    alpha: 0.1
+    u_y: 1.0
+    swept: Omega
+    range: [0.05, 1.0]
+    n: 191
+    n_transient: 150
+    n_record: 30
+  hysteretic_u_y_Omega06:
+    kind: hysteretic_bifurcation
+    a: 10.0
+    Omega: 0.6
+    eta: 0.3333333333333333
+    alpha: 0.1
+    swept: u_y
+    range: [0.1, 3.0]
+    n: 146
+    n_transient: 150
+    n_record: 30
+  hysteretic_u_y_Omega009:
+    kind: hysteretic_bifurcation
+    a: 10.0
+    Omega: 0.09
+    eta: 0.3333333333333333
+    alpha: 0.1
+    swept: u_y
+    range: [0.1, 3.0]
+    n: 146
+    n_transient: 100
+    n_record: 20
   # continuation (issue 26, docs/continuation.md): orbits followed, not sampled.
   # the classified map at eta = 1/3 that the boundary curves are drawn over (the default
   # map_comparison grid of config/config.yaml, one eta: ~25 600 points)

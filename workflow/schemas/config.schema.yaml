@@ -74,6 +74,7 @@ properties:
           - boundary_curves
           - claims_ledger
           - den_hartog_viscous
+          - hysteretic_bifurcation
           - isolator_spectrum
           - isolator_trade_study
           - map_comparison
@@ -124,6 +125,12 @@ properties:
               const: den_hartog_viscous
         then:
           $ref: '#/$defs/den_hartog_viscous'
+      - if:
+          properties:
+            kind:
+              const: hysteretic_bifurcation
+        then:
+          $ref: '#/$defs/hysteretic_bifurcation'
       - if:
           properties:
             kind:
@@ -648,6 +655,81 @@ $defs:
         minimum: 16
         maximum: 1000000
         default: 200
+  hysteretic_bifurcation:
+    type: object
+    additionalProperties: false
+    description: slide-end positions of the block on a bilinear hysteretic spring against Omega, u_y or
+      alpha (Fig. 7's layout)
+    required:
+    - kind
+    properties:
+      kind:
+        const: hysteretic_bifurcation
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+        default: 10.0
+      Omega:
+        type: number
+        exclusiveMinimum: 0
+        description: Omega = omega_b/omega, > 0
+        default: 0.6
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+        default: 0.3333333333333333
+      zeta:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: dashpot ratio zeta = c/(2 sqrt(km))
+      alpha:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.1
+        description: post-yield stiffness ratio of the spring
+      u_y:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: yield displacement u_y/x_s
+      swept:
+        enum:
+        - Omega
+        - alpha
+        - u_y
+        default: Omega
+        description: the parameter along the horizontal axis
+      range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: range of the swept parameter
+        default:
+        - 0.05
+        - 1.0
+      n:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 96
+        description: grid size
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 150
+      n_record:
+        type: integer
+        minimum: 1
+        maximum: 1000000
+        default: 30
   isolator_spectrum:
     type: object
     additionalProperties: false

@@ -1,0 +1,151 @@
+"""The paper's future work, a hysteretic spring: bifurcation diagrams of the yielding block.
+
+The layout of :func:`stickslip.paper.scenes.bifurcation_chunk` (Fig. 7: the positions
+``x~`` where sliding phases end in the recorded periods, red where the block keeps
+sliding, blue where it sticks) against ``Omega``, ``u_y`` or ``alpha``, for the block
+on a bilinear hysteretic spring (``docs/physics.md``), run exactly by the engine that
+takes the system as data (``docs/engine.md``).  Each point also counts the yield
+starts of its recorded periods, which tells where the spring takes part.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from stickslip.model.params import ParameterError
+
+__all__ = ["hysteretic_bifurcation", "plot_hysteretic_bifurcation", "HYSTERETIC_SWEPT"]
+
+#: The parameters a hysteretic bifurcation diagram can sweep, with their CF attributes.
+HYSTERETIC_SWEPT = {
+    "Omega": {"long_name": "frequency ratio omega_b/omega", "units": "1"},
+    "u_y": {"long_name": "yield displacement u_y/x_s", "units": "1"},
+    "alpha": {"long_name": "post-yield stiffness ratio", "units": "1"},
+}
+
+
+def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0,
+                           alpha=0.1, u_y=1.0, n_transient=200, n_record=40,
+                           max_slide_ends_per_period=64, progress=None):
+    """Slide-end positions of the recorded periods against ``swept``, the spring yielding.
+
+    Parameters
+    ----------
+    swept : {"Omega", "u_y", "alpha"}
+        The parameter along the horizontal axis; ``values`` its values (the keyword of
+        the same name is then ignored).
+    a, Omega, eta, zeta, alpha, u_y : float
+        The block (:class:`stickslip.System`); every point starts from rest with
+        ``z = 0``.
+    n_transient, n_record : int
+        Forcing periods run before recording, and recorded.
+    max_slide_ends_per_period : int
+        Slide ends kept per recorded period (the rest are counted, not stored).
+    progress : callable, optional
+        Called with the number of points done after each point.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``x_tilde(swept, slide_end)``, ``sticks(swept, slide_end)`` (flags, -1 fill),
+        ``n_slide_ends(swept)``, ``n_yield_starts(swept)``, ``status(swept)``.
+
+    Raises
+    ------
+    ParameterError
+        An unknown ``swept``, run lengths below 1, or a model parameter out of range
+        (named, before any run).
+    """
+    import xarray as xr
+
+    from stickslip.model.metadata import flag_attrs
+    from stickslip.model.system import System
+    from stickslip.solve.trajectory import RUN_STATUS, simulate
+
+    if swept not in HYSTERETIC_SWEPT:
+        raise ParameterError(f"swept must be one of {sorted(HYSTERETIC_SWEPT)}, got {swept!r}")
+    if int(n_transient) < 0 or int(n_record) < 1:
+        raise ParameterError(f"n_transient must be >= 0 and n_record >= 1, got "
+                             f"{n_transient!r}, {n_record!r}")
+    values = np.atleast_1d(np.asarray(values, dtype=float))
+    base = {"a": a, "Omega": Omega, "eta": eta, "zeta": zeta, "alpha": alpha, "u_y": u_y}
+    systems = [System(**{**base, swept: float(v)}) for v in values]  # all checked first
+    cap = max_slide_ends_per_period * int(n_record)
+    x = np.full((values.size, cap), np.nan)
+    sticks = np.full((values.size, cap), -1, dtype=np.int8)
+    n_se = np.zeros(values.size, dtype=np.int32)
+    n_ys = np.zeros(values.size, dtype=np.int32)
+    status = np.zeros(values.size, dtype=np.int8)
+    for i, system in enumerate(systems):
+        period = 2 * math.pi / system.Omega
+        tr = simulate(system, (n_transient + n_record) * period,
+                      transient=n_transient * period, outputs={"events"})
+        ev = tr.events
+        ends = ev[(ev["kind"] == "stick_start") | (ev["kind"] == "reversal")]
+        n_se[i] = ends.size
+        k = min(ends.size, cap)
+        x[i, :k] = ends["x"][:k]
+        sticks[i, :k] = ends["kind"][:k] == "stick_start"
+        n_ys[i] = int(np.count_nonzero(ev["kind"] == "yield_start"))
+        status[i] = {v: c for c, v in RUN_STATUS.items()}[tr.status]
+        if progress is not None:
+            progress(i + 1)
+    width = int(min(max(n_se.max(initial=0), 1), cap))
+    coords = {swept: (swept, values, HYSTERETIC_SWEPT[swept]),
+              "slide_end": ("slide_end", np.arange(width),
+                            {"long_name": "index of a slide end in the recorded periods",
+                             "units": "1"})}
+    for name, value in base.items():
+        if name != swept:
+            coords[name] = ((), float(value), {"long_name": name, "units": "1"})
+    return xr.Dataset(
+        {
+            "x_tilde": ((swept, "slide_end"), x[:, :width],
+                        {"long_name": "position x/x_s where a sliding phase ends (v_rel = 0)",
+                         "units": "1"}),
+            "sticks": ((swept, "slide_end"), sticks[:, :width],
+                       flag_attrs({-1: "no_slide_end", 0: "keeps_sliding",
+                                   1: "sticking_starts"}, "outcome at the slide end")),
+            "n_slide_ends": (swept, n_se, {"long_name": "slide ends in the recorded periods",
+                                           "units": "1"}),
+            "n_yield_starts": (swept, n_ys,
+                               {"long_name": "yield starts of the spring in the recorded "
+                                             "periods", "units": "1"}),
+            "status": (swept, status, flag_attrs(RUN_STATUS, "outcome of the run")),
+        },
+        coords=coords,
+        attrs={"swept": swept, "n_transient": int(n_transient), "n_record": int(n_record),
+               "spring": "bilinear hysteretic"})
+
+
+def plot_hysteretic_bifurcation(ds, ax=None):
+    """Fig. 7's layout for the yielding spring: red keeps sliding, blue sticking starts.
+
+    A strip under the diagram shows the yield starts per recorded period.
+    """
+    from .plotting import BLUE, RED, _plt
+
+    plt = _plt()
+    swept = ds.attrs["swept"]
+    p = ds[swept].values
+    xt = ds.x_tilde.values
+    st = ds.sticks.values
+    pp = np.broadcast_to(p[:, None], xt.shape)
+    ok = np.isfinite(xt)
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.0, 4.4), sharex=True,
+                                  gridspec_kw={"height_ratios": [4, 1]})
+    for mask, colour, label in ((ok & (st == 0), RED, "keeps sliding"),
+                                (ok & (st == 1), BLUE, "sticking starts")):
+        ax.scatter(pp[mask], xt[mask], s=0.6, color=colour, lw=0, rasterized=True, label=label)
+    ax.set_ylabel(r"$\tilde{x}/x_s$")
+    fixed = ", ".join(f"{k} = {float(ds[k]):.3g}" for k in ("a", "Omega", "eta", "alpha", "u_y")
+                      if k != swept)
+    ax.set_title(f"bilinear hysteretic spring: {fixed}", fontsize=9)
+    ax.legend(markerscale=10, loc="upper left", fontsize=8)
+    ax2.plot(p, ds.n_yield_starts.values / float(ds.attrs["n_record"]), color="k", lw=0.8)
+    ax2.set_ylabel("yields\n/ period", fontsize=8)
+    ax2.set_xlabel({"Omega": r"$\Omega$", "u_y": r"$u_y/x_s$", "alpha": r"$\alpha$"}[swept])
+    ax2.set_xlim(p.min(), p.max())
+    return fig

@@ -1,0 +1,93 @@
+"""The hysteretic spring's bifurcation diagrams (paper/hysteretic.py, the scene kind) and
+what they show: a response that remembers the plastic offset where the cycle stays
+elastic, and forgets it where the cycle yields."""
+
+import math
+
+import numpy as np
+import pytest
+
+from stickslip import simulate
+from stickslip.paper.hysteretic import hysteretic_bifurcation, plot_hysteretic_bifurcation
+from stickslip.paper.scenes import bifurcation_chunk
+from stickslip.workflow.registry import ConfigError, resolve_config
+from stickslip.workflow.scene_kind import KINDS
+
+A, ETA = 10.0, 1 / 3
+
+
+def test_linear_limit_is_the_papers_fig7_chunk():
+    """alpha = 1: the same slide-end positions and outcomes as the paper's Fig. 7 code."""
+    om = np.array([0.09, 0.33, 0.6, 0.9])
+    ours = hysteretic_bifurcation("Omega", om, a=A, eta=ETA, alpha=1.0, u_y=math.inf,
+                                  n_transient=60, n_record=10)
+    ref = bifurcation_chunk("Omega", om, {"a": A, "eta": ETA}, n_transient=60, n_record=10)
+    assert np.array_equal(ours.n_slide_ends.values, ref.n_slide_ends.values)
+    w = min(ours.sizes["slide_end"], ref.sizes["slide_end"])
+    np.testing.assert_allclose(ours.x_tilde.values[:, :w], ref.x_tilde.values[:, :w],
+                               rtol=0, atol=1e-12, equal_nan=True)
+    assert np.array_equal(ours.sticks.values[:, :w], ref.sticks.values[:, :w])
+    assert ours.n_yield_starts.sum() == 0
+
+
+def _reversals(Om, z0, periods=300, record=20):
+    T = 2 * math.pi / Om
+    ev = simulate(A, Om, ETA, periods * T, alpha=0.1, u_y=1.0, z0=z0,
+                  transient=(periods - record) * T).events
+    return ev[ev["kind"] == "reversal"], ev
+
+
+def test_elastic_cycle_remembers_the_plastic_offset():
+    """At Omega = 0.6 the settled sliding cycle never yields, and where it reverses
+    depends on the plastic state the run started with: a family of cycles, not one."""
+    x_rev = []
+    for z0 in (-0.5, 0.0, 0.5):
+        rev, ev = _reversals(0.6, z0)
+        assert rev.size >= 30 and not np.any(ev["kind"] == "yield_start")
+        assert np.ptp(rev["x"]) < 1e-9  # settled: the same point every reversal
+        x_rev.append(rev["x"][0])
+    assert min(abs(x_rev[0] - x_rev[1]), abs(x_rev[1] - x_rev[2])) > 0.05
+    # the linear spring reverses at x = 0 (the paper's symmetric cycle)
+    lin = simulate(A, 0.6, ETA, 300 * 2 * math.pi / 0.6).events
+    assert abs(lin[lin["kind"] == "reversal"]["x"][-1]) < 1e-9
+
+
+def test_yielding_cycle_forgets_the_plastic_offset():
+    """At Omega = 0.9 the cycle yields twice a period and every start ends on it."""
+    cycles = []
+    for z0 in (-0.5, 0.0, 0.5):
+        rev, ev = _reversals(0.9, z0)
+        assert np.count_nonzero(ev["kind"] == "yield_start") == 2 * 20
+        cycles.append(np.sort(np.unique(np.round(rev["x"], 9))))
+    assert all(c.size == 2 for c in cycles)
+    assert np.allclose(cycles[0], cycles[1], atol=1e-8)
+    assert np.allclose(cycles[1], cycles[2], atol=1e-8)
+    assert cycles[0][1] > 1.0  # the reversals move out to |x| > 1 (0 for the linear spring)
+
+
+def test_scene_kind_resolves_checks_and_computes():
+    cfg = resolve_config({"scenes": {"h": {"kind": "hysteretic_bifurcation", "swept": "u_y",
+                                           "range": [0.5, 2.0], "n": 3, "n_transient": 20,
+                                           "n_record": 4}}})
+    s = cfg["scenes"]["h"]
+    kind = KINDS["hysteretic_bifurcation"]
+    kind.check("scenes.h", s)
+    ds = kind.compute("h", s, None, lambda msg: None)
+    assert set(kind.required_variables) <= set(ds.data_vars)
+    np.testing.assert_allclose(ds.u_y.values, [0.5, 1.25, 2.0])
+    assert float(ds.Omega) == 0.6 and ds.attrs["swept"] == "u_y"
+    plot_hysteretic_bifurcation(ds)
+
+
+@pytest.mark.parametrize("scene, key", [
+    ({"swept": "alpha", "range": [0.5, 1.5]}, "range"),
+    ({"swept": "u_y", "range": [0.0, 1.0]}, "range"),
+    ({"swept": "zeta"}, "swept"),
+    ({"alpha": 1.5}, "alpha"),
+])
+def test_bad_scene_settings_are_refused_naming_the_key(scene, key):
+    kind = KINDS["hysteretic_bifurcation"]
+    with pytest.raises(ConfigError, match=rf"scenes\.h\.{key}"):
+        s = resolve_config({"scenes": {"h": {"kind": "hysteretic_bifurcation",
+                                             **scene}}})["scenes"]["h"]
+        kind.check("scenes.h", s)
