@@ -3,6 +3,7 @@ the units a Record states, the CSV round trip, and plain numbers in the records'
 
 import json
 import re
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -202,3 +203,24 @@ def test_record_constructor_errors_print_plain_numbers():
     with pytest.raises(RecordError) as exc:
         Record("r", 0.01, np.array([0.0, np.inf]))
     assert str(exc.value) == "r: sample 1 is not a finite number (inf)"
+
+
+# ---------------------------------------------------------------------------
+# make venv brings the records, and says so
+# ---------------------------------------------------------------------------
+
+def test_make_venv_installs_the_records_and_says_how_to_get_them(tmp_path):
+    import tomllib
+
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    extras = meta["optional-dependencies"]
+    assert set(extras["records"]) <= set(extras["test"])  # make venv installs [test]
+    if shutil.which("make") is None:
+        pytest.skip("no make")
+    venv = tmp_path / "venv"  # -o: the install step is taken as done; only the messages
+    r = subprocess.run(["make", "-s", "-o", f"{venv}/.installed-test", f"VENV={venv}", "venv"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert "pip install 'stickslip[records]'" in r.stdout
+    assert all(name in r.stdout for name in NAMED_RECORDS)
+    assert not venv.exists()
