@@ -100,6 +100,25 @@ def test_hybrid_isolator_agrees_with_the_other_reference():
         assert abs(run.state(t)[0] - ref.u(t)) < 1e-10
 
 
+def test_piecewise_linear_forcing_converges_to_the_harmonic_one():
+    """The record path (one piece per sample, the phase restarted at each) on samples of
+    the harmonic forcing, with a slider and yielding: the same events, and the
+    difference is the response to the linear interpolation's error, O(h^2): halving h
+    divides it by 4 (3.5-4.5)."""
+    a, Om, eta, al, uy, t_end = 3.0, 0.6, 0.8, 0.3, 0.5, 35.0
+    kw = {"alpha": al, "u_y": uy, "eta": eta, "v0": -a * Om}
+    exact = bilinear_response(Forcing.harmonic(a * Om * Om, Om, 0.0, t_end), t_end, **kw)
+    errs = []
+    for h in (0.04, 0.02):
+        tau = h * np.arange(int(round(t_end / h)) + 1)
+        run = bilinear_response(Forcing.samples(a * Om * Om * np.sin(Om * tau), h), t_end,
+                                **kw)
+        assert [e[1] for e in run.events] == [e[1] for e in exact.events]
+        errs.append(max(abs(run.state(t)[0] - exact.state(t)[0])
+                        for t in np.linspace(0.0, t_end, 200)))
+    assert errs[1] < 1e-4 and 3.5 < errs[0] / errs[1] < 4.5, errs
+
+
 def test_record_with_a_slider_linear_limit_matches_reference_records():
     """Piecewise-linear ground acceleration, linear spring, slider (eta = 1): the event
     solver against the physical-units switch model of reference_records."""
