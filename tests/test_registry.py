@@ -130,3 +130,16 @@ def test_save_writes_only_the_formats_asked_for(tmp_path):
         plotting.save(fig, tmp_path / "g", [])
     plt.close(fig)
     assert not (tmp_path / "g.png").exists()
+
+
+def test_a_scene_writes_its_main_dataset_under_its_own_name_and_parts_beside_it():
+    cfg = resolve_config({"scenes": {"m": {"kind": "stick_map"},
+                                     "mc": {"kind": "map_comparison", "a": [1.0, 10.0],
+                                            "Omega": [0.1, 1.0], "eta": [0.5],
+                                            "locus_eta": [0.5]}}})
+    p = pipeline.plan(cfg)
+    assert p.scene_datasets("m") == {"main": "m"}
+    assert p.scene_datasets("mc") == {"main": "mc", "locus": "mc_locus"}
+    manifest = p.manifest()
+    assert [Path(f).stem for f in manifest["m"]["data"]] == ["m"]
+    assert sorted(Path(f).stem for f in manifest["mc"]["data"]) == ["mc", "mc_locus"]
