@@ -22,16 +22,19 @@ def _cmd_simulate(args):
     traj = simulate(args.a, args.Omega, args.eta, args.t_end, x0=args.x0, v0=args.v0,
                     transient=args.transient, root_tol=args.root_tol,
                     max_events=args.max_events, zeta=args.zeta, a_A=args.a_A,
-                    Omega_A=args.Omega_A, phi_A=args.phi_A, dt=args.dense)
+                    Omega_A=args.Omega_A, phi_A=args.phi_A, alpha=args.alpha, u_y=args.u_y,
+                    z0=args.z0, dt=args.dense)
     if args.out is not None:
         _write_dense(traj, args)
 
+    # a yielding spring's events carry its plastic part z too
+    fields = [f for f in ("t", "x", "v", "z") if f in traj.events.dtype.names]
+
     def write(out):
         w = csv.writer(out, lineterminator="\n")  # csv's default is CRLF
-        w.writerow(["t", "x", "v", "kind"])
+        w.writerow([*fields, "kind"])
         for e in traj.events:
-            w.writerow([repr(float(e["t"])), repr(float(e["x"])), repr(float(e["v"])),
-                        e["kind"]])
+            w.writerow([*(repr(float(e[f])) for f in fields), e["kind"]])
 
     if args.events == "-":
         write(sys.stdout)
@@ -56,7 +59,11 @@ def _write_dense(traj, args):
     ds = traj.dense.copy()
     ds.attrs.update(cf_attrs("stickslip dense time history", history=(
         f"stickslip simulate --a {args.a!r} --Omega {args.Omega!r} --eta {args.eta!r} "
-        f"--t-end {args.t_end!r} --dense {args.dense!r}")))
+        f"--t-end {args.t_end!r} --dense {args.dense!r}"
+        + "".join(f" --{flag} {getattr(args, name)!r}" for flag, name, default in (
+            ("zeta", "zeta", 0.0), ("a-A", "a_A", 0.0), ("alpha", "alpha", 1.0),
+            ("u-y", "u_y", float("inf")), ("z0", "z0", 0.0))
+            if getattr(args, name) != default))))
     ds.attrs.update(t_end=float(traj.t_end), transient=float(traj.transient),
                     x0=float(args.x0), v0=float(args.v0))
     write_netcdf(ds, args.out)
@@ -107,6 +114,17 @@ def _add_model_arguments(p):
                    help="frequency ratio of the spring support (> 0, default Omega)")
     p.add_argument("--phi-A", dest="phi_A", type=float, default=0.0,
                    help="phase of the spring support at t=0 in [0, 2 pi) (default 0)")
+
+
+def _add_spring_arguments(p):
+    """The bilinear hysteretic spring's options (the commands that run it)."""
+    p.add_argument("--alpha", type=float, default=1.0,
+                   help="post-yield stiffness ratio of a bilinear hysteretic spring in [0, 1] "
+                        "(default 1: the linear spring)")
+    p.add_argument("--u-y", dest="u_y", type=float, default=float("inf"),
+                   help="its yield displacement u_y/x_s (> 0, default inf: never yields)")
+    p.add_argument("--z0", type=float, default=0.0,
+                   help="its plastic part at t=0, |z0| <= u_y (default 0)")
 
 
 def _cmd_classify(args):
@@ -379,6 +397,7 @@ def _add_simulate(sub):
     s.add_argument("--max-events", type=int, default=50_000_000,
                    help="event budget; the run fails clearly past it (default 5e7)")
     _add_model_arguments(s)
+    _add_spring_arguments(s)
     s.add_argument("--events", required=True, metavar="FILE.csv",
                    help="output CSV ('-' for standard output)")
     s.add_argument("--dense", type=float, default=None, metavar="DT",
