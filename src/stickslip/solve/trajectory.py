@@ -87,10 +87,15 @@ def _split(theta):
 class Trajectory:
     """Result of :func:`simulate`.
 
+    Times, positions and velocities are dimensionless, or in s, m and m/s for a
+    :class:`stickslip.PhysicalSystem`'s run (``t_end``, ``transient``, ``events``,
+    ``slide_ends``, ``final_state``, ``strobe``, ``dense``; ``attrs`` then holds the
+    physical parameters and the scales); ``a``, ``Omega``, ``eta`` stay dimensionless.
+
     Attributes
     ----------
     events : numpy structured array
-        Fields ``t``, ``x``, ``v`` (float64, dimensionless), ``kind``
+        Fields ``t``, ``x``, ``v`` (float64), ``kind``
         (``"stick_start"``, ``"stick_end"``, ``"reversal"``) and ``code``
         (see :data:`EVENT_KINDS`), for events at ``t >= transient``.
     stuck_forever : bool
