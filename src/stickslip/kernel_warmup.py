@@ -47,12 +47,14 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
 
     simulate(10.0, 0.6, 1 / 3, 50.0, dt=1.0, strobe_phase=0.0,
              outputs=("events", "dense", "strobe", "slide_ends"))
-    classify_batch([10.0, 10.0], [0.6, 0.09], 1 / 3, n_transient=2, n_record=16, threads=1)
+    classify_batch([10.0, 10.0], [0.6, 0.09], 1 / 3, n_transient=2, n_record=16, threads=1,
+                   progress=False)
     bifurcation_chunk("Omega", [0.6, 0.3], {"a": 10.0, "eta": 1 / 3}, n_transient=2,
                       n_record=2, threads=1)
     if extended:
         simulate(10.0, 0.6, 1 / 3, 50.0, zeta=0.1, a_A=1.0, Omega_A=0.7, dt=1.0)
-        classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1)
+        classify_batch([10.0], [0.6], 1 / 3, zeta=0.1, n_transient=2, n_record=16, threads=1,
+                       progress=False)
     if baselines:
         from stickslip.peers.baselines import moreau_jean
 

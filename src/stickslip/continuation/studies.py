@@ -192,7 +192,7 @@ def boundary_study(eta, curves, **model):
         try:
             ds = continue_boundary(c["a"], c["Omega"], eta, parameter=c["parameter"],
                                    toward=c["toward"], parameter2=p2, stop=c["stop"],
-                                   **kw, **model)
+                                   progress=False, **kw, **model)
         except ParameterError as exc:
             raise ParameterError(f"curves[{i}]: {exc}") from None
         ds = ds.reset_coords(p2).drop_vars("point")

@@ -380,7 +380,8 @@ def compute_points(scene, s, part, points, threads):
         kw = {k: s[k] for k in CLASSIFY_KEYS if k in s}
         c = classify_batch(p["a"], p["Omega"], p["eta"], x0=p["x0"], v0=p["v0"],
                            n_transient=s["n_transient"], n_record=s["n_record"],
-                           strobe_phase=s["strobe_phase"], threads=threads, **kw, **ext)
+                           strobe_phase=s["strobe_phase"], threads=threads, progress=False,
+                           **kw, **ext)  # the chunk's own bar reports progress
         for o in outs:
             if "classify" in OUTPUTS[o].needs:
                 for v in OUTPUTS[o].variables:
