@@ -5,7 +5,8 @@ The tracked (and untracked, not ignored) files of the checkout are copied once t
 temporary directory; each mutation is applied there alone, the listed tests run with
 ``pytest -x``, and the file is restored.  The real checkout is never modified.
 
-Outcomes: ``caught`` (the tests fail), ``SURVIVED`` (they pass: a missing test),
+Outcomes: ``caught`` (the tests fail; "slow set only" when none of the listed tests
+runs in ``make test``, ``-m "not slow"``), ``SURVIVED`` (they pass: a missing test),
 ``STALE`` (the old text is no longer in the file: update the list), ``AMBIGUOUS`` (the old
 text occurs more than once), ``NO TESTS`` (the selection collected nothing).  Exit status
 0 only when every mutation is caught.
@@ -501,6 +502,22 @@ def _pytest(copy, tests, cache_dir, timeout):
     return rc, (tail[0] if tail else ""), time.time() - t0
 
 
+def _fast_nodes(copy, tests):
+    """Node ids of ``tests`` outside the slow set (``-m "not slow"``, as ``make test``)."""
+    env = dict(os.environ, PYTHONPATH=str(copy / "src"), MPLBACKEND="Agg")
+    r = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q",
+                        "-p", "no:cacheprovider", "-m", "not slow", *tests], cwd=copy,
+                       env=env, capture_output=True, text=True)
+    return [ln.strip() for ln in r.stdout.splitlines() if "::" in ln]
+
+
+def _slow_only(tests, fast):
+    """True when no test of the selection runs in the fast suite (only the slow set)."""
+    def hit(sel, node):
+        return node == sel or node.startswith(sel + ("[" if "::" in sel else "::"))
+    return not any(hit(sel, node) for sel in tests for node in fast)
+
+
 def _outcome(rc):
     if rc == 0:
         return "SURVIVED"
@@ -554,6 +571,7 @@ def main(argv=None):
         print(f"baseline: {len(all_tests)} test selections, unmutated ...", flush=True)
         rc, tail, sec = _pytest(copy, all_tests, warm, a.timeout)
         baseline = f"{tail} in {sec:.0f}s"
+        fast = _fast_nodes(copy, all_tests)
         print(f"baseline: rc={rc} ({baseline})", flush=True)
         if rc != 0:
             sys.exit("mutation_check: the unmutated selections do not pass; nothing to check")
@@ -574,10 +592,13 @@ def main(argv=None):
                 if kernel:
                     shutil.rmtree(cache, ignore_errors=True)
             out = _outcome(rc)
+            if out.startswith("caught") and _slow_only(tests, fast):
+                out += " (slow set only)"
             results.append((mid, rel, what, tests, out, sec, tail))
             print(f"{mid} {out:10s} {sec:6.1f}s  {what}  [{tail}]", flush=True)
 
     caught = sum(r[4].startswith("caught") for r in results)
+    slow_only = ", ".join(r[0] for r in results if r[4].endswith("(slow set only)"))
     print(f"\n{caught}/{len(results)} mutations caught")
     if a.report:
         commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"],
@@ -597,7 +618,8 @@ def main(argv=None):
                  "on a shared 2-core machine.", "",
                  f"Baseline, every selection unmutated: {baseline}.  Whole check: "
                  f"{(time.time() - t_start) / 60:.0f} min.", "",
-                 f"**{caught} of {len(results)} caught.**", "",
+                 f"**{caught} of {len(results)} caught**; caught only by tests of the slow "
+                 f"set (`make test-slow`, not `make test`): {slow_only or 'none'}.", "",
                  "| id | file | change | tests | result | s |", "|---|---|---|---|---|---|"]
         for mid, rel, what, tests, out, sec, _ in results:
             names = ", ".join(t.replace("tests/", "") for t in tests)
