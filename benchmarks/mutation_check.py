@@ -212,7 +212,8 @@ MUTATIONS = [
     ("R05", "src/stickslip/records/_kernel.py",
      "    prm[W_SIG] = -b_hit",
      "    prm[W_SIG] = b_hit",
-     [T + "test_records_rules.py::test_a_start_above_the_static_bound_slides_against_the_ground_and_sticks_at_pi",
+     [T + "test_records_rules.py::"
+      "test_a_start_above_the_static_bound_slides_against_the_ground_and_sticks_at_pi",
       T + "test_records.py::test_isolator_matches_the_switch_model_reference_on_el_centro"],
      "break-loose: slides along the required force"),
     ("R06", "src/stickslip/records/_kernel.py",
@@ -347,7 +348,8 @@ MUTATIONS = [
     ("S04", "src/stickslip/workflow/scene_kind.py",
      'return scene if part == "main" else f"{scene}_{part}"',
      'return f"{scene}_{part}"',
-     [T + "test_registry.py::test_a_scene_writes_its_main_dataset_under_its_own_name_and_parts_beside_it"],
+     [T + "test_registry.py::"
+      "test_a_scene_writes_its_main_dataset_under_its_own_name_and_parts_beside_it"],
      "a scene's main dataset named with its part"),
     ("S05", "src/stickslip/workflow/scene_kind.py",
      '"additionalProperties": False, "description": self.description,',
