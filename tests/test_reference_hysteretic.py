@@ -149,7 +149,8 @@ def test_dragged_block_runs_the_play_operator():
                                rtol=0, atol=1e-12)
     for t in np.linspace(0.1, 20.0, 37):
         x, v, z, r, stuck = ref.state(t)
-        assert stuck and abs(x - a * math.sin(Om * t)) < 1e-12 and abs(v - a * Om * math.cos(Om * t)) < 1e-12
+        assert stuck and abs(x - a * math.sin(Om * t)) < 1e-12
+        assert abs(v - a * Om * math.cos(Om * t)) < 1e-12
         assert abs(z) <= uy and abs(r - (al * x + (1 - al) * z)) < 1e-15
 
 
@@ -258,5 +259,5 @@ def test_coincident_slide_end_and_yield_end():
     assert len(ends) >= 4
     for i in ends:
         assert ev[i - 1][1] in ("reversal", "stick_start") and ev[i - 1][0] == ev[i][0]
-    for t0, t1, s, u0, u1 in ref.yield_phases:
+    for _t0, _t1, s, u0, u1 in ref.yield_phases:
         assert s * (u1 - u0) > 0
