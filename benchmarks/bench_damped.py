@@ -17,6 +17,9 @@ repeats of:
   wrapper), for the same extended cases: its time next to today's and the largest
   difference of the final (x, v).
 
+By default every run stores its events and returns them, as a user's ``simulate``
+call does (``--store none``: the final state only, the kernels' own cost).
+
 Times are thread CPU time by default (``--clock wall`` for wall time): on a shared
 machine it is less disturbed by other processes.  Medians over repeats; writes a
 Markdown report.
@@ -61,24 +64,32 @@ def _ext(a, om, eta, zeta, a_A, om_A, k_end, buf, kern=None, final=None):
 
 
 def _runner(kern):
-    """``trajectory._run_extended`` with the kernel module ``kern`` (no stored events)."""
+    """``trajectory._run_extended`` with the kernel module ``kern`` (events as asked)."""
     import inspect
 
-    # kernels since the one-pass change take max_store (after max_events) and return
-    # the (grown) event buffers
+    from stickslip.solve import trajectory as tj
+
+    # kernels since the one-pass change take max_store (after max_events), grow their
+    # event buffers from a guess and return them; an older one gets room for
+    # max_stored_events rows (np.empty only reserves them)
     grows = "max_store" in inspect.signature(kern.run_point_ext.py_func).parameters
 
     def run(system, req):
         w = req.window
         final = np.zeros(eng.N_FINAL)
+        rows = (tj._store_guess(system, req) if grows else req.max_store) \
+            if "events" in req.outs else 0
+        ev_buf = np.empty((rows, 4))
         head = (system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
                 system.phi_A, req.x0, req.v0, req.phase0, req.sig_start, w.k_end, w.th_end,
-                w.k_rec, w.th_rec, req.root_tol, req.max_events) + ((0,) if grows else ())
-        res = kern.run_point_ext(*head, np.zeros((0, 4)), np.zeros((0, 3)), w.st_phase,
-                                 req.st_buf, req.dense_t, req.dense_buf, final,
-                                 np.zeros((0, 2, 2)), np.zeros((0, 3)))
+                w.k_rec, w.th_rec, req.root_tol, req.max_events) + (
+                    (req.max_store,) if grows else ())
+        res = kern.run_point_ext(*head, ev_buf, np.zeros((0, 3)), w.st_phase, req.st_buf,
+                                 req.dense_t, req.dense_buf, final, np.zeros((0, 2, 2)),
+                                 np.zeros((0, 3)))
         status, n_ev, n_se, n_st, n_d = res[:5]
-        return status, n_ev, n_se, n_st, n_d, np.zeros((0, 4)), np.zeros((0, 3)), final
+        return (status, n_ev, n_se, n_st, n_d, res[5] if grows else ev_buf,
+                np.zeros((0, 3)), final)
     return run
 
 
@@ -123,7 +134,7 @@ def _simulate(a, om, eta, k_end, buf, **kw):
     t_end = 2 * math.pi * k_end / om
 
     def run():
-        tr = simulate(a, om, eta, t_end, outputs=(), **kw)
+        tr = simulate(a, om, eta, t_end, outputs=STORE[0], **kw)
         buf[eng.FINAL_EVENTS] = tr.n_events
         buf[eng.FINAL_EVALS] = tr.n_vrel_evals
 
@@ -149,7 +160,7 @@ def _simulate_with(fun, a, om, eta, k_end, buf, final=None):
     t_end = 2 * math.pi * k_end / om
 
     def run():
-        tr = fun(a, om, eta, t_end, outputs=())
+        tr = fun(a, om, eta, t_end, outputs=STORE[0])
         buf[eng.FINAL_EVENTS] = tr.n_events
         buf[eng.FINAL_EVALS] = tr.n_vrel_evals
         if final is not None:
@@ -157,6 +168,9 @@ def _simulate_with(fun, a, om, eta, k_end, buf, final=None):
 
     return run
 
+
+#: What every run stores (set from ``--store``): the events, or nothing.
+STORE = [("events",)]
 
 EXT_CASES = (  # (name, zeta, a_A, Omega_A as a function of Omega)
     ("extended kernel, zeta=0, a_A=0", 0.0, 0.0, lambda om: om),
@@ -195,10 +209,14 @@ def main(argv=None):
                    help="git revision whose extended kernel (kernels/damped_*.py) is timed "
                         "alongside today's, same wrapper")
     p.add_argument("--only", default="", help="comma-separated Omega values (default: all)")
+    p.add_argument("--store", choices=("events", "none"), default="events",
+                   help="what each run stores and returns: its events (default, as a "
+                        "user's simulate call) or nothing but the final state")
     p.add_argument("--clock", choices=("thread", "wall"), default="thread",
                    help="thread CPU time (default: least disturbed by other processes on a "
                         "shared machine) or wall time")
     args = p.parse_args(argv)
+    STORE[0] = ("events",) if args.store == "events" else ()
     before = _simulate_before(args.before_rev) if args.before_rev else None
     kern_before = _kernel_before(args.ext_before) if args.ext_before else None
     numba.set_num_threads(1)
@@ -250,7 +268,9 @@ def main(argv=None):
         f"Python {platform.python_version()}, numba {numba.__version__}; one thread; "
         f"{'thread CPU' if args.clock == 'thread' else 'wall'} time, "
         f"median of {args.repeats} interleaved repeats after JIT warm-up; a = 10, eta = 1/3, "
-        f"{args.periods} forcing periods from x0 = v0 = 0; only the final state is stored.",
+        f"{args.periods} forcing periods from x0 = v0 = 0; "
+        + ("the events are stored and returned (as simulate returns them)."
+           if args.store == "events" else "only the final state is stored."),
         "",
         *([args.note, ""] if args.note else []),
         "| Omega | run | events | ns/event (median) | ratio to today's kernel (median) "
@@ -270,6 +290,7 @@ def main(argv=None):
         "",
         f"Command: `python benchmarks/bench_damped.py --repeats {args.repeats} "
         f"--periods {args.periods}"
+        + (" --store none" if args.store == "none" else "")
         + (f" --ext-before {args.ext_before}" if args.ext_before else "")
         + (" --clock wall" if args.clock == "wall" else "") + "`",
     ]

@@ -7,7 +7,13 @@ Measures, after JIT warm-up, on one thread, before and after in the same run:
   propagation (one-period Jacobians and stroboscopic samples every period);
 * v_rel evaluations per event spent by the sliding-end search;
 * ``simulate()`` (events stored) per event, against the kernel's own time;
-* the cost of one evaluation of v_rel and its derivatives.
+* the cost of one evaluation of v_rel and its derivatives;
+* with ``--api ROUNDS``: what a user gets from ``simulate`` (events stored, as
+  returned): a call with no event, an 80-event call and the cost per event of a
+  40000-period run at Omega = 0.6, today against ``--api-baseline`` (6dbed95) loaded
+  beside today's tree; and per event, the extended model (zeta = 0.05, and zeta = 0.05
+  with a_A = 1 at Omega_A = Omega) against the paper's at Omega = 0.09 and 0.6.  The
+  trees alternate round by round; medians over the rounds, ratios from the same run.
 
 "Before" is the package at git revision ``--baseline`` (extracted from git
 into a temporary directory and imported as ``stickslip_before``), so both
@@ -35,6 +41,7 @@ import json
 import math
 import os
 import platform
+import re
 import statistics
 import subprocess
 import sys
@@ -82,19 +89,172 @@ def time_vrel(repeats):
     return statistics.median(out)
 
 
+def load_revision(rev, name):
+    """The package at git revision ``rev`` importable as ``name``, beside today's (or None).
+
+    Extracted once into ``<tmp>/stickslip-<rev>/<name>`` and kept: numba's cache knows a
+    kernel by its source file's path and stamp (git archive stamps the commit time), so
+    the revision's kernels compile in the first run only, into a cache of their own in
+    that folder.  Its kernel modules are imported here, with numba's cache directory
+    pointed there; today's kernel modules that the API imports lazily are imported
+    first (a kernel module decorated while the other tree's cache is numba's would be
+    cached there), and numba's cache directory is today's again on return.
+
+    Its absolute imports of ``stickslip`` are pointed at the copy.  The revision's
+    namedtuple classes are renamed (``Window`` -> ``Window_<rev>``): numba
+    dispatches a call whose namedtuple argument has the name and fields of another
+    class seen before through its slow path (measured: 2 us -> 85 us a call), so the
+    tree loaded second would pay ~150 us per ``simulate`` for sharing today's names.
+    """
+    import numba.core.config as numba_config
+
+    from stickslip.kernels import damped_engine  # noqa: F401 (today's, see above)
+    from stickslip.kernels import cache as today_cache
+
+    folder = Path(tempfile.gettempdir()) / f"stickslip-{rev}"
+    if not (folder / name).is_dir():
+        try:
+            blob = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src/stickslip"],
+                                  capture_output=True, check=True).stdout
+        except (OSError, subprocess.CalledProcessError):
+            return None
+        folder.mkdir(exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix="extract-", dir=folder))
+        with tarfile.open(fileobj=io.BytesIO(blob)) as tar:
+            tar.extractall(tmp, filter="data")
+        for src in (tmp / "src" / "stickslip").rglob("*.py"):
+            text = src.read_text(encoding="utf-8")
+            renamed = re.sub(r'namedtuple\(\s*"(\w+)"', rf'namedtuple("\1_{rev}"', text)
+            # absolute imports of the package (the layered layout) import this copy
+            renamed = re.sub(r"^(\s*)(from|import) stickslip\b", rf"\1\2 {name}", renamed,
+                             flags=re.MULTILINE)
+            if renamed != text:
+                src.write_text(renamed, encoding="utf-8")
+                os.utime(src, (0, 0))  # a fixed stamp: numba's cache knows the file again
+        (tmp / "src" / "stickslip").rename(folder / name)
+    saved = {k: os.environ.get(k) for k in (today_cache.BASE_VAR, "NUMBA_CACHE_DIR")}
+    os.environ[today_cache.BASE_VAR] = str(folder / "numba")
+    sys.path.insert(0, str(folder))
+    try:
+        pkg = importlib.import_module(name)
+        for mod in ("_engine", "_damped_engine", "kernels.engine", "kernels.damped_engine"):
+            try:
+                importlib.import_module(f"{name}.{mod}")
+            except ImportError:
+                pass  # the other layout
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+        numba_config.CACHE_DIR = today_cache.configure()
+    return pkg
+
+
 def load_baseline(rev):
     """The package at git revision ``rev`` as module ``stickslip_before`` (or None)."""
-    try:
-        blob = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src/stickslip"],
-                              capture_output=True, check=True).stdout
-    except (OSError, subprocess.CalledProcessError):
-        return None
-    tmp = Path(tempfile.mkdtemp(prefix="stickslip_before_"))
-    with tarfile.open(fileobj=io.BytesIO(blob)) as tar:
-        tar.extractall(tmp, filter="data")
-    (tmp / "src" / "stickslip").rename(tmp / "stickslip_before")
-    sys.path.insert(0, str(tmp))
-    return importlib.import_module("stickslip_before")
+    return load_revision(rev, "stickslip_before")
+
+
+#: ``simulate`` calls of the per-call table: (name, Omega, forcing periods (or minus a
+#: horizon in tau), calls per timed batch).
+API_CALLS = (
+    ("no event (t_end = 1)", 0.6, -1.0, 400),
+    ("80 events (40 T)", 0.6, 40, 100),
+    ("40000 T, per event", 0.6, 40000, 1),
+)
+#: The extended model against the paper's, per event with the events stored.
+API_EXT = (("paper", {}), ("zeta = 0.05", {"zeta": 0.05}),
+           ("zeta = 0.05, a_A = 1, Omega_A = Omega", {"zeta": 0.05, "a_A": 1.0}))
+
+
+def api_cases(periods):
+    """{case: (Omega, t_end, model keywords, calls per batch)} of :func:`api_table`."""
+    cases = {}
+    for name, om, k, n in API_CALLS:
+        cases[name] = (om, 2 * math.pi * k / om if k > 0 else -k, {}, n)
+    for om in (0.09, 0.6):
+        for label, kw in API_EXT:
+            kw = dict(kw, **({"Omega_A": om} if "a_A" in kw else {}))
+            cases[f"Omega = {om}: {label}"] = (om, 2 * math.pi * periods / om, kw, 1)
+    return cases
+
+
+def api_table(trees, rounds, periods=40000, clock=time.thread_time):
+    """Seconds per ``simulate`` call (per event for the long runs) of each tree.
+
+    ``trees`` maps a name to a package (its ``simulate``); the trees alternate round
+    by round.  Returns {(tree, case): list over rounds} and the events of each case
+    (the same in every tree, checked).
+    """
+    cases = api_cases(periods)
+    events = {}
+    for tree, pkg in trees.items():  # warm-up (kernels compiled or loaded), event counts
+        for case, (om, t_end, kw, n) in cases.items():
+            ev = pkg.simulate(A, om, ETA, t_end, **kw).n_events
+            if events.setdefault(case, ev) != ev:
+                raise RuntimeError(f"{case}: {ev} events in {tree}, {events[case]} before")
+    times = {(tree, case): [] for tree in trees for case in cases}
+    names = list(trees)
+    for r in range(rounds):
+        for tree in (names if r % 2 == 0 else names[::-1]):
+            sim = trees[tree].simulate
+            for case, (om, t_end, kw, n) in cases.items():
+                t = clock()
+                for _ in range(n):
+                    sim(A, om, ETA, t_end, **kw)
+                dt = (clock() - t) / n
+                times[tree, case].append(dt / events[case] if n == 1 else dt)
+    return times, events
+
+
+def api_lines(times, events, trees, rounds, rev):
+    """The report's per-call tables (medians over the rounds; ratios of medians).
+
+    ``trees`` lists the trees' names, ``rev`` (the baseline) first and today last.
+    """
+    med = {k: statistics.median(v) for k, v in times.items()}
+
+    def cell(tree, case, scale):
+        v = times[tree, case]
+        return f"{med[tree, case] * scale:.0f} ({min(v) * scale:.0f}-{max(v) * scale:.0f})"
+
+    others = trees[1:]
+    lines = [
+        f"## What a user gets: `simulate` per call, today against `{rev}` in one process",
+        "",
+        f"a = 10, eta = 1/3; events stored and returned as `simulate` returns them; thread "
+        f"CPU time; the trees alternate round by round ({rounds} rounds); median over the "
+        f"rounds (in brackets: the rounds' range). Short calls are timed in batches (per "
+        f"call: the batch's time / its calls).",
+        "",
+        f"| `simulate` at Omega = 0.6 | {rev} | "
+        + " | ".join(f"{t} | {t}/{rev}" for t in others) + " |",
+        "|---|---|" + "---|---|" * len(others),
+    ]
+    for name, _, _, n in API_CALLS:
+        unit, scale = ("us per call", 1e6) if n > 1 else ("ns per event", 1e9)
+        lines.append(f"| {name}, {unit} | {cell(rev, name, scale)} | " + " | ".join(
+            f"{cell(t, name, scale)} | **{med[t, name] / med[rev, name]:.2f}**"
+            for t in others) + " |")
+    lines += [
+        "",
+        "The extended model per event, 40000 forcing periods with the events stored; "
+        "ratio = its ns per event / the paper model's, same tree, same run:",
+        "",
+        "| Omega | model | events | " + " | ".join(f"{t} ns/event | ratio" for t in trees)
+        + " |",
+        "|---|---|---|" + "---|---|" * len(trees),
+    ]
+    for om in (0.09, 0.6):
+        base = f"Omega = {om}: paper"
+        for label, _ in API_EXT:
+            case = f"Omega = {om}: {label}"
+            lines.append(f"| {om} | {label} | {events[case]} | " + " | ".join(
+                f"{med[t, case] * 1e9:.0f} | {med[t, case] / med[t, base]:.2f}"
+                for t in trees) + " |")
+    return lines
 
 
 def kernel_call_new(om, periods, tangent, eng=eng):
@@ -226,8 +386,21 @@ def main(argv=None):
     p.add_argument("--alternate", type=int, default=0, metavar="ROUNDS",
                    help="also time both trees in separate processes, alternating, ROUNDS "
                         "rounds (the unbiased comparison; see the module docs)")
+    p.add_argument("--api", type=int, default=0, metavar="ROUNDS",
+                   help="also time simulate per call against --api-baseline, ROUNDS "
+                        "alternating rounds in this process (see the module docs)")
+    p.add_argument("--api-baseline", default="6dbed95",
+                   help="git revision of the per-call comparison (default: 6dbed95)")
+    p.add_argument("--api-also", nargs="*", default=[], metavar="REV",
+                   help="more revisions timed beside them (e.g. the one before a change)")
+    p.add_argument("--api-only", action="store_true",
+                   help="only the per-call tables (with --api)")
     args = p.parse_args(argv)
     numba.set_num_threads(1)
+    if args.api_only:
+        emit_report(["# Solver benchmark: simulate per call"] + _api_report(args),
+                    args.report)
+        return
     old_pkg = load_baseline(args.baseline)
     old_eng = None
     for name in ("stickslip_before.kernels.engine", "stickslip_before._engine"):
@@ -337,9 +510,31 @@ def main(argv=None):
                 lines.append(f"| {om} | {'yes' if tangent == 'True' else 'no'} | {b:.0f} | "
                              f"{a:.0f} | **{a / b:.3f}** |")
         lines.append("")
+    if args.api:
+        lines += _api_report(args)
     if NOTES.exists():
         lines.append(NOTES.read_text().rstrip())
     emit_report(lines, args.report)
+
+
+def _api_report(args):
+    """The per-call tables (``--api``) and the command that made them."""
+    old = load_revision(args.api_baseline, "stickslip_api_before")
+    if old is None:
+        return [f"(revision {args.api_baseline} not found: no per-call table)"]
+    trees = {args.api_baseline: old}
+    for rev in args.api_also:
+        trees[rev] = load_revision(rev, f"stickslip_api_{rev}")
+    trees["today"] = stickslip
+    load = os.getloadavg()[0]
+    times, events = api_table(trees, args.api)
+    command = (f"python benchmarks/bench_solver.py --api {args.api} --api-baseline "
+               f"{args.api_baseline}"
+               + (f" --api-also {' '.join(args.api_also)}" if args.api_also else "")
+               + (" --api-only" if args.api_only else ""))
+    return ["", *api_lines(times, events, list(trees), args.api, args.api_baseline), "",
+            f"Load average {load:.1f} at the start of the per-call rounds ({os.cpu_count()} "
+            f"shared cores). Command: `{command}`"]
 
 
 if __name__ == "__main__":
