@@ -185,7 +185,8 @@ def test_the_readme_quick_start_runs_as_a_script_and_prints(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     lines = r.stdout.splitlines()
     assert "chaotic" in r.stdout and "(10.0, 0.6, 0.5)" in lines, r.stdout[-2000:]
-    assert lines[-4:-2] == ["True", "4.0"], lines[-6:]
+    assert lines[-5:-3] == ["True", "4.0"], lines[-6:]
+    assert lines[-1] == "m N", lines[-6:]  # simulate(PhysicalSystem, ...): SI units
 
 
 def test_a_users_own_kernel_is_not_announced(tmp_path):
