@@ -202,7 +202,8 @@ def _raise_status(run, record):
 
 
 def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuration="isolator",
-                      dt=None, *, energy=True, max_events=None, max_post=DEFAULT_MAX_POST):
+                      dt=None, *, energy=True, max_events=None, max_post=DEFAULT_MAX_POST,
+                      spring="linear", alpha=None, u_y=None):
     """Exact response of a friction isolator to a ground-motion record.
 
     Parameters
@@ -228,6 +229,18 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
         ~40 % of a run).  With False, ``input_energy``, ``damping_energy`` and
         ``gross_input_energy`` are left out; every other variable is the same
         (friction and final energies are closed forms either way).
+    spring : {"linear", "bilinear"}
+        ``"bilinear"``: the hybrid isolator, a bilinear hysteretic bearing (a
+        lead-rubber bearing: ``period`` is then its *elastic* period, ``alpha`` its
+        post-yield stiffness ratio in [0, 1], ``u_y`` its yield displacement in m)
+        beside the slider, run by the engine that takes the system as data
+        (:mod:`stickslip.records.hybrid`; ``configuration="isolator"`` only).  The
+        dataset then also has ``hysteretic_energy`` (input = friction + damping +
+        hysteretic + final), ``peak_spring_force``, ``residual_plastic_displacement``
+        and ``n_yield_starts``; events gain the kinds ``yield_start``/``yield_end``.
+    alpha, u_y : float
+        The bearing's post-yield ratio and yield displacement (m), with
+        ``spring="bilinear"`` only.
 
     Returns
     -------
@@ -258,6 +271,14 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
         raise ParameterError(f"energy must be True or False, got {energy!r}")
     record, period, mu, mu_static, zeta, configuration, dt = _validate(
         record, period, mu, mu_static, zeta, configuration, dt)
+    if spring not in ("linear", "bilinear"):
+        raise ParameterError(f"spring must be 'linear' or 'bilinear', got {spring!r}")
+    if spring == "bilinear":
+        return _hybrid_response(record, period, mu, mu_static, zeta, configuration, dt,
+                                energy, max_events, max_post, alpha, u_y)
+    if alpha is not None or u_y is not None:
+        raise ParameterError("alpha and u_y describe the bilinear bearing: give "
+                             "spring='bilinear' with them")
     run = record_run(record, period, mu, mu_static, zeta, configuration, energy=bool(energy),
                      max_events=max_events, max_post=max_post)
     _raise_status(run, record)
@@ -302,6 +323,118 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
     if coords:
         return xr.Dataset(data, coords=coords, attrs=attrs)
     return dataset_without_coordinates(data, attrs)
+
+
+def _hybrid_response(record, period, mu, mu_static, zeta, configuration, dt, energy,
+                     max_events, max_post, alpha, u_y):
+    """:func:`isolator_response` of the hybrid isolator (``spring="bilinear"``)."""
+    from .hybrid import hybrid_isolator_run
+
+    if configuration != "isolator":
+        raise ParameterError("spring='bilinear' is the hybrid isolator: configuration must be "
+                             "'isolator'")
+    if alpha is None or u_y is None:
+        raise ParameterError("spring='bilinear' needs alpha (post-yield stiffness ratio) and "
+                             "u_y (yield displacement, m)")
+    post = None if max_post is None else max_post * H_POST * period / (2 * math.pi)
+    t_rec_end = record.npts * record.dt
+    times = None if dt is None else dt * np.arange(int(math.floor(t_rec_end / dt + 1e-9)) + 1)
+    run = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
+                              sample_times=times, max_events=max_events, max_post_time=post)
+    _raise_hybrid(run, record)
+    t_rest = run.obs_rest_time
+    if dt is not None and t_rest > t_rec_end:  # the history runs on to the rest
+        times = dt * np.arange(int(math.floor(t_rest / dt + 1e-9)) + 1)
+        run = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
+                                  sample_times=times, max_events=max_events,
+                                  max_post_time=post)
+    ds = _hybrid_dataset(run, record, period, mu, mu_static, zeta, times)
+    if not energy:
+        ds = ds.drop_vars(["input_energy", "damping_energy", "gross_input_energy"])
+    return ds
+
+
+def _hybrid_dataset(run, record, period, mu, mu_static, zeta, dt_times):
+    """The CF dataset of a hybrid run: the isolator's variables, and the spring's.
+
+    The peaks, residual, counts and energies the linear isolator reports (same names,
+    units and meanings), plus ``peak_spring_force`` (per unit mass),
+    ``hysteretic_energy``, ``n_yield_starts`` and ``residual_plastic_displacement``;
+    the energy balance reads ``input = friction + damping + hysteretic + final``.
+    """
+    import xarray as xr
+
+    from stickslip.kernels.pwl import loop
+
+    from . import _kernel as K
+
+    om, x_s, ob = run.omega, run.x_s, run.obs
+    codes = run.events[:, 4].astype(np.int8)
+    x_f, v_f, z_f = (run.final[k] for k in (loop.FIN_X, loop.FIN_V, loop.FIN_Z))
+    e_final = 0.5 * v_f * v_f + 0.5 * run.alpha * x_f * x_f + 0.5 * (1 - run.alpha) * z_f ** 2
+    res = np.zeros(K.N_RES)
+    res[K.R_PEAK_Y], res[K.R_TAU_PEAK_Y] = ob[loop.OBS_PEAK_X], ob[loop.OBS_T_PEAK_X]
+    res[K.R_PEAK_A], res[K.R_TAU_PEAK_A] = ob[loop.OBS_PEAK_A], ob[loop.OBS_T_PEAK_A]
+    res[K.R_E_IN], res[K.R_E_FRIC] = ob[loop.OBS_E_IN], ob[loop.OBS_E_FRIC]
+    res[K.R_E_DAMP], res[K.R_E_FINAL] = ob[loop.OBS_E_DAMP], e_final
+    res[K.R_Y_FINAL], res[K.R_TAU_REST] = x_f, ob[loop.OBS_T_REST]
+    res[K.R_E_GROSS] = ob[loop.OBS_E_GROSS]
+    for key, code in ((K.R_N_STICK_START, 0), (K.R_N_STICK_END, 1), (K.R_N_REVERSAL, 2)):
+        res[key] = np.count_nonzero(codes == code)
+    data = _summary_variables(res, "isolator", x_s, om)
+    a_s, e_s = om * om * x_s, (om * x_s) ** 2
+
+    def var(name, value, units, long_name, dims=(), **extra):
+        data[name] = xr.Variable(dims, value, {"units": units, "long_name": long_name,
+                                                **extra})
+
+    var("final_energy", e_final * e_s, "J kg-1",
+        "energy stored at rest per unit mass (spring, elastic and plastic parts)")
+    var("hysteretic_energy", ob[loop.OBS_E_HYST] * e_s, "J kg-1",
+        "energy dissipated by the bearing's plastic part per unit mass")
+    var("peak_spring_force", ob[loop.OBS_PEAK_R] * a_s, "m s-2",
+        "largest |bearing force| per unit mass (r = alpha k u + (1 - alpha) k z)")
+    var("residual_plastic_displacement", (x_f - z_f) * x_s, "m",
+        "plastic deformation u - z of the bearing at rest")
+    var("n_yield_starts", np.int64(np.count_nonzero(codes == 3)), "1",
+        "number of yield starts of the bearing")
+    names = (*EVENT_NAMES, "yield_start", "yield_end")
+    var("event_time", run.events[:, 0] / om, "s", "time of the event", dims=("event",))
+    var("event_displacement", run.events[:, 1] * x_s, "m", "u at the event", dims=("event",))
+    var("event_kind", codes, "1", "kind of event", dims=("event",),
+        flag_values=np.arange(len(names), dtype=np.int8), flag_meanings=" ".join(names))
+    attrs = {
+        "Conventions": "CF-1.8",
+        "title": f"exact hybrid isolator response to {record.name}",
+        "record": record.name, "record_source": str(record.source),
+        "record_dt": record.dt, "record_npts": record.npts, "period": period, "mu": mu,
+        "mu_static": mu_static, "zeta": zeta, "eta": run.eta, "configuration": "isolator",
+        "spring": "bilinear", "alpha": run.alpha, "u_y": run.u_y * x_s, "x_s": x_s,
+        "g": G_STANDARD, "record_end_time": run.tau_end / om,
+        "source": "stickslip.records (the engine that takes the system as data: exact "
+                  "phase flows, event-driven)",
+    }
+    if dt_times is None:
+        return dataset_without_coordinates(data, attrs)
+    d = run.dense
+    smp = np.stack([d[:, 0], d[:, 1], d[:, 4] - d[:, 3] - 2 * zeta * d[:, 1], d[:, 5]], 1)
+    data.update(_history_variables(smp, record, dt_times, x_s, om))
+    var("plastic_part", d[:, 2] * x_s, "m", "the bearing's elasto-plastic part z",
+        dims=("time",))
+    var("spring_force", d[:, 3] * a_s, "m s-2", "bearing force per unit mass",
+        dims=("time",))
+    coords = {"time": xr.Variable(("time",), dt_times, {"units": "s", "long_name": "time",
+                                                         "standard_name": "time"})}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _raise_hybrid(run, record):
+    if run.status != 0 or not run.rested:
+        why = {2: "its event budget (max_events)", 3: "a root search's budget"}.get(
+            run.status, "its time budget after the record (max_post)")
+        raise RecordSimulationError(
+            f"{record.source or record.name}: the hybrid isolator's run ended on {why} "
+            f"before the mass came to rest for ever")
 
 
 def dataset_without_coordinates(data, attrs):

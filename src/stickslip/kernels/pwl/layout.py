@@ -2,9 +2,10 @@
 
 The mechanical state (x, v, and the spring's plastic part z) comes first, then the
 forcing's state: support B as ``P_B = a sin(theta)``, ``Q_B = a cos(theta)``
-(``theta = Omega tau + phase0``), support A likewise, and a constant 1.  Scaling the
-harmonics by their amplitudes keeps every entry of a phase matrix O(1), so the
-flow's steps stay long.
+(``theta = Omega tau + phase0``), support A likewise, a constant 1, and a recorded
+ground acceleration as its value ``G0`` and slope ``G1`` on the current sample
+interval.  Scaling the harmonics by their amplitudes keeps every entry of a phase
+matrix O(1), so the flow's steps stay long.
 """
 
 X = 0
@@ -15,7 +16,9 @@ QB = 4
 PA = 5
 QA = 6
 ONE = 7
-DIM = 8
+G0 = 8
+G1 = 9
+DIM = 10
 
 # parameters of a system (one float64 array, ``par``)
 P_A = 0  # a: amplitude of support B
@@ -26,7 +29,8 @@ P_ALPHA = 4  # alpha: post-yield stiffness ratio
 P_UY = 5  # u_y: yield displacement (inf: never yields)
 P_AA = 6  # a_A: amplitude of support A
 P_OMA = 7  # Omega_A
-N_PAR = 8
+P_REC = 8  # 1: a recorded ground acceleration drives the block (relative coordinates)
+N_PAR = 9
 
 # element phases
 STICK = 0

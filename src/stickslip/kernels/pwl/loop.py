@@ -18,6 +18,15 @@ others' functions are then zero at the new phase's start and are decided by how
 they leave zero in the *new* phase (:func:`flow.departure`), which is the
 consistent outcome of both transitions.  Time is absolute (float64) and the
 forcing's phases are carried reduced and reset at every step, so nothing drifts.
+
+A recorded ground motion (``elements/record_forcing.py``) adds breakpoints: steps
+end at the samples, where the forcing's state is reset; after the record the run
+ends the first time the block sticks (the ground at rest, it sticks for ever).
+Such a run also keeps its observations (:data:`N_OBS`): the energies, integrated
+exactly on each step's series, and the peaks over continuous time -- displacement
+and spring force at the instants the velocity vanishes (the events), the total
+acceleration at the events (both one-sided limits), the samples, and the zeros of
+its derivative while sliding (a monitor row that changes no phase).
 """
 
 import numpy as np
@@ -30,20 +39,28 @@ from numba import njit  # noqa: E402
 
 from . import layout as L  # noqa: E402
 from . import flow as F  # noqa: E402
-from .elements import dashpot, friction_contact, harmonic_forcing, hysteretic_spring  # noqa: E402,E501
+from .elements import (dashpot, friction_contact, harmonic_forcing,  # noqa: E402
+                       hysteretic_spring, record_forcing)
 
 RUN_OK = 0
 RUN_EVENT_BUDGET = 2
 RUN_ROOT_BUDGET = 3
 RUN_DEGENERATE = 4
 
-MAX_EVENT_ROWS = 4
+MAX_EVENT_ROWS = 5  # the contact's (<= 2), the spring's (<= 2), the monitor
+MONITOR = 2  # owner of the monitor row (zeros of the total acceleration's rate)
 # fields of the final buffer
 FIN_T, FIN_X, FIN_V, FIN_Z, FIN_CONTACT, FIN_SIGMA, FIN_SPRING, FIN_RHO, FIN_EVENTS = range(9)
 N_FIN = 9
 N_EV_COLS = 5  # t, x, v, z, code
 N_DENSE_COLS = 6  # x, v, z, r, f, sticking
 N_STROBE_COLS = 3  # x, v, z
+# observations of a run driven by a record (obs): energies of the relative motion
+# (input -int A x', friction, dashpot, plastic part, and the sum of |input| per step,
+# the scale of the balance's rounding) and peaks over continuous time
+(OBS_E_IN, OBS_E_FRIC, OBS_E_DAMP, OBS_E_HYST, OBS_E_GROSS, OBS_PEAK_X, OBS_T_PEAK_X,
+ OBS_PEAK_A, OBS_T_PEAK_A, OBS_PEAK_R, OBS_T_REST, OBS_RESTED) = range(12)
+N_OBS = 12
 
 
 @njit(cache=True)
@@ -53,6 +70,7 @@ def _internal_force(par, f_int):
         f_int[i] = 0.0
     hysteretic_spring.spring_force_row(par, f_int)
     dashpot.dashpot_force_row(par, f_int)
+    record_forcing.record_force_row(par, f_int)
 
 
 @njit(cache=True)
@@ -64,6 +82,7 @@ def _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner):
     friction_contact.contact_velocity_row(par, ph[0], sg[0], f_int, M)
     hysteretic_spring.plastic_row(par, ph[1], M)
     harmonic_forcing.forcing_rows(par, M)
+    record_forcing.record_rows(M)
     n = friction_contact.contact_events(par, ph[0], sg[0], f_int, rows, touch, ids, 0)
     for k in range(n):
         owner[k] = 0
@@ -84,6 +103,8 @@ def _active_states(par):
         if (i == L.PB or i == L.QB) and par[L.P_A] == 0.0:
             continue
         if (i == L.PA or i == L.QA) and par[L.P_AA] == 0.0:
+            continue
+        if (i == L.G0 or i == L.G1) and par[L.P_REC] == 0.0:
             continue
         act[n] = i
         n += 1
@@ -138,15 +159,111 @@ def _search(T, rows, touch, n_rows, starting, h, root_tol, g):
         out, s = F.first_exit(g, s0, best, b2, b3, touch[k], root_tol, tol_g)
         if out == F.ROOT_BUDGET:
             return F.ROOT_BUDGET, s, k
-        if out == F.EXIT and s < best:
+        # two exits within the root tolerance are one instant: the element first in
+        # order keeps it (the others then leave zero in its new phase)
+        if out == F.EXIT and (who < 0 or s < best - 4.0 * root_tol):
             best = s
             who = k
     return F.EXIT if who >= 0 else F.NO_EXIT, best, who
 
 
 @njit(cache=True)
-def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, root_tol, max_events,
-        ev_buf, dense_t, dense_buf, strobe_t, strobe_buf, final):
+def _add_monitor(M, ph, rows, touch, ids, owner, n):
+    """While sliding under a record, the rate of the total acceleration as a row.
+
+    The total acceleration is ``(M[V] + e_G0) . Y`` (the relative acceleration plus
+    the ground's), its rate that row times M; its zeros are the candidates of the
+    peak.  Oriented positive at the start (the loop flips it at each zero); a touch
+    is an inflection, not an extremum.
+    """
+    if ph[0] != L.SLIDE:
+        return n
+    for j in range(L.DIM):
+        acc = 0.0
+        for i in range(L.DIM):
+            acc += (M[L.V, i] + (1.0 if i == L.G0 else 0.0)) * M[i, j]
+        rows[n, j] = acc
+    touch[n] = False
+    ids[n] = 0
+    owner[n] = MONITOR
+    return n + 1
+
+
+@njit(cache=True)
+def _total_acceleration(M, y):
+    """x'' + a_g of the block in the phase of M (relative acceleration plus the ground's)."""
+    return _dot(M[L.V], y) + y[L.G0]
+
+
+@njit(cache=True)
+def _peak(obs, k_val, k_t, value, t):
+    if abs(value) > obs[k_val]:
+        obs[k_val] = abs(value)
+        obs[k_t] = t
+
+
+@njit(cache=True)
+def _observe_point(par, M, y, t, obs):
+    """Peaks at an instant the velocity vanishes or the phase changes (one side)."""
+    _peak(obs, OBS_PEAK_X, OBS_T_PEAK_X, y[L.X], t)
+    _peak(obs, OBS_PEAK_A, OBS_T_PEAK_A, _total_acceleration(M, y), t)
+    r = abs(_spring_force(par, y))
+    if r > obs[OBS_PEAK_R]:
+        obs[OBS_PEAK_R] = r
+
+
+@njit(cache=True)
+def _observe_step(par, T, pos, s, ph, sg, y0, y1, obs):
+    """The energies of one step of length s (exact on the step's series).
+
+    ``pos`` maps a state to its column of ``T`` (-1: inactive); ``y0, y1`` the full
+    states at the step's ends.
+    """
+    iv = pos[L.V]
+    ig = pos[L.G0]
+    n = T.shape[0]
+    if ig >= 0:  # input -int A v: A is linear on the step
+        g0 = T[0, ig]
+        g1 = T[1, ig]
+        acc = 0.0
+        sp = s
+        for j in range(n):
+            acc += T[j, iv] * (g0 * sp / (j + 1) + g1 * sp * s / (j + 2))
+            sp *= s
+        obs[OBS_E_IN] -= acc
+        obs[OBS_E_GROSS] += abs(acc)
+    zeta = par[L.P_ZETA]
+    if zeta > 0.0:  # dashpot 2 zeta int v^2 (a fixed anchor: records)
+        # int_0^s (sum_j v_j t^j)^2 dt = sum_m s^(m+1)/(m+1) sum_{j+k=m} v_j v_k
+        acc = 0.0
+        sp = s
+        for m in range(2 * n - 1):
+            c = 0.0
+            for j in range(max(0, m - n + 1), min(m, n - 1) + 1):
+                c += T[j, iv] * T[m - j, iv]
+            acc += c * sp / (m + 1)
+            sp *= s
+        obs[OBS_E_DAMP] += 2.0 * zeta * acc
+    if ph[0] == L.SLIDE:  # eta |v_rel| = eta sigma v_rel
+        obs[OBS_E_FRIC] += par[L.P_ETA] * sg[0] * ((y1[L.X] - y0[L.X]) - (y1[L.PB] - y0[L.PB]))
+    if ph[1] == L.YIELDING:  # the plastic part carries (1 - alpha) rho u_y through du
+        du = (y1[L.X] - y0[L.X]) - (y1[L.PA] - y0[L.PA])
+        obs[OBS_E_HYST] += (1.0 - par[L.P_ALPHA]) * par[L.P_UY] * sg[1] * du
+
+
+@njit(cache=True)
+def _orient(rows, n_rows, owner, y):
+    """Turn the monitor row (if any) so that it starts >= 0 at state y."""
+    for k in range(n_rows):
+        if owner[k] == MONITOR and _dot(rows[k], y) < 0.0:
+            for i in range(L.DIM):
+                rows[k, i] = -rows[k, i]
+
+
+@njit(cache=True)
+def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, root_tol,
+                 max_events, ev_buf, dense_t, dense_buf, strobe_t, strobe_buf, final, acc,
+                 h_rec, obs):
     """Run the one-mass system from tau = 0 to t_end.
 
     ``par`` holds the parameters (``layout.P_*``); the start is ``(x0, v0, z0)`` at
@@ -155,8 +272,12 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
     ``ev_buf`` (t, x, v, z, code; doubled as needed, the returned array holds them);
     samples at the sorted times ``dense_t`` and ``strobe_t`` into ``dense_buf``
     (``N_DENSE_COLS``) and ``strobe_buf`` (``N_STROBE_COLS``); ``final`` gets the end
-    state (``FIN_*``).  Every loop is bounded: ``max_events`` transitions, and each
-    root search ``flow.ROOT_ITERATIONS``.
+    state (``FIN_*``).  With ``par[P_REC] = 1`` the block is driven by the record
+    ``acc`` (dimensionless samples every ``h_rec``, a zero appended) in coordinates
+    relative to the ground (supports B and A at rest), the run ends when it comes to
+    rest after the record (``obs[OBS_RESTED] = 1``) or at ``t_end``, and ``obs``
+    gets the energies and peaks (``OBS_*``).  Every loop is bounded: ``max_events``
+    transitions and monitor zeros, and each root search ``flow.ROOT_ITERATIONS``.
 
     Returns ``(status, n_stored_events, ev_buf, n_dense, n_strobe)``.
     """
@@ -200,13 +321,28 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
     yc = np.zeros(na)
     ycs = np.zeros(na)
     T = np.zeros((F.N_TERMS, na))
+    pos = np.full(L.DIM, -1, dtype=np.int64)
+    for i in range(na):
+        pos[act[i]] = i
+    rec = par[L.P_REC] != 0.0
+    kp = 0  # the record's sample interval
+    t_brk = np.inf
+    y_old = np.zeros(L.DIM)
+    if rec:
+        record_forcing.set_record_piece(acc, 0, h_rec, y)
+        t_brk = h_rec
+        n_rows = _add_monitor(M, ph, rows, touch, ids, owner, n_rows)
+        _orient(rows, n_rows, owner, y)
+        _observe_point(par, M, y, 0.0, obs)
+    n_mon = 0
     F.compress(M, rows, n_rows, act, Mc, rows_c)
     norm_m = F.matrix_norm(Mc, na)
     while t < t_end:
         for i in range(na):
             yc[i] = y[act[i]]
+            y_old[act[i]] = y[act[i]]
         F.taylor_terms(Mc, na, yc, T)
-        h = min(F.step_length(T, na, norm_m), t_end - t)
+        h = min(F.step_length(T, na, norm_m), t_end - t, t_brk - t)
         out, s, k = _search(T, rows_c, touch, n_rows, starting, h, root_tol, g)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
@@ -218,8 +354,23 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
         F.state_at(T, na, s, yc)
         for i in range(na):
             y[act[i]] = yc[i]
+        if rec:
+            _observe_step(par, T, pos, s, ph, sg, y_old, y, obs)
         if k < 0 and h == t_end - t:
             t = t_end
+        elif k < 0 and h == t_brk - t:
+            # a sample of the record: the forcing's state restarts from the samples
+            kp += 1
+            t = kp * h_rec
+            ct = 0.0
+            record_forcing.set_record_piece(acc, kp, h_rec, y)
+            t_brk = (kp + 1) * h_rec if kp + 1 < acc.shape[0] else np.inf
+            _observe_point(par, M, y, t, obs)
+            if t_brk == np.inf and ph[0] == L.STICK:
+                obs[OBS_RESTED] = 1.0  # at rest when the ground stops: for ever
+                break
+            starting = False
+            continue
         else:
             inc = s - ct
             t_new = t + inc
@@ -231,6 +382,20 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
         if k < 0:
             starting = False
             continue
+        if owner[k] == MONITOR:  # an extremum of the total acceleration: no new phase
+            _observe_point(par, M, y, t, obs)
+            for i in range(L.DIM):
+                rows[k, i] = -rows[k, i]
+            for i in range(na):
+                rows_c[k, i] = -rows_c[k, i]
+            n_mon += 1
+            if n_mon >= max_events:
+                status = RUN_EVENT_BUDGET
+                break
+            starting = True
+            continue
+        if rec:
+            _observe_point(par, M, y, t, obs)  # the limit before the transition
         # an event: the owner's rule sets its next phase
         if owner[k] == 0:
             ph[0], sg[0], code = friction_contact.contact_transition(par, ids[k], y, f_int,
@@ -250,9 +415,19 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
             status = RUN_EVENT_BUDGET
             break
         n_rows = _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner)
+        if rec:
+            _observe_point(par, M, y, t, obs)  # and the limit after it
+            if t_brk == np.inf and ph[0] == L.STICK:
+                obs[OBS_RESTED] = 1.0  # after the record the block sticks for ever
+                break
+            n_rows = _add_monitor(M, ph, rows, touch, ids, owner, n_rows)
+            _orient(rows, n_rows, owner, y)
         F.compress(M, rows, n_rows, act, Mc, rows_c)
         norm_m = F.matrix_norm(Mc, na)
         starting = True
+    if rec:
+        obs[OBS_T_REST] = t
+        _observe_point(par, M, y, t, obs)
     final[FIN_T] = t
     final[FIN_X] = y[L.X]
     final[FIN_V] = y[L.V]

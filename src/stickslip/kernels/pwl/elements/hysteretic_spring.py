@@ -67,7 +67,9 @@ def spring_events(par, phase, sign, rows, touch, ids, n):
         rows[n, i] = 0.0
     rows[n, L.V] = sign
     rows[n, L.QA] = -sign * par[L.P_OMA]  # rho u'
-    touch[n] = False
+    # yielding needs rho u' > 0: u' = 0 (a touch, or a block stuck with its anchor at
+    # rest) ends it; were it a touch, z' = u' turns outward again and yields anew
+    touch[n] = True
     ids[n] = YIELD_END
     return n + 1
 
