@@ -34,6 +34,9 @@ class PwlRun(NamedTuple):
     n_dense: int
 
 
+_NO_RECORD = np.zeros(0)
+
+
 def strobe_times(first, count, strobe_phase, phase0, Omega):
     """Times of the sections ``Omega t + phase0 = 2 pi n + strobe_phase``, n from ``first``."""
     n = first + np.arange(count)
@@ -70,7 +73,7 @@ def run_pwl(system, req):
     status, n_ev, ev_buf, n_d, n_s = loop.run_one_mass(
         par, req.x0, req.v0, system.z0, req.phase0, system.phi_A, req.sig_start, req.t_end,
         t_rec, req.root_tol, req.max_events, ev_buf, req.dense_t, dense_buf, st_t, st_buf,
-        final)
+        final, _NO_RECORD, 1.0, np.zeros(loop.N_OBS))
     if n_ev > req.max_store:
         raise ValueError(f"{n_ev} events in the window exceed max_stored_events="
                          f"{req.max_store}; shorten the window (transient) or raise the limit")
