@@ -779,9 +779,13 @@ def _rest_for_good(b, ph, run, q, v):
     rows_q = [np.eye(N)[0]] + list(b.D) + list(ph.Aq) + [b.mass[1:] @ ph.Aq[1:]]
     rows_v = [zero] + [zero] * b.n + list(ph.Av) + [b.mass[1:] @ ph.Av[1:]]
     rows_c = [0.0] * (1 + b.n) + list(ph.Ac) + [b.mass[1:] @ ph.Ac[1:]]
+    P = run.peaks
+    nd = 1 + b.n  # displacements, then accelerations, then the shear
+    slack = np.concatenate((np.full(nd, np.max(P[:nd])), np.full(N, np.max(P[nd:nd + N])),
+                            [P[-1]])) * 1e-12  # a quantity held at 0 (a locked storey)
     for j, (rq, rv, rc) in enumerate(zip(rows_q, rows_v, rows_c)):
         inf = rq @ q_inf + rc
-        if abs(inf) + norm(rq, rv) > run.peaks[j] * (1 + 1e-12) + 1e-300:
+        if abs(inf) + norm(rq, rv) > P[j] * (1 + 1e-12) + slack[j]:
             return False
     return True
 
@@ -813,10 +817,11 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
         (n,), ``peak_floor_acceleration`` (n + 1, index 0 the base slab, absolute),
         ``peak_base_shear`` (N: max ``|sum_i m_i a_i|`` over the floors above the base),
         ``n_stick_starts`` (per element, the base first), ``events`` (list of ``(t,
-        element, kind)``, kinds ``stick_start``, ``stick_end``, ``reversal``),
+        element, kind, relative displacement)``, kinds ``stick_start``, ``stick_end``,
+        ``reversal``, ``touch`` (the end of a slide that goes on the same way)),
         ``input_energy``, ``friction_energy`` (per element), ``damping_energy``,
         ``kinetic_energy``, ``strain_energy`` (final), ``energy_residual`` (input minus
-        the rest, relative to the input), ``t_end``, ``state`` (final q, v); with
+        the rest and the change of energy, relative to the input), ``t_end``, ``state`` (final q, v); with
         ``dt_out`` ``time``, ``base_displacement``, ``drift``, ``floor_acceleration``,
         ``base_shear``.
 
@@ -846,12 +851,13 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
     atol = np.concatenate((np.full(N, 1e-13 * x_scale), np.full(N, 1e-13 * v_scale),
                            np.full(ne + 2, 1e-13 * e_scale)))
     run = _Run(b, gr)
+    E0 = 0.5 * b.mass @ (v * v) + 0.5 * q @ b.K @ q  # the initial energy (0 from rest)
     y = np.concatenate((q, v, np.zeros(ne + 2)))
     ph, _ = _resolve(b, 0.0, q, v, float(gr.acc(0.0)), set(b.active), set(), vtol)
     y[N:2 * N] = _project(b, ph, y[N:2 * N])
     for e in b.active:
         if e not in ph.stuck and initial is None:
-            run.events.append((0.0, e, "stick_end"))
+            run.events.append((0.0, e, "stick_end", float(b.elements[e][0] @ q)))
     t = 0.0
     k = 0
     chunk = (2 * math.pi / gr.Omega / 8) if harmonic else gr.dt
@@ -902,15 +908,16 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
             ends = {e for kind, e in fired if kind == "slide_end"}
             for e in b.active:
                 old_stuck, new_stuck = e in was_stuck, e in new.stuck
+                disp = float(b.elements[e][0] @ y[:N])
                 if not old_stuck and new_stuck:
-                    run.events.append((t_new, e, "stick_start"))
+                    run.events.append((t_new, e, "stick_start", disp))
                     run.n_stick_starts[e] += 1
                 elif old_stuck and not new_stuck:
-                    run.events.append((t_new, e, "stick_end"))
+                    run.events.append((t_new, e, "stick_end", disp))
                 elif e in new.sig and e in ph.sig and new.sig[e] != ph.sig[e]:
-                    run.events.append((t_new, e, "reversal"))
+                    run.events.append((t_new, e, "reversal", disp))
                 elif e in ends and e in new.sig:
-                    run.events.append((t_new, e, "touch"))  # w = 0, on in the same sense
+                    run.events.append((t_new, e, "touch", disp))  # w = 0, on the same way
             ph = new
         t = t_new
     q, v = y[:N], y[N:2 * N]
@@ -919,7 +926,7 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
     E_d = y[-1]
     E_k = 0.5 * b.mass @ (v * v)
     E_s = 0.5 * q @ b.K @ q
-    resid = (E_in - E_k - E_s - E_d - E_f.sum()) / max(abs(E_in), 1e-300)
+    resid = (E_in + E0 - E_k - E_s - E_d - E_f.sum()) / max(abs(E_in), abs(E0), 1e-300)
     P = run.peaks
     out = {"peak_base_displacement": float(P[0]), "residual_base_displacement": float(q[0]),
            "peak_drift": P[1:1 + b.n].copy(),
