@@ -821,7 +821,8 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
         ``reversal``, ``touch`` (the end of a slide that goes on the same way)),
         ``input_energy``, ``friction_energy`` (per element), ``damping_energy``,
         ``kinetic_energy``, ``strain_energy`` (final), ``energy_residual`` (input minus
-        the rest and the change of energy, relative to the input), ``t_end``, ``state`` (final q, v); with
+        the rest and the change of energy, relative to the input), ``t_end``, ``state``
+        (final q, v); with
         ``dt_out`` ``time``, ``base_displacement``, ``drift``, ``floor_acceleration``,
         ``base_shear``.
 

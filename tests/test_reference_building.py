@@ -135,7 +135,8 @@ def test_modal_superposition_against_direct_integration():
     tf = np.arange(0.0, res["t_end"], 1e-4)
     drift_f, absacc_f, shear_f = _direct_mdof(MASSES, STIFF, [0.05, 0.03, 0.02], acc, dt, tf,
                                               t_extra=res["t_end"] - acc.size * dt)
-    quantities = ((res["peak_drift"], drift_f, 0), (res["peak_floor_acceleration"][1:], absacc_f, 1),
+    quantities = ((res["peak_drift"], drift_f, 0),
+                  (res["peak_floor_acceleration"][1:], absacc_f, 1),
                   (np.array([res["peak_base_shear"]]), np.atleast_2d(shear_f), 2))
     for peak, fine, which in quantities:
         for i, row in enumerate(fine):
