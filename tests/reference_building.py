@@ -53,7 +53,8 @@ about an equilibrium, its energy ``E`` about it cannot grow, and ``|lambda_e - l
 peak quantity keeps every later value below the peaks already found.
 
 Peaks over continuous time.  Each solver step's dense output (a polynomial of degree 7)
-is interpolated exactly at 13 Chebyshev-Lobatto points per step, the derivative's roots in
+is interpolated exactly at 13 Chebyshev-Lobatto points per step (17 under a harmonic
+ground, whose acceleration is not a polynomial), the derivative's roots in
 the step found (``numpy.polynomial.chebyshev.chebroots``), and the quantity evaluated there
 and at both ends of every phase (both one-sided limits at a transition, each with its
 own phase's forces); steps whose Chebyshev bound ``sum |c_k|`` is below the running peak
@@ -822,7 +823,8 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
         ``input_energy``, ``friction_energy`` (per element), ``damping_energy``,
         ``kinetic_energy``, ``strain_energy`` (final), ``energy_residual`` (input minus
         the rest and the change of energy, relative to the input), ``t_end``, ``state``
-        (final q, v); with
+        (final q, v), ``peak_search_tail`` (the worst relative size of the last two
+        Chebyshev coefficients in the peak search: its convergence); with
         ``dt_out`` ``time``, ``base_displacement``, ``drift``, ``floor_acceleration``,
         ``base_shear``.
 
@@ -936,6 +938,7 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
            "events": run.events, "input_energy": float(E_in), "friction_energy": E_f,
            "damping_energy": float(E_d), "kinetic_energy": float(E_k),
            "strain_energy": float(E_s), "energy_residual": float(resid), "t_end": t,
+           "peak_search_tail": float(run.tail),
            "state": (q.copy(), v.copy())}
     if dt_out is not None:
         out.update(_histories(b, run, samples, dt_out, t))

@@ -253,6 +253,35 @@ def test_stiff_storeys_approach_the_single_block_isolator(pulse_isolator):
     assert gp[-1] < 1e-3 * p_iso and gr[-1] < 1e-3 * p_iso
 
 
+@pytest.mark.parametrize("mu_static", [None, 0.15])
+def test_locked_storeys_are_the_single_block_isolator(pulse_isolator, mu_static):
+    """Every storey locked by a damper that never slips: one block of the total mass."""
+    from stickslip import isolator_response
+
+    rec, iso = pulse_isolator
+    if mu_static is not None:
+        iso = isolator_response(rec, 2.0, 0.1, mu_static, 0.05)
+    m, k = [1.0e5, 1.0e5], [2.0e8, 2.0e8]
+    sb = sliding_building_reference(m, k, 0.05, mu=0.1, mu_static=mu_static, base_period=2.0,
+                                    base_zeta=0.05, dampers=[(0, 1e12, 1e12), (1, 1e12, 1e12)],
+                                    ground=rec)
+    p = float(iso.peak_displacement)
+    assert sb["peak_base_displacement"] == pytest.approx(p, rel=1e-9)
+    assert sb["residual_base_displacement"] == pytest.approx(float(iso.residual_displacement),
+                                                             rel=1e-9)
+    assert np.max(sb["peak_drift"]) < 1e-12 * p
+    base_events = [(t, kind) for t, e, kind, _ in sb["events"] if e == 0]
+    kinds = ("stick_start", "stick_end", "reversal")
+    assert [kinds.index(kd) for _, kd in base_events] == list(np.asarray(iso.event_kind))
+    np.testing.assert_allclose([t for t, _ in base_events], np.asarray(iso.event_time),
+                               rtol=0, atol=1e-9)
+    assert int(sb["n_stick_starts"][0]) == int(iso.n_stick_starts)
+    # every floor moves with the slab: one absolute acceleration, the isolator's
+    np.testing.assert_allclose(sb["peak_floor_acceleration"],
+                               float(iso.peak_total_acceleration), rtol=1e-9)
+    assert sb["peak_search_tail"] < 1e-10
+
+
 def test_zero_friction_is_the_linear_isolated_building():
     """mu = 0 on a spring and dashpot: the two-mass steady state, started on it."""
     m_s, m_b = 3.0e5, 1.0e5
