@@ -4,6 +4,9 @@
 nothing heavy is imported until the command runs.  ``--out FILE.nc`` writes the run's
 time history (CF NetCDF, SI units); ``--plot FIG.png`` draws it through the plotting
 function the main CLI hands to :func:`run_isolator` (figures live above this layer).
+``--spring bilinear --alpha A --u-y UY`` runs the hybrid isolator (a bilinear hysteretic
+bearing beside the slider, :mod:`stickslip.records.hybrid`) and adds its results
+(:data:`SPRING_SUMMARY`).
 """
 
 from __future__ import annotations
@@ -17,6 +20,9 @@ SUMMARY = ("peak_displacement", "time_of_peak_displacement", "residual_displacem
            "rest_time", "peak_total_acceleration", "n_stick_starts", "n_stick_ends",
            "n_reversals", "input_energy", "friction_energy", "damping_energy",
            "final_energy")
+#: the hybrid isolator's results printed after :data:`SUMMARY` (``--spring bilinear``)
+SPRING_SUMMARY = ("hysteretic_energy", "peak_spring_force", "residual_plastic_displacement",
+                  "n_yield_starts")
 
 
 def add_isolator_command(subparsers):
@@ -39,6 +45,15 @@ def add_isolator_command(subparsers):
     p.add_argument("--configuration", choices=("isolator", "belt"), default="isolator",
                    help="isolator: spring, dashpot and friction on the ground (default); "
                         "belt: the friction surface moves with the ground")
+    p.add_argument("--spring", choices=("linear", "bilinear"), default="linear",
+                   help="linear: a linear spring (default); bilinear: the hybrid isolator, a "
+                        "bilinear hysteretic bearing (lead-rubber) beside the slider, "
+                        "--period its elastic period (isolator configuration only)")
+    p.add_argument("--alpha", type=float, default=None,
+                   help="the bearing's post-yield stiffness ratio in [0, 1] "
+                        "(--spring bilinear)")
+    p.add_argument("--u-y", dest="u_y", type=float, default=None,
+                   help="the bearing's yield displacement in m (> 0; --spring bilinear)")
     p.add_argument("--units", default=None,
                    help="units of a two-column file's acceleration (g, m/s2, cm/s2) when "
                         "the file does not name them")
@@ -73,6 +88,30 @@ def _check_history_options(args, history, plot):
         raise ParameterError(f"--out {args.out}: the time history must end in .nc")
 
 
+def _check_spring_options(args):
+    """Refuse ``--alpha``/``--u-y`` without ``--spring bilinear`` and the reverse, a belt
+    under the bilinear bearing, and values out of range (before the record is read)."""
+    from stickslip.model.params import ParameterError
+
+    from .hybrid import _check_spring
+
+    given = [opt for opt, v in (("--alpha", args.alpha), ("--u-y", args.u_y)) if v is not None]
+    if args.spring != "bilinear":
+        if given:
+            verb = "describes" if len(given) == 1 else "describe"
+            raise ParameterError(f"{' and '.join(given)} {verb} the bilinear bearing: give "
+                                 "--spring bilinear too")
+        return
+    missing = [opt for opt, v in (("--alpha", args.alpha), ("--u-y", args.u_y)) if v is None]
+    if missing:
+        raise ParameterError(f"--spring bilinear needs {' and '.join(missing)} (post-yield "
+                             "stiffness ratio in [0, 1], yield displacement in m > 0)")
+    if args.configuration != "isolator":
+        raise ParameterError("--spring bilinear is the hybrid isolator: --configuration must "
+                             "be isolator")
+    _check_spring(args.alpha, args.u_y)
+
+
 def _write_history(ds, path):
     """Write the run's dataset as CF NetCDF (atomically, with the project's attributes)."""
     from stickslip.model.io import cf_attrs, write_netcdf
@@ -100,7 +139,8 @@ def run_isolator(args, plot=None):
     ------
     ParameterError
         Bad input (a parameter out of range, an unreadable record, ``--dt`` without
-        ``--out``/``--plot``), which the main CLI reports in one line with exit code 2;
+        ``--out``/``--plot``, ``--alpha``/``--u-y`` without ``--spring bilinear`` or the
+        reverse), which the main CLI reports in one line with exit code 2;
         a run that ends on a budget is reported here with exit code 1.
     """
     from .io import read_record
@@ -108,11 +148,14 @@ def run_isolator(args, plot=None):
 
     history = args.out is not None or args.plot is not None
     _check_history_options(args, history, plot)
+    _check_spring_options(args)
+    bilinear = args.spring == "bilinear"
     record = read_record(args.record, units=args.units)
+    spring = {"spring": "bilinear", "alpha": args.alpha, "u_y": args.u_y} if bilinear else {}
     try:
         ds = isolator_response(record, args.period, args.mu, mu_static=args.mu_static,
                                zeta=args.zeta, configuration=args.configuration,
-                               dt=(args.dt or record.dt) if history else None)
+                               dt=(args.dt or record.dt) if history else None, **spring)
     except RecordSimulationError as exc:
         print(f"stickslip: error: {exc}", file=sys.stderr)
         return 1
@@ -123,22 +166,28 @@ def run_isolator(args, plot=None):
     for path, what in ((args.out, "time history"), (args.plot, "figure")):
         if path is not None:
             print(f"stickslip: {what} written to {path}", file=sys.stderr)
-    out = {name: _value(ds[name]) for name in SUMMARY}
+    names = SUMMARY + SPRING_SUMMARY if bilinear else SUMMARY
+    out = {name: _value(ds[name]) for name in names}
     params = {"record": record.name, "npts": record.npts, "dt": record.dt,
               "period": args.period, "mu": args.mu,
               "mu_static": args.mu if args.mu_static is None else args.mu_static,
               "zeta": args.zeta, "configuration": args.configuration}
+    if bilinear:
+        params.update(spring="bilinear", alpha=args.alpha, u_y=args.u_y)
     if args.json:
-        units = {name: ds[name].attrs["units"] for name in SUMMARY}
+        units = {name: ds[name].attrs["units"] for name in names}
         json.dump({"parameters": params, "results": out, "units": units}, sys.stdout,
                   allow_nan=False)
         sys.stdout.write("\n")
         return 0
     print(f"# {record.name}: {record.npts} samples at {record.dt:g} s; "
           f"T = {args.period:g} s, mu = {args.mu:g}, mu_static = {params['mu_static']:g}, "
-          f"zeta = {args.zeta:g}, {args.configuration}")
-    for name in SUMMARY:
+          f"zeta = {args.zeta:g}, {args.configuration}"
+          + (f"; bilinear bearing alpha = {args.alpha:g}, u_y = {args.u_y:g} m (T elastic)"
+             if bilinear else ""))
+    width = max(26, *(len(name) + 1 for name in names))
+    for name in names:
         v = out[name]
         txt = str(v) if isinstance(v, int) else (f"{v:.9g}" if math.isfinite(v) else str(v))
-        print(f"{name:26s} {txt:>16s} {ds[name].attrs['units']}")
+        print(f"{name:{width}s} {txt:>16s} {ds[name].attrs['units']}")
     return 0
