@@ -12,6 +12,10 @@ its events stored, as a user gets them (the engine in the linear limit through
   code for any matrix;
 * ``hysteretic``: alpha = 0.1, u_y = 1, and the same with zeta = 0.05.
 
+and on El Centro (``--records``, needs the ``[records]`` extra): the linear isolator
+(its own closed-form kernel) against the hybrid isolator (``spring="bilinear"``,
+alpha = 0.1, u_y = 0.02 m) and the engine at alpha = 1, T = 2.5 s, mu = 0.05.
+
 Interleaved repeats (every case once per round), thread CPU time (less disturbed by
 the other processes of a shared machine than wall time); medians and the ratios of
 medians from this one run.
@@ -52,10 +56,32 @@ def _runner(Om, kw, engine, periods):
     return lambda: run_pwl(system, req).n_events
 
 
+def _record_rows(repeats):
+    from stickslip.records import isolator_response, read_record
+
+    rec = read_record("el_centro")
+    cases = [("isolator (linear kernel)", {}),
+             ("hybrid alpha=0.1 u_y=0.02 m", {"spring": "bilinear", "alpha": 0.1, "u_y": 0.02}),
+             ("engine, alpha=1", {"spring": "bilinear", "alpha": 1.0, "u_y": 1.0})]
+    runs = {name: (lambda kw=kw: isolator_response(rec, 2.5, 0.05, **kw)) for name, kw in cases}
+    for run in runs.values():
+        run()  # JIT warm-up
+    times = {name: [] for name in runs}
+    for _ in range(repeats):
+        for name, run in runs.items():
+            t0 = time.thread_time()
+            run()
+            times[name].append(time.thread_time() - t0)
+    base = statistics.median(times[cases[0][0]])
+    return [(name, statistics.median(ts) * 1e3, statistics.median(ts) / base)
+            for name, ts in times.items()]
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--periods", type=int, default=200, help="forcing periods a run")
     p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--records", action="store_true", help="also time El Centro")
     add_report_option(p)
     args = p.parse_args(argv)
     rows = []
@@ -82,6 +108,12 @@ def main(argv=None):
              "|---|---|---|---|---|---|"]
     for Om, name, n, ns, rp, re in rows:
         lines.append(f"| {Om} | {name} | {n} | {ns:.0f} | {rp:.1f} | {re:.2f} |")
+    if args.records:
+        lines += ["", "El Centro (RSN6 180), T = 2.5 s, mu = 0.05, whole `isolator_response` "
+                  "calls (summary, no history):", "",
+                  "| run | ms / call | / linear isolator |", "|---|---|---|"]
+        for name, ms, ratio in _record_rows(args.repeats):
+            lines.append(f"| {name} | {ms:.2f} | {ratio:.2f} |")
     emit_report(lines, args.report)
 
 

@@ -80,21 +80,36 @@ def matrix_norm(Mc, d):
 
 
 @njit(cache=True)
-def taylor_terms(Mc, d, y0, T):
-    """T[j] = Mc^j y0 / j!  for j < N_TERMS (the step's state is sum_j T[j] s^j)."""
+def taylor_terms(Mc, d, y0, T, norm_m, h_cap):
+    """T[j] = Mc^j y0 / j! for j < n; returns n, the terms a step up to ``h_cap`` needs.
+
+    The series stops at the first term ``j`` with ``|T_j| h_cap^j <= TAIL |y0|`` once
+    ``2 |M| h_cap <= j + 1`` (every later term at most half the one before, so the
+    tail is below it), at ``N_TERMS`` at most: a short step (a record's sample
+    interval) costs a few terms, a long one all.
+    """
+    ref = 0.0
     for i in range(d):
         T[0, i] = y0[i]
+        ref = max(ref, abs(y0[i]))
+    hp = 1.0
     for j in range(1, N_TERMS):
         inv = 1.0 / j
+        nj = 0.0
         for i in range(d):
             acc = 0.0
             for k in range(d):
                 acc += Mc[i, k] * T[j - 1, k]
             T[j, i] = acc * inv
+            nj = max(nj, abs(T[j, i]))
+        hp *= h_cap
+        if j >= 2 and 2.0 * norm_m * h_cap <= j + 1 and nj * hp <= TAIL * ref:
+            return j + 1
+    return N_TERMS
 
 
 @njit(cache=True)
-def step_length(T, d, norm_m):
+def step_length(T, d, n, norm_m):
     """The longest step the computed series ``T`` covers exactly.
 
     With ``n_j = |T_j|_inf`` (``T_j = M^j y0 / j!``, independent of the step), ``h``
@@ -111,16 +126,16 @@ def step_length(T, d, norm_m):
         ref = max(ref, abs(T[0, i]))
     last = 0.0
     for i in range(d):
-        last = max(last, abs(T[N_TERMS - 1, i]))
+        last = max(last, abs(T[n - 1, i]))
     if ref == 0.0:
         return h
     if last > 0.0:
-        h = min(h, (TAIL * ref / last) ** (1.0 / (N_TERMS - 1)))
+        h = min(h, (TAIL * ref / last) ** (1.0 / (n - 1)))
     for _ in range(4):  # shrink h while a term outgrows the state (rare: a few times)
         worst = 0.0
         j_worst = 1
         hp = 1.0
-        for j in range(1, N_TERMS):
+        for j in range(1, n):
             hp *= h
             nj = 0.0
             for i in range(d):
@@ -135,19 +150,19 @@ def step_length(T, d, norm_m):
 
 
 @njit(cache=True)
-def state_at(T, d, s, y):
-    """y = Y(s) = sum_j T[j] s^j (Horner, from the smallest terms up)."""
+def state_at(T, d, n, s, y):
+    """y = Y(s) = sum_{j<n} T[j] s^j (Horner, from the smallest terms up)."""
     for i in range(d):
-        acc = T[N_TERMS - 1, i]
-        for j in range(N_TERMS - 2, -1, -1):
+        acc = T[n - 1, i]
+        for j in range(n - 2, -1, -1):
             acc = acc * s + T[j, i]
         y[i] = acc
 
 
 @njit(cache=True)
-def row_coefficients(T, d, c, g):
-    """g[j] = c . T[j]: the polynomial of the event function c over the step."""
-    for j in range(N_TERMS):
+def row_coefficients(T, d, n, c, g):
+    """g[j] = c . T[j], j < n: the polynomial of the event function c over the step."""
+    for j in range(n):
         acc = 0.0
         for i in range(d):
             acc += c[i] * T[j, i]
@@ -155,12 +170,12 @@ def row_coefficients(T, d, c, g):
 
 
 @njit(cache=True)
-def poly_value(g, s):
-    """g(s), g'(s) and g''(s) of the step polynomial g (Horner)."""
-    p = g[N_TERMS - 1]
+def poly_value(g, n, s):
+    """g(s), g'(s) and g''(s) of the step polynomial g of n terms (Horner)."""
+    p = g[n - 1]
     dp = 0.0
     d2 = 0.0
-    for j in range(N_TERMS - 2, -1, -1):
+    for j in range(n - 2, -1, -1):
         d2 = d2 * s + 2.0 * dp
         dp = dp * s + p
         p = p * s + g[j]
@@ -168,40 +183,40 @@ def poly_value(g, s):
 
 
 @njit(cache=True)
-def majorant(g, h):
+def majorant(g, n, h):
     """Bounds over [0, h]: (scale, B1, B2, B3), with B_m >= |g^(m)(s)| for every s.
 
     The polynomial of the coefficients' magnitudes, sum_j |g_j| s^j, and its first
     three derivatives at s = h (one Horner pass) majorise g's on the whole step;
     the value is the size of g's terms, the level of its rounding.
     """
-    p = abs(g[N_TERMS - 1])
+    p = abs(g[n - 1])
     d1 = 0.0
     d2 = 0.0
     d3 = 0.0
-    for j in range(N_TERMS - 2, -1, -1):
+    for j in range(n - 2, -1, -1):
         d3 = d3 * h + 3.0 * d2
         d2 = d2 * h + 2.0 * d1
         d1 = d1 * h + p
         p = p * h + abs(g[j])
-    # the series' tail (j >= N_TERMS) is far below the rounding of these sums
+    # the series' tail (j >= n) is far below the rounding of these sums
     w = 1.0 + 1e-12
     return p * w, d1 * w, d2 * w, d3 * w
 
 
 @njit(cache=True)
-def _fourth_bound(g, h):
+def _fourth_bound(g, n, h):
     """A bound on the fourth derivative of g over [0, h] (for zeros of order three)."""
     acc = 0.0
     hp = 1.0
-    for j in range(4, N_TERMS):
+    for j in range(4, n):
         acc += j * (j - 1) * (j - 2) * (j - 3) * abs(g[j]) * hp
         hp *= h
     return acc * (1.0 + 1e-12)
 
 
 @njit(cache=True)
-def departure(g, h, tol_g):
+def departure(g, n, h, tol_g):
     """How g leaves a zero at s = 0: (sign, s_clear).
 
     ``sign`` is the sign of the first derivative of order 1..3 above its rounding
@@ -215,8 +230,8 @@ def departure(g, h, tol_g):
             fk *= i
         dk *= fk  # the k-th derivative at 0
         if abs(dk) * h ** k > tol_g * fk:
-            _, _, b2, b3 = majorant(g, h)
-            bk1 = b2 if k == 1 else (b3 if k == 2 else _fourth_bound(g, h))
+            _, _, b2, b3 = majorant(g, n, h)
+            bk1 = b2 if k == 1 else (b3 if k == 2 else _fourth_bound(g, n, h))
             # |g(s) - g^(k) s^k / k!| <= bound s^(k+1)/(k+1)! (lower orders ~ 0)
             s_clear = h if bk1 == 0.0 else min(h, 0.5 * (k + 1) * abs(dk) / bk1)
             return (1.0 if dk > 0 else -1.0), s_clear
@@ -232,7 +247,7 @@ def _safe_step(p, dp, b2):
 
 
 @njit(cache=True)
-def first_exit(g, s0, h, b2, b3, touch_counts, root_tol, tol_g):
+def first_exit(g, n, s0, h, b2, b3, touch_counts, root_tol, tol_g):
     """The first s in [s0, h] where the step polynomial g (> 0 at s0) reaches 0.
 
     Returns ``(outcome, s)``: ``EXIT`` with the root (to ``root_tol``, then one
@@ -243,7 +258,7 @@ def first_exit(g, s0, h, b2, b3, touch_counts, root_tol, tol_g):
     """
     s = s0
     for _ in range(ROOT_ITERATIONS):
-        p, dp, d2 = poly_value(g, s)
+        p, dp, d2 = poly_value(g, n, s)
         if p <= tol_g:
             if dp < 0.0 and dp * dp >= b2 * tol_g:
                 # a transversal zero within rounding of s: one Newton step

@@ -136,19 +136,19 @@ def _grow(buf, n):
 
 
 @njit(cache=True)
-def _search(T, rows, touch, n_rows, starting, h, root_tol, g):
+def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g):
     """(status, s, index) of the earliest event exit in [0, h] (index -1: none)."""
     best = h
     who = -1
     for k in range(n_rows):
-        F.row_coefficients(T, T.shape[1], rows[k], g)
-        scale, _, b2, b3 = F.majorant(g, best)
+        F.row_coefficients(T, T.shape[1], nt, rows[k], g)
+        scale, _, b2, b3 = F.majorant(g, nt, best)
         tol_g = 64.0 * F.EPS * scale
         s0 = 0.0
         if g[0] <= tol_g:
             if not starting and g[0] < -tol_g:
                 return F.EXIT, 0.0, k  # already past: rounding at a reset
-            sgn, s_clear = F.departure(g, best, tol_g)
+            sgn, s_clear = F.departure(g, nt, best, tol_g)
             if sgn < 0.0 or (sgn == 0.0 and touch[k]):
                 return F.EXIT, 0.0, k
             if sgn == 0.0:
@@ -156,7 +156,7 @@ def _search(T, rows, touch, n_rows, starting, h, root_tol, g):
             s0 = s_clear
             if s0 >= best:
                 continue
-        out, s = F.first_exit(g, s0, best, b2, b3, touch[k], root_tol, tol_g)
+        out, s = F.first_exit(g, nt, s0, best, b2, b3, touch[k], root_tol, tol_g)
         if out == F.ROOT_BUDGET:
             return F.ROOT_BUDGET, s, k
         # two exits within the root tolerance are one instant: the element first in
@@ -213,7 +213,7 @@ def _observe_point(par, M, y, t, obs):
 
 
 @njit(cache=True)
-def _observe_step(par, T, pos, s, ph, sg, y0, y1, obs):
+def _observe_step(par, T, n, pos, s, ph, sg, y0, y1, obs):
     """The energies of one step of length s (exact on the step's series).
 
     ``pos`` maps a state to its column of ``T`` (-1: inactive); ``y0, y1`` the full
@@ -221,7 +221,6 @@ def _observe_step(par, T, pos, s, ph, sg, y0, y1, obs):
     """
     iv = pos[L.V]
     ig = pos[L.G0]
-    n = T.shape[0]
     if ig >= 0:  # input -int A v: A is linear on the step
         g0 = T[0, ig]
         g1 = T[1, ig]
@@ -341,21 +340,22 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
         for i in range(na):
             yc[i] = y[act[i]]
             y_old[act[i]] = y[act[i]]
-        F.taylor_terms(Mc, na, yc, T)
-        h = min(F.step_length(T, na, norm_m), t_end - t, t_brk - t)
-        out, s, k = _search(T, rows_c, touch, n_rows, starting, h, root_tol, g)
+        h_cap = min(F.STEP_NORM / max(norm_m, 1e-300), t_end - t, t_brk - t)
+        nt = F.taylor_terms(Mc, na, yc, T, norm_m, h_cap)
+        h = min(F.step_length(T, na, nt, norm_m), h_cap)
+        out, s, k = _search(T, nt, rows_c, touch, n_rows, starting, h, root_tol, g)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
             break
-        i_d = _sample_into(par, T, act, t, s, dense_t, dense_buf, i_d, ph, sg, f_int, frow,
+        i_d = _sample_into(par, T, nt, act, t, s, dense_t, dense_buf, i_d, ph, sg, f_int, frow,
                            ys, ycs)
-        i_s = _sample_into(par, T, act, t, s, strobe_t, strobe_buf, i_s, ph, sg, f_int,
+        i_s = _sample_into(par, T, nt, act, t, s, strobe_t, strobe_buf, i_s, ph, sg, f_int,
                            frow, ys, ycs)
-        F.state_at(T, na, s, yc)
+        F.state_at(T, na, nt, s, yc)
         for i in range(na):
             y[act[i]] = yc[i]
         if rec:
-            _observe_step(par, T, pos, s, ph, sg, y_old, y, obs)
+            _observe_step(par, T, nt, pos, s, ph, sg, y_old, y, obs)
         if k < 0 and h == t_end - t:
             t = t_end
         elif k < 0 and h == t_brk - t:
@@ -441,7 +441,7 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
 
 
 @njit(cache=True)
-def _sample_into(par, T, act, t0, s_hi, times, buf, i, ph, sg, f_int, frow, y, yc):
+def _sample_into(par, T, nt, act, t0, s_hi, times, buf, i, ph, sg, f_int, frow, y, yc):
     """Samples at times in [t0, t0 + s_hi] from the step's series; the next index.
 
     Columns (x, v, z) for a section, and (x, v, z, r, f, sticking) for dense output,
@@ -450,7 +450,7 @@ def _sample_into(par, T, act, t0, s_hi, times, buf, i, ph, sg, f_int, frow, y, y
     """
     n = times.shape[0]
     while i < n and times[i] <= t0 + s_hi:
-        F.state_at(T, act.shape[0], max(times[i] - t0, 0.0), yc)
+        F.state_at(T, act.shape[0], nt, max(times[i] - t0, 0.0), yc)
         for k in range(act.shape[0]):
             y[act[k]] = yc[k]
         buf[i, 0] = y[L.X]
