@@ -401,6 +401,17 @@ def test_harmonic_ground_with_friction_balances_energy():
     assert abs(res["energy_residual"]) < 1e-10
 
 
+def test_modal_damping_matrix_is_classical():
+    """Ratios beta omega_r / 2 give C_s = beta K_s (stiffness-proportional storey dashpots)."""
+    om, Phi, _, gamma, _ = fixed_base_modes(MASSES, STIFF, 0.0)
+    beta = 0.003
+    _, _, _, _, Cs = fixed_base_modes(MASSES, STIFF, beta * om / 2)
+    K = shear_stiffness(STIFF)
+    np.testing.assert_allclose(Cs, beta * K, rtol=0, atol=1e-12 * beta * np.max(K))
+    np.testing.assert_allclose(Phi.T @ np.diag(MASSES) @ Phi, np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(Phi @ gamma, np.ones(3), atol=1e-12)  # sum phi gamma = 1
+
+
 def test_bad_building_is_refused():
     with pytest.raises(ValueError, match="positive"):
         fixed_base_modes([1.0, -1.0], [1.0, 1.0], 0.05)

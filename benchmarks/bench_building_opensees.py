@@ -1,0 +1,223 @@
+"""OpenSees on a 3-storey shear building on a regularised flat slider, against the exact answer.
+
+    .venv/bin/python benchmarks/bench_building_opensees.py [--steps 1 2 4 8 16 32]
+        [--slips 1e-3 1e-4 1e-5 1e-6 1e-7] [--target 1e-4]
+
+The building: three storeys (floor masses 2e5 kg each, storey stiffnesses 2.6e8, 2.2e8,
+1.6e8 N/m: fixed-base periods 0.417, 0.163, 0.108 s) on a base slab as heavy as the first
+floor, the slab on a flat slider (Coulomb friction mu = 0.06 on the whole weight, static =
+kinetic: OpenSees' regularised slider has one coefficient; no restoring spring, no base
+dashpot), on El Centro (``stickslip.read_record("el_centro")``, as input data) and 10 s of
+zero ground motion after it.  Superstructure damping: storey dashpots ``c_i = beta k_i``
+(stiffness-proportional, ``beta = 2 zeta_1 / omega_1``, ``zeta_1 = 0.02``), which is the
+fixed-base modal damping with ratios ``zeta_r = beta omega_r / 2``: the same matrix in both
+models.
+
+* Exact: ``tests/reference_building.py`` (``sliding_building_reference``: solve_ivp DOP853
+  at 1e-12 phase by phase, every stick and slip an event, peaks over continuous time),
+  checked in ``tests/test_reference_building.py`` against the fixed-base building
+  (Nigam-Jennings), the single-block isolator and the linear isolated building.
+* OpenSees (openseespy): ``-ndm 1 -ndf 1``, the ground node fixed, one ``zeroLength`` per
+  storey (``Elastic`` k_i beside ``Viscous`` c_i), the slider a ``zeroLength`` with
+  ``ElasticPP`` (yield force mu M_tot g, initial stiffness ``k_i = F / delta``: an elastic
+  pre-slide of ``delta`` m, the ``--slips``); ``UniformExcitation`` with a ``Path`` series
+  (linear between samples, the exact run's convention); Newmark average acceleration with
+  ``--steps`` sub-steps per record sample, ``NormDispIncr`` 1e-12 m, Newton (a failed step
+  retried with ModifiedNewton, KrylovNewton, then halved; counted).  Peaks from a ``Node``
+  recorder of every step (the largest over the steps, as a user reads them).
+
+Prints the convergence table (relative errors of the peak base displacement and of the
+peak drift, worst storey; the residual base displacement's error; OpenSees wall and CPU
+time), the cheapest run within ``--target`` on both peaks, and the exact run's cost.  Writes
+nothing but OpenSees' log and recorder files (temporary, removed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+from reference_building import fixed_base_modes, sliding_building_reference  # noqa: E402
+
+G = 9.80665  # m/s^2, the package's standard gravity
+EXTRA_TIME = 10.0  # s of zero ground motion after the record
+MASSES = [2.0e5, 2.0e5, 2.0e5]
+STIFF = [2.6e8, 2.2e8, 1.6e8]
+ZETA1 = 0.02
+MU = 0.06
+
+
+def _cpu():
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def damping():
+    """``(beta, per-mode ratios)``: storey dashpots beta k_i are the modal damping zeta_r."""
+    om = fixed_base_modes(MASSES, STIFF, 0.0)[0]
+    beta = 2 * ZETA1 / om[0]
+    return beta, beta * om / 2
+
+
+def exact_run(rec):
+    """``(result dict, wall s)`` of the exact reference."""
+    _, zeta = damping()
+    t0 = time.perf_counter()
+    res = sliding_building_reference(MASSES, STIFF, list(zeta), mu=MU, ground=rec)
+    return res, time.perf_counter() - t0
+
+
+def _step_fallback(ops, dt, depth=0):
+    """One failed step again: ModifiedNewton, KrylovNewton, then two half steps."""
+    for alg in ("ModifiedNewton", "KrylovNewton"):
+        ops.algorithm(alg)
+        ok = ops.analyze(1, dt)
+        ops.algorithm("Newton")
+        if ok == 0:
+            return True
+    if depth >= 10:
+        return False
+    return all(ops.analyze(1, 0.5 * dt) == 0 or _step_fallback(ops, 0.5 * dt, depth + 1)
+               for _ in range(2))
+
+
+def opensees_run(ops, acc, dt_rec, nsub, delta, log):
+    """``(peak u_b, peak drifts (3,), residual u_b, wall s, cpu s, failed steps)``."""
+    beta, _ = damping()
+    m_b = MASSES[0]
+    m_tot = m_b + sum(MASSES)
+    fy = MU * m_tot * G
+    ki = fy / delta
+    ops.wipe()
+    ops.logFile(log, "-append", "-noEcho")
+    ops.model("basic", "-ndm", 1, "-ndf", 1)
+    for i in range(5):
+        ops.node(i + 1, 0.0)
+    ops.fix(1, 1)
+    for i, m in enumerate([m_b] + MASSES):
+        ops.mass(i + 2, m)
+    ops.uniaxialMaterial("ElasticPP", 1, ki, fy / ki)  # the regularised slider
+    ops.element("zeroLength", 1, 1, 2, "-mat", 1, "-dir", 1)
+    for j, k in enumerate(STIFF):
+        ops.uniaxialMaterial("Elastic", 10 + j, k)
+        ops.uniaxialMaterial("Viscous", 20 + j, beta * k, 1.0)
+        ops.element("zeroLength", 2 + j, 2 + j, 3 + j, "-mat", 10 + j, 20 + j, "-dir", 1, 1)
+    ops.timeSeries("Path", 1, "-dt", dt_rec, "-values", *acc.tolist())
+    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
+    ops.constraints("Plain")
+    ops.numberer("Plain")
+    ops.system("FullGeneral")
+    ops.test("NormDispIncr", 1e-12, 50)
+    ops.algorithm("Newton")
+    ops.integrator("Newmark", 0.5, 0.25)
+    ops.analysis("Transient")
+    rec_dir = tempfile.mkdtemp(prefix="stickslip-bench-")
+    out = os.path.join(rec_dir, "disp.txt")
+    ops.recorder("Node", "-file", out, "-precision", 17, "-node", 2, 3, 4, 5, "-dof", 1, "disp")
+    dt = dt_rec / nsub
+    n_steps = (acc.size - 1) * nsub
+    failed = done = 0
+    t0, c0 = time.perf_counter(), time.process_time()
+    while done < n_steps:
+        ok = ops.analyze(n_steps - done, dt)
+        done = round(ops.getTime() / dt)
+        if ok == 0:
+            break
+        failed += 1
+        if not _step_fallback(ops, dt):
+            raise RuntimeError(f"OpenSees failed at t = {done * dt} s (log {log})")
+        done = round(ops.getTime() / dt)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    residual = ops.nodeDisp(2, 1)
+    ops.wipe()  # closes the recorder
+    u = np.loadtxt(out)
+    os.remove(out)
+    os.rmdir(rec_dir)
+    drift = np.diff(u, axis=1)
+    return (float(np.max(np.abs(u[:, 0]))), np.max(np.abs(drift), axis=0), residual, wall, cpu,
+            failed)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--steps", type=int, nargs="+", default=[1, 2, 4, 8, 16, 32])
+    p.add_argument("--slips", type=float, nargs="+", default=[1e-3, 1e-4, 1e-5, 1e-6, 1e-7],
+                   help="elastic pre-slide of the regularised slider (m)")
+    p.add_argument("--target", type=float, default=1e-4)
+    args = p.parse_args(argv)
+
+    from importlib.metadata import version
+
+    from stickslip import read_record
+    from stickslip.records.opensees import import_opensees
+
+    ops = import_opensees()
+    rec = read_record("el_centro")
+    n_extra = int(math.ceil(EXTRA_TIME / rec.dt - 1e-9))
+    acc = np.concatenate((rec.acceleration, np.zeros(n_extra + 1)))
+    beta, zeta = damping()
+    print(f"# 3-storey building on a flat slider, El Centro: masses {MASSES} kg (+ slab "
+          f"{MASSES[0]:g}), storeys {STIFF} N/m, fixed-base periods "
+          f"{np.round(2 * np.pi / fixed_base_modes(MASSES, STIFF, 0.0)[0], 4).tolist()} s, "
+          f"storey dashpots beta k (beta = {beta:.6g} s: zeta = {np.round(zeta, 4).tolist()}), "
+          f"mu = {MU}; record dt = {rec.dt} s, {rec.acceleration.size} samples + "
+          f"{EXTRA_TIME} s of zeros")
+    print(f"# machine: {_cpu()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
+          f"openseespy {version('openseespy')}")
+    ref, wall_ref = exact_run(rec)
+    pb, pd, rb = ref["peak_base_displacement"], ref["peak_drift"], ref["residual_base_displacement"]
+    print(f"# exact: peak base displacement {pb:.12g} m, peak drifts "
+          f"{[float(f'{x:.12g}') for x in pd]} m, residual {rb:.9g} m, "
+          f"{int(ref['n_stick_starts'][0])} stick starts, rest at {ref['t_end']:.4g} s, "
+          f"energy residual {ref['energy_residual']:.1e}, wall {wall_ref:.2f} s (pure Python)")
+    log = tempfile.mkstemp(prefix="stickslip-bench-opensees-", suffix=".log")[1]
+    print()
+    print("| pre-slide (m) | steps per sample | dt (s) | base peak rel. error | drift peak rel. "
+          "error (worst) | residual error (m) | failed steps | OpenSees wall s | CPU s |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    rows = []
+    for delta in args.slips:
+        for n in args.steps:
+            try:
+                ub, dr, rs, w, c, nf = opensees_run(ops, acc, rec.dt, n, delta, log)
+            except RuntimeError as exc:
+                print(f"| {delta:.0e} | {n} | {rec.dt / n:.3g} | failed: {exc} | | | | | |",
+                      flush=True)
+                continue
+            eb = (ub - pb) / pb
+            ed = (dr - pd) / pd
+            worst = float(ed[np.argmax(np.abs(ed))])
+            rows.append((delta, n, abs(eb), abs(worst), abs(rs - rb), w, c, nf))
+            print(f"| {delta:.0e} | {n} | {rec.dt / n:.3g} | {eb:+.2e} | {worst:+.2e} | "
+                  f"{abs(rs - rb):.1e} | {nf} | {w:.3f} | {c:.3f} |", flush=True)
+    ok = [r for r in rows if r[2] <= args.target and r[3] <= args.target]
+    print()
+    if ok:
+        best = min(ok, key=lambda r: r[6])
+        print(f"cheapest run within {args.target:g} on both peaks: pre-slide {best[0]:.0e} m, "
+              f"{best[1]} steps per sample: errors {best[2]:.2e} (base), {best[3]:.2e} "
+              f"(drift), CPU {best[6]:.3f} s (wall {best[5]:.3f} s); exact reference "
+              f"{wall_ref:.2f} s wall")
+    else:
+        print(f"no run within {args.target:g} on both peaks")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
