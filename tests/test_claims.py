@@ -331,3 +331,27 @@ def test_ledger_table_csv_and_netcdf(ledger, tmp_path):
 
     plotting.save(claims_figure.plot_ledger(back), tmp_path / "claims")
     assert (tmp_path / "claims.png").stat().st_size > 0
+
+
+def test_ledger_future_hysteretic(ledger):
+    """The yielding spring's Fig. 7: the elastic cycle at Omega = 0.6 is the paper's cycle
+    translated by the plastic offset p = x - z (reversal at (1 - alpha) p, so it depends
+    on the start), the yielding cycle at 0.9 is one cycle for every start."""
+    from stickslip import simulate
+
+    om_e, om_y = claims.HYSTERETIC_OMEGAS
+    alpha = claims.HYSTERETIC_SPRING["alpha"]
+    assert _value(ledger, "future_hysteretic", f"Omega = {om_e:g}: spread") > 0.05
+    assert _value(ledger, "future_hysteretic", f"Omega = {om_y:g}: spread") < 1e-8
+    assert _value(ledger, "future_hysteretic", f"Omega = {om_e:g}: yield starts") == 0
+    assert _value(ledger, "future_hysteretic", f"Omega = {om_y:g}: yield starts") == 2
+    assert _value(ledger, "future_hysteretic", "linear spring") < 1e-9
+    assert _verdict(ledger, "future_hysteretic") == "refined"
+    # the mechanism, from the events: while elastic r = x - (1 - alpha) p, so the
+    # symmetric cycle reverses where x = (1 - alpha) (x - z)
+    T = 2 * math.pi / om_e
+    ev = simulate(A, om_e, ETA, 300 * T, transient=280 * T, z0=0.5,
+                  **claims.HYSTERETIC_SPRING).events
+    rev = ev[ev["kind"] == "reversal"]
+    assert rev.size > 10
+    np.testing.assert_allclose(rev["x"], (1 - alpha) * (rev["x"] - rev["z"]), atol=1e-9)

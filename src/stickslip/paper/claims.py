@@ -82,6 +82,9 @@ _LEDGER_TABLE = {
     # Figs. 9-10 extended in a
     "a_n": (30, 600),
     "a_range": ([0.1, 200.0], [0.1, 300.0]),
+    # the future work (Sec. 5): the hysteretic spring's runs (forcing periods)
+    "hyst_periods": (300, 600),
+    "hyst_record": (20, 40),
 }
 LEDGER_SETTINGS = {name: {k: v[i] for k, v in _LEDGER_TABLE.items()}
                    for i, name in enumerate(("quick", "full"))}
@@ -137,7 +140,17 @@ CLAIMS = {
                    "a = 10, eta = 1/3: stick-slip at Omega = 0.09, sliding at 0.6, sticking "
                    "at 0.99, as Fig. 6 predicts.",
                    "test_ledger_sec4_cases_match_classify"),
+    "future_hysteretic": ("5", "hysteretic_fig7",
+                          "Future work: hysteretic models make the stick-slip dynamics 'more "
+                          "complex'.",
+                          "test_ledger_future_hysteretic"),
 }
+
+#: The hysteretic spring of the future-work claim and the frequencies it is run at
+#: (a = 10, eta = 1/3): an elastic cycle at 0.6, a yielding one at 0.9.
+HYSTERETIC_SPRING = {"alpha": 0.1, "u_y": 1.0}
+HYSTERETIC_OMEGAS = (0.6, 0.9)
+HYSTERETIC_Z0 = (-0.5, 0.0, 0.5)
 
 
 def _resolve(settings):
@@ -700,6 +713,47 @@ def _sec4(L, s):
     L.decide("sec4_cases", "confirmed" if match == 3 and agrees else "not_reproduced")
 
 
+def _settled_reversals(Omega, s, **spring):
+    """The reversal positions and the yield starts of the recorded periods from rest."""
+    from stickslip.solve.trajectory import simulate
+
+    T = 2 * math.pi / Omega
+    n, rec = int(s["hyst_periods"]), int(s["hyst_record"])
+    ev = simulate(A_PAPER, Omega, 1.0 / 3.0, n * T, transient=(n - rec) * T, **spring).events
+    return ev["x"][ev["kind"] == "reversal"], int(np.count_nonzero(ev["kind"] == "yield_start"))
+
+
+def _future_hysteretic(L, s):
+    """What the yielding spring does to Fig. 7: memory where the cycle stays elastic."""
+    rec = int(s["hyst_record"])
+    spread = {}
+    for om in HYSTERETIC_OMEGAS:
+        ends, yields = [], 0
+        for z0 in HYSTERETIC_Z0:
+            x, n_y = _settled_reversals(om, s, z0=z0, **HYSTERETIC_SPRING)
+            ends.append(np.sort(np.unique(np.round(x, 9))))
+            yields = max(yields, n_y)
+        flat = np.concatenate(ends)
+        # spread of the settled reversal positions over the starts (0: one cycle)
+        spread[om] = L.add("future_hysteretic",
+                           f"Omega = {om:g}: spread of the settled reversal positions over "
+                           f"z0 = {', '.join(f'{z:g}' for z in HYSTERETIC_Z0)}",
+                           max(np.ptp(flat[k::len(ends[0])]) for k in range(len(ends[0])))
+                           if all(e.size == ends[0].size for e in ends) else math.inf)
+        L.add("future_hysteretic", f"Omega = {om:g}: yield starts per period (most of the "
+              f"starts)", yields / rec)
+        L.add("future_hysteretic", f"Omega = {om:g}: largest |reversal position|",
+              float(np.max(np.abs(flat))))
+    lin, _ = _settled_reversals(HYSTERETIC_OMEGAS[0], s)
+    L.add("future_hysteretic", f"linear spring, Omega = {HYSTERETIC_OMEGAS[0]:g}: largest "
+          f"|reversal position|", float(np.max(np.abs(lin))))
+    memory = spread[HYSTERETIC_OMEGAS[0]] > 1e-3
+    erased = spread[HYSTERETIC_OMEGAS[1]] < 1e-8
+    # more complex, in a precise sense: history-dependent responses (a continuum of
+    # cycles) where the cycle stays elastic; one cycle where it yields
+    L.decide("future_hysteretic", "refined" if memory and erased else "not_reproduced")
+
+
 def _fmt(v):
     if not math.isfinite(v):
         return "inf" if v > 0 else ("-inf" if v < 0 else "nan")
@@ -768,6 +822,8 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     a, etas_a, resp_a, lyap_a, rerun_a = _a_sweeps(L, s)
     _sec4(L, s)
     done("Figs. 9-16")
+    _future_hysteretic(L, s)
+    done("Sec. 5 (future work)")
 
     ids = list(CLAIMS)
     missing = [c for c in ids if c not in L.verdict]
