@@ -178,3 +178,19 @@ def test_status_codes_are_the_paper_kernels():
 def test_event_budget_is_reported():
     with pytest.raises(stickslip.EventBudgetExceeded):
         simulate(10.0, 0.6, 1 / 3, 200.0, alpha=0.1, u_y=1.0, max_events=5)
+
+
+@pytest.mark.slow
+@settings(max_examples=12, deadline=None)
+@given(a=st.floats(1.0, 10.0), Om=st.floats(0.2, 1.2), eta=st.floats(0.2, 1.0),
+       alpha=st.floats(0.0, 0.9), u_y=st.floats(0.1, 2.0), zeta=st.sampled_from([0.0, 0.05]),
+       z0_frac=st.floats(-0.9, 0.9))
+def test_random_points_match_the_independent_reference(a, Om, eta, alpha, u_y, zeta, z0_frac):
+    """Random yielding blocks, every event as the solve_ivp reference has it (slow set)."""
+    t_end = 3 * 2 * math.pi / Om
+    kw = dict(zeta=zeta, alpha=alpha, u_y=u_y, z0=z0_frac * u_y)
+    tr = simulate(a, Om, eta, t_end, **kw)
+    ref = reference_run(a, Om, eta, t_end, **kw).events
+    assert list(tr.events["kind"]) == [e[1] for e in ref]
+    np.testing.assert_allclose(tr.events["t"], [e[0] for e in ref], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(tr.events["z"], [e[4] for e in ref], rtol=0, atol=1e-7)
