@@ -97,6 +97,17 @@ scenes:
     n: 146
     n_transient: 100
     n_record: 20
+  # the hysteretic spring on a record: a hybrid isolator (a lead-rubber bearing, elastic
+  # period 1 s, post-yield ratio 0.1, yield at 1 cm, beside a flat slider, mu = 0.03) on
+  # El Centro, with the bearing's force-displacement loops (needs the [records] extra)
+  hybrid_isolator_el_centro:
+    kind: hybrid_isolator_response
+    record: el_centro
+    period: 1.0
+    mu: 0.03
+    alpha: 0.1
+    u_y: 0.01
+    dt: 0.005
   # continuation (issue 26, docs/continuation.md): orbits followed, not sampled.
   # the classified map at eta = 1/3 that the boundary curves are drawn over (the default
   # map_comparison grid of config/config.yaml, one eta: ~25 600 points)

@@ -3,6 +3,9 @@
 * :func:`record_response_figure` -- ground acceleration, the displacement u(t) relative to
   the friction surface with the sticking intervals shaded, and the force-displacement loop,
   from :func:`stickslip.records.isolator_response` with ``dt``;
+* :func:`hybrid_response_figure` -- the hybrid isolator (a bilinear hysteretic bearing
+  beside the slider, ``spring="bilinear"``): u(t) and the bearing's plastic part, the
+  bearing force against u (its hysteresis loops) and where the input energy went;
 * :func:`spectrum_maps` -- filled contours of peak displacement, residual displacement and
   peak total acceleration over (isolation period, friction), one row per record;
 * :func:`spectrum_lines` -- the classic design chart: peak displacement against the period
@@ -18,8 +21,8 @@ import numpy as np
 
 from .plotting import BLUE, GREY, RED, _plt
 
-__all__ = ["record_response_figure", "spectrum_maps", "spectrum_lines", "SPECTRUM_PANELS",
-           "isolator_trade_figure"]
+__all__ = ["record_response_figure", "hybrid_response_figure", "spectrum_maps",
+           "spectrum_lines", "SPECTRUM_PANELS", "isolator_trade_figure"]
 
 G = 9.80665
 
@@ -41,7 +44,13 @@ def _record_title(ds):
 
 
 def record_response_figure(ds):
-    """Ground acceleration, u(t) with sticking shaded, and the force-displacement loop."""
+    """Ground acceleration, u(t) with sticking shaded, and the force-displacement loop.
+
+    A hybrid isolator's dataset (``spring="bilinear"``) is drawn by
+    :func:`hybrid_response_figure`.
+    """
+    if ds.attrs.get("spring") == "bilinear":
+        return hybrid_response_figure(ds)
     plt = _plt()
     t = ds["time"].values
     u = ds["displacement"].values
@@ -74,6 +83,107 @@ def record_response_figure(ds):
     ax_f.axhline(0.0, color=GREY, lw=0.5)
     ax_f.axvline(0.0, color=GREY, lw=0.5)
     fig.suptitle(_record_title(ds), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+#: (variable, label, colour) of the energy panel of :func:`hybrid_response_figure`
+_HYBRID_ENERGIES = (("friction_energy", "friction", BLUE),
+                    ("hysteretic_energy", "bearing (hysteretic)", RED),
+                    ("damping_energy", "dashpot", GREY),
+                    ("final_energy", "stored at rest", "k"))
+
+
+def _hybrid_title(ds):
+    a = ds.attrs
+    return (_record_title(ds) + f"; bearing $\\alpha = {a['alpha']:g}$, "
+            f"$u_y = {100.0 * a['u_y']:.3g}$ cm ($T$ elastic)")
+
+
+def _draw_energies(ax, ds):
+    """Input energy (one bar) beside its parts stacked (friction + ... + stored)."""
+    bottom = 0.0
+    for name, label, colour in _HYBRID_ENERGIES:
+        if name in ds:
+            v = float(ds[name])
+            ax.bar(1, v, bottom=bottom, color=colour, alpha=0.75, width=0.6, label=label)
+            bottom += v
+    if "input_energy" in ds:
+        ax.bar(0, float(ds["input_energy"]), color="0.6", width=0.6)
+    ax.set_xticks([0, 1], ["input", "dissipated\n+ stored"])
+    ax.set_xlim(-0.5, 3.0)
+    ax.set_ylabel(r"energy (J kg$^{-1}$)")
+    ax.legend(loc="center right", frameon=False, fontsize=6)
+
+
+def hybrid_response_figure(ds):
+    """The hybrid isolator on a record: u(t), the bearing's loops, the energies.
+
+    Left, the ground acceleration, and the displacement u = x - x_g relative to the
+    ground with the sticking intervals shaded, the bearing's plastic part z, the peak
+    (dot) and the residual displacement (dashed); right, the bearing force per unit weight
+    r/g against u (its hysteresis loops; dotted, the post-yield branches
+    r = alpha k u +- (1 - alpha) k u_y)
+    and the input energy beside where it went (friction, the bearing's hysteresis, the
+    dashpot, stored at rest).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stickslip.records.isolator_response` with ``spring="bilinear"`` and ``dt``
+        (the time history with ``spring_force`` and ``plastic_part``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    KeyError
+        ``ds`` has no time history (computed without ``dt``).
+    """
+    plt = _plt()
+    t = ds["time"].values
+    u = ds["displacement"].values
+    stick = ds["sticking"].values.astype(bool)
+    fig = plt.figure(figsize=(9.0, 5.2))
+    gs = fig.add_gridspec(3, 2, width_ratios=(1.7, 1.0), height_ratios=(1.0, 1.4, 1.4))
+    ax_g = fig.add_subplot(gs[0, 0])
+    ax_u = fig.add_subplot(gs[1:, 0], sharex=ax_g)
+    ax_f = fig.add_subplot(gs[:2, 1])
+    ax_e = fig.add_subplot(gs[2, 1])
+    ax_g.plot(t, ds["ground_acceleration"].values / G, color="k", lw=0.6)
+    ax_g.set_ylabel(r"$\ddot{x}_g$ (g)")
+    ax_g.tick_params(labelbottom=False)
+    ax_u.plot(t, 100.0 * u, color="k", lw=0.8, label="$u$")
+    ax_u.plot(t, 100.0 * ds["plastic_part"].values, color=RED, lw=0.6,
+              label="bearing's plastic part $z$")
+    ax_u.fill_between(t, 0, 1, where=stick, color=BLUE, alpha=0.15, lw=0,
+                      transform=ax_u.get_xaxis_transform(), label="sticking")
+    ax_u.axhline(100.0 * float(ds["residual_displacement"]), color=GREY, lw=0.8, ls="--",
+                 label="residual")
+    tp = float(ds["time_of_peak_displacement"])
+    up = float(np.interp(tp, t, u)) if t.size else 0.0
+    ax_u.plot([tp], [100.0 * up], "o", ms=3.5, color=RED,
+              label=f"peak {100.0 * float(ds['peak_displacement']):.3g} cm")
+    ax_u.set_ylabel(r"$u = x - x_g$ (cm)")
+    ax_u.set_xlabel("t (s)")
+    ax_u.legend(loc="best", frameon=False, fontsize=7)
+    # the bearing force per unit weight: r = alpha k u + (1 - alpha) k z
+    ax_f.plot(100.0 * u, ds["spring_force"].values / G, color="k", lw=0.6)
+    # the post-yield branches r = alpha k u +- (1 - alpha) k u_y the loops yield along
+    a = ds.attrs
+    k = (2.0 * np.pi / a["period"]) ** 2
+    ue = np.array([u.min(), u.max()]) if u.size else np.zeros(2)
+    for sign in (-1.0, 1.0):
+        ax_f.plot(100.0 * ue, (a["alpha"] * k * ue + sign * (1.0 - a["alpha"]) * k * a["u_y"])
+                  / G, color=GREY, lw=0.6, ls=":")
+    ax_f.set_xlabel(r"$u$ (cm)")
+    ax_f.set_ylabel(r"bearing force per weight $r/g$")
+    ax_f.axhline(0.0, color=GREY, lw=0.5)
+    ax_f.axvline(0.0, color=GREY, lw=0.5)
+    _draw_energies(ax_e, ds)
+    fig.suptitle(_hybrid_title(ds), fontsize=9)
     fig.tight_layout()
     return fig
 
