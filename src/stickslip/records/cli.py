@@ -33,7 +33,9 @@ def add_isolator_command(subparsers):
                     "dry-friction surface to a recorded ground motion (PEER .AT2 or "
                     "two-column time/acceleration text): peak and residual displacement "
                     "relative to the ground, peak total acceleration, event counts and "
-                    "energies (per unit mass).")
+                    "energies (per unit mass). --spring bilinear: the hybrid isolator, a "
+                    "bilinear hysteretic bearing beside the slider, with its hysteretic "
+                    "energy, peak bearing force and residual plastic displacement.")
     p.add_argument("record", help="PEER NGA .AT2 file, or a two-column text/CSV file")
     p.add_argument("--period", type=float, required=True,
                    help="isolation period 2 pi sqrt(m/k) in s (> 0)")
