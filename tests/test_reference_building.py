@@ -253,9 +253,14 @@ def test_stiff_storeys_approach_the_single_block_isolator(pulse_isolator):
     assert gp[-1] < 1e-3 * p_iso and gr[-1] < 1e-3 * p_iso
 
 
-@pytest.mark.parametrize("mu_static", [None, 0.15])
-def test_locked_storeys_are_the_single_block_isolator(pulse_isolator, mu_static):
-    """Every storey locked by a damper that never slips: one block of the total mass."""
+@pytest.mark.parametrize("mu_static,slip", [(None, 1e12), (0.15, 1e12), (0.15, 1.0)])
+def test_locked_storeys_are_the_single_block_isolator(pulse_isolator, mu_static, slip):
+    """Every storey locked by a damper that never slips: one block of the total mass.
+
+    ``slip = 1`` N: a kinetic slip force far below the force the storey carries, but a
+    static one it never reaches; a stuck damper keeps its static bound when the base
+    changes phase (a kinetic bound there would let it slip).
+    """
     from stickslip import isolator_response
 
     rec, iso = pulse_isolator
@@ -263,7 +268,7 @@ def test_locked_storeys_are_the_single_block_isolator(pulse_isolator, mu_static)
         iso = isolator_response(rec, 2.0, 0.1, mu_static, 0.05)
     m, k = [1.0e5, 1.0e5], [2.0e8, 2.0e8]
     sb = sliding_building_reference(m, k, 0.05, mu=0.1, mu_static=mu_static, base_period=2.0,
-                                    base_zeta=0.05, dampers=[(0, 1e12, 1e12), (1, 1e12, 1e12)],
+                                    base_zeta=0.05, dampers=[(0, slip, 1e12), (1, slip, 1e12)],
                                     ground=rec)
     p = float(iso.peak_displacement)
     assert sb["peak_base_displacement"] == pytest.approx(p, rel=1e-9)
@@ -381,6 +386,34 @@ def test_friction_law_at_one_instant_is_the_bounded_minimum():
     assert modes == [0]
     _, _, modes = resolve_at_rest(W, np.array([-1.0]), [1.0], leaving=[0])
     assert modes == [-1] or modes == [1]
+
+
+def test_resolution_at_one_instant_is_consistent():
+    """Random buildings at rest under a ground step: the phase chosen at t = 0 obeys the law.
+
+    Every element held stuck needs at most its static force (with the others at their
+    kinetic forces if they slide), every element leaving accelerates in its sense.  Catches
+    a resolution that forgets to re-solve once an element breaks loose (its force drops to
+    the kinetic one and may break another).
+    """
+    import reference_building as R
+
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        m = list(rng.uniform(1e5, 3e5, 3))
+        k = list(rng.uniform(1e8, 4e8, 3))
+        mu = rng.uniform(0.02, 0.1)
+        dampers = [(j, f, f * rng.uniform(1, 2)) for j, f in enumerate(rng.uniform(1e4, 4e5, 3))]
+        b = R._Building(m, k, 0.05, None, None, mu, mu * rng.uniform(1.0, 2.0), 0.0, dampers)
+        q = v = np.zeros(4)
+        ag = rng.uniform(-8, 8)
+        ph, _ = R._resolve(b, 0.0, q, v, ag, set(b.active), set(), 1e-12)
+        lam = R._lam(ph, q, v, ag)
+        for i, e in enumerate(ph.stuck):
+            assert abs(lam[i]) <= b.elements[e][2] * (1 + 1e-9)
+        acc = R._acc(ph, q, v, ag)
+        for e, s in ph.sig.items():
+            assert s * (b.elements[e][0] @ acc) > 0
 
 
 def test_several_elements_leave_at_one_instant():
