@@ -37,7 +37,10 @@ the relative accelerations of the at-rest set ``R`` are affine in their forces,
 an element that was stuck and stays within it, ``F_k`` for one arriving from a slide or
 just broken loose.  The solution is found exactly by enumerating the ``3^|R|`` active sets
 (interior first).  An element inside its bound sticks; one at its bound departs with
-``sgn w_e = sgn a_e``.  Its slide-end event is ``sgn(a_e) w_e / (t - t_0)`` (limit
+``sgn w_e = sgn a_e``.  An element held to ``F_s`` that the solution moves has broken
+loose: its force drops to ``F_k``, so the set is solved again with that bound (which may
+break another), until nothing changes.  One just broken loose whose force sits exactly on
+its bound (``F_k = F_s``) departs: the force it needs is still growing.  Its slide-end event is ``sgn(a_e) w_e / (t - t_0)`` (limit
 ``|a_e|`` at ``t_0``), so the zero it starts from is never taken for its end.
 
 Integration.  ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-12, atol 1e-13 of the state's
