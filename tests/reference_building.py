@@ -40,8 +40,9 @@ just broken loose.  The solution is found exactly by enumerating the ``3^|R|`` a
 ``sgn w_e = sgn a_e``.  An element held to ``F_s`` that the solution moves has broken
 loose: its force drops to ``F_k``, so the set is solved again with that bound (which may
 break another), until nothing changes.  One just broken loose whose force sits exactly on
-its bound (``F_k = F_s``) departs: the force it needs is still growing.  Its slide-end event is ``sgn(a_e) w_e / (t - t_0)`` (limit
-``|a_e|`` at ``t_0``), so the zero it starts from is never taken for its end.
+its bound (``F_k = F_s``) departs: the force it needs is still growing.  The slide-end
+event of an element departing from rest is ``sgn(a_e) w_e / (t - t_0)`` (limit ``|a_e|``
+at ``t_0``), so the zero it starts from is never taken for its end.
 
 Integration.  ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-12, atol 1e-13 of the state's
 scale) phase by phase, restarted at every sample of a record (the ground acceleration is
