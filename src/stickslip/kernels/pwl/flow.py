@@ -224,6 +224,8 @@ def departure(g, n, h, tol_g):
     that sign is proven (g has no zero in (0, s_clear]).
     """
     for k in range(1, 4):
+        if k >= n:
+            break  # the step's series has no such term: g is a polynomial of lower degree
         dk = g[k]
         fk = 1.0
         for i in range(2, k + 1):
@@ -263,6 +265,13 @@ def first_exit(g, n, s0, h, b2, b3, touch_counts, root_tol, tol_g):
             if dp < 0.0 and dp * dp >= b2 * tol_g:
                 # a transversal zero within rounding of s: one Newton step
                 return EXIT, min(h, s + max(p, 0.0) / -dp)
+            if dp > 0.0 and dp * dp >= b2 * tol_g:
+                # leaving a zero (the start of a phase): no touch, step on
+                step = _safe_step(max(p, 0.0), dp, b2)
+                if s + step >= h:
+                    return NO_EXIT, h
+                s = s + step
+                continue
             if touch_counts:
                 return EXIT, s
             if d2 > 0.0 and b3 > 0.0:

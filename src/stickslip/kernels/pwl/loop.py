@@ -401,7 +401,8 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
             ph[0], sg[0], code = friction_contact.contact_transition(par, ids[k], y, f_int,
                                                                      frow, edge)
         else:
-            ph[1], sg[1], code = hysteretic_spring.spring_transition(par, ids[k], y)
+            ph[1], sg[1], code = hysteretic_spring.spring_transition(par, ids[k], y,
+                                                                     ph[0] == L.SLIDE)
         n_all += 1
         if t >= t_rec:
             ev_buf = _grow(ev_buf, n_ev)

@@ -81,8 +81,10 @@ def contact_transition(par, which, y, f_int, row, edge):
         f = 0.0
         for i in range(L.DIM):
             f += row[i] * y[i]
+        # v = x_B' exactly: what rounding left of v_rel would decide how every row
+        # that vanishes with it leaves zero in the next phase
+        y[L.V] = par[L.P_OM] * y[L.QB]
         if abs(f) <= par[L.P_ETA] + edge:
-            y[L.V] = par[L.P_OM] * y[L.QB]  # v = x_B' exactly
             return L.STICK, 0.0, L.EV_STICK_START
         return L.SLIDE, (-1.0 if f > 0.0 else 1.0), L.EV_REVERSAL
     if which == STICK_END_UP:

@@ -75,14 +75,20 @@ def spring_events(par, phase, sign, rows, touch, ids, n):
 
 
 @njit(cache=True)
-def spring_transition(par, which, y):
-    """(phase, sign, event code) after event ``which``; z set on the yield surface."""
+def spring_transition(par, which, y, block_free):
+    """(phase, sign, event code) after event ``which``; z set on the yield surface.
+
+    At a yield end of a free (sliding) block, ``u' = 0`` is made exact (``v = x_A'``),
+    as a slide end makes ``v_rel = 0`` exact; a stuck block's ``v`` is its support's.
+    """
     if which == YIELD_UP:
         y[L.Z] = par[L.P_UY]
         return L.YIELDING, 1.0, L.EV_YIELD_START
     if which == YIELD_DOWN:
         y[L.Z] = -par[L.P_UY]
         return L.YIELDING, -1.0, L.EV_YIELD_START
+    if block_free:
+        y[L.V] = par[L.P_OMA] * y[L.QA]
     return L.ELASTIC, 0.0, L.EV_YIELD_END
 
 
