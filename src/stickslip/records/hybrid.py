@@ -71,7 +71,9 @@ def hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y, *,
 
     ``period`` is the elastic isolation period (s), ``u_y`` the yield displacement (m),
     ``sample_times`` (s) the times of a dense history; ``max_post_time`` (s, default
-    ``10^5`` elastic periods) bounds the time after the record to come to rest.
+    ``10^5`` elastic periods) bounds the time after the record to come to rest, and
+    ``max_events`` (default 64 per sample, plus 64000) the events and acceleration
+    extrema.
 
     Raises
     ------
@@ -100,7 +102,9 @@ def hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y, *,
     dense = np.zeros((st.size, loop.N_DENSE_COLS))
     final = np.zeros(loop.N_FIN)
     obs = np.zeros(loop.N_OBS)
-    budget = 10**9 if max_events is None else int(max_events)
+    # a bound that no physical run approaches (a few events per sample interval): a
+    # run that reaches it fails with its status instead of filling the memory
+    budget = 64 * (record.npts + 1000) if max_events is None else int(max_events)
     status, n_ev, ev_buf, _, _ = loop.run_one_mass(
         par, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, tau_end + post, 0.0, root_tol, budget,
         np.empty((4096, loop.N_EV_COLS)), st, dense, np.zeros(0),
