@@ -30,6 +30,7 @@ import statistics
 import time
 
 from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+from run_timing import interleaved_times  # benchmarks/, this script's folder
 
 from stickslip import System, simulate
 from stickslip.solve.pwl_run import run_pwl
@@ -64,14 +65,7 @@ def _record_rows(repeats):
              ("hybrid alpha=0.1 u_y=0.02 m", {"spring": "bilinear", "alpha": 0.1, "u_y": 0.02}),
              ("engine, alpha=1", {"spring": "bilinear", "alpha": 1.0, "u_y": 1.0})]
     runs = {name: (lambda kw=kw: isolator_response(rec, 2.5, 0.05, **kw)) for name, kw in cases}
-    for run in runs.values():
-        run()  # JIT warm-up
-    times = {name: [] for name in runs}
-    for _ in range(repeats):
-        for name, run in runs.items():
-            t0 = time.thread_time()
-            run()
-            times[name].append(time.thread_time() - t0)
+    times = interleaved_times(runs, repeats)  # after a JIT warm-up of each
     base = statistics.median(times[cases[0][0]])
     return [(name, statistics.median(ts) * 1e3, statistics.median(ts) / base)
             for name, ts in times.items()]
@@ -88,12 +82,7 @@ def main(argv=None):
     for Om in (0.09, 0.6):
         runs = {name: _runner(Om, kw, eng, args.periods) for name, kw, eng in CASES}
         n_ev = {name: run() for name, run in runs.items()}  # warm-up (JIT) and counts
-        times = {name: [] for name in runs}
-        for _ in range(args.repeats):
-            for name, run in runs.items():
-                t0 = time.thread_time()
-                run()
-                times[name].append(time.thread_time() - t0)
+        times = interleaved_times(runs, args.repeats, warm_up=False)
         per = {name: statistics.median(ts) / n_ev[name] * 1e9 for name, ts in times.items()}
         for name, _, _ in CASES:
             rows.append((Om, name, n_ev[name], per[name], per[name] / per["paper"],

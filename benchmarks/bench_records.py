@@ -36,26 +36,13 @@ import platform
 import statistics
 import time
 
+from run_timing import cpu_name, repeat_times  # benchmarks/, this script's folder
+
 import numpy as np
 
 
-def _cpu():
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
-
-
 def _median_ms(fn, repeats):
-    ts = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
+    ts = repeat_times(fn, repeats)
     return 1e3 * statistics.median(ts), 1e3 * min(ts), 1e3 * max(ts)
 
 
@@ -110,7 +97,7 @@ def main(argv=None):
     print(f"El Centro #9 180 (PEER RSN6): {rec.npts} samples at {rec.dt} s; T = {T} s, "
           f"mu = {mu} (eta = 1, zeta = 0, isolator): {n_ev} events, rest at "
           f"{float(ds.rest_time):.2f} s; first call {first:.2f} s (compile or cache load)")
-    print(f"machine: {_cpu()}, {os.cpu_count()} logical CPUs, {platform.system()} "
+    print(f"machine: {cpu_name()}, {os.cpu_count()} logical CPUs, {platform.system()} "
           f"{platform.release()}, Python {platform.python_version()}; "
           f"{args.repeats} repeats, one process, one thread")
     print()
@@ -138,12 +125,7 @@ OPENSEES_GRID = (
 
 
 def _median_cpu_ms(fn, repeats):
-    ts = []
-    for _ in range(repeats):
-        c0 = time.process_time()
-        fn()
-        ts.append(time.process_time() - c0)
-    return 1e3 * statistics.median(ts)
+    return 1e3 * statistics.median(repeat_times(fn, repeats, time.process_time))
 
 
 def opensees_table(rec, period, mu, ds, args):

@@ -26,10 +26,10 @@ import platform
 import statistics
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+from run_timing import repeat_times  # benchmarks/, this script's folder
 
 import numpy as np
 
@@ -109,12 +109,7 @@ def points(n, seed=1):
 
 def wall(f, repeats):
     f()
-    out = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        f()
-        out.append(time.perf_counter() - t)
-    return statistics.median(out)
+    return statistics.median(repeat_times(f, repeats))
 
 
 def main(argv=None):

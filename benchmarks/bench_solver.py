@@ -51,6 +51,7 @@ import time
 from pathlib import Path
 
 from report_output import add_report_option, emit_report  # benchmarks/, this script's folder
+from run_timing import interleaved_times  # benchmarks/, this script's folder
 
 import numba
 import numpy as np
@@ -290,14 +291,7 @@ def median_times(calls, repeats):
     adds noise of 10-20 % to whole runs): ratios of minima are quoted beside
     the ratios of medians.
     """
-    for f in calls.values():
-        f()  # JIT warm-up / cache load
-    times = {k: [] for k in calls}
-    for _ in range(repeats):
-        for k, f in calls.items():
-            t = time.thread_time()
-            f()
-            times[k].append(time.thread_time() - t)
+    times = interleaved_times(calls, repeats)  # after a JIT warm-up / cache load of each
     return ({k: statistics.median(v) for k, v in times.items()},
             {k: min(v) for k, v in times.items()})
 
