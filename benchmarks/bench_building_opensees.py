@@ -37,13 +37,13 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import platform
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+from run_timing import cpu_name  # benchmarks/, this script's folder
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
@@ -55,17 +55,6 @@ MASSES = [2.0e5, 2.0e5, 2.0e5]
 STIFF = [2.6e8, 2.2e8, 1.6e8]
 ZETA1 = 0.02
 MU = 0.06
-
-
-def _cpu():
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def damping():
@@ -83,22 +72,10 @@ def exact_run(rec):
     return res, time.perf_counter() - t0
 
 
-def _step_fallback(ops, dt, depth=0):
-    """One failed step again: ModifiedNewton, KrylovNewton, then two half steps."""
-    for alg in ("ModifiedNewton", "KrylovNewton"):
-        ops.algorithm(alg)
-        ok = ops.analyze(1, dt)
-        ops.algorithm("Newton")
-        if ok == 0:
-            return True
-    if depth >= 10:
-        return False
-    return all(ops.analyze(1, 0.5 * dt) == 0 or _step_fallback(ops, 0.5 * dt, depth + 1)
-               for _ in range(2))
-
-
 def opensees_run(ops, acc, dt_rec, nsub, delta, log):
     """``(peak u_b, peak drifts (3,), residual u_b, wall s, cpu s, failed steps)``."""
+    from stickslip.records.opensees import _timed_analysis, _transient_analysis
+
     beta, _ = damping()
     m_b = MASSES[0]
     m_tot = m_b + sum(MASSES)
@@ -118,32 +95,14 @@ def opensees_run(ops, acc, dt_rec, nsub, delta, log):
         ops.uniaxialMaterial("Elastic", 10 + j, k)
         ops.uniaxialMaterial("Viscous", 20 + j, beta * k, 1.0)
         ops.element("zeroLength", 2 + j, 2 + j, 3 + j, "-mat", 10 + j, 20 + j, "-dir", 1, 1)
-    ops.timeSeries("Path", 1, "-dt", dt_rec, "-values", *acc.tolist())
-    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
-    ops.constraints("Plain")
-    ops.numberer("Plain")
-    ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1e-12, 50)
-    ops.algorithm("Newton")
-    ops.integrator("Newmark", 0.5, 0.25)
-    ops.analysis("Transient")
+    _transient_analysis(ops, dt_rec, acc, 1e-12, 50)
     rec_dir = tempfile.mkdtemp(prefix="stickslip-bench-")
     out = os.path.join(rec_dir, "disp.txt")
     ops.recorder("Node", "-file", out, "-precision", 17, "-node", 2, 3, 4, 5, "-dof", 1, "disp")
     dt = dt_rec / nsub
     n_steps = (acc.size - 1) * nsub
-    failed = done = 0
-    t0, c0 = time.perf_counter(), time.process_time()
-    while done < n_steps:
-        ok = ops.analyze(n_steps - done, dt)
-        done = round(ops.getTime() / dt)
-        if ok == 0:
-            break
-        failed += 1
-        if not _step_fallback(ops, dt):
-            raise RuntimeError(f"OpenSees failed at t = {done * dt} s (log {log})")
-        done = round(ops.getTime() / dt)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    failed, _, wall, cpu = _timed_analysis(ops, n_steps, dt, 10, f"{nsub} steps per sample",
+                                           log)
     residual = ops.nodeDisp(2, 1)
     ops.wipe()  # closes the recorder
     u = np.loadtxt(out)
@@ -178,7 +137,7 @@ def main(argv=None):
           f"storey dashpots beta k (beta = {beta:.6g} s: zeta = {np.round(zeta, 4).tolist()}), "
           f"mu = {MU}; record dt = {rec.dt} s, {rec.acceleration.size} samples + "
           f"{EXTRA_TIME} s of zeros")
-    print(f"# machine: {_cpu()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
+    print(f"# machine: {cpu_name()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
           f"openseespy {version('openseespy')}")
     ref, wall_ref = exact_run(rec)
     pb, pd, rb = ref["peak_base_displacement"], ref["peak_drift"], ref["residual_base_displacement"]

@@ -39,13 +39,13 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import platform
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+from run_timing import cpu_name  # benchmarks/, this script's folder
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
@@ -53,17 +53,6 @@ from reference_bilinear import Forcing, bilinear_response  # noqa: E402
 
 G = 9.80665  # m/s^2, the package's standard gravity (stickslip.records.io.G_STANDARD)
 EXTRA_TIME = 10.0  # s of zero ground motion after the record
-
-
-def _cpu():
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def padded_record(record):
@@ -104,23 +93,10 @@ def _build(ops, spring, k, alpha, u_y, fy, ki):
     ops.element("zeroLength", 1, 1, 2, "-mat", *mats, "-dir", *([1] * len(mats)))
 
 
-def _step_fallback(ops, dt, depth=0):
-    """One failed step again: ModifiedNewton, KrylovNewton, then two half steps (down to
-    10 halvings)."""
-    for alg in ("ModifiedNewton", "KrylovNewton"):
-        ops.algorithm(alg)
-        ok = ops.analyze(1, dt)
-        ops.algorithm("Newton")
-        if ok == 0:
-            return True
-    if depth >= 10:
-        return False
-    return all(ops.analyze(1, 0.5 * dt) == 0 or _step_fallback(ops, 0.5 * dt, depth + 1)
-               for _ in range(2))
-
-
 def opensees_run(ops, acc, dt_rec, nsub, period, mu, alpha, u_y, factor, spring, log):
     """``(peak |u| m, residual u m, wall s, cpu s, failed steps)`` of one OpenSees run."""
+    from stickslip.records.opensees import _timed_analysis, _transient_analysis
+
     om = 2 * math.pi / period
     k = om * om
     fy = mu * G
@@ -129,33 +105,15 @@ def opensees_run(ops, acc, dt_rec, nsub, period, mu, alpha, u_y, factor, spring,
     ops.wipe()
     ops.logFile(log, "-append", "-noEcho")
     _build(ops, spring, k, alpha, u_y, fy, ki)
-    ops.timeSeries("Path", 1, "-dt", dt_rec, "-values", *acc.tolist())
-    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
-    ops.constraints("Plain")
-    ops.numberer("Plain")
-    ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1e-12 * xs, 50)
-    ops.algorithm("Newton")
-    ops.integrator("Newmark", 0.5, 0.25)
-    ops.analysis("Transient")
+    _transient_analysis(ops, dt_rec, acc, 1e-12 * xs, 50)
     env_dir = tempfile.mkdtemp(prefix="stickslip-bench-")
     env = os.path.join(env_dir, "disp.txt")
     ops.recorder("EnvelopeNode", "-file", env, "-precision", 17, "-node", 2, "-dof", 1,
                  "disp")
     dt = dt_rec / nsub
     n_steps = (acc.size - 1) * nsub
-    failed = done = 0
-    t0, c0 = time.perf_counter(), time.process_time()
-    while done < n_steps:
-        ok = ops.analyze(n_steps - done, dt)
-        done = round(ops.getTime() / dt)
-        if ok == 0:
-            break
-        failed += 1
-        if not _step_fallback(ops, dt):
-            raise RuntimeError(f"OpenSees failed at t = {done * dt} s (log {log})")
-        done = round(ops.getTime() / dt)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    failed, _, wall, cpu = _timed_analysis(ops, n_steps, dt, 10, f"{nsub} steps per sample",
+                                           log)
     residual = ops.nodeDisp(2, 1)
     ops.wipe()
     peak = float(np.loadtxt(env)[-1])
@@ -191,7 +149,7 @@ def main(argv=None):
     print(f"# hybrid isolator on El Centro: T = {T} s (elastic), alpha = {al}, u_y = {uy} m "
           f"(= {uy / xs:.4g} x_s), mu = {mu}, x_s = {xs:.6g} m; record dt = {rec.dt} s, "
           f"{rec.acceleration.size} samples + {EXTRA_TIME} s of zeros")
-    print(f"# machine: {_cpu()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
+    print(f"# machine: {cpu_name()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
           f"openseespy {version('openseespy')}, spring {args.spring}")
     walls = []
     for _ in range(3):

@@ -218,7 +218,16 @@ def _build_transient(ops, model, record, nsub, extra_time, k, c, mu, fy, ki, tol
         _build_flat_slider(ops, k, c, mu, ki, min(1e-12, tol))
     n_extra = int(math.ceil(extra_time / record.dt - 1e-9))
     acc = np.concatenate((record.acceleration, np.zeros(n_extra + 1)))
-    ops.timeSeries("Path", 1, "-dt", record.dt, "-values", *acc.tolist())
+    _transient_analysis(ops, record.dt, acc, tol, max_iter)
+    return (acc.size - 1) * nsub
+
+
+def _transient_analysis(ops, dt, acc, tol, max_iter):
+    """Ground acceleration ``acc`` (samples ``dt`` apart, linear between them) as a uniform
+    excitation, and the transient analysis: Newmark average acceleration, Newton,
+    ``NormDispIncr`` at ``tol`` in at most ``max_iter`` iterations (also the benchmarks'
+    OpenSees runs)."""
+    ops.timeSeries("Path", 1, "-dt", dt, "-values", *acc.tolist())
     ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
     ops.constraints("Plain")
     ops.numberer("Plain")
@@ -227,7 +236,6 @@ def _build_transient(ops, model, record, nsub, extra_time, k, c, mu, fy, ki, tol
     ops.algorithm("Newton")
     ops.integrator("Newmark", 0.5, 0.25)
     ops.analysis("Transient")
-    return (acc.size - 1) * nsub
 
 
 def _envelope_recorders(ops):
@@ -287,6 +295,23 @@ def _analyze_steps(ops, n_steps, dt, max_halvings, counts, run, log_path):
                                 f"every fallback (log: {log_path})")
         done += 1
     return failed
+
+
+def _timed_analysis(ops, n_steps, dt, max_halvings, run, log_path):
+    """:func:`_analyze_steps` timed: ``(steps Newton failed on, {fallback: times used},
+    wall s, CPU s)`` (also the benchmarks' OpenSees runs).
+
+    Raises
+    ------
+    OpenSeesError
+        A step failed after every fallback (the model is wiped first).
+    """
+    counts = dict.fromkeys(FALLBACKS, 0)
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    failed = _analyze_steps(ops, n_steps, dt, max_halvings, counts, run, log_path)
+    wall = time.perf_counter() - t0
+    return failed, counts, wall, time.process_time() - c0
 
 
 def _read_envelopes(env_dir, env_u, env_a):
@@ -376,13 +401,9 @@ def opensees_isolator_response(record, period, mu, *, dt_analysis=None, k_init_f
     n_steps = _build_transient(ops, model, record, nsub, extra_time, k, c, mu, fy, ki, tol,
                                max_iter)
     env = _envelope_recorders(ops)
-    counts = dict.fromkeys(FALLBACKS, 0)
-    t0 = time.perf_counter()
-    c0 = time.process_time()
-    failed = _analyze_steps(ops, n_steps, dt, max_halvings, counts,
-                            f"{model}, k_init = {k_init_factor:g} k, dt = {dt:g} s", log_path)
-    wall = time.perf_counter() - t0
-    cpu = time.process_time() - c0
+    failed, counts, wall, cpu = _timed_analysis(
+        ops, n_steps, dt, max_halvings, f"{model}, k_init = {k_init_factor:g} k, dt = {dt:g} s",
+        log_path)
     residual = ops.nodeDisp(2, 1)
     ops.wipe()  # closes the recorders
     peak_u, peak_a = _read_envelopes(*env)
