@@ -43,6 +43,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from convergence_table import convergence_table  # benchmarks/, this script's folder
 from run_timing import cpu_name  # benchmarks/, this script's folder
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
@@ -146,25 +147,20 @@ def main(argv=None):
           f"{int(ref['n_stick_starts'][0])} stick starts, rest at {ref['t_end']:.4g} s, "
           f"energy residual {ref['energy_residual']:.1e}, wall {wall_ref:.2f} s (pure Python)")
     log = tempfile.mkstemp(prefix="stickslip-bench-opensees-", suffix=".log")[1]
-    print()
-    print("| pre-slide (m) | steps per sample | dt (s) | base peak rel. error | drift peak rel. "
-          "error (worst) | residual error (m) | failed steps | OpenSees wall s | CPU s |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    rows = []
-    for delta in args.slips:
-        for n in args.steps:
-            try:
-                ub, dr, rs, w, c, nf = opensees_run(ops, acc, rec.dt, n, delta, log)
-            except RuntimeError as exc:
-                print(f"| {delta:.0e} | {n} | {rec.dt / n:.3g} | failed: {exc} | | | | | |",
-                      flush=True)
-                continue
-            eb = (ub - pb) / pb
-            ed = (dr - pd) / pd
-            worst = float(ed[np.argmax(np.abs(ed))])
-            rows.append((delta, n, abs(eb), abs(worst), abs(rs - rb), w, c, nf))
-            print(f"| {delta:.0e} | {n} | {rec.dt / n:.3g} | {eb:+.2e} | {worst:+.2e} | "
-                  f"{abs(rs - rb):.1e} | {nf} | {w:.3f} | {c:.3f} |", flush=True)
+
+    def run(delta, n):
+        ub, dr, rs, w, c, nf = opensees_run(ops, acc, rec.dt, n, delta, log)
+        eb = (ub - pb) / pb
+        ed = (dr - pd) / pd
+        worst = float(ed[np.argmax(np.abs(ed))])
+        return ((delta, n, abs(eb), abs(worst), abs(rs - rb), w, c, nf),
+                [f"{eb:+.2e}", f"{worst:+.2e}", f"{abs(rs - rb):.1e}", f"{nf}", f"{w:.3f}",
+                 f"{c:.3f}"])
+
+    rows = convergence_table(
+        ["pre-slide (m)", "steps per sample", "dt (s)", "base peak rel. error",
+         "drift peak rel. error (worst)", "residual error (m)", "failed steps",
+         "OpenSees wall s", "CPU s"], args.slips, args.steps, rec.dt, run)
     ok = [r for r in rows if r[2] <= args.target and r[3] <= args.target]
     print()
     if ok:

@@ -45,6 +45,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from convergence_table import convergence_table  # benchmarks/, this script's folder
 from run_timing import cpu_name  # benchmarks/, this script's folder
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
@@ -160,24 +161,18 @@ def main(argv=None):
     print(f"# exact: peak {peak:.12g} m, residual {resid:.6g} m, events {counts}, "
           f"wall {min(walls):.3f} s (pure-Python reference, best of 3)")
     log = tempfile.mkstemp(prefix="stickslip-bench-opensees-", suffix=".log")[1]
-    print()
-    print("| k_i / k | steps per sample | dt (s) | peak rel. error (signed) | residual error (m) | "
-          "failed steps | OpenSees wall s | CPU s |")
-    print("|---|---|---|---|---|---|---|---|")
-    rows = []
-    for f in args.factors:
-        for n in args.steps:
-            try:
-                pk, rs, w, c, nf = opensees_run(ops, acc, rec.dt, n, T, mu, al, uy, f,
-                                                 args.spring, log)
-            except RuntimeError as exc:
-                print(f"| {f:.0e} | {n} | {rec.dt / n:.3g} | failed: {exc} | | | | |",
-                      flush=True)
-                continue
-            err = (pk - peak) / peak
-            rows.append((f, n, abs(err), abs(rs - resid), w, c, nf))
-            print(f"| {f:.0e} | {n} | {rec.dt / n:.3g} | {err:+.2e} | {abs(rs - resid):.1e} | "
-                  f"{nf} | {w:.3f} | {c:.3f} |", flush=True)
+
+    def run(f, n):
+        pk, rs, w, c, nf = opensees_run(ops, acc, rec.dt, n, T, mu, al, uy, f, args.spring,
+                                        log)
+        err = (pk - peak) / peak
+        return ((f, n, abs(err), abs(rs - resid), w, c, nf),
+                [f"{err:+.2e}", f"{abs(rs - resid):.1e}", f"{nf}", f"{w:.3f}", f"{c:.3f}"])
+
+    rows = convergence_table(
+        ["k_i / k", "steps per sample", "dt (s)", "peak rel. error (signed)",
+         "residual error (m)", "failed steps", "OpenSees wall s", "CPU s"], args.factors,
+        args.steps, rec.dt, run)
     ok = [r for r in rows if r[2] <= args.target]
     print()
     if ok:
