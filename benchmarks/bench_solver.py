@@ -192,7 +192,7 @@ def api_table(trees, rounds, periods=40000, clock=time.thread_time):
     cases = api_cases(periods)
     events = {}
     for tree, pkg in trees.items():  # warm-up (kernels compiled or loaded), event counts
-        for case, (om, t_end, kw, n) in cases.items():
+        for case, (om, t_end, kw, _n) in cases.items():
             ev = pkg.simulate(A, om, ETA, t_end, **kw).n_events
             if events.setdefault(case, ev) != ev:
                 raise RuntimeError(f"{case}: {ev} events in {tree}, {events[case]} before")

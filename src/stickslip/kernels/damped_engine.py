@@ -744,8 +744,8 @@ def _batch_point_ext(i, a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th0, win, ro
     st, n_ev, n_se, n_st, n_d, _, _ = run_point_ext(
         a[i], om[i], eta[i], zeta[i], a_A[i], om_A[i], phi_A[i], x0[i], v0[i], th0[i], 0.0,
         win.k_end, win.th_end, win.k_rec, win.th_rec, root_tol, max_events, 0,
-        np.empty((0, 4)), buf.se[i], win.st_phase, buf.st[i], np.empty(0), np.empty((0, 3)), buf.final[i],
-        buf.jac[i], buf.cnt[i])
+        np.empty((0, 4)), buf.se[i], win.st_phase, buf.st[i], np.empty(0), np.empty((0, 3)),
+        buf.final[i], buf.jac[i], buf.cnt[i])
     buf.n_se[i] = n_se
     buf.status[i] = st
 
