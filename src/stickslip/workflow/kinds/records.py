@@ -35,6 +35,9 @@ _CONFIGURATION = {"enum": ["isolator", "belt"], "default": "isolator",
                                  "anchored to a fixed frame"}
 _ZETA = {"type": "number", "minimum": 0, "default": 0.0, "description": "damping ratio"}
 _POS = {"type": "number", "exclusiveMinimum": 0}
+_MU_STATIC = {**_POS, "description": "static friction coefficient (>= mu; default mu: "
+                                     "classical Coulomb)"}
+_HISTORY_DT = _num("step of the time history (s)", exclusiveMinimum=0, default=0.01)
 
 
 def _locate(key, spec):
@@ -68,16 +71,24 @@ def _response_check(key, s):
     _need(n <= 5e6, f"{key}.dt", f"asks for at least {n:.3g} samples; the limit is 5e6")
 
 
-def _response_compute(scene, s, part, log):
+def _record_isolator_response(s, **kw):
+    """``(dataset, summary)``: ``isolator_response`` of the scene's record with the scene's
+    period, friction, damping and step and ``kw``, its attributes naming the record's path,
+    SHA-256 and description; the log line's start (record, peak, residual)."""
     from stickslip.records import isolator_response
 
     src, rec = _locate("record", s["record"])
     ds = isolator_response(rec, s["period"], s["mu"], mu_static=s.get("mu_static"),
-                           zeta=s["zeta"], configuration=s["configuration"], dt=s["dt"])
+                           zeta=s["zeta"], dt=s["dt"], **kw)
     ds.attrs.update({"record_path": src.origin or src.path, "record_sha256": src.sha256,
                      "record_description": src.description})
-    log(f"{rec.name}: peak {float(ds.peak_displacement):.6g} m, residual "
-        f"{float(ds.residual_displacement):.6g} m, {ds.sizes['event']} events")
+    return ds, (f"{rec.name}: peak {float(ds.peak_displacement):.6g} m, residual "
+                f"{float(ds.residual_displacement):.6g} m")
+
+
+def _response_compute(scene, s, part, log):
+    ds, summary = _record_isolator_response(s, configuration=s["configuration"])
+    log(f"{summary}, {ds.sizes['event']} events")
     return ds
 
 
@@ -89,10 +100,9 @@ register(SceneKind(
     settings={"record": _RECORD,
               "period": {**_POS, "description": "isolation period 2 pi sqrt(m/k) (s)"},
               "mu": {**_POS, "description": "kinetic friction coefficient"},
-              "mu_static": {**_POS, "description": "static friction coefficient (>= mu; "
-                                                   "default mu: classical Coulomb)"},
+              "mu_static": _MU_STATIC,
               "zeta": _ZETA, "configuration": _CONFIGURATION,
-              "dt": _num("step of the time history (s)", exclusiveMinimum=0, default=0.01)},
+              "dt": _HISTORY_DT},
     required=("record", "period", "mu"), optional=("mu_static",), group="records",
     caption="Exact response to a recorded ground motion (ground acceleration linear between "
             "samples; every stick start, stick end and reversal located exactly): the ground "
@@ -123,17 +133,10 @@ def _hybrid_check(key, s):
 
 
 def _hybrid_compute(scene, s, part, log):
-    from stickslip.records import isolator_response
-
-    src, rec = _locate("record", s["record"])
-    ds = isolator_response(rec, s["period"], s["mu"], mu_static=s.get("mu_static"),
-                           zeta=s["zeta"], dt=s["dt"], spring="bilinear", alpha=s["alpha"],
-                           u_y=s["u_y"])
-    ds.attrs.update({"record_path": src.origin or src.path, "record_sha256": src.sha256,
-                     "record_description": src.description})
-    log(f"{rec.name}: peak {float(ds.peak_displacement):.6g} m, residual "
-        f"{float(ds.residual_displacement):.6g} m, {int(ds.n_yield_starts)} yield starts, "
-        f"hysteretic energy {float(ds.hysteretic_energy):.6g} J/kg")
+    ds, summary = _record_isolator_response(s, spring="bilinear", alpha=s["alpha"],
+                                            u_y=s["u_y"])
+    log(f"{summary}, {int(ds.n_yield_starts)} yield starts, hysteretic energy "
+        f"{float(ds.hysteretic_energy):.6g} J/kg")
     return ds
 
 
@@ -147,13 +150,12 @@ register(SceneKind(
               "period": {**_POS, "description": "elastic isolation period 2 pi sqrt(m/k) "
                                                 "of the bearing (s)"},
               "mu": {**_POS, "description": "kinetic friction coefficient of the slider"},
-              "mu_static": {**_POS, "description": "static friction coefficient (>= mu; "
-                                                   "default mu: classical Coulomb)"},
+              "mu_static": _MU_STATIC,
               "zeta": _ZETA,
               "alpha": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1,
                         "description": "the bearing's post-yield stiffness ratio"},
               "u_y": {**_POS, "description": "the bearing's yield displacement (m)"},
-              "dt": _num("step of the time history (s)", exclusiveMinimum=0, default=0.01)},
+              "dt": _HISTORY_DT},
     required=("record", "period", "mu", "u_y"), optional=("mu_static",), group="records",
     caption="Exact response of a hybrid isolator to a recorded ground motion: a bilinear "
             "hysteretic bearing (elastic period T, post-yield ratio alpha, yield "
