@@ -179,6 +179,11 @@ _A_POS = {"type": "number", "exclusiveMinimum": 0, "description": "a > 0 (log ax
 _OMEGA = {"type": "number", "exclusiveMinimum": 0, "description": "Omega = omega_b/omega, > 0"}
 _ETA = {"type": "number", "minimum": 0, "maximum": 1, "description": "eta = F_k/F_s in [0, 1]"}
 _PERIODS = {"type": "integer", "minimum": 0, "maximum": 10000000}
+_DASHPOT = {"type": "number", "minimum": 0, "description": "dashpot ratio zeta = c/(2 sqrt(km))"}
+#: the paper's point of Fig. 7 (a = 10, Omega = 0.6, eta = 1/3), undamped, as defaults
+_PAPER_POINT = {"a": {**_A, "default": 10.0}, "Omega": {**_OMEGA, "default": 0.6},
+                "eta": {**_ETA, "default": 0.3333333333333333},
+                "zeta": {**_DASHPOT, "default": 0.0}}
 
 
 def _run_lengths(transient, record, record_min=16):

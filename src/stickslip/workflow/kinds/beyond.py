@@ -4,11 +4,9 @@ from __future__ import annotations
 
 from ..scene_kind import (_A, _A_POS, _ETA, _OMEGA, _PERIODS, ConfigError, FigureSpec,  # noqa: F401
                           SceneKind, _check_pair, _n, _need, _num, _one, _draw, _pair, _run_lengths,
-                          register)
+                          register, _DASHPOT, _PAPER_POINT)
 
 # --- beyond the paper: dashpot and moving spring support (eq. 1) ---------------
-
-_ZETA = {"type": "number", "minimum": 0, "description": "dashpot ratio zeta = c/(2 sqrt(km))"}
 
 
 def _den_hartog_grid(s, part):
@@ -64,7 +62,7 @@ register(SceneKind(
     settings={"a": _pair("a range (log axis)", item=_A_POS),
               "Omega": _pair("Omega range (log axis)", item=_OMEGA),
               "n_a": _n(60), "n_Omega": _n(60), "eta": _ETA,
-              "zeta": {"type": "array", "minItems": 1, "items": _ZETA,
+              "zeta": {"type": "array", "minItems": 1, "items": _DASHPOT,
                        "description": "dashpot ratios, one panel each"},
               **_run_lengths(500, 200)},
     required=("a", "Omega", "eta", "zeta"), group="sweeps",
@@ -79,11 +77,6 @@ register(SceneKind(
     grid=_den_hartog_grid, compute_points=_den_hartog_points, reduce=_den_hartog_reduce,
     check=_den_hartog_check, tables=_den_hartog_tables,
     figures=(FigureSpec(plot=_draw("stickslip.paper.beyond", "plot_viscous_maps")),)))
-
-
-_SPRING_BASE = {"a": {**_A, "default": 10.0}, "Omega": {**_OMEGA, "default": 0.6},
-                "eta": {**_ETA, "default": 0.3333333333333333},
-                "zeta": {**_ZETA, "default": 0.0}}
 
 
 def _no_undamped_resonance(key, s, omega_a):
@@ -124,7 +117,7 @@ register(SceneKind(
     kernels=lambda s: frozenset({"extended"}),
     description="long-term response against the spring support's amplitude a_A and "
                 "frequency Omega_A (x_A = a_A sin(Omega_A tau))",
-    settings={**_SPRING_BASE,
+    settings={**_PAPER_POINT,
               "a_A": _pair("a_A range (linear axis)", [0.0, 8.0]), "n_a_A": _n(33),
               "Omega_A": _pair("Omega_A range (log axis; Omega is added)", [0.1, 2.0],
                                item=_OMEGA),
@@ -161,7 +154,7 @@ register(SceneKind(
     name="spring_support_bifurcation",
     kernels=lambda s: frozenset({"extended"}),
     description="slide-end positions against the spring support's amplitude a_A",
-    settings={**_SPRING_BASE,
+    settings={**_PAPER_POINT,
               "Omega_A": {**_OMEGA, "default": 0.85},
               "a_A": _pair("a_A range", [0.0, 6.0]), "n": _n(241),
               **_run_lengths(300, 60, record_min=1)},

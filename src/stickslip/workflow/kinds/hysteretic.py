@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..scene_kind import (_A, _ETA, _OMEGA, FigureSpec, SceneKind, _check_pair, _draw, _n,
-                          _pair, _run_lengths, register)
+from ..scene_kind import (_PAPER_POINT, FigureSpec, SceneKind, _check_pair, _draw, _n, _pair,
+                          _run_lengths, register)
 
 #: (lower bound, open, upper bound) of each swept parameter's range
 _SWEPT_RANGES = {"Omega": (0.0, True, None), "u_y": (0.0, True, None), "alpha": (0.0, False, 1.0)}
@@ -32,10 +32,7 @@ register(SceneKind(
     kernels=lambda s: frozenset({"pwl"}),
     description="slide-end positions of the block on a bilinear hysteretic spring against "
                 "Omega, u_y or alpha (Fig. 7's layout)",
-    settings={"a": {**_A, "default": 10.0}, "Omega": {**_OMEGA, "default": 0.6},
-              "eta": {**_ETA, "default": 1 / 3},
-              "zeta": {"type": "number", "minimum": 0, "default": 0.0,
-                       "description": "dashpot ratio zeta = c/(2 sqrt(km))"},
+    settings={**_PAPER_POINT,
               "alpha": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1,
                         "description": "post-yield stiffness ratio of the spring"},
               "u_y": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
