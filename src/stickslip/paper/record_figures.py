@@ -43,6 +43,28 @@ def _record_title(ds):
             f"$T = {a['period']:g}$ s, $\\mu = {a['mu']:g}${mus}, $\\zeta = {a['zeta']:g}$")
 
 
+def _draw_ground(ax, t, ds):
+    """The ground acceleration (g) against t, its time labels left to the panel below."""
+    ax.plot(t, ds["ground_acceleration"].values / G, color="k", lw=0.6)
+    ax.set_ylabel(r"$\ddot{x}_g$ (g)")
+    ax.tick_params(labelbottom=False)
+
+
+def _mark_history(ax, t, u, stick, ds):
+    """On the u(t) panel (cm): the sticking intervals shaded, the residual displacement
+    (dashed), the peak (dot) and the axes' labels."""
+    ax.fill_between(t, 0, 1, where=stick, color=BLUE, alpha=0.15, lw=0,
+                    transform=ax.get_xaxis_transform(), label="sticking")
+    ax.axhline(100.0 * float(ds["residual_displacement"]), color=GREY, lw=0.8, ls="--",
+               label="residual")
+    tp = float(ds["time_of_peak_displacement"])
+    up = float(np.interp(tp, t, u)) if t.size else 0.0
+    ax.plot([tp], [100.0 * up], "o", ms=3.5, color=RED,
+            label=f"peak {100.0 * float(ds['peak_displacement']):.3g} cm")
+    ax.set_ylabel(r"$u = x - x_g$ (cm)")
+    ax.set_xlabel("t (s)")
+
+
 def record_response_figure(ds):
     """Ground acceleration, u(t) with sticking shaded, and the force-displacement loop.
 
@@ -60,20 +82,9 @@ def record_response_figure(ds):
     ax_g = fig.add_subplot(gs[0, 0])
     ax_u = fig.add_subplot(gs[1, 0], sharex=ax_g)
     ax_f = fig.add_subplot(gs[:, 1])
-    ax_g.plot(t, ds["ground_acceleration"].values / G, color="k", lw=0.6)
-    ax_g.set_ylabel(r"$\ddot{x}_g$ (g)")
-    ax_g.tick_params(labelbottom=False)
+    _draw_ground(ax_g, t, ds)
     ax_u.plot(t, 100.0 * u, color="k", lw=0.8)
-    ax_u.fill_between(t, 0, 1, where=stick, color=BLUE, alpha=0.15, lw=0,
-                      transform=ax_u.get_xaxis_transform(), label="sticking")
-    res = float(ds["residual_displacement"])
-    ax_u.axhline(100.0 * res, color=GREY, lw=0.8, ls="--", label="residual")
-    tp = float(ds["time_of_peak_displacement"])
-    up = float(np.interp(tp, t, u)) if t.size else 0.0
-    ax_u.plot([tp], [100.0 * up], "o", ms=3.5, color=RED,
-              label=f"peak {100.0 * float(ds['peak_displacement']):.3g} cm")
-    ax_u.set_ylabel(r"$u = x - x_g$ (cm)")
-    ax_u.set_xlabel("t (s)")
+    _mark_history(ax_u, t, u, stick, ds)
     ax_u.legend(loc="upper right", frameon=False)
     # the force on the mass per unit weight, -x''/g (spring + dashpot + friction)
     force = -ds["total_acceleration"].values / G
@@ -152,22 +163,11 @@ def hybrid_response_figure(ds):
     ax_u = fig.add_subplot(gs[1:, 0], sharex=ax_g)
     ax_f = fig.add_subplot(gs[:2, 1])
     ax_e = fig.add_subplot(gs[2, 1])
-    ax_g.plot(t, ds["ground_acceleration"].values / G, color="k", lw=0.6)
-    ax_g.set_ylabel(r"$\ddot{x}_g$ (g)")
-    ax_g.tick_params(labelbottom=False)
+    _draw_ground(ax_g, t, ds)
     ax_u.plot(t, 100.0 * u, color="k", lw=0.8, label="$u$")
     ax_u.plot(t, 100.0 * ds["plastic_part"].values, color=RED, lw=0.6,
               label="bearing's plastic part $z$")
-    ax_u.fill_between(t, 0, 1, where=stick, color=BLUE, alpha=0.15, lw=0,
-                      transform=ax_u.get_xaxis_transform(), label="sticking")
-    ax_u.axhline(100.0 * float(ds["residual_displacement"]), color=GREY, lw=0.8, ls="--",
-                 label="residual")
-    tp = float(ds["time_of_peak_displacement"])
-    up = float(np.interp(tp, t, u)) if t.size else 0.0
-    ax_u.plot([tp], [100.0 * up], "o", ms=3.5, color=RED,
-              label=f"peak {100.0 * float(ds['peak_displacement']):.3g} cm")
-    ax_u.set_ylabel(r"$u = x - x_g$ (cm)")
-    ax_u.set_xlabel("t (s)")
+    _mark_history(ax_u, t, u, stick, ds)
     ax_u.legend(loc="best", frameon=False, fontsize=7)
     # the bearing force per unit weight: r = alpha k u + (1 - alpha) k z
     ax_f.plot(100.0 * u, ds["spring_force"].values / G, color="k", lw=0.6)
