@@ -10,6 +10,7 @@ import xarray as xr
 import stickslip
 from stickslip import ParameterError, classify_batch, simulate
 from stickslip.cli import main
+from test_cli import assert_one_line_error, main_run
 
 ETA = 1.0 / 3.0
 
@@ -109,11 +110,10 @@ def test_continue_follows_a_boundary_on_condition_17(tmp_path, capsys):
     (["--Omega-A", "0.85"], "--a-A"),
     (["--step", "-1"], "step must be a finite number > 0, got -1.0"),
 ])
-def test_continue_refuses_bad_input_in_one_line(tmp_path, capsys, extra, match):
-    rc = main(["continue", "--a", "10", "--Omega", "0.6", "--eta", "0.3", "--parameter",
-               "Omega", "--stop", "0.5", "--out", str(tmp_path / "b.nc"), *extra])
-    err = capsys.readouterr().err
-    assert rc == 2 and match in err and len(err.strip().splitlines()) == 1, err
+def test_continue_refuses_bad_input_in_one_line(tmp_path, extra, match):
+    r = main_run("continue", "--a", "10", "--Omega", "0.6", "--eta", "0.3", "--parameter",
+                 "Omega", "--stop", "0.5", "--out", str(tmp_path / "b.nc"), *extra)
+    assert_one_line_error(r, 2, match)
     assert not (tmp_path / "b.nc").exists()
 
 

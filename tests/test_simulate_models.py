@@ -8,6 +8,7 @@ import pytest
 
 from stickslip import ParameterError, PhysicalSystem, System, simulate
 from stickslip.cli import main
+from test_cli import assert_one_line_error, main_run
 
 
 def test_system_first_argument_is_the_keyword_call():
@@ -145,11 +146,10 @@ def test_cli_writes_the_dense_time_history(tmp_path, capsys):
     (["--Omega-A", "0.85"], "--a-A"),
     (["--phi-A", "1.0"], "--a-A"),
 ])
-def test_cli_refuses_half_given_options(tmp_path, capsys, extra, match):
-    rc = main(["simulate", "--a", "10", "--Omega", "0.6", "--eta", "0.3", "--t-end", "5",
-               "--events", str(tmp_path / "e.csv"), *extra])
-    err = capsys.readouterr().err
-    assert rc == 2 and match in err and len(err.strip().splitlines()) == 1
+def test_cli_refuses_half_given_options(tmp_path, extra, match):
+    r = main_run("simulate", "--a", "10", "--Omega", "0.6", "--eta", "0.3", "--t-end", "5",
+                 "--events", str(tmp_path / "e.csv"), *extra)
+    assert_one_line_error(r, 2, match)
     assert not (tmp_path / "e.csv").exists()
 
 
