@@ -81,8 +81,8 @@ def test_warmup_compiles_through_the_workflows_function(monkeypatch):
 
     calls = []
     monkeypatch.setattr(kernel_warmup, "warm_kernels",
-                        lambda extended=True, baselines=True, records=False:
-                        calls.append(extended and baselines and records) or 1.25)
+                        lambda extended=True, baselines=True, records=False, pwl=False:
+                        calls.append(extended and baselines and records and pwl) or 1.25)
     r = main_run("warmup")
     assert r.returncode == 0 and calls == [True], r.stderr
     assert "kernels ready in 1.2 s" in r.stderr and "numba cache" in r.stderr

@@ -162,6 +162,7 @@ def _sweep(**grid):
     ({"map": _sweep(zeta=0.1)}, {"extended"}),
     ({"map": _sweep(a_A={"lin": [0.0, 1.0], "n": 2}, Omega_A=0.8)}, {"extended"}),
     ({"fig05": SCENE, "map": _sweep(phi_A=0.5)}, {"extended"}),
+    ({"h": {"kind": "hysteretic_bifurcation", "n": 3}}, {"pwl"}),
 ])
 def test_the_warm_up_compiles_the_kernel_families_its_scenes_declare(monkeypatch, scenes,
                                                                        families):
@@ -189,3 +190,5 @@ def test_every_kind_that_runs_records_or_baselines_says_so():
     assert {n for n, f in declared.items() if "baselines" in f} == {"trade_study"}
     assert {n for n, f in declared.items() if "extended" in f} == {
         "den_hartog_viscous", "spring_support", "spring_support_bifurcation"}
+    assert {n for n, f in declared.items() if "pwl" in f} == {
+        "hysteretic_bifurcation", "hybrid_isolator_response"}

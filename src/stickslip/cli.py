@@ -236,7 +236,7 @@ def _cmd_warmup(args):
     warm_bytecode()  # a cluster image's later processes import from bytecode
     cache = configure()
     seconds = warm_kernels(extended=not args.paper_only, baselines=not args.paper_only,
-                           records=not args.paper_only)
+                           records=not args.paper_only, pwl=not args.paper_only)
     print(f"stickslip: kernels ready in {seconds:.1f} s (numba cache {cache})",
           file=sys.stderr)
     return 0

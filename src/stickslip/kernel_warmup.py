@@ -14,7 +14,8 @@ from stickslip.kernels.cache import record_compile_time
 __all__ = ["warm_kernels"]
 
 
-def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = False) -> float:
+def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = False,
+                 pwl: bool = False) -> float:
     """Compile (or load from the cache) every kernel the pipeline runs; returns seconds.
 
     The solver with every output, the classifier, the bifurcation chunks, with
@@ -34,6 +35,10 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
     records : bool
         Also compile the recorded-ground-motion kernel (:func:`stickslip.isolator_response`,
         both configurations, and the spectrum's batch drivers), on a synthetic record.
+    pwl : bool
+        Also compile the engine that takes the system as data (the hysteretic spring's
+        :func:`stickslip.simulate` with every output, and the hybrid isolator of
+        :func:`stickslip.isolator_response` on a synthetic record).
 
     Returns
     -------
@@ -70,5 +75,15 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
             isolator_response(rec, 2.0, 0.05, zeta=0.05, configuration=configuration, dt=0.1)
         for threads in (1, 2):  # the spectrum's batch: serial and parallel drivers
             spectrum_points([rec], [0, 0], [2.0, 3.0], [0.05, 0.1], threads=threads)
+    if pwl:
+        import numpy as np
+
+        from stickslip.records import Record, isolator_response
+
+        simulate(10.0, 0.6, 1 / 3, 50.0, alpha=0.1, u_y=1.0, dt=1.0, strobe_phase=0.0,
+                 outputs=("events", "dense", "strobe", "slide_ends"))
+        rec = Record("warmup", 0.01, 2.0 * np.sin(np.linspace(0.0, 20.0, 400)))
+        isolator_response(rec, 2.0, 0.05, zeta=0.05, spring="bilinear", alpha=0.1, u_y=0.01,
+                          dt=0.1)
     record_compile_time()
     return time.perf_counter() - t0

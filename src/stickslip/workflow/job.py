@@ -134,7 +134,7 @@ def _warm_numba_cache(job, log):
     # runs them (each kind declares which, SceneKind.kernels)
     families = pipeline.plan(job.config).kernel_families()
     seconds = warm_kernels(extended="extended" in families, baselines="baselines" in families,
-                           records="records" in families)
+                           records="records" in families, pwl="pwl" in families)
     log.info("numba kernels ready in %.1fs", seconds)
 
 

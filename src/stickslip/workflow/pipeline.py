@@ -115,7 +115,7 @@ class Plan:
 
     def kernel_families(self):
         """The kernel families beyond the base model's that the config's scenes run
-        (``SceneKind.kernels``): a subset of ``{"extended", "baselines", "records"}``."""
+        (``SceneKind.kernels``): a subset of ``{"extended", "baselines", "records", "pwl"}``."""
         return frozenset().union(*(kind_of(s).kernels(s)
                                    for s in self.config["scenes"].values()))
 
