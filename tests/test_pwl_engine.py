@@ -194,3 +194,8 @@ def test_random_points_match_the_independent_reference(a, Om, eta, alpha, u_y, z
     assert list(tr.events["kind"]) == [e[1] for e in ref]
     np.testing.assert_allclose(tr.events["t"], [e[0] for e in ref], rtol=0, atol=1e-8)
     np.testing.assert_allclose(tr.events["z"], [e[4] for e in ref], rtol=0, atol=1e-7)
+
+
+def test_too_many_stored_events_is_the_simulation_error_of_every_model():
+    with pytest.raises(stickslip.SimulationError, match="max_stored_events=3"):
+        simulate(10.0, 0.6, 1 / 3, 200.0, alpha=0.1, u_y=1.0, max_stored_events=3)

@@ -47,12 +47,8 @@ def run_pwl(system, req):
     """One run of ``system`` (a hysteretic :class:`System`) for the request ``req``.
 
     ``req`` is :func:`stickslip.simulate`'s validated request (horizon, window,
-    start, budgets, sample times).
-
-    Raises
-    ------
-    ValueError
-        ``req`` asks for more stored events than ``max_stored_events``.
+    start, budgets, sample times); the caller checks the stored events against
+    ``max_stored_events``, as for the closed-form kernels.
     """
     from stickslip.kernels.pwl import layout as L
     from stickslip.kernels.pwl import loop
@@ -74,9 +70,6 @@ def run_pwl(system, req):
         par, req.x0, req.v0, system.z0, req.phase0, system.phi_A, req.sig_start, req.t_end,
         t_rec, req.root_tol, req.max_events, ev_buf, req.dense_t, dense_buf, st_t, st_buf,
         final, _NO_RECORD, 1.0, np.zeros(loop.N_OBS))
-    if n_ev > req.max_store:
-        raise ValueError(f"{n_ev} events in the window exceed max_stored_events="
-                         f"{req.max_store}; shorten the window (transient) or raise the limit")
     events = np.empty(n_ev, dtype=HYSTERETIC_EVENT_DTYPE)
     for j, name in enumerate(("t", "x", "v", "z")):
         events[name] = ev_buf[:n_ev, j]

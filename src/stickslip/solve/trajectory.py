@@ -320,6 +320,7 @@ def _simulate_hysteretic(system, req, as_xarray):
     from .pwl_run import run_pwl
 
     run = run_pwl(system, req)
+    _check_stored(run.events.size, 0, req.max_store)
     final = np.zeros(eng.N_FINAL)
     final[eng.FINAL_T], final[eng.FINAL_X] = run.final["t"], run.final["x"]
     if run.status != loop.RUN_OK:
