@@ -228,3 +228,27 @@ scenes:
          max_step2: 0.2, label: "period-7 window: period doubling"}
     classified_map: map_eta13
     zoom: {a: [9.5, 10.25], Omega: [0.0878, 0.0930]}
+  # a 3-storey shear building on a flat slider (mu = 0.06) on El Centro, against the same
+  # building on a fixed base (docs/building.md; the building of
+  # benchmarks/REPORT-building-opensees.md: storey dashpots beta k_i, i.e. these modal
+  # ratios of the fixed-base building; needs the [records] extra)
+  building_el_centro:
+    kind: building_record_response
+    record: el_centro
+    masses: [200000.0, 200000.0, 200000.0]
+    stiffnesses: [260000000.0, 220000000.0, 160000000.0]
+    damping: [0.02, 0.05130255063931749, 0.07722861960838426]
+    mu: 0.06
+    dt: 0.01
+  # the same building on a friction pendulum (restoring spring of period T_b with the total
+  # mass): peak drift and isolator displacement over T_b x mu for the four named records
+  building_spectrum:
+    kind: building_spectrum
+    records: [el_centro, loma_prieta, northridge, san_fernando]
+    masses: [200000.0, 200000.0, 200000.0]
+    stiffnesses: [260000000.0, 220000000.0, 160000000.0]
+    damping: [0.02, 0.05130255063931749, 0.07722861960838426]
+    period: [1.5, 4.0]
+    n_period: 6
+    mu: [0.02, 0.12]
+    n_mu: 6
