@@ -1,0 +1,293 @@
+"""What a run of the N-DOF friction system observes: peaks, energies, samples, rest.
+
+Output quantities are rows of the augmented state of the current phase
+(``Q_j = Dq_j . q + Dv_j . v + Da_j . q'' + dg_j a_g``, with ``q''`` the phase's
+acceleration rows), so on a step each is the step polynomial of its row and its
+extrema over continuous time are the zeros of that polynomial's derivative: they are
+walked from zero to zero with :func:`flow.first_exit` (a root walk that cannot skip a
+zero) without ending the step, and the quantity is read at each, and at both ends of
+every step (the one-sided limits of a transition: each step starts with its phase's
+rows).  A step whose majorant stays below the running peak is not walked.
+
+The energies, relative to the ground, are integrated exactly on each step's series:
+input ``-int a_g 1^T Mass v``, damping ``int v^T C v`` (products of the series'
+polynomials, integrated term by term), friction ``F_k sigma (g_e . q)`` increments,
+and the gross ``|input|`` per step (the scale of the balance's rounding).
+
+:func:`rest_for_good` is the certificate that ends a run after the record: with every
+contact stuck the motion is a damped free vibration about an equilibrium ``q_inf``,
+its energy ``E`` about it cannot grow, and ``|r . Y - r . Y_inf| <= sqrt(2 E kappa_r)``
+(``kappa_r`` the row's squared energy norm, precomputed) bounds every later force and
+output value: once below the static bounds and the peaks found, nothing changes.
+"""
+
+import math
+
+from stickslip.kernels.cache import configure as _configure_cache
+
+# numba's cache directory is keyed by the kernels' sources (kernels/cache.py)
+_configure_cache()
+
+from numba import njit  # noqa: E402
+
+from . import flow as F  # noqa: E402
+from .multi_contacts import state_layout  # noqa: E402
+
+# observations (obs)
+OBS_E_IN = 0
+OBS_E_DAMP = 1
+OBS_E_GROSS = 2
+OBS_T_REST = 3
+OBS_RESTED = 4
+OBS_N_EVENTS = 5  # every transition, recorded or not
+OBS_N_ZEROS = 6  # extrema walked
+N_OBS = 7
+
+
+@njit(cache=True)
+def output_rows(outm, M, agc, N, qrows):
+    """qrows[j] = the row of Q_j in the phase of M (``outm = (Dq, Dv, Da, dg)``)."""
+    Dq, Dv, Da, dg = outm[0], outm[1], outm[2], outm[3]
+    V0, F0, _, _, d = state_layout(N)
+    for j in range(dg.shape[0]):
+        for c in range(d):
+            acc = 0.0
+            for k in range(N):
+                acc += Da[j, k] * M[V0 + k, c]
+            qrows[j, c] = acc
+        for i in range(N):
+            qrows[j, i] += Dq[j, i]
+            qrows[j, V0 + i] += Dv[j, i]
+        qrows[j, F0] += dg[j] * agc
+
+
+@njit(cache=True)
+def _peak(peaks, peak_t, j, value, t):
+    if abs(value) > peaks[j]:
+        peaks[j] = abs(value)
+        peak_t[j] = t
+
+
+@njit(cache=True)
+def observe_point(qrows, y, t, peaks, peak_t):
+    """The quantities at state y (one instant, the rows' phase)."""
+    d = y.shape[0]
+    for j in range(peaks.shape[0]):
+        acc = 0.0
+        for c in range(d):
+            acc += qrows[j, c] * y[c]
+        _peak(peaks, peak_t, j, acc, t)
+
+
+@njit(cache=True)
+def _walk_extrema(gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
+    """Every zero of Q_j' in (0, s): Q_j read there; returns (ok, zeros walked)."""
+    n = nt - 1
+    for m in range(n):
+        dq[m] = (m + 1) * gq[m + 1]
+    scale, _, b2, b3 = F.majorant(dq, n, s)
+    scale_q, _, _, _ = F.majorant(gq, nt, s)
+    if scale * s <= 64.0 * F.EPS * scale_q:
+        return True, 0  # Q_j is constant on the step to rounding: its ends hold the peak
+    tol_g = 64.0 * F.EPS * scale
+    s0 = 0.0
+    if abs(dq[0]) <= tol_g:  # Q_j' starts at zero: its sign from how it leaves
+        sgn, s0 = F.departure(dq, n, s, tol_g)
+        if sgn == 0.0:
+            s0 = min(s, max(root_tol, 1e-12 * s))
+            p, _, _ = F.poly_value(dq, n, s0)
+            sgn = 1.0 if p >= 0.0 else -1.0
+    else:
+        sgn = 1.0 if dq[0] > 0.0 else -1.0
+    if sgn < 0.0:
+        for m in range(n):
+            dq[m] = -dq[m]
+    zeros = 0
+    for _ in range(n + 2):  # a polynomial of degree n - 1 has at most n - 1 zeros
+        if s0 >= s:
+            return True, zeros
+        out, z = F.first_exit(dq, n, s0, s, b2, b3, False, root_tol, tol_g)
+        if out == F.ROOT_BUDGET:
+            return False, zeros
+        if out == F.NO_EXIT:
+            return True, zeros
+        p, _, _ = F.poly_value(gq, nt, z)
+        _peak(peaks, peak_t, j, p, t + z)
+        zeros += 1
+        for m in range(n):
+            dq[m] = -dq[m]
+        s0 = z
+    return True, zeros
+
+
+@njit(cache=True)
+def observe_step(T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq):
+    """Peaks of every quantity over a step [t, t + s] of the series T.
+
+    Returns ``(ok, zeros)``: ok False where a root walk ran out of iterations.
+    """
+    d = T.shape[1]
+    zeros = 0
+    for j in range(peaks.shape[0]):
+        F.row_coefficients(T, d, nt, qrows[j], gq)
+        _peak(peaks, peak_t, j, gq[0], t)
+        p, _, _ = F.poly_value(gq, nt, s)
+        _peak(peaks, peak_t, j, p, t + s)
+        if nt < 3:
+            continue
+        bound, _, _, _ = F.majorant(gq, nt, s)
+        if bound <= peaks[j]:
+            continue  # no value on the step can exceed the peak
+        ok, z = _walk_extrema(gq, dq, nt, s, t, j, root_tol, peaks, peak_t)
+        zeros += z
+        if not ok:
+            return False, zeros
+    return True, zeros
+
+
+@njit(cache=True)
+def step_energies(sysm, agc, T, nt, s, ph, y0, y1, obs, e_fric, conv):
+    """Add one step's energies (exact on the series T over [0, s]) to obs and e_fric.
+
+    ``conv`` is a buffer of 2 N_TERMS coefficients.
+    """
+    mass, C, G, f_kin, active = sysm[0], sysm[2], sysm[3], sysm[4], sysm[6]
+    N = mass.shape[0]
+    V0, F0, _, _, _ = state_layout(N)
+    # input: -int a_g (Mass v . 1); a_g = agc Y[F0] and Mass v . 1 are step polynomials
+    for m in range(2 * nt - 1):
+        conv[m] = 0.0
+    for k in range(nt):
+        pk = 0.0
+        for i in range(N):
+            pk += mass[i] * T[k, V0 + i]
+        for j in range(nt):
+            conv[j + k] += agc * T[j, F0] * pk
+    acc = _integral(conv, 2 * nt - 1, s)
+    obs[OBS_E_IN] -= acc
+    obs[OBS_E_GROSS] += abs(acc)
+    if sysm[7][0] != 0.0:  # damping int v^T C v (C not zero)
+        for m in range(2 * nt - 1):
+            conv[m] = 0.0
+        for k in range(nt):
+            for i in range(N):
+                ci = 0.0
+                for r in range(N):
+                    ci += C[i, r] * T[k, V0 + r]
+                for j in range(nt):
+                    conv[j + k] += T[j, V0 + i] * ci
+        obs[OBS_E_DAMP] += _integral(conv, 2 * nt - 1, s)
+    for e in range(ph.shape[0]):  # friction F_k |w| = F_k sigma w while sliding
+        if active[e] and ph[e] != 0:
+            du = 0.0
+            for i in range(N):
+                du += G[e, i] * (y1[i] - y0[i])
+            e_fric[e] += f_kin[e] * ph[e] * du
+
+
+@njit(cache=True)
+def _integral(c, n, s):
+    """int_0^s sum_m c_m t^m dt (Horner)."""
+    acc = 0.0
+    for m in range(n - 1, -1, -1):
+        acc = acc * s + c[m] / (m + 1)
+    return acc * s
+
+
+@njit(cache=True)
+def sample_into(T, nt, t0, s_hi, times, buf, i, M, lam, ph, sysm, stuck, agc, y):
+    """Samples at the times in [t0, t0 + s_hi] from the step's series; the next index.
+
+    Columns: q, v, q'', q'' + a_g (N each), then per contact its phase (0 stuck, +-1
+    the sliding sign, 0 for no element) and its force (the stuck force, the kinetic
+    force -F_k sigma sliding).
+    """
+    mass, f_kin, active = sysm[0], sysm[4], sysm[6]
+    N = mass.shape[0]
+    V0, F0, _, _, d = state_layout(N)
+    n_c = ph.shape[0]
+    n = times.shape[0]
+    while i < n and times[i] <= t0 + s_hi:
+        F.state_at(T, d, nt, max(times[i] - t0, 0.0), y)
+        ag = agc * y[F0]
+        for r in range(N):
+            acc = 0.0
+            for c in range(d):
+                acc += M[V0 + r, c] * y[c]
+            buf[i, r] = y[r]
+            buf[i, N + r] = y[V0 + r]
+            buf[i, 2 * N + r] = acc
+            buf[i, 3 * N + r] = acc + ag
+        a_idx = 0
+        for e in range(n_c):
+            buf[i, 4 * N + e] = ph[e] if active[e] else 0.0
+            force = 0.0
+            if active[e] and ph[e] == 0:
+                while stuck[a_idx] != e:
+                    a_idx += 1
+                for c in range(d):
+                    force += lam[a_idx, c] * y[c]
+            elif active[e]:
+                force = -f_kin[e] * ph[e]
+            buf[i, 4 * N + n_c + e] = force
+        i += 1
+    return i
+
+
+@njit(cache=True)
+def rest_for_good(sysm, cert, y, lam, stuck, n_s, qrows, peaks, group, q_inf):
+    """Whether every later force stays within its static bound and every later output
+    quantity below its peak (every contact stuck, the ground at rest).
+
+    ``cert = (Zq, kap_lam, kap_out, on)``: ``q_inf = Zq (G_S q)`` the equilibrium of
+    the all-stuck phase, ``kappa`` each stuck force's and each quantity's squared
+    energy norm, ``on[0]`` whether the certificate applies (contact 0 active and the
+    all-stuck stiffness positive definite).  A quantity may exceed its peak by
+    1e-12 of the largest peak of its ``group`` (one held at 0 by a stuck contact
+    is at its peak's rounding).
+    """
+    mass, K, G, f_static, active = sysm[0], sysm[1], sysm[3], sysm[5], sysm[6]
+    Zq, kap_lam, kap_out, on = cert[0], cert[1], cert[2], cert[3]
+    if on[0] == 0.0:
+        return False
+    n_act = 0
+    for e in range(active.shape[0]):
+        if active[e]:
+            n_act += 1
+    if n_s != n_act:
+        return False
+    N = mass.shape[0]
+    V0, _, _, ONE, d = state_layout(N)
+    for i in range(N):
+        acc = 0.0
+        for a in range(n_s):
+            ga = 0.0
+            for k in range(N):
+                ga += G[stuck[a], k] * y[k]
+            acc += Zq[i, a] * ga
+        q_inf[i] = acc
+    E = 0.0
+    for i in range(N):
+        E += 0.5 * mass[i] * y[V0 + i] * y[V0 + i]
+        ki = 0.0
+        for k in range(N):
+            ki += K[i, k] * (y[k] - q_inf[k])
+        E += 0.5 * (y[i] - q_inf[i]) * ki
+    E = max(E, 0.0)
+    for a in range(n_s):
+        li = lam[a, ONE]
+        for k in range(N):
+            li += lam[a, k] * q_inf[k]
+        if abs(li) + math.sqrt(2.0 * E * kap_lam[a]) > f_static[stuck[a]]:
+            return False
+    for j in range(peaks.shape[0]):
+        qi = qrows[j, ONE]
+        for k in range(N):
+            qi += qrows[j, k] * q_inf[k]
+        slack = 0.0
+        for m in range(peaks.shape[0]):
+            if group[m] == group[j]:
+                slack = max(slack, 1e-12 * peaks[m])
+        if abs(qi) + math.sqrt(2.0 * E * kap_out[j]) > peaks[j] * (1.0 + 1e-12) + slack:
+            return False
+    return True
