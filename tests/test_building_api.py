@@ -200,3 +200,222 @@ def test_good_edge_cases_are_accepted():
     b = Building(np.array([1.0, 2.0]), np.array([3.0, 4.0]), np.float32(0.05),
                  mu=np.float64(0.1), dampers=[(np.int64(1), 2, None)])
     assert b.dampers == ((1, 2.0, 2.0),) and b.damping == (0.05000000074505806,) * 2
+
+
+# ------------------------------------------------------------------ the response
+def _synthetic_record(n=300, dt=0.01, seed=1, scale=3.0):
+    from stickslip.records.io import Record
+
+    rng = np.random.default_rng(seed)
+    acc = np.convolve(rng.normal(size=n), np.ones(5) / 5, "same") * scale
+    return Record(name="synthetic", dt=dt, acceleration=acc, source="test")
+
+
+BUILDING = {"masses": MASSES, "stiffnesses": STIFF, "damping": 0.02, "base_period": 2.5,
+            "mu": 0.05, "mu_static": 0.06, "base_zeta": 0.05, "dampers": [(1, 3.0e4, 4.0e4)]}
+
+
+def test_peak_rows_are_the_reference_quantities():
+    """The runner's output rows give u_b, the drifts, the absolute accelerations and the
+    base shear (floors only) of any state, as the reference's definitions (SI) say."""
+    from stickslip.records.building_response import _peak_rows
+
+    b = Building(**BUILDING)
+    rows = _peak_rows(b)
+    rng = np.random.default_rng(3)
+    q, v, qdd = rng.normal(size=(3, b.n_dof))
+    ag = 0.7
+    Q = rows["Dq"] @ q + rows["Dv"] @ v + rows["Da"] @ qdd + rows["dg"] * ag
+    n = b.n_storeys
+    m_si = np.concatenate(([b.base_mass], MASSES))
+    assert Q[0] == q[0]
+    np.testing.assert_allclose(Q[1:1 + n], np.diff(q), rtol=1e-15)
+    np.testing.assert_allclose(Q[1 + n:2 + 2 * n], qdd + ag, rtol=1e-15)
+    # base shear in units of M_tot g: sum over the floors (not the slab) of m_i a_i
+    shear_si = np.dot(m_si[1:], (qdd[1:] + ag) * b.acceleration_scale)
+    assert Q[-1] * b.force_scale == pytest.approx(shear_si, rel=1e-14)
+
+
+class _FakeRun:
+    """What the runner returns, with made-up dimensionless values (the plumbing's test)."""
+
+    def __init__(self, b, rested=True, times=None):
+        nq, nc = 1 + b.n_storeys + b.n_dof + 1, b.n_contacts
+        self.status, self.status_name = (0, "ok") if rested else (2, "event_budget")
+        w = b.omega_ref
+        self.rested, self.t_rest, self.t_end = rested, 4.0 * w, 4.0 * w  # 4 s
+        self.events = np.array([(1.0 * w, 0, 1, 0.0), (3.5 * w, 0, 0, -0.3)],  # rest at 3.5 s
+                               dtype=[("t", "f8"), ("element", "i8"), ("kind", "i1"),
+                                      ("displacement", "f8")])
+        self.q, self.v = np.linspace(-0.3, 0.2, b.n_dof), np.zeros(b.n_dof)
+        self.peaks, self.peak_times = np.arange(1.0, nq + 1), np.linspace(0.5, 5.0, nq)
+        self.n_stick_starts = np.arange(3, 3 + nc)
+        self.energy_friction = np.linspace(1.0, 2.0, nc)
+        self.energy_damping, self.energy_kinetic_final, self.energy_strain_final = 0.5, 0.0, .25
+        self.energy_input = 0.5 + 0.25 + self.energy_friction.sum()
+        self.energy_gross = 2 * self.energy_input
+        if times is not None:
+            nt = len(times)
+            self.dense = {"q": np.ones((nt, b.n_dof)) * np.arange(b.n_dof),
+                          "a_abs": np.ones((nt, b.n_dof)),
+                          "force": np.full((nt, nc), 0.01),
+                          "phase": np.zeros((nt, nc))}
+
+
+def test_the_dataset_scales_labels_and_cf_metadata(monkeypatch):
+    import stickslip.records.building_response as BR
+    from stickslip.model.io import check_cf
+
+    b = Building(**BUILDING)
+    rec = _synthetic_record()
+    calls = []
+
+    def fake(mass, K, C, G_, f_kin, f_static, **kw):
+        calls.append(kw)
+        d = b.dimensionless()
+        for got, want in zip((mass, K, C, G_, f_kin, f_static), d):
+            np.testing.assert_array_equal(got, want)
+        np.testing.assert_allclose(kw["record"], rec.acceleration / G, rtol=1e-15)
+        assert kw["h_rec"] == pytest.approx(b.omega_ref * rec.dt, rel=1e-15)
+        return _FakeRun(b, times=kw.get("sample_times"))
+
+    monkeypatch.setattr(BR, "_runner", lambda: fake)
+    ds = stickslip.building_response(rec, b, dt=0.05)
+    assert len(calls) == 2  # the record's history, then again up to the rest at 3.5 s
+    assert calls[0]["t_end"] == pytest.approx(b.omega_ref * (3.0 + 600.0), rel=1e-15)
+    np.testing.assert_allclose(calls[0]["sample_times"] / b.omega_ref,
+                               0.05 * np.arange(61), rtol=1e-14)
+    np.testing.assert_allclose(calls[1]["sample_times"] / b.omega_ref,
+                               0.05 * np.arange(71), rtol=1e-14)
+    np.testing.assert_allclose(ds.time, 0.05 * np.arange(71), rtol=1e-14)
+    L, F, E = b.length_scale, b.force_scale, b.energy_scale
+    n = b.n_storeys
+    assert float(ds.peak_base_displacement) == pytest.approx(1.0 * L, rel=1e-15)
+    assert float(ds.residual_base_displacement) == pytest.approx(-0.3 * L, rel=1e-15)
+    np.testing.assert_allclose(ds.peak_drift, np.arange(2.0, 2.0 + n) * L, rtol=1e-15)
+    np.testing.assert_allclose(ds.peak_floor_acceleration,
+                               np.arange(2.0 + n, 3.0 + 2 * n) * G, rtol=1e-15)
+    assert list(ds.floor.values) == list(range(-1, n))
+    assert float(ds.peak_base_shear) == pytest.approx((3.0 + 2 * n) * F, rel=1e-15)
+    assert float(ds.rest_time) == pytest.approx(3.5, rel=1e-15)
+    assert float(ds.run_end_time) == pytest.approx(4.0, rel=1e-15)
+    assert int(ds.n_stick_starts) == 3 and list(ds.n_damper_stick_starts.values) == [4]
+    assert float(ds.energy_balance_residual) == pytest.approx(0.0, abs=1e-15)
+    assert float(ds.input_energy) == pytest.approx((0.75 + 3.0) * E, rel=1e-15)
+    np.testing.assert_allclose(ds.drift.isel(time=0), np.ones(n) * L, rtol=1e-15)
+    np.testing.assert_allclose(ds.base_shear, np.sum(MASSES) * G, rtol=1e-14)
+    np.testing.assert_allclose(ds.base_friction_force, 0.01 * F, rtol=1e-15)
+    assert ds.attrs["rested"] == 1 and ds.attrs["status"] == "ok"
+    ds.attrs.update(source="x", history="x", references="x")  # what the CLI adds
+    check_cf(ds)  # units and long_name on every variable and coordinate
+    for name, var in ds.variables.items():
+        assert var.attrs.get("units") and var.attrs.get("long_name"), name
+
+
+def test_an_unfinished_run_is_a_clear_error(monkeypatch):
+    import stickslip.records.building_response as BR
+    from stickslip.records.response import RecordSimulationError
+
+    b = Building(**BUILDING)
+    monkeypatch.setattr(BR, "_runner", lambda: lambda *a, **k: _FakeRun(b, rested=False))
+    with pytest.raises(RecordSimulationError, match="event_budget.*max_events"):
+        stickslip.building_response(_synthetic_record(), b)
+
+
+@pytest.mark.parametrize("kw,words", [
+    ({"dt": 0.0}, "dt must be a finite number of seconds > 0"),
+    ({"dt": "x"}, "dt must be"),
+    ({"max_post_time": -1.0}, "max_post_time must be"),
+    ({"max_events": 0}, "max_events must be an integer >= 1"),
+    ({"max_events": 2.5}, "max_events must be"),
+])
+def test_bad_options_are_refused(kw, words):
+    with pytest.raises(ParameterError, match=words.replace("(", r"\(")):
+        stickslip.building_response(_synthetic_record(), Building(**BUILDING), **kw)
+
+
+def test_bad_building_or_record_is_refused():
+    with pytest.raises(ParameterError, match="building must be a stickslip.Building"):
+        stickslip.building_response(_synthetic_record(), dict(BUILDING))
+    with pytest.raises(ParameterError, match="mu must be > 0 under a record"):
+        stickslip.building_response(_synthetic_record(),
+                                    Building(MASSES, STIFF, base_period=2.0, mu=0.0))
+    with pytest.raises(ParameterError, match="no_such_record"):
+        stickslip.building_response("no_such_record", Building(**BUILDING))
+
+
+# ------------------------------------------------ against the slow reference (exact runner)
+def _runner_or_skip():
+    return pytest.importorskip("stickslip.solve.multi_run",
+                               reason="the multi-contact runner has not landed yet")
+
+
+# (with modal damping 0.02, 0.05, 0.08 instead, the base's velocity touches zero twice
+# within one DOP853 step near t = 1.962 s: the reference, which sees sign changes at step
+# ends only, misses the short stick there, which the exact run finds)
+@pytest.mark.parametrize("kw", [BUILDING, {**BUILDING, "base_period": None, "base_zeta": 0.0,
+                                           "dampers": []}],
+                         ids=["spring+damper", "flat slider"])
+def test_a_small_run_agrees_with_the_slow_reference(kw):
+    from reference_building import sliding_building_reference
+
+    _runner_or_skip()
+    rec = _synthetic_record()
+    b = Building(**kw)
+    ds = stickslip.building_response(rec, b)
+    ref = sliding_building_reference(**kw, ground=rec)
+    rtol = 1e-7  # the reference's DOP853 at rtol 1e-12 over a few hundred steps
+    for name in ("peak_base_displacement", "peak_base_shear"):
+        assert float(ds[name]) == pytest.approx(ref[name], rel=rtol), name
+    assert float(ds.residual_base_displacement) == pytest.approx(
+        ref["residual_base_displacement"], rel=rtol, abs=1e-9)
+    np.testing.assert_allclose(ds.peak_drift, ref["peak_drift"], rtol=rtol)
+    np.testing.assert_allclose(ds.peak_floor_acceleration, ref["peak_floor_acceleration"],
+                               rtol=rtol)
+    assert int(ds.n_stick_starts) == ref["n_stick_starts"][0]
+    assert list(ds.n_damper_stick_starts.values) == list(ref["n_stick_starts"][1:])
+    e_in = ref["input_energy"]
+    assert float(ds.input_energy) == pytest.approx(e_in, rel=rtol)
+    assert float(ds.base_friction_energy) == pytest.approx(ref["friction_energy"][0],
+                                                           rel=rtol)
+    np.testing.assert_allclose(ds.damper_friction_energy, ref["friction_energy"][1:],
+                               rtol=rtol, atol=rtol * e_in)
+    # the runs stop at different instants after the rest (each where its own certificate
+    # holds), while the superstructure rings on: damping and final energies are compared
+    # together (input - friction), the rest time at the last stick start
+    after = ("damping_energy", "final_kinetic_energy", "final_strain_energy")
+    ref_after = ref["damping_energy"] + ref["kinetic_energy"] + ref["strain_energy"]
+    assert sum(float(ds[k]) for k in after) == pytest.approx(ref_after, rel=rtol)
+    t_ref = max(t for t, e, kind, _ in ref["events"] if kind == "stick_start")
+    assert float(ds.rest_time) == pytest.approx(t_ref, rel=1e-9)
+    assert float(ds.run_end_time) >= float(ds.rest_time)
+    assert abs(float(ds.energy_balance_residual)) <= 1e-10
+
+
+def test_histories_agree_with_the_peaks_and_the_reference():
+    from reference_building import sliding_building_reference
+
+    _runner_or_skip()
+    rec = _synthetic_record()
+    b = Building(**BUILDING)
+    ds = stickslip.building_response(rec, b, dt=0.01)
+    ref = sliding_building_reference(**BUILDING, ground=rec, dt_out=0.01)
+    k = min(ds.sizes["time"], ref["time"].size)
+    np.testing.assert_allclose(ds.time[:k], ref["time"][:k], rtol=1e-12)
+    scale = float(ds.peak_base_displacement)
+    np.testing.assert_allclose(ds.base_displacement[:k], ref["base_displacement"][:k],
+                               rtol=0, atol=1e-7 * scale)
+    np.testing.assert_allclose(ds.drift[:k], ref["drift"][:, :k].T, rtol=0,
+                               atol=1e-7 * float(ds.peak_drift.max()))
+    np.testing.assert_allclose(ds.floor_acceleration[:k], ref["floor_acceleration"][:, :k].T,
+                               rtol=0, atol=1e-7 * float(ds.peak_floor_acceleration.max()))
+    np.testing.assert_allclose(ds.base_shear[:k], ref["base_shear"][:k], rtol=0,
+                               atol=1e-7 * float(ds.peak_base_shear))
+    # samples never exceed the continuous-time peaks; the base friction stays in its bounds
+    assert float(np.abs(ds.base_displacement).max()) <= scale * (1 + 1e-12)
+    assert float(np.abs(ds.base_shear).max()) <= float(ds.peak_base_shear) * (1 + 1e-12)
+    f_s = b.mu_static * b.total_mass * G
+    assert float(np.abs(ds.base_friction_force).max()) <= f_s * (1 + 1e-12)
+    sliding = ds.base_sticking.values == 0
+    np.testing.assert_allclose(np.abs(ds.base_friction_force.values[sliding]),
+                               b.mu * b.total_mass * G, rtol=1e-12)

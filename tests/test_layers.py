@@ -18,7 +18,7 @@ RANK = {
     "_compat": -1, "__init__": 0,
     "model": 1,
     "kernels": 2,
-    "solve": 3, "records": 3,
+    "solve": 3, "records": 3.5,  # records runs solve's multi-contact runner (the building)
     "analysis": 4,
     "continuation": 5,
     "paper": 6,

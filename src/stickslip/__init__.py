@@ -38,6 +38,7 @@ _LAZY = {
     "Scales": "model.params", "System": "model.system",
     "read_record": "records", "isolator_response": "records",
     "isolator_spectrum": "records.spectrum",
+    "Building": "model.building", "building_response": "records.building_response",
 }
 
 from stickslip import _compat  # noqa: E402  (the flat layout's module names stay importable)
