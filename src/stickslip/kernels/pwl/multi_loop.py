@@ -259,6 +259,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     g = np.zeros(F.N_TERMS)
     gq = np.zeros(F.N_TERMS)
     dq = np.zeros(F.N_TERMS)
+    U = np.zeros((3, d))
     conv = np.zeros(2 * F.N_TERMS)
     y_old = np.zeros(d)
     ys = np.zeros(d)
@@ -323,7 +324,8 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
             break
         i_d = MO.sample_into(T, nt, t, s, dense_t, dense_buf, i_d, M, lam, ph, sysm, stuck,
                              agc, ys)
-        okw, zeros = MO.observe_step(T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq)
+        okw, zeros = MO.observe_step(M, T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq,
+                                     U)
         obs[MO.OBS_N_ZEROS] += zeros
         if not okw:
             status = RUN_ROOT_BUDGET

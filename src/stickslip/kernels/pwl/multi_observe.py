@@ -80,11 +80,24 @@ def observe_point(qrows, y, t, peaks, peak_t):
 
 
 @njit(cache=True)
-def _walk_extrema(gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
-    """Every zero of Q_j' in (0, s): Q_j read there; returns (ok, zeros walked)."""
+def _walk_extrema(T, U, row, gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
+    """Every zero of Q_j' in (0, s): Q_j read there; returns (ok, zeros walked).
+
+    ``U[m] = |M|^(m+1) |Y0| / (m+1)!`` bounds the terms whose rounding each of the
+    series' terms ``T[m+1]`` carries.
+    """
     n = nt - 1
+    d = T.shape[1]
     for m in range(n):
         dq[m] = (m + 1) * gq[m + 1]
+    for m in range(min(3, n)):
+        # a leading coefficient within its rounding (Q_j' and Q_j'' vanish at a
+        # transition) is zero: how Q_j' leaves zero is decided by the next ones
+        lev = 0.0
+        for c in range(d):
+            lev += abs(row[c]) * (U[m, c] + abs(T[m + 1, c]))
+        if abs(dq[m]) <= 64.0 * F.EPS * (m + 1) * lev:
+            dq[m] = 0.0
     scale, _, b2, b3 = F.majorant(dq, n, s)
     scale_q, _, _, _ = F.majorant(gq, nt, s)
     if scale * s <= 64.0 * F.EPS * scale_q:
@@ -121,13 +134,26 @@ def _walk_extrema(gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
 
 
 @njit(cache=True)
-def observe_step(T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq):
-    """Peaks of every quantity over a step [t, t + s] of the series T.
+def _rounding_terms(M, T, U):
+    """U[m] = |M|^(m+1) |T[0]| / (m+1)!, m < 3."""
+    d = T.shape[1]
+    for m in range(3):
+        for i in range(d):
+            acc = 0.0
+            for k in range(d):
+                acc += abs(M[i, k]) * (abs(T[0, k]) if m == 0 else U[m - 1, k])
+            U[m, i] = acc / (m + 1)
+
+
+@njit(cache=True)
+def observe_step(M, T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq, U):
+    """Peaks of every quantity over a step [t, t + s] of the series T (phase M).
 
     Returns ``(ok, zeros)``: ok False where a root walk ran out of iterations.
     """
     d = T.shape[1]
     zeros = 0
+    have_u = False
     for j in range(peaks.shape[0]):
         F.row_coefficients(T, d, nt, qrows[j], gq)
         _peak(peaks, peak_t, j, gq[0], t)
@@ -138,7 +164,10 @@ def observe_step(T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq):
         bound, _, _, _ = F.majorant(gq, nt, s)
         if bound <= peaks[j]:
             continue  # no value on the step can exceed the peak
-        ok, z = _walk_extrema(gq, dq, nt, s, t, j, root_tol, peaks, peak_t)
+        if not have_u:
+            _rounding_terms(M, T, U)
+            have_u = True
+        ok, z = _walk_extrema(T, U, qrows[j], gq, dq, nt, s, t, j, root_tol, peaks, peak_t)
         zeros += z
         if not ok:
             return False, zeros
