@@ -348,6 +348,8 @@ def build_parser():
         add(sub)
     from stickslip.records.cli import add_isolator_command  # stickslip isolator
     add_isolator_command(sub).set_defaults(func=_cmd_isolator)
+    from stickslip.records.building_cli import add_building_command  # stickslip building
+    add_building_command(sub)
     return p
 
 
