@@ -390,6 +390,16 @@ def test_a_small_run_agrees_with_the_slow_reference(kw):
     assert float(ds.rest_time) == pytest.approx(t_ref, rel=1e-9)
     assert float(ds.run_end_time) >= float(ds.rest_time)
     assert abs(float(ds.energy_balance_residual)) <= 1e-10
+    # every event, in order: time, contact, kind and the contact's displacement
+    from stickslip.records.building_response import EVENT_NAMES
+
+    ref_ev = [e for e in ref["events"] if e[2] != "touch"]
+    assert ds.sizes["event"] == len(ref_ev)
+    np.testing.assert_allclose(ds.event_time, [e[0] for e in ref_ev], rtol=1e-9)
+    assert list(ds.event_contact.values) == [e[1] for e in ref_ev]
+    assert [EVENT_NAMES[k] for k in ds.event_kind.values] == [e[2] for e in ref_ev]
+    np.testing.assert_allclose(ds.event_displacement, [e[3] for e in ref_ev], rtol=0,
+                               atol=rtol * float(ds.peak_base_displacement))
 
 
 def test_histories_agree_with_the_peaks_and_the_reference():
@@ -419,3 +429,32 @@ def test_histories_agree_with_the_peaks_and_the_reference():
     sliding = ds.base_sticking.values == 0
     np.testing.assert_allclose(np.abs(ds.base_friction_force.values[sliding]),
                                b.mu * b.total_mass * G, rtol=1e-12)
+    (storey, f_k, f_s), = b.dampers
+    assert float(np.abs(ds.damper_force).max()) <= f_s * (1 + 1e-12)
+    slips = ds.damper_sticking.values[:, 0] == 0
+    assert 0 < slips.sum() < slips.size  # it both slips and sticks on this record
+    np.testing.assert_allclose(np.abs(ds.damper_force.values[slips, 0]), f_k, rtol=1e-12)
+    # sticking: the storey's drift is frozen between two samples that both stick
+    both = ~slips[1:] & ~slips[:-1]
+    d = ds.drift.values[:, storey]
+    np.testing.assert_allclose(d[1:][both], d[:-1][both], rtol=0, atol=1e-12 * abs(d).max())
+
+
+def test_a_base_that_never_slides_is_the_fixed_base_building():
+    """Friction too high to break: the modal Nigam-Jennings solution, written independently."""
+    from reference_building import fixed_base_response
+
+    _runner_or_skip()
+    rec = _synthetic_record()
+    damping = [0.02, 0.05, 0.08]
+    ds = stickslip.building_response(rec, Building(MASSES, STIFF, damping, mu=1.0e3))
+    ref = fixed_base_response(MASSES, STIFF, damping, rec)
+    assert int(ds.n_stick_starts) == 0 and ds.sizes["event"] == 0
+    # held by the stuck phase's constraint, to rounding
+    assert float(ds.peak_base_displacement) <= 1e-12 * float(ds.peak_drift.max())
+    assert float(ds.base_friction_energy) == 0.0
+    np.testing.assert_allclose(ds.peak_drift, ref["peak_drift"], rtol=1e-9)
+    # floor -1 is the base slab, which moves with the ground: the record's peak
+    np.testing.assert_allclose(ds.peak_floor_acceleration, ref["peak_floor_acceleration"],
+                               rtol=1e-9)
+    assert float(ds.peak_base_shear) == pytest.approx(ref["peak_base_shear"], rel=1e-9)

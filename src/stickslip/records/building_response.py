@@ -21,11 +21,13 @@ from .io import G_STANDARD
 from .response import RecordSimulationError, as_record
 
 __all__ = ["building_response", "building_run", "rest_time", "DEFAULT_MAX_POST_TIME",
-           "BASE_FLOOR"]
+           "BASE_FLOOR", "EVENT_NAMES"]
 
 #: the default of ``max_post_time``: seconds after the record for every contact to stick
 #: for good
 DEFAULT_MAX_POST_TIME = 600.0
+#: the kinds of event (``event_kind``), by code
+EVENT_NAMES = ("stick_start", "stick_end", "reversal")
 #: the index of the base slab along the ``floor`` dimension (floor ``i >= 0`` is the one
 #: above storey ``i``)
 BASE_FLOOR = -1
@@ -173,10 +175,13 @@ def building_response(record, building, *, dt=None, max_post_time=None, max_even
         ``base_friction_energy``, ``damper_friction_energy(damper)``,
         ``damping_energy``, ``final_kinetic_energy``, ``final_strain_energy``,
         ``gross_input_energy`` and ``energy_balance_residual`` (input minus the rest,
-        over the gross input); with ``dt`` along ``time``: ``base_displacement``,
+        over the gross input); the events along ``event`` (``event_time``,
+        ``event_contact``, 0 the base and ``k`` damper ``k - 1``, ``event_kind``,
+        ``event_displacement``); with ``dt`` along ``time``: ``base_displacement``,
         ``drift``, ``floor_acceleration`` (absolute), ``base_shear``,
-        ``base_friction_force`` (N, on the slab), ``base_sticking`` and
-        ``ground_acceleration``.  Peaks are maxima over continuous time.
+        ``base_friction_force`` (N, on the slab), ``base_sticking``, ``damper_force``,
+        ``damper_sticking`` and ``ground_acceleration``.  Peaks are maxima over
+        continuous time.
 
     Raises
     ------
@@ -298,6 +303,18 @@ def _dataset(run, record, b, times, post):
                                          np.array([d[2] for d in b.dampers], float), "N",
                                          "static slip force of the damper"),
     }
+    ev = run.events
+    data["event_time"] = _var(("event",), np.asarray(ev["t"], float) / w, "s",
+                              "time of the event")
+    data["event_contact"] = _var(("event",), np.asarray(ev["element"], np.int64), "1",
+                                 "contact of the event (0 the base slider, k the damper "
+                                 "k - 1)")
+    data["event_kind"] = _var(("event",), np.asarray(ev["kind"], np.int8), "1",
+                              "kind of event", flag_values=np.arange(3, dtype=np.int8),
+                              flag_meanings=" ".join(EVENT_NAMES))
+    data["event_displacement"] = _var(("event",), np.asarray(ev["displacement"], float) * L,
+                                      "m", "the contact's relative displacement at the event "
+                                      "(u_b for the base, the storey's drift for a damper)")
     coords = {
         "storey": _var(("storey",), np.arange(n, dtype=np.int64), "1",
                        "storey index (0 the first above the base)"),
@@ -357,6 +374,10 @@ def _histories(run, record, b, times):
                                     "friction force of the slider on the base slab"),
         "base_sticking": _var(("time",), sticking[:, 0], "1", "the base slider sticking",
                               **flags),
+        "damper_force": _var(("time", "damper"), force[:, 1:] * F, "N",
+                             "friction force of the damper on the floor above it"),
+        "damper_sticking": _var(("time", "damper"), sticking[:, 1:], "1", "the damper "
+                                "sticking", **flags),
         "ground_acceleration": _var(("time",), ground_acceleration(record, times), "m s-2",
                                     "ground acceleration (linear between samples)"),
     }
