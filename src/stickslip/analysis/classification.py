@@ -37,7 +37,7 @@ Labels
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -47,17 +47,12 @@ from stickslip.solve.strobe_map import StrobeMap
 from stickslip.model.metadata import MODEL_ATTRS
 from stickslip.model.system import System, as_system, common_periods
 
+from .responses import (LYAPUNOV_START, RESPONSE_CODES, RESPONSES, SETTLED_BY, SETTLED_CODES,
+                        Classification, _batch_dataset, _candidate_period,
+                        _correlation_dimension, _extent, _period, _recurrence_shrinks)
+
 __all__ = ["RESPONSES", "RESPONSE_CODES", "SETTLED_BY", "SETTLED_CODES", "Classification",
            "classify", "classify_batch", "analyse_records"]
-
-RESPONSES = {0: "stick", 1: "slide", 2: "stick-slip", 3: "quasi-periodic", 4: "chaotic",
-             5: "undetermined"}
-RESPONSE_CODES = {v: k for k, v in RESPONSES.items()}
-
-#: How a point's response was settled (``converged`` is true for codes 1-4).
-SETTLED_BY = {0: "unsettled", 1: "stuck_forever", 2: "recurrence", 3: "newton", 4: "exponents",
-              5: "run_failed"}
-SETTLED_CODES = {v: k for k, v in SETTLED_BY.items()}
 
 DEFAULTS = {
     "n_transient": 500,
@@ -75,102 +70,6 @@ DEFAULTS = {
 }
 
 
-@dataclass
-class Classification:
-    """What the motion becomes after the transient, and why (see the module docs).
-
-    Periods and exponents are counted in base forcing periods ``T = 2 pi / Omega``;
-    the Poincare section is the forcing phase ``strobe_phase`` of :func:`classify`.
-
-    Attributes
-    ----------
-    a, Omega, eta : float
-        The point (the paper's parameters; a :class:`stickslip.System`'s others are
-        its own).
-    response : str
-        One of :data:`RESPONSES`: ``"stick"`` (ends sticking for ever), ``"slide"``
-        (periodic, no sticking phase), ``"stick-slip"`` (periodic, with sticking
-        phases), ``"quasi-periodic"`` (not periodic, ``lyapunov <= lyap_tol``: see
-        the module docs, "Labels"), ``"chaotic"`` (not periodic, ``lyapunov >
-        lyap_tol``), ``"undetermined"`` (a run ended on an event or step budget).
-    period : int
-        The orbit's period in base forcing periods: the smallest ``p <= p_max``
-        after which the Poincare points repeat within ``tol`` (or the located
-        orbit's minimal period); 1 for ``stick``.  **0 means not periodic** (no such
-        ``p``: quasi-periodic, chaotic or undetermined).  With a moving spring
-        support it is a multiple of ``forcing_period``.
-    lyapunov : float
-        Largest Lyapunov exponent of the stroboscopic map, per base period, from the
-        exact one-period Jacobians of the last record: ``< 0`` contracting (a stable
-        orbit), ``~ 0`` neutral, ``> 0`` chaotic; 0 for ``stick``.
-    lyapunov_per_time : float
-        The same per unit of dimensionless time ``tau`` (``lyapunov / T``).
-    n_stick_per_period, n_reversals_per_period : int
-        Stick phases and reversals in one period of the orbit; 0 when not periodic.
-    multipliers : numpy.ndarray of complex, shape (2,)
-        Floquet multipliers (eigenvalues of the monodromy matrix over ``period``);
-        ``max |m| < 1`` is a stable orbit.  **NaN when not periodic** (quasi-periodic,
-        chaotic, undetermined: no orbit to take them of); for ``stick`` the sticking
-        map's ``1`` and ``0``.
-    n_distinct : int
-        Distinct Poincare points at resolution ``tol`` times the record's scale
-        (about ``period`` for a periodic orbit; about the record's length otherwise).
-    spread : float
-        Largest extent of the Poincare points along x or v (0 for a fixed point).
-    correlation_dimension : float
-        Grassberger-Procaccia estimate of the Poincare points' dimension (about 1
-        on an invariant curve, fractional for a strange attractor); NaN for
-        periodic and stick responses.
-    converged : bool
-        The response is settled: ``settled_by`` is ``stuck_forever``,
-        ``recurrence``, ``newton`` or ``exponents``.  False: the label is the last
-        record's verdict, not confirmed within ``max_periods``/``max_events``.
-    strobe : xarray.Dataset
-        The last record's Poincare points ``x(n)``, ``v(n)`` (not in the repr).
-    periods_simulated : int
-        Base forcing periods simulated in all, Newton's runs included.
-    settled_by : str
-        How the response was settled, one of :data:`SETTLED_BY` (``unsettled``:
-        not within the budget; ``run_failed``: a run ended on a budget).
-    events_simulated : int
-        Events in all the runs.
-    forcing_period : int
-        The forcing's common period in base periods
-        (:attr:`stickslip.System.common_period`): 1 for a fixed spring support,
-        ``q`` where ``Omega_A / Omega = p / q`` with ``q <=``
-        :data:`~stickslip.model.system.COMMON_PERIOD_MAX` (64).  **0: no common
-        period of at most 64 base periods** -- an incommensurate ratio, or a
-        commensurate one with a longer period (68/67 included): there is then no
-        stroboscopic map, and the response is labelled from one record sampled
-        once per base period, without Newton's method (a response repeating only
-        after more than ``p_max`` base periods is then not periodic here).
-    """
-
-    a: float
-    Omega: float
-    eta: float
-    response: str
-    period: int
-    lyapunov: float
-    lyapunov_per_time: float
-    n_stick_per_period: int
-    n_reversals_per_period: int
-    multipliers: np.ndarray
-    n_distinct: int
-    spread: float
-    correlation_dimension: float
-    converged: bool
-    strobe: object = field(repr=False, default=None)
-    periods_simulated: int = 0
-    settled_by: str = "unsettled"
-    events_simulated: int = 0
-    forcing_period: int = 1
-
-
-#: Start vector of the tangent iteration (any vector off the maps' kernels).
-LYAPUNOV_START = (0.8, 0.6)
-
-
 def _lyapunov_windows(jac, windows):
     """Largest Lyapunov exponents of ``jac`` (n, N, 2, 2) over record windows.
 
@@ -185,52 +84,12 @@ def _lyapunov_windows(jac, windows):
     return tuple(out[:, k] for k in range(w.shape[0]))
 
 
-def _period(P, scale, tol, p_max):
-    """Smallest p <= p_max with |P[n+p] - P[n]| <= tol*scale for all n; 0 if none.
-
-    Compiled (:mod:`stickslip.kernels.recurrence`): each candidate p stops at the first
-    sample that breaks it.
-    """
-    from stickslip.kernels.recurrence import smallest_periods
-
-    thr = np.ascontiguousarray(np.broadcast_to(tol * np.asarray(scale, dtype=np.float64),
-                                               P.shape[:1]))
-    return smallest_periods(np.ascontiguousarray(P, dtype=np.float64), thr, int(p_max))
-
-
-def _extent(P):
-    """(largest |P|, spread) per record, NaN samples ignored (:mod:`..kernels.recurrence`)."""
-    from stickslip.kernels.recurrence import record_extent
-
-    return record_extent(np.ascontiguousarray(P, dtype=np.float64))
-
-
 def _count_distinct(P, res):
     """Distinct (x, v) cells of size ``res`` per point (:mod:`stickslip.kernels.recurrence`)."""
     from stickslip.kernels.recurrence import distinct_cells
 
     res = np.ascontiguousarray(np.broadcast_to(np.asarray(res, dtype=np.float64), P.shape[:1]))
     return distinct_cells(np.ascontiguousarray(P, dtype=np.float64), res)
-
-
-def _correlation_dimension(pts):
-    """Grassberger-Procaccia slope of log C(r) against log r over the middle decades."""
-    if len(pts) < 10:
-        return math.nan
-    d = np.sqrt(((pts[:, None, :] - pts[None, :, :]) ** 2).sum(-1))
-    d = d[np.triu_indices(len(pts), 1)]
-    d = d[d > 0]
-    if d.size < 20:
-        return 0.0
-    lo, hi = np.quantile(d, [0.05, 0.5])
-    if not (hi > lo > 0):
-        return 0.0
-    r = np.geomspace(lo, hi, 12)
-    C = np.array([(d < rr).mean() for rr in r])
-    ok = C > 0
-    if ok.sum() < 3:
-        return math.nan
-    return float(np.polyfit(np.log(r[ok]), np.log(C[ok]), 1)[0])
 
 
 def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
@@ -350,46 +209,6 @@ def _records(r):
     P = np.stack([r["strobe_x"], r["strobe_v"]], axis=-1)
     counts = np.stack([r["stick_starts"], r["reversals"], r["stick_time"]], axis=-1)
     return P, r["jacobian"], counts
-
-
-def _late_recurrence(P, p, q):
-    """max over the last ``q`` samples of |P[n + p] - P[n]| (inf-norm), per point."""
-    return np.max(np.abs(P[:, -q:] - P[:, -q - p:-p]), axis=(1, 2))
-
-
-def _recurrence_shrinks(P, p, scale, tol):
-    """Whether |P[n + p] - P[n]| is smaller over the last quarter of the record than over
-    the first (by 0.1 %), or already within ``10 tol scale``: the record approaches
-    a period-p orbit rather than running on another one (on a periodic record the
-    two maxima agree to the tolerance)."""
-    n, N = P.shape[:2]
-    q = max(N // 4, 2)
-    if N - p < 2 * q:
-        return np.zeros(n, bool)
-    d = np.max(np.abs(P[:, p:] - P[:, :-p]), axis=2)
-    early, late = d[:, :q].max(axis=1), d[:, -q:].max(axis=1)
-    return (late < (1.0 - 1e-3) * early) | (late <= 10.0 * tol * scale)
-
-
-def _candidate_period(P, scale, p_max):
-    """Period for Newton's method: the smallest p whose late recurrence is within 2.5x the best.
-
-    (For a slowly contracting period-p orbit the late recurrence distances at
-    multiples of p grow about linearly with the multiple, so the best is at p or
-    a small multiple of it; the divisor check after Newton finds the minimal one.)
-    """
-    n, N = P.shape[:2]
-    q = max(N // 4, 2)
-    top = min(p_max, N - q - 1)
-    if top < 1:
-        return np.zeros(n, dtype=np.int64)
-    d = np.stack([_late_recurrence(P, p, q) for p in range(1, top + 1)], axis=1)
-    d = np.where(np.isfinite(d), d, np.inf)
-    best = d.min(axis=1)
-    ok = d <= 2.5 * best[:, None]
-    cand = 1 + np.argmax(ok, axis=1)
-    cand[~np.isfinite(best) | (best > 0.5 * scale)] = 0  # nowhere near periodic
-    return cand
 
 
 def _assess(P, jac, counts, status, Omega, tol, p_max, lyap_tol, exp_rtol):
@@ -1026,7 +845,7 @@ def _merge_groups(n, parts):
 
 
 def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0, v0=0.0,
-             phase0=0.0, n_transient=DEFAULTS["n_transient"],
+             phase0=0.0, alpha=1.0, u_y=math.inf, z0=0.0, n_transient=DEFAULTS["n_transient"],
              n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
              p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], root_tol=None,
              max_periods=DEFAULTS["max_periods"], max_events=DEFAULTS["max_events"],
@@ -1073,6 +892,12 @@ def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=
         then multiples of ``q``).  A spring support at an incommensurate
         frequency has no such map: one record is classified, without Newton's
         method, and ``settled_by`` says what settled it.
+    alpha, u_y, z0 : float
+        A bilinear hysteretic spring (:class:`stickslip.System`): with ``alpha < 1``
+        and a finite ``u_y`` the point is settled on the section of ``(x, v, z)``
+        (:mod:`stickslip.analysis.hysteretic_classification`: the same rules, exact
+        Jacobians through the yield events; ``strobe`` gains ``z``, ``multipliers``
+        has three entries); ``alpha = 1`` or ``u_y = inf`` is this classifier.
 
     Returns
     -------
@@ -1087,7 +912,15 @@ def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=
     """
     import xarray as xr
 
-    system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A)
+    system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A,
+                       alpha=alpha, u_y=u_y, z0=z0, hysteretic=True)
+    if system.is_hysteretic:  # the section of (x, v, z): analysis/hysteretic_classification
+        from .hysteretic_classification import classify_hysteretic
+        return classify_hysteretic(
+            system, x0=x0, v0=v0, phase0=phase0, n_transient=n_transient, n_record=n_record,
+            strobe_phase=strobe_phase, tol=tol, p_max=p_max, lyap_tol=lyap_tol,
+            root_tol=root_tol, max_periods=max_periods, max_events=max_events,
+            newton_iters=newton_iters, exp_rtol=exp_rtol)
     a, Omega, eta = system.a, system.Omega, system.eta
     out, P, r = _run_and_analyse(a, Omega, eta, x0, v0, n_transient, n_record, strobe_phase,
                                  tol, p_max, lyap_tol, 1, root_tol, phase0=phase0,
@@ -1118,8 +951,9 @@ def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=
 
 
 def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0, x0=0.0,
-                   v0=0.0, phase0=0.0, n_transient=DEFAULTS["n_transient"],
-                   n_record=DEFAULTS["n_record"], strobe_phase=0.0, tol=DEFAULTS["tol"],
+                   v0=0.0, phase0=0.0, alpha=1.0, u_y=math.inf, z0=0.0,
+                   n_transient=DEFAULTS["n_transient"], n_record=DEFAULTS["n_record"],
+                   strobe_phase=0.0, tol=DEFAULTS["tol"],
                    p_max=DEFAULTS["p_max"], lyap_tol=DEFAULTS["lyap_tol"], threads=None,
                    root_tol=None, max_periods=DEFAULTS["max_periods"],
                    max_events=DEFAULTS["max_events"], newton_iters=DEFAULTS["newton_iters"],
@@ -1140,6 +974,10 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     period); they are then coordinates along ``point`` too.  ``a`` may be a
     :class:`stickslip.System`.  ``progress``: a bar over the points settled, on
     stderr (None: only on a terminal; True; False; :mod:`stickslip.model.progress`).
+    ``alpha``, ``u_y``, ``z0`` (broadcast with the others): the points whose spring
+    yields are settled on the section of ``(x, v, z)`` (:func:`classify`), the others
+    here, unchanged; the dataset then has them as coordinates and the located
+    orbits' ``orbit_x``, ``orbit_v``, ``orbit_z``.
 
     Raises
     ------
@@ -1148,6 +986,17 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     """
     from stickslip.model.progress import progress_bar
 
+    if isinstance(a, System) and a.is_hysteretic or _yields(alpha, u_y, z0):
+        from .hysteretic_classification import classify_batch_hysteretic
+        model = dict(zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A, alpha=alpha, u_y=u_y,
+                     z0=z0)
+        return classify_batch_hysteretic(
+            *_spring_batch(a, Omega, eta, model), x0=x0, v0=v0, phase0=phase0,
+            linear=classify_batch, n_transient=n_transient, n_record=n_record,
+            strobe_phase=strobe_phase, tol=tol, p_max=p_max, lyap_tol=lyap_tol,
+            threads=threads, root_tol=root_tol, max_periods=max_periods,
+            max_events=max_events, newton_iters=newton_iters, exp_rtol=exp_rtol,
+            progress=progress)
     a_, om_, eta_, x0_, v0_, ph_, model = _batch_points(a, Omega, eta, zeta, a_A, Omega_A,
                                                         phi_A, x0, v0, phase0)
     with progress_bar(a_.size, "classify_batch", progress, unit="point") as bar:
@@ -1172,6 +1021,31 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     if model is not None:
         ds = ds.assign_coords({k: ("point", model[k], MODEL_ATTRS[k]) for k in MODEL_ATTRS})
     return ds
+
+
+def _yields(alpha, u_y, z0):
+    """Whether a batch's spring keywords make any point's spring yield (all checked).
+
+    Raises
+    ------
+    ParameterError
+        A point's ``alpha``, ``u_y`` or ``z0`` out of range.
+    """
+    from stickslip.model.params import validate_spring
+
+    for al, uy, z in set(zip(*(np.ravel(c) for c in np.broadcast_arrays(alpha, u_y, z0)))):
+        validate_spring(al, uy, z)
+    alpha, u_y = np.broadcast_arrays(np.asarray(alpha, dtype=float), np.asarray(u_y, float))
+    return bool(np.any((alpha < 1.0) & (u_y < math.inf)))
+
+
+def _spring_batch(a, Omega, eta, model):
+    """``(a, Omega, eta, model)`` of a batch given as a System or as its keywords."""
+    if isinstance(a, System):
+        as_system(a, Omega, eta, **model, hysteretic=True)  # refuses a System and keywords
+        model = {k: getattr(a, k) for k in model}
+        return a.a, a.Omega, a.eta, model
+    return a, Omega, eta, model
 
 
 def _batch_points(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0):
@@ -1199,60 +1073,3 @@ def _batch_points(a, Omega, eta, zeta, a_A, Omega_A, phi_A, x0, v0, phase0):
         model = {"zeta": z_, "a_A": aa_, "Omega_A": oa_, "phi_A": pa_}
     return a_, om_, eta_, x0_, v0_, ph_, model
 
-
-#: classify_batch's plain per-point variables: name -> (dtype, long_name), units "1"
-_BATCH_VARIABLES = {
-    "period": (np.int32, "period in forcing periods (0: not periodic)"),
-    "lyapunov": (None, "largest Lyapunov exponent of the stroboscopic map (per forcing "
-                       "period)"),
-    "n_stick_per_period": (np.int32, "stick phases per orbit period"),
-    "n_reversals_per_period": (np.int32, "reversals per orbit period"),
-    "max_multiplier": (None, "largest |Floquet multiplier| (periodic only)"),
-    "n_distinct": (np.int32, "distinct Poincare points at resolution tol"),
-    "spread": (None, "extent of the Poincare points"),
-    "correlation_dimension": (None, "correlation dimension of the Poincare points"),
-    "periods_simulated": (np.int32, "forcing periods simulated (Newton runs included)"),
-    "events_simulated": (np.int64, "events simulated"),
-    "max_abs_slide_end_x": (None, "largest |x| where a sliding phase ended in the last "
-                                  "record (NaN: none)"),
-}
-
-
-def _batch_dataset(out, r, a_, om_, eta_):
-    """The per-point results of :func:`classify_batch` as a CF-attributed Dataset."""
-    import xarray as xr
-
-    from stickslip.model.metadata import PARAM_ATTRS, flag_attrs
-    from stickslip.solve.trajectory import RUN_STATUS
-
-    values = {**out, "max_multiplier": _max_or_nan(np.abs(out["multipliers"])),
-              "max_abs_slide_end_x": r["final"][:, eng.FINAL_MAX_ABS_SLIDE_END_X]}
-    data = {"response": ("point", out["response"], flag_attrs(RESPONSES, "long-term response"))}
-    for name, (dtype, long_name) in _BATCH_VARIABLES.items():
-        v = values[name] if dtype is None else values[name].astype(dtype)
-        data[name] = ("point", v, {"long_name": long_name, "units": "1"})
-    data["converged"] = ("point", out["converged"].astype(np.int8),
-                         flag_attrs({0: "unsettled", 1: "settled"},
-                                    "response settled within the budget"))
-    data["settled_by"] = ("point", out["settled_by"].astype(np.int8),
-                          flag_attrs(SETTLED_BY, "how the long-term response was settled"))
-    data["status"] = ("point", r["status"].astype(np.int8),
-                      flag_attrs(RUN_STATUS, "outcome of the last run"))
-    order = ["response", "period", "lyapunov", "n_stick_per_period", "n_reversals_per_period",
-             "max_multiplier", "n_distinct", "spread", "correlation_dimension", "converged",
-             "settled_by", "periods_simulated", "events_simulated", "max_abs_slide_end_x",
-             "status"]
-    return xr.Dataset(
-        {k: data[k] for k in order},
-        coords={"point": ("point", np.arange(a_.size), {"long_name": "point index",
-                                                         "units": "1"}),
-                "a": ("point", a_, PARAM_ATTRS["a"]),
-                "Omega": ("point", om_, PARAM_ATTRS["Omega"]),
-                "eta": ("point", eta_, PARAM_ATTRS["eta"])})
-
-
-def _max_or_nan(mult):
-    out = np.full(mult.shape[0], np.nan)
-    ok = np.all(np.isfinite(mult), axis=1)
-    out[ok] = mult[ok].max(axis=1)
-    return out
