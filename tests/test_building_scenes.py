@@ -69,7 +69,7 @@ def test_resolves_with_the_benchmark_building_as_defaults(rec_path):
     assert pipeline.plan({"scenes": {"b": s}}).datasets["b"].path == "data/records/b.nc"
     sp = resolve_config({"scenes": {"s": {"kind": "building_spectrum", "records": [rec_path]}}})
     sp = sp["scenes"]["s"]
-    assert sp["n_period"] * sp["n_mu"] == 36  # the default grid: 6 x 6 per record
+    assert sp["n_period"] * sp["n_mu"] == 121  # the default grid: 11 x 11 per record
 
 
 def _bad_cases(rec, recs):

@@ -832,7 +832,7 @@ $defs:
         type: integer
         minimum: 2
         maximum: 100000
-        default: 6
+        default: 11
         description: isolation periods (linear grid)
       mu:
         type: array
@@ -849,7 +849,7 @@ $defs:
         type: integer
         minimum: 2
         maximum: 100000
-        default: 6
+        default: 11
         description: friction coefficients (linear grid)
       eta:
         type: number

@@ -158,10 +158,11 @@ def _base_history(ax, t, ds):
     ax.plot(t, 100.0 * u, color="k", lw=0.8)
     ax.axhline(100.0 * float(ds["residual_base_displacement"]), color=GREY, lw=0.8, ls="--",
                label="residual")
-    k = int(np.argmax(np.abs(u))) if u.size else 0
     peak = 100.0 * float(ds["peak_base_displacement"])
-    ax.plot([t[k]] if u.size else [], [100.0 * u[k]] if u.size else [], "o", ms=3.5,
-            color=RED, label=f"peak {peak:.3g} cm")
+    if "time_of_peak_base_displacement" in ds and u.size:
+        tp = float(ds["time_of_peak_base_displacement"])  # the continuous-time peak
+        up = 100.0 * float(np.interp(tp, t, u))
+        ax.plot([tp], [np.sign(up) * peak], "o", ms=3.5, color=RED, label=f"peak {peak:.3g} cm")
     ax.set_ylabel(r"$u_b$ (cm)")
     ax.tick_params(labelbottom=False)
     ax.legend(loc="upper right", frameon=False, fontsize=7)
