@@ -41,8 +41,9 @@ import numpy as np
 import xarray as xr
 
 from stickslip.model.params import ParameterError
-from .orbit import (MARGIN_NAMES, PARAMETERS, Model, _plain, canonical_signature,
-                    check_parameter, start_velocity)
+from .hysteretic_orbit import HystereticModel, hysteretic_setup, wants_hysteretic
+from .orbit import (PARAMETERS, Model, _plain, canonical_signature, check_parameter,
+                    start_velocity)
 
 __all__ = ["continue_orbit", "BIFURCATIONS", "ContinuationError", "locate_orbit"]
 
@@ -54,7 +55,8 @@ _FLAG = {v: k for k, v in BIFURCATIONS.items()}
 #: Which bifurcation a vanishing event-structure margin is.
 _MARGIN_FLAG = {"graze": "grazing", "reversal": "grazing", "stick_start": "signature_change",
                 "slide_length": "signature_change", "stick_graze": "grazing",
-                "stick_end": "grazing"}
+                "stick_end": "grazing", "yield_graze": "grazing", "yield_start": "grazing",
+                "coincidence": "signature_change"}
 
 
 class ContinuationError(RuntimeError):
@@ -79,21 +81,29 @@ class _Point:
 
 
 def _tangent(J, t_ref=None):
-    """Unit null vector of the 2 x 3 Jacobian ``J`` (cross product of its rows)."""
-    t = np.cross(J[0], J[1])
-    nt = np.linalg.norm(t)
-    if not nt > 0:
-        return None
-    t = t / nt
+    """Unit null vector of the 2 x 3 Jacobian ``J`` (cross product of its rows), or of
+    the 3 x 4 one of the yielding spring's section (the last right singular vector;
+    None where ``J`` is rank deficient, as on a family of orbits)."""
+    if J.shape[0] == 2:
+        t = np.cross(J[0], J[1])
+        nt = np.linalg.norm(t)
+        if not nt > 0:
+            return None
+        t = t / nt
+    else:
+        _, sv, vt = np.linalg.svd(J)
+        if not sv[-1] > 1e-10 * sv[0]:
+            return None
+        t = vt[-1]
     if t_ref is not None and float(t @ t_ref) < 0:
         t = -t
     return t
 
 
 def _jacobian(model, u, M, counts):
-    y, lam = u[:2], u[2]
+    y, lam = u[:-1], u[-1]
     dl = model.d_lambda(y, lam, counts)
-    return np.column_stack([M - np.eye(2), dl])
+    return np.column_stack([M - np.eye(len(y)), dl])
 
 
 def locate_orbit(model, y, lam, *, tol, max_iter=30):
@@ -115,7 +125,7 @@ def locate_orbit(model, y, lam, *, tol, max_iter=30):
         if it >= 4 and rn >= last:
             return None
         last = rn
-        A = ev.monodromy - np.eye(2)
+        A = ev.monodromy - np.eye(len(y))
         if not abs(np.linalg.det(A)) > 1e-14:
             return None
         y = y + np.linalg.solve(A, -ev.residual)
@@ -123,13 +133,13 @@ def locate_orbit(model, y, lam, *, tol, max_iter=30):
 
 
 def _evaluated(model, u):
-    """The orbit model evaluated at ``u = (x, v, parameter)``; None where the parameter
-    leaves its range or the run does not end cleanly."""
+    """The orbit model evaluated at ``u = (x, v, [z,] parameter)``; None where the
+    parameter leaves its range or the run does not end cleanly."""
     try:
-        check_parameter(model.parameter, u[2])
+        model.check(u[-1])
     except ParameterError:
         return None
-    ev = model.evaluate(u[:2], u[2])
+    ev = model.evaluate(u[:-1], u[-1])
     return ev if ev.ok else None
 
 
@@ -140,13 +150,13 @@ def _correct(model, u_pred, t, *, tol, max_iter, lam_fixed=None):
     """
     u = np.array(u_pred, dtype=float)
     if lam_fixed is not None:
-        u[2] = lam_fixed
+        u[-1] = lam_fixed
     last = math.inf
     for it in range(max_iter + 1):
         ev = _evaluated(model, u)
         if ev is None:
             return None
-        rn = ev.rnorm(u[:2])
+        rn = ev.rnorm(u[:-1])
         J = _jacobian(model, u, ev.monodromy, ev.counts)
         if not np.all(np.isfinite(J)):
             return None
@@ -162,7 +172,7 @@ def _correct(model, u_pred, t, *, tol, max_iter, lam_fixed=None):
             A = np.vstack([J, t])
             b = -np.concatenate([ev.residual, [t @ (u - u_pred)]])
         else:
-            A = np.vstack([J, [0.0, 0.0, 1.0]])
+            A = np.vstack([J, np.eye(len(u))[-1]])
             b = -np.concatenate([ev.residual, [0.0]])
         try:
             du = np.linalg.solve(A, b)
@@ -184,10 +194,24 @@ def _top_real(M):
 def _tests(pt):
     """Smooth test functions at a point: fold, period doubling, Neimark-Sacker."""
     M = pt.M
+    if M.shape[0] != 2:
+        return _tests_det(pt)
     tr, det = M[0, 0] + M[1, 1], np.linalg.det(M)
     complex_pair = tr * tr - 4 * det < 0
     return {"fold": pt.t[2], "branch_point": 1.0 - tr + det, "period_doubling": 1.0 + tr + det,
             "neimark_sacker": (det - 1.0) if complex_pair else math.nan}
+
+
+def _tests_det(pt):
+    """:func:`_tests` of an n x n monodromy: ``det(I - M)``, ``det(I + M)`` and, on a
+    complex pair, its squared modulus less 1 (the 2 x 2 forms' values)."""
+    M = pt.M
+    eye = np.eye(M.shape[0])
+    mu = np.linalg.eigvals(M)
+    pair = [m for m in mu if m.imag > 1e-12 * max(1.0, abs(m))]
+    return {"fold": pt.t[-1], "branch_point": float(np.linalg.det(eye - M)),
+            "period_doubling": float(np.linalg.det(eye + M)),
+            "neimark_sacker": (abs(pair[0]) ** 2 - 1.0) if pair else math.nan}
 
 
 class _Branch:
@@ -210,7 +234,7 @@ class _Branch:
     # -- helpers ----------------------------------------------------------------
     def structure(self, pt):
         if pt.sig is None:
-            pt.sig, pt.margins = self.m.structure(pt.u[:2], pt.u[2])
+            pt.sig, pt.margins = self.m.structure(pt.u[:-1], pt.u[-1])
         return pt
 
     def corrected(self, base, s, sig=None):
@@ -279,22 +303,22 @@ class _Branch:
         Returns (point, margin name) or (None, name of the nearest margin).
         """
         m0 = p0.margins
-        for k in MARGIN_NAMES:  # margins already at the tolerance count first
+        for k in self.m.margin_names:  # margins already at the tolerance count first
             if math.isfinite(m0[k]) and m0[k] <= self.margin_tol:
                 return p0, k
-        if prev is None or abs(p0.t[2]) == 0.0:
+        if prev is None or abs(p0.t[-1]) == 0.0:
             return None, None
-        lam0, lam_prev = p0.u[2], prev.u[2]
+        lam0, lam_prev = p0.u[-1], prev.u[-1]
         cands = []
-        for k in MARGIN_NAMES:
+        for k in self.m.margin_names:
             a_, b_ = prev.margins[k], m0[k]
             if math.isfinite(a_) and math.isfinite(b_) and b_ < a_ and lam0 != lam_prev:
                 cands.append((b_ / (a_ - b_), k))
         if not cands:
             return None, None
         name = min(cands)[1]
-        dydl = p0.t[:2] / p0.t[2]
-        lo, hi = lam0, lam0 + s_fail * p0.t[2]  # the branch side is lo; hi may be off it
+        dydl = p0.t[:-1] / p0.t[-1]
+        lo, hi = lam0, lam0 + s_fail * p0.t[-1]  # the branch side is lo; hi may be off it
         pts = [(lam_prev, prev.margins[name]), (lam0, m0[name])]
         best = p0
         for _ in range(100):  # bounded: secant steps and halvings
@@ -306,11 +330,11 @@ class _Branch:
             if not (min(lo, hi) < l_try < max(lo, hi)):
                 l_try = 0.5 * (lo + hi)
             try:
-                check_parameter(self.m.parameter, l_try)
+                self.m.check(l_try)
             except ParameterError:
                 hi = l_try
                 continue
-            y_pred = best.u[:2] + (l_try - best.u[2]) * dydl
+            y_pred = best.u[:-1] + (l_try - best.u[-1]) * dydl
             got = locate_orbit(self.m, y_pred, l_try, tol=self.tol, max_iter=self.max_iter)
             if got is None:
                 hi = l_try
@@ -318,7 +342,7 @@ class _Branch:
             y, ev = got
             # the same branch: Newton moved less than the predicted move (not across a
             # nearby fold to the other branch), and the margin keeps decreasing
-            move = abs(l_try - best.u[2]) * np.max(np.abs(dydl))
+            move = abs(l_try - best.u[-1]) * np.max(np.abs(dydl))
             if np.max(np.abs(y - y_pred)) > max(move, 1e-9 * (1.0 + np.max(np.abs(y)))):
                 hi = l_try
                 continue
@@ -331,7 +355,7 @@ class _Branch:
                 hi = l_try
                 continue
             lo = l_try
-            pt = _Point(np.array([y[0], y[1], l_try]), ev.monodromy, p0.t.copy(), 0,
+            pt = _Point(np.append(y, l_try), ev.monodromy, p0.t.copy(), 0,
                         ev.rnorm(y), ev.counts)
             pt.sig, pt.margins = sig, margins
             pt.pos = p0.pos + float((pt.u - p0.u) @ p0.t)
@@ -352,17 +376,17 @@ class _Branch:
             if self.stopped:
                 self.end_reason = f"{self.stopped} located"
                 return
-            lam = cur.u[2]
+            lam = cur.u[-1]
             if (stop - lam) * direction <= 0:
                 self.end_reason = "stop reached"
                 self.flags[-1] = _FLAG["end"]
                 return
             h = self.h
-            if cur.t[2] != 0 and (stop - (lam + h * cur.t[2])) * direction < 0:
+            if cur.t[-1] != 0 and (stop - (lam + h * cur.t[-1])) * direction < 0:
                 # the step would pass the stop value: land on it exactly
                 if self._land(cur):
                     return
-                h = 0.5 * abs((stop - lam) / cur.t[2])
+                h = 0.5 * abs((stop - lam) / cur.t[-1])
                 if h < self.min_step:
                     self.end_reason = (f"no orbit at {m.parameter}={_plain(stop)} (the stop) "
                                        f"within min_step={self.min_step:g}")
@@ -401,7 +425,7 @@ class _Branch:
                     if self.through else None
                 if after is None or canonical_signature(after.sig) == canonical_signature(pt.sig):
                     self.end_reason = (f"event-structure boundary ({name}) at "
-                                       f"{m.parameter}={float(pt.u[2])!r}: the orbit does not "
+                                       f"{m.parameter}={float(pt.u[-1])!r}: the orbit does not "
                                        "persist "
                                        "with another signature" if self.through else
                                        f"event-structure boundary ({name})")
@@ -411,7 +435,7 @@ class _Branch:
                 self.h = max(self.min_step, min(self.max_step, 1e-3))
                 continue
             # the corrected point passed the stop value: land on it exactly
-            if (stop - nxt.u[2]) * direction < 0 and self._land(cur):
+            if (stop - nxt.u[-1]) * direction < 0 and self._land(cur):
                 return
             self._bifurcations(cur, nxt, h)
             self.add(nxt)
@@ -425,10 +449,10 @@ class _Branch:
 
     def _land(self, cur):
         """The last point at ``parameter = stop`` exactly (True when it is on the branch)."""
-        lam = cur.u[2]
-        if cur.t[2] == 0:
+        lam = cur.u[-1]
+        if cur.t[-1] == 0:
             return False
-        s = (self.stop - lam) / cur.t[2]
+        s = (self.stop - lam) / cur.t[-1]
         last = _correct(self.m, cur.u + s * cur.t, cur.t, tol=self.tol, max_iter=self.max_iter,
                         lam_fixed=self.stop)
         if last is None:
@@ -560,6 +584,11 @@ def _validated(a, Omega, eta, parameter, stop, x0, v0, period, model, options):
     if stop == params[parameter]:
         raise ParameterError(f"stop must differ from the start value {parameter}="
                              f"{_plain(params[parameter])}")
+    return params, stop, _validated_options(x0, v0, period, options)
+
+
+def _validated_options(x0, v0, period, options):
+    """Check the start guess, the period and the options; returns the period or None."""
     if (x0 is None) != (v0 is None):
         raise ParameterError("x0 and v0 must be given together (or neither)")
     if x0 is not None and not (math.isfinite(float(x0)) and math.isfinite(float(v0))):
@@ -581,13 +610,18 @@ def _validated(a, Omega, eta, parameter, stop, x0, v0, period, model, options):
     ms = options["max_steps"]
     if int(ms) != ms or not 1 <= ms <= 1_000_000:
         raise ParameterError(f"max_steps must be an integer in [1, 1e6], got {_plain(ms)}")
-    return params, stop, period
+    return period
 
 
 def _start(model, params, parameter, x0, v0, tol, max_iter):
     """The start point: Newton from (x0, v0), or from the settled response."""
     lam = params[parameter]
-    if x0 is None:
+    if isinstance(model, HystereticModel):
+        y0 = model.settled_guess(x0, v0)
+        if y0 is None:
+            raise ContinuationError(f"no periodic response (period <= 64) settled at the start "
+                                    f"point {parameter}={_plain(lam)}; give x0, v0 and period")
+    elif x0 is None:
         from stickslip.analysis.classification import classify
 
         kw = {k: params[k] for k in _MODEL_KEYS if k in params}
@@ -606,10 +640,13 @@ def _start(model, params, parameter, x0, v0, tol, max_iter):
     got = locate_orbit(model, y0, lam, tol=tol, max_iter=max_iter)
     if got is None:
         raise ContinuationError(
-            f"Newton found no period-{model.p} orbit near (x, v) = ({_plain(y0[0])}, "
-            f"{_plain(y0[1])}) at {parameter}={_plain(lam)}")
+            f"Newton found no period-{model.p} orbit near ({', '.join('xvz'[:len(y0)])}) = "
+            f"({', '.join(_plain(c) for c in y0)}) at {parameter}={_plain(lam)}")
     y, ev = got
-    u = np.array([y[0], y[1], lam])
+    problem = model.start_problem(y, lam) if isinstance(model, HystereticModel) else None
+    if problem:
+        raise ContinuationError(problem)
+    u = np.append(y, lam)
     J = _jacobian(model, u, ev.monodromy, ev.counts)
     t = _tangent(J)
     if t is None:
@@ -682,17 +719,21 @@ def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None
     ContinuationError
         No orbit at the start point, or no defined branch tangent there.
     """
-    a, Omega, eta, model = unpack_system(a, Omega, eta, model)
     opts = {"step": step, "max_step": max_step, "min_step": min_step, "tol": tol,
             "max_steps": max_steps}
-    params, stop, period = _validated(a, Omega, eta, parameter, stop, x0, v0, period, model,
-                                      opts)
+    if wants_hysteretic(a, parameter, model):
+        params, stop = hysteretic_setup(a, Omega, eta, parameter, stop, model)
+        m = HystereticModel(params, parameter, _validated_options(x0, v0, period, opts) or 0)
+    else:
+        a, Omega, eta, model = unpack_system(a, Omega, eta, model)
+        params, stop, period = _validated(a, Omega, eta, parameter, stop, x0, v0, period,
+                                          model, opts)
+        m = Model(params, parameter, period or 0)
     t_start = time.perf_counter()
-    m = Model(params, parameter, period or 0)
     max_iter = 12
     start = _start(m, params, parameter, x0, v0, tol, 30)
     direction = 1.0 if stop > params[parameter] else -1.0
-    if start.t[2] * direction < 0:
+    if start.t[-1] * direction < 0:
         start.t = -start.t
     br = _Branch(m, tol=tol, max_iter=max_iter, step=step, min_step=min_step,
                  max_step=max_step, max_steps=int(max_steps), stop=stop,
@@ -731,9 +772,11 @@ def _dataset(br, m, params, parameter):
     flags = np.array([br.flags[i] for i in order], dtype=np.int8)
     notes = [br.notes[i] for i in order]
     n = len(pts)
-    mu = np.array([np.sort_complex(p.mu)[::-1] for p in pts]).reshape(n, 2)
+    mu = np.array([np.sort_complex(p.mu)[::-1] for p in pts]).reshape(n, m.dim)
     mx = np.abs(mu).max(axis=1)
-    checked = [_verify(m, p.u, section=True) for p in pts]
+    plastic = isinstance(m, HystereticModel)
+    checked = [m.verify_point(p.u) if plastic else _verify(m, p.u, section=True) for p in pts]
+    state = "x, v, z" if plastic else "x, v"
     dims = ("step",)
     f = {"units": "1"}
     data = {
@@ -751,17 +794,15 @@ def _dataset(br, m, params, parameter):
                     "flag_values": np.array([0, 1], np.int8),
                     "flag_meanings": "unstable stable"}),
         "signature": (dims, np.array([p.sig for p in pts], dtype=object),
-                      {"long_name": "event sequence over one orbit period (S stick start, "
-                                    "E stick end, R reversal), from forcing phase 0"}),
+                      {"long_name": f"event sequence over one orbit period ({m.letters}), "
+                                    "from forcing phase 0"}),
         "bifurcation": (dims, flags, {
             "long_name": "bifurcation located at this step",
             "flag_values": np.array(sorted(BIFURCATIONS), np.int8),
             "flag_meanings": " ".join(BIFURCATIONS[k] for k in sorted(BIFURCATIONS))}),
         "event_boundary": (dims, np.array(notes, dtype=object),
                            {"long_name": "event-structure margin that vanishes here "
-                                         "(graze, reversal, stick_start, slide_length, "
-                                         "stick_graze, stick_end; "
-                                         "empty elsewhere)"}),
+                                         f"({', '.join(m.margin_names)}; empty elsewhere)"}),
         "residual": (dims, [c[0] for c in checked],
                      {**f, "long_name": "max|P^p(y) - y| / (1 + max|y|) from an independent "
                                         "stickslip.simulate run"}),
@@ -773,21 +814,28 @@ def _dataset(br, m, params, parameter):
         "v_orbit": (("step", "section"), np.array([c[2] for c in checked]).reshape(n, m.p),
                     {**f, "long_name": "velocity at forcing phase 0 after k forcing periods"}),
         "arclength": (dims, [p.pos for p in pts],
-                      {**f, "long_name": "pseudo-arclength in (x, v, parameter)"}),
+                      {**f, "long_name": f"pseudo-arclength in ({state}, parameter)"}),
     }
-    for k in MARGIN_NAMES:
+    if plastic:
+        data["z"] = (dims, [p.u[2] for p in pts],
+                     {**f, "long_name": "plastic part of the spring at forcing phase 0"})
+        data["z_orbit"] = (("step", "section"), np.array([c[3] for c in checked]).reshape(n, m.p),
+                           {**f, "long_name": "plastic part at forcing phase 0 after k forcing "
+                                              "periods"})
+    for k in m.margin_names:
         data[f"margin_{k}"] = (dims, [p.margins[k] for p in pts], {
             **f, "long_name": f"event-structure margin '{k}' (> 0 on the branch; "
                               "inf: the orbit has no such event)"})
-    lam = [p.u[2] for p in pts]
-    meaning = PARAMETERS[parameter][3]
+    lam = [p.u[-1] for p in pts]
+    meaning = m.table[parameter][-1]
     ds = xr.Dataset(data, coords={
         "step": ("step", np.arange(n), {"long_name": "continuation step", "units": "1"}),
-        parameter: ("step", lam, {"units": _UNITS[parameter], "long_name": meaning}),
-        "multiplier": ("multiplier", [0, 1], {"long_name": "multiplier index, by decreasing "
-                                                          "real part", "units": "1"}),
+        parameter: ("step", lam, {"units": _UNITS.get(parameter, "1"), "long_name": meaning}),
+        "multiplier": ("multiplier", list(range(m.dim)),
+                       {"long_name": "multiplier index, by decreasing real part", "units": "1"}),
         "section": ("section", np.arange(m.p), {"long_name": "forcing periods from the "
-                                                             "orbit's point x, v", "units": "1"})})
+                                                             f"orbit's point {state}",
+                                                "units": "1"})})
     ds.attrs.update({
         "Conventions": "CF-1.10",
         "title": f"period-{m.p} orbit continued in {parameter}",

@@ -124,6 +124,13 @@ class Model:
         ``p``: the orbit is a fixed point of ``P^p``.
     """
 
+    #: the free parameters' ranges, the margins' names, the section's dimension and
+    #: the signature's letters (the yielding spring's model has its own)
+    table = PARAMETERS
+    margin_names = MARGIN_NAMES
+    dim = 2
+    letters = "S stick start, E stick end, R reversal"
+
     def __init__(self, params, parameter, period):
         self.params = dict(params)
         self.parameter = parameter
@@ -146,6 +153,23 @@ class Model:
     def stuck(self, y, lam):
         """Whether section point ``y`` sticks to the support at ``lam`` (see ``_run``)."""
         return stuck_to_support(y[1], self.at(lam))
+
+    def check(self, lam):
+        """``lam`` as a float, when allowed for the free parameter.
+
+        Raises
+        ------
+        ParameterError
+            ``lam`` outside the free parameter's range.
+        """
+        return check_parameter(self.parameter, lam)
+
+    def moved(self, y, lam, at):
+        """The section point ``y`` (an orbit's at ``lam``) as it starts at parameter ``at``:
+        a stuck one moves with the support's velocity (see ``_run``)."""
+        if not self.stuck(y, lam):
+            return y
+        return (y[0], support_velocity(self.at(at)))
 
     def _run(self, y, q, n_periods, outputs):
         self.n_runs += 1
@@ -203,18 +227,15 @@ class Model:
 
         Returns
         -------
-        numpy.ndarray (2,), NaN when no step stays on the branch.
+        numpy.ndarray (``dim``,), NaN when no step stays on the branch.
         """
         h = FD_STEP * max(1.0, abs(lam))
-        lo, lo_in, hi, _ = PARAMETERS[self.parameter]
+        lo, lo_in, hi = self.table[self.parameter][:3]
         f0 = None
-        tied = self.stuck(y, lam)
 
         def img(at):
             # a stuck section point moves with the support's velocity (see _run)
-            if not tied:
-                return self.image(y, at)
-            return self.image((y[0], support_velocity(self.at(at))), at)
+            return self.image(self.moved(y, lam, at), at)
 
         for _ in range(7):
             up = lam + 2 * h <= hi
@@ -242,7 +263,7 @@ class Model:
                 if f2[1] == counts:
                     return (3.0 * f0 - 4.0 * fm[0] + f2[0]) / (2.0 * h)
             h /= 10.0
-        return np.full(2, np.nan)
+        return np.full(self.dim, np.nan)
 
     # -- event structure ---------------------------------------------------------
     def events(self, y, lam, n_periods=None):
