@@ -142,6 +142,17 @@ def test_immutable_equal_hashable_and_repr_round_trips():
         "damping=0.02, mu=0.1)"
 
 
+def test_pickles_and_copies_to_an_equal_building():
+    import copy
+    import pickle
+
+    b = Building(MASSES, STIFF, [0.02, 0.03, 0.04], base_period=2.5, mu=0.06,
+                 dampers=[(2, 1.0e4, 2.0e4)])
+    for again in (pickle.loads(pickle.dumps(b)), copy.deepcopy(b), copy.copy(b)):
+        assert again == b and repr(again) == repr(b)
+        np.testing.assert_array_equal(again.matrices.C, b.matrices.C)
+
+
 def test_mu_is_required():
     with pytest.raises(TypeError, match="mu"):
         Building(MASSES, STIFF)

@@ -177,6 +177,11 @@ def shear_building_modes(masses, stiffnesses, damping):
     return omega, Phi, 0.5 * (Cs + Cs.T)
 
 
+def _rebuild(kwargs):
+    """A :class:`Building` from :meth:`Building.parameters` (unpickling, copies)."""
+    return Building(**kwargs)
+
+
 def _frozen(a):
     a = np.array(a, dtype=np.float64)
     a.flags.writeable = False
@@ -267,6 +272,10 @@ class Building:
 
     def __setattr__(self, name, value):
         raise AttributeError(f"a Building is immutable: make a new one (cannot set {name})")
+
+    def __reduce__(self):
+        # pickle and copy rebuild it from its arguments (its attributes cannot be set)
+        return (_rebuild, ({**self.parameters(), "base_mass": self._given_base_mass},))
 
     def __delattr__(self, name):
         raise AttributeError(f"a Building is immutable (cannot delete {name})")
