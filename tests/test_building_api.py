@@ -329,8 +329,19 @@ def test_an_unfinished_run_is_a_clear_error(monkeypatch):
 
     b = Building(**BUILDING)
     monkeypatch.setattr(BR, "_runner", lambda: lambda *a, **k: _FakeRun(b, rested=False))
-    with pytest.raises(RecordSimulationError, match="event_budget.*max_events"):
+    with pytest.raises(RecordSimulationError, match="'event_budget'.*raise max_events"):
         stickslip.building_response(_synthetic_record(), b)
+
+
+def test_no_rest_within_max_post_time_is_a_clear_error():
+    from stickslip.records.response import RecordSimulationError
+
+    _runner_or_skip()
+    with pytest.raises(RecordSimulationError, match="no rest within max_post_time = 0.001 s"):
+        stickslip.building_response(_synthetic_record(), Building(**BUILDING),
+                                    max_post_time=1e-3)
+    with pytest.raises(RecordSimulationError, match="'event_budget'.*raise max_events"):
+        stickslip.building_response(_synthetic_record(), Building(**BUILDING), max_events=3)
 
 
 @pytest.mark.parametrize("kw,words", [

@@ -123,5 +123,6 @@ def test_a_run_that_cannot_rest_in_time_is_one_line_with_exit_1(record_csv, tmp_
     out = tmp_path / "h.nc"
     r = main_run("building", str(record_csv), *BASE, "--max-post-time", "1e-6",
                  "--out", str(out))
-    assert_one_line_error(r, 1, "before every contact came to rest", "max_post_time")
+    assert_one_line_error(r, 1, "before every contact came to rest",
+                          "no rest within max_post_time = 1e-06 s")
     assert not out.exists()

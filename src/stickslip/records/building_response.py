@@ -132,12 +132,22 @@ def building_run(record, building, *, sample_times=None, max_post_time=None,
                      outputs=_peak_rows(building), sample_times=st, max_events=max_events)
 
 
+#: what to do about a run that ended on each status (the runner's status names)
+_REMEDY = {"event_budget": "raise max_events",
+           "root_budget": "a root search ran out of its budget",
+           "step_budget": "the flow ran out of its step budget",
+           "degenerate": "a degenerate state: please report the building and the record",
+           "too_many_at_rest": "too many contacts at rest at one instant"}
+
+
 def _raise_unfinished(run, record, post):
-    if run.status != 0 or not run.rested:
-        raise RecordSimulationError(
-            f"{record.source or record.name}: the building's run ended on "
-            f"'{run.status_name}' before every contact came to rest for good "
-            f"(raise max_events, or max_post_time = {post:g} s)")
+    if run.status == 0 and run.rested:
+        return
+    why = (f"no rest within max_post_time = {post:g} s after the record" if run.status == 0
+           else _REMEDY.get(run.status_name, "see the runner's status"))
+    raise RecordSimulationError(
+        f"{record.source or record.name}: the building's run ended on "
+        f"'{run.status_name}' before every contact came to rest for good ({why})")
 
 
 def building_response(record, building, *, dt=None, max_post_time=None, max_events=None):
