@@ -97,6 +97,33 @@ scenes:
     n: 146
     n_transient: 100
     n_record: 20
+  # the plastic state the run starts with, at Omega = 0.6 (the settled cycle stays elastic
+  # and remembers it) and the map of settled responses over (u_y, Omega): 60 x 96 points
+  # (three chunks; about 70 s on one core of the 2-core development VM)
+  hysteretic_z0_Omega06:
+    kind: hysteretic_bifurcation
+    a: 10.0
+    Omega: 0.6
+    eta: 0.3333333333333333
+    alpha: 0.1
+    u_y: 1.0
+    swept: z0
+    range: [-1.0, 1.0]
+    n: 81
+    n_transient: 150
+    n_record: 30
+  hysteretic_map:
+    kind: hysteretic_response_map
+    a: 10.0
+    eta: 0.3333333333333333
+    alpha: 0.1
+    u_y: [0.2, 5.0]
+    Omega: [0.05, 1.0]
+    n_u_y: 60
+    n_Omega: 96
+    n_transient: 200
+    n_record: 32
+    p_max: 8
   # the hysteretic spring on a record: a hybrid isolator (a lead-rubber bearing, elastic
   # period 1 s, post-yield ratio 0.1, yield at 1 cm, beside a flat slider, mu = 0.03) on
   # El Centro, with the bearing's force-displacement loops (needs the [records] extra)

@@ -10,7 +10,9 @@ import pytest
 from stickslip import simulate
 from stickslip.paper.hysteretic import hysteretic_bifurcation, plot_hysteretic_bifurcation
 from stickslip.paper.scenes import bifurcation_chunk
-from stickslip.workflow.registry import ConfigError, resolve_config
+from stickslip.model import io
+from stickslip.workflow import pipeline
+from stickslip.workflow.registry import ConfigError, StaleDatasetError, resolve_config
 from stickslip.workflow.scene_kind import KINDS
 
 A, ETA = 10.0, 1 / 3
@@ -84,6 +86,11 @@ def test_scene_kind_resolves_checks_and_computes():
     ({"swept": "u_y", "range": [0.0, 1.0]}, "range"),
     ({"swept": "zeta"}, "swept"),
     ({"alpha": 1.5}, "alpha"),
+    ({"swept": "z0", "range": [-1.5, 0.5]}, "range"),   # |z0| > u_y = 1
+    ({"swept": "z0", "u_y": 0.4, "range": [-0.5, 0.5]}, "range"),
+    ({"swept": "u_y", "z0": 0.5, "range": [0.2, 2.0]}, "z0"),  # u_y = 0.2 < |z0|
+    ({"swept": "Omega", "z0": -1.5}, "z0"),
+    ({"swept": "alpha", "z0": 1.2, "u_y": 1.0, "range": [0.0, 1.0]}, "z0"),
 ])
 def test_bad_scene_settings_are_refused_naming_the_key(scene, key):
     kind = KINDS["hysteretic_bifurcation"]
@@ -91,3 +98,42 @@ def test_bad_scene_settings_are_refused_naming_the_key(scene, key):
         s = resolve_config({"scenes": {"h": {"kind": "hysteretic_bifurcation",
                                              **scene}}})["scenes"]["h"]
         kind.check("scenes.h", s)
+
+
+def _z0_scene(Omega, **kw):
+    return {"kind": "hysteretic_bifurcation", "swept": "z0", "Omega": Omega, "u_y": 1.0,
+            "range": [-0.5, 0.5], "n": 3, "n_transient": 280, "n_record": 20, **kw}
+
+
+def test_z0_sweep_from_the_config_shows_memory_only_where_the_cycle_stays_elastic():
+    """The ledger's finding through the scene: at Omega = 0.6 the settled reversal
+    position moves with z0 (the elastic cycle keeps the plastic offset), at 0.9 every
+    z0 ends on the one yielding cycle (claims.py, future_hysteretic)."""
+    kind = KINDS["hysteretic_bifurcation"]
+    spread, yields = {}, {}
+    for om in (0.6, 0.9):
+        s = resolve_config({"scenes": {"h": _z0_scene(om)}})["scenes"]["h"]
+        ds = kind.compute("h", s, None, lambda msg: None)
+        np.testing.assert_allclose(ds.z0.values, [-0.5, 0.0, 0.5])
+        assert float(ds.u_y) == 1.0
+        # the largest slide-end position of each z0's settled record
+        spread[om] = np.ptp(np.nanmax(ds.x_tilde.values, axis=1))
+        yields[om] = set(ds.n_yield_starts.values.tolist())
+    assert spread[0.6] > 0.05 and yields[0.6] == {0}
+    assert spread[0.9] < 1e-8 and yields[0.9] == {2 * 20}  # twice a period, every start
+
+
+def test_a_changed_z0_makes_the_dataset_stale(tmp_path):
+    """Results follow inputs: the dataset of z0 = 0 is refused once the scene's z0 is 0.2
+    (the workflow reruns it), and the new dataset records the new start."""
+    scene = {"kind": "hysteretic_bifurcation", "swept": "u_y", "range": [0.5, 2.0], "n": 2,
+             "n_transient": 10, "n_record": 2}
+    cfg0 = {"scenes": {"h": scene}}
+    cfg1 = {"scenes": {"h": {**scene, "z0": 0.2}}}
+    path = tmp_path / "h.nc"
+    io.write_netcdf(pipeline.compute_dataset(cfg0, "h"), path)
+    s1 = resolve_config(cfg1)["scenes"]["h"]
+    with pytest.raises(StaleDatasetError):
+        pipeline.open_scene_dataset(path, "h", s1)
+    io.write_netcdf(pipeline.compute_dataset(cfg1, "h"), path)
+    assert float(pipeline.open_scene_dataset(path, "h", s1).z0) == 0.2

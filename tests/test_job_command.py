@@ -191,5 +191,5 @@ def test_every_kind_that_runs_records_or_baselines_says_so():
     assert {n for n, f in declared.items() if "extended" in f} == {
         "den_hartog_viscous", "spring_support", "spring_support_bifurcation"}
     assert {n for n, f in declared.items() if "pwl" in f} == {
-        "hysteretic_bifurcation", "hybrid_isolator_response", "building_record_response",
-        "building_spectrum"}
+        "hysteretic_bifurcation", "hysteretic_response_map", "hybrid_isolator_response",
+        "building_record_response", "building_spectrum"}

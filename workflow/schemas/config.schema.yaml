@@ -78,6 +78,7 @@ properties:
           - den_hartog_viscous
           - hybrid_isolator_response
           - hysteretic_bifurcation
+          - hysteretic_response_map
           - isolator_spectrum
           - isolator_trade_study
           - map_comparison
@@ -152,6 +153,12 @@ properties:
               const: hysteretic_bifurcation
         then:
           $ref: '#/$defs/hysteretic_bifurcation'
+      - if:
+          properties:
+            kind:
+              const: hysteretic_response_map
+        then:
+          $ref: '#/$defs/hysteretic_response_map'
       - if:
           properties:
             kind:
@@ -1021,8 +1028,8 @@ $defs:
   hysteretic_bifurcation:
     type: object
     additionalProperties: false
-    description: slide-end positions of the block on a bilinear hysteretic spring against Omega, u_y or
-      alpha (Fig. 7's layout)
+    description: slide-end positions of the block on a bilinear hysteretic spring against Omega, u_y,
+      alpha or z0 (Fig. 7's layout)
     required:
     - kind
     properties:
@@ -1047,8 +1054,8 @@ $defs:
       zeta:
         type: number
         minimum: 0
-        default: 0.0
         description: dashpot ratio zeta = c/(2 sqrt(km))
+        default: 0.0
       alpha:
         type: number
         minimum: 0
@@ -1060,13 +1067,18 @@ $defs:
         exclusiveMinimum: 0
         default: 1.0
         description: yield displacement u_y/x_s
+      z0:
+        type: number
+        default: 0.0
+        description: initial state z(0)/x_s of the elasto-plastic part, |z0| <= u_y
       swept:
         enum:
         - Omega
         - alpha
         - u_y
+        - z0
         default: Omega
-        description: the parameter along the horizontal axis
+        description: the parameter along the horizontal axis (its fixed value is then ignored)
       range:
         type: array
         minItems: 2
@@ -1093,6 +1105,105 @@ $defs:
         minimum: 1
         maximum: 1000000
         default: 30
+  hysteretic_response_map:
+    type: object
+    additionalProperties: false
+    description: 'settled responses of the block on a bilinear hysteretic spring over (u_y, Omega): the
+      section''s period, yields per period, stick fraction, peak |x|'
+    required:
+    - kind
+    properties:
+      kind:
+        const: hysteretic_response_map
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+        default: 10.0
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+        default: 0.3333333333333333
+      zeta:
+        type: number
+        minimum: 0
+        description: dashpot ratio zeta = c/(2 sqrt(km))
+        default: 0.0
+      alpha:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.1
+        description: post-yield stiffness ratio of the spring
+      z0:
+        type: number
+        default: 0.0
+        description: initial state z(0)/x_s of the elasto-plastic part, |z0| <= u_y
+      u_y:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+        description: u_y range (log axis)
+        default:
+        - 0.2
+        - 5.0
+      Omega:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          exclusiveMinimum: 0
+        description: Omega range (linear axis)
+        default:
+        - 0.05
+        - 1.0
+      n_u_y:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 40
+        description: grid size
+      n_Omega:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 60
+        description: grid size
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 200
+      n_record:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 32
+        description: recorded forcing periods (>= 2 p_max)
+      p_max:
+        type: integer
+        minimum: 1
+        maximum: 64
+        default: 8
+        description: the largest period looked for
+      tol:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 1.0e-07
+        description: the section repeats within tol (1 + max |(x, v, z)|)
+      samples_per_tau:
+        type: number
+        minimum: 1
+        maximum: 10000
+        default: 16
+        description: samples of x per unit of tau for the peak |x|
   isolator_spectrum:
     type: object
     additionalProperties: false

@@ -2,10 +2,11 @@
 
 The layout of :func:`stickslip.paper.scenes.bifurcation_chunk` (Fig. 7: the positions
 ``x~`` where sliding phases end in the recorded periods, red where the block keeps
-sliding, blue where it sticks) against ``Omega``, ``u_y`` or ``alpha``, for the block
-on a bilinear hysteretic spring (``docs/physics.md``), run exactly by the engine that
-takes the system as data (``docs/engine.md``).  Each point also counts the yield
-starts of its recorded periods, which tells where the spring takes part.
+sliding, blue where it sticks) against ``Omega``, ``u_y``, ``alpha`` or the initial
+plastic state ``z0``, for the block on a bilinear hysteretic spring (``docs/physics.md``),
+run exactly by the engine that takes the system as data (``docs/engine.md``).  Each
+point also counts the yield starts of its recorded periods, which tells where the spring
+takes part.
 """
 
 from __future__ import annotations
@@ -23,22 +24,25 @@ HYSTERETIC_SWEPT = {
     "Omega": {"long_name": "frequency ratio omega_b/omega", "units": "1"},
     "u_y": {"long_name": "yield displacement u_y/x_s", "units": "1"},
     "alpha": {"long_name": "post-yield stiffness ratio", "units": "1"},
+    "z0": {"long_name": "initial state z(0)/x_s of the elasto-plastic part", "units": "1"},
 }
 
 
 def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0,
-                           alpha=0.1, u_y=1.0, n_transient=200, n_record=40,
+                           alpha=0.1, u_y=1.0, z0=0.0, n_transient=200, n_record=40,
                            max_slide_ends_per_period=64, progress=None):
     """Slide-end positions of the recorded periods against ``swept``, the spring yielding.
 
     Parameters
     ----------
-    swept : {"Omega", "u_y", "alpha"}
+    swept : {"Omega", "u_y", "alpha", "z0"}
         The parameter along the horizontal axis; ``values`` its values (the keyword of
         the same name is then ignored).
     a, Omega, eta, zeta, alpha, u_y : float
-        The block (:class:`stickslip.System`); every point starts from rest with
-        ``z = 0``.
+        The block (:class:`stickslip.System`).
+    z0 : float
+        The elasto-plastic part's state at tau = 0 (``|z0| <= u_y``); every point starts
+        at ``x = v = 0``.
     n_transient, n_record : int
         Forcing periods run before recording, and recorded.
     max_slide_ends_per_period : int
@@ -70,7 +74,8 @@ def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=
         raise ParameterError(f"n_transient must be >= 0 and n_record >= 1, got "
                              f"{n_transient!r}, {n_record!r}")
     values = np.atleast_1d(np.asarray(values, dtype=float))
-    base = {"a": a, "Omega": Omega, "eta": eta, "zeta": zeta, "alpha": alpha, "u_y": u_y}
+    base = {"a": a, "Omega": Omega, "eta": eta, "zeta": zeta, "alpha": alpha, "u_y": u_y,
+            "z0": z0}
     systems = [System(**{**base, swept: float(v)}) for v in values]  # all checked first
     cap = max_slide_ends_per_period * int(n_record)
     x = np.full((values.size, cap), np.nan)
@@ -140,12 +145,14 @@ def plot_hysteretic_bifurcation(ds, ax=None):
                                 (ok & (st == 1), BLUE, "sticking starts")):
         ax.scatter(pp[mask], xt[mask], s=0.6, color=colour, lw=0, rasterized=True, label=label)
     ax.set_ylabel(r"$\tilde{x}/x_s$")
-    fixed = ", ".join(f"{k} = {float(ds[k]):.3g}" for k in ("a", "Omega", "eta", "alpha", "u_y")
-                      if k != swept)
+    fixed = ", ".join(f"{k} = {float(ds[k]):.3g}" for k in ("a", "Omega", "eta", "alpha", "u_y",
+                                                            "z0")
+                      if k != swept and k in ds.coords)
     ax.set_title(f"bilinear hysteretic spring: {fixed}", fontsize=9)
     ax.legend(markerscale=10, loc="upper left", fontsize=8)
     ax2.plot(p, ds.n_yield_starts.values / float(ds.attrs["n_record"]), color="k", lw=0.8)
     ax2.set_ylabel("yields\n/ period", fontsize=8)
-    ax2.set_xlabel({"Omega": r"$\Omega$", "u_y": r"$u_y/x_s$", "alpha": r"$\alpha$"}[swept])
+    ax2.set_xlabel({"Omega": r"$\Omega$", "u_y": r"$u_y/x_s$", "alpha": r"$\alpha$",
+                    "z0": r"$z_0/x_s$"}[swept])
     ax2.set_xlim(p.min(), p.max())
     return fig
