@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import System, classify, simulate
+from stickslip import System, attractors, classify, simulate
 from stickslip.analysis import hysteretic_classification as hc
 from stickslip.analysis.classification import classify_batch
 from stickslip.model.params import ParameterError
@@ -216,3 +216,38 @@ def test_mixed_batch_keeps_the_linear_points():
     for k in ("response", "period", "lyapunov", "max_multiplier", "periods_simulated"):
         assert ds[k].values[1] == lin[k].values[0]
     assert np.isnan(ds.orbit_x.values[1])
+
+
+ATT = {"n_transient": 200, "n_record": 100}
+
+
+def test_attractors_of_the_yielding_cycle():
+    ds = attractors(A, 0.9, ETA, ics=([-2.0, 0.0, 2.0], [-2.0, 2.0]), **CLAIM_SPRING, **ATT)
+    assert int(ds.n_attractors) == 1 and int(ds.basin_size[0]) == 6
+    assert int(ds.attractor_period[0]) == 1 and int(ds.attractor_elastic_family[0]) == 0
+    y = np.array([float(ds[f"attractor_{k}"][0]) for k in "xvz"])
+    np.testing.assert_allclose(_map(A, 0.9, y, 1, **CLAIM_SPRING), y, atol=1e-10)
+
+
+def test_attractors_of_the_elastic_family():
+    """Omega = 0.6: the starts keep their plastic offsets (memory), one family."""
+    starts = [[0.0, 0.0, -0.5], [0.0, 0.0, 0.5], [1.0, 0.0, 0.0]]
+    ds = attractors(A, 0.6, ETA, starts=starts, **CLAIM_SPRING, **ATT)
+    assert int(ds.n_attractors) == 1 and int(ds.attractor_elastic_family[0]) == 1
+    np.testing.assert_array_equal(ds.z0, [-0.5, 0.5, 0.0])
+    ends = [classify(A, 0.6, ETA, x0=s[0], v0=s[1], z0=s[2], **CLAIM_SPRING, **ATT).strobe
+            for s in starts]
+    w = [float(e.z[-1] - e.x[-1]) for e in ends]
+    assert np.ptp(w) > 0.1  # different offsets ...
+    xi = [float(e.x[-1]) + 0.9 * wk for e, wk in zip(ends, w)]
+    np.testing.assert_allclose(xi, xi[0], atol=1e-6)  # ... one orbit of x + (1 - alpha) w
+
+
+def test_attractors_refuse_bad_starts_and_route_the_linear_spring():
+    with pytest.raises(ParameterError, match="z0"):
+        attractors(A, 0.6, ETA, starts=[[0.0, 0.0, 2.0]], **CLAIM_SPRING)
+    with pytest.raises(ParameterError, match="starts"):
+        attractors(A, 0.6, ETA, starts=[[0.0, 0.0, 0.0, 1.0]], **CLAIM_SPRING)
+    grid = {"ics": ([-1.0, 1.0], [0.0]), "n_transient": 50, "n_record": 40}
+    xr.testing.assert_identical(attractors(A, 0.6, ETA, alpha=1.0, u_y=3.0, **grid),
+                                attractors(A, 0.6, ETA, **grid))

@@ -216,8 +216,9 @@ def _accept(pm, r, p, thr, family, states, trajectory):
               or not trajectory)
     ok = bool(linear and np.all(np.isfinite(mu)) and mu_max < 1.0)
     c = r.counts[1:pmin + 1]
-    return {"ok": ok, "period": pmin, "mult": mu, "lyapunov": math.log(mu_max) / pmin
-            if mu_max > 0 else -math.inf, "x": y_star.copy(),
+    return {"ok": ok, "period": pmin, "mult": mu, "family": bool(family),
+            "lyapunov": math.log(mu_max) / pmin if mu_max > 0 else -math.inf,
+            "x": y_star.copy(),
             "n_stick": int(round(c[:, 0].sum())), "n_rev": int(round(c[:, 1].sum())),
             "slide_end_x": r.slide_end_x}
 
@@ -268,7 +269,7 @@ def settle_hysteretic(system, x0, v0, phase0, opts):
     out = {"response": RESPONSE_CODES["undetermined"], "period": 0, "lyapunov": math.nan,
            "n_stick_per_period": 0, "n_reversals_per_period": 0,
            "multipliers": np.full(3, np.nan, complex), "settled_by": SETTLED_CODES["unsettled"],
-           "orbit": np.full(3, np.nan), "slide_end_x": np.empty(0)}
+           "orbit": np.full(3, np.nan), "slide_end_x": np.empty(0), "family": False}
     # the transient, to the forcing phase 0 after n_transient periods
     y = np.array([x0, v0, system.z0], dtype=float)
     slide = 0.0
@@ -332,6 +333,7 @@ def _assess(pm, rec, y, slide, out, prev_lyap):
         out["n_stick_per_period"] = int(round(c[:, 0].sum()))
         out["n_reversals_per_period"] = int(round(c[:, 1].sum()))
         out["multipliers"] = _multipliers(_monodromy(rec.jac[-p:]), rec.family)[0]
+        out["family"] = bool(rec.family)
         _label_periodic(out, out["n_stick_per_period"])
         # the orbit located; as the linear classifier, a period-1 record keeps its own
         # exponent and multipliers (the record's last maps), a longer one the orbit's
@@ -365,6 +367,7 @@ def _record_values(out, rec, o):
     out["n_stick_per_period"] = out["n_reversals_per_period"] = 0
     out["multipliers"] = np.full(3, np.nan, complex)
     out["orbit"] = np.full(3, np.nan)
+    out["family"] = False
     out["response"] = RESPONSE_CODES["chaotic" if rec.lyap > o["lyap_tol"]
                                       else "quasi-periodic"]
     out["slide_end_x"] = rec.r.slide_end_x
@@ -373,7 +376,7 @@ def _record_values(out, rec, o):
 def _store_orbit(out, nr):
     out.update(period=nr["period"], multipliers=nr["mult"], lyapunov=nr["lyapunov"],
                n_stick_per_period=nr["n_stick"], n_reversals_per_period=nr["n_rev"],
-               orbit=nr["x"], slide_end_x=nr["slide_end_x"])
+               orbit=nr["x"], slide_end_x=nr["slide_end_x"], family=nr["family"])
     _label_periodic(out, nr["n_stick"])
 
 
