@@ -140,6 +140,9 @@ def test_immutable_equal_hashable_and_repr_round_trips():
     assert b != Building(MASSES, STIFF, base_period=2.5, mu=0.06)
     assert repr(Building([1.0], [2.0], mu=0.1)) == "Building(masses=[1], stiffnesses=[2], " \
         "damping=0.02, mu=0.1)"
+    odd = Building([2.0e5, 1 / 3], [2.6e8, math.pi], [0.02, 0.05130255063931749],
+                   base_mass=7.123456789, mu=0.06)
+    assert eval(repr(odd), {"Building": Building}) == odd  # every digit kept where needed
 
 
 def test_pickles_and_copies_to_an_equal_building():

@@ -293,8 +293,9 @@ class Building:
         return hash(self._key())
 
     def __repr__(self):
-        def num(v):
-            return f"{v:g}"
+        def num(v):  # short where that is exact, else the shortest exact repr
+            short = f"{v:g}"
+            return short if float(short) == v else repr(v)
 
         def seq(vs):
             if len(set(vs)) == 1 and len(vs) > 1:
