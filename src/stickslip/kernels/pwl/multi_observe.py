@@ -80,6 +80,38 @@ def observe_point(qrows, y, t, peaks, peak_t):
 
 
 @njit(cache=True)
+def _leave_zero(dq, n, s, tol_g):
+    """(sign, s1): dq keeps the sign of its first significant term on (0, s1].
+
+    With ``m`` that term's order, ``|dq(t) - dq_m t^m| <= |dq_0| + sum_{j>m} |dq_j|
+    t^j``; s1 (halved from s) keeps that below half of ``|dq_m| t^m``.  Any order,
+    where :func:`flow.departure` stops at three.  (0, 0) where no term is significant.
+    """
+    m = -1
+    sp = 1.0
+    for j in range(1, n):
+        sp *= s
+        if abs(dq[j]) * sp > tol_g:
+            m = j
+            break
+    if m < 0:
+        return 0.0, 0.0
+    sgn = 1.0 if dq[m] > 0.0 else -1.0
+    s1 = s
+    for _ in range(60):
+        lead = abs(dq[m]) * s1 ** m
+        rest = abs(dq[0])
+        sp = s1 ** m
+        for j in range(m + 1, n):
+            sp *= s1
+            rest += abs(dq[j]) * sp
+        if rest <= 0.5 * lead:
+            return sgn, s1
+        s1 *= 0.5
+    return sgn, s1
+
+
+@njit(cache=True)
 def _walk_extrema(T, U, row, gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
     """Every zero of Q_j' in (0, s): Q_j read there; returns (ok, zeros walked).
 
@@ -99,17 +131,17 @@ def _walk_extrema(T, U, row, gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
         if abs(dq[m]) <= 64.0 * F.EPS * (m + 1) * lev:
             dq[m] = 0.0
     scale, _, b2, b3 = F.majorant(dq, n, s)
-    scale_q, _, _, _ = F.majorant(gq, nt, s)
-    if scale * s <= 64.0 * F.EPS * scale_q:
+    lev = 0.0  # the rounding of Q_j's terms over the step
+    for c in range(d):
+        lev += abs(row[c]) * (abs(T[0, c]) + s * (U[0, c] + s * (U[1, c] + s * U[2, c])))
+    if scale * s <= 64.0 * F.EPS * lev:
         return True, 0  # Q_j is constant on the step to rounding: its ends hold the peak
     tol_g = 64.0 * F.EPS * scale
     s0 = 0.0
     if abs(dq[0]) <= tol_g:  # Q_j' starts at zero: its sign from how it leaves
-        sgn, s0 = F.departure(dq, n, s, tol_g)
+        sgn, s0 = _leave_zero(dq, n, s, tol_g)
         if sgn == 0.0:
-            s0 = min(s, max(root_tol, 1e-12 * s))
-            p, _, _ = F.poly_value(dq, n, s0)
-            sgn = 1.0 if p >= 0.0 else -1.0
+            return True, 0  # Q_j' vanishes on the step to rounding
     else:
         sgn = 1.0 if dq[0] > 0.0 else -1.0
     if sgn < 0.0:
