@@ -483,3 +483,31 @@ def test_a_base_that_never_slides_is_the_fixed_base_building():
     np.testing.assert_allclose(ds.peak_floor_acceleration, ref["peak_floor_acceleration"],
                                rtol=1e-9)
     assert float(ds.peak_base_shear) == pytest.approx(ref["peak_base_shear"], rel=1e-9)
+
+
+def test_a_damper_without_force_is_no_damper_and_the_response_is_odd():
+    """Two limits of the model itself: a damper with zero slip forces is no element (the
+    same run as without it); the ground's sign reversed reverses every signed result and
+    keeps every peak, count and energy (the law is odd in the velocities and forces)."""
+    from stickslip.records.io import Record
+
+    _runner_or_skip()
+    rec = _synthetic_record()
+    kw = {**BUILDING, "dampers": []}
+    ds = stickslip.building_response(rec, Building(**kw))
+    dz = stickslip.building_response(rec, Building(**{**kw, "dampers": [(1, 0.0, 0.0)]}))
+    assert list(dz.n_damper_stick_starts.values) == [0]
+    assert float(dz.damper_friction_energy[0]) == 0.0
+    for name in ("peak_base_displacement", "residual_base_displacement", "peak_drift",
+                 "peak_floor_acceleration", "peak_base_shear", "n_stick_starts",
+                 "input_energy", "base_friction_energy"):
+        np.testing.assert_allclose(dz[name], ds[name], rtol=1e-12, err_msg=name)
+    neg = Record(name="reversed", dt=rec.dt, acceleration=-rec.acceleration, source="test")
+    dn = stickslip.building_response(neg, Building(**kw))
+    assert float(dn.residual_base_displacement) == pytest.approx(
+        -float(ds.residual_base_displacement), rel=1e-10)
+    np.testing.assert_allclose(dn.event_displacement, -ds.event_displacement, rtol=1e-10)
+    for name in ("peak_base_displacement", "peak_drift", "peak_floor_acceleration",
+                 "peak_base_shear", "n_stick_starts", "input_energy", "base_friction_energy",
+                 "rest_time"):
+        np.testing.assert_allclose(dn[name], ds[name], rtol=1e-10, err_msg=name)
