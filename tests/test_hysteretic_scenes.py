@@ -137,3 +137,39 @@ def test_a_changed_z0_makes_the_dataset_stale(tmp_path):
         pipeline.open_scene_dataset(path, "h", s1)
     io.write_netcdf(pipeline.compute_dataset(cfg1, "h"), path)
     assert float(pipeline.open_scene_dataset(path, "h", s1).z0) == 0.2
+
+
+def test_exponent_strip_of_the_elastic_cycle_is_the_closed_forms():
+    """At Omega = 0.6 the settled cycle never yields for u_y = 2, 3 (nor for the linear
+    spring): it is the paper's symmetric cycle shifted by the plastic offset, so its
+    largest exponent is ln of the closed-form multiplier modulus (sliding_cycle.py), to
+    the classifier's stated accuracy (lyap_tol per period)."""
+    from stickslip.analysis.classification import DEFAULTS
+    from stickslip.paper.sliding_cycle import floquet_max
+
+    want = math.log(float(floquet_max(A, 0.6, ETA)))
+    ds = hysteretic_bifurcation("u_y", [2.0, 3.0], a=A, Omega=0.6, eta=ETA, alpha=0.1,
+                                n_transient=150, n_record=30)
+    lin = hysteretic_bifurcation("Omega", [0.6], a=A, eta=ETA, alpha=1.0, u_y=math.inf,
+                                 n_transient=150, n_record=30)
+    assert (ds.n_yield_starts.values == 0).all()
+    for lam in (*ds.lyapunov.values, *lin.lyapunov.values):
+        assert abs(lam - want) < DEFAULTS["lyap_tol"], (lam, want)
+    meanings = ds.response.attrs["flag_meanings"].split()
+    assert {meanings[list(ds.response.attrs["flag_values"]).index(v)]
+            for v in ds.response.values} == {"slide"}
+    assert (ds.period.values == 1).all()
+
+
+def test_chaotic_window_has_a_positive_exponent_and_the_strips_are_drawn():
+    """The linear limit at Omega = 0.118 (the paper's chaotic window; claims.py) is
+    chaotic with a positive exponent; the sliding cycle at 0.6 is not.  The figure gains
+    the response and exponent strips (four panels; two without them)."""
+    ds = hysteretic_bifurcation("Omega", [0.118, 0.6], a=A, eta=ETA, alpha=1.0, u_y=math.inf,
+                                n_transient=300, n_record=60)
+    assert ds.lyapunov.values[0] > 0.05 > 0 > ds.lyapunov.values[1]
+    meanings = ds.response.attrs["flag_meanings"].split()
+    assert meanings[list(ds.response.attrs["flag_values"]).index(ds.response.values[0])] \
+        == "chaotic"
+    assert len(plot_hysteretic_bifurcation(ds).axes) == 4
+    assert len(plot_hysteretic_bifurcation(ds.drop_vars(["lyapunov", "response"])).axes) == 2

@@ -1105,6 +1105,12 @@ $defs:
         minimum: 1
         maximum: 1000000
         default: 30
+      max_periods:
+        type: integer
+        minimum: 1
+        maximum: 10000000
+        default: 5000
+        description: the classifier's budget of forcing periods per point (response and exponent strips)
   hysteretic_response_map:
     type: object
     additionalProperties: false

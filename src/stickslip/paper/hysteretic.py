@@ -17,7 +17,13 @@ import numpy as np
 
 from stickslip.model.params import ParameterError
 
-__all__ = ["hysteretic_bifurcation", "plot_hysteretic_bifurcation", "HYSTERETIC_SWEPT"]
+__all__ = ["hysteretic_bifurcation", "plot_hysteretic_bifurcation", "HYSTERETIC_SWEPT",
+           "CLASSIFY_MIN_RECORD", "CLASSIFY_MAX_PERIODS"]
+
+#: The fewest recorded periods the classification of a diagram's point uses, and its
+#: default budget of forcing periods per point.
+CLASSIFY_MIN_RECORD = 16
+CLASSIFY_MAX_PERIODS = 5000
 
 #: The parameters a hysteretic bifurcation diagram can sweep, with their CF attributes.
 HYSTERETIC_SWEPT = {
@@ -30,7 +36,8 @@ HYSTERETIC_SWEPT = {
 
 def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=0.0,
                            alpha=0.1, u_y=1.0, z0=0.0, n_transient=200, n_record=40,
-                           max_slide_ends_per_period=64, progress=None):
+                           max_slide_ends_per_period=64, exponents=True,
+                           max_periods=CLASSIFY_MAX_PERIODS, progress=None):
     """Slide-end positions of the recorded periods against ``swept``, the spring yielding.
 
     Parameters
@@ -47,6 +54,13 @@ def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=
         Forcing periods run before recording, and recorded.
     max_slide_ends_per_period : int
         Slide ends kept per recorded period (the rest are counted, not stored).
+    exponents : bool
+        Also classify every point (:func:`stickslip.classify_batch` on the section of
+        ``(x, v, z)``, from the same start, ``n_transient`` periods and at least
+        :data:`CLASSIFY_MIN_RECORD` recorded, settled within ``max_periods``): its
+        long-term response and largest Lyapunov exponent.
+    max_periods : int
+        The classifier's budget of forcing periods per point.
     progress : callable, optional
         Called with the number of points done after each point.
 
@@ -54,7 +68,9 @@ def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=
     -------
     xarray.Dataset
         ``x_tilde(swept, slide_end)``, ``sticks(swept, slide_end)`` (flags, -1 fill),
-        ``n_slide_ends(swept)``, ``n_yield_starts(swept)``, ``status(swept)``.
+        ``n_slide_ends(swept)``, ``n_yield_starts(swept)``, ``status(swept)``; with
+        ``exponents``, ``response(swept)`` (CF flags), ``lyapunov(swept)`` (per forcing
+        period) and ``period(swept)`` (the classifier's, 0: not periodic).
 
     Raises
     ------
@@ -105,7 +121,7 @@ def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=
     for name, value in base.items():
         if name != swept:
             coords[name] = ((), float(value), {"long_name": name, "units": "1"})
-    return xr.Dataset(
+    ds = xr.Dataset(
         {
             "x_tilde": ((swept, "slide_end"), x[:, :width],
                         {"long_name": "position x/x_s where a sliding phase ends (v_rel = 0)",
@@ -123,14 +139,32 @@ def hysteretic_bifurcation(swept, values, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=
         coords=coords,
         attrs={"swept": swept, "n_transient": int(n_transient), "n_record": int(n_record),
                "spring": "bilinear hysteretic"})
+    if exponents:
+        ds = ds.assign(_classified(swept, values, base, n_transient, n_record, max_periods))
+    return ds
+
+
+def _classified(swept, values, base, n_transient, n_record, max_periods):
+    """The classifier's response, largest exponent and period of each point (1-D arrays)."""
+    from stickslip.analysis.classification import classify_batch
+
+    kw = {k: (values if k == swept else v) for k, v in base.items()}
+    c = classify_batch(kw.pop("a"), kw.pop("Omega"), kw.pop("eta"), **kw,
+                       n_transient=int(n_transient),
+                       n_record=max(int(n_record), CLASSIFY_MIN_RECORD),
+                       max_periods=int(max_periods), threads=1)
+    return {name: (swept, c[name].values, dict(c[name].attrs))
+            for name in ("response", "lyapunov", "period")}
 
 
 def plot_hysteretic_bifurcation(ds, ax=None):
     """Fig. 7's layout for the yielding spring: red keeps sliding, blue sticking starts.
 
-    A strip under the diagram shows the yield starts per recorded period.
+    Under the diagram, where the dataset has them (``exponents``): a strip of the
+    classified response and the largest Lyapunov exponent; at the bottom the yield
+    starts per recorded period.
     """
-    from .plotting import BLUE, RED, _plt
+    from .plotting import BLUE, GREY, RED, _plt, _response_strip
 
     plt = _plt()
     swept = ds.attrs["swept"]
@@ -139,8 +173,11 @@ def plot_hysteretic_bifurcation(ds, ax=None):
     st = ds.sticks.values
     pp = np.broadcast_to(p[:, None], xt.shape)
     ok = np.isfinite(xt)
-    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.0, 4.4), sharex=True,
-                                  gridspec_kw={"height_ratios": [4, 1]})
+    strips = "lyapunov" in ds and "response" in ds
+    ratios = [4, 0.45, 1.2, 1] if strips else [4, 1]
+    fig, axes = plt.subplots(len(ratios), 1, figsize=(6.0, 5.6 if strips else 4.4),
+                             sharex=True, gridspec_kw={"height_ratios": ratios})
+    ax, ax2 = axes[0], axes[-1]
     for mask, colour, label in ((ok & (st == 0), RED, "keeps sliding"),
                                 (ok & (st == 1), BLUE, "sticking starts")):
         ax.scatter(pp[mask], xt[mask], s=0.6, color=colour, lw=0, rasterized=True, label=label)
@@ -150,6 +187,13 @@ def plot_hysteretic_bifurcation(ds, ax=None):
                       if k != swept and k in ds.coords)
     ax.set_title(f"bilinear hysteretic spring: {fixed}", fontsize=9)
     ax.legend(markerscale=10, loc="upper left", fontsize=8)
+    if strips:
+        _response_strip(axes[1], p, ds, False)
+        lam = ds.lyapunov.values
+        # -inf (an exact zero multiplier: a stick or yield start) is left out of the line
+        axes[2].plot(p, np.where(np.isfinite(lam), lam, np.nan), color="k", lw=0.8)
+        axes[2].axhline(0.0, color=GREY, lw=0.6)
+        axes[2].set_ylabel(r"$\lambda_{max}$")
     ax2.plot(p, ds.n_yield_starts.values / float(ds.attrs["n_record"]), color="k", lw=0.8)
     ax2.set_ylabel("yields\n/ period", fontsize=8)
     ax2.set_xlabel({"Omega": r"$\Omega$", "u_y": r"$u_y/x_s$", "alpha": r"$\alpha$",

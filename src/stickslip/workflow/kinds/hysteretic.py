@@ -31,8 +31,10 @@ def _bifurcation_compute(scene, s, part, log):
     values = np.linspace(*s["range"], s["n"])
     ds = hysteretic_bifurcation(s["swept"], values, a=s["a"], Omega=s["Omega"], eta=s["eta"],
                                 zeta=s["zeta"], alpha=s["alpha"], u_y=s["u_y"], z0=s["z0"],
-                                n_transient=s["n_transient"], n_record=s["n_record"])
-    log(f"{values.size} points, {int(ds.n_yield_starts.sum())} yield starts recorded")
+                                n_transient=s["n_transient"], n_record=s["n_record"],
+                                max_periods=s["max_periods"])
+    log(f"{values.size} points, {int(ds.n_yield_starts.sum())} yield starts recorded, "
+        f"largest exponent {float(ds.lyapunov.max()):.4g}")
     return ds
 
 
@@ -61,15 +63,19 @@ register(SceneKind(
                         "description": "the parameter along the horizontal axis (its fixed "
                                        "value is then ignored)"},
               "range": _pair("range of the swept parameter", [0.05, 1.0]), "n": _n(96),
-              **_run_lengths(150, 30, record_min=1)},
+              **_run_lengths(150, 30, record_min=1),
+              "max_periods": {**_PERIODS, "minimum": 1, "default": 5000,
+                              "description": "the classifier's budget of forcing periods "
+                                             "per point (response and exponent strips)"}},
     group="studies",
     caption="Beyond the paper (its future work): the block on a bilinear hysteretic spring "
             "(post-yield ratio alpha, yield displacement u_y), slide-end positions in the "
             "recorded periods (red: keeps sliding, blue: sticking starts), from x = v = 0 "
-            "with the plastic part at z0; the strip below counts the spring's yield starts "
-            "per period.",
+            "with the plastic part at z0. Below: the classified long-term response and the "
+            "largest Lyapunov exponent (per forcing period) of each point on the section of "
+            "(x, v, z), and the spring's yield starts per period.",
     required_variables=frozenset({"x_tilde", "sticks", "n_slide_ends", "n_yield_starts",
-                                  "status"}),
+                                  "status", "response", "lyapunov"}),
     compute=_bifurcation_compute, check=_bifurcation_check,
     figures=(FigureSpec(plot=_draw("stickslip.paper.hysteretic",
                                    "plot_hysteretic_bifurcation")),)))
