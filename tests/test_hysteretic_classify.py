@@ -251,3 +251,37 @@ def test_attractors_refuse_bad_starts_and_route_the_linear_spring():
     grid = {"ics": ([-1.0, 1.0], [0.0]), "n_transient": 50, "n_record": 40}
     xr.testing.assert_identical(attractors(A, 0.6, ETA, alpha=1.0, u_y=3.0, **grid),
                                 attractors(A, 0.6, ETA, **grid))
+
+
+def test_jacobian_at_a_stuck_section_point_projects_dv():
+    """A section point inside a stick phase: dv is its support's (0), dx and dz move it
+    along the stick as central differences of simulate say."""
+    spring = {"alpha": 0.1, "u_y": 1.0}
+    a, om = 2.0, 0.1  # stick-slip with reversals and yields, stuck at forcing phase 0
+    par, y, fin = _section_state(a, om, 5, **spring)
+    assert fin[3] == 0 and fin[5] == 0  # stuck, elastic
+    T = 2 * math.pi / om
+    J = run_sections(par, y, 0.0, 0.0, T, [T]).jac[0]
+    assert np.all(J[:, 1] == 0.0)
+    h = 1e-6
+    for j in (0, 2):
+        e = np.zeros(3)
+        e[j] = h
+        fd = (_map(a, om, y + e, 1, **spring) - _map(a, om, y - e, 1, **spring)) / (2 * h)
+        np.testing.assert_allclose(J[:, j], fd, atol=2e-8 * max(1.0, np.abs(fd).max()))
+
+
+def test_neutral_limit_is_the_linear_classifiers():
+    """Frictionless at the golden ratio: quasi-periodic and neutral in both classifiers."""
+    om = (math.sqrt(5) - 1) / 2
+    lin = classify(A, om, 0.0, x0=1.0)
+    hyst = classify(A, om, 0.0, x0=1.0, alpha=1 - 1e-9, u_y=1e6)
+    assert lin.response == hyst.response == "quasi-periodic"
+    assert abs(hyst.lyapunov) < 1e-9 and hyst.settled_by == "exponents"
+    x, v = hyst.strobe.x.values, hyst.strobe.v.values
+    np.testing.assert_allclose(x**2 + v**2, 1.0, atol=1e-6)  # the circle, to 1 - alpha
+
+
+def test_batch_marks_the_elastic_family():
+    ds = classify_batch(A, [0.6, 0.9], ETA, n_transient=200, n_record=100, **CLAIM_SPRING)
+    assert ds.elastic_family.values.tolist() == [1, 0]

@@ -977,7 +977,7 @@ def classify_batch(a, Omega, eta, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=0.0,
     ``alpha``, ``u_y``, ``z0`` (broadcast with the others): the points whose spring
     yields are settled on the section of ``(x, v, z)`` (:func:`classify`), the others
     here, unchanged; the dataset then has them as coordinates and the located
-    orbits' ``orbit_x``, ``orbit_v``, ``orbit_z``.
+    orbits' ``orbit_x``, ``orbit_v``, ``orbit_z`` and ``elastic_family``.
 
     Raises
     ------

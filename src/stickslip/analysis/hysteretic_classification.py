@@ -516,7 +516,9 @@ def classify_batch_hysteretic(a, Omega, eta, model, *, x0, v0, phase0, linear, t
     others (``alpha = 1`` or ``u_y = inf``) by ``linear`` (the linear classifier's
     :func:`~stickslip.analysis.classification.classify_batch`), unchanged.  The
     dataset is the linear one's with ``alpha``, ``u_y`` and ``z0`` as coordinates, and
-    the located orbits' ``orbit_x``, ``orbit_v``, ``orbit_z`` (NaN where none).
+    the located orbits' ``orbit_x``, ``orbit_v``, ``orbit_z`` (NaN where none) and
+    ``elastic_family`` (1: a periodic response with no yield start, whose multiplier 1
+    along the plastic offset is left out of ``lyapunov``).
 
     Raises
     ------
@@ -559,6 +561,7 @@ def classify_batch_hysteretic(a, Omega, eta, model, *, x0, v0, phase0, linear, t
         ds = ds.drop_vars([c for c in ("x0", "v0", "phase0", *MODEL_ATTRS) if c in ds.coords])
         for k in ("orbit_x", "orbit_v", "orbit_z"):
             ds[k] = ("point", np.full(lin.size, np.nan))
+        ds["elastic_family"] = ("point", np.zeros(lin.size, dtype=np.int8))
         parts.append((lin, ds))
     idx = np.flatnonzero(hyst)
     if idx.size:
@@ -617,6 +620,11 @@ def _hysteretic_dataset(outs, a_, om_, eta_):
     final[:, eng.FINAL_MAX_ABS_SLIDE_END_X] = [o["max_abs_slide_end_x"] for o in outs]
     ds = _batch_dataset(out, {"final": final, "status": np.array([o["status"] for o in outs])},
                         a_, om_, eta_)
+    ds["elastic_family"] = ("point", np.array([o["family"] for o in outs], dtype=np.int8),
+                            {"long_name": "periodic with no yield start: one orbit of a "
+                                          "family, one per plastic offset z - u (1) or not (0)",
+                             "flag_values": np.array([0, 1], dtype=np.int8),
+                             "flag_meanings": "no yes", "units": "1"})
     orbit = np.array([o["orbit"] for o in outs]).reshape(n, 3)
     for j, k in enumerate(("orbit_x", "orbit_v", "orbit_z")):
         ds[k] = ("point", orbit[:, j], {"long_name": f"located orbit's {k[-1]} at forcing "
