@@ -245,7 +245,11 @@ def _safe_step(p, dp, b2):
     """The longest step over which g > 0 is proven from g, g' and |g''| <= b2."""
     if b2 <= 0.0:
         return math.inf if dp >= 0.0 else p / -dp
-    return (dp + math.sqrt(dp * dp + 2.0 * b2 * p)) / b2
+    r = math.sqrt(dp * dp + 2.0 * b2 * p)
+    if dp < 0.0:
+        # the same root, rationalised: dp + r cancels when b2 p << dp^2
+        return 2.0 * p / (r - dp)
+    return (dp + r) / b2
 
 
 @njit(cache=True)
