@@ -37,7 +37,8 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
         both configurations, and the spectrum's batch drivers), on a synthetic record.
     pwl : bool
         Also compile the engine that takes the system as data (the hysteretic spring's
-        :func:`stickslip.simulate` with every output, and the hybrid isolator of
+        :func:`stickslip.simulate` with every output, its classification on the
+        section of ``(x, v, z)`` with the tangent maps, and the hybrid isolator of
         :func:`stickslip.isolator_response` on a synthetic record).
 
     Returns
@@ -82,6 +83,9 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
 
         simulate(10.0, 0.6, 1 / 3, 50.0, alpha=0.1, u_y=1.0, dt=1.0, strobe_phase=0.0,
                  outputs=("events", "dense", "strobe", "slide_ends"))
+        # the section of (x, v, z): the tangent maps (kernels/pwl/tangent.py)
+        classify_batch([10.0], [0.9], 1 / 3, alpha=0.1, u_y=1.0, n_transient=2, n_record=16,
+                       progress=False)
         rec = Record("warmup", 0.01, 2.0 * np.sin(np.linspace(0.0, 20.0, 400)))
         isolator_response(rec, 2.0, 0.05, zeta=0.05, spring="bilinear", alpha=0.1, u_y=0.01,
                           dt=0.1)
