@@ -193,6 +193,7 @@ def plot_hysteretic_bifurcation(ds, ax=None):
         # -inf (an exact zero multiplier: a stick or yield start) is left out of the line
         axes[2].plot(p, np.where(np.isfinite(lam), lam, np.nan), color="k", lw=0.8)
         axes[2].axhline(0.0, color=GREY, lw=0.6)
+        axes[2].margins(y=0.15)
         axes[2].set_ylabel(r"$\lambda_{max}$")
     ax2.plot(p, ds.n_yield_starts.values / float(ds.attrs["n_record"]), color="k", lw=0.8)
     ax2.set_ylabel("yields\n/ period", fontsize=8)
