@@ -138,3 +138,34 @@ def test_a_damper_arriving_sticks_only_within_its_kinetic_bound(seed):
         got, _ = _kernel(b, q, v, ag, phase, np.zeros(4, dtype=bool), 1e-10 * 0.05)
         want = _reference(b, q, v, ag, phase, np.zeros(4, dtype=bool), 1e-10 * 0.05)
         np.testing.assert_array_equal(got, want)
+
+
+def test_a_contact_broken_loose_exactly_at_its_bound_departs():
+    """F_k = F_s and the force that would hold the contact exactly its bound (the instant
+    its break row fires): it departs (the force it needs is still growing), the
+    others, well inside their bounds, stick -- as in the reference."""
+    rng = np.random.default_rng(11)
+    n_depart = 0
+    for _ in range(60):
+        b0, q, v, ag, _, _ = _case(rng)
+        m = b0.matrices
+        Gm = np.asarray(m.G)
+        Mi = np.diag(1.0 / np.asarray(m.mass))
+        F = -m.K @ q - m.C @ v - m.mass * ag
+        lam = -np.linalg.solve(Gm @ Mi @ Gm.T, Gm @ Mi @ F)
+        e = int(rng.integers(0, 4))
+        f_s = 3.0 * np.abs(lam) + 1.0
+        f_s[e] = abs(lam[e])  # exactly at the bound, F_k = F_s
+        f_k = np.where(np.arange(4) == e, f_s, 0.6 * f_s)
+        weight = b0.total_mass * 9.80665
+        b = Building(MASSES, STIFF, damping=0.03, base_period=2.0, mu=f_k[0] / weight,
+                     mu_static=f_s[0] / weight,
+                     dampers=[(j, f_k[j + 1], f_s[j + 1]) for j in range(3)])
+        phase = np.zeros(4, dtype=np.int64)
+        broken = np.arange(4) == e
+        got, _ = _kernel(b, q, v, ag, phase, broken, 1e-10 * 0.05)
+        want = _reference(b, q, v, ag, phase, broken, 1e-10 * 0.05)
+        np.testing.assert_array_equal(got, want)
+        assert want[e] != 0 and np.all(np.delete(want, e) == 0)
+        n_depart += 1
+    assert n_depart == 60
