@@ -285,3 +285,17 @@ def test_neutral_limit_is_the_linear_classifiers():
 def test_batch_marks_the_elastic_family():
     ds = classify_batch(A, [0.6, 0.9], ETA, n_transient=200, n_record=100, **CLAIM_SPRING)
     assert ds.elastic_family.values.tolist() == [1, 0]
+
+
+@pytest.mark.parametrize("om", [0.6, 0.9])
+def test_budget_cut_record_is_labelled_as_the_linear_classifier_labels_it(om):
+    """A record still converging when the budget ends: the period it approaches, not
+    settled, by the same rule as the linear classifier (at a spring that never yields)."""
+    kw = {"n_transient": 10, "n_record": 16, "max_periods": 0}
+    lin = classify(A, om, ETA, **kw)
+    hyst = classify(A, om, ETA, alpha=1 - 1e-9, u_y=1e6, **kw)
+    assert (hyst.response, hyst.period, hyst.converged, hyst.settled_by) == \
+        (lin.response, lin.period, lin.converged, lin.settled_by)
+    assert abs(hyst.lyapunov - lin.lyapunov) < 1e-8
+    cut = classify(A, 0.9, ETA, **CLAIM_SPRING, **kw)  # the yielding cycle, 26 periods
+    assert (cut.response, cut.period, cut.converged) == ("slide", 1, False)

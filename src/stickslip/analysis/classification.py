@@ -48,8 +48,9 @@ from stickslip.model.metadata import MODEL_ATTRS
 from stickslip.model.system import System, as_system, common_periods
 
 from .responses import (LYAPUNOV_START, RESPONSE_CODES, RESPONSES, SETTLED_BY, SETTLED_CODES,
-                        Classification, _batch_dataset, _candidate_period,
-                        _correlation_dimension, _extent, _period, _recurrence_shrinks)
+                        Classification, _approached_period, _batch_dataset,
+                        _candidate_period, _correlation_dimension, _extent, _period,
+                        _recurrence_shrinks, _slow_approach)
 
 __all__ = ["RESPONSES", "RESPONSE_CODES", "SETTLED_BY", "SETTLED_CODES", "Classification",
            "classify", "classify_batch", "analyse_records"]
@@ -126,21 +127,9 @@ def analyse_records(P, jac, counts, status, *, Omega, tol, p_max, lyap_tol,
     # distance shrinks at the rate the exponent predicts (within half of it):
     # the smallest such p is the period of the limit.  The label is then an
     # extrapolation to the limit: such points keep converged = False.
-    steady = np.abs(lam1 - lam2) <= 0.05 * np.abs(lyap)
-    slow = (period == 0) & (lyap < 0) & (steady | (lyap < -2.0 / N))
-    q = max(N // 4, 2)
+    slow = (period == 0) & _slow_approach(lyap, lam1, lam2, N)
     for i in np.flatnonzero(slow):
-        predicted = lyap[i] * (N - q)
-        for p in range(1, min(p_max, q - 1) + 1):
-            d = np.max(np.abs(P[i, p:] - P[i, :-p]), axis=1)
-            early, late = d[:q].max(), d[-q:].max()
-            if late <= tol * scale[i]:
-                period[i] = p  # settled after all at this period
-                break
-            if late < early and abs(math.log(late / early) - predicted) <= \
-                    0.5 * abs(predicted):
-                period[i] = p
-                break
+        period[i] = _approached_period(P[i], lyap[i], tol * scale[i], p_max)
     settling = slow & (period > 0)
     stuck = status == eng.RUN_STUCK_FOREVER
     failed = ~np.isin(status, [eng.RUN_OK, eng.RUN_STUCK_FOREVER])

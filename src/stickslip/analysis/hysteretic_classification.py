@@ -46,8 +46,9 @@ from stickslip.solve.pwl_tangent import (restart_state, run_sections, section_ti
                                          start_phases, system_parameters)
 
 from .responses import (LYAPUNOV_START, RESPONSE_CODES, RESPONSES, SETTLED_BY, SETTLED_CODES,
-                        Classification, _batch_dataset, _candidate_period,
-                        _correlation_dimension, _extent, _period, _recurrence_shrinks)
+                        Classification, _approached_period, _batch_dataset,
+                        _candidate_period, _correlation_dimension, _extent, _period,
+                        _recurrence_shrinks, _slow_approach)
 
 __all__ = ["settle_hysteretic", "classify_hysteretic", "classify_batch_hysteretic"]
 
@@ -239,6 +240,11 @@ class _Record:
                                            if self.status == _RUN_OK else (math.nan,) * 3)
         c = self.counts[1:]
         self.stuck = (self.status == _RUN_OK and c[:, :3].sum() == 0 and r.final[3] == 0)
+        # still converging (the linear classifier's rule): the period it approaches
+        self.p_slow = 0
+        if self.period == 0 and _slow_approach(self.lyap, self.lam1, self.lam2, len(self.P)):
+            self.p_slow = _approached_period(self.P, self.lyap, o["tol"] * self.scale,
+                                             o["p_max"])
 
 
 def _label_periodic(out, n_stick):
@@ -315,7 +321,7 @@ def _exponents_settle(rec, o):
     chaos = lyap > o["lyap_tol"] and l1 > o["lyap_tol"] and l2 > o["lyap_tol"]
     neutral = (abs(l1) <= o["lyap_tol"] and abs(l2) <= o["lyap_tol"] and lyap <= o["lyap_tol"]
                and not (l1 < 0 and l2 < 0))
-    return rec.period == 0 and (chaos or neutral) and agree
+    return rec.period == 0 and rec.p_slow == 0 and (chaos or neutral) and agree
 
 
 def _assess(pm, rec, y, slide, out, prev_lyap):
@@ -328,13 +334,7 @@ def _assess(pm, rec, y, slide, out, prev_lyap):
         return SETTLED_CODES["stuck_forever"]
     if rec.period > 0:
         p = rec.period
-        c = rec.counts[-p:]
-        out["period"] = p
-        out["n_stick_per_period"] = int(round(c[:, 0].sum()))
-        out["n_reversals_per_period"] = int(round(c[:, 1].sum()))
-        out["multipliers"] = _multipliers(_monodromy(rec.jac[-p:]), rec.family)[0]
-        out["family"] = bool(rec.family)
-        _label_periodic(out, out["n_stick_per_period"])
+        _periodic_values(out, rec, p)
         # the orbit located; as the linear classifier, a period-1 record keeps its own
         # exponent and multipliers (the record's last maps), a longer one the orbit's
         nr = _newton(pm, y, slide, p, rec.scale, trajectory=False)
@@ -348,16 +348,33 @@ def _assess(pm, rec, y, slide, out, prev_lyap):
                 and (rec.lyap > o["lyap_tol"]) == (prev_lyap > o["lyap_tol"]))
         if same:
             return SETTLED_CODES["exponents"]
-    if rec.lyap <= o["lyap_tol"]:
+    cand = 0
+    if rec.p_slow:  # labelled by the period it approaches (not settled), Newton tries it
+        _periodic_values(out, rec, rec.p_slow)
+        cand = rec.p_slow
+    elif rec.lyap <= o["lyap_tol"]:
         P = rec.P[None]
         cand = int(_candidate_period(P, np.array([rec.scale]), o["p_max"])[0])
-        if cand > 0 and _recurrence_shrinks(P, cand, np.array([rec.scale]), o["tol"])[0]:
-            for d in (d for d in range(1, cand + 1) if cand % d == 0):
-                nr = _newton(pm, y, slide, d, rec.scale)
-                if nr["ok"]:
-                    _store_orbit(out, nr)
-                    return SETTLED_CODES["newton"]
+        if cand > 0 and not _recurrence_shrinks(P, cand, np.array([rec.scale]), o["tol"])[0]:
+            cand = 0
+    if cand > 0:
+        for d in (d for d in range(1, cand + 1) if cand % d == 0):
+            nr = _newton(pm, y, slide, d, rec.scale)
+            if nr["ok"]:
+                _store_orbit(out, nr)
+                return SETTLED_CODES["newton"]
     return 0
+
+
+def _periodic_values(out, rec, p):
+    """The record's verdict of a period-p response: counts, multipliers of its last maps."""
+    c = rec.counts[-p:]
+    out["period"] = p
+    out["n_stick_per_period"] = int(round(c[:, 0].sum()))
+    out["n_reversals_per_period"] = int(round(c[:, 1].sum()))
+    out["multipliers"] = _multipliers(_monodromy(rec.jac[-p:]), rec.family)[0]
+    out["family"] = bool(rec.family)
+    _label_periodic(out, out["n_stick_per_period"])
 
 
 def _record_values(out, rec, o):

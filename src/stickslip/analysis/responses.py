@@ -169,6 +169,33 @@ def _correlation_dimension(pts):
 
 
 
+def _slow_approach(lyap, lam1, lam2, N):
+    """Still converging: a contracting record (lambda < 0) whose exponent is the same on
+    both halves (within 5 %), or contracts faster than 2 / N per period."""
+    steady = np.abs(lam1 - lam2) <= 0.05 * np.abs(lyap)
+    return (lyap < 0) & (steady | (lyap < -2.0 / N))
+
+
+def _approached_period(P, lyap, thr, p_max):
+    """The period a slowly converging record ``P`` (N, d) approaches; 0 if none.
+
+    The first p whose recurrence distance is within ``thr`` over the last quarter, or
+    shrinks from the first quarter to the last at the rate the exponent ``lyap``
+    predicts (within half of it).
+    """
+    N = P.shape[0]
+    q = max(N // 4, 2)
+    predicted = lyap * (N - q)
+    for p in range(1, min(p_max, q - 1) + 1):
+        d = np.max(np.abs(P[p:] - P[:-p]), axis=1)
+        early, late = d[:q].max(), d[-q:].max()
+        if late <= thr:
+            return p  # settled after all at this period
+        if late < early and abs(math.log(late / early) - predicted) <= 0.5 * abs(predicted):
+            return p
+    return 0
+
+
 def _late_recurrence(P, p, q):
     """max over the last ``q`` samples of |P[n + p] - P[n]| (inf-norm), per point."""
     return np.max(np.abs(P[:, -q:] - P[:, -q - p:-p]), axis=(1, 2))
