@@ -60,6 +60,7 @@ class MultiContactRun(NamedTuple):
     energy_initial: float  #: kinetic + strain energy at the start
     n_transitions: int  #: every transition the law resolved (touches included)
     n_extrema: int  #: zeros of the quantities' rates walked
+    n_steps: int  #: steps of the flow
     dense: dict  #: q, v, a, a_abs (T x N), phase, force (T x n_c) at sample_times
 
 
@@ -113,7 +114,8 @@ def _validate_system(mass, K, C, G, f_kin, f_static):
 def _validate_outputs(outputs, N):
     if outputs is None:
         z = np.zeros((0, N))
-        return z, z.copy(), z.copy(), np.zeros(0), np.zeros(0, dtype=np.int64)
+        return (z, z.copy(), z.copy(), np.zeros(0), np.zeros(0, dtype=np.int64),
+                *_terms(z, z, z, np.zeros(0)))
     if not isinstance(outputs, dict) or not {"Dq", "Dv", "Da", "dg"} <= set(outputs):
         raise ParameterError("outputs must be a dict with arrays Dq, Dv, Da (n_q x N), dg")
     dg = np.ravel(np.array(outputs["dg"], dtype=np.float64))
@@ -127,7 +129,26 @@ def _validate_outputs(outputs, N):
     else:  # by kind: displacements, velocities, accelerations
         group = np.where(np.any(Da != 0, axis=1) | (dg != 0), 2,
                          np.where(np.any(Dv != 0, axis=1), 1, 0)).astype(np.int64)
-    return Dq, Dv, Da, dg, group
+    return (Dq, Dv, Da, dg, group, *_terms(Dq, Dv, Da, dg))
+
+
+def _terms(Dq, Dv, Da, dg):
+    """The quantities' non-zero terms: (kinds 0 q, 1 v, 2 q'', 3 a_g; index; coefficient;
+    each quantity's first term), so that the kernel sums only those."""
+    kinds, idx, coef, start = [], [], [], [0]
+    for j in range(dg.size):
+        for kd, D in enumerate((Dq, Dv, Da)):
+            for i in np.nonzero(D[j])[0]:
+                kinds.append(kd)
+                idx.append(i)
+                coef.append(D[j, i])
+        if dg[j] != 0:
+            kinds.append(3)
+            idx.append(0)
+            coef.append(dg[j])
+        start.append(len(kinds))
+    return (np.array(kinds, dtype=np.int64), np.array(idx, dtype=np.int64),
+            np.array(coef, dtype=np.float64), np.array(start, dtype=np.int64))
 
 
 def _certificate(m, K, C, G, active, outm):
@@ -349,4 +370,4 @@ def run_multi_contact(mass, K, C, G, f_kin, f_static, *, record=None, h_rec=None
         energy_strain_final=float(0.5 * q @ K @ q),
         energy_initial=float(0.5 * m @ (v0 * v0) + 0.5 * q0 @ K @ q0),
         n_transitions=int(obs[MO.OBS_N_EVENTS]), n_extrema=int(obs[MO.OBS_N_ZEROS]),
-        dense=dense)
+        n_steps=int(obs[MO.OBS_N_STEPS]), dense=dense)

@@ -27,6 +27,8 @@ _configure_cache()
 import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
+from . import flow as F  # noqa: E402
+
 #: At most this many contacts are resolved at one instant.
 MAX_AT_REST = 12
 #: Candidates (active sets) tried at one instant before giving up (3^8: every set of 8).
@@ -418,3 +420,42 @@ def _project(mass, G, R, k, y):
         for p in range(k):
             acc += G[R[p], i] * r[p]
         y[N + i] -= acc / mass[i]
+
+
+@njit(cache=True)
+def series_terms(M, N, y0, T, norm_m, h_cap):
+    """:func:`flow.taylor_terms` of a phase matrix of :func:`assemble_phase`'s shape.
+
+    The same terms and the same stopping rule, with the products done by blocks: the
+    q rows of M are ``q' = v`` (a copy), only the v rows are full (their F1 column is
+    zero: a_g enters through F0), the forcing's block is 2 x 2 and the constant's row
+    zero -- ``N (2 N + 2)`` products per term instead of ``(2 N + 3)^2``.
+    """
+    V0, F0, F1, ONE, d = state_layout(N)
+    ref = 0.0
+    for i in range(d):
+        T[0, i] = y0[i]
+        ref = max(ref, abs(y0[i]))
+    hp = 1.0
+    for j in range(1, F.N_TERMS):
+        inv = 1.0 / j
+        nj = 0.0
+        for i in range(N):
+            T[j, i] = T[j - 1, V0 + i] * inv
+            nj = max(nj, abs(T[j, i]))
+        for i in range(N):
+            acc = M[V0 + i, F0] * T[j - 1, F0] + M[V0 + i, ONE] * T[j - 1, ONE]
+            for k in range(2 * N):
+                acc += M[V0 + i, k] * T[j - 1, k]
+            T[j, V0 + i] = acc * inv
+            nj = max(nj, abs(T[j, V0 + i]))
+        f0 = (M[F0, F0] * T[j - 1, F0] + M[F0, F1] * T[j - 1, F1]) * inv
+        f1 = (M[F1, F0] * T[j - 1, F0] + M[F1, F1] * T[j - 1, F1]) * inv
+        T[j, F0] = f0
+        T[j, F1] = f1
+        T[j, ONE] = 0.0
+        nj = max(nj, max(abs(f0), abs(f1)))
+        hp *= h_cap
+        if j >= 2 and 2.0 * norm_m * h_cap <= j + 1 and nj * hp <= F.TAIL * ref:
+            return j + 1
+    return F.N_TERMS

@@ -87,7 +87,7 @@ def _set_piece(acc, k, h, y, F0):
 
 
 @njit(cache=True)
-def _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind):
+def _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind, mirror):
     """The event rows of the phase (``g > 0`` allowed); returns their count."""
     G, f_static, active = sysm[3], sysm[5], sysm[6]
     N = sysm[0].shape[0]
@@ -101,6 +101,7 @@ def _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind):
             touch[n] = False  # a tangential touch of the bound does not break it
             ev_el[n] = stuck[a]
             ev_kind[n] = ROW_BREAK
+            mirror[n] = 2.0 * f_static[stuck[a]] if sgn < 0.0 else 0.0
             n += 1
     for e in range(ph.shape[0]):
         if active[e] and ph[e] != 0:
@@ -111,6 +112,7 @@ def _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind):
             touch[n] = True  # w touching 0 ends the slide: the law decides
             ev_el[n] = e
             ev_kind[n] = ROW_SLIDE_END
+            mirror[n] = 0.0
             n += 1
     return n
 
@@ -136,15 +138,22 @@ def _rate_levels(rows, n_rows, M, y, lev):
 
 
 @njit(cache=True)
-def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev):
+def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev, mirror):
     """(status, s, index) of the earliest event exit in [0, h] (index -1: none).
 
-    :func:`loop._search` with the rates' rounding levels ``lev`` at a phase's start.
+    :func:`loop._search` with the rates' rounding levels ``lev`` at a phase's start;
+    ``mirror[k] = 2 F_s`` where row k is ``2 F_s`` less row k - 1 (0 elsewhere).
     """
     best = h
     who = -1
     for k in range(n_rows):
-        F.row_coefficients(T, T.shape[1], nt, rows[k], g)
+        if mirror[k] != 0.0:
+            # F_s + lambda after F_s - lambda: the same polynomial, mirrored about F_s
+            g[0] = mirror[k] - g[0]
+            for j in range(1, nt):
+                g[j] = -g[j]
+        else:
+            F.row_coefficients(T, T.shape[1], nt, rows[k], g)
         scale, _, b2, b3 = F.majorant(g, nt, best)
         tol_g = 64.0 * F.EPS * scale
         s0 = 0.0
@@ -203,13 +212,13 @@ def _record_events(sysm, t, y, ph, new_ph, ev_buf, n_ev, n_stick):
 
 @njit(cache=True)
 def _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows, touch, ev_el,
-                 ev_kind, qrows):
+                 ev_kind, mirror, qrows):
     """Assemble the phase ph: (ok, n_s, n_rows); ph_buf[0] holds the stuck list."""
     stuck = ph_buf[0]
     n_s = MC.stuck_list(ph, sysm[6], stuck)
     if not MC.assemble_phase(sysm, agc, fb, ph, stuck, n_s, M, lam, work):
         return False, n_s, 0
-    n_rows = _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind)
+    n_rows = _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind, mirror)
     MO.output_rows(outm, M, agc, sysm[0].shape[0], qrows)
     return True, n_s, n_rows
 
@@ -221,10 +230,11 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     ``sysm = (mass, K, C, G, f_kin, f_static, active, flags)`` (``flags[0]``: C is not
     zero); ``frc = (acc, fpar)``: the record's dimensionless samples with a zero
     appended (``fpar[FP_H]`` apart) or the harmonic's ``FP_AMP, FP_OM, FP_PHASE``;
-    ``outm = (Dq, Dv, Da, dg, group)`` the output quantities; ``cert`` the rest
-    certificate's constants (:func:`multi_observe.rest_for_good`); ``y`` the
-    augmented start (q, v set; overwritten by the end state); ``ctl`` the controls
-    (``CT_*``).  Events go into ``ev_buf`` (``N_EV_COLS``, doubled as needed), samples
+    ``outm = (Dq, Dv, Da, dg, group, kinds, idx, coef, start)`` the output quantities
+    (their matrices, groups, and non-zero terms: :func:`multi_observe.observe_step`);
+    ``cert`` the rest certificate's constants (:func:`multi_observe.rest_for_good`);
+    ``y`` the augmented start (q, v set; overwritten by the end state); ``ctl`` the
+    controls (``CT_*``).  Events go into ``ev_buf`` (``N_EV_COLS``, doubled as needed), samples
     at the sorted ``dense_t`` into ``dense_buf``; ``res = (obs, e_fric, peaks, peak_t,
     n_stick, ph_out)`` gets the observations.
 
@@ -251,6 +261,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     ev_el = np.zeros(n_max_rows, dtype=np.int64)
     ev_kind = np.zeros(n_max_rows, dtype=np.int64)
     lev = np.zeros(n_max_rows)
+    mirror = np.zeros(n_max_rows)
     n_q = peaks.shape[0]
     qrows = np.zeros((max(n_q, 1), d))
     ph_buf = np.zeros((1, max(n_c, 1)), dtype=np.int64)
@@ -260,7 +271,10 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     gq = np.zeros(F.N_TERMS)
     dq = np.zeros(F.N_TERMS)
     U = np.zeros((3, d))
+    owork = (gq, dq, U, np.zeros((F.N_TERMS, N)))
+    terms = (outm[5], outm[6], outm[7], outm[8])
     conv = np.zeros(2 * F.N_TERMS)
+    ubuf = np.zeros((F.N_TERMS, N))
     y_old = np.zeros(d)
     ys = np.zeros(d)
     q_inf = np.zeros(N)
@@ -296,7 +310,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     for e in range(n_c):
         ph[e] = new_ph[e]
     ok, n_s, n_rows = _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows,
-                                   touch, ev_el, ev_kind, qrows)
+                                   touch, ev_el, ev_kind, mirror, qrows)
     if not ok:
         return RUN_DEGENERATE, n_ev, ev_buf, i_d
     _rate_levels(rows, n_rows, M, y, lev)
@@ -316,22 +330,23 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
         for i in range(d):
             y_old[i] = y[i]
         h_cap = min(F.STEP_NORM / max(norm_m, 1e-300), t_end - t, t_brk - t)
-        nt = F.taylor_terms(M, d, y, T, norm_m, h_cap)
+        nt = MC.series_terms(M, N, y, T, norm_m, h_cap)
         h = min(F.step_length(T, d, nt, norm_m), h_cap)
-        out, s, k = _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev)
+        out, s, k = _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev,
+                            mirror)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
             break
         i_d = MO.sample_into(T, nt, t, s, dense_t, dense_buf, i_d, M, lam, ph, sysm, stuck,
                              agc, ys)
-        okw, zeros = MO.observe_step(M, T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq,
-                                     U)
+        okw, zeros = MO.observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks,
+                                     peak_t, owork)
         obs[MO.OBS_N_ZEROS] += zeros
         if not okw:
             status = RUN_ROOT_BUDGET
             break
         F.state_at(T, d, nt, s, y)
-        MO.step_energies(sysm, agc, T, nt, s, ph, y_old, y, obs, e_fric, conv)
+        MO.step_energies(sysm, agc, T, nt, s, ph, y_old, y, obs, e_fric, conv, ubuf)
         if k < 0 and h == t_end - t:
             t = t_end
             break
@@ -378,7 +393,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
             ph[e] = new_ph[e]
         n_all += 1
         ok, n_s, n_rows = _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows,
-                                       touch, ev_el, ev_kind, qrows)
+                                       touch, ev_el, ev_kind, mirror, qrows)
         if not ok:
             status = RUN_DEGENERATE
             break
@@ -397,6 +412,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     obs[MO.OBS_T_REST] = t
     obs[MO.OBS_RESTED] = 1.0 if rested else 0.0
     obs[MO.OBS_N_EVENTS] = n_all
+    obs[MO.OBS_N_STEPS] = n_steps
     for e in range(n_c):
         ph_out[e] = ph[e]
     if rested and i_d < dense_t.shape[0]:
@@ -410,6 +426,7 @@ def _free_tail(sysm, agc, M, lam, ph, stuck, norm_m, y0, t0, dense_t, dense_buf,
                max_steps, T, ys):
     """Samples after the rest for good: the all-stuck flow, no event can occur."""
     d = y0.shape[0]
+    N = sysm[0].shape[0]
     y = y0.copy()
     t = t0
     t_last = dense_t[dense_t.shape[0] - 1]
@@ -417,7 +434,7 @@ def _free_tail(sysm, agc, M, lam, ph, stuck, norm_m, y0, t0, dense_t, dense_buf,
         if i_d >= dense_t.shape[0]:
             break
         h_cap = min(F.STEP_NORM / max(norm_m, 1e-300), t_last - t)
-        nt = F.taylor_terms(M, d, y, T, norm_m, h_cap)
+        nt = MC.series_terms(M, N, y, T, norm_m, h_cap)
         h = min(F.step_length(T, d, nt, norm_m), h_cap)
         i_d = MO.sample_into(T, nt, t, h, dense_t, dense_buf, i_d, M, lam, ph, sysm, stuck,
                              agc, ys)

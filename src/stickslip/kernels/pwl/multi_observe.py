@@ -41,7 +41,8 @@ OBS_T_REST = 3
 OBS_RESTED = 4
 OBS_N_EVENTS = 5  # every transition, recorded or not
 OBS_N_ZEROS = 6  # extrema walked
-N_OBS = 7
+OBS_N_STEPS = 7  # steps of the flow
+N_OBS = 8
 
 
 @njit(cache=True)
@@ -178,16 +179,59 @@ def _rounding_terms(M, T, U):
 
 
 @njit(cache=True)
-def observe_step(M, T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq, U):
+def _acceleration_terms(M, T, nt, N, A):
+    """A[k, i]: the coefficients of q_i'' on the step, ``(k + 1) T[k + 1, v_i]`` (the
+    derivative of v's polynomial), the last one ``M[v_i] . T[nt - 1]``."""
+    V0 = N
+    d = T.shape[1]
+    for k in range(nt - 1):
+        for i in range(N):
+            A[k, i] = (k + 1) * T[k + 1, V0 + i]
+    for i in range(N):
+        acc = 0.0
+        for c in range(d):
+            acc += M[V0 + i, c] * T[nt - 1, c]
+        A[nt - 1, i] = acc
+
+
+@njit(cache=True)
+def _quantity_coefficients(terms, j, T, A, nt, N, agc, gq):
+    """gq = the step polynomial of Q_j from its non-zero terms (``terms``: kinds 0 q,
+    1 v, 2 q'', 3 a_g; their index, coefficient, and each quantity's first term)."""
+    kinds, idx, coef, start = terms
+    for k in range(nt):
+        gq[k] = 0.0
+    for p in range(start[j], start[j + 1]):
+        kd = kinds[p]
+        c = coef[p]
+        if kd == 2:
+            i = idx[p]
+            for k in range(nt):
+                gq[k] += c * A[k, i]
+            continue
+        col = idx[p] if kd == 0 else (N + idx[p] if kd == 1 else 2 * N)
+        if kd == 3:
+            c *= agc
+        for k in range(nt):
+            gq[k] += c * T[k, col]
+
+
+@njit(cache=True)
+def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, work):
     """Peaks of every quantity over a step [t, t + s] of the series T (phase M).
 
+    ``terms`` the quantities' non-zero terms (:func:`_quantity_coefficients`),
+    ``qrows`` their rows (for the rounding levels), ``work = (gq, dq, U, A)``.
     Returns ``(ok, zeros)``: ok False where a root walk ran out of iterations.
     """
-    d = T.shape[1]
+    gq, dq, U, A = work
+    N = A.shape[1]
     zeros = 0
     have_u = False
+    if peaks.shape[0] > 0:
+        _acceleration_terms(M, T, nt, N, A)
     for j in range(peaks.shape[0]):
-        F.row_coefficients(T, d, nt, qrows[j], gq)
+        _quantity_coefficients(terms, j, T, A, nt, N, agc, gq)
         _peak(peaks, peak_t, j, gq[0], t)
         p, _, _ = F.poly_value(gq, nt, s)
         _peak(peaks, peak_t, j, p, t + s)
@@ -207,10 +251,10 @@ def observe_step(M, T, nt, s, t, qrows, root_tol, peaks, peak_t, gq, dq, U):
 
 
 @njit(cache=True)
-def step_energies(sysm, agc, T, nt, s, ph, y0, y1, obs, e_fric, conv):
+def step_energies(sysm, agc, T, nt, s, ph, y0, y1, obs, e_fric, conv, ubuf):
     """Add one step's energies (exact on the series T over [0, s]) to obs and e_fric.
 
-    ``conv`` is a buffer of 2 N_TERMS coefficients.
+    ``conv`` is a buffer of 2 N_TERMS coefficients, ``ubuf`` one of N_TERMS x N.
     """
     mass, C, G, f_kin, active = sysm[0], sysm[2], sysm[3], sysm[4], sysm[6]
     N = mass.shape[0]
@@ -218,25 +262,38 @@ def step_energies(sysm, agc, T, nt, s, ph, y0, y1, obs, e_fric, conv):
     # input: -int a_g (Mass v . 1); a_g = agc Y[F0] and Mass v . 1 are step polynomials
     for m in range(2 * nt - 1):
         conv[m] = 0.0
+    n_a = 0  # a_g's terms (two under a record)
+    for j in range(nt):
+        if T[j, F0] != 0.0:
+            n_a = j + 1
     for k in range(nt):
         pk = 0.0
         for i in range(N):
             pk += mass[i] * T[k, V0 + i]
-        for j in range(nt):
+        for j in range(n_a):
             conv[j + k] += agc * T[j, F0] * pk
     acc = _integral(conv, 2 * nt - 1, s)
     obs[OBS_E_IN] -= acc
     obs[OBS_E_GROSS] += abs(acc)
     if sysm[7][0] != 0.0:  # damping int v^T C v (C not zero)
-        for m in range(2 * nt - 1):
-            conv[m] = 0.0
-        for k in range(nt):
+        for k in range(nt):  # u_k = C v_k
             for i in range(N):
                 ci = 0.0
                 for r in range(N):
                     ci += C[i, r] * T[k, V0 + r]
-                for j in range(nt):
-                    conv[j + k] += T[j, V0 + i] * ci
+                ubuf[k, i] = ci
+        for m in range(2 * nt - 1):
+            # c_m = sum_{j+k=m} v_j . u_k = v_j . C v_k, symmetric in (j, k)
+            acc = 0.0
+            lo = max(0, m - nt + 1)
+            for j in range(lo, (m + 1) // 2):
+                for i in range(N):
+                    acc += T[j, V0 + i] * ubuf[m - j, i]
+            acc *= 2.0
+            if m % 2 == 0:
+                for i in range(N):
+                    acc += T[m // 2, V0 + i] * ubuf[m // 2, i]
+            conv[m] = acc
         obs[OBS_E_DAMP] += _integral(conv, 2 * nt - 1, s)
     for e in range(ph.shape[0]):  # friction F_k |w| = F_k sigma w while sliding
         if active[e] and ph[e] != 0:
