@@ -399,6 +399,21 @@ def test_the_law_at_rest_is_the_references_and_the_bounded_minimum():
         np.testing.assert_allclose(f, opt.x, atol=1e-6)
 
 
+def test_a_falling_row_with_a_rounding_curvature_has_no_false_exit():
+    """A stuck contact's F_s - lambda falling linearly, its curvature at rounding level
+    (the projection P of a stiff phase): no zero before p / |p'| (the step bound's root
+    once cancelled to 0, and the walk reported an exit at the step's end)."""
+    from stickslip.kernels.pwl import flow as F
+
+    g = np.array([1.31960674e-01, -2.27770264e-01, -6.26879636e-19])
+    h = 0.23150959276833816
+    _, _, b2, b3 = F.majorant(g, 3, h)
+    out, s = F.first_exit(g, 3, 0.0, h, b2, b3, False, 1e-13, 64 * F.EPS * 0.36)
+    assert out == F.NO_EXIT and s == h
+    out, s = F.first_exit(g, 3, 0.0, 1.0, b2, b3, False, 1e-13, 64 * F.EPS * 0.36)
+    assert out == F.EXIT and s == pytest.approx(-g[0] / g[1], rel=1e-12)
+
+
 # -------------------------------------------------------------------- bad input
 @pytest.mark.parametrize("change,name", [
     ({"mass": [1.0, -1.0]}, "mass"),
