@@ -347,23 +347,38 @@ def _assess(pm, rec, y, slide, out, prev_lyap):
         same = (abs(rec.lyap - prev_lyap) <= max(o["exp_rtol"] * abs(rec.lyap), o["lyap_tol"])
                 and (rec.lyap > o["lyap_tol"]) == (prev_lyap > o["lyap_tol"]))
         if same:
+            # a neutral exponent is also what an orbit with a multiplier near the unit
+            # circle shows in a short record: Newton tries a shrinking recurrence first
+            if rec.lyap <= o["lyap_tol"] and _try_newton(pm, rec, y, slide, out,
+                                                         _shrinking_candidate(rec, o)):
+                return SETTLED_CODES["newton"]
             return SETTLED_CODES["exponents"]
     cand = 0
     if rec.p_slow:  # labelled by the period it approaches (not settled), Newton tries it
         _periodic_values(out, rec, rec.p_slow)
         cand = rec.p_slow
     elif rec.lyap <= o["lyap_tol"]:
-        P = rec.P[None]
-        cand = int(_candidate_period(P, np.array([rec.scale]), o["p_max"])[0])
-        if cand > 0 and not _recurrence_shrinks(P, cand, np.array([rec.scale]), o["tol"])[0]:
-            cand = 0
-    if cand > 0:
-        for d in (d for d in range(1, cand + 1) if cand % d == 0):
-            nr = _newton(pm, y, slide, d, rec.scale)
-            if nr["ok"]:
-                _store_orbit(out, nr)
-                return SETTLED_CODES["newton"]
-    return 0
+        cand = _shrinking_candidate(rec, o)
+    return SETTLED_CODES["newton"] if _try_newton(pm, rec, y, slide, out, cand) else 0
+
+
+def _shrinking_candidate(rec, o):
+    """The period to try Newton's method at: the best late recurrence, where it shrinks."""
+    P, scale = rec.P[None], np.array([rec.scale])
+    cand = int(_candidate_period(P, scale, o["p_max"])[0])
+    if cand > 0 and not _recurrence_shrinks(P, cand, scale, o["tol"])[0]:
+        return 0
+    return cand
+
+
+def _try_newton(pm, rec, y, slide, out, cand):
+    """Newton's method at every divisor of ``cand``, smallest first; True when located."""
+    for d in (d for d in range(1, cand + 1) if cand % d == 0):
+        nr = _newton(pm, y, slide, d, rec.scale)
+        if nr["ok"]:
+            _store_orbit(out, nr)
+            return True
+    return False
 
 
 def _periodic_values(out, rec, p):
