@@ -11,6 +11,7 @@ import pytest
 from scipy.optimize import minimize_scalar
 from reference_hysteretic import reference_run
 from scene_checks import assert_one_line_config_errors
+from test_cli import assert_one_line_error, main_run
 
 from stickslip import classify
 from stickslip.model import io
@@ -166,6 +167,20 @@ def test_bad_scene_settings_are_refused_before_any_job():
         ({**base, "p_max": 0}, "scenes.s.p_max", ""),
         ({**base, "samples_per_tau": 0.5}, "scenes.s.samples_per_tau", ""),
     ])
+
+
+@pytest.mark.parametrize("scene, key, text", [
+    ({"kind": "hysteretic_response_map", "z0": 0.3}, "scenes.bad.z0", "|z0| must be <= u_y"),
+    ({"kind": "hysteretic_bifurcation", "swept": "z0", "range": [-2.0, 0.0]},
+     "scenes.bad.range", "values must be >= -1.0"),
+])
+def test_check_config_refuses_a_bad_plastic_state_in_one_line(tmp_path, scene, key, text):
+    """``stickslip check-config`` (what ``make study`` runs before any job): exit 2."""
+    import yaml
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump({"scenes": {"bad": scene}}))
+    assert_one_line_error(main_run("check-config", str(path)), 2, key, text)
 
 
 @pytest.mark.parametrize("kw, name", [({"p_max": 0}, "p_max"), ({"n_record": 3}, "n_record"),
