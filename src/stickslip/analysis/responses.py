@@ -67,7 +67,10 @@ class Classification:
         Floquet multipliers (eigenvalues of the monodromy matrix over ``period``);
         ``max |m| < 1`` is a stable orbit.  **NaN when not periodic** (quasi-periodic,
         chaotic, undetermined: no orbit to take them of); for ``stick`` the sticking
-        map's ``1`` and ``0``.
+        map's ``1`` and ``0``.  Shape (3,) for a yielding spring, on (x, v, z): an orbit
+        with no yield start lists the two of (x, v) at its plastic offset and then the 1
+        along the offset, which ``lyapunov`` leaves out
+        (:mod:`stickslip.analysis.hysteretic_classification`).
     n_distinct : int
         Distinct Poincare points at resolution ``tol`` times the record's scale
         (about ``period`` for a periodic orbit; about the record's length otherwise).
@@ -82,7 +85,8 @@ class Classification:
         ``recurrence``, ``newton`` or ``exponents``.  False: the label is the last
         record's verdict, not confirmed within ``max_periods``/``max_events``.
     strobe : xarray.Dataset
-        The last record's Poincare points ``x(n)``, ``v(n)`` (not in the repr).
+        The last record's Poincare points ``x(n)``, ``v(n)`` (and ``z(n)`` for a
+        yielding spring; not in the repr).
     periods_simulated : int
         Base forcing periods simulated in all, Newton's runs included.
     settled_by : str
