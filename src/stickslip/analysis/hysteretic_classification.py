@@ -41,6 +41,8 @@ import math
 
 import numpy as np
 
+from stickslip.kernels import engine as eng
+from stickslip.kernels.pwl import layout as L
 from stickslip.model.params import ParameterError
 from stickslip.solve.pwl_tangent import (restart_state, run_sections, section_times,
                                          start_phases, system_parameters)
@@ -55,7 +57,7 @@ __all__ = ["settle_hysteretic", "classify_hysteretic", "classify_batch_hystereti
 #: Start vector of the tangent iteration on (x, v, z) (off the maps' kernels).
 LYAPUNOV_START_3 = (0.6, 0.64, 0.48)
 _BLOCK_GROWTH = 8  # the longest extension block, in records (as the linear classifier)
-_RUN_OK = 0
+_RUN_OK = eng.RUN_OK  # the engine's runs share the paper's kernel's status codes
 
 
 def _reduced(J):
@@ -134,9 +136,9 @@ class _PointMap:
         """A state moved onto its start phase's set (v = x_B' stuck, z = +-u_y yielding)."""
         ph, sg = start_phases(self.par, y, 0.0, self.phase_a)
         y = y.copy()
-        if ph[0] == 0:
-            y[1] = self.par[1] * (self.par[0] * math.cos(0.0))
-        if ph[1] == 1:
+        if ph[0] == L.STICK:
+            y[1] = self.par[L.P_OM] * (self.par[L.P_A] * math.cos(0.0))  # as the engine
+        if ph[1] == L.YIELDING:
             y[2] = sg[1] * self.system.u_y
         return y
 
@@ -171,7 +173,8 @@ def _newton(pm, y, slide, p, scale, *, trajectory=True):
         elif not np.array_equal(seq, seq0):
             break  # another branch of the piecewise-smooth map
         M = _monodromy(r.jac[1:])
-        family = seq[:, 3].sum() == 0 and start_phases(pm.par, y, 0.0, pm.phase_a)[0][1] == 0
+        family = (seq[:, 3].sum() == 0
+                  and start_phases(pm.par, y, 0.0, pm.phase_a)[0][1] == L.ELASTIC)
         resid = S[p] - S[0]
         rnorm = np.abs(resid).max()
         if rnorm <= thr:
@@ -239,7 +242,8 @@ class _Record:
         self.lyap, self.lam1, self.lam2 = (_record_exponents(self.jac, self.family)
                                            if self.status == _RUN_OK else (math.nan,) * 3)
         c = self.counts[1:]
-        self.stuck = (self.status == _RUN_OK and c[:, :3].sum() == 0 and r.final[3] == 0)
+        self.stuck = (self.status == _RUN_OK and c[:, :3].sum() == 0
+                      and r.final[3] == L.STICK)
         # still converging (the linear classifier's rule): the period it approaches
         self.p_slow = 0
         if self.period == 0 and _slow_approach(self.lyap, self.lam1, self.lam2, len(self.P)):
