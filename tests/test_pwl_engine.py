@@ -162,12 +162,16 @@ def test_bad_spring_parameters_are_refused_before_any_work(kw, name):
         simulate(10.0, 0.6, 1 / 3, 10.0, **kw)
 
 
-def test_analyses_without_the_spring_refuse_a_yielding_system():
-    s = System(10.0, 0.6, 1 / 3, alpha=0.1, u_y=1.0)
+def test_a_yielding_system_value_is_classified_as_its_keywords():
+    """classify(System) and classify(a, Omega, eta, alpha=, u_y=) are one analysis."""
+    s = System(10.0, 0.9, 1 / 3, alpha=0.1, u_y=1.0)
     assert s.kernel_kind == "hysteretic" and not s.is_paper_model
-    for call in (lambda: stickslip.classify(s), lambda: stickslip.attractors(s)):
-        with pytest.raises(ParameterError, match="linear spring only"):
-            call()
+    by_value = stickslip.classify(s, n_transient=100, n_record=40)
+    by_keywords = stickslip.classify(10.0, 0.9, 1 / 3, alpha=0.1, u_y=1.0, n_transient=100,
+                                     n_record=40)
+    assert (by_value.response, by_value.period) == (by_keywords.response, by_keywords.period)
+    assert by_value.lyapunov == by_keywords.lyapunov
+    assert by_value.multipliers.shape == (3,)  # the section of (x, v, z)
 
 
 def test_status_codes_are_the_paper_kernels():
