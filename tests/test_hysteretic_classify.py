@@ -91,7 +91,7 @@ def test_jacobian_at_a_yielding_section_point_projects_dz():
         np.testing.assert_allclose(J[:, j], fd, atol=1e-7)
 
 
-@pytest.mark.parametrize("om", [0.6, 0.09, 0.9])
+@pytest.mark.parametrize("om", [0.6, 0.09, 0.9, 0.99])
 def test_spring_that_never_yields_is_the_linear_classifier(om):
     """alpha = 1 - 1e-9, u_y = 1e6: the exponents of the linear model, to 1e-8; the
     plastic offset z - u is then a family of orbits (the multiplier 1)."""
@@ -150,6 +150,22 @@ def test_claimed_yielding_cycle():
         other = classify_batch(A, 0.9, ETA, z0=z0, **CLAIM_SPRING)
         yo = np.array([float(other[k][0]) for k in ("orbit_x", "orbit_v", "orbit_z")])
         np.testing.assert_allclose(yo, y, atol=1e-9)
+
+
+@pytest.mark.parametrize("z0", [-0.5, 0.0, 0.5])
+def test_elastic_cycle_is_the_linear_cycle_translated(z0):
+    """While elastic, r = u + (1 - alpha) w: xi = x + (1 - alpha) w obeys the linear
+    spring's equation, so the elastic cycle at Omega = 0.6 is the paper's cycle in
+    (xi, v) for every plastic offset, with the paper's multipliers."""
+    lin = classify(A, 0.6, ETA)
+    c = classify(A, 0.6, ETA, z0=z0, **CLAIM_SPRING)
+    np.testing.assert_allclose(np.sort_complex(c.multipliers[:2]),
+                               np.sort_complex(lin.multipliers), atol=1e-9)
+    assert abs(c.lyapunov - lin.lyapunov) < 1e-9
+    w = c.strobe.z.values - c.strobe.x.values
+    xi = c.strobe.x.values + (1 - CLAIM_SPRING["alpha"]) * w
+    np.testing.assert_allclose(xi, lin.strobe.x.values, atol=1e-9)
+    np.testing.assert_allclose(c.strobe.v.values, lin.strobe.v.values, atol=1e-9)
 
 
 def test_elastic_cycle_keeps_its_offset():
@@ -299,3 +315,16 @@ def test_budget_cut_record_is_labelled_as_the_linear_classifier_labels_it(om):
     assert abs(hyst.lyapunov - lin.lyapunov) < 1e-8
     cut = classify(A, 0.9, ETA, **CLAIM_SPRING, **kw)  # the yielding cycle, 26 periods
     assert (cut.response, cut.period, cut.converged) == ("slide", 1, False)
+
+
+def test_stuck_for_ever_while_the_spring_yields():
+    """a = 0.2, Omega = 0.5: |f_req| <= a Omega^2 + alpha |u| + (1 - alpha) u_y < 1 once
+    stuck, so the block sticks for ever while B drags the spring through its yield."""
+    spring = {"alpha": 0.1, "u_y": 0.05}
+    c = classify(0.2, 0.5, ETA, n_transient=20, n_record=16, **spring)
+    assert (c.response, c.period, c.settled_by, c.lyapunov) == ("stick", 1, "stuck_forever",
+                                                                0.0)
+    T = 2 * math.pi / 0.5
+    tr = simulate(0.2, 0.5, ETA, 36 * T, transient=20 * T, **spring)
+    kinds = set(tr.events["kind"])
+    assert "yield_start" in kinds and not kinds & {"stick_start", "stick_end", "reversal"}
