@@ -27,6 +27,9 @@ _configure_cache()
 import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
+# numpy's error model: no ZeroDivisionError branch after every division (every divisor
+# here is non-zero for valid input: masses, Cholesky pivots, term counts)
+
 from . import flow as F  # noqa: E402
 
 #: At most this many contacts are resolved at one instant.
@@ -40,13 +43,13 @@ LAW_TOO_MANY = 1  # more than MAX_AT_REST contacts at rest
 LAW_NO_SET = 2  # no consistent active set within MAX_CANDIDATES
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def state_layout(n):
     """Indices (V0, F0, F1, ONE, d) of the augmented state of n degrees of freedom."""
     return n, 2 * n, 2 * n + 1, 2 * n + 2, 2 * n + 3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cholesky(A, k):
     """A[:k, :k] = L L^T in place (L in the lower triangle); False if not positive."""
     for j in range(k):
@@ -65,7 +68,7 @@ def cholesky(A, k):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cholesky_solve(Lf, k, b):
     """b[:k] = (L L^T)^-1 b[:k] for the factor of :func:`cholesky`."""
     for i in range(k):
@@ -80,7 +83,7 @@ def cholesky_solve(Lf, k, b):
         b[i] = s / Lf[i, i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def stuck_list(ph, active, stuck):
     """stuck[:n] = the active contacts with phase 0, in order; returns n."""
     n = 0
@@ -91,7 +94,7 @@ def stuck_list(ph, active, stuck):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _constraint_solve(mass, G, stuck, n_s, Wf, X):
     """X[:n_s] = W_S^-1 G_S Mi (W_S factored into Wf); False if W_S is singular."""
     N = mass.shape[0]
@@ -113,7 +116,7 @@ def _constraint_solve(mass, G, stuck, n_s, Wf, X):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def assemble_phase(sysm, agc, forcing_block, ph, stuck, n_s, M, lam, work):
     """The phase matrix M and the stuck forces' rows ``lam[:n_s]`` of the phase ``ph``.
 
@@ -168,7 +171,7 @@ def assemble_phase(sysm, agc, forcing_block, ph, stuck, n_s, M, lam, work):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _force_rows(A, n_rows, sysm, agc, sgn, out, r0):
     """out[r0 + r] (q, v, F0 columns) = sgn A[r] (K, C, Mass agc): the rows of -+A F."""
     mass, K, C = sysm[0], sysm[1], sysm[2]
@@ -189,7 +192,7 @@ def _force_rows(A, n_rows, sysm, agc, sgn, out, r0):
         out[r0 + r, F0] = sgn * am * agc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _order(code, k, leaving, digits):
     """Digits of ``code`` (base 3, the first contact most significant: 0, +1, -1) and
     its order: the number of contacts departing, less those just broken loose."""
@@ -205,7 +208,7 @@ def _order(code, k, leaving, digits):
     return o
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _try_set(W, a_free, b, leaving, k, mo, tol, f, a, Ws, rhs, idx):
     """Whether the active set ``mo`` solves the law; f and a are then its solution."""
     n_in = 0
@@ -248,7 +251,7 @@ def _try_set(W, a_free, b, leaving, k, mo, tol, f, a, Ws, rhs, idx):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def resolve_at_rest(W, a_free, b, leaving, k, f, a, modes):
     """The friction law for k contacts at rest: modes[i] 0 (sticks) or the sign it departs.
 
@@ -293,7 +296,7 @@ def resolve_at_rest(W, a_free, b, leaving, k, f, a, modes):
     return LAW_NO_SET
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _at_rest_set(sysm, y, ph, vtol, R, F):
     """R[:k] = the contacts at rest (stuck, or |g_e . v| <= vtol); adds to F.
 
@@ -326,7 +329,7 @@ def _at_rest_set(sysm, y, ph, vtol, R, F):
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def resolve_event(sysm, y, ag, vtol, ph, broken, new_ph):
     """The phase after an event: every contact at rest resolved together.
 
@@ -396,7 +399,7 @@ def resolve_event(sysm, y, ag, vtol, ph, broken, new_ph):
     return LAW_OK
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _project(mass, G, R, k, y):
     """v -= Mi G_R^T W_R^-1 G_R v: the contacts R at rest to the last bit."""
     N = mass.shape[0]
@@ -422,7 +425,7 @@ def _project(mass, G, R, k, y):
         y[N + i] -= acc / mass[i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def series_terms(M, N, y0, T, norm_m, h_cap):
     """:func:`flow.taylor_terms` of a phase matrix of :func:`assemble_phase`'s shape.
 

@@ -34,6 +34,9 @@ _configure_cache()
 
 from numba import njit  # noqa: E402
 
+# numpy's error model: no ZeroDivisionError branch after every division (every divisor
+# here is non-zero for valid input: masses, Cholesky pivots, term counts)
+
 from . import flow as F  # noqa: E402
 from . import layout as L  # noqa: E402
 from . import multi_contacts as MC  # noqa: E402
@@ -62,7 +65,7 @@ ROW_BREAK = 1
 N_EV_COLS = 4  # t, element, code (layout.EV_*), g_e . q
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _forcing_block(fpar):
     """(agc, 2 x 2 block): a_g = agc F0, and the flow of (F0, F1)."""
     fb = np.zeros((2, 2))
@@ -75,7 +78,7 @@ def _forcing_block(fpar):
     return -om * om, fb
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _set_piece(acc, k, h, y, F0):
     """(G0, G1) of sample interval k; zero once past the record."""
     if k + 1 < acc.shape[0]:
@@ -86,7 +89,7 @@ def _set_piece(acc, k, h, y, F0):
         y[F0 + 1] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind, mirror):
     """The event rows of the phase (``g > 0`` allowed); returns their count."""
     G, f_static, active = sysm[3], sysm[5], sysm[6]
@@ -117,7 +120,7 @@ def _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind, mirror):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rate_levels(rows, n_rows, M, y, lev):
     """lev[k]: the rounding level of row k's rate c . (M y) at y (64 eps sum |c| |M| |y|).
 
@@ -137,7 +140,7 @@ def _rate_levels(rows, n_rows, M, y, lev):
         lev[k] = 64.0 * F.EPS * acc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev, mirror):
     """(status, s, index) of the earliest event exit in [0, h] (index -1: none).
 
@@ -181,7 +184,7 @@ def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev, mirror):
     return F.EXIT if who >= 0 else F.NO_EXIT, best, who
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _record_events(sysm, t, y, ph, new_ph, ev_buf, n_ev, n_stick):
     """Append the events of a transition ph -> new_ph; returns (ev_buf, n_ev)."""
     G, active = sysm[3], sysm[6]
@@ -210,7 +213,7 @@ def _record_events(sysm, t, y, ph, new_ph, ev_buf, n_ev, n_stick):
     return ev_buf, n_ev
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows, touch, ev_el,
                  ev_kind, mirror, qrows):
     """Assemble the phase ph: (ok, n_s, n_rows); ph_buf[0] holds the stuck list."""
@@ -223,7 +226,7 @@ def _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows, touch, ev_
     return True, n_s, n_rows
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, dense_buf, res):
     """Run the N-DOF friction system from tau = 0 (state y) to rest or ``ctl[CT_T_END]``.
 
@@ -421,7 +424,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     return status, n_ev, ev_buf, i_d
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _free_tail(sysm, agc, M, lam, ph, stuck, norm_m, y0, t0, dense_t, dense_buf, i_d,
                max_steps, T, ys):
     """Samples after the rest for good: the all-stuck flow, no event can occur."""

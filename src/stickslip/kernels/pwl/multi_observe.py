@@ -28,11 +28,17 @@ from stickslip.kernels.cache import configure as _configure_cache
 # numba's cache directory is keyed by the kernels' sources (kernels/cache.py)
 _configure_cache()
 
+import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
+
+# numpy's error model: no ZeroDivisionError branch after every division (every divisor
+# here is non-zero for valid input: masses, Cholesky pivots, term counts)
 
 from . import flow as F  # noqa: E402
 from .multi_contacts import state_layout  # noqa: E402
 
+#: 1 / (m + 1): the integrals of t^m (no division per step)
+INV = 1.0 / np.arange(1.0, 2.0 * F.N_TERMS + 1.0)
 # observations (obs)
 OBS_E_IN = 0
 OBS_E_DAMP = 1
@@ -45,7 +51,7 @@ OBS_N_STEPS = 7  # steps of the flow
 N_OBS = 8
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def output_rows(outm, M, agc, N, qrows):
     """qrows[j] = the row of Q_j in the phase of M (``outm = (Dq, Dv, Da, dg)``)."""
     Dq, Dv, Da, dg = outm[0], outm[1], outm[2], outm[3]
@@ -62,14 +68,14 @@ def output_rows(outm, M, agc, N, qrows):
         qrows[j, F0] += dg[j] * agc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _peak(peaks, peak_t, j, value, t):
     if abs(value) > peaks[j]:
         peaks[j] = abs(value)
         peak_t[j] = t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def observe_point(qrows, y, t, peaks, peak_t):
     """The quantities at state y (one instant, the rows' phase)."""
     d = y.shape[0]
@@ -80,7 +86,7 @@ def observe_point(qrows, y, t, peaks, peak_t):
         _peak(peaks, peak_t, j, acc, t)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _leave_zero(dq, n, s, tol_g):
     """(sign, s1): dq keeps the sign of its first significant term on (0, s1].
 
@@ -112,7 +118,7 @@ def _leave_zero(dq, n, s, tol_g):
     return sgn, s1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _walk_extrema(T, U, row, gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
     """Every zero of Q_j' in (0, s): Q_j read there; returns (ok, zeros walked).
 
@@ -166,7 +172,7 @@ def _walk_extrema(T, U, row, gq, dq, nt, s, t, j, root_tol, peaks, peak_t):
     return True, zeros
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rounding_terms(M, T, U):
     """U[m] = |M|^(m+1) |T[0]| / (m+1)!, m < 3."""
     d = T.shape[1]
@@ -178,7 +184,7 @@ def _rounding_terms(M, T, U):
             U[m, i] = acc / (m + 1)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _acceleration_terms(M, T, nt, N, A):
     """A[k, i]: the coefficients of q_i'' on the step, ``(k + 1) T[k + 1, v_i]`` (the
     derivative of v's polynomial), the last one ``M[v_i] . T[nt - 1]``."""
@@ -194,7 +200,7 @@ def _acceleration_terms(M, T, nt, N, A):
         A[nt - 1, i] = acc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _quantity_coefficients(terms, j, T, A, nt, N, agc, gq):
     """gq = the step polynomial of Q_j from its non-zero terms (``terms``: kinds 0 q,
     1 v, 2 q'', 3 a_g; their index, coefficient, and each quantity's first term)."""
@@ -216,7 +222,19 @@ def _quantity_coefficients(terms, j, T, A, nt, N, agc, gq):
             gq[k] += c * T[k, col]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _monotone(gq, nt, s):
+    """Whether |Q'(0)| exceeds a bound of |Q'(t) - Q'(0)| on [0, s] (no zero of Q')."""
+    var = 0.0
+    sp = 1.0
+    for k in range(2, nt):
+        sp_k = sp * s
+        var += k * abs(gq[k]) * sp_k
+        sp = sp_k
+    return var * (1.0 + 1e-12) < abs(gq[1])
+
+
+@njit(cache=True, error_model="numpy")
 def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, work):
     """Peaks of every quantity over a step [t, t + s] of the series T (phase M).
 
@@ -240,6 +258,8 @@ def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, wor
         bound, _, _, _ = F.majorant(gq, nt, s)
         if bound <= peaks[j]:
             continue  # no value on the step can exceed the peak
+        if _monotone(gq, nt, s):
+            continue  # Q_j' keeps its sign: the ends hold the step's extremes
         if not have_u:
             _rounding_terms(M, T, U)
             have_u = True
@@ -250,29 +270,36 @@ def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, wor
     return True, zeros
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def step_energies(sysm, agc, T, nt, s, ph, y0, y1, obs, e_fric, conv, ubuf):
     """Add one step's energies (exact on the series T over [0, s]) to obs and e_fric.
 
-    ``conv`` is a buffer of 2 N_TERMS coefficients, ``ubuf`` one of N_TERMS x N.
+    Products of step polynomials integrate term by term: ``int_0^s t^m dt =
+    w_m = s^(m+1) / (m+1)``.  ``conv`` is a buffer of 2 N_TERMS weights, ``ubuf`` one
+    of N_TERMS x N.
     """
     mass, C, G, f_kin, active = sysm[0], sysm[2], sysm[3], sysm[4], sysm[6]
     N = mass.shape[0]
     V0, F0, _, _, _ = state_layout(N)
-    # input: -int a_g (Mass v . 1); a_g = agc Y[F0] and Mass v . 1 are step polynomials
-    for m in range(2 * nt - 1):
-        conv[m] = 0.0
-    n_a = 0  # a_g's terms (two under a record)
+    sp = s
+    for m in range(2 * nt - 1):  # the weights w_m
+        conv[m] = sp * INV[m]
+        sp *= s
+    # input: -int a_g (Mass v . 1); a_g = agc Y[F0] has two terms under a record
+    n_a = 0
     for j in range(nt):
         if T[j, F0] != 0.0:
             n_a = j + 1
+    acc = 0.0
     for k in range(nt):
         pk = 0.0
         for i in range(N):
             pk += mass[i] * T[k, V0 + i]
+        ak = 0.0
         for j in range(n_a):
-            conv[j + k] += agc * T[j, F0] * pk
-    acc = _integral(conv, 2 * nt - 1, s)
+            ak += T[j, F0] * conv[j + k]
+        acc += pk * ak
+    acc *= agc
     obs[OBS_E_IN] -= acc
     obs[OBS_E_GROSS] += abs(acc)
     if sysm[7][0] != 0.0:  # damping int v^T C v (C not zero)
@@ -282,19 +309,19 @@ def step_energies(sysm, agc, T, nt, s, ph, y0, y1, obs, e_fric, conv, ubuf):
                 for r in range(N):
                     ci += C[i, r] * T[k, V0 + r]
                 ubuf[k, i] = ci
-        for m in range(2 * nt - 1):
-            # c_m = sum_{j+k=m} v_j . u_k = v_j . C v_k, symmetric in (j, k)
-            acc = 0.0
-            lo = max(0, m - nt + 1)
-            for j in range(lo, (m + 1) // 2):
+        acc = 0.0
+        for j in range(nt):  # v_j . C v_k is symmetric in (j, k)
+            dj = 0.0
+            for i in range(N):
+                dj += T[j, V0 + i] * ubuf[j, i]
+            off = 0.0
+            for k in range(j + 1, nt):
+                vk = 0.0
                 for i in range(N):
-                    acc += T[j, V0 + i] * ubuf[m - j, i]
-            acc *= 2.0
-            if m % 2 == 0:
-                for i in range(N):
-                    acc += T[m // 2, V0 + i] * ubuf[m // 2, i]
-            conv[m] = acc
-        obs[OBS_E_DAMP] += _integral(conv, 2 * nt - 1, s)
+                    vk += T[j, V0 + i] * ubuf[k, i]
+                off += vk * conv[j + k]
+            acc += dj * conv[2 * j] + 2.0 * off
+        obs[OBS_E_DAMP] += acc
     for e in range(ph.shape[0]):  # friction F_k |w| = F_k sigma w while sliding
         if active[e] and ph[e] != 0:
             du = 0.0
@@ -303,16 +330,7 @@ def step_energies(sysm, agc, T, nt, s, ph, y0, y1, obs, e_fric, conv, ubuf):
             e_fric[e] += f_kin[e] * ph[e] * du
 
 
-@njit(cache=True)
-def _integral(c, n, s):
-    """int_0^s sum_m c_m t^m dt (Horner)."""
-    acc = 0.0
-    for m in range(n - 1, -1, -1):
-        acc = acc * s + c[m] / (m + 1)
-    return acc * s
-
-
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sample_into(T, nt, t0, s_hi, times, buf, i, M, lam, ph, sysm, stuck, agc, y):
     """Samples at the times in [t0, t0 + s_hi] from the step's series; the next index.
 
@@ -352,7 +370,7 @@ def sample_into(T, nt, t0, s_hi, times, buf, i, M, lam, ph, sysm, stuck, agc, y)
     return i
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rest_for_good(sysm, cert, y, lam, stuck, n_s, qrows, peaks, group, q_inf):
     """Whether every later force stays within its static bound and every later output
     quantity below its peak (every contact stuck, the ground at rest).
