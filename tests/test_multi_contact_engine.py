@@ -365,6 +365,32 @@ def test_zero_friction_is_the_linear_isolated_building():
     assert abs(_balance(run)) < 1e-10
 
 
+def test_rest_for_good_holds_when_the_run_goes_on():
+    """The certificate's promise, checked by running on with every event searched: no
+    later transition, no later peak, and the same history after the rest (the free
+    flow of the all-stuck phase) as the run that stopped there."""
+    acc, dt = _synthetic(300)
+    b = _building(MASSES, STIFF, 0.05, mu=0.05, base_period=2.5,
+                  dampers=[(0, 1.5e5, 2e5), (2, 4e4, 5e4)])
+    w1 = float(b.omega_fixed[0])
+    rest, _, _ = _run(b, (acc, dt))
+    assert rest.rested and rest.t_rest >= 3.0 * w1
+    t_on = rest.t_rest + 40.0
+    times = np.linspace(rest.t_rest - 5.0, t_on, 400) / w1
+    rest, _, _ = _run(b, (acc, dt), sample_times=times)
+    on, _, _ = _run(b, (acc, dt), t_end=t_on, rest_certificate=False, sample_times=times)
+    assert not on.rested and on.t_end == pytest.approx(t_on, rel=1e-15)
+    assert len(on.events) == len(rest.events) and on.n_transitions == rest.n_transitions
+    np.testing.assert_array_equal(on.events["t"], rest.events["t"])
+    assert np.all(on.peaks <= rest.peaks * (1 + 1e-12) + 1e-12 * np.max(rest.peaks))
+    assert rest.dense["n_filled"] == times.size == on.dense["n_filled"]
+    for key in ("q", "v", "a_abs", "force"):
+        scale = np.max(np.abs(on.dense[key]))
+        np.testing.assert_allclose(rest.dense[key], on.dense[key], rtol=0, atol=1e-12 * scale)
+    np.testing.assert_array_equal(rest.dense["phase"][times * w1 > rest.t_rest], 0.0)
+    assert abs(_balance(on)) < 1e-10
+
+
 def test_a_frictionless_base_never_rests():
     acc, dt = _synthetic(100)
     b = _building(MASSES, STIFF, 0.05, mu=0.0, base_period=2.0, base_zeta=0.1,
