@@ -98,8 +98,9 @@ scenes:
     n_transient: 100
     n_record: 20
   # the plastic state the run starts with, at Omega = 0.6 (the settled cycle stays elastic
-  # and remembers it) and the map of settled responses over (u_y, Omega): 60 x 96 points
-  # (three chunks; about 70 s on one core of the 2-core development VM)
+  # and remembers it) and the map of settled responses over (u_y, Omega) with the largest
+  # exponent: 60 x 96 points (three chunks; 296 s wall, 120 s CPU, in-process on the shared
+  # 2-core development VM at load 5-8)
   hysteretic_z0_Omega06:
     kind: hysteretic_bifurcation
     a: 10.0
@@ -124,6 +125,7 @@ scenes:
     n_transient: 200
     n_record: 32
     p_max: 8
+    exponents: true
   # the hysteretic spring on a record: a hybrid isolator (a lead-rubber bearing, elastic
   # period 1 s, post-yield ratio 0.1, yield at 1 cm, beside a flat slider, mu = 0.03) on
   # El Centro, with the bearing's force-displacement loops (needs the [records] extra)

@@ -25,7 +25,8 @@ from stickslip.workflow.scene_kind import KINDS
 A, ETA = 10.0, 1 / 3
 #: a test-sized scene: 3 x 4 points, short runs
 SMALL = {"kind": "hysteretic_response_map", "u_y": [0.3, 3.0], "Omega": [0.2, 0.9],
-         "n_u_y": 3, "n_Omega": 4, "n_transient": 30, "n_record": 8, "p_max": 4}
+         "n_u_y": 3, "n_Omega": 4, "n_transient": 30, "n_record": 8, "p_max": 4,
+         "exponents": True}
 #: the linear model's Omega values: a sliding cycle (0.6, 0.9), a stick-slip one (0.09),
 #: the chaotic window (0.118)
 LINEAR_OMEGAS = (0.09, 0.118, 0.6, 0.9)
@@ -35,9 +36,11 @@ LINEAR_OMEGAS = (0.09, 0.118, 0.6, 0.9)
 def known_points():
     """The ledger's yielding point from three plastic states, and u_y = 1e6 (the spring
     never yields from rest: the linear model) at LINEAR_OMEGAS."""
-    ledger = {z0: hysteretic_response_points(1.0, 0.9, a=A, eta=ETA, alpha=0.1, z0=z0)
+    ledger = {z0: hysteretic_response_points(1.0, 0.9, a=A, eta=ETA, alpha=0.1, z0=z0,
+                                             exponents=True)
               for z0 in (-0.5, 0.0, 0.5)}
-    linear = hysteretic_response_points(1e6, LINEAR_OMEGAS, a=A, eta=ETA, alpha=0.1)
+    linear = hysteretic_response_points(1e6, LINEAR_OMEGAS, a=A, eta=ETA, alpha=0.1,
+                                        exponents=True)
     return ledger, linear
 
 
@@ -50,6 +53,7 @@ def test_ledger_point_is_a_unique_yielding_one_cycle(known_points):
         assert int(ds.period[0]) == 1 and int(ds.status[0]) == 0
         assert float(ds.yields_per_period[0]) == 2.0
         assert float(ds.stick_fraction[0]) == 0.0
+        assert float(ds.lyapunov[0]) < 0  # an attracting cycle
         peaks.append(float(ds.peak_abs_x[0]))
     # the cycle reverses at |x| = 1.435 (the ledger) and x keeps moving past the reversal
     assert min(peaks) > 1.435
@@ -63,6 +67,11 @@ def test_huge_yield_displacement_is_the_linear_models_period(known_points):
     for i, om in enumerate(LINEAR_OMEGAS):
         c = classify(A, om, ETA)
         assert int(linear.period[i]) == c.period, om
+        meaning = dict(zip(linear.response.attrs["flag_values"].tolist(),
+                           linear.response.attrs["flag_meanings"].split()))
+        assert meaning[int(linear.response[i])] == c.response, om
+    # the chaotic window: no period within the record, and a positive exponent
+    assert int(linear.period[1]) == 0 and float(linear.lyapunov[1]) > 0.05
     assert np.all(linear.yields_per_period.values == 0.0)
     assert np.all(linear.stick_fraction.values[2:] == 0.0)  # the sliding cycles never stick
     assert 0.0 < linear.stick_fraction.values[0] < 1.0     # the stick-slip cycle does
@@ -114,8 +123,9 @@ def test_two_chunkings_give_identical_arrays(tmp_path):
     s = resolve_config({"scenes": {"m": SMALL}})["scenes"]["m"]
     direct = hysteretic_response_map(np.geomspace(0.3, 3.0, 3), np.linspace(0.2, 0.9, 4),
                                      n_transient=30, n_record=8, p_max=4, a=s["a"],
-                                     eta=s["eta"], alpha=s["alpha"])
-    for name in KINDS["hysteretic_response_map"].required_variables:
+                                     eta=s["eta"], alpha=s["alpha"], exponents=True)
+    for name in KINDS["hysteretic_response_map"].required_variables | {"lyapunov",
+                                                                        "response"}:
         assert out[5][name].dims == ("u_y", "Omega")
         np.testing.assert_array_equal(out[5][name].values, out[12][name].values)
         np.testing.assert_array_equal(out[5][name].values, direct[name].values)

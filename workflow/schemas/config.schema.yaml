@@ -1110,7 +1110,7 @@ $defs:
         minimum: 1
         maximum: 10000000
         default: 5000
-        description: the classifier's budget of forcing periods per point (response and exponent strips)
+        description: the classifier's budget of forcing periods per point (response and exponent)
   hysteretic_response_map:
     type: object
     additionalProperties: false
@@ -1210,6 +1210,17 @@ $defs:
         maximum: 10000
         default: 16
         description: samples of x per unit of tau for the peak |x|
+      exponents:
+        type: boolean
+        default: false
+        description: also classify every point (response, largest Lyapunov exponent; about doubles the
+          cost)
+      max_periods:
+        type: integer
+        minimum: 1
+        maximum: 10000000
+        default: 5000
+        description: the classifier's budget of forcing periods per point (response and exponent)
   isolator_spectrum:
     type: object
     additionalProperties: false

@@ -43,6 +43,7 @@ P_MAX_LIMIT = 64
 RUN_FAILED, NOT_PERIODIC = -1, 0
 
 _MEASURES = ("period", "yields_per_period", "stick_fraction", "peak_abs_x", "status")
+_CLASSIFIED = ("response", "lyapunov")  # with exponents=True
 _AXES = {"u_y": {"long_name": "yield displacement u_y/x_s", "units": "1"},
          "Omega": {"long_name": "frequency ratio omega_b/omega", "units": "1"}}
 
@@ -143,7 +144,7 @@ def hysteretic_response_points(u_y, Omega, *, a=10.0, eta=1 / 3, zeta=0.0, alpha
                                n_record=MAP_DEFAULTS["n_record"], p_max=MAP_DEFAULTS["p_max"],
                                tol=MAP_DEFAULTS["tol"],
                                samples_per_tau=MAP_DEFAULTS["samples_per_tau"],
-                               progress=None):
+                               exponents=False, max_periods=5000, progress=None):
     """The settled response of flat points ``(u_y[i], Omega[i])``, along ``point``.
 
     Parameters
@@ -165,6 +166,12 @@ def hysteretic_response_points(u_y, Omega, *, a=10.0, eta=1 / 3, zeta=0.0, alpha
         Samples of ``x`` per unit of tau for the peak (``>= 1``): it is the largest
         ``|x|`` at the events and samples, so it errs low by at most
         ``max |x''| / (8 samples_per_tau^2)``.
+    exponents : bool
+        Also classify every point (:func:`stickslip.classify_batch` on the section of
+        ``(x, v, z)``: the same start and transient, at least 16 recorded periods,
+        settled within ``max_periods``): its long-term response and largest exponent.
+    max_periods : int
+        The classifier's budget of forcing periods per point.
     progress : callable, optional
         Called with the number of points done after each point.
 
@@ -173,7 +180,8 @@ def hysteretic_response_points(u_y, Omega, *, a=10.0, eta=1 / 3, zeta=0.0, alpha
     xarray.Dataset
         ``period`` (CF flags: -1 run failed, 0 none, 1 ... p_max), ``yields_per_period``,
         ``stick_fraction``, ``peak_abs_x`` (NaN where the run failed) and ``status``
-        along ``point``, with the coordinates ``u_y`` and ``Omega``.
+        along ``point``, with the coordinates ``u_y`` and ``Omega``; with
+        ``exponents``, also ``response`` (CF flags) and ``lyapunov`` (per forcing period).
 
     Raises
     ------
@@ -199,11 +207,29 @@ def hysteretic_response_points(u_y, Omega, *, a=10.0, eta=1 / 3, zeta=0.0, alpha
         if progress is not None:
             progress(i + 1)
     attrs = _point_attrs(p_max)
-    return xr.Dataset({k: ("point", out[k], attrs[k]) for k in _MEASURES},
-                      coords={"u_y": ("point", u_y, _AXES["u_y"]),
-                              "Omega": ("point", Omega, _AXES["Omega"])},
-                      attrs=_run_attrs(a, eta, zeta, alpha, z0, n_transient, n_record,
-                                       p_max, tol, samples_per_tau))
+    ds = xr.Dataset({k: ("point", out[k], attrs[k]) for k in _MEASURES},
+                    coords={"u_y": ("point", u_y, _AXES["u_y"]),
+                            "Omega": ("point", Omega, _AXES["Omega"])},
+                    attrs=_run_attrs(a, eta, zeta, alpha, z0, n_transient, n_record,
+                                     p_max, tol, samples_per_tau))
+    if exponents:
+        ds = ds.assign(_classified_points(u_y, Omega, a, eta, zeta, alpha, z0, n_transient,
+                                          n_record, max_periods))
+    return ds
+
+
+def _classified_points(u_y, Omega, a, eta, zeta, alpha, z0, n_transient, n_record,
+                       max_periods):
+    """The classifier's response and largest exponent of each point (along ``point``)."""
+    from stickslip.analysis.classification import classify_batch
+
+    from .hysteretic import CLASSIFY_MIN_RECORD
+
+    c = classify_batch(a, Omega, eta, zeta=zeta, alpha=alpha, u_y=u_y, z0=z0,
+                       n_transient=int(n_transient),
+                       n_record=max(int(n_record), CLASSIFY_MIN_RECORD),
+                       max_periods=int(max_periods), threads=1)
+    return {k: ("point", c[k].values, dict(c[k].attrs)) for k in _CLASSIFIED}
 
 
 def _run_attrs(a, eta, zeta, alpha, z0, n_transient, n_record, p_max, tol, samples_per_tau):
@@ -233,7 +259,7 @@ def hysteretic_map_from_points(ds, u_y, Omega):
         raise ParameterError(f"the points are not the {shape[0]} x {shape[1]} grid of "
                              f"(u_y, Omega) in meshgrid order")
     data = {k: (("u_y", "Omega"), np.asarray(ds[k].values).reshape(shape), dict(ds[k].attrs))
-            for k in _MEASURES}
+            for k in _MEASURES + _CLASSIFIED if k in ds}
     return xr.Dataset(data, coords={"u_y": ("u_y", u_y, _AXES["u_y"]),
                                     "Omega": ("Omega", Omega, _AXES["Omega"])},
                       attrs={k: ds.attrs[k] for k in ds.attrs if k in _RUN_KEYS})
@@ -263,6 +289,7 @@ def hysteretic_response_map(u_y, Omega, **kw):
 
 #: failed runs black, no period dark grey, then period 1 pale (most of the map), 2, 3, ...
 _FAILED_COLOUR, _NONE_COLOUR = "#000000", "#777777"
+_LAM_SPAN = 0.5  # the exponent's colour scale, per forcing period
 _PERIOD_COLOURS = ["#f7e7b4", "#f4a6c6", "#1f5fbf", "#2ca02c", "#ff7f0e", "#9467bd",
                    "#8c564b", "#17becf", "#bcbd22", "#d62728"]
 
@@ -271,11 +298,10 @@ def plot_hysteretic_response_map(ds):
     """The period map over (Omega, u_y) with a categorical colour bar; yields beside it.
 
     Left: the section's smallest period, one colour per category present (none: dark
-    grey, failed runs: black); right: yield starts per forcing period.  ``u_y`` on a log
-    axis.
+    grey, failed runs: black); then yield starts per forcing period; where the dataset
+    has it (``exponents``), the largest Lyapunov exponent.  ``u_y`` on a log axis.
     """
     from matplotlib.colors import BoundaryNorm, ListedColormap
-
     from matplotlib.ticker import FuncFormatter
 
     from .plotting import _edges, _plt
@@ -292,7 +318,8 @@ def plot_hysteretic_response_map(ds):
     norm = BoundaryNorm(np.arange(len(present) + 1) - 0.5, cmap.N)
     om, uy = ds["Omega"].values, ds["u_y"].values
     xe, ye = _edges(om, False, inside=True), _edges(uy, True, inside=True)
-    fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.4), sharey=True)
+    n_panels = 3 if "lyapunov" in ds else 2
+    fig, axes = plt.subplots(1, n_panels, figsize=(4.2 * n_panels, 3.4), sharey=True)
     mesh = axes[0].pcolormesh(xe, ye, np.searchsorted(present, per.values), cmap=cmap,
                               norm=norm, edgecolors="face", rasterized=True)
     bar = fig.colorbar(mesh, ax=axes[0], ticks=np.arange(len(present)))
@@ -301,6 +328,15 @@ def plot_hysteretic_response_map(ds):
     ym = axes[1].pcolormesh(xe, ye, ds["yields_per_period"].values, cmap="viridis",
                             rasterized=True)
     fig.colorbar(ym, ax=axes[1]).set_label("yield starts / forcing period", fontsize=8)
+    if n_panels == 3:
+        lam = ds["lyapunov"].values
+        # -inf (an exact zero multiplier) and below: the end of the scale; 0 is white
+        lm = axes[2].pcolormesh(xe, ye, np.where(np.isnan(lam), np.nan,
+                                                 np.clip(lam, -_LAM_SPAN, _LAM_SPAN)),
+                                cmap="RdBu_r", vmin=-_LAM_SPAN, vmax=_LAM_SPAN,
+                                rasterized=True)
+        fig.colorbar(lm, ax=axes[2], extend="both").set_label(
+            r"largest exponent $\lambda_{max}$ / forcing period", fontsize=8)
     ticks = [t * 10.0 ** k for k in range(-3, 4) for t in (1, 2, 5)
              if uy.min() <= t * 10.0 ** k <= uy.max()]
     for ax in axes:

@@ -15,6 +15,9 @@ _ALPHA = {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1,
           "description": "post-yield stiffness ratio of the spring"}
 _Z0 = {"type": "number", "default": 0.0,
        "description": "initial state z(0)/x_s of the elasto-plastic part, |z0| <= u_y"}
+_MAX_PERIODS = {**_PERIODS, "minimum": 1, "default": 5000,
+                "description": "the classifier's budget of forcing periods per point "
+                               "(response and exponent)"}
 
 
 def _check_z0(key, z0, u_y_low, where):
@@ -63,10 +66,7 @@ register(SceneKind(
                         "description": "the parameter along the horizontal axis (its fixed "
                                        "value is then ignored)"},
               "range": _pair("range of the swept parameter", [0.05, 1.0]), "n": _n(96),
-              **_run_lengths(150, 30, record_min=1),
-              "max_periods": {**_PERIODS, "minimum": 1, "default": 5000,
-                              "description": "the classifier's budget of forcing periods "
-                                             "per point (response and exponent strips)"}},
+              **_run_lengths(150, 30, record_min=1), "max_periods": _MAX_PERIODS},
     group="studies",
     caption="Beyond the paper (its future work): the block on a bilinear hysteretic spring "
             "(post-yield ratio alpha, yield displacement u_y), slide-end positions in the "
@@ -99,7 +99,7 @@ def _map_grid(s, part):
 
 def _map_run(s):
     return {k: s[k] for k in ("a", "eta", "zeta", "alpha", "z0", "n_transient", "n_record",
-                              "p_max", "tol", "samples_per_tau")}
+                              "p_max", "tol", "samples_per_tau", "exponents", "max_periods")}
 
 
 def _map_points(scene, s, part, points, threads):
@@ -147,6 +147,10 @@ def _map_settings():
         "samples_per_tau": {"type": "number", "minimum": 1, "maximum": 10000,
                             "default": D["samples_per_tau"],
                             "description": "samples of x per unit of tau for the peak |x|"},
+        "exponents": {"type": "boolean", "default": False,
+                      "description": "also classify every point (response, largest "
+                                     "Lyapunov exponent; about doubles the cost)"},
+        "max_periods": _MAX_PERIODS,
     }
 
 
@@ -161,8 +165,9 @@ register(SceneKind(
             "(post-yield ratio alpha) over the yield displacement u_y (log axis) and the "
             "frequency ratio Omega, from x = v = 0 with the plastic part at z0. Left: the "
             "smallest period of the section (x, v, z) at forcing phase 0 within the "
-            "record (none: not periodic within it); right: the spring's yield starts per "
-            "forcing period.",
+            "record (none: not periodic within it); then the spring's yield starts per "
+            "forcing period and, with exponents, the largest Lyapunov exponent per "
+            "forcing period from the classification on the section of (x, v, z).",
     required_variables=frozenset({"period", "yields_per_period", "stick_fraction",
                                   "peak_abs_x", "status"}),
     grid=_map_grid, compute_points=_map_points, reduce=_map_reduce, check=_map_check,
