@@ -86,9 +86,10 @@ def _validate_system(mass, K, C, G, f_kin, f_static):
     K = _matrix("K", K, (N, N))
     C = _matrix("C", C, (N, N))
     for name, A in (("K", K), ("C", C)):
-        if not np.allclose(A, A.T, rtol=1e-12, atol=0.0):
+        size = float(np.abs(A).max())
+        if float(np.abs(A - A.T).max()) > 1e-12 * size:
             raise ParameterError(f"{name} must be symmetric")
-        if np.linalg.eigvalsh(0.5 * (A + A.T)).min() < -1e-12 * max(np.abs(A).max(), 1e-300):
+        if size > 0 and np.linalg.eigvalsh(A)[0] < -1e-12 * size:
             raise ParameterError(f"{name} must be positive semi-definite")
     G = np.array(G, dtype=np.float64)
     if G.ndim != 2 or G.shape[1] != N or G.shape[0] < 1:
@@ -135,20 +136,15 @@ def _validate_outputs(outputs, N):
 def _terms(Dq, Dv, Da, dg):
     """The quantities' non-zero terms: (kinds 0 q, 1 v, 2 q'', 3 a_g; index; coefficient;
     each quantity's first term), so that the kernel sums only those."""
-    kinds, idx, coef, start = [], [], [], [0]
-    for j in range(dg.size):
-        for kd, D in enumerate((Dq, Dv, Da)):
-            for i in np.nonzero(D[j])[0]:
-                kinds.append(kd)
-                idx.append(i)
-                coef.append(D[j, i])
-        if dg[j] != 0:
-            kinds.append(3)
-            idx.append(0)
-            coef.append(dg[j])
-        start.append(len(kinds))
-    return (np.array(kinds, dtype=np.int64), np.array(idx, dtype=np.int64),
-            np.array(coef, dtype=np.float64), np.array(start, dtype=np.int64))
+    n_q, N = Dq.shape
+    # per quantity the columns of [Dq | Dv | Da | dg], in that order
+    A = np.hstack((Dq, Dv, Da, dg[:, None]))
+    rows, cols = np.nonzero(A)
+    start = np.zeros(n_q + 1, dtype=np.int64)
+    np.cumsum(np.bincount(rows, minlength=n_q), out=start[1:])
+    kinds = np.minimum(cols // N, 3).astype(np.int64)
+    idx = np.where(kinds == 3, 0, cols % N).astype(np.int64)
+    return kinds, idx, np.ascontiguousarray(A[rows, cols], dtype=np.float64), start
 
 
 def _certificate(m, K, C, G, active, outm):
@@ -159,8 +155,6 @@ def _certificate(m, K, C, G, active, outm):
     with ``a = Nb^T r``.  Off (``on = 0``) where contact 0 is no element or the free
     subspace has no positive stiffness (no equilibrium to rest at).
     """
-    from scipy.linalg import null_space
-
     N = m.size
     n_q = outm[3].size
     Gs = G[active]
@@ -169,29 +163,33 @@ def _certificate(m, K, C, G, active, outm):
            np.zeros(1))
     if not active[0]:
         return off
-    Nb = null_space(Gs)
+    _, sv, vt = np.linalg.svd(Gs)
+    Nb = vt[s:].T  # the free subspace (the rows of the contacts are independent)
     Kr = Nb.T @ K @ Nb
-    Mr = Nb.T @ np.diag(m) @ Nb
-    if Nb.shape[1] and np.linalg.eigvalsh(Kr).min() <= 1e-12 * max(np.abs(K).max(), 1e-300):
+    Mr = (Nb.T * m) @ Nb
+    if Nb.shape[1] and np.linalg.eigvalsh(Kr)[0] <= 1e-12 * max(np.abs(K).max(), 1e-300):
         return off
-    kkt = np.block([[K, -Gs.T], [Gs, np.zeros((s, s))]])
-    Zq = np.linalg.solve(kkt, np.vstack((np.zeros((N, s)), np.eye(s))))[:N]
-    Mi = np.diag(1.0 / m)
-    Ws = Gs @ Mi @ Gs.T
-    X = np.linalg.solve(Ws, Gs @ Mi)
-    P = Mi - Mi @ Gs.T @ X
-    Kri = np.linalg.inv(Kr) if Nb.shape[1] else np.zeros((0, 0))
-    Mri = np.linalg.inv(Mr) if Nb.shape[1] else np.zeros((0, 0))
-
-    def kappa(rq, rv):
-        aq, av = Nb.T @ rq, Nb.T @ rv
-        return float(aq @ Kri @ aq + av @ Mri @ av)
-
-    kl = np.array([kappa(r, w) for r, w in zip(X @ K, X @ C)])
+    kkt = np.zeros((N + s, N + s))
+    kkt[:N, :N], kkt[:N, N:], kkt[N:, :N] = K, -Gs.T, Gs
+    rhs = np.zeros((N + s, s))
+    rhs[N:] = np.eye(s)
+    Zq = np.linalg.solve(kkt, rhs)[:N]
+    GMi = Gs / m
+    X = np.linalg.solve(GMi @ Gs.T, GMi)  # lambda = -X F
+    P = np.diag(1.0 / m) - GMi.T @ X
     Dq, Dv, Da = outm[0], outm[1], outm[2]
-    ko = np.array([kappa(Dq[j] - Da[j] @ P @ K, Dv[j] - Da[j] @ P @ C) for j in range(n_q)])
-    return (np.ascontiguousarray(Zq), np.concatenate((kl, np.zeros(max(s, 1) - s))),
-            np.concatenate((ko, np.zeros(max(n_q, 1) - n_q))), np.ones(1))
+    # every row (q part, v part): the stuck forces, then the quantities
+    RQ = np.vstack((X @ K, Dq - Da @ P @ K))
+    RV = np.vstack((X @ C, Dv - Da @ P @ C))
+    if Nb.shape[1]:
+        AQ, AV = RQ @ Nb, RV @ Nb
+        kap = (np.einsum("ij,ij->i", AQ, np.linalg.solve(Kr, AQ.T).T)
+               + np.einsum("ij,ij->i", AV, np.linalg.solve(Mr, AV.T).T))
+    else:
+        kap = np.zeros(RQ.shape[0])
+    kl = np.concatenate((kap[:s], np.zeros(max(s, 1) - s)))
+    ko = np.concatenate((kap[s:], np.zeros(max(n_q, 1) - n_q)))
+    return np.ascontiguousarray(Zq), kl, ko, np.ones(1)
 
 
 def _forcing(record, h_rec, harmonic):
