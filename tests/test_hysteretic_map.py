@@ -200,3 +200,22 @@ def test_bad_api_values_are_refused_naming_the_parameter(kw, name):
     with pytest.raises(ParameterError, match=name) as exc:
         hysteretic_response_points([0.5, 1.0], 0.6, **kw)
     assert "\n" not in str(exc.value)
+
+
+def test_a_weak_spring_at_omega_sqrt_alpha_holds_the_block_for_ever():
+    """At Omega = sqrt(alpha) the support's inertial force and the post-yield spring force
+    cancel (f_req = (alpha a - a Omega^2) sin + alpha c + (1 - alpha) z), so a low yield
+    force keeps |f_req| <= 1: the block sticks for the whole record while the spring
+    yields twice a period.  Checked on the run's own forces: sticking throughout, and the
+    force needed to stick (x_B'' + r from the dense output) within the static limit."""
+    from stickslip import simulate
+
+    om, u_y = math.sqrt(0.1), 0.25
+    ds = hysteretic_response_points(u_y, om, a=A, eta=ETA, alpha=0.1)
+    assert float(ds.stick_fraction[0]) == 1.0 and float(ds.yields_per_period[0]) == 2.0
+    T = 2 * math.pi / om
+    tr = simulate(A, om, ETA, 232 * T, alpha=0.1, u_y=u_y, transient=200 * T, dt=0.01)
+    d = tr.dense
+    assert bool(d.sticking.all())
+    f_req = -A * om ** 2 * np.sin(om * d.t.values) + d.r.values
+    assert np.max(np.abs(f_req)) <= 1.0
