@@ -173,3 +173,18 @@ def test_chaotic_window_has_a_positive_exponent_and_the_strips_are_drawn():
         == "chaotic"
     assert len(plot_hysteretic_bifurcation(ds).axes) == 4
     assert len(plot_hysteretic_bifurcation(ds.drop_vars(["lyapunov", "response"])).axes) == 2
+
+
+def test_alpha_sweep_from_the_config_ends_on_the_linear_cycle():
+    """swept: alpha over [0.1, 1] at Omega = 0.9, u_y = 1: the yielding cycle (two yields
+    a period, reversals at |x| = 1.4355, the ledger's) and, at alpha = 1, the paper's
+    symmetric cycle (no yield, reversals at x = 0)."""
+    s = resolve_config({"scenes": {"h": {"kind": "hysteretic_bifurcation", "swept": "alpha",
+                                         "range": [0.1, 1.0], "n": 2, "Omega": 0.9,
+                                         "n_transient": 280, "n_record": 20}}})["scenes"]["h"]
+    ds = KINDS["hysteretic_bifurcation"].compute("h", s, None, lambda msg: None)
+    np.testing.assert_allclose(ds.alpha.values, [0.1, 1.0])
+    assert ds.n_yield_starts.values.tolist() == [2 * 20, 0]
+    x = ds.x_tilde.values
+    assert abs(np.nanmax(np.abs(x[0])) - 1.4355) < 5e-5 and np.ptp(np.abs(x[0][:40])) < 1e-8
+    assert np.nanmax(np.abs(x[1])) < 1e-9
