@@ -346,13 +346,19 @@ def spring_support_bifurcation(a_A=None, *, a=10.0, Omega=0.6, eta=1 / 3, zeta=0
     return ds
 
 
-_RESPONSE_COLOURS = ["#1f5fbf", "#f4a6c6", "#ffd27f", "#9edae5", "#d62728", "#7f7f7f"]
+def _response_colours():
+    """The shared response colours (:data:`plotting.RESPONSE_COLOURS`) in code order."""
+    from stickslip.analysis.classification import RESPONSES
+
+    from .plotting import RESPONSE_COLOURS
+
+    return [RESPONSE_COLOURS[RESPONSES[k]] for k in sorted(RESPONSES)]
 
 
 def _response_cmap():
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
-    cmap = ListedColormap(_RESPONSE_COLOURS)
+    cmap = ListedColormap(_response_colours())
     return cmap, BoundaryNorm(np.arange(-0.5, 6.5), cmap.N)
 
 
@@ -361,8 +367,9 @@ def _legend(ax):
 
     from stickslip.analysis.classification import RESPONSES
 
-    ax.legend(handles=[Patch(color=_RESPONSE_COLOURS[k], label=v) for k, v in
-                       RESPONSES.items()], loc="lower left", fontsize=6, framealpha=0.8)
+    colours = _response_colours()
+    ax.legend(handles=[Patch(color=colours[k], label=v) for k, v in sorted(RESPONSES.items())],
+              loc="lower left", fontsize=6, framealpha=0.8)
 
 
 def plot_viscous_maps(ds):

@@ -422,7 +422,7 @@ def phase_portrait(ds, last=60.0):
 
 RESPONSE_COLOURS = {
     "stick": BLUE, "slide": PINK, "stick-slip": "#ffd27f", "quasi-periodic": "#9edae5",
-    "chaotic": "#555555", "unsettled": "#ff7f0e",
+    "chaotic": "#555555", "undetermined": "#ff7f0e",
 }
 
 
