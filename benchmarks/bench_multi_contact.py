@@ -119,19 +119,19 @@ def main():
     lines = ["# The multi-contact engine: cost per run on El Centro", "",
              f"CPU: {cpu_name()}; one thread, thread CPU time, median of {args.repeats} "
              "interleaved rounds after warm-up (this one run).", "",
-             "| case | median (ms) | / isolator | events | transitions | rested | "
-             "us per transition |",
-             "|---|---:|---:|---:|---:|---|---:|"]
+             "| case | median (ms) | / isolator | events | transitions | steps | "
+             "us per step | rested |",
+             "|---|---:|---:|---:|---:|---:|---:|---|"]
     for name, t in med.items():
         r = runs[name]
         if name.startswith("isolator"):
             n_ev = int(r.sizes.get("event", 0))
-            lines.append(f"| {name} | {1e3 * t:.2f} | 1.00 | {n_ev} | - | yes | "
-                         f"{1e6 * t / max(n_ev, 1):.1f} |")
+            lines.append(f"| {name} | {1e3 * t:.2f} | 1.00 | {n_ev} | - | {rec.npts} samples"
+                         f" | {1e6 * t / rec.npts:.2f} per sample | yes |")
             continue
         lines.append(f"| {name} | {1e3 * t:.2f} | {t / iso:.2f} | {len(r.events)} | "
-                     f"{r.n_transitions} | {'yes' if r.rested else 'no'} | "
-                     f"{1e6 * t / max(r.n_transitions, 1):.1f} |")
+                     f"{r.n_transitions} | {r.n_steps} | {1e6 * t / r.n_steps:.2f} | "
+                     f"{'yes' if r.rested else 'no'} |")
     lines += ["", "Growth with n (base only, uniform storeys): "
               + ", ".join(f"n = {n}: {1e3 * med[f'n = {n}, uniform, base only']:.2f} ms"
                           for n in sizes)]

@@ -274,7 +274,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     gq = np.zeros(F.N_TERMS)
     dq = np.zeros(F.N_TERMS)
     U = np.zeros((3, d))
-    owork = (gq, dq, U, np.zeros((F.N_TERMS, N)))
+    owork = (gq, dq, U, np.zeros((F.N_TERMS, N)), np.zeros(3 * N + 1))
     terms = (outm[5], outm[6], outm[7], outm[8])
     conv = np.zeros(2 * F.N_TERMS)
     ubuf = np.zeros((F.N_TERMS, N))

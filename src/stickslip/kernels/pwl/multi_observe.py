@@ -223,6 +223,39 @@ def _quantity_coefficients(terms, j, T, A, nt, N, agc, gq):
 
 
 @njit(cache=True, error_model="numpy")
+def _column_majorants(T, A, nt, s, N, cm):
+    """cm: sum_k |coefficient_k| s^k of q, v, F0 (columns 0..2N) and of q'' (after)."""
+    for c in range(2 * N + 1):
+        acc = 0.0
+        for k in range(nt - 1, -1, -1):
+            acc = acc * s + abs(T[k, c])
+        cm[c] = acc
+    for i in range(N):
+        acc = 0.0
+        for k in range(nt - 1, -1, -1):
+            acc = acc * s + abs(A[k, i])
+        cm[2 * N + 1 + i] = acc
+
+
+@njit(cache=True, error_model="numpy")
+def _quantity_bound(terms, j, cm, N, agc):
+    """A bound of |Q_j| on the step from its terms' column majorants."""
+    kinds, idx, coef, start = terms
+    b = 0.0
+    for p in range(start[j], start[j + 1]):
+        kd = kinds[p]
+        if kd == 0:
+            b += abs(coef[p]) * cm[idx[p]]
+        elif kd == 1:
+            b += abs(coef[p]) * cm[N + idx[p]]
+        elif kd == 2:
+            b += abs(coef[p]) * cm[2 * N + 1 + idx[p]]
+        else:
+            b += abs(coef[p] * agc) * cm[2 * N]
+    return b * (1.0 + 1e-12)
+
+
+@njit(cache=True, error_model="numpy")
 def _monotone(gq, nt, s):
     """Whether |Q'(0)| exceeds a bound of |Q'(t) - Q'(0)| on [0, s] (no zero of Q')."""
     var = 0.0
@@ -239,16 +272,19 @@ def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, wor
     """Peaks of every quantity over a step [t, t + s] of the series T (phase M).
 
     ``terms`` the quantities' non-zero terms (:func:`_quantity_coefficients`),
-    ``qrows`` their rows (for the rounding levels), ``work = (gq, dq, U, A)``.
+    ``qrows`` their rows (for the rounding levels), ``work = (gq, dq, U, A, cm)``.
     Returns ``(ok, zeros)``: ok False where a root walk ran out of iterations.
     """
-    gq, dq, U, A = work
+    gq, dq, U, A, cm = work
     N = A.shape[1]
     zeros = 0
     have_u = False
     if peaks.shape[0] > 0:
         _acceleration_terms(M, T, nt, N, A)
+        _column_majorants(T, A, nt, s, N, cm)
     for j in range(peaks.shape[0]):
+        if _quantity_bound(terms, j, cm, N, agc) <= peaks[j]:
+            continue  # bounded below the peak on the whole step by its terms' sizes
         _quantity_coefficients(terms, j, T, A, nt, N, agc, gq)
         _peak(peaks, peak_t, j, gq[0], t)
         p, _, _ = F.poly_value(gq, nt, s)
