@@ -328,3 +328,15 @@ def test_stuck_for_ever_while_the_spring_yields():
     tr = simulate(0.2, 0.5, ETA, 36 * T, transient=20 * T, **spring)
     kinds = set(tr.events["kind"])
     assert "yield_start" in kinds and not kinds & {"stick_start", "stick_end", "reversal"}
+
+
+@pytest.mark.parametrize("n_transient", [1, 2, 3])
+def test_newton_from_a_stuck_section_point(n_transient):
+    """(2, 0.1): a stick-slip cycle stuck at forcing phase 0, located by Newton from a
+    short transient; the iterates stay on the stick (v = x_B' = a Omega exactly) and the
+    located point is a fixed point of simulate's map."""
+    ds = classify_batch(2.0, 0.1, ETA, n_transient=n_transient, n_record=16, **CLAIM_SPRING)
+    assert int(ds.settled_by[0]) == 3 and int(ds.period[0]) == 1  # newton
+    y = np.array([float(ds[k][0]) for k in ("orbit_x", "orbit_v", "orbit_z")])
+    assert y[1] == 2.0 * 0.1
+    np.testing.assert_allclose(_map(2.0, 0.1, y, 1, **CLAIM_SPRING), y, rtol=0, atol=1e-10)

@@ -56,6 +56,8 @@ __all__ = ["settle_hysteretic", "classify_hysteretic", "classify_batch_hystereti
 
 #: Start vector of the tangent iteration on (x, v, z) (off the maps' kernels).
 LYAPUNOV_START_3 = (0.6, 0.64, 0.48)
+#: Newton's iterations go on past ``tol`` until the residual is below this (x scale).
+POLISH = 1e-12
 _BLOCK_GROWTH = 8  # the longest extension block, in records (as the linear classifier)
 _RUN_OK = eng.RUN_OK  # the engine's runs share the paper's kernel's status codes
 
@@ -132,9 +134,10 @@ class _PointMap:
         self.events += r.n_events
         return r
 
-    def project(self, y):
-        """A state moved onto its start phase's set (v = x_B' stuck, z = +-u_y yielding)."""
-        ph, sg = start_phases(self.par, y, 0.0, self.phase_a)
+    def project(self, y, y_map):
+        """``y`` moved onto the set of the phases ``y_map`` starts in (its map's domain:
+        v = x_B' where stuck, z = +-u_y where yielding)."""
+        ph, sg = start_phases(self.par, y_map, 0.0, self.phase_a)
         y = y.copy()
         if ph[0] == L.STICK:
             y[1] = self.par[L.P_OM] * (self.par[L.P_A] * math.cos(0.0))  # as the engine
@@ -147,7 +150,8 @@ def _newton(pm, y, slide, p, scale, *, trajectory=True):
     """Newton's method on the p-fold phase-0 map from ``y``; a dict, ``ok`` when located.
 
     Accepted as the linear classifier accepts an orbit (``classification._newton``):
-    residual within ``tol * scale``, the non-degenerate multipliers inside the unit
+    residual within ``tol * scale`` (the iterations then go on while they shrink it, to
+    ``POLISH * scale``), the non-degenerate multipliers inside the unit
     circle, the same events per period on every iterate, and (``trajectory``) the
     trajectory's own next p periods moving as the linearisation at the orbit says,
     or Newton's first step going more than halfway to the orbit.
@@ -160,6 +164,7 @@ def _newton(pm, y, slide, p, scale, *, trajectory=True):
     y_next = y_first = None
     seq0 = None
     last = math.inf
+    best = None  # (residual, run, family) of the best iterate within the tolerance
     for it in range(o["newton_iters"]):
         if pm.periods + p > o["max_periods"]:
             break
@@ -177,8 +182,11 @@ def _newton(pm, y, slide, p, scale, *, trajectory=True):
                   and start_phases(pm.par, y, 0.0, pm.phase_a)[0][1] == L.ELASTIC)
         resid = S[p] - S[0]
         rnorm = np.abs(resid).max()
-        if rnorm <= thr:
-            res = _accept(pm, r, p, thr, family, (y_start, y_next, y_first), trajectory)
+        if rnorm <= thr and (best is None or rnorm < best[0]):
+            best = (rnorm, r, family)
+        # within the tolerance, Newton's quadratic steps go on to the rounding floor
+        # (a located point is then a fixed point to ~POLISH, not to tol / (1 - |mu|))
+        if best is not None and (best[0] < rnorm or rnorm <= POLISH * scale):
             break
         if it >= 2 and not rnorm < last:
             break
@@ -194,9 +202,11 @@ def _newton(pm, y, slide, p, scale, *, trajectory=True):
             if not abs(np.linalg.det(A)) > 1e-14:
                 break
             d = np.linalg.solve(A, -resid)
-        y = pm.project(S[0] + d)
+        y = pm.project(S[0] + d, S[0])
         if it == 0:
             y_first = y.copy()
+    if best is not None:
+        res = _accept(pm, best[1], p, thr, best[2], (y_start, y_next, y_first), trajectory)
     return res
 
 
