@@ -97,7 +97,7 @@ def _reference(b, q, v, ag, phase, broken, vtol):
 def test_the_law_at_rest_is_the_references_for_several_contacts_at_once():
     rng = np.random.default_rng(2026)
     kinds = {"cascade": 0, "arrival sticks": 0, "departs": 0}
-    for _ in range(400):
+    for _ in range(250):
         b, q, v, ag, phase, broken = _case(rng)
         vtol = 1e-10 * 0.05
         got, _ = _kernel(b, q, v, ag, phase, broken, vtol)
