@@ -39,6 +39,7 @@ _LAZY = {
     "read_record": "records", "isolator_response": "records",
     "isolator_spectrum": "records.spectrum",
     "Building": "model.building", "building_response": "records.building_response",
+    "HarmonicBuilding": "solve.building_harmonic",
 }
 
 from stickslip import _compat  # noqa: E402  (the flat layout's module names stay importable)

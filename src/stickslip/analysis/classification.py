@@ -844,7 +844,10 @@ def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=
     Parameters
     ----------
     a, Omega, eta : float
-        Model parameters -- or a :class:`stickslip.System` as ``a`` alone.
+        Model parameters -- or a :class:`stickslip.System` as ``a`` alone, or a
+        :class:`stickslip.HarmonicBuilding` (settled on the section of its ``(q, v)``,
+        :mod:`stickslip.analysis.building_classification`; ``x0``, ``v0`` its start per
+        degree of freedom).
     x0, v0 : float
         Initial state at tau = 0 (the paper: 0, 0).
     phase0 : float
@@ -901,6 +904,18 @@ def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=
     """
     import xarray as xr
 
+    from stickslip.solve.building_harmonic import HarmonicBuilding
+
+    if isinstance(a, HarmonicBuilding):  # the section of the building's (q, v)
+        from .building_classification import classify_building
+        if Omega is not None or eta is not None:
+            raise ParameterError("classify(HarmonicBuilding) takes no Omega or eta (they are "
+                                 "the model's)")
+        return classify_building(
+            a, q0=x0, v0=v0, n_transient=n_transient, n_record=n_record, tol=tol,
+            p_max=p_max, lyap_tol=lyap_tol, max_periods=max_periods, newton_iters=newton_iters,
+            exp_rtol=exp_rtol, max_events=max_events,
+            **({} if root_tol is None else {"root_tol": root_tol}))
     system = as_system(a, Omega, eta, zeta=zeta, a_A=a_A, Omega_A=Omega_A, phi_A=phi_A,
                        alpha=alpha, u_y=u_y, z0=z0, hysteretic=True)
     if system.is_hysteretic:  # the section of (x, v, z): analysis/hysteretic_classification

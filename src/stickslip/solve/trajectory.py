@@ -153,6 +153,11 @@ def simulate(a, Omega=None, eta=None, t_end=None, *, zeta=0.0, a_A=0.0, Omega_A=
     Three ways to give the model: ``simulate(a, Omega, eta, t_end)`` (dimensionless),
     ``simulate(system, t_end)`` with a :class:`stickslip.System`, or
     ``simulate(physical_system, t_end)`` with a :class:`stickslip.PhysicalSystem`.
+    A building under the paper's harmonic base,
+    ``simulate(HarmonicBuilding(building, a, Omega), t_end)``, returns the
+    ``xarray.Dataset`` of :func:`stickslip.solve.building_harmonic.simulate_building`
+    (``x0``, ``v0`` its ``q0``, ``v0`` per degree of freedom; ``phase0``, ``transient``,
+    ``dt``, ``sample_times``, ``strobe_phase``, ``root_tol``, ``max_events`` as here).
     A physical system's run is in SI units both ways: ``t_end``, ``transient``,
     ``dt`` and ``sample_times`` in s, ``x0`` in m, ``v0`` in m/s; the events, slide
     ends, final state and samples come back in s, m, m/s, and the dense output's
@@ -233,7 +238,21 @@ def simulate(a, Omega=None, eta=None, t_end=None, *, zeta=0.0, a_A=0.0, Omega_A=
     EventBudgetExceeded, SimulationError
         The run could not reach ``t_end``.
     """
+    from stickslip.solve import building_harmonic as BH
+
     phys = None
+    if isinstance(a, BH.HarmonicBuilding):  # a building under the harmonic base: a Dataset
+        if eta is not None or (Omega is not None and t_end is not None):
+            raise ParameterError("simulate(HarmonicBuilding, t_end) takes the horizon alone "
+                                 "after the model")
+        try:
+            return BH.simulate_building(a, Omega if t_end is None else t_end, q0=x0, v0=v0,
+                                        phase0=phase0, transient=transient, dt=dt,
+                                        sample_times=sample_times,
+                                        strobe_phase=strobe_phase, root_tol=root_tol,
+                                        max_events=max_events)
+        except BH.HarmonicRunError as exc:
+            raise SimulationError(str(exc)) from None
     if isinstance(a, _MODELS):  # simulate(system, t_end): the horizon comes second
         phys, a, t_end = _model_and_horizon(a, Omega, eta, t_end)
         Omega = eta = None

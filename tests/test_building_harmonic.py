@@ -1,0 +1,187 @@
+"""The building under the paper's harmonic base: simulate, classify, the limits.
+
+Independent truths: the paper's own solver and classifier (``stickslip.simulate`` /
+``classify`` on :class:`stickslip.System`, kernels that share no code with the
+multi-contact engine) for the rigid superstructure, the relative-coordinate identity
+that maps the rigid building onto the paper's Fig. 7 model at another amplitude,
+central finite differences of the runner for the exact Jacobian, and independent
+``simulate`` runs for Newton's orbit.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import stickslip
+from stickslip import Building, HarmonicBuilding, ParameterError, System
+from stickslip.analysis import building_classification as BC
+from stickslip.solve.building_harmonic import simulate_building
+
+WB = 2 * math.pi / 2.0  # omega_b of base_period = 2 s
+
+
+def _building(ratio=3.0, **kw):
+    """The two-mass model: base slab and one storey of equal mass, omega_s = ratio omega_b."""
+    m = 1e5
+    return Building([m], [m * (ratio * WB) ** 2], base_period=2.0, mu=0.05, mu_static=0.15,
+                    **kw)
+
+
+def _paper_events(a, Omega, eta, t_end, x0, v0):
+    tr = stickslip.simulate(System(a, Omega, eta, a_A=a, Omega_A=Omega), t_end, x0=x0, v0=v0)
+    return tr.events
+
+
+@pytest.mark.parametrize("a, Omega", [(10.0, 0.6), (10.0, 1.2), (3.0, 0.9), (40.0, 0.25)])
+def test_rigid_building_is_the_papers_model_with_the_spring_on_the_ground(a, Omega):
+    """Rigid superstructure: System(a, Omega, eta, a_A=a, Omega_A=Omega), u_b = x - x_B."""
+    m = HarmonicBuilding(_building(), a, Omega, rigid_superstructure=True)
+    t_end = 40 * m.period
+    ds = simulate_building(m, t_end)
+    ev = _paper_events(a, Omega, m.eta, t_end, 0.0, a * Omega)  # v_rel(0) = 0, as the building
+    assert ds.sizes["event"] == ev.size > 10
+    kinds = np.array([stickslip.EVENT_CODES[k] for k in ev["kind"]])
+    np.testing.assert_array_equal(ds.event_kind.values, kinds)
+    assert np.abs(ds.event_time.values - ev["t"]).max() < 1e-10
+    u = ev["x"] - a * np.sin(Omega * ev["t"])
+    assert np.abs(ds.event_displacement.values - u).max() < 1e-10
+
+
+def test_rigid_building_is_fig7s_model_at_another_amplitude():
+    """In z = x - x_B the paper's fixed-spring model is z'' + z = -a_p (1 - W^2) sin + f; the
+    building's u'' + u = a W^2 sin + f: u = -z at a_p = a W^2 / (1 - W^2)."""
+    a, Omega = 10.0, 0.6
+    m = HarmonicBuilding(_building(), a, Omega, rigid_superstructure=True)
+    a_p = a * Omega ** 2 / (1 - Omega ** 2)
+    t_end = 40 * m.period
+    ds = simulate_building(m, t_end)
+    tr = stickslip.simulate(a_p, Omega, m.eta, t_end, x0=0.0, v0=a_p * Omega)
+    ev = tr.events
+    assert ds.sizes["event"] == ev.size > 10
+    assert np.abs(ds.event_time.values - ev["t"]).max() < 1e-10
+    z = ev["x"] - a_p * np.sin(Omega * ev["t"])
+    assert np.abs(ds.event_displacement.values + z).max() < 1e-10
+
+
+def test_stiff_storeys_converge_to_the_rigid_building():
+    """The gap to the rigid building falls with the storey period (about as its square)."""
+    a, Omega = 10.0, 0.6
+    rigid = simulate_building(HarmonicBuilding(_building(), a, Omega,
+                                               rigid_superstructure=True), 20 * 2 * math.pi / Omega)
+    gaps = []
+    for ratio in (10.0, 40.0):
+        m = HarmonicBuilding(_building(ratio, damping=0.05), a, Omega)
+        ds = simulate_building(m, 20 * m.period)
+        assert ds.sizes["event"] == rigid.sizes["event"]
+        gaps.append(np.abs(ds.event_time.values - rigid.event_time.values).max())
+    assert gaps[1] < gaps[0] / 8  # (40 / 10)^2 = 16 for a second-order gap
+    assert gaps[1] < 1e-2
+
+
+@pytest.mark.parametrize("a, Omega", [(10.0, 0.6), (10.0, 0.5), (10.0, 1.2)])
+def test_rigid_classification_is_the_papers(a, Omega):
+    """Response, period and multipliers; the exponent map for map (the same record)."""
+    m = HarmonicBuilding(_building(), a, Omega, rigid_superstructure=True)
+    kw = dict(n_transient=300, n_record=60)
+    c = stickslip.classify(m, **kw)
+    p = stickslip.classify(System(a, Omega, m.eta, a_A=a, Omega_A=Omega), v0=a * Omega, **kw)
+    assert (c.response, c.period) == (p.response, p.period)
+    assert c.response in ("slide", "stick-slip")
+    assert c.n_stick_per_period == p.n_stick_per_period
+    assert c.n_reversals_per_period == p.n_reversals_per_period
+    mc = np.sort_complex(np.round(c.multipliers, 12))
+    mp = np.sort_complex(np.round(p.multipliers, 12))
+    assert np.abs(mc - mp).max() < 1e-8
+    if c.settled_by == p.settled_by == "recurrence":
+        assert abs(c.lyapunov - p.lyapunov) < 1e-9
+
+
+def test_rigid_chaotic_point_has_the_papers_positive_exponent():
+    """Fig. 7's chaotic window (a_p = 10, Omega = 0.118) is the rigid building at
+    a = a_p (1 - W^2) / W^2: positive exponents, both settled by them, and close (two
+    records of one chaotic attractor from different starts)."""
+    Omega = 0.118
+    a = 10.0 * (1 - Omega ** 2) / Omega ** 2
+    m = HarmonicBuilding(_building(), a, Omega, rigid_superstructure=True)
+    c = stickslip.classify(m, n_transient=200, n_record=200, max_periods=400)
+    p = stickslip.classify(10.0, Omega, m.eta, n_transient=200, n_record=200, max_periods=400)
+    assert c.response == p.response == "chaotic"
+    assert c.lyapunov > 0.1 and abs(c.lyapunov - p.lyapunov) < 0.25 * p.lyapunov
+
+
+def test_exact_jacobian_against_central_differences():
+    """A period of the flexible building with stick starts and stick ends, and one sliding."""
+    opts = BC._options({})
+    for Omega, kinds in ((0.4, {0, 1}), (0.7, {2})):
+        m = HarmonicBuilding(_building(), 10.0, Omega)
+        rec = BC._Record(m, np.zeros(4), 30, opts)
+        k = 25
+        assert kinds <= set(rec.period_events(k)["kind"].tolist())
+        assert rec.ph[k, 0] != 0  # the section point slides: the map is smooth there
+        x = rec.P[k]
+
+        def one(y):
+            return BC._Record(m, y, 1, opts, tangent=False).P[1]
+
+        h = 1e-6
+        Jfd = np.column_stack([(one(x + h * e) - one(x - h * e)) / (2 * h) for e in np.eye(4)])
+        assert np.abs(rec.jac[k] - Jfd).max() < 1e-6 * np.abs(Jfd).max()
+
+
+def test_newtons_orbit_is_a_fixed_point_of_an_independent_run():
+    m = HarmonicBuilding(_building(), 10.0, 1.2)
+    c = stickslip.classify(m, n_transient=100, n_record=40)
+    assert c.settled_by == "newton" and c.response == "slide" and c.period == 1
+    q, v = c.strobe.orbit_q.values, c.strobe.orbit_v.values
+    ds = stickslip.simulate(m, 5 * m.period, x0=q, v0=v, strobe_phase=0.0)
+    scale = 1 + max(np.abs(q).max(), np.abs(v).max())
+    assert np.abs(ds.strobe_q.values - q).max() < 1e-7 * scale
+    assert np.abs(ds.strobe_v.values - v).max() < 1e-7 * scale
+    assert np.abs(c.multipliers).max() < 1
+
+
+def test_simulate_dataset():
+    m = HarmonicBuilding(_building(), 10.0, 0.45)
+    ds = stickslip.simulate(m, 30 * m.period, dt=0.05, strobe_phase=0.0, transient=10 * m.period)
+    assert set(ds.dof.values) == {-1, 0}
+    assert ds.q.dims == ("time", "dof") and ds.time.values[0] == pytest.approx(10 * m.period)
+    assert (ds.event_time >= 10 * m.period).all()
+    assert ds.sizes["n"] == 21
+    # a Poincare sample is the dense output's state at the same instant
+    dense = stickslip.simulate(m, 30 * m.period, sample_times=ds.strobe_time.values)
+    np.testing.assert_allclose(dense.q.values, ds.strobe_q.values, rtol=0, atol=1e-12)
+    # sticking: the base's relative velocity is zero and its force within F_s = 1
+    st = ds.sticking.sel(contact=0).values == 1
+    assert st.any() and (~st).any()
+    assert np.abs(ds.v.sel(dof=-1).values[st]).max() < 1e-12
+    assert np.abs(ds.contact_force.sel(contact=0).values[st]).max() <= 1 + 1e-12
+    assert np.abs(np.abs(ds.contact_force.sel(contact=0).values[~st]) - m.eta).max() < 1e-12
+
+
+def test_stuck_base_is_stick():
+    """a Omega^2 < 1 from rest: the ground never breaks the base loose."""
+    m = HarmonicBuilding(_building(), 10.0, 0.3)
+    c = stickslip.classify(m, n_transient=100, n_record=20)
+    assert c.response == "stick" and c.period == 1 and c.lyapunov == 0.0
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: HarmonicBuilding(Building([1e5], [1e8], mu=0.05), 10.0, 0.6), "base_period"),
+    (lambda: HarmonicBuilding(_building(), -1.0, 0.6), "^a must be"),
+    (lambda: HarmonicBuilding(_building(), 10.0, 0.0), "^Omega must be"),
+    (lambda: HarmonicBuilding(_building(), 10.0, -0.5), "^Omega must be"),
+    (lambda: HarmonicBuilding(_building(), math.nan, 0.5), "^a must be"),
+    (lambda: HarmonicBuilding(Building([1e5], [1e8], base_period=2.0, mu=0.0, mu_static=0.0),
+                              10.0, 0.6), "mu_static"),
+    (lambda: HarmonicBuilding("building", 10.0, 0.6), "stickslip.Building"),
+    (lambda: stickslip.classify(HarmonicBuilding(_building(), 10.0, 0.6), n_record=2),
+     "n_record"),
+    (lambda: stickslip.simulate(HarmonicBuilding(_building(), 10.0, 0.6), -1.0), "t_end"),
+    (lambda: stickslip.simulate(HarmonicBuilding(_building(), 10.0, 0.6), 10.0,
+                                x0=[0.0, 0.0, 0.0]), "q0"),
+])
+def test_bad_input_is_one_line(make, match):
+    with pytest.raises(ParameterError, match=match) as exc:
+        make()
+    assert "\n" not in str(exc.value)
