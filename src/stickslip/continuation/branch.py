@@ -674,15 +674,20 @@ def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None
     a, Omega, eta : float
         Start point (``a >= 0``, ``Omega > 0``, ``0 <= eta <= 1``); or a
         :class:`stickslip.System` as ``a`` (then no other model parameters).
-    parameter : {"a", "Omega", "eta", "zeta", "a_A"}
+    parameter : {"a", "Omega", "eta", "zeta", "a_A", "alpha", "u_y"}
         The continuation parameter.  (``Omega_A`` is refused: with ``a_A > 0``
         the phase-0 map is a map of a periodic system only at ``Omega_A =
-        Omega``, which the support then keeps along the branch.)
+        Omega``, which the support then keeps along the branch.)  With a yielding
+        spring (``alpha`` and ``u_y`` given, or a System whose spring yields) the
+        orbit is a fixed point on the section of ``(x, v, z)``
+        (:mod:`stickslip.continuation.hysteretic_orbit`): ``alpha`` in ``[0, 1)``,
+        ``u_y > 0`` finite, support A fixed.
     stop : float
         Value of ``parameter`` at which to stop (the branch is followed towards it).
     x0, v0 : float, optional
         Guess of the orbit's state at forcing phase 0; default: the response
-        settled by :func:`stickslip.classify` at the start point.
+        settled by :func:`stickslip.classify` at the start point (with a yielding
+        spring: by :func:`stickslip.simulate` from rest with ``z = z0``).
     period : int, optional
         ``p`` in [1, 64]; default: the classifier's period (or 1 with ``x0, v0``).
     step, max_step, min_step : float
@@ -697,7 +702,9 @@ def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None
         sequence (the branch ends there when the orbit does not persist).
     **model
         ``zeta``, ``a_A``, ``Omega_A`` (must equal ``Omega`` when ``a_A > 0``),
-        ``phi_A`` of the extended model (its margins from its own closed forms).
+        ``phi_A`` of the extended model (its margins from its own closed forms);
+        or ``alpha``, ``u_y``, ``z0`` (the guess's plastic state) and ``zeta`` of
+        the yielding spring.
 
     Returns
     -------
@@ -705,10 +712,13 @@ def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None
         Along ``step``: the parameter (coordinate of its own name), ``x``, ``v``,
         ``period``, ``multiplier_real``/``multiplier_imag`` (``step, multiplier``),
         ``max_multiplier``, ``stable``, ``signature`` (event letters over ``p``
-        periods: S stick start, E stick end, R reversal), ``bifurcation`` (CF
-        flags :data:`BIFURCATIONS`), the event-structure margins
-        (``margin_graze`` ...), ``residual`` (scaled, from an independent
-        :func:`stickslip.simulate` run), ``newton_iterations`` and ``arclength``.
+        periods: S stick start, E stick end, R reversal; Y yield start, U yield
+        end), ``bifurcation`` (CF flags :data:`BIFURCATIONS`), the event-structure
+        margins (``margin_graze`` ...; ``margin_yield_graze``,
+        ``margin_yield_start``, ``margin_coincidence`` with a yielding spring),
+        ``residual`` (scaled, from an independent :func:`stickslip.simulate` run),
+        ``newton_iterations`` and ``arclength``; with a yielding spring also ``z``
+        and ``z_orbit``, and three multipliers.
         Attributes: the fixed parameters, ``end_reason``, ``kernel_runs`` and
         ``wall_time_s``.
 
@@ -717,7 +727,8 @@ def continue_orbit(a, Omega=None, eta=None, *, parameter, stop, x0=None, v0=None
     ParameterError
         A parameter, ``stop`` or an option outside its range (named in the message).
     ContinuationError
-        No orbit at the start point, or no defined branch tangent there.
+        No orbit at the start point, or no defined branch tangent there; with a
+        yielding spring, an orbit that never yields (a family of orbits).
     """
     opts = {"step": step, "max_step": max_step, "min_step": min_step, "tol": tol,
             "max_steps": max_steps}

@@ -7,12 +7,10 @@ orbit model that continuation needs, the counterpart of
 :class:`stickslip.continuation.orbit.Model` for the engine that takes the system as
 data (``docs/engine.md``):
 
-* the map and its residual from :func:`stickslip.simulate` (the engine, event times
-  to its root tolerance);
-* the exact state Jacobian: the product, phase by phase, of the flows' tangent maps
-  ``exp(M_k s_k)`` (the phase matrices the engine assembles from its elements) and,
-  at every event, the saltation matrix ``I + (f+ - f-) c^T / (c . f-)`` of the event
-  row ``c`` that fired;
+* the map, its residual and its exact state Jacobian from one engine run with its
+  tangent maps (:func:`stickslip.solve.pwl_tangent.run_sections`: the product, phase
+  by phase, of the flows' ``exp(A s)`` and, at every event, the saltation matrix
+  ``I + (f+ - f-) c^T / (c . f-)`` of the event row that fired);
 * the parameter derivative by central differences (:meth:`Model.d_lambda`);
 * the event signature (letters ``S E R`` of the contact, ``Y`` yield start and ``U``
   yield end of the spring) and the margins of every event-structure boundary: the
@@ -38,6 +36,7 @@ from stickslip.kernels.pwl import layout as L
 from stickslip.kernels.pwl import loop as pwl_loop
 from stickslip.kernels.pwl.elements import friction_contact, hysteretic_spring
 from stickslip.model.params import ParameterError
+from stickslip.solve.pwl_tangent import run_sections
 from stickslip.solve.trajectory import SimulationError, simulate
 
 from .orbit import (MARGIN_NAMES, PARAMETERS, Evaluation, Model, _plain,
@@ -247,7 +246,7 @@ def _required_force(par, f_int, Y):
     return float(row @ Y), row
 
 
-def segments(q, y0, events, t_end):
+def _segments(q, y0, events, t_end):
     """The phases of a run from section point ``y0`` (as it starts) to ``t_end``.
 
     The phases follow the events' codes by the engine's transition rules (a stick end
@@ -280,39 +279,6 @@ def segments(q, y0, events, t_end):
     M, rows, owner = _assembled(par, ph, sg, f_int)
     out.append(_Segment(t_prev, t_end, ph.copy(), sg.copy(), Y, M, rows, owner, -1))
     return out, (ph, sg)
-
-
-def monodromy(segs, start_pinned):
-    """The exact Jacobian of the run's end state on its start state (x, v, z).
-
-    The product of the phase flows' tangent maps ``exp(M s)`` (restricted to the
-    mechanical states: the forcing does not depend on them) and of the saltation
-    matrices ``I + (f+ - f-) c^T / (c . f-)`` of each event's row ``c`` (the one of
-    the element that owns the event nearest zero at the event state, ``f-`` and
-    ``f+`` the augmented fields of the phases before and after; ``c . f-`` is the
-    event function's total rate, its forcing part included).  ``start_pinned``
-    lists the start states held on a constraint (``v = v_B`` stuck, ``z = +-u_y``
-    yielding): their columns vanish (a perturbation off the constraint is undone at
-    once: it sticks or yields within a time of its own size).
-    """
-    mech = list(MECH)
-    J = np.eye(3)
-    for i in start_pinned:
-        J[i, i] = 0.0
-    for k, sgm in enumerate(segs):
-        Mm = sgm.M[np.ix_(mech, mech)]
-        J = expm(Mm * (sgm.t1 - sgm.t0)) @ J
-        if sgm.code < 0:
-            break
-        nxt = segs[k + 1]
-        Ye = nxt.Y0
-        who = 0 if sgm.code <= L.EV_REVERSAL else 1
-        cands = [r for r, o in zip(sgm.rows, sgm.owner) if o == who]
-        c = min(cands, key=lambda r: abs(float(r @ Ye)))
-        fm, fp = sgm.M @ Ye, nxt.M @ Ye
-        rate = float(c @ fm)
-        J = (np.eye(3) + np.outer((fp - fm)[mech], c[mech]) / rate) @ J
-    return J
 
 
 class HystereticModel(Model):
@@ -403,21 +369,21 @@ class HystereticModel(Model):
         except (SimulationError, ParameterError):
             return None
 
-    def _counts(self, ev, q):
-        """Per-period counts of each event code (the branch's event structure)."""
+    def _sections(self, y, q, tangent):
+        """One engine run of ``p`` periods from ``y``: its sections, Jacobians, counts."""
+        self.n_runs += 1
         T = 2.0 * math.pi / q["Omega"]
-        k = np.minimum(np.floor(ev["t"] / T).astype(int), self.p - 1)
-        return tuple(int(np.sum((k == j) & (ev["code"] == c)))
-                     for j in range(self.p) for c in sorted(LETTERS))
+        r = run_sections(_par(q), self.start_state(y, q), 0.0, 0.0, self.p * T,
+                         T * np.arange(1, self.p + 1), tangent=tangent)
+        ok = r.status == pwl_loop.RUN_OK and bool(np.all(np.isfinite(r.strobe)))
+        return r, ok, tuple(int(c) for c in r.counts.ravel())
 
     def image(self, y, lam, parameter=None):
         """``P^p(y)`` at ``lam`` (NaN where the run fails) and its per-period event counts."""
-        q = self.at(lam, parameter)
-        tr = self._simulate(self.start_state(y, q), q, self.p, ("events",))
-        if tr is None:
+        r, ok, counts = self._sections(y, self.at(lam, parameter), False)
+        if not ok:
             return np.full(3, np.nan), None
-        fs = tr.final_state
-        return np.array([fs["x"], fs["v"], fs["z"]]), self._counts(tr.events, q)
+        return r.strobe[-1].copy(), counts
 
     def evaluate(self, y, lam):
         """Residual, exact monodromy and per-period event counts at ``(y, lam)``.
@@ -426,22 +392,14 @@ class HystereticModel(Model):
         -------
         Evaluation
         """
-        q = self.at(lam)
-        y0 = self.start_state(y, q)
-        tr = self._simulate(y0, q, self.p, ("events",))
-        if tr is None:
-            nan = np.full(3, np.nan)
-            return Evaluation(False, nan, nan, np.full((3, 3), np.nan), None)
-        fs = tr.final_state
-        img = np.array([fs["x"], fs["v"], fs["z"]])
-        segs, (ph, sg) = segments(q, y0, tr.events, self.p * 2.0 * math.pi / q["Omega"])
-        # the phases followed by the rules must end where the engine ended
-        same = (int(ph[0]) == (L.STICK if fs["phase"] == "stick" else L.SLIDE)
-                and int(ph[1]) == (L.YIELDING if fs["spring"] == "yielding" else L.ELASTIC))
-        M = monodromy(segs, self.pinned(y, q))
-        ok = bool(same and np.all(np.isfinite(img)) and np.all(np.isfinite(M)))
+        r, ok, counts = self._sections(y, self.at(lam), True)
+        M = np.eye(3)
+        for j in range(self.p):
+            M = r.jac[j] @ M
+        img = r.strobe[-1].copy()
+        ok = ok and bool(np.all(np.isfinite(M)))
         return Evaluation(ok=ok, image=img, residual=img - np.asarray(y, float), monodromy=M,
-                          counts=self._counts(tr.events, q))
+                          counts=counts if ok else None)
 
     def verify_point(self, u):
         """Scaled residual of ``P^p(y) - y`` on (x, v, z) from a fresh strobed
@@ -545,7 +503,7 @@ class HystereticModel(Model):
         T = self.p * 2.0 * math.pi / q["Omega"]
         one = (ev["t"] >= 0.0) & (ev["t"] < T)
         sig = "".join(LETTERS[int(c)] for c in ev["code"][one])
-        segs, _ = segments(q, y0, ev, 2.0 * T)
+        segs, _ = _segments(q, y0, ev, 2.0 * T)
         _margins(q, segs, T, margins)
         return sig, margins
 
@@ -588,10 +546,14 @@ class _Flow:
         c = np.asarray(c)[_ACT]
         cm = c @ self.Ma
         d = self.Ys @ cm
+        # (the phase's own ends are not interior: its first point is 1e-9 of a cell in,
+        # so that a rate that starts at zero -- z' after a yield end -- is no extremum)
         fr = np.logspace(-9, 0, 12)[:-1]
         cells = {k: np.array([0.0, self.h]) for k in range(self.n)}
-        cells[0] = np.concatenate([[0.0], self.h * fr, [self.h]])
-        cells[self.n - 1] = np.concatenate([[0.0], self.h * (1.0 - fr[::-1]), [self.h]])
+        cells[0] = np.concatenate([self.h * fr, [self.h]])
+        cells[self.n - 1] = np.concatenate([[0.0], self.h * (1.0 - fr[::-1])])
+        if self.n == 1:
+            cells[0] = np.concatenate([self.h * fr, self.h * (1.0 - fr[::-1])])
         out = []
         for k in range(self.n):
             if k not in (0, self.n - 1) and np.sign(d[k]) * np.sign(d[k + 1]) >= 0:
@@ -643,6 +605,9 @@ def _margins(q, segs, T, margins):
                 if rho * ddu < 0.0:
                     margins["yield_start"] = min(margins["yield_start"],
                                                  du * du / (2.0 * -rho * ddu))
+        if k == 0:
+            # the phase the section cuts: the one that crosses T is the same, whole
+            continue
         if sgm.ph[0] == L.SLIDE:
             c = sgm.rows[list(sgm.owner).index(0)]  # sigma v_rel
             for _, g, rising in _Flow(sgm, length).rate_zeros(c) if length > 0 else ():
@@ -659,5 +624,14 @@ def _margins(q, segs, T, margins):
                     margins["stick_end"] = min(margins["stick_end"], abs(f) - 1.0)
                     break
         if sgm.ph[1] == L.ELASTIC:
+            # Sliding without a dashpot after a yield end, the block oscillates freely
+            # about a fixed centre (constant friction force, stiffness 1), starting from
+            # an extremum on the yield surface: every later extremum on that side is on
+            # it again, a touch that starts no yielding whatever the parameters -- not a
+            # boundary.  Those are left out.
+            rho = math.copysign(1.0, sgm.Y0[L.Z])
+            free = (sgm.ph[0] == L.SLIDE and q.get("zeta", 0.0) == 0.0
+                    and segs[k - 1].code == L.EV_YIELD_END)
             for _, z, _ in _Flow(sgm, length).rate_zeros(ez) if length > 0 else ():
-                margins["yield_graze"] = min(margins["yield_graze"], uy - abs(z))
+                if not (free and z * rho > 0.0):
+                    margins["yield_graze"] = min(margins["yield_graze"], uy - abs(z))
