@@ -40,6 +40,12 @@ BASINS = T + "test_basin_grouping.py::"
 STICKSLIP = T + "test_continuation_stickslip.py::"
 SAMPLING = T + "test_solve_sampling.py::"
 RELABEL = T + "test_relabel_rules.py::"
+BUILDING_RUN = T + "test_building_api.py::test_a_small_run_agrees_with_the_slow_reference"
+TRANSITIONS = T + "test_building_transitions.py"
+MULTI = [T + "test_multi_contact_engine.py::" + name for name in (
+    "test_several_contacts_leave_at_one_instant",
+    "test_the_phase_released_from_rest_is_the_references",
+    "test_event_by_event_against_the_reference")]
 
 # (id, target, old, new, tests, what)
 MUTATIONS = [
@@ -524,6 +530,30 @@ MUTATIONS = [
      "    _peak(obs, OBS_PEAK_A, OBS_T_PEAK_A, _dot(M[L.V], y), t)",
      [T + "test_hybrid_isolator.py::test_linear_bearing_is_the_linear_isolator"],
      "peak total acceleration without the ground's"),
+    # --- the building: several friction contacts resolved together at one instant
+    ("MC01", "src/stickslip/kernels/pwl/multi_contacts.py",
+     "            static = ph[e] == 0 and not broken[e]",
+     "            static = not broken[e]",
+     [TRANSITIONS, *MULTI, BUILDING_RUN], "a contact arriving from a slide held to F_s, not F_k"),
+    ("MC02", "src/stickslip/kernels/pwl/multi_contacts.py",
+     "        if not newly:\n            break",
+     "        if True:\n            break",
+     [TRANSITIONS, *MULTI, BUILDING_RUN],
+     "a stuck contact broken loose by another's release is not re-solved with F_k"),
+    ("MC03", "src/stickslip/kernels/pwl/multi_contacts.py",
+     "    _project(mass, G, R, k, y)\n    return LAW_OK",
+     "    return LAW_OK",
+     [TRANSITIONS, *MULTI, BUILDING_RUN],
+     "the velocity of the contacts at rest not projected onto g_e . v = 0"),
+    ("MC04", "src/stickslip/kernels/pwl/multi_contacts.py",
+     "        new_ph[R[p]] = modes[p]",
+     "        new_ph[R[p]] = -modes[p]",
+     [TRANSITIONS, *MULTI, BUILDING_RUN], "a contact departing from rest with the wrong sign"),
+    ("MC05", "src/stickslip/kernels/pwl/multi_contacts.py",
+     "            lv[p] = broken[e]",
+     "            lv[p] = False",
+     [TRANSITIONS, *MULTI, BUILDING_RUN],
+     "a contact just broken loose not marked leaving (F_k = F_s: it would stick again)"),
 ]
 
 
