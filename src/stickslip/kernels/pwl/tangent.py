@@ -181,6 +181,48 @@ def _saltation(M0, M1, c, y, f0, f1, S):
 
 
 @njit(cache=True)
+def _advance(M, s, J, work3):
+    """J = exp(A s) J with A the mechanical block of M (``work3``: 4 scratch 3 x 3)."""
+    A, E, work, term = work3[0], work3[1], work3[2], work3[3]
+    for i in range(N_MECH):
+        for j in range(N_MECH):
+            A[i, j] = M[i, j]
+    _expm3(A, s, E, work, term)
+    _left_multiply(E, J, work)
+
+
+@njit(cache=True)
+def _cross_event(par, th0, ev_row, ph, sg, M0, M1, J, work3, scratch):
+    """J = S J at the event ``ev_row`` (t, x, v, z, code); ph, sg and M0 move past it.
+
+    ``th0`` holds the forcing phases at tau = 0 (B, A); ``scratch`` six rows
+    of the augmented state (F_int, f_req, c, y, and the two fields f-, f+).
+    """
+    f_int, frow, c, y, f01 = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4:6]
+    code = int(ev_row[4])
+    _full_state(par, th0[0], th0[1], ev_row[0], ev_row[1], ev_row[2], ev_row[3], y)
+    _event_row(par, code, ph, f_int, c)
+    _next_phases(par, code, y, f_int, frow, ph, sg)
+    _phase_matrix(par, ph, sg, f_int, M1)
+    S = work3[1]
+    _saltation(M0, M1, c, y, f01[0], f01[1], S)
+    _left_multiply(S, J, work3[2])
+    for i in range(L.DIM):
+        for j in range(L.DIM):
+            M0[i, j] = M1[i, j]
+
+
+@njit(cache=True)
+def _phase_matrix(par, ph, sg, f_int, M):
+    """M of the phases ph (the loop's own assembly; its event rows are not needed)."""
+    rows = np.zeros((loop.MAX_EVENT_ROWS, L.DIM))
+    touch = np.zeros(loop.MAX_EVENT_ROWS, dtype=np.bool_)
+    ids = np.zeros(loop.MAX_EVENT_ROWS, dtype=np.int64)
+    owner = np.zeros(loop.MAX_EVENT_ROWS, dtype=np.int64)
+    loop._assemble(par, ph, sg, f_int, M, rows, touch, ids, owner)
+
+
+@njit(cache=True)
 def section_jacobians(par, th_b0, th_a0, ph0, sg0, ev, n_ev, strobe_t, jac):
     """Jacobians of the section maps of one run, from its events.
 
@@ -190,63 +232,32 @@ def section_jacobians(par, th_b0, th_a0, ph0, sg0, ev, n_ev, strobe_t, jac):
     ``jac[k]`` (k < len(strobe_t)) becomes the Jacobian of ``(x, v, z)`` from
     section ``k - 1`` (the start for k = 0) to section ``k`` at ``strobe_t[k]``
     (sorted), each starting with the projection of its start point
-    (:func:`_start_projection`).  Returns the phases (contact, sign, spring, rho) at the last
-    section as a 4-vector.
+    (:func:`_start_projection`).  Returns the phases (contact, sign, spring, rho) at
+    the last section as a 4-vector.
     """
     M0 = np.zeros((L.DIM, L.DIM))
     M1 = np.zeros((L.DIM, L.DIM))
-    rows = np.zeros((loop.MAX_EVENT_ROWS, L.DIM))
-    touch = np.zeros(loop.MAX_EVENT_ROWS, dtype=np.bool_)
-    ids = np.zeros(loop.MAX_EVENT_ROWS, dtype=np.int64)
-    owner = np.zeros(loop.MAX_EVENT_ROWS, dtype=np.int64)
-    f_int = np.zeros(L.DIM)
-    frow = np.zeros(L.DIM)
-    c = np.zeros(L.DIM)
-    y = np.zeros(L.DIM)
-    f0 = np.zeros(L.DIM)
-    f1 = np.zeros(L.DIM)
-    A = np.zeros((N_MECH, N_MECH))
-    E = np.zeros((N_MECH, N_MECH))
-    S = np.zeros((N_MECH, N_MECH))
+    scratch = np.zeros((6, L.DIM))
+    work3 = np.zeros((4, N_MECH, N_MECH))
     J = np.zeros((N_MECH, N_MECH))
-    work = np.zeros((N_MECH, N_MECH))
-    term = np.zeros((N_MECH, N_MECH))
+    th0 = np.array([th_b0, th_a0])
     ph = np.zeros(2, dtype=np.int64)
     sg = np.zeros(2)
     ph[0], ph[1] = ph0[0], ph0[1]
     sg[0], sg[1] = sg0[0], sg0[1]
-    loop._internal_force(par, f_int)
-    loop._assemble(par, ph, sg, f_int, M0, rows, touch, ids, owner)
+    loop._internal_force(par, scratch[0])
+    _phase_matrix(par, ph, sg, scratch[0], M0)
     _start_projection(ph, J)
     t = 0.0
     i_ev = 0
-    n_st = strobe_t.shape[0]
-    for k in range(n_st):
+    for k in range(strobe_t.shape[0]):
         # every event before this section, then the flow up to it
         while i_ev < n_ev and ev[i_ev, 0] <= strobe_t[k]:
-            te = ev[i_ev, 0]
-            code = int(ev[i_ev, 4])
-            for i in range(N_MECH):
-                for j in range(N_MECH):
-                    A[i, j] = M0[i, j]
-            _expm3(A, te - t, E, work, term)
-            _left_multiply(E, J, work)
-            _full_state(par, th_b0, th_a0, te, ev[i_ev, 1], ev[i_ev, 2], ev[i_ev, 3], y)
-            _event_row(par, code, ph, f_int, c)
-            _next_phases(par, code, y, f_int, frow, ph, sg)
-            loop._assemble(par, ph, sg, f_int, M1, rows, touch, ids, owner)
-            _saltation(M0, M1, c, y, f0, f1, S)
-            _left_multiply(S, J, work)
-            for i in range(L.DIM):
-                for j in range(L.DIM):
-                    M0[i, j] = M1[i, j]
-            t = te
+            _advance(M0, ev[i_ev, 0] - t, J, work3)
+            _cross_event(par, th0, ev[i_ev], ph, sg, M0, M1, J, work3, scratch)
+            t = ev[i_ev, 0]
             i_ev += 1
-        for i in range(N_MECH):
-            for j in range(N_MECH):
-                A[i, j] = M0[i, j]
-        _expm3(A, strobe_t[k] - t, E, work, term)
-        _left_multiply(E, J, work)
+        _advance(M0, strobe_t[k] - t, J, work3)
         t = strobe_t[k]
         for i in range(N_MECH):
             for j in range(N_MECH):
