@@ -84,6 +84,34 @@ def building_call(rec, system):
     return call
 
 
+def split(rec, repeats):
+    """Where the 3-storey run's time goes: the quantities, the damping integral."""
+    mass, K, C, Gm, fk, fs, outs, w1 = building_system([2.0e5, 2.0e5, 1.5e5],
+                                                       [4.0e8, 3.5e8, 3.0e8], 0.05)
+    base = {"record": rec.acceleration / G, "h_rec": w1 * rec.dt,
+            "t_end": w1 * (rec.npts * rec.dt + 600.0)}
+    one = {k: np.asarray(v)[:1] for k, v in outs.items()}
+    calls = {
+        "the isolator": lambda: isolator_response(rec, T_B, MU, MU_S, ZETA_B),
+        "the isolator without its energies": lambda: isolator_response(
+            rec, T_B, MU, MU_S, ZETA_B, energy=False),
+        "3-storey, its 9 quantities": lambda: run_multi_contact(mass, K, C, Gm, fk, fs,
+                                                                outputs=outs, **base),
+        "1 quantity (the base displacement)": lambda: run_multi_contact(
+            mass, K, C, Gm, fk, fs, outputs=one, **base),
+        "no quantities": lambda: run_multi_contact(mass, K, C, Gm, fk, fs, **base),
+        "no quantities, C = 0 (no damping integral)": lambda: run_multi_contact(
+            mass, K, np.zeros_like(C), Gm, fk, fs, **base),
+    }
+    times = interleaved_times(calls, repeats)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    iso = med["the isolator"]
+    lines = ["", "Where the 3-storey run's time goes (interleaved, same process):", "",
+             "| variant | median (ms) | / isolator |", "|---|---:|---:|"]
+    lines += [f"| {k} | {1e3 * t:.2f} | {t / iso:.2f} |" for k, t in med.items()]
+    return lines
+
+
 def uniform(n):
     """n storeys of 2e5 kg, the stiffness giving a fixed-base period of 0.1 n s."""
     unit = (np.diag(np.concatenate((np.full(n - 1, 2.0), [1.0])))
@@ -138,6 +166,7 @@ def main():
     t1, t10 = med["n = 1, uniform, base only"], med["n = 10, uniform, base only"]
     lines.append(f"; t(10) / t(1) = {t10 / t1:.1f} (quadratic in N = n + 1 would be "
                  f"{(11 / 2) ** 2:.1f}).")
+    lines += split(rec, args.repeats)
     emit_report(lines, args.report)
 
 

@@ -279,6 +279,9 @@ def run_multi_contact(mass, K, C, G, f_kin, f_static, *, record=None, h_rec=None
     Returns
     -------
     MultiContactRun
+        A contact at rest at the start that the law sets sliding has a stick end at
+        ``t = 0`` among the events (as the tests' reference records it); the end of a
+        slide that goes on the same way (a touch) is no event.
 
     Raises
     ------
