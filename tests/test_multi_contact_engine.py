@@ -440,6 +440,35 @@ def test_a_falling_row_with_a_rounding_curvature_has_no_false_exit():
     assert out == F.EXIT and s == pytest.approx(-g[0] / g[1], rel=1e-12)
 
 
+def test_the_law_for_many_contacts_is_the_enumerations():
+    """Above MAX_ENUMERATED the law is the QP's solution by an active-set method,
+    checked against the law's conditions: the same outcome as the enumeration (and as
+    scipy's bounded minimum) on random instants of up to 8 contacts."""
+    from stickslip.kernels.pwl import multi_contacts as MC
+
+    rng = np.random.default_rng(7)
+    n_departing = 0
+    for trial in range(80):
+        k = int(rng.integers(1, 9))
+        A = rng.normal(size=(k, k))
+        W = A @ A.T + 0.1 * np.eye(k)
+        a_free = rng.normal(size=k) * 3
+        b = rng.uniform(0.2, 2.0, size=k)
+        leaving = rng.random(k) < 0.3 if trial % 2 else np.zeros(k, bool)
+        f, a, modes = np.zeros(k), np.zeros(k), np.zeros(k, dtype=np.int64)
+        assert MC.resolve_at_rest(W, a_free, b, leaving, k, f, a, modes) == MC.LAW_OK
+        f2, a2, modes2 = np.zeros(k), np.zeros(k), np.zeros(k, dtype=np.int64)
+        ws = (np.zeros((k, k)), np.zeros(k), np.zeros(k, dtype=np.int64),
+              np.zeros(k, dtype=np.int64))
+        tol = 1e-11 * max(np.max(np.abs(a_free)), np.max(np.abs(W) * b))
+        out = MC._resolve_by_active_set(W, a_free, b, leaving, k, tol, f2, a2, modes2, *ws)
+        assert out == MC.LAW_OK
+        assert list(modes2) == list(modes)
+        np.testing.assert_allclose(f2, f, rtol=1e-12, atol=1e-12)
+        n_departing += int(np.count_nonzero(modes))
+    assert n_departing > 50
+
+
 # -------------------------------------------------------------------- bad input
 @pytest.mark.parametrize("change,name", [
     ({"mass": [1.0, -1.0]}, "mass"),

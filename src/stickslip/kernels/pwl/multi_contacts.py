@@ -16,7 +16,8 @@ with ``a_e = 0`` inside, ``a_e >= 0`` at ``-b_e``, ``a_e <= 0`` at ``+b_e`` are 
 optimality conditions of the strictly convex box QP ``min 1/2 f W f + a_free f``:
 its unique solution is found exactly by trying the active sets, interior ones first
 (in the order of the tests' reference, so that even a degenerate instant resolves
-the same way), within a bounded number of candidates.
+the same way), within a bounded number of candidates; for more than a few contacts
+at rest, by a primal active-set method whose result is checked against the law.
 """
 
 from stickslip.kernels.cache import configure as _configure_cache
@@ -36,6 +37,13 @@ from . import flow as F  # noqa: E402
 MAX_AT_REST = 12
 #: Candidates (active sets) tried at one instant before giving up (3^8: every set of 8).
 MAX_CANDIDATES = 6561
+#: Up to this many contacts at rest the active sets are enumerated (the tests'
+#: reference's order, which decides a degenerate instant); above, a primal active-set
+#: method finds the QP's unique solution and the law's conditions are checked on it,
+#: the enumeration (within MAX_CANDIDATES) only where that check fails.  Enumerating 8
+#: contacts tries up to 6561 sets, each a Cholesky solve: a 10-storey building with a
+#: damper per storey took 60 s on El Centro that way.
+MAX_ENUMERATED = 4
 
 # outcomes of resolve_at_rest
 LAW_OK = 0
@@ -252,16 +260,119 @@ def _try_set(W, a_free, b, leaving, k, mo, tol, f, a, Ws, rhs, idx):
 
 
 @njit(cache=True, error_model="numpy")
+def _active_set(W, a_free, b, k, f, state, Ws, rhs, idx):
+    """The box QP ``min 1/2 f W f + a_free f``, ``|f| <= b``, by a primal active-set
+    method from f = 0; ``state[i]`` 0 (free), +1 (held at -b), -1 (held at +b).
+
+    Each iteration either fixes a blocking bound or frees the bound with the most
+    negative multiplier; a strictly convex QP ends in finitely many (bounded here by
+    ``20 k + 20``).  Returns whether it ended at the optimum.
+    """
+    for i in range(k):
+        f[i] = 0.0
+        state[i] = 0
+    for _ in range(20 * k + 20):
+        n_in = 0
+        for i in range(k):
+            if state[i] == 0:
+                idx[n_in] = i
+                n_in += 1
+        for p in range(n_in):
+            acc = a_free[idx[p]]
+            for j in range(k):
+                if state[j] != 0:
+                    acc += W[idx[p], j] * f[j]
+            rhs[p] = -acc
+            for r in range(n_in):
+                Ws[p, r] = W[idx[p], idx[r]]
+        if n_in > 0:
+            if not cholesky(Ws, n_in):
+                return False
+            cholesky_solve(Ws, n_in, rhs)
+        alpha = 1.0
+        block = -1
+        up = False
+        for p in range(n_in):  # the longest feasible step towards the subproblem's optimum
+            i = idx[p]
+            step = rhs[p] - f[i]
+            if step > 0.0 and f[i] + step > b[i]:
+                al = (b[i] - f[i]) / step
+            elif step < 0.0 and f[i] + step < -b[i]:
+                al = (-b[i] - f[i]) / step
+            else:
+                continue
+            if al < alpha:
+                alpha = al
+                block = p
+                up = step > 0.0
+        for p in range(n_in):
+            f[idx[p]] += alpha * (rhs[p] - f[idx[p]])
+        if block >= 0:
+            i = idx[block]
+            state[i] = -1 if up else 1  # held at +b (it departs downwards) or at -b
+            f[i] = -b[i] * state[i]
+            continue
+        worst = -1
+        wv = 0.0
+        for i in range(k):  # the multipliers of the held bounds: g_i state_i >= 0
+            if state[i] != 0:
+                g = a_free[i]
+                for j in range(k):
+                    g += W[i, j] * f[j]
+                if g * state[i] < wv:
+                    wv = g * state[i]
+                    worst = i
+        if worst < 0:
+            return True
+        state[worst] = 0
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def _resolve_by_active_set(W, a_free, b, leaving, k, tol, f, a, modes, Ws, rhs, idx,
+                           digits):
+    """The law for many contacts at rest: the QP's solution, checked by :func:`_try_set`.
+
+    Tried in turn: the solution with the contacts just broken loose that sit on their
+    bound departing (the enumeration's preference), the solution as it is, and the
+    solution with every held contact whose acceleration is within the tolerance
+    sticking.
+    """
+    state = np.empty(k, dtype=np.int64)
+    if not _active_set(W, a_free, b, k, f, state, Ws, rhs, idx):
+        return LAW_NO_SET
+    fq = f[:k].copy()
+    for attempt in range(3):
+        for i in range(k):
+            digits[i] = state[i]
+            if attempt == 0 and leaving[i] and state[i] == 0 and abs(fq[i]) >= b[i] * (
+                    1.0 - 1e-12):
+                digits[i] = -1 if fq[i] > 0.0 else 1
+            if attempt == 2 and state[i] != 0 and not leaving[i]:
+                g = a_free[i]
+                for j in range(k):
+                    g += W[i, j] * fq[j]
+                if abs(g) <= tol:
+                    digits[i] = 0
+        if _try_set(W, a_free, b, leaving, k, digits, tol, f, a, Ws, rhs, idx):
+            for i in range(k):
+                modes[i] = digits[i]
+            return LAW_OK
+    return LAW_NO_SET
+
+
+@njit(cache=True, error_model="numpy")
 def resolve_at_rest(W, a_free, b, leaving, k, f, a, modes):
     """The friction law for k contacts at rest: modes[i] 0 (sticks) or the sign it departs.
 
     ``a = W f + a_free`` (W positive definite), bounds ``b``; ``leaving[i]`` marks a
     contact just broken loose, tried departing first and allowed to depart with
     ``a_i = 0`` (a kinetic bound equal to the static one: the force it needs is still
-    growing).  The active sets are tried in order of the number of contacts departing
-    (less those leaving), each order in lexicographic order of (0, +1, -1) per
-    contact.  Returns ``LAW_OK`` (``f``, ``a``, ``modes`` set), ``LAW_TOO_MANY`` or
-    ``LAW_NO_SET``.
+    growing).  Up to :data:`MAX_ENUMERATED` contacts the active sets are tried in
+    order of the number of contacts departing (less those leaving), each order in
+    lexicographic order of (0, +1, -1) per contact; above, the QP's solution by an
+    active-set method is checked first.  Returns ``LAW_OK`` (``f``, ``a``, ``modes``
+    set), ``LAW_TOO_MANY`` or ``LAW_NO_SET``.
     """
     if k == 0:
         return LAW_OK
@@ -280,6 +391,11 @@ def resolve_at_rest(W, a_free, b, leaving, k, f, a, modes):
     rhs = np.empty(k)
     idx = np.empty(k, dtype=np.int64)
     digits = np.empty(k, dtype=np.int64)
+    if k > MAX_ENUMERATED:
+        out = _resolve_by_active_set(W, a_free, b, leaving, k, tol, f, a, modes, Ws, rhs,
+                                     idx, digits)
+        if out == LAW_OK:
+            return out
     n_codes = 3 ** k
     tried = 0
     for level in range(-n_leave, k - n_leave + 1):
