@@ -42,6 +42,8 @@ SAMPLING = T + "test_solve_sampling.py::"
 RELABEL = T + "test_relabel_rules.py::"
 BUILDING_RUN = T + "test_building_api.py::test_a_small_run_agrees_with_the_slow_reference"
 TRANSITIONS = T + "test_building_transitions.py"
+HYST = T + "test_hysteretic_classify.py::"
+HYST_FD = HYST + "test_jacobian_against_central_differences"
 MULTI = [T + "test_multi_contact_engine.py::" + name for name in (
     "test_several_contacts_leave_at_one_instant",
     "test_the_phase_released_from_rest_is_the_references",
@@ -554,6 +556,39 @@ MUTATIONS = [
      "            lv[p] = False",
      [TRANSITIONS, *MULTI, BUILDING_RUN],
      "a contact just broken loose not marked leaving (F_k = F_s: it would stick again)"),
+    # --- the hysteretic spring on the section of (x, v, z): tangent maps, classifier ----
+    ("HC01", "src/stickslip/kernels/pwl/tangent.py",
+     "(1.0 if i == j else 0.0) + (f1[i] - f0[i]) * c[j] / den",
+     "(1.0 if i == j else 0.0) + (f0[i] - f1[i]) * c[j] / den", [HYST_FD],
+     "saltation with f- - f+"),
+    ("HC02", "src/stickslip/kernels/pwl/tangent.py",
+     "sg[0] = -1.0 if f > 0.0 else 1.0  # f_req = b ends sticking into sigma = -b",
+     "sg[0] = 1.0 if f > 0.0 else -1.0  # f_req = b ends sticking into sigma = -b", [HYST_FD],
+     "tangent maps: a stick end into the wrong sliding direction"),
+    ("HC03", "src/stickslip/kernels/pwl/tangent.py",
+     "J[L.V, L.V] = 0.0  # a stuck block's v is its support's",
+     "J[L.V, L.V] = 1.0  # a stuck block's v is its support's",
+     [HYST + "test_jacobian_at_a_stuck_section_point_projects_dv"],
+     "no dv projection at a stuck section point"),
+    ("HC04", "src/stickslip/kernels/pwl/tangent.py", "work[i, j] = acc * h / n",
+     "work[i, j] = acc * h / (n + 1)", [HYST_FD], "wrong Taylor coefficients of exp(A s)"),
+    ("HC05", "src/stickslip/kernels/pwl/tangent.py", "c[L.Z] = 1.0  # z = +-u_y",
+     "c[L.V] = 1.0  # z = +-u_y", [HYST_FD], "a yield start's saltation with the v row"),
+    ("HC06", "src/stickslip/analysis/hysteretic_classification.py",
+     "A[..., :, 0] += J[..., :2, 2]", "A[..., :, 0] -= J[..., :2, 2]",
+     [HYST + "test_elastic_cycle_is_the_linear_cycle_translated"],
+     "the map at a fixed plastic offset with dz = -dx"),
+    ("HC07", "src/stickslip/analysis/hysteretic_classification.py",
+     "and r.final[3] == L.STICK)", "and r.final[3] != L.STICK)",
+     [HYST + "test_stuck_for_ever_while_the_spring_yields"], "endless sticking on the wrong phase"),
+    ("HC08", "src/stickslip/analysis/hysteretic_classification.py",
+     "        self.family = self.counts[1:, 3].sum() == 0", "        self.family = False",
+     [HYST + "test_spring_that_never_yields_is_the_linear_classifier"],
+     "the plastic offset's multiplier 1 counted in the exponent"),
+    ("HC09", "src/stickslip/analysis/hysteretic_classification.py",
+     "y[1] = self.par[L.P_OM] * (self.par[L.P_A] * math.cos(0.0))  # as the engine", "pass",
+     [HYST + "test_newton_from_a_stuck_section_point"],
+     "a Newton iterate not put back on the stick"),
 ]
 
 
