@@ -142,12 +142,22 @@ CASES = [
                  id="flat-slider-two-dampers"),
     pytest.param(MASSES, STIFF, {"mu": 0.04, "mu_static": 0.06, "base_period": 3.0,
                                  "dampers": [(2, 5e4, 8e4)]}, id="top-damper"),
+    # five contacts at rest at once: the active-set law here, the enumeration there (on
+    # seed 1 the reference misses a damper's slide end and its slide back: two zeros of
+    # g . v within one of its steps, at t = 1.1203 s and about 1.122 s)
+    pytest.param([2e5, 2e5, 1.8e5, 1.5e5], [4e8, 3.6e8, 3.2e8, 2.8e8],
+                 {"mu": 0.05, "mu_static": 0.07, "base_period": 2.5,
+                  "dampers": [(0, 1.5e5, 2e5), (1, 1e5, 1.3e5), (2, 8e4, 8e4),
+                              (3, 5e4, 7e4)], "record": (200, 2)},
+                 id="4-storey-four-dampers"),
 ]
 
 
 @pytest.mark.parametrize("masses,stiff,kw", CASES)
 def test_event_by_event_against_the_reference(masses, stiff, kw):
-    acc, dt = _synthetic(300)
+    kw = dict(kw)
+    n, seed = kw.pop("record", (300, 1))
+    acc, dt = _synthetic(n, seed=seed)
     ref = R.sliding_building_reference(masses, stiff, 0.05, ground=(acc, dt), **kw)
     b = _building(masses, stiff, 0.05, **kw)
     run, scale, w1 = _run(b, (acc, dt))
