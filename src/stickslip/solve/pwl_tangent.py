@@ -24,7 +24,7 @@ import numpy as np
 from .trajectory import DEFAULT_ROOT_TOL
 
 __all__ = ["SectionRun", "system_parameters", "run_sections", "restart_state",
-           "section_times"]
+           "section_times", "start_phases"]
 
 
 class SectionRun(NamedTuple):
