@@ -22,10 +22,13 @@ models.
   the single-block isolator and the linear isolated building.  The two exact answers are
   compared first (``--no-reference`` skips the reference's 7-9 s); the table's errors are
   against the engine.
-* OpenSees (openseespy): ``-ndm 1 -ndf 1``, the ground node fixed, one ``zeroLength`` per
-  storey (``Elastic`` k_i beside ``Viscous`` c_i), the slider a ``zeroLength`` with
-  ``ElasticPP`` (yield force mu M_tot g, initial stiffness ``k_i = F / delta``: an elastic
-  pre-slide of ``delta`` m, the ``--slips``); ``UniformExcitation`` with a ``Path`` series
+* OpenSees (openseespy; the model is the package's
+  ``stickslip.peers.building_trade_study.opensees_building_peaks``, the one the
+  ``building_trade_study`` scene runs): ``-ndm 1 -ndf 1``, the ground node fixed, one
+  ``zeroLength`` per storey (``Elastic`` k_i beside ``Viscous`` c_i), the slider a
+  ``zeroLength`` with ``ElasticPP`` (yield force mu M_tot g, initial stiffness
+  ``k_i = F / delta``: an elastic pre-slide of ``delta`` m, the ``--slips``);
+  ``UniformExcitation`` with a ``Path`` series
   (linear between samples, the exact run's convention); Newmark average acceleration with
   ``--steps`` sub-steps per record sample, ``NormDispIncr`` 1e-12 m, Newton (a failed step
   retried with ModifiedNewton, KrylovNewton, then halved; counted).  Peaks from a ``Node``
@@ -56,19 +59,21 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 from reference_building import fixed_base_modes, sliding_building_reference  # noqa: E402
 
-G = 9.80665  # m/s^2, the package's standard gravity
+from stickslip.peers.building_trade_study import (REPORT_MASSES, REPORT_MU,  # noqa: E402
+                                                  REPORT_STIFFNESSES, REPORT_ZETA_1,
+                                                  opensees_building_peaks,
+                                                  storey_dashpot_damping)
+
 EXTRA_TIME = 10.0  # s of zero ground motion after the record
-MASSES = [2.0e5, 2.0e5, 2.0e5]
-STIFF = [2.6e8, 2.2e8, 1.6e8]
-ZETA1 = 0.02
-MU = 0.06
+MASSES = list(REPORT_MASSES)
+STIFF = list(REPORT_STIFFNESSES)
+ZETA1 = REPORT_ZETA_1
+MU = REPORT_MU
 
 
 def damping():
     """``(beta, per-mode ratios)``: storey dashpots beta k_i are the modal damping zeta_r."""
-    om = fixed_base_modes(MASSES, STIFF, 0.0)[0]
-    beta = 2 * ZETA1 / om[0]
-    return beta, beta * om / 2
+    return storey_dashpot_damping(MASSES, STIFF, ZETA1)
 
 
 def exact_run(rec):
@@ -110,44 +115,13 @@ def _agreement(a, b):
 
 
 def opensees_run(ops, acc, dt_rec, nsub, delta, log):
-    """``(peak u_b, peak drifts (3,), residual u_b, wall s, cpu s, failed steps)``."""
-    from stickslip.records.opensees import _timed_analysis, _transient_analysis
-
+    """``(peak u_b, peak drifts (3,), residual u_b, wall s, cpu s, failed steps)``: the
+    package's OpenSees model (:func:`stickslip.peers.building_trade_study.opensees_building_peaks`,
+    the trade-study scene's)."""
     beta, _ = damping()
-    m_b = MASSES[0]
-    m_tot = m_b + sum(MASSES)
-    fy = MU * m_tot * G
-    ki = fy / delta
-    ops.wipe()
-    ops.logFile(log, "-append", "-noEcho")
-    ops.model("basic", "-ndm", 1, "-ndf", 1)
-    for i in range(5):
-        ops.node(i + 1, 0.0)
-    ops.fix(1, 1)
-    for i, m in enumerate([m_b] + MASSES):
-        ops.mass(i + 2, m)
-    ops.uniaxialMaterial("ElasticPP", 1, ki, fy / ki)  # the regularised slider
-    ops.element("zeroLength", 1, 1, 2, "-mat", 1, "-dir", 1)
-    for j, k in enumerate(STIFF):
-        ops.uniaxialMaterial("Elastic", 10 + j, k)
-        ops.uniaxialMaterial("Viscous", 20 + j, beta * k, 1.0)
-        ops.element("zeroLength", 2 + j, 2 + j, 3 + j, "-mat", 10 + j, 20 + j, "-dir", 1, 1)
-    _transient_analysis(ops, dt_rec, acc, 1e-12, 50)
-    rec_dir = tempfile.mkdtemp(prefix="stickslip-bench-")
-    out = os.path.join(rec_dir, "disp.txt")
-    ops.recorder("Node", "-file", out, "-precision", 17, "-node", 2, 3, 4, 5, "-dof", 1, "disp")
-    dt = dt_rec / nsub
-    n_steps = (acc.size - 1) * nsub
-    failed, _, wall, cpu = _timed_analysis(ops, n_steps, dt, 10, f"{nsub} steps per sample",
-                                           log)
-    residual = ops.nodeDisp(2, 1)
-    ops.wipe()  # closes the recorder
-    u = np.loadtxt(out)
-    os.remove(out)
-    os.rmdir(rec_dir)
-    drift = np.diff(u, axis=1)
-    return (float(np.max(np.abs(u[:, 0]))), np.max(np.abs(drift), axis=0), residual, wall, cpu,
-            failed)
+    r = opensees_building_peaks(ops, MASSES, STIFF, beta, MU, acc, dt_rec, nsub, delta, log)
+    return (r["peak_base_displacement"], r["peak_drift"], r["residual_base_displacement"],
+            r["wall_seconds"], r["cpu_seconds"], r["failed_steps"])
 
 
 def main(argv=None):
