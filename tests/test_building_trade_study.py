@@ -206,3 +206,47 @@ def test_check_config_refuses_a_bad_setting_in_one_line(tmp_path, over, key, tex
     cfg = _config(_record_file(tmp_path), **over)
     path.write_text(yaml.safe_dump({"scenes": {"bad": cfg["scenes"]["bt"]}}))
     assert_one_line_error(main_run("check-config", str(path)), 2, key, text)
+
+
+_WARM_CHECK = r"""
+import json
+import numpy as np
+from numba.core.registry import CPUDispatcher
+from stickslip.kernel_warmup import _warm_multi_contact
+from stickslip.kernels.pwl import multi_contacts, multi_loop, multi_observe
+
+def sigs():
+    return {f"{m.__name__}.{k}": len(v.signatures) for m in (multi_contacts, multi_loop,
+            multi_observe) for k, v in vars(m).items() if isinstance(v, CPUDispatcher)}
+
+before = sigs()
+_warm_multi_contact()
+warm = sigs()
+from stickslip import Building, building_response
+from stickslip.records import Record
+from stickslip.solve.building_harmonic import HarmonicBuilding, simulate_building
+t = np.arange(300) * 0.01
+b = Building([2e5, 2e5, 2e5], [2.6e8, 2.2e8, 1.6e8], mu=0.06)
+building_response(Record("r", 0.01, 3.0 * np.sin(5 * t)), b, dt=0.02)
+building_response(Record("r", 0.01, 3.0 * np.sin(5 * t)), b)
+hb = HarmonicBuilding(Building([1e5, 1e5], [3e7, 3e7], base_period=2.0, mu=0.05,
+                               mu_static=0.15), a=10.0, Omega=0.4)
+simulate_building(hb, 60.0, dt=0.5, strobe_phase=0.0)
+print(json.dumps({"before": before, "warm": warm, "after": sigs()}))
+"""
+
+
+def test_the_warm_up_compiles_what_the_building_scenes_run():
+    """The pwl family's warm-up compiles every multi-contact kernel a building run and a
+    harmonic run then call: no kernel gains a signature afterwards (a fresh process)."""
+    import json
+    import subprocess
+    import sys
+
+    pytest.importorskip("stickslip.solve.building_harmonic")
+    r = subprocess.run([sys.executable, "-c", _WARM_CHECK], capture_output=True, text=True,
+                       timeout=600, check=True)
+    got = json.loads(r.stdout.strip().splitlines()[-1])
+    assert not any(got["before"].values())  # nothing compiled or loaded before
+    assert got["warm"] == got["after"]
+    assert got["warm"]["stickslip.kernels.pwl.multi_loop.run_multi_contact_kernel"] >= 1

@@ -38,8 +38,10 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
     pwl : bool
         Also compile the engine that takes the system as data (the hysteretic spring's
         :func:`stickslip.simulate` with every output, its classification on the
-        section of ``(x, v, z)`` with the tangent maps, and the hybrid isolator of
-        :func:`stickslip.isolator_response` on a synthetic record).
+        section of ``(x, v, z)`` with the tangent maps, the hybrid isolator of
+        :func:`stickslip.isolator_response` on a synthetic record, and the multi-contact
+        kernels of the building scenes: :func:`stickslip.building_response` on a
+        2-sample record and a short run under the harmonic base).
 
     Returns
     -------
@@ -89,5 +91,31 @@ def warm_kernels(extended: bool = True, baselines: bool = True, records: bool = 
         rec = Record("warmup", 0.01, 2.0 * np.sin(np.linspace(0.0, 20.0, 400)))
         isolator_response(rec, 2.0, 0.05, zeta=0.05, spring="bilinear", alpha=0.1, u_y=0.01,
                           dt=0.1)
+        _warm_multi_contact()
     record_compile_time()
     return time.perf_counter() - t0
+
+
+def _warm_multi_contact():
+    """The multi-contact kernels (``kernels/pwl/multi_*.py``): one tiny
+    :func:`stickslip.building_response` with time histories (a 2-storey building with a
+    friction damper on a 2-sample record) and, where the package has it, a short run of
+    the same kind of building under the harmonic base (:mod:`stickslip.solve.building_harmonic`)."""
+    import importlib.util
+
+    import numpy as np
+
+    from stickslip.model.building import Building
+    from stickslip.records import Record
+    from stickslip.records.building_response import building_response
+
+    rec = Record("warmup", 0.01, np.array([0.0, 3.0]))
+    b = Building([1.0e5, 1.0e5], [5.0e7, 4.0e7], mu=0.05, base_period=2.0,
+                 dampers=[(1, 2.0e4, 3.0e4)])
+    building_response(rec, b, dt=0.005)
+    if importlib.util.find_spec("stickslip.solve.building_harmonic") is not None:
+        from stickslip.solve.building_harmonic import HarmonicBuilding, simulate_building
+
+        hb = HarmonicBuilding(Building([1.0e5], [3.55e7], base_period=2.0, mu=0.05,
+                                       mu_static=0.15), a=10.0, Omega=0.6)
+        simulate_building(hb, 20.0, dt=1.0, strobe_phase=0.0)

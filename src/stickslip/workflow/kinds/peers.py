@@ -173,7 +173,7 @@ def _plot_building_trade(datasets, s):
                 ax.plot(cpu[i][m], np.maximum(err[i][m], floor), "o-", ms=4,
                         color=colours(i / max(1, len(deltas) - 1) * 0.85),
                         label=f"OpenSees, pre-slide $10^{{{np.log10(delta):.3g}}}$ m")
-        ax.axhline(target, color="k", ls="--", lw=0.8, label=f"{target:g}")
+        ax.axhline(target, color="k", ls="--", lw=0.8, label=f"target {target:g}")
         ax.plot([engine], [floor], "*", ms=12, color=RED, clip_on=False,
                 label="exact engine (the reference: its error is below the axis)")
         ax.axvline(engine, color=RED, lw=0.8)
