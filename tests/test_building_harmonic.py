@@ -79,7 +79,8 @@ def test_stiff_storeys_converge_to_the_rigid_building():
     assert gaps[1] < 1e-2
 
 
-@pytest.mark.parametrize("a, Omega", [(10.0, 0.6), (10.0, 0.5), (10.0, 1.2)])
+@pytest.mark.parametrize("a, Omega", [(10.0, 0.6), (10.0, 0.5), (10.0, 1.2), (10.0, 0.81),
+                                      (10.0, 1.23)])
 def test_rigid_classification_is_the_papers(a, Omega):
     """Response, period and multipliers; the exponent map for map (the same record)."""
     m = HarmonicBuilding(_building(), a, Omega, rigid_superstructure=True)
@@ -108,6 +109,19 @@ def test_rigid_chaotic_point_has_the_papers_positive_exponent():
     p = stickslip.classify(10.0, Omega, m.eta, n_transient=200, n_record=200, max_periods=400)
     assert c.response == p.response == "chaotic"
     assert c.lyapunov > 0.1 and abs(c.lyapunov - p.lyapunov) < 0.25 * p.lyapunov
+
+
+def test_unbounded_resonance_is_undetermined():
+    """The rigid building at Omega = 1 with eta < pi a / 4 slides further every period
+    (Den Hartog); the flexible one's coupled modes are detuned and it settles."""
+    b = _building()
+    c = stickslip.classify(HarmonicBuilding(b, 10.0, 1.0, rigid_superstructure=True),
+                           n_transient=100, n_record=20)
+    assert c.response == "undetermined" and not c.converged
+    pts = c.strobe.q.sel(dof=-1).values
+    assert np.all(np.diff(np.abs(pts)) != 0) and abs(pts[-1]) > abs(pts[0])
+    c = stickslip.classify(HarmonicBuilding(b, 10.0, 1.0), n_transient=100, n_record=20)
+    assert c.response == "slide" and c.converged
 
 
 def test_exact_jacobian_against_central_differences():
@@ -185,3 +199,41 @@ def test_bad_input_is_one_line(make, match):
     with pytest.raises(ParameterError, match=match) as exc:
         make()
     assert "\n" not in str(exc.value)
+
+
+def test_scene_kind_runs_a_small_diagram():
+    from stickslip.workflow.registry import KINDS, resolve_config
+
+    kind = KINDS["building_bifurcation"]
+    cfg = {"scenes": {"b": {"kind": "building_bifurcation", "range": [0.3, 0.6], "n": 3,
+                            "ratios": [3.0], "n_transient": 40, "n_record": 10}}}
+    s = resolve_config(cfg)["scenes"]["b"]
+    ds = kind.compute("b", s, None, lambda msg: None)
+    assert not kind.required_variables - set(ds.variables)
+    assert list(ds.row.values) == [3.0, math.inf, -1.0]
+    assert ds.response.dims == ("row", "Omega") and ds.sizes["Omega"] == 3
+    for name in ds.data_vars:
+        assert "units" in ds[name].attrs or "flag_values" in ds[name].attrs, name
+    # the rigid row's slide ends are the paper's (spring on the ground) model's, in u_b
+    om = float(ds.Omega[1])
+    T = 2 * math.pi / om
+    ev = _paper_events(10.0, om, 1 / 3, 50 * T, 0.0, 10.0 * om)
+    ev = ev[(ev["t"] >= 40 * T) & (ev["kind"] != "stick_end")]
+    u = ev["x"] - 10.0 * np.sin(om * ev["t"])
+    got = ds.u_tilde.sel(row=math.inf).isel(Omega=1).values
+    got = got[np.isfinite(got)]
+    assert got.size == u.size > 0 and np.abs(got - u).max() < 1e-9
+    fig = kind.figures[0].plot({"main": ds}, s)
+    assert len(fig.axes) >= 9
+
+
+@pytest.mark.parametrize("scene, key", [
+    ({"range": [0.0, 1.0]}, "scenes.b.range"),
+    ({"ratios": [3.0, -1.0]}, "scenes.b.ratios"),
+    ({"n_record": 4}, "scenes.b.n_record"),
+])
+def test_scene_settings_are_checked(scene, key):
+    from stickslip.workflow.registry import ConfigError, resolve_config
+
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        resolve_config({"scenes": {"b": {"kind": "building_bifurcation", **scene}}})

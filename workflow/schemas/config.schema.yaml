@@ -72,6 +72,7 @@ properties:
           - basins
           - bifurcation
           - boundary_curves
+          - building_bifurcation
           - building_record_response
           - building_spectrum
           - building_trade_study
@@ -118,6 +119,12 @@ properties:
               const: boundary_curves
         then:
           $ref: '#/$defs/boundary_curves'
+      - if:
+          properties:
+            kind:
+              const: building_bifurcation
+        then:
+          $ref: '#/$defs/building_bifurcation'
       - if:
           properties:
             kind:
@@ -603,6 +610,93 @@ $defs:
               description: Omega = omega_b/omega, > 0
             description: Omega range
         description: 'a further panel over this window (linear axes); empty: none'
+  building_bifurcation:
+    type: object
+    additionalProperties: false
+    description: 'the two-mass building (base slab + one storey) on the paper''s friction base under its
+      harmonic ground: the base''s slide ends against Omega, with the classified response and largest
+      exponent, per storey frequency ratio, the rigid building and the paper''s Fig. 7 model'
+    required:
+    - kind
+    properties:
+      kind:
+        const: building_bifurcation
+      a:
+        type: number
+        minimum: 0
+        description: a = A/x_s, >= 0
+        default: 10.0
+      eta:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: eta = F_k/F_s in [0, 1]
+        default: 0.3333333333333333
+      ratios:
+        type: array
+        minItems: 0
+        maxItems: 8
+        items:
+          type: number
+          exclusiveMinimum: 0
+        default:
+        - 3.0
+        - 10.0
+        description: storey-to-base frequency ratios omega_s/omega_b of the flexible rows (the rigid row
+          is always drawn)
+      damping:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.02
+        description: the storey's damping ratio
+      mass_ratio:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: storey mass over the base slab's
+      range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+        description: Omega range
+        default:
+        - 0.05
+        - 1.5
+      n:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 146
+        description: grid size
+      n_transient:
+        type: integer
+        minimum: 0
+        maximum: 10000000
+        default: 300
+      n_record:
+        type: integer
+        minimum: 8
+        maximum: 1000000
+        default: 60
+      samples_per_period:
+        type: integer
+        minimum: 1
+        maximum: 10000
+        default: 64
+        description: samples per recorded period of the peaks
+      max_periods:
+        type: integer
+        minimum: 1
+        maximum: 10000000
+        default: 2000
+        description: the classifier's budget of forcing periods per point
+      paper_row:
+        type: boolean
+        default: true
+        description: add the paper's Fig. 7 model (spring on a fixed support) as a row
   building_record_response:
     type: object
     additionalProperties: false

@@ -24,6 +24,10 @@ rules, as the hysteretic spring's classifier does on ``(x, v, z)``:
   and every multiplier lies inside the unit circle (``<= 1`` for a stuck base, whose
   position is neutral while it sticks).
 
+A record whose points move away at every period (a resonance the friction cannot
+bound: the rigid building at ``Omega = 1`` slides further each period when ``eta < pi a
+Omega^2 / 4``) has no long-term state to label: ``undetermined``, unsettled.
+
 Labels (:data:`~stickslip.analysis.responses.RESPONSES`) are the base's: ``stick``
 (the base stuck through the whole record and the record periodic: the superstructure
 rings down to the ground's forced response on a stuck base), ``slide`` (periodic, the
@@ -108,6 +112,22 @@ def phase_matrix(mat, Omega, ph):
     return M, lam
 
 
+def _expm(A):
+    """``exp(A)`` by scaling and squaring a Taylor series (plain numpy on small matrices:
+    scipy's Pade form calls threaded LAPACK, 300x slower on a loaded machine)."""
+    norm = float(np.abs(A).sum(axis=1).max())
+    s = max(0, math.ceil(math.log2(norm / 0.25))) if norm > 0.25 else 0
+    B = A / 2.0 ** s
+    E = np.eye(A.shape[0])
+    term = np.eye(A.shape[0])
+    for j in range(1, 17):  # ||B|| <= 1/4: the tail is below 0.25^17 / 17! ~ 1e-24
+        term = term @ B / j
+        E = E + term
+    for _ in range(s):
+        E = E @ E
+    return E
+
+
 def _velocity_projection(mat, ph):
     """``I - Mi G_S^T (G_S Mi G_S^T)^-1 G_S``: velocities onto the stuck set's constraint."""
     mass, G, fs = mat[0], mat[3], mat[5]
@@ -147,8 +167,6 @@ def period_jacobian(mat, Omega, amp, x0, ph0, t0, t1, events, phase0=0.0):
     ph1 : numpy.ndarray
         The rebuilt phases at ``t1``.
     """
-    from scipy.linalg import expm
-
     N = mat[0].size
     n2 = 2 * N
     ph = np.array(ph0, dtype=np.int64)
@@ -159,7 +177,7 @@ def period_jacobian(mat, Omega, amp, x0, ph0, t0, t1, events, phase0=0.0):
     M, lam = phase_matrix(mat, Omega, ph)
     t = t0
     for ev in events:
-        E = expm(M * (float(ev["t"]) - t))
+        E = _expm(M * (float(ev["t"]) - t))
         Y = E @ Y
         J = E[:n2, :n2] @ J
         e, kind = int(ev["element"]), int(ev["kind"])
@@ -184,7 +202,7 @@ def period_jacobian(mat, Omega, amp, x0, ph0, t0, t1, events, phase0=0.0):
             raise ValueError("a tangential event: the saltation matrix is undefined")
         J = (np.eye(n2) + np.outer((f_plus - f_minus)[:n2], c[:n2]) / den) @ J
         t = float(ev["t"])
-    E = expm(M * (t1 - t))
+    E = _expm(M * (t1 - t))
     Y = E @ Y
     return E[:n2, :n2] @ J, Y[:n2], ph
 
@@ -276,6 +294,14 @@ def _start_vector(n2):
     return u / np.linalg.norm(u)
 
 
+def _grows(P):
+    """The record's points move away for good: ``|P_n|`` increases at every period and by
+    more than 5 % over the record (a resonance whose friction cannot bound it, such as
+    the rigid building's at ``Omega = 1``: Den Hartog's ``eta < pi a Omega^2 / 4``)."""
+    r = np.abs(P).max(axis=1)
+    return bool(np.all(np.diff(r) > 0) and r[-1] > 1.05 * r[0])
+
+
 def _monodromy(jac):
     M = np.eye(jac.shape[1])
     for J in jac:
@@ -328,17 +354,27 @@ def _newton(model, x, p, scale, opts):
     return None, None, used
 
 
+#: How near the p-orbit's point a stable fixed point of the d-fold map must lie (in
+#: tol (1 + max |P|)) to be the same orbit: a slowly contracting orbit whose multiplier
+#: nearly turns back on itself after p periods recurs best at p, and its record's points
+#: are then only that near the orbit.
+_SAME_ORBIT = 1000.0
+
+
 def _minimal_period(model, x, p, scale, opts):
-    """``(d, periods run)``: the smallest divisor d of p whose map returns the orbit point
-    ``x`` within tol."""
+    """``(d, point, periods run)``: the smallest divisor d of p with a stable fixed point of
+    the d-fold map (Newton from ``x``) within ``_SAME_ORBIT`` tolerances of ``x``; ``(p, x,
+    periods)`` when there is none."""
     used = 0
     for d in range(1, p):
-        if p % d == 0:
-            rec = _Record(model, x, d, opts, tangent=False)
-            used += d
-            if rec.ok and np.abs(rec.P[d] - rec.P[0]).max() <= opts["tol"] * scale:
-                return d, used
-    return p, used
+        if p % d:
+            continue
+        xd, M, u = _newton(model, x, d, scale, opts)
+        used += u
+        if (xd is not None and np.abs(np.linalg.eigvals(M)).max() < 1.0
+                and np.abs(xd - x).max() <= _SAME_ORBIT * opts["tol"] * scale):
+            return d, xd, used
+    return p, x, used
 
 
 def classify_building(model, *, q0=None, v0=None, **settings):
@@ -409,6 +445,14 @@ def classify_building(model, *, q0=None, v0=None, **settings):
         lyap = _exponent(rec.jac[1:], u0)
         lam1, lam2 = _exponent(rec.jac[1:h], u0), _exponent(rec.jac[h:], u0)
         p = int(_period(P[None], scale, o["tol"], p_max)[0])
+        if p > 1:  # it may be a period-d orbit still converging (a divisor d of p)
+            d, xd, used = _minimal_period(model, P[-1], p, scale, o)
+            periods += used
+            if d < p:
+                orbit = _Record(model, xd, d, o)
+                periods += d
+                verdict = _periodic(model, orbit, d, lyap, "newton", periods, events, rec)
+                break
         if p > 0:
             verdict = _periodic(model, rec, p, lyap, "recurrence", periods, events)
             break
@@ -422,11 +466,15 @@ def classify_building(model, *, q0=None, v0=None, **settings):
                     located = (xo, pc, M)
         if located is not None:
             xo, pc, M = located
-            d, used = _minimal_period(model, xo, pc, scale, o)
+            d, xo, used = _minimal_period(model, xo, pc, scale, o)
             periods += used
             orbit = _Record(model, xo, d, o)
             periods += d
             verdict = _periodic(model, orbit, d, lyap, "newton", periods, events, rec)
+            break
+        if _grows(P):  # a resonance the friction cannot bound: no long-term state
+            verdict = _result(model, "undetermined", 0, lyap, rec, P, 0, 0, False, "unsettled",
+                              periods, events, np.full(2 * N, np.nan + 0j))
             break
         settled = (np.isfinite(lyap) and abs(lam1 - lam2) <= max(o["exp_rtol"] * abs(lyap),
                                                                   o["lyap_tol"]))

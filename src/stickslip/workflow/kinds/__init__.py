@@ -5,4 +5,4 @@ A new family is a new module here, listed below: the rules, the config schema, t
 archive and ``verify`` then know it.
 """
 
-from . import attractors, beyond, building, claims, continuation, histories, hysteretic, paper_figures, peers, records, sweeps  # noqa: F401,E501
+from . import attractors, beyond, building, building_harmonic, claims, continuation, histories, hysteretic, paper_figures, peers, records, sweeps  # noqa: F401,E501
