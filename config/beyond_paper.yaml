@@ -281,3 +281,21 @@ scenes:
     n_period: 11
     mu: [0.02, 0.12]
     n_mu: 11
+  # OpenSees (zeroLength storeys, ElasticPP slider, Newmark; the [peers] extra) against the
+  # exact building_response for the building above on El Centro: the error of the peak base
+  # displacement and of the worst peak drift over pre-slide x steps per sample against CPU
+  # time, and the cheapest run within 1e-4 on both against the engine
+  # (benchmarks/REPORT-building-opensees.md; without openseespy the engine only, said in
+  # one log line)
+  building_trade_study:
+    kind: building_trade_study
+    record: el_centro
+    masses: [200000.0, 200000.0, 200000.0]
+    stiffnesses: [260000000.0, 220000000.0, 160000000.0]
+    zeta_1: 0.02
+    mu: 0.06
+    pre_slides: [1.0e-5, 1.0e-6, 1.0e-7, 1.0e-8, 1.0e-9]
+    steps_per_sample: [4, 16, 64]
+    target: 1.0e-4
+    extra_time: 10.0
+    repeats: 5
