@@ -516,7 +516,7 @@ def test_el_centro_against_the_reference(kw):
     from stickslip import read_record
 
     rec = read_record("el_centro")
-    acc, dt = rec.acceleration[:800], rec.dt
+    acc, dt = rec.acceleration, rec.dt  # the whole record: ~20 s of the reference each
     ref = R.sliding_building_reference(MASSES, STIFF, 0.05, ground=(acc, dt), **kw)
     b = _building(MASSES, STIFF, 0.05, **kw)
     run, scale, w1 = _run(b, (acc, dt))
