@@ -192,4 +192,5 @@ def test_every_kind_that_runs_records_or_baselines_says_so():
         "den_hartog_viscous", "spring_support", "spring_support_bifurcation"}
     assert {n for n, f in declared.items() if "pwl" in f} == {
         "hysteretic_bifurcation", "hysteretic_response_map", "hybrid_isolator_response",
-        "building_record_response", "building_spectrum", "building_trade_study"}
+        "building_record_response", "building_spectrum", "building_trade_study",
+        "building_bifurcation"}
