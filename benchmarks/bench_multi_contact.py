@@ -97,6 +97,8 @@ def split(rec, repeats):
             rec, T_B, MU, MU_S, ZETA_B, energy=False),
         "3-storey, its 9 quantities": lambda: run_multi_contact(mass, K, C, Gm, fk, fs,
                                                                 outputs=outs, **base),
+        "3-storey, its 9 quantities by monitor rows": lambda: run_multi_contact(
+            mass, K, C, Gm, fk, fs, outputs=outs, peak_method="monitor", **base),
         "1 quantity (the base displacement)": lambda: run_multi_contact(
             mass, K, C, Gm, fk, fs, outputs=one, **base),
         "no quantities": lambda: run_multi_contact(mass, K, C, Gm, fk, fs, **base),

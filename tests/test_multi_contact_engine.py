@@ -401,6 +401,25 @@ def test_rest_for_good_holds_when_the_run_goes_on():
     assert abs(_balance(on)) < 1e-10
 
 
+@pytest.mark.parametrize("kw", [
+    {"mu": 0.05, "mu_static": 0.08, "base_period": 2.5, "base_zeta": 0.05},
+    {"mu": 0.05, "dampers": [(0, 2e5, 3e5), (1, 1e5, 1e5)]},
+])
+def test_the_peak_walk_agrees_with_monitor_rows(kw):
+    """Extrema inside a step two ways: a root walk on each step's rate polynomial, or
+    monitor rows whose zeros end the step (and re-form the series there)."""
+    acc, dt = _synthetic(300)
+    b = _building(MASSES, STIFF, 0.05, **kw)
+    walk, _, _ = _run(b, (acc, dt))
+    mon, _, _ = _run(b, (acc, dt), peak_method="monitor")
+    assert walk.status_name == mon.status_name == "ok"
+    np.testing.assert_allclose(mon.peaks, walk.peaks, rtol=1e-12)
+    np.testing.assert_array_equal(mon.events["kind"], walk.events["kind"])
+    np.testing.assert_allclose(mon.events["t"], walk.events["t"], rtol=1e-12)
+    assert mon.n_extrema >= walk.n_extrema > 0 and mon.n_steps > walk.n_steps
+    assert abs(_balance(mon)) < 1e-10
+
+
 def test_a_frictionless_base_never_rests():
     acc, dt = _synthetic(100)
     b = _building(MASSES, STIFF, 0.05, mu=0.0, base_period=2.0, base_zeta=0.1,

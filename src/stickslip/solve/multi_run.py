@@ -233,7 +233,8 @@ def _velocity_scale(m, K, f_kin, a_max, v0):
 def run_multi_contact(mass, K, C, G, f_kin, f_static, *, record=None, h_rec=None,
                       harmonic=None, t_end, q0=None, v0=None, outputs=None,
                       sample_times=None, root_tol=1e-13, max_events=None,
-                      rest_certificate=True, vtol=None, max_steps=None) -> MultiContactRun:
+                      rest_certificate=True, vtol=None, max_steps=None,
+                      peak_method="walk") -> MultiContactRun:
     """Run ``Mass q'' + C q' + K q = -Mass 1 a_g + sum_e g_e f_e`` exactly (dimensionless).
 
     Parameters
@@ -275,6 +276,10 @@ def run_multi_contact(mass, K, C, G, f_kin, f_static, *, record=None, h_rec=None
         the run's velocity scale).
     max_steps : int, optional
         Steps of the flow before the run stops on ``step_budget``.
+    peak_method : {"walk", "monitor"}
+        How the quantities' extrema inside a step are found: a root walk on each step's
+        polynomial of their rates (default), or monitor rows whose zeros end the step
+        (the same peaks; for comparison).
 
     Returns
     -------
@@ -332,6 +337,9 @@ def run_multi_contact(mass, K, C, G, f_kin, f_static, *, record=None, h_rec=None
     ctl = np.zeros(ML.N_CT)
     ctl[ML.CT_T_END], ctl[ML.CT_ROOT_TOL], ctl[ML.CT_VTOL] = t_end, root_tol, vtol
     ctl[ML.CT_MAX_EVENTS], ctl[ML.CT_MAX_STEPS] = max_events, max_steps
+    if peak_method not in ("walk", "monitor"):
+        raise ParameterError(f"peak_method must be 'walk' or 'monitor', got {peak_method!r}")
+    ctl[ML.CT_MONITOR] = 1.0 if peak_method == "monitor" else 0.0
     y = np.zeros(2 * N + 3)
     y[:N], y[N:2 * N] = q0, v0
     obs = np.zeros(MO.N_OBS)

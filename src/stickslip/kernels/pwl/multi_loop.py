@@ -57,11 +57,12 @@ HARMONIC = 1
 FP_KIND, FP_H, FP_AMP, FP_OM, FP_PHASE = range(5)
 N_FP = 5
 # controls (ctl)
-CT_T_END, CT_ROOT_TOL, CT_VTOL, CT_MAX_EVENTS, CT_MAX_STEPS = range(5)
-N_CT = 5
+CT_T_END, CT_ROOT_TOL, CT_VTOL, CT_MAX_EVENTS, CT_MAX_STEPS, CT_MONITOR = range(6)
+N_CT = 6
 # event rows' kinds
 ROW_SLIDE_END = 0
 ROW_BREAK = 1
+ROW_MONITOR = 2  # a quantity's rate (ctl[CT_MONITOR] = 1): its zeros end the step
 N_EV_COLS = 4  # t, element, code (layout.EV_*), g_e . q
 
 
@@ -214,8 +215,32 @@ def _record_events(sysm, t, y, ph, new_ph, ev_buf, n_ev, n_stick):
 
 
 @njit(cache=True, error_model="numpy")
+def _add_monitors(M, qrows, n_q, y, rows, touch, ev_el, ev_kind, mirror, n):
+    """The quantities' rates ``qrows[j] M`` as rows that change no phase, each turned
+    to start >= 0 at y (the walk's alternative: each zero ends the step)."""
+    d = y.shape[0]
+    for j in range(n_q):
+        val = 0.0
+        for c in range(d):
+            acc = 0.0
+            for a in range(d):
+                acc += qrows[j, a] * M[a, c]
+            rows[n, c] = acc
+            val += acc * y[c]
+        if val < 0.0:
+            for c in range(d):
+                rows[n, c] = -rows[n, c]
+        touch[n] = False  # a touch of the rate is an inflection
+        ev_el[n] = j
+        ev_kind[n] = ROW_MONITOR
+        mirror[n] = 0.0
+        n += 1
+    return n
+
+
+@njit(cache=True, error_model="numpy")
 def _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows, touch, ev_el,
-                 ev_kind, mirror, qrows):
+                 ev_kind, mirror, qrows, monitor, y):
     """Assemble the phase ph: (ok, n_s, n_rows); ph_buf[0] holds the stuck list."""
     stuck = ph_buf[0]
     n_s = MC.stuck_list(ph, sysm[6], stuck)
@@ -223,6 +248,9 @@ def _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows, touch, ev_
         return False, n_s, 0
     n_rows = _event_rows(sysm, ph, stuck, n_s, lam, rows, touch, ev_el, ev_kind, mirror)
     MO.output_rows(outm, M, agc, sysm[0].shape[0], qrows)
+    if monitor:
+        n_rows = _add_monitors(M, qrows, outm[3].shape[0], y, rows, touch, ev_el, ev_kind,
+                               mirror, n_rows)
     return True, n_s, n_rows
 
 
@@ -254,7 +282,8 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     max_events, max_steps = ctl[CT_MAX_EVENTS], ctl[CT_MAX_STEPS]
     rec = fpar[FP_KIND] == RECORD
     h_rec = fpar[FP_H]
-    n_max_rows = 2 * n_c + 1
+    monitor = ctl[CT_MONITOR] != 0.0
+    n_max_rows = 2 * n_c + 1 + (outm[3].shape[0] if monitor else 0)
     M = np.zeros((d, d))
     lam = np.zeros((max(n_c, 1), d))
     work = (np.zeros((max(n_c, 1), max(n_c, 1))), np.zeros((max(n_c, 1), N)),
@@ -313,7 +342,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     for e in range(n_c):
         ph[e] = new_ph[e]
     ok, n_s, n_rows = _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows,
-                                   touch, ev_el, ev_kind, mirror, qrows)
+                                   touch, ev_el, ev_kind, mirror, qrows, monitor, y)
     if not ok:
         return RUN_DEGENERATE, n_ev, ev_buf, i_d
     _rate_levels(rows, n_rows, M, y, lev)
@@ -343,7 +372,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
         i_d = MO.sample_into(T, nt, t, s, dense_t, dense_buf, i_d, M, lam, ph, sysm, stuck,
                              agc, ys)
         okw, zeros = MO.observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks,
-                                     peak_t, owork)
+                                     peak_t, owork, not monitor)
         obs[MO.OBS_N_ZEROS] += zeros
         if not okw:
             status = RUN_ROOT_BUDGET
@@ -382,6 +411,16 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
                 rested = True
                 break
             continue
+        if ev_kind[k] == ROW_MONITOR:  # an extremum of a quantity: no new phase
+            MO.observe_point(qrows, y, t, peaks, peak_t)
+            for c in range(d):
+                rows[k, c] = -rows[k, c]
+            obs[MO.OBS_N_ZEROS] += 1
+            if obs[MO.OBS_N_ZEROS] >= max_events:
+                status = RUN_EVENT_BUDGET
+                break
+            starting = True
+            continue
         # an event: every contact at rest is resolved together
         for e in range(n_c):
             broken[e] = False
@@ -396,7 +435,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
             ph[e] = new_ph[e]
         n_all += 1
         ok, n_s, n_rows = _phase_setup(sysm, agc, fb, outm, ph, ph_buf, M, lam, work, rows,
-                                       touch, ev_el, ev_kind, mirror, qrows)
+                                       touch, ev_el, ev_kind, mirror, qrows, monitor, y)
         if not ok:
             status = RUN_DEGENERATE
             break

@@ -268,11 +268,12 @@ def _monotone(gq, nt, s):
 
 
 @njit(cache=True, error_model="numpy")
-def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, work):
+def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, work, walk):
     """Peaks of every quantity over a step [t, t + s] of the series T (phase M).
 
     ``terms`` the quantities' non-zero terms (:func:`_quantity_coefficients`),
     ``qrows`` their rows (for the rounding levels), ``work = (gq, dq, U, A, cm)``.
+    Without ``walk`` only the step's ends are read (monitor rows find the extrema).
     Returns ``(ok, zeros)``: ok False where a root walk ran out of iterations.
     """
     gq, dq, U, A, cm = work
@@ -289,7 +290,7 @@ def observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks, peak_t, wor
         _peak(peaks, peak_t, j, gq[0], t)
         p, _, _ = F.poly_value(gq, nt, s)
         _peak(peaks, peak_t, j, p, t + s)
-        if nt < 3:
+        if nt < 3 or not walk:
             continue
         bound, _, _, _ = F.majorant(gq, nt, s)
         if bound <= peaks[j]:
