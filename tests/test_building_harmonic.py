@@ -237,3 +237,35 @@ def test_scene_settings_are_checked(scene, key):
 
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         resolve_config({"scenes": {"b": {"kind": "building_bifurcation", **scene}}})
+
+
+def test_chaotic_exponent_against_two_nearby_trajectories():
+    """The two-mass building at Omega = 0.43 (omega_s = 3 omega_b) is chaotic; along one
+    stretch of its attractor the exact tangent's stretching equals that of two runs 1e-10
+    apart, renormalised every few periods along their own separation (Benettin)."""
+    m = HarmonicBuilding(_building(), 10.0, 0.43)
+    c = stickslip.classify(m, n_transient=300, n_record=60)
+    assert c.response == "chaotic" and c.converged and c.lyapunov > 0.1
+    x = np.concatenate((c.strobe.q.values[-1], c.strobe.v.values[-1]))
+    n, blocks, eps = 6, 12, 1e-10
+    rec = BC._Record(m, x, n * blocks, BC._options({}))
+    u = np.array([0.5, -0.3, 0.7, 0.4])
+    u /= np.linalg.norm(u)
+    tangent, w = 0.0, u.copy()
+    for J in rec.jac:
+        w = J @ w
+        tangent += math.log(np.linalg.norm(w))
+        w /= np.linalg.norm(w)
+    tangent /= n * blocks
+    pair, d = 0.0, u.copy()
+    for k in range(blocks):
+        runs = [stickslip.simulate(m, n * m.period, x0=y[:2], v0=y[2:], strobe_phase=0.0)
+                for y in (x, x + eps * d)]
+        ends = [np.concatenate((r.strobe_q.values[-1], r.strobe_v.values[-1])) for r in runs]
+        sep = ends[1] - ends[0]
+        pair += math.log(np.linalg.norm(sep) / eps)
+        d = sep / np.linalg.norm(sep)
+        x = ends[0]
+    pair /= n * blocks
+    assert tangent > 0.05
+    assert abs(pair - tangent) < 0.02 * tangent

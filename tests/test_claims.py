@@ -355,3 +355,19 @@ def test_ledger_future_hysteretic(ledger):
     rev = ev[ev["kind"] == "reversal"]
     assert rev.size > 10
     np.testing.assert_allclose(rev["x"], (1 - alpha) * (rev["x"] - rev["z"]), atol=1e-9)
+
+
+def test_ledger_few_dof_building(ledger):
+    """One storey on the rigid building's friction base: where the rigid building has
+    period-1 orbits, the two-mass building has a chaotic one (its exponent checked against
+    two nearby trajectories in tests/test_building_harmonic.py) and a longer period."""
+    om_c, om_p = claims.BUILDING_OMEGAS
+    for om in claims.BUILDING_OMEGAS:
+        assert _value(ledger, "few_dof_building", f"Omega = {om:g}, rigid building: period") == 1
+        assert _value(ledger, "few_dof_building",
+                      f"Omega = {om:g}, rigid building: largest exponent") < -0.5
+    assert _value(ledger, "few_dof_building", f"Omega = {om_c:g}, two-mass building (") == 0
+    assert _value(ledger, "few_dof_building",
+                  f"Omega = {om_c:g}, two-mass building: largest exponent") > 0.1
+    assert _value(ledger, "few_dof_building", f"Omega = {om_p:g}, two-mass building (") == 7
+    assert _verdict(ledger, "few_dof_building") == "confirmed"

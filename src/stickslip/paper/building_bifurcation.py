@@ -297,21 +297,28 @@ def _row_label(r):
 
 
 def plot_building_bifurcation(ds):
-    """One block per row: the slide ends (red keeps sliding, blue sticks), the response
-    strip, the largest exponent and (flexible rows) the sampled peak drift."""
+    """One block per row: the slide ends (red keeps sliding, blue sticks; a symmetric-log
+    axis, linear within 1 x_s, so that the resonances near Omega = 1 and the stick-slip
+    band both show), the response strip, the largest exponent and, for a flexible
+    storey, the sampled peak drift."""
     from .plotting import BLUE, GREY, RED, _plt, _response_strip
 
     plt = _plt()
     rows = ds.row.values
     om = ds.Omega.values
-    heights = []
-    for _ in rows:
-        heights += [3.0, 0.45, 1.0]
-    fig, axes = plt.subplots(len(heights), 1, figsize=(6.4, 2.2 * len(rows) + 0.8),
-                             sharex=True, gridspec_kw={"height_ratios": heights})
+    kinds = []
+    for r in rows:
+        kinds += ["diagram", "response", "lyapunov"] + (["drift"] if 0 < r < math.inf else [])
+    size = {"diagram": 2.6, "response": 0.35, "lyapunov": 0.8, "drift": 0.7}
+    heights = [size[k] for k in kinds]
+    fig, axes = plt.subplots(len(kinds), 1, figsize=(7.6, 0.62 * sum(heights) + 1.0),
+                             sharex=True, gridspec_kw={"height_ratios": heights,
+                                                       "hspace": 0.35})
+    fig.subplots_adjust(right=0.8, top=0.94, bottom=0.05)
+    k = 0
     for i, r in enumerate(rows):
-        ax, axs, axl = axes[3 * i], axes[3 * i + 1], axes[3 * i + 2]
         sub = ds.isel(row=i)
+        ax = axes[k]
         ut, st = sub.u_tilde.values, sub.sticks.values
         pp = np.broadcast_to(om[:, None], ut.shape)
         ok = np.isfinite(ut)
@@ -319,20 +326,26 @@ def plot_building_bifurcation(ds):
                                     (ok & (st == 1), BLUE, "sticking starts")):
             ax.scatter(pp[mask], ut[mask], s=0.6, color=colour, lw=0, rasterized=True,
                        label=label)
+        ax.set_yscale("symlog", linthresh=1.0)
         ax.set_ylabel(r"$\tilde{u}_b/x_s$")
         ax.set_title(_row_label(r), fontsize=9)
         if i == 0:
-            ax.legend(markerscale=10, loc="upper left", fontsize=7)
-        _response_strip(axs, om, sub, False)
+            ax.legend(markerscale=10, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7,
+                      frameon=False)
+        _response_strip(axes[k + 1], om, sub, False)
+        axes[k + 1].set_ylabel("")
         lam = sub.lyapunov.values
+        axl = axes[k + 2]
         axl.plot(om, np.where(np.isfinite(lam), lam, np.nan), color="k", lw=0.8)
         axl.axhline(0.0, color=GREY, lw=0.6)
         axl.set_ylabel(r"$\lambda_{max}$", fontsize=8)
-        if np.isfinite(r) and r > 0:
-            axd = axl.twinx()
-            axd.plot(om, sub.peak_drift.values, color=BLUE, lw=0.7)
-            axd.set_ylabel("drift", fontsize=7, color=BLUE)
-            axd.tick_params(labelsize=6, colors=BLUE)
+        k += 3
+        if 0 < r < math.inf:
+            axd = axes[k]
+            axd.semilogy(om, np.where(sub.peak_drift.values > 0, sub.peak_drift.values,
+                                      np.nan), color=BLUE, lw=0.8)
+            axd.set_ylabel("drift\n$/x_s$", fontsize=7)
+            k += 1
     axes[-1].set_xlabel(r"$\Omega = \omega/\omega_b$")
     axes[-1].set_xlim(om.min(), om.max())
     fig.suptitle(f"two-mass building on the paper's friction base: a = {ds.attrs['a']:g}, "

@@ -1,4 +1,5 @@
-"""The claims ledger: every claim of the paper's Sections 3-5 checked against the exact solution.
+"""The claims ledger: every claim of the paper's Sections 3-5 (and its introduction's building)
+checked against the exact solution.
 
 :func:`compute_ledger` computes, for each claim, the numbers that decide it
 (simulations with the exact solver, classifications, the closed-form maps and
@@ -144,7 +145,47 @@ CLAIMS = {
                           "Future work: hysteretic models make the stick-slip dynamics 'more "
                           "complex'.",
                           "test_ledger_future_hysteretic"),
+    "few_dof_building": ("1", "building_bifurcation",
+                         "An actual building with energy dissipation mechanisms: 'complex "
+                         "dynamic behavior even when only a few degrees of freedom are "
+                         "involved'.",
+                         "test_ledger_few_dof_building"),
 }
+
+#: The two-mass building of the few-degrees-of-freedom claim (a = 10, eta = 1/3): its
+#: storey at omega_s = 3 omega_b, and the frequencies where the rigid building has
+#: period-1 orbits (``building_bifurcation``'s band of stick-slip).
+BUILDING_RATIO = 3.0
+BUILDING_OMEGAS = (0.43, 0.45)
+
+
+def _few_dof_building(L, s):
+    """The two-mass building against the rigid one where the rigid one is period 1."""
+    from stickslip.analysis.building_classification import classify_building
+    from stickslip.solve.building_harmonic import HarmonicBuilding
+
+    from .building_bifurcation import two_mass_building
+
+    lyap_tol = 0.02  # the classifiers' default
+    b = two_mass_building(BUILDING_RATIO)
+    rigid_simple, chaotic, longer = True, False, False
+    for om in BUILDING_OMEGAS:
+        kw = dict(n_transient=int(s["n_transient"]), n_record=int(s["n_record"]))
+        r = classify_building(HarmonicBuilding(b, A_PAPER, om, rigid_superstructure=True), **kw)
+        c = classify_building(HarmonicBuilding(b, A_PAPER, om), **kw)
+        L.add("few_dof_building", f"Omega = {om:g}, rigid building: period", r.period)
+        L.add("few_dof_building", f"Omega = {om:g}, rigid building: largest exponent",
+              r.lyapunov)
+        L.add("few_dof_building", f"Omega = {om:g}, two-mass building (omega_s = "
+              f"{BUILDING_RATIO:g} omega_b): period (0: not periodic)", c.period)
+        L.add("few_dof_building", f"Omega = {om:g}, two-mass building: largest exponent",
+              c.lyapunov)
+        rigid_simple &= r.period == 1 and r.converged
+        chaotic |= c.response == "chaotic" and c.converged and c.lyapunov > lyap_tol
+        longer |= c.period > 1 and c.converged
+    L.decide("few_dof_building",
+             "confirmed" if rigid_simple and chaotic and longer else "not_reproduced")
+
 
 #: The hysteretic spring of the future-work claim and the frequencies it is run at
 #: (a = 10, eta = 1/3): an elastic cycle at 0.6, a yielding one at 0.9.
@@ -824,6 +865,8 @@ def compute_ledger(settings="quick", *, seed=20240503, log=None):
     done("Figs. 9-16")
     _future_hysteretic(L, s)
     done("Sec. 5 (future work)")
+    _few_dof_building(L, s)
+    done("Sec. 1 (a building: a few degrees of freedom)")
 
     ids = list(CLAIMS)
     missing = [c for c in ids if c not in L.verdict]
