@@ -1,4 +1,4 @@
-"""Every response label the classifiers give is drawn in its own colour, the same in every figure."""
+"""Every response label the classifiers give has its own colour, the same in every figure."""
 
 from stickslip.analysis.classification import RESPONSES
 from stickslip.paper import beyond
