@@ -293,3 +293,32 @@ def first_exit(g, n, s0, h, b2, b3, touch_counts, root_tol, tol_g):
             return EXIT, min(h, s + p / -dp)
         s = s + step
     return ROOT_BUDGET, s
+
+
+@njit(cache=True)
+def row_exit(g, n, h, touch_counts, starting, root_tol, rate_level):
+    """The first exit in [0, h] of one event row's step polynomial g: ``(outcome, s)``.
+
+    A row at zero at a phase's start (``starting``) is decided by how it leaves zero
+    (:func:`departure`; its rate counts as zero within ``rate_level``, its rounding, and
+    ``g[1]`` is then zeroed in place; -1: never); elsewhere a row already below zero
+    exits at once (rounding at a reset).  ``EXIT`` at exactly 0 is such an immediate
+    exit; a row that vanishes to third order where a touch is no event is ``NO_EXIT``.
+    """
+    scale, _, b2, b3 = majorant(g, n, h)
+    tol_g = 64.0 * EPS * scale
+    s0 = 0.0
+    if g[0] <= tol_g:
+        if not starting and g[0] < -tol_g:
+            return EXIT, 0.0  # already past: rounding at a reset
+        if starting and n > 1 and abs(g[1]) <= rate_level:
+            g[1] = 0.0  # the rate is zero to its rounding: the next orders decide
+        sgn, s_clear = departure(g, n, h, tol_g)
+        if sgn < 0.0 or (sgn == 0.0 and touch_counts):
+            return EXIT, 0.0
+        if sgn == 0.0:
+            return NO_EXIT, h  # vanishes to third order and a touch is no event
+        s0 = s_clear
+        if s0 >= h:
+            return NO_EXIT, h
+    return first_exit(g, n, s0, h, b2, b3, touch_counts, root_tol, tol_g)

@@ -158,25 +158,9 @@ def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev, mirror):
                 g[j] = -g[j]
         else:
             F.row_coefficients(T, T.shape[1], nt, rows[k], g)
-        scale, _, b2, b3 = F.majorant(g, nt, best)
-        tol_g = 64.0 * F.EPS * scale
-        s0 = 0.0
-        if g[0] <= tol_g:
-            if not starting and g[0] < -tol_g:
-                return F.EXIT, 0.0, k  # already past: rounding at a reset
-            if starting and nt > 1 and abs(g[1]) <= lev[k]:
-                g[1] = 0.0  # the rate is zero to its rounding: the next orders decide
-            sgn, s_clear = F.departure(g, nt, best, tol_g)
-            if sgn < 0.0 or (sgn == 0.0 and touch[k]):
-                return F.EXIT, 0.0, k
-            if sgn == 0.0:
-                continue  # vanishes to third order and a touch is no event
-            s0 = s_clear
-            if s0 >= best:
-                continue
-        out, s = F.first_exit(g, nt, s0, best, b2, b3, touch[k], root_tol, tol_g)
-        if out == F.ROOT_BUDGET:
-            return F.ROOT_BUDGET, s, k
+        out, s = F.row_exit(g, nt, best, touch[k], starting, root_tol, lev[k])
+        if out == F.ROOT_BUDGET or (out == F.EXIT and s == 0.0):
+            return out, s, k
         # two exits within the root tolerance are one instant: the first row keeps it
         # (every contact at rest is then resolved together)
         if out == F.EXIT and (who < 0 or s < best - 4.0 * root_tol):
