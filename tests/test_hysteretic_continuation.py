@@ -202,3 +202,59 @@ def test_bad_input_is_one_line_naming_the_parameter(kw, text):
     with pytest.raises(ParameterError) as err:
         continue_orbit(A, OMEGA, ETA, **kw)
     assert text in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.fixture(scope="module")
+def slow_branch():
+    """The 1-cycle at Omega = 0.09 (stick, stick end, yield start, yield end, twice a period)
+    continued in u_y through the point where a stick start turns into a reversal."""
+    return continue_orbit(A, 0.09, ETA, parameter="u_y", stop=1.05, max_step=0.1, **SPRING)
+
+
+def _f_req(ev, Omega, alpha):
+    """The force needed to stick at the events: x_B'' + alpha x + (1 - alpha) z."""
+    return -A * Omega**2 * np.sin(Omega * ev["t"]) + alpha * ev["x"] + (1 - alpha) * ev["z"]
+
+
+def test_the_yield_graze_margin_is_the_stuck_spring_s_extremum(slow_branch):
+    ds, Om = slow_branch, 0.09
+    y = _state(ds, 0)
+    T9 = 2 * math.pi / Om
+    tr = simulate(A, Om, ETA, 2 * T9, x0=y[0], v0=y[1], z0=y[2], **SPRING, as_xarray=False)
+    ev = tr.events
+    # stuck and elastic, z' = x_B' = a Omega cos(Omega t): z's extrema at Omega t = pi/2 mod pi
+    cand = []
+    for i in np.flatnonzero(ev["kind"][:-1] == "stick_start"):
+        t0, t1 = ev["t"][i], ev["t"][i + 1]
+        assert ev["kind"][i + 1] == "stick_end"
+        if t0 >= T9:
+            continue
+        k = np.arange(math.ceil((Om * t0 - math.pi / 2) / math.pi),
+                      math.floor((Om * t1 - math.pi / 2) / math.pi) + 1)
+        cand.extend((math.pi / 2 + k * math.pi) / Om)
+    assert cand
+    run = simulate(A, Om, ETA, 2 * T9, x0=y[0], v0=y[1], z0=y[2], **SPRING,
+                   sample_times=np.array(sorted(cand)), as_xarray=False)
+    direct = SPRING["u_y"] - np.max(np.abs(run.dense["z"]))
+    # (the free oscillations of the sliding phases after each yield end touch the yield
+    # surface again and again: no boundary, left out)
+    assert abs(float(ds.margin_yield_graze[0]) - direct) <= 1e-12
+
+
+def test_a_stick_start_that_turns_into_a_reversal_is_located(slow_branch):
+    ds, Om = slow_branch, 0.09
+    at = np.flatnonzero(ds.event_boundary.values == "stick_start")
+    assert at.size == 1 and ds.attrs["end_reason"] == "stop reached"
+    i = int(at[0])
+    assert int(ds.bifurcation[i]) == FLAG["signature_change"]
+    assert ds.signature.values[0] == "SEYUSEYU" and ds.signature.values[-1] == "RSEYURSEYU"
+    assert np.all(ds.residual.values <= 1e-10)
+    # there the block reaches the support with exactly the force it can hold: |f_req| = eta
+    y, uy = _state(ds, i), float(ds.u_y[i])
+    tr = simulate(A, Om, ETA, 2 * math.pi / Om, x0=y[0], v0=y[1], z0=y[2], u_y=uy,
+                  alpha=SPRING["alpha"], as_xarray=False)
+    ev = tr.events[tr.events["kind"] == "stick_start"]
+    f = _f_req(ev, Om, SPRING["alpha"])
+    assert ev.size == 2 and np.all(np.abs(np.abs(f) - ETA) <= 1e-10)
+    # before it the margin is finite (the stick starts hold with room to spare)
+    assert float(ds.margin_stick_start[0]) > 0.04

@@ -72,6 +72,10 @@ MECH = (L.X, L.V, L.Z)
 # the augmented states the one-mass orbit uses (support A fixed, no record)
 _ACT = np.array([L.X, L.V, L.Z, L.PB, L.QB, L.ONE])
 _MODEL_KEYS = ("zeta", "alpha", "u_y", "z0")
+#: Event budget of a run, per forcing period: an orbit has a few events a period, and a
+#: run that spends this many (a cascade of events, as the engine records next to a
+#: slide end at |f_req| = eta) is refused instead of filling memory.
+EVENTS_PER_PERIOD = 1000
 #: Forcing periods a start without ``x0, v0`` settles over, and those it is recorded over.
 SETTLE_PERIODS = 400
 RECORD_PERIODS = 130
@@ -365,7 +369,8 @@ class HystereticModel(Model):
         try:
             return simulate(q["a"], q["Omega"], q["eta"], n_periods * 2.0 * math.pi / q["Omega"],
                             x0=y0[0], v0=y0[1], z0=y0[2], zeta=q.get("zeta", 0.0),
-                            alpha=q["alpha"], u_y=q["u_y"], outputs=outputs, as_xarray=False)
+                            alpha=q["alpha"], u_y=q["u_y"], outputs=outputs, as_xarray=False,
+                            max_events=EVENTS_PER_PERIOD * n_periods)
         except (SimulationError, ParameterError):
             return None
 
@@ -374,7 +379,8 @@ class HystereticModel(Model):
         self.n_runs += 1
         T = 2.0 * math.pi / q["Omega"]
         r = run_sections(_par(q), self.start_state(y, q), 0.0, 0.0, self.p * T,
-                         T * np.arange(1, self.p + 1), tangent=tangent)
+                         T * np.arange(1, self.p + 1), tangent=tangent,
+                         max_events=EVENTS_PER_PERIOD * self.p)
         ok = r.status == pwl_loop.RUN_OK and bool(np.all(np.isfinite(r.strobe)))
         return r, ok, tuple(int(c) for c in r.counts.ravel())
 
@@ -408,7 +414,8 @@ class HystereticModel(Model):
         y0 = self.start_state(u[:-1], q)
         tr = simulate(q["a"], q["Omega"], q["eta"], self.p * 2 * math.pi / q["Omega"],
                       x0=y0[0], v0=y0[1], z0=y0[2], zeta=q.get("zeta", 0.0), alpha=q["alpha"],
-                      u_y=q["u_y"], outputs=("strobe",), strobe_phase=0.0, as_xarray=False)
+                      u_y=q["u_y"], outputs=("strobe",), strobe_phase=0.0, as_xarray=False,
+                      max_events=EVENTS_PER_PERIOD * self.p)
         fs, st = tr.final_state, tr.strobe
         res = (max(abs(fs[k] - u[i]) for i, k in enumerate("xvz"))
                / (1.0 + max(abs(c) for c in u[:-1])))
@@ -431,7 +438,8 @@ class HystereticModel(Model):
             tr = simulate(q["a"], q["Omega"], q["eta"], (SETTLE_PERIODS + RECORD_PERIODS) * T,
                           z0=q["z0"], zeta=q["zeta"], alpha=q["alpha"], u_y=q["u_y"],
                           transient=SETTLE_PERIODS * T, outputs=("strobe",), strobe_phase=0.0,
-                          as_xarray=False)
+                          as_xarray=False,
+                          max_events=EVENTS_PER_PERIOD * (SETTLE_PERIODS + RECORD_PERIODS))
         except SimulationError:
             return None
         S = np.column_stack([tr.strobe[k] for k in "xvz"])
