@@ -299,3 +299,26 @@ scenes:
     target: 1.0e-4
     extra_time: 10.0
     repeats: 5
+  # the two-mass building (base slab + one storey of equal mass, storey damping 2 %) on the
+  # paper's friction base under its harmonic ground, at the paper's (a, eta): Fig. 7's
+  # diagram per storey-to-base frequency ratio, with the rigid building and the paper's own
+  # Fig. 7 model (spring on a fixed support) as rows (docs/building.md; 62 s of CPU on the
+  # 2-core VM), and its stick-slip band resolved (59 s of CPU)
+  building_bifurcation:
+    kind: building_bifurcation
+    a: 10.0
+    eta: 0.3333333333333333
+    ratios: [3.0, 10.0]
+    range: [0.05, 1.5]
+    n: 146
+    n_transient: 300
+    n_record: 60
+  building_bifurcation_band:
+    kind: building_bifurcation
+    a: 10.0
+    eta: 0.3333333333333333
+    ratios: [3.0, 10.0]
+    range: [0.3, 0.55]
+    n: 126
+    n_transient: 300
+    n_record: 60
