@@ -191,6 +191,9 @@ def test_stuck_base_is_stick():
     (lambda: HarmonicBuilding("building", 10.0, 0.6), "stickslip.Building"),
     (lambda: stickslip.classify(HarmonicBuilding(_building(), 10.0, 0.6), n_record=2),
      "n_record"),
+    (lambda: stickslip.classify(HarmonicBuilding(_building(), 10.0, 0.6), strobe_phase=1.0),
+     "strobe_phase"),
+    (lambda: stickslip.classify(HarmonicBuilding(_building(), 10.0, 0.6), 0.6), "Omega"),
     (lambda: stickslip.simulate(HarmonicBuilding(_building(), 10.0, 0.6), -1.0), "t_end"),
     (lambda: stickslip.simulate(HarmonicBuilding(_building(), 10.0, 0.6), 10.0,
                                 x0=[0.0, 0.0, 0.0]), "q0"),
@@ -258,7 +261,7 @@ def test_chaotic_exponent_against_two_nearby_trajectories():
         w /= np.linalg.norm(w)
     tangent /= n * blocks
     pair, d = 0.0, u.copy()
-    for k in range(blocks):
+    for _ in range(blocks):
         runs = [stickslip.simulate(m, n * m.period, x0=y[:2], v0=y[2:], strobe_phase=0.0)
                 for y in (x, x + eps * d)]
         ends = [np.concatenate((r.strobe_q.values[-1], r.strobe_v.values[-1])) for r in runs]

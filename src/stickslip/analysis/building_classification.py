@@ -20,9 +20,9 @@ rules, as the hysteretic spring's classifier does on ``(x, v, z)``:
   onto the constraint), as the run's start does;
 * the largest Lyapunov exponent of the record's maps (whole record and both halves);
 * Newton's method on the ``p``-fold map with that Jacobian, where a record contracts
-  but has not yet recurred, accepted when the residual is within ``tol (1 + max|P|)``
-  and every multiplier lies inside the unit circle (``<= 1`` for a stuck base, whose
-  position is neutral while it sticks).
+  but has not yet recurred, while every iterate has the first one's events (the same
+  branch of the piecewise-smooth map), accepted when the residual is within ``tol (1 +
+  max|P|)`` and every multiplier lies inside the unit circle.
 
 A record whose points move away at every period (a resonance the friction cannot
 bound: the rigid building at ``Omega = 1`` slides further each period when ``eta < pi a
@@ -337,11 +337,17 @@ def _newton(model, x, p, scale, opts):
     """Newton's method on the p-fold map from ``x``: ``(orbit point, monodromy, periods
     run)``, the point None when it was not located."""
     used = 0
+    seq0 = None
     for _ in range(opts["newton_iters"]):
         rec = _Record(model, x, p, opts)
         used += p
         if not rec.ok or not np.all(np.isfinite(rec.jac)):
             return None, None, used
+        seq = (rec.events["element"].tolist(), rec.events["kind"].tolist())
+        if seq0 is None:
+            seq0 = seq
+        elif seq != seq0:
+            return None, None, used  # another branch of the piecewise-smooth map
         M = _monodromy(rec.jac)
         resid = rec.P[p] - rec.P[0]
         if np.abs(resid).max() <= opts["tol"] * scale:

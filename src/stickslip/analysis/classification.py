@@ -911,6 +911,9 @@ def classify(a, Omega=None, eta=None, *, zeta=0.0, a_A=0.0, Omega_A=None, phi_A=
         if Omega is not None or eta is not None:
             raise ParameterError("classify(HarmonicBuilding) takes no Omega or eta (they are "
                                  "the model's)")
+        if phase0 != 0.0 or strobe_phase != 0.0:
+            raise ParameterError("classify(HarmonicBuilding): phase0 and strobe_phase must be "
+                                 "0 (its section is forcing phase 0, from tau = 0)")
         return classify_building(
             a, q0=x0, v0=v0, n_transient=n_transient, n_record=n_record, tol=tol,
             p_max=p_max, lyap_tol=lyap_tol, max_periods=max_periods, newton_iters=newton_iters,
