@@ -9,6 +9,10 @@
 * :func:`continue_doubled` -- the branch switch at a located period doubling: the
   doubled orbit, continued.
 
+With a yielding (bilinear hysteretic) spring, :func:`continue_orbit` follows the orbit
+on the section of (x, v, z), in ``alpha`` or ``u_y`` among others, and locates the yield
+graze (:mod:`stickslip.continuation.hysteretic_orbit`).
+
 Method, limits and cost: ``docs/continuation.md``.
 """
 

@@ -171,7 +171,7 @@ def hysteretic_setup(a, Omega, eta, parameter, stop, model):
     return params, stop
 
 
-def expm(A):
+def _expm(A):
     """``exp(A)`` of a small matrix: Taylor series of ``A / 2^k`` (norm <= 1/2, N_TAYLOR
     terms: the tail is below rounding), squared ``k`` times.
 
@@ -304,10 +304,6 @@ class HystereticModel(Model):
     dim = 3
     letters = "S stick start, E stick end, R reversal, Y yield start, U yield end"
 
-    @property
-    def extended(self):
-        return True
-
     def check(self, lam):
         """``lam`` as a float, when allowed for the free parameter.
 
@@ -412,10 +408,14 @@ class HystereticModel(Model):
         :func:`stickslip.simulate` run, and the orbit's ``p`` section points."""
         q = self.at(u[-1])
         y0 = self.start_state(u[:-1], q)
-        tr = simulate(q["a"], q["Omega"], q["eta"], self.p * 2 * math.pi / q["Omega"],
-                      x0=y0[0], v0=y0[1], z0=y0[2], zeta=q.get("zeta", 0.0), alpha=q["alpha"],
-                      u_y=q["u_y"], outputs=("strobe",), strobe_phase=0.0, as_xarray=False,
-                      max_events=EVENTS_PER_PERIOD * self.p)
+        try:
+            tr = simulate(q["a"], q["Omega"], q["eta"], self.p * 2 * math.pi / q["Omega"],
+                          x0=y0[0], v0=y0[1], z0=y0[2], zeta=q.get("zeta", 0.0),
+                          alpha=q["alpha"], u_y=q["u_y"], outputs=("strobe",),
+                          strobe_phase=0.0, as_xarray=False,
+                          max_events=EVENTS_PER_PERIOD * self.p)
+        except SimulationError:  # (NaN: the run did not finish; the point is not verified)
+            return (math.nan, *(np.full(self.p, np.nan) for _ in "xvz"))
         fs, st = tr.final_state, tr.strobe
         res = (max(abs(fs[k] - u[i]) for i, k in enumerate("xvz"))
                / (1.0 + max(abs(c) for c in u[:-1])))
@@ -528,7 +528,7 @@ class _Flow:
         self.Ma = sgm.M[np.ix_(_ACT, _ACT)]
         self.n = int(min(max(64, math.ceil(span / 0.05)), 20_000))
         self.h = span / self.n
-        E = expm(self.Ma * self.h)
+        E = _expm(self.Ma * self.h)
         Ys = np.empty((self.n + 1, _ACT.size))
         Ys[0] = sgm.Y0[_ACT]
         for k in range(self.n):
