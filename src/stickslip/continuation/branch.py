@@ -1,9 +1,10 @@
 """Pseudo-arclength continuation of periodic orbits of the stroboscopic map.
 
 A period-``p`` orbit is a zero of ``R(y, lam) = P^p(y; lam) - y`` with ``y = (x, v)``
-the state at forcing phase 0 and ``lam`` the free parameter.  The branch is
-followed in ``u = (x, v, lam)`` by a tangent predictor and a Newton corrector on
-the bordered system ``[R(u); t . (u - u_pred)] = 0``:
+the state at forcing phase 0 and ``lam`` the free parameter (with a yielding spring
+``y = (x, v, z)``, the model of :mod:`.hysteretic_orbit`; the loop is the same).  The
+branch is followed in ``u = (x, v, lam)`` by a tangent predictor and a Newton corrector
+on the bordered system ``[R(u); t . (u - u_pred)] = 0``:
 
 * ``dR/dy = M - I`` is exact (the kernel's monodromy through phase flows and
   saltation matrices), ``dR/dlam`` is a central difference of the kernel map
