@@ -16,6 +16,7 @@ import pytest
 import stickslip
 from stickslip import Building, HarmonicBuilding, ParameterError, System
 from stickslip.analysis import building_classification as BC
+from stickslip.analysis.responses import RESPONSES
 from stickslip.solve.building_harmonic import simulate_building
 
 WB = 2 * math.pi / 2.0  # omega_b of base_period = 2 s
@@ -204,7 +205,7 @@ def test_bad_input_is_one_line(make, match):
     assert "\n" not in str(exc.value)
 
 
-def test_scene_kind_runs_a_small_diagram():
+def test_scene_kind_runs_a_small_diagram(tmp_path):
     from stickslip.workflow.registry import KINDS, resolve_config
 
     kind = KINDS["building_bifurcation"]
@@ -228,6 +229,36 @@ def test_scene_kind_runs_a_small_diagram():
     assert got.size == u.size > 0 and np.abs(got - u).max() < 1e-9
     fig = kind.figures[0].plot({"main": ds}, s)
     assert len(fig.axes) >= 9
+    _written_and_read(ds, tmp_path / "scene.nc")
+
+
+def _written_and_read(ds, path):
+    """The project's CF check, checksum and NetCDF round trip."""
+    from stickslip.model.io import cf_attrs, open_checked, verify_file, write_netcdf
+
+    ds = ds.assign_attrs(cf_attrs("test"))
+    write_netcdf(ds, path)
+    verify_file(path)
+    back = open_checked(path).load()
+    for name in ds.data_vars:
+        np.testing.assert_array_equal(back[name].values, ds[name].values)
+
+
+def test_simulate_dataset_is_cf_and_round_trips(tmp_path):
+    m = HarmonicBuilding(_building(), 10.0, 0.45)
+    ds = stickslip.simulate(m, 10 * m.period, dt=0.5, strobe_phase=0.0)
+    _written_and_read(ds, tmp_path / "run.nc")
+
+
+def test_batch_is_point_by_point():
+    b = _building()
+    kw = dict(n_transient=100, n_record=20)
+    ds = BC.classify_building_batch(b, 10.0, [0.45, 0.7, 0.3], **kw)
+    for i, om in enumerate((0.45, 0.7, 0.3)):
+        c = stickslip.classify(HarmonicBuilding(b, 10.0, om), **kw)
+        assert RESPONSES[int(ds.response[i])] == c.response
+        assert int(ds.period[i]) == c.period
+        np.testing.assert_equal(float(ds.lyapunov[i]), c.lyapunov)
 
 
 @pytest.mark.parametrize("scene, key", [
