@@ -258,3 +258,25 @@ def test_a_stick_start_that_turns_into_a_reversal_is_located(slow_branch):
     assert ev.size == 2 and np.all(np.abs(np.abs(f) - ETA) <= 1e-10)
     # before it the margin is finite (the stick starts hold with room to spare)
     assert float(ds.margin_stick_start[0]) > 0.04
+
+
+def test_the_test_functions_on_three_multipliers_are_the_two_by_two_forms():
+    """A 3 x 3 monodromy that forgets z (a zero row and column, as after a yield start)
+    has the test functions of its 2 x 2 block: 1 -+ tr + det and, on a complex pair,
+    det - 1."""
+    from stickslip.continuation.branch import _Point, _tests
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        M2 = rng.normal(size=(2, 2))
+        M3 = np.zeros((3, 3))
+        M3[:2, :2] = M2
+        t = rng.normal(size=4)
+        # (the fold's test is the tangent's parameter component, the last of either)
+        two, three = (_tests(_Point(np.zeros(n + 1), M, tn, 0, 0.0, None)) for n, M, tn in
+                      ((2, M2, t[[0, 1, 3]]), (3, M3, t)))
+        for k in ("fold", "branch_point", "period_doubling"):
+            assert three[k] == pytest.approx(two[k], abs=1e-12)
+        assert (math.isnan(three["neimark_sacker"]) == math.isnan(two["neimark_sacker"]))
+        if not math.isnan(two["neimark_sacker"]):
+            assert three["neimark_sacker"] == pytest.approx(two["neimark_sacker"], abs=1e-12)
