@@ -297,10 +297,11 @@ def _row_label(r):
 
 
 def plot_building_bifurcation(ds):
-    """One block per row: the slide ends (red keeps sliding, blue sticks; a symmetric-log
-    axis, linear within 1 x_s, so that the resonances near Omega = 1 and the stick-slip
-    band both show), the response strip, the largest exponent and, for a flexible
-    storey, the sampled peak drift."""
+    """One block per row: the slide ends (red keeps sliding, blue sticks; where they reach
+    past 20 x_s a symmetric-log axis, linear within 1 x_s, so that the resonances near
+    Omega = 1 and the stick-slip band both show), the response strip, the largest
+    exponent and, for a flexible storey, the sampled peak drift (on a log axis where it
+    spans more than a factor 30)."""
     from .plotting import BLUE, GREY, RED, _plt, _response_strip
 
     plt = _plt()
@@ -326,7 +327,8 @@ def plot_building_bifurcation(ds):
                                     (ok & (st == 1), BLUE, "sticking starts")):
             ax.scatter(pp[mask], ut[mask], s=0.6, color=colour, lw=0, rasterized=True,
                        label=label)
-        ax.set_yscale("symlog", linthresh=1.0)
+        if ok.any() and np.abs(ut[ok]).max() > 20.0:  # resonances beside the band
+            ax.set_yscale("symlog", linthresh=1.0)
         ax.set_ylabel(r"$\tilde{u}_b/x_s$")
         ax.set_title(_row_label(r), fontsize=9)
         if i == 0:
@@ -342,8 +344,11 @@ def plot_building_bifurcation(ds):
         k += 3
         if 0 < r < math.inf:
             axd = axes[k]
-            axd.semilogy(om, np.where(sub.peak_drift.values > 0, sub.peak_drift.values,
-                                      np.nan), color=BLUE, lw=0.8)
+            drift = np.where(sub.peak_drift.values > 0, sub.peak_drift.values, np.nan)
+            axd.plot(om, drift, color=BLUE, lw=0.8)
+            if np.isfinite(drift).any() and np.nanmax(drift) > 30 * np.nanmin(drift):
+                axd.set_yscale("log")
+                axd.yaxis.set_minor_formatter(plt.NullFormatter())
             axd.set_ylabel("drift\n$/x_s$", fontsize=7)
             k += 1
     axes[-1].set_xlabel(r"$\Omega = \omega/\omega_b$")
