@@ -174,6 +174,18 @@ def test_simulate_dataset():
     assert np.abs(np.abs(ds.contact_force.sel(contact=0).values[~st]) - m.eta).max() < 1e-12
 
 
+def test_model_pickles_and_is_immutable():
+    import copy
+    import pickle
+
+    m = HarmonicBuilding(_building(), 10.0, 0.6, rigid_superstructure=True)
+    assert pickle.loads(pickle.dumps(m)) == m == copy.deepcopy(m)
+    assert hash(m) == hash(copy.copy(m))
+    assert m != HarmonicBuilding(_building(), 10.0, 0.6)
+    with pytest.raises(AttributeError, match="immutable"):
+        m.a = 3.0
+
+
 def test_stuck_base_is_stick():
     """a Omega^2 < 1 from rest: the ground never breaks the base loose."""
     m = HarmonicBuilding(_building(), 10.0, 0.3)

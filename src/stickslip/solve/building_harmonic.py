@@ -62,6 +62,11 @@ def _finite(name, value, ok, allowed):
     return v
 
 
+def _rebuild_harmonic(building, a, Omega, rigid):
+    """A :class:`HarmonicBuilding` from its arguments (unpickling, copies)."""
+    return HarmonicBuilding(building, a, Omega, rigid_superstructure=rigid)
+
+
 class HarmonicBuilding:
     """A :class:`stickslip.Building` under the paper's harmonic base, dimensionless.
 
@@ -115,6 +120,20 @@ class HarmonicBuilding:
 
     def __setattr__(self, name, value):
         raise AttributeError(f"a HarmonicBuilding is immutable (cannot set {name})")
+
+    def __reduce__(self):
+        # pickle and copy rebuild it from its arguments (its attributes cannot be set)
+        return (_rebuild_harmonic, (self.building, self.a, self.Omega,
+                                    self.rigid_superstructure))
+
+    def __eq__(self, other):
+        if not isinstance(other, HarmonicBuilding):
+            return NotImplemented
+        return (self.building, self.a, self.Omega, self.rigid_superstructure) == (
+            other.building, other.a, other.Omega, other.rigid_superstructure)
+
+    def __hash__(self):
+        return hash((self.building, self.a, self.Omega, self.rigid_superstructure))
 
     def __repr__(self):
         rigid = ", rigid_superstructure=True" if self.rigid_superstructure else ""
