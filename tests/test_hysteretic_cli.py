@@ -1,4 +1,5 @@
-"""``stickslip simulate --alpha --u-y --z0``: the yielding spring from the command line."""
+"""``--alpha --u-y --z0``: the yielding spring from the command line (simulate, classify,
+continue)."""
 
 import csv
 
@@ -56,7 +57,46 @@ def test_bad_spring_options_are_one_line_errors(tmp_path, opts, word):
     assert not out.exists()
 
 
-def test_classify_refuses_the_yielding_spring_it_cannot_settle():
-    """classify has no --alpha: the option is unknown there (argparse, exit 2)."""
-    r = main_run("classify", "--a", "10", "--Omega", "0.6", "--eta", "0.3", "--alpha", "0.1")
-    assert r.returncode == 2 and "--alpha" in r.stderr
+def test_classify_settles_the_yielding_spring_as_the_api(capsys):
+    """classify --alpha --u-y --json: the API's classification on the section of (x, v, z)."""
+    import json
+
+    from stickslip import cli, classify
+
+    point = ("--a", "10", "--Omega", "0.9", "--eta", repr(1 / 3))
+    assert cli.main(["classify", *point, *SPRING, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    ref = classify(10.0, 0.9, 1 / 3, alpha=0.1, u_y=1.0)
+    assert (out["alpha"], out["u_y"], out["z0"]) == (0.1, 1.0, 0.0)
+    assert (out["response"], out["period"]) == (ref.response, ref.period)
+    assert out["lyapunov"] == ref.lyapunov
+    assert out["max_multiplier"] == max(abs(m) for m in ref.multipliers)
+
+
+def test_classify_bad_spring_option_is_one_line():
+    r = main_run("classify", "--a", "10", "--Omega", "0.6", "--eta", "0.3", "--alpha", "0.1",
+                 "--u-y", "0")
+    assert_one_line_error(r, 2, "u_y")
+
+
+def test_continue_in_u_y_writes_the_api_branch(tmp_path):
+    from stickslip import continue_orbit
+
+    out = tmp_path / "branch.nc"
+    r = main_run("continue", "--a", "10", "--Omega", "0.9", "--eta", repr(1 / 3), *SPRING,
+                 "--parameter", "u_y", "--stop", "1.1", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    ref = continue_orbit(10.0, 0.9, 1 / 3, parameter="u_y", stop=1.1, alpha=0.1, u_y=1.0,
+                         z0=0.0)
+    with xr.open_dataset(out) as ds:
+        assert float(ds.u_y[0]) == 1.0 and float(ds.u_y[-1]) == pytest.approx(1.1)
+        for name in ("u_y", "x", "v", "z"):
+            np.testing.assert_array_equal(ds[name].values, ref[name].values)
+
+
+def test_continue_refuses_a_moving_support_with_a_yielding_spring(tmp_path):
+    out = tmp_path / "branch.nc"
+    r = main_run("continue", "--a", "10", "--Omega", "0.9", "--eta", "0.3", *SPRING,
+                 "--a-A", "1", "--parameter", "u_y", "--stop", "1.1", "--out", str(out))
+    assert_one_line_error(r, 2, "a_A")
+    assert not out.exists()

@@ -140,13 +140,16 @@ def _cmd_classify(args):
     from stickslip.model.system import System
 
     system = System(args.a, args.Omega, args.eta, zeta=args.zeta, a_A=args.a_A,
-                    Omega_A=args.Omega_A, phi_A=args.phi_A)
+                    Omega_A=args.Omega_A, phi_A=args.phi_A, alpha=args.alpha, u_y=args.u_y,
+                    z0=args.z0)
     kw = {k: getattr(args, k) for k in CLASSIFY_DEFAULTS}
     c = classify(system, x0=args.x0, v0=args.v0, **kw)
     model = {} if system.is_paper_model else {"zeta": system.zeta, "a_A": system.a_A,
                                               "Omega_A": system.omega_a,
                                               "phi_A": system.phi_A,
                                               "forcing_period": c.forcing_period}
+    if system.is_hysteretic:
+        model.update(alpha=system.alpha, u_y=system.u_y, z0=system.z0)
     out = {"a": c.a, "Omega": c.Omega, "eta": c.eta, **model, "response": c.response,
            "period": c.period, "lyapunov": c.lyapunov, "converged": c.converged,
            "settled_by": c.settled_by, "periods_simulated": c.periods_simulated,
@@ -187,6 +190,11 @@ def _cmd_continue(args):
     model = {"zeta": args.zeta, "a_A": args.a_A, "phi_A": args.phi_A}
     if args.Omega_A is not None:
         model["Omega_A"] = args.Omega_A
+    if args.alpha != 1.0 or args.u_y != float("inf") or args.parameter in ("alpha", "u_y"):
+        # a yielding spring: support A stays fixed (its options only where given, to be
+        # refused by name)
+        model = {k: v for k, v in model.items() if k == "zeta" or v}
+        model.update(alpha=args.alpha, u_y=args.u_y, z0=args.z0)
     start = dict(parameter=args.parameter, x0=args.x0, v0=args.v0, period=args.period,
                  step=args.step, **model)
     if args.boundary_in is None:
@@ -415,6 +423,7 @@ def _add_classify(sub):
     c = _subcommand(sub, "classify")
     _add_point_arguments(c)
     _add_model_arguments(c)
+    _add_spring_arguments(c)
     c.add_argument("--n-transient", type=int, default=CLASSIFY_DEFAULTS["n_transient"],
                    help="forcing periods discarded at least (default %(default)s)")
     c.add_argument("--n-record", type=int, default=CLASSIFY_DEFAULTS["n_record"],
@@ -456,8 +465,9 @@ def _add_continue(sub):
                         ("Omega", "frequency ratio Omega = omega_b/omega (> 0)"),
                         ("eta", "friction ratio eta = F_k/F_s (0 <= eta <= 1)")):
         c.add_argument(f"--{name}", type=float, required=True, help=f"start point: {help_}")
-    c.add_argument("--parameter", required=True, choices=("a", "Omega", "eta", "zeta", "a_A"),
-                   help="the continuation parameter")
+    c.add_argument("--parameter", required=True,
+                   choices=("a", "Omega", "eta", "zeta", "a_A", "alpha", "u_y"),
+                   help="the continuation parameter (alpha, u_y: of a yielding spring)")
     c.add_argument("--stop", type=float, required=True,
                    help="its end value (with --boundary-in: the direction in which the "
                         "boundary is looked for)")
@@ -473,6 +483,7 @@ def _add_continue(sub):
     c.add_argument("--boundary-stop", type=float, default=None, metavar="VALUE",
                    help="end value of PARAMETER2")
     _add_model_arguments(c)
+    _add_spring_arguments(c)
     c.add_argument("--out", required=True, metavar="FILE.nc", help="output NetCDF file")
     c.set_defaults(func=_cmd_continue)
 
