@@ -144,6 +144,28 @@ def test_exact_jacobian_against_central_differences():
         assert np.abs(rec.jac[k] - Jfd).max() < 1e-6 * np.abs(Jfd).max()
 
 
+def test_exact_jacobian_at_a_stuck_section_point():
+    """The base stuck at the section (Omega = 0.33): the columns of q and of the storey's
+    velocity against central differences (the base stays stuck under them); the base's
+    velocity column is projected out, as the run's start sets it."""
+    opts = BC._options({})
+    m = HarmonicBuilding(_building(), 10.0, 0.33)
+    rec = BC._Record(m, np.zeros(4), 30, opts)
+    k = next(k for k in range(20, 29) if rec.ph[k, 0] == 0)
+    x = rec.P[k]
+    assert abs(x[2]) < 1e-12  # v_b: stuck to the ground
+
+    def one(y):
+        return BC._Record(m, y, 1, opts, tangent=False).P[1]
+
+    h = 1e-6
+    cols = [0, 1, 3]
+    Jfd = np.column_stack([(one(x + h * e) - one(x - h * e)) / (2 * h)
+                           for e in np.eye(4)[cols]])
+    assert np.abs(rec.jac[k][:, cols] - Jfd).max() < 1e-6 * np.abs(Jfd).max()
+    assert np.all(rec.jac[k][:, 2] == 0.0)
+
+
 def test_newtons_orbit_is_a_fixed_point_of_an_independent_run():
     m = HarmonicBuilding(_building(), 10.0, 1.2)
     c = stickslip.classify(m, n_transient=100, n_record=40)
