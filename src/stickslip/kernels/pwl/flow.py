@@ -322,3 +322,33 @@ def row_exit(g, n, h, touch_counts, starting, root_tol, rate_level):
         if s0 >= h:
             return NO_EXIT, h
     return first_exit(g, n, s0, h, b2, b3, touch_counts, root_tol, tol_g)
+
+
+@njit(cache=True)
+def earliest_exit(T, nt, rows, touch, n_rows, starting, h, root_tol, g, rate_level, mirror):
+    """(status, s, index) of the earliest exit of the event rows in [0, h] (index -1: none).
+
+    Each row's polynomial over the step (series ``T`` of ``nt`` terms) is searched by
+    :func:`row_exit` only up to the earliest exit found so far; ``rate_level[k]`` is row
+    k's rate rounding level at a phase's start (-1: none), ``mirror[k] = c`` where row
+    k is ``c`` less row k - 1 (its polynomial mirrored, not formed; 0: formed).  Two
+    exits within 4 ``root_tol`` are one instant: the row first in order keeps it (the
+    loop then decides the others at the new phase's start).
+    """
+    best = h
+    who = -1
+    for k in range(n_rows):
+        if mirror[k] != 0.0:
+            # the same polynomial, mirrored about c / 2
+            g[0] = mirror[k] - g[0]
+            for j in range(1, nt):
+                g[j] = -g[j]
+        else:
+            row_coefficients(T, T.shape[1], nt, rows[k], g)
+        out, s = row_exit(g, nt, best, touch[k], starting, root_tol, rate_level[k])
+        if out == ROOT_BUDGET or (out == EXIT and s == 0.0):
+            return out, s, k
+        if out == EXIT and (who < 0 or s < best - 4.0 * root_tol):
+            best = s
+            who = k
+    return EXIT if who >= 0 else NO_EXIT, best, who

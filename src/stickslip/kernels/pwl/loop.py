@@ -136,24 +136,6 @@ def _grow(buf, n):
 
 
 @njit(cache=True)
-def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g):
-    """(status, s, index) of the earliest event exit in [0, h] (index -1: none)."""
-    best = h
-    who = -1
-    for k in range(n_rows):
-        F.row_coefficients(T, T.shape[1], nt, rows[k], g)
-        out, s = F.row_exit(g, nt, best, touch[k], starting, root_tol, -1.0)
-        if out == F.ROOT_BUDGET or (out == F.EXIT and s == 0.0):
-            return out, s, k
-        # two exits within the root tolerance are one instant: the element first in
-        # order keeps it (the others then leave zero in its new phase)
-        if out == F.EXIT and (who < 0 or s < best - 4.0 * root_tol):
-            best = s
-            who = k
-    return F.EXIT if who >= 0 else F.NO_EXIT, best, who
-
-
-@njit(cache=True)
 def _add_monitor(M, ph, rows, touch, ids, owner, n):
     """While sliding under a record, the rate of the total acceleration as a row.
 
@@ -276,6 +258,8 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
     touch = np.zeros(MAX_EVENT_ROWS, dtype=np.bool_)
     ids = np.zeros(MAX_EVENT_ROWS, dtype=np.int64)
     owner = np.zeros(MAX_EVENT_ROWS, dtype=np.int64)
+    no_level = np.full(MAX_EVENT_ROWS, -1.0)  # no row's rate is zeroed at a start
+    no_mirror = np.zeros(MAX_EVENT_ROWS)  # every row's polynomial is formed
     ph = np.zeros(2, dtype=np.int64)
     sg = np.zeros(2)
     edge = 4.0 * F.EPS * (1.0 + par[L.P_A] + par[L.P_AA] + abs(z0))
@@ -329,7 +313,8 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
         h_cap = min(F.STEP_NORM / max(norm_m, 1e-300), t_end - t, t_brk - t)
         nt = F.taylor_terms(Mc, na, yc, T, norm_m, h_cap)
         h = min(F.step_length(T, na, nt, norm_m), h_cap)
-        out, s, k = _search(T, nt, rows_c, touch, n_rows, starting, h, root_tol, g)
+        out, s, k = F.earliest_exit(T, nt, rows_c, touch, n_rows, starting, h, root_tol, g,
+                                    no_level, no_mirror)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
             break

@@ -13,7 +13,7 @@ Each phase (each contact stuck or sliding with a sign) is one linear autonomous
 flow, stepped exactly by :mod:`flow`; its event rows are, for a stuck contact,
 ``F_s -+ lambda_e`` (it breaks loose) and, for a sliding one, ``sigma_e g_e . v``
 (its slide ends; a touch counts: the law decides).  At the earliest exit (the
-search of :mod:`loop`) every contact at rest is resolved together
+search of :func:`flow.earliest_exit`) every contact at rest is resolved together
 (:func:`multi_contacts.resolve_event`); a contact departing from rest gets the
 sign of its relative acceleration, and its slide-end row, which starts at zero,
 is decided by how it leaves zero (:func:`flow.departure`).
@@ -139,34 +139,6 @@ def _rate_levels(rows, n_rows, M, y, lev):
                     inner += abs(M[c, i] * y[i])
                 acc += abs(rows[k, c]) * inner
         lev[k] = 64.0 * F.EPS * acc
-
-
-@njit(cache=True, error_model="numpy")
-def _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev, mirror):
-    """(status, s, index) of the earliest event exit in [0, h] (index -1: none).
-
-    :func:`loop._search` with the rates' rounding levels ``lev`` at a phase's start;
-    ``mirror[k] = 2 F_s`` where row k is ``2 F_s`` less row k - 1 (0 elsewhere).
-    """
-    best = h
-    who = -1
-    for k in range(n_rows):
-        if mirror[k] != 0.0:
-            # F_s + lambda after F_s - lambda: the same polynomial, mirrored about F_s
-            g[0] = mirror[k] - g[0]
-            for j in range(1, nt):
-                g[j] = -g[j]
-        else:
-            F.row_coefficients(T, T.shape[1], nt, rows[k], g)
-        out, s = F.row_exit(g, nt, best, touch[k], starting, root_tol, lev[k])
-        if out == F.ROOT_BUDGET or (out == F.EXIT and s == 0.0):
-            return out, s, k
-        # two exits within the root tolerance are one instant: the first row keeps it
-        # (every contact at rest is then resolved together)
-        if out == F.EXIT and (who < 0 or s < best - 4.0 * root_tol):
-            best = s
-            who = k
-    return F.EXIT if who >= 0 else F.NO_EXIT, best, who
 
 
 @njit(cache=True, error_model="numpy")
@@ -348,8 +320,8 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
         h_cap = min(F.STEP_NORM / max(norm_m, 1e-300), t_end - t, t_brk - t)
         nt = MC.series_terms(M, N, y, T, norm_m, h_cap)
         h = min(F.step_length(T, d, nt, norm_m), h_cap)
-        out, s, k = _search(T, nt, rows, touch, n_rows, starting, h, root_tol, g, lev,
-                            mirror)
+        out, s, k = F.earliest_exit(T, nt, rows, touch, n_rows, starting, h, root_tol, g,
+                                    lev, mirror)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
             break
