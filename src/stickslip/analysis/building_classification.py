@@ -22,7 +22,9 @@ rules, as the hysteretic spring's classifier does on ``(x, v, z)``:
 * Newton's method on the ``p``-fold map with that Jacobian, where a record contracts
   but has not yet recurred, while every iterate has the first one's events (the same
   branch of the piecewise-smooth map), accepted when the residual is within ``tol (1 +
-  max|P|)`` and every multiplier lies inside the unit circle.
+  max|P|)``, every multiplier lies inside the unit circle and the record's distance to
+  the orbit (point by point, phase by phase) is smaller over its last quarter than over
+  its first (the trajectory approaches this orbit, not a coexisting one).
 
 A record whose points move away at every period (a resonance the friction cannot
 bound: the rigid building at ``Omega = 1`` slides further each period when ``eta < pi a
@@ -360,6 +362,22 @@ def _newton(model, x, p, scale, opts):
     return None, None, used
 
 
+def _approaches(P, xo, model, p, opts):
+    """Whether the record ``P`` approaches the period-p orbit through ``xo`` (not a
+    coexisting one): its largest distance to the orbit over the last quarter is below
+    that over the first (each point against the orbit's point of the same phase)."""
+    orbit = _Record(model, xo, p, opts, tangent=False)
+    if not orbit.ok:
+        return False
+    pts = orbit.P[:p]  # the orbit's p section points, from xo on
+    n = P.shape[0]
+    # record point j is at the orbit phase (j - (n - 1)) mod p, xo being the last's
+    ph = np.mod(np.arange(n) - (n - 1), p)
+    d = np.abs(P - pts[ph]).max(axis=1)
+    q = max(n // 4, 1)
+    return bool(d[-q:].max() < d[:q].max())
+
+
 #: How near the p-orbit's point a stable fixed point of the d-fold map must lie (in
 #: tol (1 + max |P|)) to be the same orbit: a slowly contracting orbit whose multiplier
 #: nearly turns back on itself after p periods recurs best at p, and its record's points
@@ -468,7 +486,8 @@ def classify_building(model, *, q0=None, v0=None, **settings):
             if pc > 0:
                 xo, M, used = _newton(model, P[-1], pc, scale, o)
                 periods += used
-                if xo is not None and np.abs(np.linalg.eigvals(M)).max() < 1.0:
+                if (xo is not None and np.abs(np.linalg.eigvals(M)).max() < 1.0
+                        and _approaches(P, xo, model, pc, o)):
                     located = (xo, pc, M)
         if located is not None:
             xo, pc, M = located
