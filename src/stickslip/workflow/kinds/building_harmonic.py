@@ -61,8 +61,9 @@ register(SceneKind(
     },
     group="studies",
     caption="Beyond the paper: the two-mass building (a base slab and one storey; by "
-            "default of equal mass, storey damping 2 %) on the paper's friction base (the paper's spring is "
-            "the base spring, on the ground; eta = mu/mu_static), under the ground "
+            "default of equal mass, storey damping 2 %) on the paper's friction base (the "
+            "paper's spring is the base spring, on the ground; eta = mu/mu_static), under "
+            "the ground "
             "displacement a x_s sin(Omega omega_b t), from rest. Per row: the base's "
             "displacement relative to the ground where its sliding phases end in the recorded "
             "periods (red: keeps sliding, blue: sticking starts), the classified long-term "
