@@ -304,15 +304,7 @@ class HystereticModel(Model):
     dim = 3
     letters = "S stick start, E stick end, R reversal, Y yield start, U yield end"
 
-    def check(self, lam):
-        """``lam`` as a float, when allowed for the free parameter.
-
-        Raises
-        ------
-        ParameterError
-            ``lam`` outside the free parameter's range.
-        """
-        return check_hysteretic_parameter(self.parameter, lam)
+    parameter_check = staticmethod(check_hysteretic_parameter)
 
     # -- the section point as a run starts from it ----------------------------
     def start_state(self, y, q):

@@ -154,6 +154,9 @@ class Model:
         """Whether section point ``y`` sticks to the support at ``lam`` (see ``_run``)."""
         return stuck_to_support(y[1], self.at(lam))
 
+    #: The range check of a parameter value (``check_parameter(name, value)``).
+    parameter_check = staticmethod(check_parameter)
+
     def check(self, lam):
         """``lam`` as a float, when allowed for the free parameter.
 
@@ -162,7 +165,7 @@ class Model:
         ParameterError
             ``lam`` outside the free parameter's range.
         """
-        return check_parameter(self.parameter, lam)
+        return self.parameter_check(self.parameter, lam)
 
     def moved(self, y, lam, at):
         """The section point ``y`` (an orbit's at ``lam``) as it starts at parameter ``at``:
