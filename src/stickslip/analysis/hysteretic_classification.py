@@ -52,7 +52,7 @@ from .responses import (LYAPUNOV_START, RESPONSE_CODES, RESPONSES, SETTLED_BY, S
                         _candidate_period, _correlation_dimension, _extent, _period,
                         _recurrence_shrinks, _slow_approach)
 
-__all__ = ["settle_hysteretic", "classify_hysteretic", "classify_batch_hysteretic"]
+__all__ = ["settle_hysteretic", "settle_each", "classify_hysteretic", "classify_batch_hysteretic"]
 
 #: Start vector of the tangent iteration on (x, v, z) (off the maps' kernels).
 LYAPUNOV_START_3 = (0.6, 0.64, 0.48)
@@ -457,6 +457,58 @@ def _finish(out, rec, pm, settled, status):
     return out
 
 
+def settle_each(settle, items, threads=None, bar=None):
+    """``[settle(i) for i in items]``, by ``threads`` Python threads at once.
+
+    The engine's runs release the GIL (``solve/pwl_released.py``), so the threads
+    run them side by side; each item is settled on its own, so the results do not
+    depend on the number of threads.  ``threads``: None for numba's thread count,
+    else clipped to 1 .. ``NUMBA_NUM_THREADS``; ``bar`` (a progress bar) advances
+    by one per settled item.
+
+    Raises
+    ------
+    ParameterError
+        ``threads`` not a whole number.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    items = list(items)
+    n = _worker_count(threads)
+    if n == 1 or len(items) < 2:
+        outs = []
+        for i in items:
+            outs.append(settle(i))
+            if bar is not None:
+                bar.update(1)
+        return outs
+    with ThreadPoolExecutor(max_workers=min(n, len(items))) as pool:
+        futures = [pool.submit(settle, i) for i in items]
+        outs = []
+        for f in futures:  # in order: the first failure is raised, as in a loop
+            outs.append(f.result())
+            if bar is not None:
+                bar.update(1)
+    return outs
+
+
+def _worker_count(threads):
+    """The worker count of ``threads`` (None: numba's current count; clipped as numba's).
+
+    Raises
+    ------
+    ParameterError
+        ``threads`` not a whole number.
+    """
+    import numba
+
+    if threads is None:
+        return int(numba.get_num_threads())
+    if isinstance(threads, bool) or int(threads) != threads:
+        raise ParameterError(f"threads must be a whole number >= 1 (or None), got {threads!r}")
+    return max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS))
+
+
 _OPTION_NAMES = ("n_transient", "n_record", "strobe_phase", "tol", "p_max", "lyap_tol",
                  "root_tol", "max_periods", "max_events", "newton_iters", "exp_rtol")
 
@@ -558,7 +610,7 @@ def classify_batch_hysteretic(a, Omega, eta, model, *, x0, v0, phase0, linear, t
 
     ``model``: the broadcastable ``zeta``, ``a_A``, ``Omega_A`` (None: ``Omega``),
     ``phi_A``, ``alpha``, ``u_y``, ``z0``.  The points whose spring yields are settled
-    on the section of (x, v, z), one at a time (``threads`` is not used there); the
+    on the section of (x, v, z), ``threads`` of them at once (:func:`settle_each`); the
     others (``alpha = 1`` or ``u_y = inf``) by ``linear`` (the linear classifier's
     :func:`~stickslip.analysis.classification.classify_batch`), unchanged.  The
     dataset is the linear one's with ``alpha``, ``u_y`` and ``z0`` as coordinates, and
@@ -578,6 +630,7 @@ def classify_batch_hysteretic(a, Omega, eta, model, *, x0, v0, phase0, linear, t
     from stickslip.model.system import System
 
     o = _check_options({k: settings[k] for k in _OPTION_NAMES})
+    _worker_count(threads)
     om_a = Omega if model["Omega_A"] is None else model["Omega_A"]
     cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(c, dtype=float)) for c in
                                  (a, Omega, eta, x0, v0, phase0, model["zeta"], model["a_A"],
@@ -611,12 +664,9 @@ def classify_batch_hysteretic(a, Omega, eta, model, *, x0, v0, phase0, linear, t
         parts.append((lin, ds))
     idx = np.flatnonzero(hyst)
     if idx.size:
-        outs = []
         with progress_bar(idx.size, "classify_batch", progress, unit="point") as bar:
-            for i in idx:
-                outs.append(settle_hysteretic(systems[i], *starts[i], o))
-                if bar is not None:
-                    bar.update(1)
+            outs = settle_each(lambda i: settle_hysteretic(systems[i], *starts[i], o), idx,
+                               threads, bar)
         parts.append((idx, _hysteretic_dataset(outs, a_[idx], om_[idx], eta_[idx])))
     merged = xr.concat([ds.assign_coords(point=("point", i, ds["point"].attrs))
                         for i, ds in parts], dim="point", data_vars="all",

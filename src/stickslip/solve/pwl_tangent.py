@@ -65,18 +65,21 @@ def run_sections(par, y0, phase0, phase_a, t_end, strobe_t, *, start_sliding=0.0
     :class:`SectionRun`.
     """
     from stickslip.kernels.pwl import layout as L
-    from stickslip.kernels.pwl import loop, tangent as tg
+    from stickslip.kernels.pwl import loop
+
+    # the engine's kernels compiled with the GIL released (threads settle points at once)
+    from .pwl_released import run_one_mass_released, section_jacobians_released
 
     strobe_t = np.ascontiguousarray(strobe_t, dtype=np.float64)
     n = strobe_t.size
     ev_buf = np.empty((64, loop.N_EV_COLS))
     st_buf = np.zeros((n, loop.N_STROBE_COLS))
     final = np.zeros(loop.N_FIN)
-    status, n_ev, ev_buf, _, n_s = loop.run_one_mass(
-        par, float(y0[0]), float(y0[1]), float(y0[2]), float(phase0), float(phase_a),
-        float(start_sliding), float(t_end), 0.0, float(root_tol), int(max_events), ev_buf,
-        np.empty(0), np.zeros((0, loop.N_DENSE_COLS)), strobe_t, st_buf, final, np.zeros(0),
-        1.0, np.zeros(loop.N_OBS))
+    phases = np.array([float(phase0), float(phase_a)])
+    status, n_ev, ev_buf, _, n_s = run_one_mass_released(
+        par, np.array([float(y0[0]), float(y0[1]), float(y0[2])]), phases,
+        float(start_sliding), float(t_end), float(root_tol), int(max_events), ev_buf,
+        strobe_t, st_buf, final)
     ev = ev_buf[:n_ev]
     if n_s == n - 1 and status == loop.RUN_OK and strobe_t[-1] >= final[loop.FIN_T]:
         # a section at the horizon itself: the last step's end t + s may round below it
@@ -85,8 +88,7 @@ def run_sections(par, y0, phase0, phase_a, t_end, strobe_t, *, start_sliding=0.0
     jac = np.zeros((n, 3, 3))
     if tangent and status == loop.RUN_OK and n_s == n:
         ph, sg = start_phases(par, y0, phase0, phase_a, start_sliding)
-        tg.section_jacobians(par, float(phase0), float(phase_a), ph, sg, ev, n_ev, strobe_t,
-                             jac)
+        section_jacobians_released(par, phases, ph, sg, ev, n_ev, strobe_t, jac)
     elif status != loop.RUN_OK or n_s < n:
         st_buf[n_s:] = np.nan
         jac[:] = np.nan
