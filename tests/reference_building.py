@@ -48,7 +48,11 @@ Integration.  ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-12, atol 1e-13 of t
 scale) phase by phase, restarted at every sample of a record (the ground acceleration is
 linear between samples, returns linearly to zero over one step after the last and is zero
 afterwards), with terminal event functions for every transition: ``sigma_e w_e`` of each
-sliding element, ``F_s -+ lambda_e`` of each stuck one.  A stuck phase integrates the
+sliding element, ``F_s -+ lambda_e`` of each stuck one.  solve_ivp reads their signs at
+its step ends only, so two zeros within one step would be missed: each step's dense output
+is also scanned (:func:`_hidden_exit`: Chebyshev-Lobatto values and a lower bound, the
+extrema where the bound reaches below zero), and the first zero found ends the segment
+there.  A stuck phase integrates the
 whole state with the constrained accelerations (``P = M^-1 - M^-1 G_S^T W_S^-1 G_S M^-1``):
 Runge-Kutta keeps the linear invariants ``G_S q' = 0`` to rounding.  After the record the
 run stops once every element sticks for good: the motion is then a damped free vibration
@@ -635,6 +639,7 @@ class _Run:
         self.peaks = np.zeros(1 + b.n + b.N + 1)
         self.n_stick_starts = np.zeros(len(b.elements), int)
         self.tail = 0.0  # worst Chebyshev tail of the peak search
+        self.n_hidden = 0  # events inside a solver step that its sign check missed
 
     # rows of the output quantities at state y (2N), a_g, in phase ph
     def quantities(self, ph, q, v, ag):
@@ -727,6 +732,101 @@ def _event_fns(b, ph, ag_fn):
         fn.terminal = True
         fn.direction = -1
     return fns, tags
+
+
+def _event_forms(b, ph, v_scale):
+    """The event functions of :func:`_event_fns` as linear forms, in the same order.
+
+    Row ``r``: ``cy[r] . (q, v) + cg[r] a_g + c0[r]``; ``t0[r]`` the phase's start for a
+    slide end departing from rest (its function is this form over ``t - t0``: the same
+    sign after ``t0``), else ``-inf``; ``tiny[r]`` the depth below zero that counts (1e-12
+    of the row's scale: ``F_s`` for a force, ``v_scale |g_e|_1`` for a velocity).
+    """
+    N = b.N
+    cy, cg, c0, t0, tiny = [], [], [], [], []
+    for i, e in enumerate(ph.stuck):
+        fs = b.elements[e][2]
+        for s in (1.0, -1.0):
+            cy.append(-s * np.concatenate((ph.Lq[i], ph.Lv[i])))
+            cg.append(-s * ph.Lg[i])
+            c0.append(fs - s * ph.Lc[i])
+            t0.append(-math.inf)
+            tiny.append(1e-12 * fs)
+    for e, s in ph.sig.items():
+        g = b.elements[e][0]
+        cy.append(np.concatenate((np.zeros(N), s * g)))
+        cg.append(0.0)
+        c0.append(0.0)
+        t0.append(ph.t0 if e in ph.from_rest else -math.inf)
+        tiny.append(1e-12 * v_scale * float(np.sum(np.abs(g))))
+    return (np.array(cy).reshape(-1, 2 * N), np.array(cg), np.array(c0), np.array(t0),
+            np.array(tiny))
+
+
+def _hidden_exit(sol, forms, ag_fn, t_stop, deg):
+    """The first zero in ``[sol.t[0], t_stop)`` of an event function that solve_ivp's
+    check of signs at its step ends missed: ``(t, row)`` or None.
+
+    On each step of the dense output (a polynomial) every event form is interpolated at
+    ``deg + 1`` Chebyshev-Lobatto points; a row whose values or Chebyshev lower bound
+    ``c_0 - sum |c_k|`` reach below ``-tiny`` has its extrema located (the roots of the
+    interpolant's derivative) and evaluated.  Between consecutive points of the step and
+    its extrema the row is monotone, so the first point below ``-tiny`` and the one
+    before bracket its first zero (``brentq`` on the dense output).
+    """
+    from scipy.optimize import brentq
+
+    cy, cg, c0, t0, tiny = forms
+    if cy.shape[0] == 0:
+        return None
+    N2 = cy.shape[1]
+    x, Tm = _lobatto(deg)
+    ts = sol.sol.ts
+    interps = sol.sol.interpolants
+
+    def value(i, r, tt):
+        tt = np.atleast_1d(np.asarray(tt, float))
+        yy = interps[i](tt)
+        ag = np.asarray(ag_fn(tt), float) * np.ones(tt.size)
+        return cy[r] @ yy[:N2] + cg[r] * ag + c0[r]
+
+    for i in range(ts.size - 1):
+        ta, tb = float(ts[i]), min(float(ts[i + 1]), t_stop)
+        if not tb > ta:
+            continue
+        mid, half = 0.5 * (ta + tb), 0.5 * (tb - ta)
+        tt = mid + half * x
+        yy = interps[i](tt)
+        ag = np.asarray(ag_fn(tt), float) * np.ones(tt.size)
+        vals = cy @ yy[:N2] + np.outer(cg, ag) + c0[:, None]
+        coef = vals @ Tm.T
+        low = coef[:, 0] - np.sum(np.abs(coef[:, 1:]), axis=1)
+        best = None
+        for r in np.nonzero(low < -tiny)[0]:
+            xs = x[::-1]  # increasing
+            r_ext = C.chebroots(C.chebder(coef[r]))
+            r_ext = r_ext[(np.abs(r_ext.imag) < 1e-7) & (np.abs(r_ext.real) < 1.0)].real
+            pts = np.union1d(xs, r_ext)
+            tp = mid + half * pts
+            keep = tp > t0[r]  # a departure from rest: the form over t - t0 after t0
+            tp = tp[keep]
+            if tp.size == 0:
+                continue
+            gv = value(i, r, tp)
+            below = np.nonzero(gv < -tiny[r])[0]
+            if below.size == 0 or below[0] == 0:
+                continue  # never below, or below from the segment's start (rounding)
+            j = below[0]
+            if gv[j - 1] > 0.0:
+                tz = brentq(lambda tq: float(value(i, r, tq)[0]), tp[j - 1], tp[j],
+                            xtol=1e-15 * max(1.0, abs(tp[j])), rtol=1e-15)
+            else:
+                tz = tp[j - 1]
+            if best is None or tz < best[0]:
+                best = (float(tz), int(r))
+        if best is not None:
+            return best
+    return None
 
 
 def _rhs(b, ph, ag_fn):
@@ -828,7 +928,8 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
         ``kinetic_energy``, ``strain_energy`` (final), ``energy_residual`` (input minus
         the rest and the change of energy, relative to the input), ``t_end``, ``state``
         (final q, v), ``peak_search_tail`` (the worst relative size of the last two
-        Chebyshev coefficients in the peak search: its convergence); with
+        Chebyshev coefficients in the peak search: its convergence),
+        ``n_hidden_zeros`` (events the scan found inside a solver step); with
         ``dt_out`` ``time``, ``base_displacement``, ``drift``, ``floor_acceleration``,
         ``base_shear``.
 
@@ -897,16 +998,25 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
                         atol=atol, events=fns or None, dense_output=True)
         if sol.status < 0:
             raise RuntimeError(f"solve_ivp failed: {sol.message}")
-        _segment_peaks(run, ph, sol, ag_fn, harmonic)
-        if dt_out is not None:
-            samples.append((sol, ph, ag_fn, t, sol.t[-1]))
         t_new = float(sol.t[-1])
         y = sol.y[:, -1].copy()
-        if sol.status == 1:
+        fired = [tags[i] for i, te in enumerate(sol.t_events or ()) if te.size]
+        # solve_ivp reads the events' signs at its step ends: two zeros within one step
+        # are found here, on the dense output
+        hidden = _hidden_exit(sol, _event_forms(b, ph, v_scale), ag_fn, t_new,
+                              16 if harmonic else 12)
+        if hidden is not None:
+            t_new = hidden[0]
+            y = sol.sol(t_new)
+            fired = [tags[hidden[1]]]
+            run.n_hidden += 1
+        _segment_peaks(run, ph, sol, ag_fn, harmonic, t_new, y)
+        if dt_out is not None:
+            samples.append((sol, ph, ag_fn, t, t_new))
+        if sol.status == 1 or hidden is not None:
             n_ev += 1
             if n_ev > max_events:
                 raise RuntimeError("sliding_building_reference: too many events")
-            fired = [tags[i] for i, te in enumerate(sol.t_events) if te.size]
             broken = {e for kind, e in fired if kind == "break"}
             was_stuck = set(ph.stuck)
             q, v = y[:N], y[N:2 * N]
@@ -942,15 +1052,16 @@ def sliding_building_reference(masses, stiffnesses, damping=0.02, base_mass=None
            "events": run.events, "input_energy": float(E_in), "friction_energy": E_f,
            "damping_energy": float(E_d), "kinetic_energy": float(E_k),
            "strain_energy": float(E_s), "energy_residual": float(resid), "t_end": t,
-           "peak_search_tail": float(run.tail),
+           "peak_search_tail": float(run.tail), "n_hidden_zeros": run.n_hidden,
            "state": (q.copy(), v.copy())}
     if dt_out is not None:
         out.update(_histories(b, run, samples, dt_out, t))
     return out
 
 
-def _segment_peaks(run, ph, sol, ag_fn, harmonic):
-    """Running peaks over one solver segment (continuous time, see the module docstring)."""
+def _segment_peaks(run, ph, sol, ag_fn, harmonic, t_stop, y_stop):
+    """Running peaks over one solver segment up to ``t_stop`` (state ``y_stop`` there;
+    continuous time, see the module docstring)."""
     b = run.b
     N = b.N
     ts = sol.sol.ts
@@ -964,7 +1075,7 @@ def _segment_peaks(run, ph, sol, ag_fn, harmonic):
     Qv = np.vstack([Qv, ms @ ph.Av[1:]])
     Qg = np.concatenate((Qg, [ms @ (ph.Ag[1:] + 1.0)]))
     Qc = np.concatenate((Qc, [ms @ ph.Ac[1:]]))
-    ta, tb = ts[:-1], ts[1:]
+    ta, tb = ts[:-1], np.minimum(ts[1:], t_stop)
     keep = tb > ta
     ta, tb = ta[keep], tb[keep]
     idx = np.nonzero(keep)[0]
@@ -983,7 +1094,7 @@ def _segment_peaks(run, ph, sol, ag_fn, harmonic):
         run.tail = max(run.tail, tail)
         run.peaks = best
     # both ends exactly (the one-sided limits with this phase's forces)
-    for tt, yy in ((sol.t[0], sol.y[:, 0]), (sol.t[-1], sol.y[:, -1])):
+    for tt, yy in ((sol.t[0], sol.y[:, 0]), (t_stop, y_stop)):
         val = run.quantities(ph, yy[:N], yy[N:2 * N], float(ag_fn(tt)))
         run.peaks = np.maximum(run.peaks, np.abs(val))
 

@@ -375,12 +375,14 @@ def _runner_or_skip():
                                reason="the multi-contact runner has not landed yet")
 
 
-# (with modal damping 0.02, 0.05, 0.08 instead, the base's velocity touches zero twice
-# within one DOP853 step near t = 1.962 s: the reference, which sees sign changes at step
-# ends only, misses the short stick there, which the exact run finds)
-@pytest.mark.parametrize("kw", [BUILDING, {**BUILDING, "base_period": None, "base_zeta": 0.0,
-                                           "dampers": []}],
-                         ids=["spring+damper", "flat slider"])
+FLAT = {**BUILDING, "base_period": None, "base_zeta": 0.0, "dampers": []}
+
+
+# (the flat slider with modal damping 0.02, 0.05, 0.08: the base's velocity touches zero
+# twice within one DOP853 step near t = 1.962 s, a short stick that the reference's scan
+# of each step's dense output finds, as the exact run does)
+@pytest.mark.parametrize("kw", [BUILDING, FLAT, {**FLAT, "damping": [0.02, 0.05, 0.08]}],
+                         ids=["spring+damper", "flat slider", "flat slider, modal damping"])
 def test_a_small_run_agrees_with_the_slow_reference(kw):
     from reference_building import sliding_building_reference
 

@@ -131,6 +131,9 @@ def _assert_agrees_with_reference(b, ref, run, scale, w1):
 
 
 # ------------------------------------------------------------- against the reference
+FOUR_STOREY = ([2e5, 2e5, 1.8e5, 1.5e5], [4e8, 3.6e8, 3.2e8, 2.8e8])
+FOUR_DAMPERS = {"mu": 0.05, "mu_static": 0.07, "base_period": 2.5,
+                "dampers": [(0, 1.5e5, 2e5), (1, 1e5, 1.3e5), (2, 8e4, 8e4), (3, 5e4, 7e4)]}
 CASES = [
     pytest.param([2.0e5], [3.0e8], {"mu": 0.05, "mu_static": 0.07, "base_period": 2.5,
                                     "base_zeta": 0.05}, id="1-storey"),
@@ -142,14 +145,13 @@ CASES = [
                  id="flat-slider-two-dampers"),
     pytest.param(MASSES, STIFF, {"mu": 0.04, "mu_static": 0.06, "base_period": 3.0,
                                  "dampers": [(2, 5e4, 8e4)]}, id="top-damper"),
-    # five contacts at rest at once: the active-set law here, the enumeration there (on
-    # seed 1 the reference misses a damper's slide end and its slide back: two zeros of
-    # g . v within one of its steps, at t = 1.1203 s and about 1.122 s)
-    pytest.param([2e5, 2e5, 1.8e5, 1.5e5], [4e8, 3.6e8, 3.2e8, 2.8e8],
-                 {"mu": 0.05, "mu_static": 0.07, "base_period": 2.5,
-                  "dampers": [(0, 1.5e5, 2e5), (1, 1e5, 1.3e5), (2, 8e4, 8e4),
-                              (3, 5e4, 7e4)], "record": (200, 2)},
+    # five contacts at rest at once: the active-set law here, the enumeration there
+    pytest.param(*FOUR_STOREY, {**FOUR_DAMPERS, "record": (200, 2)},
                  id="4-storey-four-dampers"),
+    # seed 1: a damper's slide end at t = 1.1203 s, a stick of 4 ms, a break: two zeros
+    # of g . v within one of the reference's solver steps, found by its dense-output scan
+    pytest.param(*FOUR_STOREY, {**FOUR_DAMPERS, "record": (200, 1), "hidden": 1},
+                 id="4-storey-four-dampers-seed-1"),
 ]
 
 
@@ -157,12 +159,44 @@ CASES = [
 def test_event_by_event_against_the_reference(masses, stiff, kw):
     kw = dict(kw)
     n, seed = kw.pop("record", (300, 1))
+    hidden = kw.pop("hidden", 0)
     acc, dt = _synthetic(n, seed=seed)
     ref = R.sliding_building_reference(masses, stiff, 0.05, ground=(acc, dt), **kw)
+    # seed 1's pair of zeros lies inside one solver step: the reference's scan finds it
+    assert ref["n_hidden_zeros"] >= hidden
     b = _building(masses, stiff, 0.05, **kw)
     run, scale, w1 = _run(b, (acc, dt))
     assert run.rested and len(run.events) > 5
     _assert_agrees_with_reference(b, ref, run, scale, w1)
+
+
+def test_the_reference_finds_two_zeros_within_one_solver_step():
+    """The reference's dense-output scan against a closed form: on q'' = -q from (0, 1),
+    ``g = c - cos(t - 1/2)`` (a linear form of (q, v)) dips below zero on
+    ``|t - 1/2| < acos c``, inside one DOP853 step, positive at both its ends."""
+    from scipy.integrate import solve_ivp
+
+    c = 1.0 - 1e-4
+    # cos(t - 1/2) = q sin(1/2) + v cos(1/2) for q = sin t, v = cos t
+    cy = -np.array([[math.sin(0.5), math.cos(0.5)]])
+    forms = (cy, np.zeros(1), np.array([c]), np.array([-math.inf]), np.array([1e-12]))
+
+    def g(t, y):
+        return cy[0] @ y + c
+
+    g.terminal, g.direction = True, -1
+    sol = solve_ivp(lambda t, y: np.array([y[1], -y[0]]), (0.0, 1.0), [0.0, 1.0],
+                    method="DOP853", rtol=1e-12, atol=1e-14, events=g, dense_output=True)
+    ts = sol.sol.ts
+    i = np.searchsorted(ts, 0.5) - 1
+    assert ts[i] < 0.5 - math.acos(c) and ts[i + 1] > 0.5 + math.acos(c)  # one step
+    assert sol.status == 0  # solve_ivp's sign check misses both zeros
+    hidden = R._hidden_exit(sol, forms, lambda t: np.zeros_like(t), 1.0, 12)
+    assert hidden is not None and hidden[1] == 0
+    assert hidden[0] == pytest.approx(0.5 - math.acos(c), abs=1e-10)
+    # with the dip kept above zero (c raised past 1) nothing is found
+    lifted = (cy, np.zeros(1), np.array([1.0 + 1e-6]), forms[3], forms[4])
+    assert R._hidden_exit(sol, lifted, lambda t: np.zeros_like(t), 1.0, 12) is None
 
 
 def test_several_contacts_leave_at_one_instant():
