@@ -23,6 +23,25 @@ energy balance and the total acceleration only).
   which never steps over a root (Taylor lower bound with a certified ``|g''|``
   bound on the whole interval) and brackets only monotone pieces.
 
+With a bilinear hysteretic bearing (the hybrid isolator, :func:`run_record_spring`:
+post-yield ratio ``alpha``, yield displacement ``u_y``; the spring on the ground, the
+isolator's configuration) the spring force ``r = alpha y + (1 - alpha) z`` is, in each
+phase, ``k y + c`` with constants ``(k, c)``:
+
+* elastic (``z = y - p``, ``p`` the plastic offset): ``k = 1``, ``c = -(1 - alpha) p``,
+  today's equation with ``F - c`` for ``F`` (and ``f_req = y + c - F``);
+* yielding (``z = rho u_y``): ``k = alpha``, ``c = (1 - alpha) rho u_y``; the basis of
+  ``y'' + 2 zeta y' + k y = 0`` is ``damped_basis`` with ``q = k - zeta^2``, the
+  particular cubic's back substitution divides by ``k``, and the bounds use
+  ``R = hypot(sqrt(k) y, y')`` (non-increasing along the free motion).
+
+A yield start (elastic, sliding: ``u_y - sig z`` reaching 0; ``z`` moves with ``y``,
+monotone on a slide) is a zero of a third signal (mode 2) found by the same search; a
+yield end (yielding: ``rho y' = 0``) is the slide's own end, since ``rho = sig`` while
+yielding: it follows the stick start or reversal at the same instant, as the engine
+reports it.  After the record the run ends the first time the block sticks (the
+engine's rule: a yielding bearing's yield end is then not reached).
+
 All numba functions of the records kernel live in this one file: numba's cache
 checks a kernel against its own source file, so no caller here can be served
 stale (``_damped_phases`` is keyed by ``stickslip.kernels.cache``).
@@ -45,6 +64,8 @@ EPS = 2.220446049250313e-16
 K_STICK_START = 0
 K_STICK_END = 1
 K_REVERSAL = 2
+K_YIELD_START = 3  # the engine's codes (stickslip.kernels.pwl.layout.EV_YIELD_*)
+K_YIELD_END = 4
 
 # run status
 ST_REST = 0  # came to rest for ever after the record
@@ -89,7 +110,12 @@ N_RES = 15
 (W_Y, W_YP, W_LAM, W_SIG, W_STICKING, W_FROM_EVENT, W_S) = range(41, 48)
 # and the result slots accumulated (prm[W_RES + R_*])
 W_RES = 48
-N_P = W_RES + N_RES
+# then the spring's (run_record_spring): the stiffness of the current phase in a signal,
+# the bearing's constants, the phase (flag, rho, plastic offset p), its (k, 1/k, c), the
+# yielding phase's damper constants, and the spring's outputs
+(P_K, W_SPRING, W_ALPHA, W_UY, W_YIELDING, W_RHO, W_PL, W_KS, W_INVKS, W_CST, W_QY, W_RTY,
+ W_K3Y, W_K4Y, W_E_HYST, W_PEAK_R, W_Z_FINAL) = range(W_RES + N_RES, W_RES + N_RES + 17)
+N_P = W_RES + N_RES + 17
 
 # 3-point Gauss-Legendre nodes/weights on [-1, 1] (exact for degree 5).  The integrands
 # are cubics times the homogeneous solution, whose rates are at most r = max(1, 2 zeta)
@@ -102,17 +128,48 @@ GL_MAX = 0.1  # longest quadrature panel in tau, divided by r
 
 
 @njit(cache=True)
-def _particular(g0, g1, g2, g3, zeta):
-    """Coefficients of the cubic ``y_p`` with ``y_p'' + 2 zeta y_p' + y_p = G``.
+def _particular(g0, g1, g2, g3, zeta, inv_k=1.0):
+    """Coefficients of the cubic ``y_p`` with ``y_p'' + 2 zeta y_p' + k y_p = G``.
 
-    Matching powers of ``s`` from the top: ``d3 = g3``, ``d2 + 6 zeta d3 = g2``,
-    ``d1 + 4 zeta d2 + 6 d3 = g1``, ``d0 + 2 zeta d1 + 2 d2 = g0``.
+    Matching powers of ``s`` from the top: ``k d3 = g3``, ``k d2 + 6 zeta d3 = g2``,
+    ``k d1 + 4 zeta d2 + 6 d3 = g1``, ``k d0 + 2 zeta d1 + 2 d2 = g0`` (``inv_k = 1/k``;
+    1 for the linear spring, where the products are exact).
     """
-    d3 = g3
-    d2 = g2 - 6.0 * zeta * d3
-    d1 = g1 - 4.0 * zeta * d2 - 6.0 * d3
-    d0 = g0 - 2.0 * zeta * d1 - 2.0 * d2
+    d3 = g3 * inv_k
+    d2 = (g2 - 6.0 * zeta * d3) * inv_k
+    d1 = (g1 - 4.0 * zeta * d2 - 6.0 * d3) * inv_k
+    d0 = (g0 - 2.0 * zeta * d1 - 2.0 * d2) * inv_k
     return d0, d1, d2, d3
+
+
+@njit(cache=True)
+def _basis(t, zeta, k, q, rt):
+    """``damped_basis`` of ``y'' + 2 zeta y' + k y = 0`` (``q = k - zeta^2``).
+
+    ``damped_basis`` holds for any ``k`` except its long over-damped branch, which
+    takes the slow rate ``zeta - rt = 1 / (zeta + rt)`` of ``k = 1``; for ``k != 1`` it
+    is ``k / (zeta + rt)`` (free of cancellation too), written out here.
+    """
+    if k != 1.0 and q < 0.0 and rt * t > 1.0:
+        e1 = math.exp(-k * t / (zeta + rt))
+        e2 = math.exp(-(zeta + rt) * t)
+        c = 0.5 * (e1 + e2)
+        return c, 0.5 * (e1 - e2) / rt, c - 1.0
+    return damped_basis(t, zeta, q, rt)
+
+
+@njit(cache=True)
+def _stiff_coeffs(zeta, k):
+    """Bounds ``|y'''| <= K3 R``, ``|y''''| <= K4 R`` of ``y'' + 2 zeta y' + k y = 0``.
+
+    ``R = hypot(sqrt(k) y, y')`` never grows (``d(R^2/2) = -2 zeta y'^2``);
+    ``y''' = (4 zeta^2 - k) y' + 2 zeta k y``, ``y'''' = (4 zeta k - 8 zeta^3) y' +
+    k (k - 4 zeta^2) y`` (Cauchy-Schwarz).  ``k = 1``: ``deriv_coeffs``.
+    """
+    z2 = zeta * zeta
+    sk = math.sqrt(k)
+    return (math.hypot(4.0 * z2 - k, 2.0 * zeta * sk),
+            math.hypot(4.0 * zeta * k - 8.0 * z2 * zeta, sk * (k - 4.0 * z2)))
 
 
 @njit(cache=True)
@@ -126,7 +183,8 @@ def _slide_state(p, s):
     zeta = p[P_ZETA]
     s0 = p[P_S0]
     t = s - s0
-    c, ss, cm1 = damped_basis(t, zeta, p[P_Q], p[P_RT])
+    k = p[P_K]  # the phase's stiffness: 1, or alpha while yielding
+    c, ss, cm1 = _basis(t, zeta, k, p[P_Q], p[P_RT])
     yh0 = p[P_YH0]
     yh1 = p[P_YH1]
     d0 = p[P_D0]
@@ -134,22 +192,27 @@ def _slide_state(p, s):
     d2 = p[P_D2]
     d3 = p[P_D3]
     yh = (c + zeta * ss) * yh0 + ss * yh1
-    yhp = -ss * yh0 + (c - zeta * ss) * yh1
-    dyhp = -ss * yh0 + (cm1 - zeta * ss) * yh1
+    yhp = -(k * ss) * yh0 + (c - zeta * ss) * yh1
+    dyhp = -(k * ss) * yh0 + (cm1 - zeta * ss) * yh1
     y = yh + ((d3 * s + d2) * s + d1) * s + d0
     yp = p[P_YP0] + dyhp + t * (2.0 * d2 + 3.0 * d3 * (s + s0))
-    ypp = -2.0 * zeta * yhp - yh + 2.0 * d2 + 6.0 * d3 * s
-    yppp = (4.0 * zeta * zeta - 1.0) * yhp + 2.0 * zeta * yh + 6.0 * d3
+    ypp = -2.0 * zeta * yhp - k * yh + 2.0 * d2 + 6.0 * d3 * s
+    yppp = (4.0 * zeta * zeta - k) * yhp + 2.0 * zeta * (k * yh) + 6.0 * d3
     return y, yp, ypp, yppp
 
 
 @njit(cache=True)
 def _eval(mode, p, s):
-    """A signal ``g`` and ``g', g''`` at ``s``: mode 0 ``sig y'``, mode 1 ``1 - b f_req``."""
+    """A signal ``g`` and ``g', g''`` at ``s``: mode 0 ``sig y'``, mode 1 ``1 - b f_req``,
+    mode 2 ``u_y - sig z`` (elastic, sliding: ``z = y - p``)."""
     if mode == 0:
         sig = p[P_SIG]
         _, yp, ypp, yppp = _slide_state(p, s)
         return sig * yp, sig * ypp, sig * yppp
+    if mode == 2:
+        sig = p[P_SIG]
+        y, yp, ypp, _ = _slide_state(p, s)
+        return p[W_UY] - sig * (y - p[W_PL]), -sig * yp, -sig * ypp
     b = p[P_SIG]
     c1 = p[P_C1]
     c2 = p[P_C2]
@@ -308,13 +371,14 @@ def _xpoly(x0, x1, x2, x3, s):
 
 
 @njit(cache=True)
-def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt):
+def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt, k=1.0, inv_k=1.0):
     """Fill ``p`` for a sliding piece from ``(y, y')`` at ``s0``.
 
-    Returns ``(R, d1, d2, d3)``: ``R = hypot(y_h, y_h')`` of the free part at ``s0``
-    (the derivative bounds scale with it) and the particular cubic's coefficients.
+    ``k`` is the stiffness (``q = k - zeta^2``, ``inv_k = 1/k``).  Returns ``(R, d1, d2,
+    d3)``: ``R = hypot(sqrt(k) y_h, y_h')`` of the free part at ``s0`` (the derivative
+    bounds scale with it) and the particular cubic's coefficients.
     """
-    d0, d1, d2, d3 = _particular(c0 - eta * sig, c1, c2, c3, zeta)
+    d0, d1, d2, d3 = _particular(c0 - eta * sig, c1, c2, c3, zeta, inv_k)
     ypar = ((d3 * s0 + d2) * s0 + d1) * s0 + d0
     yppar = (3.0 * d3 * s0 + 2.0 * d2) * s0 + d1
     p[P_SIG] = sig
@@ -329,7 +393,8 @@ def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt):
     p[P_ZETA] = zeta
     p[P_Q] = q
     p[P_RT] = rt
-    r = math.hypot(p[P_YH0], p[P_YH1])
+    p[P_K] = k
+    r = math.hypot(math.sqrt(k) * p[P_YH0], p[P_YH1])
     return r, d1, d2, d3
 
 
@@ -365,10 +430,11 @@ def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2,
 
 
 @njit(cache=True)
-def _slide_accel(y, yp, sig, s, eta, zeta, x0, x1, x2, x3):
-    """:func:`_accel` while sliding, from the state ``y, y'`` at ``s`` (computed once)."""
+def _slide_accel(y, yp, sig, s, eta, zeta, x0, x1, x2, x3, k=1.0, cst=0.0):
+    """:func:`_accel` while sliding, from the state ``y, y'`` at ``s`` (computed once);
+    the spring force is ``k y + cst`` (``y`` for the linear spring)."""
     xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
-    return -eta * sig - 2.0 * zeta * (yp + xp) - (y + xx)
+    return -eta * sig - 2.0 * zeta * (yp + xp) - (k * y + cst + xx)
 
 
 @njit(cache=True)
@@ -376,7 +442,7 @@ def _accel(mode, p, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
     """Total (absolute) acceleration of the mass ``A = f - 2 zeta q' - q``, ``q = y + X``."""
     if mode == 0:
         y, yp, _, _ = _slide_state(p, s)
-        return _slide_accel(y, yp, p[P_SIG], s, eta, zeta, x0, x1, x2, x3)
+        return _slide_accel(y, yp, p[P_SIG], s, eta, zeta, x0, x1, x2, x3, p[P_K], p[W_CST])
     xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
     fz = ((c3 * s + c2) * s + c1) * s + c0
     lam = p[P_LAM]
@@ -385,10 +451,12 @@ def _accel(mode, p, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
 
 @njit(cache=True)
 def _accel_rate(p, s, zeta, x0, x1, x2, x3):
-    """``A'`` and ``A''`` while sliding (``A = -eta sig - 2 zeta q' - q``)."""
+    """``A'`` and ``A''`` while sliding (``A = -eta sig - 2 zeta q' - (k y + c + X)``)."""
     _, yp, ypp, yppp = _slide_state(p, s)
     _, xp, xpp, xppp = _xpoly(x0, x1, x2, x3, s)
-    return -2.0 * zeta * (ypp + xpp) - (yp + xp), -2.0 * zeta * (yppp + xppp) - (ypp + xpp)
+    k = p[P_K]
+    return -2.0 * zeta * (ypp + xpp) - (k * yp + xp), \
+        -2.0 * zeta * (yppp + xppp) - (k * ypp + xpp)
 
 
 @njit(cache=True)
@@ -433,9 +501,10 @@ def _slide_peak_accel(p, sa, sb, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
 # per event) and of dense output take the buffers too and are plain calls.
 # ---------------------------------------------------------------------------
 
-# iv slots; the three event counts sit in the order of the kind codes (I_N_SS + kind)
-(I_N_EV, I_JS, I_N_SS, I_N_SE, I_N_RV, I_LAST_KIND, I_STATUS, I_DONE) = range(8)
-N_I = 8
+# iv slots; the five event counts sit in the order of the kind codes (I_N_SS + kind)
+(I_N_EV, I_JS, I_N_SS, I_N_SE, I_N_RV, I_N_YS, I_N_YE, I_LAST_KIND, I_STATUS,
+ I_DONE) = range(10)
+N_I = 10
 
 
 @njit(cache=True)
@@ -529,7 +598,7 @@ def _record_end(prm, iv, ev_tau, ev_y, ev_kind):
                     prm[W_FROM_EVENT] = 1.0
             else:
                 prm[W_SIG] = 1.0 if yp > 0.0 else -1.0
-    if prm[W_STICKING] != 0.0 and abs(prm[W_LAM] - prm[W_F0]) <= 1.0:
+    if prm[W_STICKING] != 0.0 and abs(prm[W_LAM] + prm[W_CST] - prm[W_F0]) <= 1.0:
         prm[W_RES + R_TAU_REST] = tau0
         iv[I_DONE] = 1
     return True
@@ -565,7 +634,8 @@ def _dense_samples(mode, prm, iv, s, s_b, sample_tau, samples):
             samples[js, 0] = yy
             samples[js, 1] = yyp
             samples[js, 2] = _slide_accel(yy, yyp, prm[P_SIG], sx, prm[W_ETA], prm[W_ZETA],
-                                          prm[W_X0], prm[W_X1], prm[W_X2], prm[W_X3])
+                                          prm[W_X0], prm[W_X1], prm[W_X2], prm[W_X3],
+                                          prm[P_K], prm[W_CST])
             samples[js, 3] = 0.0
         else:
             samples[js, 0] = prm[W_LAM]
@@ -620,7 +690,7 @@ def _stick_search(prm, post, fn1):
     ``1 - b f_req`` is searched up to the earliest release found so far.  ``fn1``:
     the next interval's forcing slope ``F'``.
     """
-    lam = prm[W_LAM]
+    lam = prm[W_LAM] + prm[W_CST]  # the spring force while sticking (elastic)
     s = prm[W_S]
     c0, c1, c2, c3 = prm[W_F0], prm[W_F1], prm[W_F2], prm[W_F3]
     hk = prm[W_HK]
@@ -630,7 +700,7 @@ def _stick_search(prm, post, fn1):
     prm[P_C1] = c1
     prm[P_C2] = c2
     prm[P_C3] = c3
-    # |F| <= bound on [0, hk]: no release while |lam| + bound < 1
+    # |F| <= bound on [0, hk]: no release while |r| + bound < 1
     bound = abs(c0) + (abs(c1) + (abs(c2) + abs(c3) * hk) * hk) * hk
     out = Z_NONE
     s_hit = hk
@@ -697,14 +767,17 @@ def _slide_search(prm):
     eta = prm[W_ETA]
     hk = prm[W_HK]
     from_event = prm[W_FROM_EVENT] != 0.0
-    r, d1, d2, d3 = _setup_slide(prm, prm[W_SIG], s, prm[W_Y], prm[W_YP], prm[W_F0],
-                                 prm[W_F1], prm[W_F2], prm[W_F3], eta, prm[W_ZETA],
-                                 prm[W_Q], prm[W_RT])
+    yld = prm[W_YIELDING] != 0.0  # the yielding stiffness alpha, else 1
+    q = prm[W_QY] if yld else prm[W_Q]
+    rt = prm[W_RTY] if yld else prm[W_RT]
+    r, d1, d2, d3 = _setup_slide(prm, prm[W_SIG], s, prm[W_Y], prm[W_YP],
+                                 prm[W_F0] - prm[W_CST], prm[W_F1], prm[W_F2], prm[W_F3],
+                                 eta, prm[W_ZETA], q, rt, prm[W_KS], prm[W_INVKS])
     if from_event:
         prm[P_YP0] = 0.0  # v_rel = 0 exactly at an event
     # certified bounds of |g''|, |g'''| on the interval, and g's rounding level
-    b2 = prm[W_K3] * r + 6.0 * abs(d3)
-    b3 = prm[W_K4] * r
+    b2 = (prm[W_K3Y] if yld else prm[W_K3]) * r + 6.0 * abs(d3)
+    b3 = (prm[W_K4Y] if yld else prm[W_K4]) * r
     scale = r + abs(d1) + (2.0 * abs(d2) + 3.0 * abs(d3) * hk) * hk + eta + 1e-300
     tolg = 64.0 * EPS * scale
     return _first_zero(0, prm, s, hk, b2, b3, tolg, prm[W_ROOT_TOL], from_event)
@@ -759,11 +832,17 @@ def _slide_piece(prm, o, s, s_b):
     if finite:
         eta = prm[W_ETA]
         prm[W_RES + R_E_FRIC] += eta * abs(yb - ya)  # closed form: eta |dy|
+        if prm[W_YIELDING] != 0.0:
+            # the plastic part carries (1 - alpha) rho u_y through dy (rho dy > 0)
+            prm[W_E_HYST] += (1.0 - prm[W_ALPHA]) * prm[W_UY] * prm[W_RHO] * (yb - ya)
         sig = prm[P_SIG]
         zeta = prm[W_ZETA]
         x0, x1, x2, x3 = prm[W_X0], prm[W_X1], prm[W_X2], prm[W_X3]
-        _piece_outputs(0, prm, s, s_b, _slide_accel(ya, ypa, sig, s, eta, zeta, x0, x1, x2, x3),
-                       _slide_accel(yb, ypb, sig, s_b, eta, zeta, x0, x1, x2, x3))
+        k = prm[W_KS]
+        c = prm[W_CST]
+        _piece_outputs(0, prm, s, s_b,
+                       _slide_accel(ya, ypa, sig, s, eta, zeta, x0, x1, x2, x3, k, c),
+                       _slide_accel(yb, ypb, sig, s_b, eta, zeta, x0, x1, x2, x3, k, c))
         prm[W_Y] = yb
         # a zero-length piece (an event on the interval's end) hands its event on to
         # the next interval, where the forcing's slope may differ
@@ -782,7 +861,7 @@ def _creeps_to_rest(prm):
     ``y* = f_post - eta sig`` without ``v_rel`` ever reaching 0; there
     ``|f_req| = eta <= 1``, so within rounding of ``y*`` it is at rest for ever.
     """
-    ystar = prm[W_F_POST] - prm[W_ETA] * prm[W_SIG]
+    ystar = (prm[W_F_POST] - prm[W_ETA] * prm[W_SIG] - prm[W_CST]) * prm[W_INVKS]
     return math.hypot(prm[W_Y] - ystar, prm[W_YP]) <= 64.0 * EPS * (abs(ystar) + 1.0)
 
 
@@ -809,8 +888,10 @@ def _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
     y = prm[W_Y]
     tau0 = prm[W_TAU0]
     prm[W_YP] = 0.0
-    fr = y - (((prm[W_F3] * sr + prm[W_F2]) * sr + prm[W_F1]) * sr + prm[W_F0])
+    rs = prm[W_KS] * y + prm[W_CST]  # the spring force (y for the linear spring)
+    fr = rs - (((prm[W_F3] * sr + prm[W_F2]) * sr + prm[W_F1]) * sr + prm[W_F0])
     _peak_y(prm, y, tau0 + sr)
+    prm[W_PEAK_R] = max(prm[W_PEAK_R], abs(rs))  # |r| peaks where y' = 0 (monotone slides)
     sticks = abs(fr) <= prm[W_ETA] or (o == Z_TOUCH and abs(fr) <= 1.0)
     kind = K_STICK_START if sticks else K_REVERSAL
     if not _push_event(prm, iv, ev_tau, ev_y, ev_kind, tau0 + sr, y, kind, False):
@@ -828,6 +909,79 @@ def _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
     else:
         prm[W_SIG] = -1.0 if fr > 0.0 else 1.0
         prm[W_FROM_EVENT] = 1.0
+    return True
+
+
+@njit(cache=True, inline="always")
+def _yield_search(prm, s, s_b):
+    """First yield start on the elastic slide ``[s, s_b]``: ``(outcome, s_y)``.
+
+    ``g = u_y - sig z`` with ``z = y - p``; on the slide ``sig y' > 0`` (certified by the
+    slide's search), so ``g`` decreases: a zero exists iff ``g(s_b) <= 0``, and then
+    :func:`_first_zero` (mode 2) locates it.  A slide that starts on the yield surface
+    (``g(s) = 0`` within rounding: a stick end or a slide after a yield end moving
+    outward) yields at once, as the engine's departure rule decides.
+    """
+    if s_b <= s:
+        return Z_NONE, s_b
+    sig = prm[P_SIG]
+    uy = prm[W_UY]
+    pl = prm[W_PL]
+    y = prm[W_Y]
+    lvl = 64.0 * EPS * (uy + abs(pl) + abs(y))
+    if uy - sig * (y - pl) <= lvl:
+        return Z_ROOT, s
+    yb, _, _, _ = _slide_state(prm, s_b)
+    if uy - sig * (yb - pl) > 0.0:
+        return Z_NONE, s_b
+    # |g''| = |y''|, |g'''| = |y'''| on [0, hk] (elastic: k = 1, R = hypot(y_h, y_h'))
+    hk = prm[W_HK]
+    r = math.hypot(prm[P_YH0], prm[P_YH1])
+    d2 = abs(prm[P_D2])
+    d3 = abs(prm[P_D3])
+    b2 = math.hypot(2.0 * prm[W_ZETA], 1.0) * r + 2.0 * d2 + 6.0 * d3 * hk
+    b3 = prm[W_K3] * r + 6.0 * d3
+    scale = lvl / (64.0 * EPS) + r + abs(prm[P_D0]) + \
+        (abs(prm[P_D1]) + (d2 + d3 * hk) * hk) * hk
+    o, sy = _first_zero(2, prm, s, s_b, b2, b3, 64.0 * EPS * scale, prm[W_ROOT_TOL])
+    if o == Z_TOUCH:
+        o = Z_NONE  # a tangential touch starts no yielding (y' = 0 there)
+    return o, sy
+
+
+@njit(cache=True)
+def _spring_phase(prm, yielding, rho, y):
+    """Set the bearing's phase: yielding on ``z = rho u_y``, or elastic from ``y`` there.
+
+    Elastic: ``p = y - rho u_y``, ``(k, c) = (1, -(1 - alpha) p)``; yielding: ``(alpha,
+    (1 - alpha) rho u_y)``.
+    """
+    al = prm[W_ALPHA]
+    uy = prm[W_UY]
+    prm[W_RHO] = rho
+    if yielding:
+        prm[W_YIELDING] = 1.0
+        prm[W_KS] = al
+        prm[W_INVKS] = 1.0 / al
+        prm[W_CST] = (1.0 - al) * rho * uy
+    else:
+        prm[W_YIELDING] = 0.0
+        prm[W_PL] = y - rho * uy
+        prm[W_KS] = 1.0
+        prm[W_INVKS] = 1.0
+        prm[W_CST] = -(1.0 - al) * prm[W_PL]
+
+
+@njit(cache=True)
+def _yield_event(prm, iv, ev_tau, ev_y, ev_kind, s, start):
+    """A yield start (``start``: onto ``z = sig u_y``) or end at ``s``.  False if full."""
+    y = prm[W_Y]
+    kind = K_YIELD_START if start else K_YIELD_END
+    if not _push_event(prm, iv, ev_tau, ev_y, ev_kind, prm[W_TAU0] + s, y, kind, False):
+        iv[I_DONE] = 1
+        return False
+    _spring_phase(prm, start, prm[P_SIG] if start else prm[W_RHO], y)
+    prm[W_S] = s
     return True
 
 
@@ -857,6 +1011,9 @@ def _finish(prm, iv, res, sample_tau, samples, kk, n_int):
     res[R_E_FINAL] = 0.5 * (qf * qf + qpf * qpf) if prm[W_KAPPA] == 0.0 else \
         0.5 * (yf * yf + qpf * qpf)
     res[R_Y_FINAL] = yf
+    # the bearing's plastic part at the end (a yielding end: a post-record stick start)
+    prm[W_Z_FINAL] = prm[W_RHO] * prm[W_UY] if prm[W_YIELDING] != 0.0 else yf - prm[W_PL]
+    prm[W_PEAK_R] = max(prm[W_PEAK_R], abs(prm[W_KS] * yf + prm[W_CST]))
     res[R_N_STICK_START] = iv[I_N_SS]
     res[R_N_STICK_END] = iv[I_N_SE]
     res[R_N_REVERSAL] = iv[I_N_RV]
@@ -914,6 +1071,23 @@ def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, re
                     continue
                 break
             s_b = prm[W_HK] if o == Z_NONE else sr
+            if prm[W_SPRING] != 0.0 and prm[W_YIELDING] == 0.0:
+                oy, sy = _yield_search(prm, s, s_b)
+                if oy == Z_BUDGET or oy == Z_DEGENERATE:
+                    _stop(prm, iv, ST_SEARCH_BUDGET if oy == Z_BUDGET else ST_DEGENERATE,
+                          prm[W_TAU0] + sy)
+                    break
+                if oy == Z_ROOT:
+                    # the elastic slide up to the yield start, then the yielding one
+                    if not _slide_piece(prm, Z_NONE, s, sy):
+                        iv[I_STATUS] = ST_NONFINITE
+                        iv[I_DONE] = 1
+                        break
+                    if iv[I_JS] < m and sample_tau[iv[I_JS]] <= prm[W_TAU0] + sy:
+                        _dense_samples(0, prm, iv, s, sy, sample_tau, samples)
+                    if not _yield_event(prm, iv, ev_tau, ev_y, ev_kind, sy, True):
+                        break
+                    continue
             if not _slide_piece(prm, o, s, s_b):
                 iv[I_STATUS] = ST_NONFINITE
                 iv[I_DONE] = 1
@@ -921,11 +1095,15 @@ def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, re
             if iv[I_JS] < m and sample_tau[iv[I_JS]] <= prm[W_TAU0] + s_b:
                 _dense_samples(0, prm, iv, s, s_b, sample_tau, samples)
             if o == Z_NONE:
-                if post and _creeps_to_rest(prm):
+                # (the bearing's run keeps the engine's end rule: a first stick)
+                if post and prm[W_SPRING] == 0.0 and _creeps_to_rest(prm):
                     _creep_rest(prm, iv, ev_tau, ev_y, ev_kind)
                 break
             if not _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
                 break
+            if prm[W_YIELDING] != 0.0 and \
+                    not _yield_event(prm, iv, ev_tau, ev_y, ev_kind, sr, False):
+                break  # a yielding slide's end is the yield end (rho y' = 0) too
         if iv[I_DONE]:
             break
     _finish(prm, iv, res, sample_tau, samples, kk, n_int)
@@ -955,8 +1133,54 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
     -------
     (status, n_events)
     """
+    iv = _init_run(prm, h, kappa, f_post, x_post, jump, h_post, eta, zeta, root_tol,
+                   want_energy)
+    _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm, iv)
+    return iv[I_STATUS], iv[I_N_EV]
+
+
+@njit(cache=True)
+def run_record_spring(coef, h, h_post, n_post_max, eta, zeta, alpha, u_y, root_tol,
+                      want_energy, ev_tau, ev_y, ev_kind, res, prm):
+    """:func:`run_record` of the hybrid isolator: a bilinear bearing on the ground.
+
+    The isolator's configuration (``kappa = 1``, the support at rest after the record,
+    no dense output); ``0 < alpha <= 1`` the post-yield ratio, ``u_y > 0`` the yield
+    displacement (``inf``: the linear isolator, the same operations).  Besides ``res``
+    (``R_*``), ``prm`` holds the bearing's outputs: ``prm[W_E_HYST]`` the plastic part's
+    dissipation, ``prm[W_PEAK_R]`` the largest ``|r|``, ``prm[W_Z_FINAL]`` the final
+    plastic part ``z``.  Event kinds include ``K_YIELD_START`` and ``K_YIELD_END``.
+
+    Returns
+    -------
+    (status, n_events)
+    """
+    iv = _init_run(prm, h, 1.0, 0.0, 0.0, 0.0, h_post, eta, zeta, root_tol, want_energy)
+    if math.isfinite(u_y):
+        prm[W_SPRING] = 1.0
+        prm[W_ALPHA] = alpha
+        prm[W_UY] = u_y
+        q = alpha - zeta * zeta
+        prm[W_QY] = q
+        prm[W_RTY] = math.sqrt(abs(q))
+        k3, k4 = _stiff_coeffs(zeta, alpha)
+        prm[W_K3Y] = k3
+        prm[W_K4Y] = k4
+    samples = np.zeros((0, 4))
+    xcoef = np.zeros_like(coef)  # the ground is the frame: X = 0
+    _run(coef, xcoef, n_post_max, np.zeros(0), samples, ev_tau, ev_y, ev_kind, res, prm, iv)
+    return iv[I_STATUS], iv[I_N_EV]
+
+
+@njit(cache=True)
+def _init_run(prm, h, kappa, f_post, x_post, jump, h_post, eta, zeta, root_tol, want_energy):
+    """The run's constants in ``prm`` (the state at rest, the spring linear); its ``iv``."""
     for i in range(N_P):
         prm[i] = 0.0  # at rest, y = y' = 0, at the start; no output yet
+    prm[W_KS] = 1.0  # the linear spring: r = 1 y + 0
+    prm[W_INVKS] = 1.0
+    prm[W_UY] = math.inf
+    prm[W_ALPHA] = 1.0
     prm[W_ETA] = eta
     prm[W_ZETA] = zeta
     prm[W_KAPPA] = kappa
@@ -976,8 +1200,7 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
     iv = np.zeros(N_I, dtype=np.int64)
     iv[I_LAST_KIND] = -1
     iv[I_STATUS] = ST_REST
-    _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm, iv)
-    return iv[I_STATUS], iv[I_N_EV]
+    return iv
 
 
 # ---------------------------------------------------------------------------

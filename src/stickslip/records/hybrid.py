@@ -8,8 +8,11 @@ between samples and at rest after the record.  Relative to the ground, ``u = x -
     u'' + 2 zeta omega u' + omega^2 (alpha u + (1 - alpha) z) = -a_g + F/m,
 
 with ``omega = 2 pi / T`` the *elastic* isolation frequency and the plastic part ``z``
-(``docs/physics.md``).  The engine that takes the system as data (``docs/engine.md``)
-runs it exactly: the record is one more forcing element, its samples breakpoints.
+(``docs/physics.md``).  Two exact runs: the records kernel with the bearing
+(:func:`hybrid_kernel_run`, ``records/_kernel.py``: closed-form phases, the fast path
+for ``alpha >= ALPHA_MIN_KERNEL``), and the engine that takes the system as data
+(:func:`hybrid_isolator_run`, ``docs/engine.md``: the record is one more forcing
+element, its samples breakpoints), which runs every ``alpha`` and the time history.
 Dimensionless as the rest of the records layer: ``tau = omega t``, lengths in
 ``x_s = mu_s g / omega^2``, accelerations in ``mu_s g``.
 """
@@ -22,11 +25,21 @@ import numpy as np
 
 from stickslip.model.params import ParameterError
 
-__all__ = ["hybrid_isolator_run", "HybridRun"]
+__all__ = ["hybrid_isolator_run", "hybrid_kernel_run", "HybridRun", "ALPHA_MIN_KERNEL"]
+
+#: The smallest post-yield ratio the records kernel runs: its yielding phase's
+#: particular solution divides by alpha (rounding grows like eps / alpha; alpha = 0,
+#: no oscillator, has no cubic particular solution): below it the engine runs.
+ALPHA_MIN_KERNEL = 0.01
+#: The records kernel's interval after the record (tau): a few per free half-cycle.
+H_POST_TAU = 1.0
 
 
 class HybridRun:
-    """The raw dimensionless outcome of one engine run on a record (:func:`hybrid_isolator_run`)."""
+    """The raw dimensionless outcome of one run on a record (:func:`hybrid_isolator_run`,
+    :func:`hybrid_kernel_run`); ``source`` says which."""
+
+    source = "the engine that takes the system as data: exact phase flows, event-driven"
 
     def __init__(self, status, omega, x_s, eta, alpha, u_y, tau_end, events, final, obs,
                  dense):
@@ -62,6 +75,83 @@ def _check_spring(alpha, u_y):
         raise ParameterError(f"u_y (yield displacement, m) must be a finite number > 0, got "
                              f"{u_y!r}")
     return alpha, u_y
+
+
+def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *, max_events=None,
+                      max_post_time=None, root_tol=1e-13):
+    """:func:`hybrid_isolator_run` (summary only) by the records kernel with the bearing.
+
+    The same physics and end rule (after the record the run ends the first time the
+    block sticks); the outcome in the engine's layout (:class:`HybridRun`: ``events``
+    rows ``t, x, nan, nan, code`` -- the kernel keeps no velocity or z per event --,
+    ``final``, ``obs``), so that one dataset builder serves both.  ``max_post_time`` (s,
+    default ``10^5`` elastic periods, as the engine's) bounds the time after the record
+    (intervals of ``H_POST_TAU``), ``max_events`` the event buffer (default 4 per sample
+    plus 10000, grown as needed).  ``alpha = 1`` is the linear spring (the
+    engine then keeps z = 0 and reports no yield events; so does this run).
+
+    Raises
+    ------
+    ParameterError
+        ``alpha`` outside [ALPHA_MIN_KERNEL, 1] or ``u_y`` not a finite number > 0.
+    """
+    from stickslip.kernels.pwl import loop
+
+    from . import _kernel as K
+    from .io import G_STANDARD
+
+    alpha, u_y = _check_spring(alpha, u_y)
+    if alpha < ALPHA_MIN_KERNEL:
+        raise ParameterError(f"alpha (post-yield stiffness ratio) must lie in "
+                             f"[{ALPHA_MIN_KERNEL}, 1] for the records kernel, got {alpha!r}")
+    omega = 2.0 * math.pi / period
+    scale_a = mu_static * G_STANDARD
+    x_s = scale_a / (omega * omega)
+    h = omega * record.dt
+    acc = np.concatenate((np.asarray(record.acceleration, dtype=np.float64) / scale_a, [0.0]))
+    coef = np.zeros((acc.size - 1, 4))
+    coef[:, 0] = -acc[:-1]  # F = -A, linear between samples (the isolator's forcing)
+    coef[:, 1] = -(acc[1:] - acc[:-1]) / h
+    eta = mu / mu_static
+    uy = math.inf if alpha == 1.0 else u_y / x_s
+    post = 1e5 * 2 * math.pi if max_post_time is None else float(max_post_time) * omega
+    n_post = int(math.ceil(post / H_POST_TAU - 1e-9))
+    cap = int(max_events) if max_events is not None else 4 * record.npts + 10000
+    res = np.zeros(K.N_RES)
+    prm = np.zeros(K.N_P)
+    while True:
+        ev_t = np.zeros(cap)
+        ev_y = np.zeros(cap)
+        ev_k = np.zeros(cap, dtype=np.int64)
+        status, n_ev = K.run_record_spring(coef, h, H_POST_TAU, n_post, eta, zeta, alpha, uy,
+                                           root_tol, True, ev_t, ev_y, ev_k, res, prm)
+        if status == K.ST_EVENT_BUDGET and max_events is None and cap < 10**8:
+            cap *= 8  # the buffer was the limit, not the user's budget: grow it
+            continue
+        break
+    events = np.full((n_ev, loop.N_EV_COLS), np.nan)
+    events[:, 0], events[:, 1], events[:, 4] = ev_t[:n_ev], ev_y[:n_ev], ev_k[:n_ev]
+    final = np.zeros(loop.N_FIN)
+    final[loop.FIN_T], final[loop.FIN_X] = res[K.R_TAU_REST], res[K.R_Y_FINAL]
+    final[loop.FIN_Z] = 0.0 if alpha == 1.0 else prm[K.W_Z_FINAL]
+    obs = np.zeros(loop.N_OBS)
+    for o_key, r_key in ((loop.OBS_E_IN, K.R_E_IN), (loop.OBS_E_FRIC, K.R_E_FRIC),
+                         (loop.OBS_E_DAMP, K.R_E_DAMP), (loop.OBS_E_GROSS, K.R_E_GROSS),
+                         (loop.OBS_PEAK_X, K.R_PEAK_Y), (loop.OBS_T_PEAK_X, K.R_TAU_PEAK_Y),
+                         (loop.OBS_PEAK_A, K.R_PEAK_A), (loop.OBS_T_PEAK_A, K.R_TAU_PEAK_A),
+                         (loop.OBS_T_REST, K.R_TAU_REST)):
+        obs[o_key] = res[r_key]
+    obs[loop.OBS_E_HYST], obs[loop.OBS_PEAK_R] = prm[K.W_E_HYST], prm[K.W_PEAK_R]
+    obs[loop.OBS_RESTED] = 1.0 if status == K.ST_REST else 0.0
+    # a kernel status the engine's codes share (0 ok, 2 event budget, 3 a search's)
+    code = {K.ST_REST: 0, K.ST_EVENT_BUDGET: 2, K.ST_SEARCH_BUDGET: 3}.get(int(status), 4)
+    if status == K.ST_POST_BUDGET:
+        code = 0  # ran out of post-record time: not rested (obs), as the engine's t_end
+    run = HybridRun(code, omega, x_s, eta, alpha, u_y / x_s, (acc.size - 1) * h, events,
+                    final, obs, np.zeros((0, loop.N_DENSE_COLS)))
+    run.source = ("the records kernel with the bearing: exact piecewise closed forms, "
+                  "event-driven; a history's samples: the engine")
+    return run
 
 
 def hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y, *,

@@ -327,8 +327,15 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
 
 def _hybrid_response(record, period, mu, mu_static, zeta, configuration, dt, energy,
                      max_events, max_post, alpha, u_y):
-    """:func:`isolator_response` of the hybrid isolator (``spring="bilinear"``)."""
-    from .hybrid import hybrid_isolator_run
+    """:func:`isolator_response` of the hybrid isolator (``spring="bilinear"``).
+
+    With ``alpha >= ALPHA_MIN_KERNEL`` the summary (peaks, energies, events, rest) is
+    the records kernel's (:func:`~stickslip.records.hybrid.hybrid_kernel_run`), and a
+    history (``dt``) the engine's samples up to that rest.  A smaller ``alpha``, or a
+    kernel run that ended on a budget, runs on the engine alone (which then gives its
+    own outcome, or its error).
+    """
+    from .hybrid import ALPHA_MIN_KERNEL, _check_spring, hybrid_isolator_run, hybrid_kernel_run
 
     if configuration != "isolator":
         raise ParameterError("spring='bilinear' is the hybrid isolator: configuration must be "
@@ -338,16 +345,32 @@ def _hybrid_response(record, period, mu, mu_static, zeta, configuration, dt, ene
                              "u_y (yield displacement, m)")
     post = None if max_post is None else max_post * H_POST * period / (2 * math.pi)
     t_rec_end = record.npts * record.dt
-    times = None if dt is None else dt * np.arange(int(math.floor(t_rec_end / dt + 1e-9)) + 1)
-    run = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
-                              sample_times=times, max_events=max_events, max_post_time=post)
-    _raise_hybrid(run, record)
-    t_rest = run.obs_rest_time
-    if dt is not None and t_rest > t_rec_end:  # the history runs on to the rest
-        times = dt * np.arange(int(math.floor(t_rest / dt + 1e-9)) + 1)
+    run = None
+    if _check_spring(alpha, u_y)[0] >= ALPHA_MIN_KERNEL:
+        run = hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y,
+                                max_events=max_events, max_post_time=post)
+        if run.status != 0 or not run.rested:
+            run = None  # the engine decides (and words a failure)
+    times = None
+    if run is not None and dt is not None:  # the engine's samples up to the kernel's rest
+        times = dt * np.arange(int(math.floor(max(run.obs_rest_time, t_rec_end) / dt
+                                              + 1e-9)) + 1)
+        run.dense = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
+                                        sample_times=times, max_events=max_events,
+                                        max_post_time=post).dense
+    if run is None:
+        if dt is not None:
+            times = dt * np.arange(int(math.floor(t_rec_end / dt + 1e-9)) + 1)
         run = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
                                   sample_times=times, max_events=max_events,
                                   max_post_time=post)
+        _raise_hybrid(run, record)
+        t_rest = run.obs_rest_time
+        if dt is not None and t_rest > t_rec_end:  # the history runs on to the rest
+            times = dt * np.arange(int(math.floor(t_rest / dt + 1e-9)) + 1)
+            run = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
+                                      sample_times=times, max_events=max_events,
+                                      max_post_time=post)
     ds = _hybrid_dataset(run, record, period, mu, mu_static, zeta, times)
     if not energy:
         ds = ds.drop_vars(["input_energy", "damping_energy", "gross_input_energy"])
@@ -411,8 +434,7 @@ def _hybrid_dataset(run, record, period, mu, mu_static, zeta, dt_times):
         "mu_static": mu_static, "zeta": zeta, "eta": run.eta, "configuration": "isolator",
         "spring": "bilinear", "alpha": run.alpha, "u_y": run.u_y * x_s, "x_s": x_s,
         "g": G_STANDARD, "record_end_time": run.tau_end / om,
-        "source": "stickslip.records (the engine that takes the system as data: exact "
-                  "phase flows, event-driven)",
+        "source": f"stickslip.records ({run.source})",
     }
     if dt_times is None:
         return dataset_without_coordinates(data, attrs)
