@@ -190,7 +190,8 @@ def _cmd_continue(args):
     model = {"zeta": args.zeta, "a_A": args.a_A, "phi_A": args.phi_A}
     if args.Omega_A is not None:
         model["Omega_A"] = args.Omega_A
-    if args.alpha != 1.0 or args.u_y != float("inf") or args.parameter in ("alpha", "u_y"):
+    if args.alpha != 1.0 or args.u_y != float("inf") or args.parameter in ("alpha", "u_y") \
+            or args.boundary_in in ("alpha", "u_y"):
         # a yielding spring: support A stays fixed (its options only where given, to be
         # refused by name)
         model = {k: v for k, v in model.items() if k == "zeta" or v}
@@ -478,8 +479,9 @@ def _add_continue(sub):
     c.add_argument("--step", type=float, default=0.01,
                    help="initial step (default %(default)s)")
     c.add_argument("--boundary-in", default=None, metavar="PARAMETER2",
-                   choices=("a", "Omega", "eta", "zeta", "a_A", "Omega_A"),
-                   help="follow the first boundary found in this second parameter")
+                   choices=("a", "Omega", "eta", "zeta", "a_A", "Omega_A", "alpha", "u_y"),
+                   help="follow the first boundary found in this second parameter (alpha, "
+                        "u_y: of a yielding spring)")
     c.add_argument("--boundary-stop", type=float, default=None, metavar="VALUE",
                    help="end value of PARAMETER2")
     _add_model_arguments(c)

@@ -173,7 +173,7 @@ def attractors(a, Omega=None, eta=None, *, ics=None, starts=None,
     if system.is_hysteretic:  # the section of (x, v, z): analysis/hysteretic_basins
         from .hysteretic_basins import attractors_hysteretic
         return attractors_hysteretic(system, ics=ics, starts=starts, match_tol=match_tol,
-                                     **settle)
+                                     threads=threads, **settle)
     return count_attractors(system.a, system.Omega, system.eta, ics=ics, starts=starts,
                             match_tol=match_tol, threads=threads, _detail=True,
                             _model=None if system.is_paper_model else system, **settle)
@@ -185,23 +185,102 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
     """Number of distinct attractors reached from the start grid, for many parameter points.
 
     Parameters as in :func:`attractors`; ``a``, ``Omega``, ``eta`` broadcast to
-    one set of points.
+    one set of points.  The model's keywords: ``zeta``, ``a_A``, ``Omega_A``,
+    ``phi_A`` (one value for every point) and the hysteretic spring's ``alpha``,
+    ``u_y``, ``z0`` (broadcast with the points).  Where the spring yields
+    (``alpha < 1`` and ``u_y`` finite) a point's starts are settled on the section
+    of ``(x, v, z)`` and grouped as :func:`attractors` groups them there
+    (:mod:`stickslip.analysis.hysteretic_basins`); the other points as the linear
+    spring's.  With these keywords ``starts`` of shape ``(n, 3)`` are
+    ``(x0, v0, z0)`` at forcing phase 0 (``z0 = 0`` where the spring is linear).
 
     Returns
     -------
     xarray.Dataset
         Along ``point``: ``n_attractors``, ``n_unsettled_starts``, ``has_stick``
-        and ``has_sliding_cycle`` (a settled ``slide`` attractor among them).
+        and ``has_sliding_cycle`` (a settled ``slide`` attractor among them); with
+        the spring's keywords also ``alpha``, ``u_y``, ``z0`` as coordinates.
 
     Raises
     ------
     ParameterError
-        As :func:`attractors`.
+        As :func:`attractors`; a model keyword outside its range or an extended
+        model's keyword that is not one value, before any run.
     """
-    import xarray as xr
+    model = {k: settle.pop(k) for k in (*_EXTENDED, *_SPRING) if k in settle}
+    if model and _model is None:
+        return _count_with_model(a, Omega, eta, model, ics, starts, match_tol, threads, settle)
+    return _count_linear(a, Omega, eta, ics, starts, match_tol, threads, _detail, _model,
+                         settle)
 
-    from stickslip.model.metadata import BOOL_FLAGS, PARAM_ATTRS, flag_attrs
 
+#: the extended model's keywords (one value for all points) and the spring's (broadcast)
+_EXTENDED = ("zeta", "a_A", "Omega_A", "phi_A")
+_SPRING = ("alpha", "u_y", "z0")
+
+
+def _count_with_model(a, Omega, eta, model, ics, starts, match_tol, threads, settle):
+    """:func:`count_attractors` with model keywords: each point on its own section.
+
+    Every point's system, starts and options are checked before any run; the linear
+    spring's points go through :func:`count_attractors` itself, the yielding ones
+    through :func:`~stickslip.analysis.hysteretic_basins.count_hysteretic`.
+    """
+    from stickslip.model.system import System
+
+    from .hysteretic_basins import count_hysteretic, hysteretic_count_plan
+
+    for k in _EXTENDED:
+        if k in model and np.ndim(model[k]) != 0:
+            raise ParameterError(f"{k} must be one value for every point here, got an array "
+                                 f"of shape {np.shape(model[k])}")
+    ext = {k: model[k] for k in _EXTENDED if k in model}
+    cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(q, dtype=float)) for q in (
+        a, Omega, eta, model.get("alpha", 1.0), model.get("u_y", math.inf),
+        model.get("z0", 0.0))))
+    a_, om_, eta_, al_, uy_, z0_ = (np.ascontiguousarray(c.ravel()) for c in cols)
+    systems = [System(float(a_[i]), float(om_[i]), float(eta_[i]), alpha=float(al_[i]),
+                      u_y=float(uy_[i]), z0=float(z0_[i]), **ext) for i in range(a_.size)]
+    hyst = np.array([s.is_hysteretic for s in systems], dtype=bool)
+    lin_starts = starts
+    if starts is not None and not hyst.all():
+        st = np.asarray(starts, dtype=float)
+        if st.ndim == 2 and st.shape[1] == 3:  # (x0, v0, z0): no plastic state there
+            if np.any(st[:, 2] != 0):
+                raise ParameterError("z0 must be 0 for a linear spring (alpha = 1 or u_y = "
+                                     "inf): the starts' third column is z0 with the spring's "
+                                     "keywords")
+            lin_starts = st[:, :2]
+    plan = hysteretic_count_plan([systems[i] for i in np.flatnonzero(hyst)], ics, starts,
+                                 threads, dict(settle))
+    rows = np.zeros((a_.size, 4), dtype=np.int64)
+    attrs = {}
+    lin = np.flatnonzero(~hyst)
+    if lin.size:
+        s0 = systems[lin[0]]
+        ds = _count_linear(a_[lin], om_[lin], eta_[lin], ics, lin_starts, match_tol, threads,
+                           False, None if s0.is_paper_model else s0, dict(settle))
+        rows[lin] = np.column_stack([ds[k].values for k in _COUNTS])
+        attrs = dict(ds.attrs)
+    if hyst.any():
+        rows[hyst] = count_hysteretic(plan, match_tol, threads)
+        attrs = {"n_starts": int(plan[0][0][1][0].size), "match_tol": float(match_tol)}
+    ds = _counts_dataset(a_, om_, eta_, rows, attrs)
+    spring = {"alpha": ("point", al_, {"long_name": "post-yield stiffness ratio", "units": "1"}),
+              "u_y": ("point", uy_, {"long_name": "yield displacement u_y/x_s (inf: linear "
+                                                  "spring)", "units": "1"}),
+              "z0": ("point", z0_, {"long_name": "initial plastic state z0/x_s", "units": "1"})}
+    ds = ds.assign_coords(spring)
+    ds.attrs.update({k: float(v) for k, v in ext.items()})
+    return ds
+
+
+#: count_attractors' variables, in the order of count_hysteretic's columns
+_COUNTS = ("n_attractors", "n_unsettled_starts", "has_stick", "has_sliding_cycle")
+
+
+def _count_linear(a, Omega, eta, ics, starts, match_tol, threads, _detail, _model, settle):
+    """:func:`count_attractors` of the linear spring (``_model``: the extended model)."""
     phases = None
     if starts is not None:
         st = np.asarray(starts, dtype=float)
@@ -256,6 +335,19 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
         if _detail:
             return _detail_dataset(a_[0], om_[0], eta_[0], xs, vs, out, P, pts, ids, reps,
                                    match_tol, explicit=starts is not None)
+    return _counts_dataset(a_, om_, eta_, np.column_stack([n_att, n_uns, has_stick, has_slide]),
+                           {"n_starts": int(n_ic), "match_tol": float(match_tol)})
+
+
+def _counts_dataset(a_, om_, eta_, rows, attrs):
+    """:func:`count_attractors`' dataset of the counts ``rows`` (columns :data:`_COUNTS`)."""
+    import xarray as xr
+
+    from stickslip.model.metadata import BOOL_FLAGS, PARAM_ATTRS, flag_attrs
+
+    n_att, n_uns = rows[:, 0].astype(np.int32), rows[:, 1].astype(np.int32)
+    has_stick, has_slide = rows[:, 2].astype(np.int8), rows[:, 3].astype(np.int8)
+    n_pt = a_.size
     return xr.Dataset(
         {"n_attractors": ("point", n_att, {"long_name": "distinct attractors reached from the "
                                                         "start grid", "units": "1"}),
@@ -270,7 +362,7 @@ def count_attractors(a, Omega, eta, *, ics=None, starts=None,
                 "a": ("point", a_, PARAM_ATTRS["a"]),
                 "Omega": ("point", om_, PARAM_ATTRS["Omega"]),
                 "eta": ("point", eta_, PARAM_ATTRS["eta"])},
-        attrs={"n_starts": int(n_ic), "match_tol": float(match_tol)})
+        attrs=dict(attrs))
 
 
 def attractor_count_map(a_range, Omega_range, n_a, n_Omega, etas, *, ics=None,

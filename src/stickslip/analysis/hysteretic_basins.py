@@ -23,10 +23,11 @@ from stickslip.solve.pwl_tangent import run_sections, section_times, system_para
 
 from .attractor_groups import ATTRACTOR_DEFAULTS, _detail_dataset, _group, _ic_grid
 from .classification import DEFAULTS
-from .hysteretic_classification import _check_options, settle_hysteretic
+from .hysteretic_classification import (_check_options, _worker_count, settle_each,
+                                        settle_hysteretic)
 from .responses import RESPONSE_CODES
 
-__all__ = ["attractors_hysteretic"]
+__all__ = ["attractors_hysteretic", "hysteretic_count_plan", "count_hysteretic"]
 
 _SETTLE_DEFAULTS = {**DEFAULTS, "root_tol": None}
 
@@ -77,35 +78,38 @@ def _orbit_points(system, o, out):
                             np.ones(p)])
 
 
-def attractors_hysteretic(system, *, ics=None, starts=None,
-                          match_tol=ATTRACTOR_DEFAULTS["match_tol"], **settle):
-    """:func:`stickslip.attractors` of a hysteretic :class:`~stickslip.System`.
-
-    Starts: the grid ``ics`` (x0 values, v0 values) at the system's ``z0``, or
-    explicit ``starts`` ``(n, 2)`` of (x0, v0) at the system's ``z0`` or ``(n, 3)`` of
-    (x0, v0, z0), all at forcing phase 0.  The dataset is the linear spring's
-    (:func:`stickslip.attractors`) with ``attractor_z``, ``attractor_elastic_family``
-    and, for ``(n, 3)`` starts, ``z0`` along ``start``.
+def _settings(settle, threads):
+    """The settling options (validated, a dict) and the thread count checked.
 
     Raises
     ------
     ParameterError
-        Malformed starts, a ``z0`` outside ``[-u_y, u_y]``, unknown or out-of-range
-        settling options, before any run.
+        An unknown or out-of-range option, or ``threads`` not a whole number.
     """
     unknown = set(settle) - set(_SETTLE_DEFAULTS)
     if unknown:
         raise ParameterError(f"unknown settling options {sorted(unknown)}")
-    o = _check_options({**_SETTLE_DEFAULTS, **settle, "strobe_phase": 0.0})
-    x0, v0, z0, explicit, (xs, vs) = _starts(system, ics, starts)
+    _worker_count(threads)
+    return _check_options({**_SETTLE_DEFAULTS, **settle, "strobe_phase": 0.0})
+
+
+def _settle_grouped(system, x0, v0, z0, match_tol, o, threads):
+    """Settle every start (``threads`` at once) and group them into attractors.
+
+    Returns ``(outs, res, P, pts, ids, reps)``: each start's results, their arrays,
+    the records, the orbits' section points, each start's attractor id (-1:
+    unsettled) and the representative start of each attractor.
+    """
     spring = {k: getattr(system, k) for k in ("zeta", "a_A", "Omega_A", "phi_A", "alpha",
                                                "u_y")}
-    outs, pts = [], []
-    for i in range(x0.size):
+
+    def one(i):
         s = System(system.a, system.Omega, system.eta, z0=float(z0[i]), **spring)
         out = settle_hysteretic(s, float(x0[i]), float(v0[i]), 0.0, o)
-        outs.append(out)
-        pts.append(_orbit_points(s, o, out))
+        return out, _orbit_points(s, o, out)
+
+    pairs = settle_each(one, range(x0.size), threads)
+    outs, pts = [q[0] for q in pairs], [q[1] for q in pairs]
     n = len(outs)
     res = {k: np.array([q[k] for q in outs]) for k in (
         "converged", "response", "period", "lyapunov", "settled_by", "periods_simulated")}
@@ -116,6 +120,30 @@ def attractors_hysteretic(system, *, ics=None, starts=None,
         P[i, N - q["P"].shape[0]:] = q["P"]
     ids, reps = _group(res, P, pts, np.arange(n), match_tol, ATTRACTOR_DEFAULTS["cloud_cover"],
                        ATTRACTOR_DEFAULTS["cloud_radius"])
+    return outs, res, P, pts, ids, reps
+
+
+def attractors_hysteretic(system, *, ics=None, starts=None,
+                          match_tol=ATTRACTOR_DEFAULTS["match_tol"], threads=None, **settle):
+    """:func:`stickslip.attractors` of a hysteretic :class:`~stickslip.System`.
+
+    Starts: the grid ``ics`` (x0 values, v0 values) at the system's ``z0``, or
+    explicit ``starts`` ``(n, 2)`` of (x0, v0) at the system's ``z0`` or ``(n, 3)`` of
+    (x0, v0, z0), all at forcing phase 0, settled ``threads`` at once
+    (:func:`~stickslip.analysis.hysteretic_classification.settle_each`; the result
+    does not depend on it).  The dataset is the linear spring's
+    (:func:`stickslip.attractors`) with ``attractor_z``, ``attractor_elastic_family``
+    and, for ``(n, 3)`` starts, ``z0`` along ``start``.
+
+    Raises
+    ------
+    ParameterError
+        Malformed starts, a ``z0`` outside ``[-u_y, u_y]``, unknown or out-of-range
+        settling options, ``threads`` not a whole number, before any run.
+    """
+    o = _settings(settle, threads)
+    x0, v0, z0, explicit, (xs, vs) = _starts(system, ics, starts)
+    outs, res, P, pts, ids, reps = _settle_grouped(system, x0, v0, z0, match_tol, o, threads)
     ds = _detail_dataset(system.a, system.Omega, system.eta, xs, vs, res, P, pts, ids, reps,
                          match_tol, explicit=explicit)
     rep = np.array([_representative(outs[j]) for j in reps]).reshape(len(reps), 3)
@@ -133,6 +161,39 @@ def attractors_hysteretic(system, *, ics=None, starts=None,
                                                              "phase 0", "units": "1"}))
     ds.attrs.update(alpha=system.alpha, u_y=system.u_y, z0=system.z0)
     return ds
+
+
+def hysteretic_count_plan(systems, ics, starts, threads, settle):
+    """Every point's starts and the settling options, validated before any run.
+
+    Returns the plan that :func:`count_hysteretic` runs.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`attractors_hysteretic`, at the first point that fails.
+    """
+    o = _settings(settle, threads)
+    return [(s, _starts(s, ics, starts)[:3]) for s in systems], o
+
+
+def count_hysteretic(plan, match_tol, threads):
+    """:func:`stickslip.count_attractors`' counts of each planned hysteretic point.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n_points, 4)`` integers: attractors, unsettled starts, endless sticking
+        among the attractors (0/1), a sliding cycle among them (0/1).
+    """
+    points, o = plan
+    rows = np.zeros((len(points), 4), dtype=np.int64)
+    for k, (s, (x0, v0, z0)) in enumerate(points):
+        _, res, _, _, ids, reps = _settle_grouped(s, x0, v0, z0, match_tol, o, threads)
+        labs = res["response"][reps] if reps else np.zeros(0, int)
+        rows[k] = (len(reps), int((ids < 0).sum()), np.any(labs == RESPONSE_CODES["stick"]),
+                   np.any(labs == RESPONSE_CODES["slide"]))
+    return rows
 
 
 def _representative(out):

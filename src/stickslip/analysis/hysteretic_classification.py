@@ -398,11 +398,14 @@ def _try_newton(pm, rec, y, slide, out, cand):
 def _periodic_values(out, rec, p):
     """The record's verdict of a period-p response: counts, multipliers of its last maps."""
     c = rec.counts[-p:]
+    # the orbit's own p periods decide whether it is one of a family (the record's
+    # earlier periods may hold the yield starts of the approach)
+    family = bool(c[:, 3].sum() == 0)
     out["period"] = p
     out["n_stick_per_period"] = int(round(c[:, 0].sum()))
     out["n_reversals_per_period"] = int(round(c[:, 1].sum()))
-    out["multipliers"] = _multipliers(_monodromy(rec.jac[-p:]), rec.family)[0]
-    out["family"] = bool(rec.family)
+    out["multipliers"] = _multipliers(_monodromy(rec.jac[-p:]), family)[0]
+    out["family"] = family
     _label_periodic(out, out["n_stick_per_period"])
 
 

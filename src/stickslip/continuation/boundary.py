@@ -24,8 +24,10 @@ import xarray as xr
 
 from stickslip.model.params import ParameterError
 from .branch import (_FLAG, _MARGIN_FLAG, BIFURCATIONS, ContinuationError, _Branch, _Point,
-                     _jacobian, _start, _tangent, _validated, _verify, locate_orbit,
-                     unpack_system)
+                     _jacobian, _start, _tangent, _validated, _validated_options, _verify,
+                     locate_orbit, unpack_system)
+from .hysteretic_orbit import (HYSTERETIC_PARAMETERS, HystereticModel,
+                               check_hysteretic_parameter, hysteretic_setup, wants_hysteretic)
 from .orbit import (PARAMETERS, Model, _plain, canonical_signature, check_parameter,
                     stuck_to_support, support_velocity)
 
@@ -43,7 +45,7 @@ def _to_boundary(model, pt, direction, stop, tol, step, max_steps, kind="event")
     Returns (point, name, branch) or (None, None, branch); ``name`` is the
     vanishing margin (``kind="event"``) or ``kind``.
     """
-    if pt.t[2] * direction < 0:
+    if pt.t[-1] * direction < 0:
         pt.t = -pt.t
     br = _Branch(model, tol=tol, max_iter=12, step=step, min_step=max(1e-10, 1e-5 * step),
                  max_step=10 * step, max_steps=max_steps, stop=stop,
@@ -79,7 +81,8 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         The orbit is continued in ``parameter`` towards this value until its
         event structure ends (a located grazing or signature change).
     parameter2 : str
-        The curve parameter (another of ``a, Omega, eta, zeta, a_A, Omega_A``).
+        The curve parameter (another of ``a, Omega, eta, zeta, a_A, Omega_A``; with a
+        yielding spring another of ``a, Omega, eta, zeta, alpha, u_y``).
     stop : float
         End value of ``parameter2``.
     kind : {"event", "fold", "branch_point", "period_doubling", "neimark_sacker"}
@@ -104,16 +107,23 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
         A bar on stderr of the way covered in ``parameter2`` towards ``stop`` (in %):
         None (default) only on a terminal, True always, False never.
     **model
-        ``zeta``, ``a_A``, ``Omega_A``, ``phi_A``.
+        ``zeta``, ``a_A``, ``Omega_A``, ``phi_A``; or the yielding spring's ``alpha``,
+        ``u_y``, ``z0`` (the start guess's plastic state) and ``zeta`` (or a System
+        whose spring yields): the orbit is then a fixed point on the section of
+        ``(x, v, z)`` (:mod:`stickslip.continuation.hysteretic_orbit`, support A
+        fixed), and ``parameter``, ``parameter2`` may be ``alpha`` (in ``[0, 1)``) or
+        ``u_y`` (> 0, finite).
 
     Returns
     -------
     xarray.Dataset
-        Along ``point``: ``parameter2`` (coordinate), ``parameter``, ``x``, ``v``,
+        Along ``point``: ``parameter2`` (coordinate), ``parameter``, ``x``, ``v``
+        (and ``z`` with a yielding spring),
         ``boundary`` (the vanishing margin: graze, reversal, stick_start,
         slide_length), ``bifurcation`` (CF flags of :data:`BIFURCATIONS`),
         ``margin`` (its value at the located orbit, >= 0), ``max_multiplier``,
-        ``residual`` (independent :func:`stickslip.simulate` check).  Attributes:
+        ``residual`` (independent :func:`stickslip.simulate` check; the yielding spring's
+        margins ``yield_graze``, ``yield_start``, ``coincidence`` too).  Attributes:
         ``end_reason``, ``kernel_runs``, ``wall_time_s``.
 
     Raises
@@ -123,17 +133,23 @@ def continue_boundary(a, Omega=None, eta=None, *, parameter, toward, parameter2,
     ContinuationError
         No orbit at the start, or no event-structure boundary towards ``toward``.
     """
-    params, toward, period, stop = _validated_curve(
-        a, Omega, eta, model, parameter, toward, parameter2, stop, kind, x0, v0, period,
-        step, step2, min_step2, max_step2, max_points, tol)
+    if wants_hysteretic(a, parameter, model) or parameter2 in ("alpha", "u_y"):
+        params, toward, period, stop = _validated_hysteretic_curve(
+            a, Omega, eta, model, parameter, toward, parameter2, stop, kind, x0, v0, period,
+            step, step2, min_step2, max_step2, max_points, tol)
+        m = HystereticModel(params, parameter, period or 0)
+    else:
+        params, toward, period, stop = _validated_curve(
+            a, Omega, eta, model, parameter, toward, parameter2, stop, kind, x0, v0, period,
+            step, step2, min_step2, max_step2, max_points, tol)
+        m = Model(params, parameter, period or 0)
     from stickslip.model.progress import progress_bar
 
     t0 = time.perf_counter()
-    m = Model(params, parameter, period or 0)
     with progress_bar(100, f"continue_boundary in {parameter2}", progress, unit="%") as bar:
         pt, name, side = _first_boundary(m, params, parameter, toward, x0, v0, tol, step,
                                          kind)
-        curve = [_Entry({parameter: pt.u[2], parameter2: params[parameter2]}, pt, name)]
+        curve = [_Entry({parameter: pt.u[-1], parameter2: params[parameter2]}, pt, name)]
         end_reason = _follow_curve(m, params, parameter, parameter2, stop, curve, side, step,
                                    step2, min_step2, max_step2, max_points, tol, kind, bar)
     return _curve_dataset(m, params, parameter, parameter2, curve, end_reason,
@@ -174,6 +190,41 @@ def _validated_curve(a, Omega, eta, model, parameter, toward, parameter2, stop, 
     return params, toward, period, stop
 
 
+def _validated_hysteretic_curve(a, Omega, eta, model, parameter, toward, parameter2, stop,
+                                kind, x0, v0, period, step, step2, min_step2, max_step2,
+                                max_points, tol):
+    """:func:`_validated_curve` of a yielding spring: ``(params, toward, period, stop)``.
+
+    Raises
+    ------
+    ParameterError
+        The first parameter or option outside its range (named in the message).
+    """
+    if parameter2 not in HYSTERETIC_PARAMETERS:
+        raise ParameterError(f"parameter2 must be one of {sorted(HYSTERETIC_PARAMETERS)} with a "
+                             f"yielding spring, got {parameter2!r}")
+    if kind not in KINDS:
+        raise ParameterError(f"kind must be one of {list(KINDS)}, got {kind!r}")
+    if parameter2 == parameter:
+        raise ParameterError(f"parameter2 must differ from parameter ({parameter!r})")
+    try:
+        params, toward = hysteretic_setup(a, Omega, eta, parameter, toward, model)
+    except ParameterError as e:  # its check of the end value names toward here
+        msg = str(e)
+        if not msg.startswith("stop"):
+            raise
+        raise ParameterError("toward" + msg[4:].replace("(the end value of", "(the value "
+                                                        "continued towards, of")) from None
+    stop = check_hysteretic_parameter(parameter2, stop, f"stop (the end value of {parameter2})")
+    if stop == params[parameter2]:
+        raise ParameterError(f"stop must differ from the start value {parameter2}="
+                             f"{_plain(params[parameter2])}")
+    opts = {"step": 0.01, "max_step": 0.05, "min_step": 1e-7, "tol": tol, "max_steps": 2000}
+    period = _validated_options(x0, v0, period, opts)
+    _check_curve_options(step, step2, min_step2, max_step2, max_points)
+    return params, toward, period, stop
+
+
 def _first_boundary(m, params, parameter, toward, x0, v0, tol, step, kind):
     """The boundary located in ``parameter`` from the start orbit: ``(point, name, side)``.
 
@@ -192,7 +243,7 @@ def _first_boundary(m, params, parameter, toward, x0, v0, tol, step, kind):
         what = "event-structure boundary" if kind == "event" else kind
         raise ContinuationError(f"no {what} found continuing {parameter} "
                                 f"from {_plain(params[parameter])} towards {_plain(toward)}")
-    m.structure(pt.u[:2], pt.u[2])
+    m.structure(pt.u[:-1], pt.u[-1])
     return pt, name, direction
 
 
@@ -239,7 +290,7 @@ def _follow_curve(m, params, parameter, parameter2, stop, curve, side, step, ste
                            min(1e-4, step) if drive == parameter2 else 1e-4)
         if got is not None:
             pt, name, side_found = got
-            curve.append(_Entry({drive: nxt, free: pt.u[2]}, pt, name))
+            curve.append(_Entry({drive: nxt, free: pt.u[-1]}, pt, name))
             _show_share(bar, curve[0].vals[parameter2], curve[-1].vals[parameter2], stop)
             side = side_found
             since_swap += 1
@@ -326,37 +377,35 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind, offset):
     ``(point, name, side)``.
     """
     try:
-        check_parameter(drive, val)
+        m.parameter_check(drive, val)
     except ParameterError:
         return None
+    q_last = {**m.params, **curve[-1].vals}  # the parameters of the last curve point
     m.parameter = free
     m.params[drive] = float(val)
     # predictor: secant through the last two points (state and free parameter)
     ea = curve[-1]
-    ya = np.array([ea.pt.u[0], ea.pt.u[1], ea.vals[free]])
+    ya = np.append(ea.pt.u[:-1], ea.vals[free])
     if len(curve) >= 2:
         eb = curve[-2]
-        yb = np.array([eb.pt.u[0], eb.pt.u[1], eb.vals[free]])
+        yb = np.append(eb.pt.u[:-1], eb.vals[free])
         den = ea.vals[drive] - eb.vals[drive]
         u_pred = ya + (val - ea.vals[drive]) / den * (ya - yb) if den != 0 else ya.copy()
     else:
         u_pred = ya.copy()
-    lam1 = u_pred[2]
+    lam1 = u_pred[-1]
     scale = max(1.0, abs(lam1))
     # the offset covers the predictor's likely error (a quarter of its extrapolation)
-    base = offset * scale + 0.25 * abs(lam1 - ya[2])
-    stuck = stuck_to_support(ea.pt.u[1], {**m.params, **ea.vals})  # at that curve point
+    base = offset * scale + 0.25 * abs(lam1 - ya[-1])
     for direction in ((side,) if side is not None else (1.0, -1.0)):
         for k in range(8):  # offsets base ... 128 base; bounded
             off = base * 2.0 ** k
             lam_s = lam1 - direction * off
             try:
-                check_parameter(free, lam_s)
+                m.parameter_check(free, lam_s)
             except ParameterError:
                 break
-            guess = u_pred[:2].copy()
-            if stuck:  # a stuck section point moves with the support's velocity
-                guess[1] = support_velocity(m.at(lam_s))
+            guess = _pinned_guess(m, u_pred[:-1].copy(), ea.pt.u[:-1], q_last, m.at(lam_s))
             got = locate_orbit(m, guess, lam_s, tol=tol)
             if got is None:
                 continue
@@ -364,48 +413,67 @@ def _curve_point(m, drive, free, curve, val, side, tol, kind, offset):
             sig, _ = m.structure(y, lam_s)
             if ea.pt.sig is not None and canonical_signature(sig) != canonical_signature(ea.pt.sig):
                 continue
-            u = np.array([y[0], y[1], lam_s])
+            u = np.append(y, lam_s)
             t = _tangent(_jacobian(m, u, ev.monodromy, ev.counts))
             if t is None:
                 continue
             start = _Point(u, ev.monodromy, t, 0, ev.rnorm(y), ev.counts)
             stop = lam1 + direction * 4 * off + direction * 1e-3 * scale
             try:
-                stop = check_parameter(free, stop)
+                stop = m.parameter_check(free, stop)
             except ParameterError:
                 stop = lam1 + direction * 2 * off
             # first step: the arclength that moves the free parameter by ``off`` (the
             # branch may be steep: |dy/dlam| >> 1)
-            step = min(0.05, max(1e-6, off / max(abs(t[2]), 1e-9)))
+            step = min(0.05, max(1e-6, off / max(abs(t[-1]), 1e-9)))
             pt, name, _ = _to_boundary(m, start, direction, stop, tol, step, 400, kind)
             if pt is not None:
-                m.structure(pt.u[:2], pt.u[2])
+                m.structure(pt.u[:-1], pt.u[-1])
                 return pt, name, direction
             break
     return None
+
+
+def _pinned_guess(m, guess, y_last, q_last, q_new):
+    """The state guess at parameters ``q_new`` of an orbit whose last section point
+    ``y_last`` (at ``q_last``) sticks or yields: a stuck one moves with the support's
+    velocity, a yielding one stays on the yield surface."""
+    if isinstance(m, HystereticModel):
+        pins = m.pinned(y_last, q_last)
+        if 1 in pins:
+            guess[1] = support_velocity(q_new)
+        if 2 in pins:
+            guess[2] = math.copysign(q_new["u_y"], guess[2])
+    elif stuck_to_support(y_last[1], q_last):
+        guess[1] = support_velocity(q_new)
+    return guess
 
 
 def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
     n = len(curve)
     pts = [c.pt for c in curve]
     f = {"units": "1"}
+    plastic = isinstance(m, HystereticModel)
+    table = HYSTERETIC_PARAMETERS if plastic else PARAMETERS
     resid = []
     for c in curve:
         m.params.update(c.vals)
-        resid.append(_verify(m, np.array([c.pt.u[0], c.pt.u[1], c.vals[m.parameter]])))
+        u = np.append(c.pt.u[:-1], c.vals[m.parameter])
+        resid.append(m.verify_point(u)[0] if plastic else _verify(m, u))
     mx = [float(np.max(np.abs(p.mu))) for p in pts]
     flags = np.array([_FLAG[c.name] if c.name in _FLAG else _FLAG[_MARGIN_FLAG[c.name]]
                       for c in curve], np.int8)
     ds = xr.Dataset({
         parameter: ("point", [c.vals[parameter] for c in curve],
-                    {**f, "long_name": f"{PARAMETERS[parameter][3]} at the boundary"}),
+                    {**f, "long_name": f"{table[parameter][-1]} at the boundary"}),
         "x": ("point", [p.u[0] for p in pts], {**f, "long_name": "position at forcing phase 0"}),
         "v": ("point", [p.u[1] for p in pts], {**f, "long_name": "velocity at forcing phase 0"}),
         "boundary": ("point", np.array([c.name for c in curve], dtype=object),
                      {"long_name": "vanishing event-structure margin (graze: a sliding phase "
                                    "touches v_rel = 0; reversal: a reversal turns into a "
                                    "stick start; stick_start; slide_length; stick_graze; "
-                                   "stick_end), "
+                                   "stick_end; with a yielding spring yield_graze, "
+                                   "yield_start, coincidence), "
                                    "or the smooth bifurcation continued"}),
         "bifurcation": ("point", flags, {
             "long_name": "kind of boundary",
@@ -421,7 +489,10 @@ def _curve_dataset(m, params, parameter, parameter2, curve, end_reason, wall):
                                                         "an independent stickslip.simulate run"}),
     }, coords={"point": ("point", np.arange(n), {"long_name": "curve point", "units": "1"}),
                parameter2: ("point", [c.vals[parameter2] for c in curve],
-                            {**f, "long_name": PARAMETERS[parameter2][3]})})
+                            {**f, "long_name": table[parameter2][-1]})})
+    if plastic:
+        ds["z"] = ("point", [p.u[2] for p in pts],
+                   {**f, "long_name": "plastic part of the spring at forcing phase 0"})
     ds.attrs.update({"Conventions": "CF-1.10", "parameter": parameter, "parameter2": parameter2,
                      "period": m.p, "end_reason": end_reason, "kernel_runs": m.n_runs,
                      "wall_time_s": wall,

@@ -60,7 +60,8 @@ def continue_doubled(branch, *, stop, index=None, amplitude=1e-2, tol=1e-12, **o
     Parameters
     ----------
     branch : xarray.Dataset
-        A branch from :func:`continue_orbit` with a ``period_doubling`` point.
+        A branch from :func:`continue_orbit` with a ``period_doubling`` point, of the
+        linear spring (a yielding spring's branch, on ``(x, v, z)``, is refused).
     stop : float
         End value of the branch's parameter for the doubled orbit.  It must lie on
         the side of the period doubling where the doubled orbit exists (found
@@ -90,7 +91,8 @@ def continue_doubled(branch, *, stop, index=None, amplitude=1e-2, tol=1e-12, **o
     Raises
     ------
     ParameterError
-        No period doubling at ``index``, or ``stop``/``amplitude`` outside its range.
+        No period doubling at ``index``, ``stop``/``amplitude`` outside its range, or a
+        branch of the yielding spring (``alpha``, ``u_y``: not supported, before any run).
     ContinuationError
         No doubled orbit next to the period doubling, or ``stop`` on the side where
         it does not exist.
@@ -99,6 +101,12 @@ def continue_doubled(branch, *, stop, index=None, amplitude=1e-2, tol=1e-12, **o
     if parameter not in branch.coords:
         raise ParameterError("branch must be a dataset of continue_orbit (its 'parameter' "
                              "attribute names a coordinate)")
+    spring = [k for k in ("alpha", "u_y") if k in branch.attrs or k in branch.coords]
+    if spring or "z" in branch:
+        raise ParameterError(f"branch: continue_doubled switches on the linear spring's "
+                             f"branches only; this one has a yielding spring "
+                             f"({', '.join(spring) or 'z'} given): no period-doubling switch on "
+                             f"the section of (x, v, z) yet")
     flags = branch["bifurcation"].values
     pds = np.flatnonzero(flags == _FLAG["period_doubling"])
     if index is None:
