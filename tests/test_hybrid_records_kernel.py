@@ -90,9 +90,7 @@ def _reference(rec, period, mu, mu_s, zeta, alpha, u_y, t_end):
 
 @pytest.mark.parametrize("case", [
     ("synthetic", 2.0, 0.05, 0.07, 0.05, 0.2, 0.01),
-    # an alpha where the engine's run chatters (stick start / stick end at one instant,
-    # then three reversals: 192 events where the reference has 176) and the kernel's
-    # does not
+    # alpha near ALPHA_MIN_KERNEL: the yielding phase's particular solution divides by it
     ("el_centro", 3.0, 0.05, 0.05, 0.02, 0.01, 0.01)], ids=["synthetic", "el_centro"])
 def test_every_event_is_the_independent_solvers(case):
     rec = _record(case[0])

@@ -42,6 +42,11 @@ yielding: it follows the stick start or reversal at the same instant, as the eng
 reports it.  After the record the run ends the first time the block sticks (the
 engine's rule: a yielding bearing's yield end is then not reached).
 
+The bearing's code is compiled apart: the functions of a run take a last argument
+``sp``, None for the linear spring (numba compiles that specialisation with ``k = 1``
+and ``c = 0`` as constants and the bearing's branches removed: the linear isolator's
+own operations, bit for bit) and True with the bearing.
+
 All numba functions of the records kernel live in this one file: numba's cache
 checks a kernel against its own source file, so no caller here can be served
 stale (``_damped_phases`` is keyed by ``stickslip.kernels.cache``).
@@ -113,9 +118,10 @@ W_RES = 48
 # then the spring's (run_record_spring): the stiffness of the current phase in a signal,
 # the bearing's constants, the phase (flag, rho, plastic offset p), its (k, 1/k, c), the
 # yielding phase's damper constants, and the spring's outputs
-(P_K, W_SPRING, W_ALPHA, W_UY, W_YIELDING, W_RHO, W_PL, W_KS, W_INVKS, W_CST, W_QY, W_RTY,
- W_K3Y, W_K4Y, W_E_HYST, W_PEAK_R, W_Z_FINAL) = range(W_RES + N_RES, W_RES + N_RES + 17)
-N_P = W_RES + N_RES + 17
+(P_K, P_KYH0, P_C3K, W_ALPHA, W_UY, W_YIELDING, W_RHO, W_PL, W_KS, W_INVKS, W_SQKS,
+ W_CST, W_QY, W_RTY, W_K3Y, W_K4Y, W_E_HYST, W_PEAK_R,
+ W_Z_FINAL) = range(W_RES + N_RES, W_RES + N_RES + 19)
+N_P = W_RES + N_RES + 19
 
 # 3-point Gauss-Legendre nodes/weights on [-1, 1] (exact for degree 5).  The integrands
 # are cubics times the homogeneous solution, whose rates are at most r = max(1, 2 zeta)
@@ -173,7 +179,7 @@ def _stiff_coeffs(zeta, k):
 
 
 @njit(cache=True)
-def _slide_state(p, s):
+def _slide_state(p, s, sp=None):
     """``y, y', y'', y'''`` of a sliding piece at interval-local time ``s``.
 
     ``y'`` is the value at the piece start plus increments that are all O(s - s0)
@@ -183,35 +189,40 @@ def _slide_state(p, s):
     zeta = p[P_ZETA]
     s0 = p[P_S0]
     t = s - s0
-    k = p[P_K]  # the phase's stiffness: 1, or alpha while yielding
+    # the phase's stiffness: 1 (a constant: the linear spring's own operations), or
+    # alpha while yielding; k y_h0 and 4 zeta^2 - k are set with the piece
+    k = 1.0 if sp is None else p[P_K]
     c, ss, cm1 = _basis(t, zeta, k, p[P_Q], p[P_RT])
     yh0 = p[P_YH0]
     yh1 = p[P_YH1]
+    kyh0 = yh0 if sp is None else p[P_KYH0]
     d0 = p[P_D0]
     d1 = p[P_D1]
     d2 = p[P_D2]
     d3 = p[P_D3]
     yh = (c + zeta * ss) * yh0 + ss * yh1
-    yhp = -(k * ss) * yh0 + (c - zeta * ss) * yh1
-    dyhp = -(k * ss) * yh0 + (cm1 - zeta * ss) * yh1
+    yhp = -ss * kyh0 + (c - zeta * ss) * yh1
+    dyhp = -ss * kyh0 + (cm1 - zeta * ss) * yh1
     y = yh + ((d3 * s + d2) * s + d1) * s + d0
     yp = p[P_YP0] + dyhp + t * (2.0 * d2 + 3.0 * d3 * (s + s0))
-    ypp = -2.0 * zeta * yhp - k * yh + 2.0 * d2 + 6.0 * d3 * s
-    yppp = (4.0 * zeta * zeta - k) * yhp + 2.0 * zeta * (k * yh) + 6.0 * d3
+    kyh = k * yh
+    ypp = -2.0 * zeta * yhp - kyh + 2.0 * d2 + 6.0 * d3 * s
+    c3k = (4.0 * zeta * zeta - 1.0) if sp is None else p[P_C3K]
+    yppp = c3k * yhp + 2.0 * zeta * kyh + 6.0 * d3
     return y, yp, ypp, yppp
 
 
 @njit(cache=True)
-def _eval(mode, p, s):
+def _eval(mode, p, s, sp=None):
     """A signal ``g`` and ``g', g''`` at ``s``: mode 0 ``sig y'``, mode 1 ``1 - b f_req``,
     mode 2 ``u_y - sig z`` (elastic, sliding: ``z = y - p``)."""
     if mode == 0:
         sig = p[P_SIG]
-        _, yp, ypp, yppp = _slide_state(p, s)
+        _, yp, ypp, yppp = _slide_state(p, s, sp)
         return sig * yp, sig * ypp, sig * yppp
-    if mode == 2:
+    if sp is not None and mode == 2:
         sig = p[P_SIG]
-        y, yp, ypp, _ = _slide_state(p, s)
+        y, yp, ypp, _ = _slide_state(p, s, sp)
         return p[W_UY] - sig * (y - p[W_PL]), -sig * yp, -sig * ypp
     b = p[P_SIG]
     c1 = p[P_C1]
@@ -224,10 +235,10 @@ def _eval(mode, p, s):
 
 
 @njit(cache=True)
-def _refine(mode, p, lo, hi, root_tol, tol_g):
+def _refine(mode, p, lo, hi, root_tol, tol_g, sp=None):
     """Safeguarded Newton in a bracket on which g decreases from >= 0 to <= 0."""
     x = lo
-    g, g1, _ = _eval(mode, p, x)
+    g, g1, _ = _eval(mode, p, x, sp)
     if g <= 0.0:
         return lo
     for _ in range(MAX_REFINE_STEPS):
@@ -237,7 +248,7 @@ def _refine(mode, p, lo, hi, root_tol, tol_g):
                 xn = 0.5 * (lo + hi)
         else:
             xn = 0.5 * (lo + hi)
-        gn, g1n, _ = _eval(mode, p, xn)
+        gn, g1n, _ = _eval(mode, p, xn, sp)
         step = abs(xn - x)
         if gn > 0.0:
             lo = xn
@@ -267,7 +278,7 @@ def _lower_step(g, g1, b2):
 
 
 @njit(cache=True)
-def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
+def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False, sp=None):
     """First zero of the signal in ``[s0, s_end]``: ``(outcome, s)``.
 
     ``|g''| <= b2`` and ``|g'''| <= b3`` on the whole interval.  From a point with
@@ -285,7 +296,7 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
     derivative decides (``g'' > 0``), or the start is degenerate.
     """
     s = s0
-    g, g1, g2 = _eval(mode, p, s)
+    g, g1, g2 = _eval(mode, p, s, sp)
     if g < -tol_g:
         return Z_ROOT, s0  # already past a zero (e.g. sticking that cannot hold)
     if g <= tol_g:
@@ -303,7 +314,7 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
         if s + t >= s_end:
             return Z_NONE, s_end
         s += t
-        g, g1, g2 = _eval(mode, p, s)
+        g, g1, g2 = _eval(mode, p, s, sp)
         if g <= 0.0:
             return Z_ROOT, s
     for _ in range(MAX_SAFE_STEPS):
@@ -314,11 +325,11 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
                 t_up = 2.0 * g / (math.sqrt(d_up) - g1)
                 if s + t_up <= s_end:
                     a = min(s + t_lo, s + t_up)
-                    x = _refine(mode, p, a, s + t_up, root_tol, tol_g)
+                    x = _refine(mode, p, a, s + t_up, root_tol, tol_g, sp)
                     # d_up = 0 (g is the bounding parabola itself) allows a double
                     # root: a zero from which g would dip by at most its rounding
                     # level (g'^2 / (2 g'') <= tol_g, g'' > 0) is a touch
-                    _, gx1, gx2 = _eval(mode, p, x)
+                    _, gx1, gx2 = _eval(mode, p, x, sp)
                     if gx2 > 0.0 and gx1 * gx1 <= 2.0 * gx2 * tol_g:
                         return Z_TOUCH, x
                     return Z_ROOT, x
@@ -338,7 +349,7 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
                 if xn <= x:
                     break
                 x = xn
-                gx, gx1, gx2 = _eval(mode, p, x)
+                gx, gx1, gx2 = _eval(mode, p, x, sp)
                 if abs(dx) <= root_tol or x >= s_end:
                     break
             if x > s and (b3 == 0.0 or (x - s) * b3 < g2):
@@ -351,12 +362,12 @@ def _first_zero(mode, p, s0, s_end, b2, b3, tol_g, root_tol, must_leave=False):
                     continue
                 if gx < -tol_g:
                     # one sign change in [s, x] (convex, g(s) > 0 > g(x))
-                    return Z_ROOT, _refine(mode, p, s, x, root_tol, tol_g)
+                    return Z_ROOT, _refine(mode, p, s, x, root_tol, tol_g, sp)
                 if abs(gx) <= tol_g and abs(gx1) <= math.sqrt(2.0 * max(gx2, 0.0) * tol_g):
                     return Z_TOUCH, x
             # not certified: an ordinary safe step (bounded by MAX_SAFE_STEPS)
         s += t_lo
-        g, g1, g2 = _eval(mode, p, s)
+        g, g1, g2 = _eval(mode, p, s, sp)
         if g <= 0.0:
             # only by rounding (the lower bound was >= 0 there)
             return Z_ROOT, s
@@ -371,14 +382,17 @@ def _xpoly(x0, x1, x2, x3, s):
 
 
 @njit(cache=True)
-def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt, k=1.0, inv_k=1.0):
+def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt, k=1.0, inv_k=1.0,
+                 sq_k=1.0, sp=None):
     """Fill ``p`` for a sliding piece from ``(y, y')`` at ``s0``.
 
-    ``k`` is the stiffness (``q = k - zeta^2``, ``inv_k = 1/k``).  Returns ``(R, d1, d2,
-    d3)``: ``R = hypot(sqrt(k) y_h, y_h')`` of the free part at ``s0`` (the derivative
-    bounds scale with it) and the particular cubic's coefficients.
+    With the bearing (``sp`` not None) ``k`` is the phase's stiffness (``q = k -
+    zeta^2``, ``inv_k = 1/k``, ``sq_k = sqrt(k)``).  Returns ``(R, d1, d2, d3)``: ``R =
+    hypot(sqrt(k) y_h, y_h')`` of the free part at ``s0`` (the derivative bounds scale
+    with it) and the particular cubic's coefficients.
     """
-    d0, d1, d2, d3 = _particular(c0 - eta * sig, c1, c2, c3, zeta, inv_k)
+    d0, d1, d2, d3 = _particular(c0 - eta * sig, c1, c2, c3, zeta,
+                                 1.0 if sp is None else inv_k)
     ypar = ((d3 * s0 + d2) * s0 + d1) * s0 + d0
     yppar = (3.0 * d3 * s0 + 2.0 * d2) * s0 + d1
     p[P_SIG] = sig
@@ -393,13 +407,18 @@ def _setup_slide(p, sig, s0, y, yp, c0, c1, c2, c3, eta, zeta, q, rt, k=1.0, inv
     p[P_ZETA] = zeta
     p[P_Q] = q
     p[P_RT] = rt
+    if sp is None:
+        return math.hypot(p[P_YH0], p[P_YH1]), d1, d2, d3
     p[P_K] = k
-    r = math.hypot(math.sqrt(k) * p[P_YH0], p[P_YH1])
+    p[P_KYH0] = k * p[P_YH0]
+    p[P_C3K] = 4.0 * zeta * zeta - k
+    r = math.hypot(sq_k * p[P_YH0], p[P_YH1])
     return r, d1, d2, d3
 
 
 @njit(cache=True)
-def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2, c3):
+def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2, c3,
+                  sp=None):
     """Input and dashpot energy over one piece by Gauss-Legendre quadrature.
 
     Power in: ``kappa F y' + f X'``; dashpot: ``2 zeta (y' + X')^2``.
@@ -418,7 +437,7 @@ def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2,
             _, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
             fz = ((c3 * s + c2) * s + c1) * s + c0
             if mode == 0:
-                _, yp, _, _ = _slide_state(p, s)
+                _, yp, _, _ = _slide_state(p, s, sp)
                 f = -eta * p[P_SIG]
             else:
                 yp = 0.0
@@ -430,19 +449,21 @@ def _energy_piece(mode, p, sa, sb, kappa, zeta, eta, x0, x1, x2, x3, c0, c1, c2,
 
 
 @njit(cache=True)
-def _slide_accel(y, yp, sig, s, eta, zeta, x0, x1, x2, x3, k=1.0, cst=0.0):
+def _slide_accel(y, yp, sig, s, eta, zeta, x0, x1, x2, x3, k=1.0, cst=0.0, sp=None):
     """:func:`_accel` while sliding, from the state ``y, y'`` at ``s`` (computed once);
     the spring force is ``k y + cst`` (``y`` for the linear spring)."""
     xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
-    return -eta * sig - 2.0 * zeta * (yp + xp) - (k * y + cst + xx)
+    r = y if sp is None else k * y + cst
+    return -eta * sig - 2.0 * zeta * (yp + xp) - (r + xx)
 
 
 @njit(cache=True)
-def _accel(mode, p, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
+def _accel(mode, p, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3, sp=None):
     """Total (absolute) acceleration of the mass ``A = f - 2 zeta q' - q``, ``q = y + X``."""
     if mode == 0:
-        y, yp, _, _ = _slide_state(p, s)
-        return _slide_accel(y, yp, p[P_SIG], s, eta, zeta, x0, x1, x2, x3, p[P_K], p[W_CST])
+        y, yp, _, _ = _slide_state(p, s, sp)
+        return _slide_accel(y, yp, p[P_SIG], s, eta, zeta, x0, x1, x2, x3, p[P_K], p[W_CST],
+                            sp)
     xx, xp, _, _ = _xpoly(x0, x1, x2, x3, s)
     fz = ((c3 * s + c2) * s + c1) * s + c0
     lam = p[P_LAM]
@@ -450,32 +471,32 @@ def _accel(mode, p, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
 
 
 @njit(cache=True)
-def _accel_rate(p, s, zeta, x0, x1, x2, x3):
+def _accel_rate(p, s, zeta, x0, x1, x2, x3, sp=None):
     """``A'`` and ``A''`` while sliding (``A = -eta sig - 2 zeta q' - (k y + c + X)``)."""
-    _, yp, ypp, yppp = _slide_state(p, s)
+    _, yp, ypp, yppp = _slide_state(p, s, sp)
     _, xp, xpp, xppp = _xpoly(x0, x1, x2, x3, s)
-    k = p[P_K]
+    k = 1.0 if sp is None else p[P_K]
     return -2.0 * zeta * (ypp + xpp) - (k * yp + xp), \
         -2.0 * zeta * (yppp + xppp) - (k * ypp + xpp)
 
 
 @njit(cache=True)
-def _slide_peak_accel(p, sa, sb, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
+def _slide_peak_accel(p, sa, sb, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3, sp=None):
     """Largest |A| at an interior stationary point of a sliding piece (0 if none).
 
     A stationary point is bracketed by a sign change of ``A'`` between the piece's
     ends (pieces are at most one sample interval long, short against the
     oscillator's period) and located by safeguarded Newton.
     """
-    da, _ = _accel_rate(p, sa, zeta, x0, x1, x2, x3)
-    db, _ = _accel_rate(p, sb, zeta, x0, x1, x2, x3)
+    da, _ = _accel_rate(p, sa, zeta, x0, x1, x2, x3, sp)
+    db, _ = _accel_rate(p, sb, zeta, x0, x1, x2, x3, sp)
     if da * db >= 0.0:
         return 0.0, sa
     lo = sa
     hi = sb
     x = 0.5 * (lo + hi)
     for _ in range(60):
-        d, dd = _accel_rate(p, x, zeta, x0, x1, x2, x3)
+        d, dd = _accel_rate(p, x, zeta, x0, x1, x2, x3, sp)
         if (d > 0.0) == (da > 0.0):
             lo = x
         else:
@@ -487,7 +508,7 @@ def _slide_peak_accel(p, sa, sb, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3):
             x = xn
             break
         x = xn
-    return abs(_accel(0, p, x, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)), x
+    return abs(_accel(0, p, x, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3, sp)), x
 
 
 # ---------------------------------------------------------------------------
@@ -560,7 +581,7 @@ def _rest_interval(prm, kk, n_int):
 
 
 @njit(cache=True)
-def _record_end(prm, iv, ev_tau, ev_y, ev_kind):
+def _record_end(prm, iv, ev_tau, ev_y, ev_kind, sp=None):
     """The record has ended: the support stops (``y' += jump``) and rests from here on.
 
     False when the event buffer is full (the run stops there).
@@ -598,7 +619,8 @@ def _record_end(prm, iv, ev_tau, ev_y, ev_kind):
                     prm[W_FROM_EVENT] = 1.0
             else:
                 prm[W_SIG] = 1.0 if yp > 0.0 else -1.0
-    if prm[W_STICKING] != 0.0 and abs(prm[W_LAM] + prm[W_CST] - prm[W_F0]) <= 1.0:
+    lam = prm[W_LAM] if sp is None else prm[W_LAM] + prm[W_CST]  # the spring force
+    if prm[W_STICKING] != 0.0 and abs(lam - prm[W_F0]) <= 1.0:
         prm[W_RES + R_TAU_REST] = tau0
         iv[I_DONE] = 1
     return True
@@ -622,7 +644,7 @@ def _start_rule(prm):
 
 
 @njit(cache=True)
-def _dense_samples(mode, prm, iv, s, s_b, sample_tau, samples):
+def _dense_samples(mode, prm, iv, s, s_b, sample_tau, samples, sp=None):
     """Dense output (y, y', A, stick) at the sample times in the piece ``[s, s_b]``."""
     tau0 = prm[W_TAU0]
     js = iv[I_JS]
@@ -630,26 +652,26 @@ def _dense_samples(mode, prm, iv, s, s_b, sample_tau, samples):
     while js < m and sample_tau[js] <= tau0 + s_b:
         sx = max(sample_tau[js] - tau0, s)
         if mode == 0:
-            yy, yyp, _, _ = _slide_state(prm, sx)
+            yy, yyp, _, _ = _slide_state(prm, sx, sp)
             samples[js, 0] = yy
             samples[js, 1] = yyp
             samples[js, 2] = _slide_accel(yy, yyp, prm[P_SIG], sx, prm[W_ETA], prm[W_ZETA],
                                           prm[W_X0], prm[W_X1], prm[W_X2], prm[W_X3],
-                                          prm[P_K], prm[W_CST])
+                                          prm[P_K], prm[W_CST], sp)
             samples[js, 3] = 0.0
         else:
             samples[js, 0] = prm[W_LAM]
             samples[js, 1] = 0.0
             samples[js, 2] = _accel(1, prm, sx, prm[W_ETA], prm[W_ZETA], prm[W_X0],
                                     prm[W_X1], prm[W_X2], prm[W_X3], prm[W_F0], prm[W_F1],
-                                    prm[W_F2], prm[W_F3])
+                                    prm[W_F2], prm[W_F3], sp)
             samples[js, 3] = 1.0
         js += 1
     iv[I_JS] = js
 
 
 @njit(cache=True, inline="always")
-def _piece_outputs(mode, prm, s, s_b, a_s, a_b):
+def _piece_outputs(mode, prm, s, s_b, a_s, a_b, sp=None):
     """Energies and acceleration peak of the piece ``[s, s_b]`` (mode 0 slide, 1 stick).
 
     The peak |A| of a piece is at an end or, sliding, at an interior stationary point.
@@ -664,33 +686,34 @@ def _piece_outputs(mode, prm, s, s_b, a_s, a_b):
     tau0 = prm[W_TAU0]
     if prm[W_ENERGY] != 0.0:
         a_in, a_d = _energy_piece(mode, prm, s, s_b, prm[W_KAPPA], zeta, eta, x0, x1, x2,
-                                  x3, c0, c1, c2, c3)
+                                  x3, c0, c1, c2, c3, sp)
         prm[W_RES + R_E_IN] += a_in
         prm[W_RES + R_E_GROSS] += abs(a_in)  # the scale of the balance's rounding
         prm[W_RES + R_E_DAMP] += a_d
     if mode == 1:
-        a_s = _accel(1, prm, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)
-        a_b = _accel(1, prm, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)
+        a_s = _accel(1, prm, s, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3, sp)
+        a_b = _accel(1, prm, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3, sp)
     for sx, av in ((s, abs(a_s)), (s_b, abs(a_b))):
         if av > prm[W_RES + R_PEAK_A]:
             prm[W_RES + R_PEAK_A] = av
             prm[W_RES + R_TAU_PEAK_A] = tau0 + sx
     if mode == 0:
-        av, sx = _slide_peak_accel(prm, s, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3)
+        av, sx = _slide_peak_accel(prm, s, s_b, eta, zeta, x0, x1, x2, x3, c0, c1, c2, c3,
+                                   sp)
         if av > prm[W_RES + R_PEAK_A]:
             prm[W_RES + R_PEAK_A] = av
             prm[W_RES + R_TAU_PEAK_A] = tau0 + sx
 
 
 @njit(cache=True, inline="always")
-def _stick_search(prm, post, fn1):
+def _stick_search(prm, post, fn1, sp=None):
     """First release of sticking in ``[s, hk]``: ``(outcome, s_hit, b_hit)``.
 
     ``b_hit`` is the sign of ``f_req`` at the release (``f_req = b_hit``); each side
     ``1 - b f_req`` is searched up to the earliest release found so far.  ``fn1``:
     the next interval's forcing slope ``F'``.
     """
-    lam = prm[W_LAM] + prm[W_CST]  # the spring force while sticking (elastic)
+    lam = prm[W_LAM] if sp is None else prm[W_LAM] + prm[W_CST]  # the spring force
     s = prm[W_S]
     c0, c1, c2, c3 = prm[W_F0], prm[W_F1], prm[W_F2], prm[W_F3]
     hk = prm[W_HK]
@@ -761,26 +784,37 @@ def _stick_end(prm, iv, ev_tau, ev_y, ev_kind, s_b, b_hit):
 
 
 @njit(cache=True, inline="always")
-def _slide_search(prm):
+def _slide_search(prm, sp=None):
     """Set up the sliding piece from ``s`` and find its first ``v_rel = 0``: ``(o, s)``."""
     s = prm[W_S]
     eta = prm[W_ETA]
     hk = prm[W_HK]
     from_event = prm[W_FROM_EVENT] != 0.0
-    yld = prm[W_YIELDING] != 0.0  # the yielding stiffness alpha, else 1
-    q = prm[W_QY] if yld else prm[W_Q]
-    rt = prm[W_RTY] if yld else prm[W_RT]
-    r, d1, d2, d3 = _setup_slide(prm, prm[W_SIG], s, prm[W_Y], prm[W_YP],
-                                 prm[W_F0] - prm[W_CST], prm[W_F1], prm[W_F2], prm[W_F3],
-                                 eta, prm[W_ZETA], q, rt, prm[W_KS], prm[W_INVKS])
+    k3 = prm[W_K3]
+    k4 = prm[W_K4]
+    if sp is None:
+        r, d1, d2, d3 = _setup_slide(prm, prm[W_SIG], s, prm[W_Y], prm[W_YP], prm[W_F0],
+                                     prm[W_F1], prm[W_F2], prm[W_F3], eta, prm[W_ZETA],
+                                     prm[W_Q], prm[W_RT])
+    else:
+        yld = prm[W_YIELDING] != 0.0  # the yielding stiffness alpha, else 1
+        if yld:
+            k3 = prm[W_K3Y]
+            k4 = prm[W_K4Y]
+        r, d1, d2, d3 = _setup_slide(prm, prm[W_SIG], s, prm[W_Y], prm[W_YP],
+                                     prm[W_F0] - prm[W_CST], prm[W_F1], prm[W_F2],
+                                     prm[W_F3], eta, prm[W_ZETA],
+                                     prm[W_QY] if yld else prm[W_Q],
+                                     prm[W_RTY] if yld else prm[W_RT], prm[W_KS],
+                                     prm[W_INVKS], prm[W_SQKS], sp)
     if from_event:
         prm[P_YP0] = 0.0  # v_rel = 0 exactly at an event
     # certified bounds of |g''|, |g'''| on the interval, and g's rounding level
-    b2 = (prm[W_K3Y] if yld else prm[W_K3]) * r + 6.0 * abs(d3)
-    b3 = (prm[W_K4Y] if yld else prm[W_K4]) * r
+    b2 = k3 * r + 6.0 * abs(d3)
+    b3 = k4 * r
     scale = r + abs(d1) + (2.0 * abs(d2) + 3.0 * abs(d3) * hk) * hk + eta + 1e-300
     tolg = 64.0 * EPS * scale
-    return _first_zero(0, prm, s, hk, b2, b3, tolg, prm[W_ROOT_TOL], from_event)
+    return _first_zero(0, prm, s, hk, b2, b3, tolg, prm[W_ROOT_TOL], from_event, sp)
 
 
 @njit(cache=True)
@@ -820,19 +854,19 @@ def _slide_failed(prm, iv, ev_kind, o, sr, post):
 
 
 @njit(cache=True, inline="always")
-def _slide_piece(prm, o, s, s_b):
+def _slide_piece(prm, o, s, s_b, sp=None):
     """The sliding piece ``[s, s_b]``: outputs, and the state at its end.
 
     The end states are evaluated once, for the friction work, A at the ends and the
     next state.  False (nothing done) when the state at ``s_b`` is not finite.
     """
-    ya, ypa, _, _ = _slide_state(prm, s)
-    yb, ypb, _, _ = _slide_state(prm, s_b)
+    ya, ypa, _, _ = _slide_state(prm, s, sp)
+    yb, ypb, _, _ = _slide_state(prm, s_b, sp)
     finite = math.isfinite(yb) and math.isfinite(ypb)
     if finite:
         eta = prm[W_ETA]
         prm[W_RES + R_E_FRIC] += eta * abs(yb - ya)  # closed form: eta |dy|
-        if prm[W_YIELDING] != 0.0:
+        if sp is not None and prm[W_YIELDING] != 0.0:
             # the plastic part carries (1 - alpha) rho u_y through dy (rho dy > 0)
             prm[W_E_HYST] += (1.0 - prm[W_ALPHA]) * prm[W_UY] * prm[W_RHO] * (yb - ya)
         sig = prm[P_SIG]
@@ -841,8 +875,9 @@ def _slide_piece(prm, o, s, s_b):
         k = prm[W_KS]
         c = prm[W_CST]
         _piece_outputs(0, prm, s, s_b,
-                       _slide_accel(ya, ypa, sig, s, eta, zeta, x0, x1, x2, x3, k, c),
-                       _slide_accel(yb, ypb, sig, s_b, eta, zeta, x0, x1, x2, x3, k, c))
+                       _slide_accel(ya, ypa, sig, s, eta, zeta, x0, x1, x2, x3, k, c, sp),
+                       _slide_accel(yb, ypb, sig, s_b, eta, zeta, x0, x1, x2, x3, k, c, sp),
+                       sp)
         prm[W_Y] = yb
         # a zero-length piece (an event on the interval's end) hands its event on to
         # the next interval, where the forcing's slope may differ
@@ -861,7 +896,7 @@ def _creeps_to_rest(prm):
     ``y* = f_post - eta sig`` without ``v_rel`` ever reaching 0; there
     ``|f_req| = eta <= 1``, so within rounding of ``y*`` it is at rest for ever.
     """
-    ystar = (prm[W_F_POST] - prm[W_ETA] * prm[W_SIG] - prm[W_CST]) * prm[W_INVKS]
+    ystar = prm[W_F_POST] - prm[W_ETA] * prm[W_SIG]
     return math.hypot(prm[W_Y] - ystar, prm[W_YP]) <= 64.0 * EPS * (abs(ystar) + 1.0)
 
 
@@ -879,7 +914,7 @@ def _creep_rest(prm, iv, ev_tau, ev_y, ev_kind):
 
 
 @njit(cache=True)
-def _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
+def _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post, sp=None):
     """End of sliding at ``sr`` (``v_rel = 0`` exactly): a stick start or a reversal.
 
     Modified Coulomb law: sticking starts iff ``|f_req| <= eta`` (a tangential touch
@@ -888,10 +923,11 @@ def _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
     y = prm[W_Y]
     tau0 = prm[W_TAU0]
     prm[W_YP] = 0.0
-    rs = prm[W_KS] * y + prm[W_CST]  # the spring force (y for the linear spring)
+    rs = y if sp is None else prm[W_KS] * y + prm[W_CST]  # the spring force
     fr = rs - (((prm[W_F3] * sr + prm[W_F2]) * sr + prm[W_F1]) * sr + prm[W_F0])
     _peak_y(prm, y, tau0 + sr)
-    prm[W_PEAK_R] = max(prm[W_PEAK_R], abs(rs))  # |r| peaks where y' = 0 (monotone slides)
+    if sp is not None:
+        prm[W_PEAK_R] = max(prm[W_PEAK_R], abs(rs))  # |r| peaks where y' = 0 (monotone)
     sticks = abs(fr) <= prm[W_ETA] or (o == Z_TOUCH and abs(fr) <= 1.0)
     kind = K_STICK_START if sticks else K_REVERSAL
     if not _push_event(prm, iv, ev_tau, ev_y, ev_kind, tau0 + sr, y, kind, False):
@@ -912,7 +948,7 @@ def _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
     return True
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _yield_search(prm, s, s_b):
     """First yield start on the elastic slide ``[s, s_b]``: ``(outcome, s_y)``.
 
@@ -931,7 +967,7 @@ def _yield_search(prm, s, s_b):
     lvl = 64.0 * EPS * (uy + abs(pl) + abs(y))
     if uy - sig * (y - pl) <= lvl:
         return Z_ROOT, s
-    yb, _, _, _ = _slide_state(prm, s_b)
+    yb, _, _, _ = _slide_state(prm, s_b, True)
     if uy - sig * (yb - pl) > 0.0:
         return Z_NONE, s_b
     # |g''| = |y''|, |g'''| = |y'''| on [0, hk] (elastic: k = 1, R = hypot(y_h, y_h'))
@@ -943,7 +979,8 @@ def _yield_search(prm, s, s_b):
     b3 = prm[W_K3] * r + 6.0 * d3
     scale = lvl / (64.0 * EPS) + r + abs(prm[P_D0]) + \
         (abs(prm[P_D1]) + (d2 + d3 * hk) * hk) * hk
-    o, sy = _first_zero(2, prm, s, s_b, b2, b3, 64.0 * EPS * scale, prm[W_ROOT_TOL])
+    o, sy = _first_zero(2, prm, s, s_b, b2, b3, 64.0 * EPS * scale, prm[W_ROOT_TOL], False,
+                        True)
     if o == Z_TOUCH:
         o = Z_NONE  # a tangential touch starts no yielding (y' = 0 there)
     return o, sy
@@ -963,12 +1000,14 @@ def _spring_phase(prm, yielding, rho, y):
         prm[W_YIELDING] = 1.0
         prm[W_KS] = al
         prm[W_INVKS] = 1.0 / al
+        prm[W_SQKS] = math.sqrt(al)
         prm[W_CST] = (1.0 - al) * rho * uy
     else:
         prm[W_YIELDING] = 0.0
         prm[W_PL] = y - rho * uy
         prm[W_KS] = 1.0
         prm[W_INVKS] = 1.0
+        prm[W_SQKS] = 1.0
         prm[W_CST] = -(1.0 - al) * prm[W_PL]
 
 
@@ -986,7 +1025,7 @@ def _yield_event(prm, iv, ev_tau, ev_y, ev_kind, s, start):
 
 
 @njit(cache=True)
-def _finish(prm, iv, res, sample_tau, samples, kk, n_int):
+def _finish(prm, iv, res, sample_tau, samples, kk, n_int, sp=None):
     """Final state, the dense samples after the rest, and ``res``."""
     # a run that neither came to rest nor hit another budget ran out of post-record
     # intervals
@@ -1011,9 +1050,10 @@ def _finish(prm, iv, res, sample_tau, samples, kk, n_int):
     res[R_E_FINAL] = 0.5 * (qf * qf + qpf * qpf) if prm[W_KAPPA] == 0.0 else \
         0.5 * (yf * yf + qpf * qpf)
     res[R_Y_FINAL] = yf
-    # the bearing's plastic part at the end (a yielding end: a post-record stick start)
-    prm[W_Z_FINAL] = prm[W_RHO] * prm[W_UY] if prm[W_YIELDING] != 0.0 else yf - prm[W_PL]
-    prm[W_PEAK_R] = max(prm[W_PEAK_R], abs(prm[W_KS] * yf + prm[W_CST]))
+    if sp is not None:
+        # the bearing's plastic part at the end (yielding: a post-record stick start)
+        prm[W_Z_FINAL] = prm[W_RHO] * prm[W_UY] if prm[W_YIELDING] != 0.0 else yf - prm[W_PL]
+        prm[W_PEAK_R] = max(prm[W_PEAK_R], abs(prm[W_KS] * yf + prm[W_CST]))
     res[R_N_STICK_START] = iv[I_N_SS]
     res[R_N_STICK_END] = iv[I_N_SE]
     res[R_N_REVERSAL] = iv[I_N_RV]
@@ -1021,7 +1061,8 @@ def _finish(prm, iv, res, sample_tau, samples, kk, n_int):
 
 
 @njit(cache=True)
-def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm, iv):
+def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm, iv,
+         sp=None):
     """The intervals of :func:`run_record`, each split at events into pieces."""
     n_int = coef.shape[0]
     m = sample_tau.shape[0]
@@ -1036,7 +1077,7 @@ def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, re
                 prm[W_X0 + j] = xcoef[kk, j]
             prm[W_HK] = prm[W_H]
             prm[W_TAU0] = kk * prm[W_H]
-        if kk == n_int and not _record_end(prm, iv, ev_tau, ev_y, ev_kind):
+        if kk == n_int and not _record_end(prm, iv, ev_tau, ev_y, ev_kind, sp):
             break
         if kk == 0:
             _start_rule(prm)
@@ -1053,25 +1094,25 @@ def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, re
                 break
             s = prm[W_S]
             if prm[W_STICKING] != 0.0:
-                out, s_b, b_hit = _stick_search(prm, post, fn1)
+                out, s_b, b_hit = _stick_search(prm, post, fn1, sp)
                 if out == Z_BUDGET or out == Z_DEGENERATE:
                     _stop(prm, iv, ST_SEARCH_BUDGET if out == Z_BUDGET else ST_DEGENERATE,
                           prm[W_TAU0] + s_b)
                     break
-                _piece_outputs(1, prm, s, s_b, 0.0, 0.0)
+                _piece_outputs(1, prm, s, s_b, 0.0, 0.0, sp)
                 if iv[I_JS] < m and sample_tau[iv[I_JS]] <= prm[W_TAU0] + s_b:
-                    _dense_samples(1, prm, iv, s, s_b, sample_tau, samples)
+                    _dense_samples(1, prm, iv, s, s_b, sample_tau, samples, sp)
                 if out == Z_NONE or not _stick_end(prm, iv, ev_tau, ev_y, ev_kind, s_b,
                                                    b_hit):
                     break
                 continue
-            o, sr = _slide_search(prm)
+            o, sr = _slide_search(prm, sp)
             if o == Z_BUDGET or o == Z_DEGENERATE:
                 if _slide_failed(prm, iv, ev_kind, o, sr, post):
                     continue
                 break
             s_b = prm[W_HK] if o == Z_NONE else sr
-            if prm[W_SPRING] != 0.0 and prm[W_YIELDING] == 0.0:
+            if sp is not None and prm[W_YIELDING] == 0.0:
                 oy, sy = _yield_search(prm, s, s_b)
                 if oy == Z_BUDGET or oy == Z_DEGENERATE:
                     _stop(prm, iv, ST_SEARCH_BUDGET if oy == Z_BUDGET else ST_DEGENERATE,
@@ -1079,34 +1120,34 @@ def _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, re
                     break
                 if oy == Z_ROOT:
                     # the elastic slide up to the yield start, then the yielding one
-                    if not _slide_piece(prm, Z_NONE, s, sy):
+                    if not _slide_piece(prm, Z_NONE, s, sy, sp):
                         iv[I_STATUS] = ST_NONFINITE
                         iv[I_DONE] = 1
                         break
                     if iv[I_JS] < m and sample_tau[iv[I_JS]] <= prm[W_TAU0] + sy:
-                        _dense_samples(0, prm, iv, s, sy, sample_tau, samples)
+                        _dense_samples(0, prm, iv, s, sy, sample_tau, samples, sp)
                     if not _yield_event(prm, iv, ev_tau, ev_y, ev_kind, sy, True):
                         break
                     continue
-            if not _slide_piece(prm, o, s, s_b):
+            if not _slide_piece(prm, o, s, s_b, sp):
                 iv[I_STATUS] = ST_NONFINITE
                 iv[I_DONE] = 1
                 break
             if iv[I_JS] < m and sample_tau[iv[I_JS]] <= prm[W_TAU0] + s_b:
-                _dense_samples(0, prm, iv, s, s_b, sample_tau, samples)
+                _dense_samples(0, prm, iv, s, s_b, sample_tau, samples, sp)
             if o == Z_NONE:
                 # (the bearing's run keeps the engine's end rule: a first stick)
-                if post and prm[W_SPRING] == 0.0 and _creeps_to_rest(prm):
+                if sp is None and post and _creeps_to_rest(prm):
                     _creep_rest(prm, iv, ev_tau, ev_y, ev_kind)
                 break
-            if not _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post):
+            if not _slide_stop(prm, iv, ev_tau, ev_y, ev_kind, o, sr, post, sp):
                 break
-            if prm[W_YIELDING] != 0.0 and \
+            if sp is not None and prm[W_YIELDING] != 0.0 and \
                     not _yield_event(prm, iv, ev_tau, ev_y, ev_kind, sr, False):
                 break  # a yielding slide's end is the yield end (rho y' = 0) too
         if iv[I_DONE]:
             break
-    _finish(prm, iv, res, sample_tau, samples, kk, n_int)
+    _finish(prm, iv, res, sample_tau, samples, kk, n_int, sp)
 
 
 @njit(cache=True)
@@ -1156,8 +1197,12 @@ def run_record_spring(coef, h, h_post, n_post_max, eta, zeta, alpha, u_y, root_t
     (status, n_events)
     """
     iv = _init_run(prm, h, 1.0, 0.0, 0.0, 0.0, h_post, eta, zeta, root_tol, want_energy)
-    if math.isfinite(u_y):
-        prm[W_SPRING] = 1.0
+    xcoef = np.zeros_like(coef)  # the ground is the frame: X = 0
+    samples = np.zeros((0, 4))
+    if not math.isfinite(u_y):  # the linear spring: run_record's own operations
+        _run(coef, xcoef, n_post_max, np.zeros(0), samples, ev_tau, ev_y, ev_kind, res, prm,
+             iv)
+    else:
         prm[W_ALPHA] = alpha
         prm[W_UY] = u_y
         q = alpha - zeta * zeta
@@ -1166,9 +1211,9 @@ def run_record_spring(coef, h, h_post, n_post_max, eta, zeta, alpha, u_y, root_t
         k3, k4 = _stiff_coeffs(zeta, alpha)
         prm[W_K3Y] = k3
         prm[W_K4Y] = k4
-    samples = np.zeros((0, 4))
-    xcoef = np.zeros_like(coef)  # the ground is the frame: X = 0
-    _run(coef, xcoef, n_post_max, np.zeros(0), samples, ev_tau, ev_y, ev_kind, res, prm, iv)
+        # the bearing's code, compiled apart (sp: None is the linear spring's)
+        _run(coef, xcoef, n_post_max, np.zeros(0), samples, ev_tau, ev_y, ev_kind, res, prm,
+             iv, True)
     return iv[I_STATUS], iv[I_N_EV]
 
 
@@ -1179,6 +1224,7 @@ def _init_run(prm, h, kappa, f_post, x_post, jump, h_post, eta, zeta, root_tol, 
         prm[i] = 0.0  # at rest, y = y' = 0, at the start; no output yet
     prm[W_KS] = 1.0  # the linear spring: r = 1 y + 0
     prm[W_INVKS] = 1.0
+    prm[W_SQKS] = 1.0
     prm[W_UY] = math.inf
     prm[W_ALPHA] = 1.0
     prm[W_ETA] = eta

@@ -142,6 +142,8 @@ def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *, max_ev
                          (loop.OBS_T_REST, K.R_TAU_REST)):
         obs[o_key] = res[r_key]
     obs[loop.OBS_E_HYST], obs[loop.OBS_PEAK_R] = prm[K.W_E_HYST], prm[K.W_PEAK_R]
+    if alpha == 1.0:  # the linear spring's run: r = u, no plastic part
+        obs[loop.OBS_E_HYST], obs[loop.OBS_PEAK_R] = 0.0, res[K.R_PEAK_Y]
     obs[loop.OBS_RESTED] = 1.0 if status == K.ST_REST else 0.0
     # a kernel status the engine's codes share (0 ok, 2 event budget, 3 a search's)
     code = {K.ST_REST: 0, K.ST_EVENT_BUDGET: 2, K.ST_SEARCH_BUDGET: 3}.get(int(status), 4)
