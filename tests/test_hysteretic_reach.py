@@ -67,6 +67,17 @@ def test_the_map_of_a_linear_spring_is_todays_map():
         np.testing.assert_array_equal(ds[k].values, today[k].values)
 
 
+def test_the_map_takes_the_spring_as_one_value(yielding_counts):
+    kw = dict(ics=ICS, alpha=ALPHA, u_y=U_Y)
+    ds = attractor_count_map((A, A), (0.6, 0.8), 1, 2, [ETA], **kw)
+    assert ds["n_attractors"].values[0, 0].tolist() == yielding_counts[
+        "n_attractors"].values[::-1].tolist()
+    assert ds.attrs["alpha"] == ALPHA and ds.attrs["u_y"] == U_Y
+    with pytest.raises(ParameterError, match="u_y must be one value"):
+        attractor_count_map((A, A), (0.6, 0.8), 1, 2, [ETA], ics=ICS, alpha=ALPHA,
+                            u_y=[1.0, 2.0])
+
+
 def test_yielding_counts_are_the_attractors_own_labels(yielding_counts, yielding_attractors):
     for k, om in enumerate((0.8, 0.6)):
         at = yielding_attractors[om]

@@ -378,7 +378,9 @@ def attractor_count_map(a_range, Omega_range, n_a, n_Omega, etas, *, ics=None,
     etas : sequence of float
         Friction ratios (one panel each).
     ics, match_tol, threads, **settle
-        As :func:`count_attractors`.
+        As :func:`count_attractors` (its model keywords, the yielding spring's
+        ``alpha``, ``u_y``, ``z0`` included, one value each for the whole map, kept
+        as attributes).
 
     Returns
     -------
@@ -390,7 +392,8 @@ def attractor_count_map(a_range, Omega_range, n_a, n_Omega, etas, *, ics=None,
     Raises
     ------
     ParameterError
-        Grid sizes below 1 or parameters outside the model.
+        Grid sizes below 1, parameters outside the model or a model keyword that is
+        not one value.
     """
     import xarray as xr
 
@@ -399,6 +402,11 @@ def attractor_count_map(a_range, Omega_range, n_a, n_Omega, etas, *, ics=None,
 
     if int(n_a) < 1 or int(n_Omega) < 1:
         raise ParameterError(f"n_a and n_Omega must be >= 1, got {n_a}, {n_Omega}")
+    for k in (*_EXTENDED, *_SPRING):
+        if k in settle and np.ndim(settle[k]) != 0:
+            raise ParameterError(f"{k} must be one value for the whole map, got an array of "
+                                 f"shape {np.shape(settle[k])}")
+    spring = {k: float(settle[k]) for k in (*_EXTENDED, *_SPRING) if k in settle}
     a = np.geomspace(*a_range, int(n_a))
     om = np.geomspace(*Omega_range, int(n_Omega))
     etas = np.atleast_1d(np.asarray(etas, dtype=float))
@@ -416,7 +424,7 @@ def attractor_count_map(a_range, Omega_range, n_a, n_Omega, etas, *, ics=None,
     return xr.Dataset(data, coords={"eta": ("eta", etas, PARAM_ATTRS["eta"]),
                                     "a": ("a", a, PARAM_ATTRS["a"]),
                                     "Omega": ("Omega", om, PARAM_ATTRS["Omega"])},
-                      attrs={k: v for k, v in flat.attrs.items()})
+                      attrs={**flat.attrs, **spring})
 
 
 def overlap_comparison(counts):
