@@ -62,6 +62,7 @@ class MultiContactRun(NamedTuple):
     n_extrema: int  #: zeros of the quantities' rates walked
     n_steps: int  #: steps of the flow
     dense: dict  #: q, v, a, a_abs (T x N), phase, force (T x n_c) at sample_times
+    n_form_steps: int = 0  #: whole sample intervals whose energies were their phase's forms
 
 
 def _matrix(name, value, shape):
@@ -379,4 +380,5 @@ def run_multi_contact(mass, K, C, G, f_kin, f_static, *, record=None, h_rec=None
         energy_strain_final=float(0.5 * q @ K @ q),
         energy_initial=float(0.5 * m @ (v0 * v0) + 0.5 * q0 @ K @ q0),
         n_transitions=int(obs[MO.OBS_N_EVENTS]), n_extrema=int(obs[MO.OBS_N_ZEROS]),
-        n_steps=int(obs[MO.OBS_N_STEPS]), dense=dense)
+        n_steps=int(obs[MO.OBS_N_STEPS]), dense=dense,
+        n_form_steps=int(obs[MO.OBS_N_FORMS]))

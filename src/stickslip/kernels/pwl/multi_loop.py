@@ -40,6 +40,7 @@ from numba import njit  # noqa: E402
 from . import flow as F  # noqa: E402
 from . import layout as L  # noqa: E402
 from . import multi_contacts as MC  # noqa: E402
+from . import multi_forms as MF  # noqa: E402
 from . import multi_observe as MO  # noqa: E402
 from .elements.harmonic_forcing import advance_phase  # noqa: E402
 from .loop import _grow  # noqa: E402
@@ -139,6 +140,46 @@ def _rate_levels(rows, n_rows, M, y, lev):
                     inner += abs(M[c, i] * y[i])
                 acc += abs(rows[k, c]) * inner
         lev[k] = 64.0 * F.EPS * acc
+
+
+@njit(cache=True, error_model="numpy")
+def _rows_clear(T, nt, rows, n_rows, mirror, h, root_tol):
+    """Whether no event row can exit on [0, h]: each ``g(0) > sum_{k>=1} |g_k| h^k``
+    (so ``g > 0`` on the whole step) by more than its rounding level and ``4 root_tol``
+    times its rate and curvature bounds (no exit within a root tolerance either) --
+    the outcome :func:`flow.earliest_exit` then has, without its root walks.  A mirrored
+    row (``mirror[k] = c``: ``c - g`` of the row before) shares the sums."""
+    d = T.shape[1]
+    g0 = 0.0
+    var = 0.0
+    b1 = 0.0
+    b2 = 0.0
+    for r in range(n_rows):
+        if mirror[r] != 0.0:
+            g0 = mirror[r] - g0
+        else:
+            g0 = 0.0
+            for c in range(d):
+                g0 += rows[r, c] * T[0, c]
+            var = 0.0
+            b1 = 0.0
+            b2 = 0.0
+            hp = 1.0  # h^(k-2)
+            for k in range(1, nt):
+                acc = 0.0
+                for c in range(d):
+                    acc += rows[r, c] * T[k, c]
+                a = abs(acc)
+                if k >= 2:
+                    b2 += k * (k - 1) * a * hp
+                    hp *= h
+                b1 += k * a * (hp if k >= 2 else 1.0)
+                var += a * (hp * h if k >= 2 else h)
+        scale = abs(g0) + var
+        margin = 64.0 * F.EPS * scale + 4.0 * root_tol * (b1 + math.sqrt(b2 * scale))
+        if not g0 - var * (1.0 + 1e-12) > margin:
+            return False
+    return True
 
 
 @njit(cache=True, error_model="numpy")
@@ -269,6 +310,16 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
     ph = np.zeros(n_c, dtype=np.int64)
     new_ph = np.zeros(n_c, dtype=np.int64)
     broken = np.zeros(n_c, dtype=np.bool_)
+    # a whole sample interval's energies by its phase's forms (multi_forms)
+    fcache = MF.new_cache(N)
+    fmeta, fJ, fQ = fcache[0], fcache[1], fcache[2]
+    f_kin, active = sysm[4], sysm[6]
+    damped = sysm[7][0] != 0.0
+    n_act = 0
+    for e in range(n_c):
+        if active[e]:
+            n_act += 1
+    at_sample = False
     y[ONE] = 1.0
     th = fpar[FP_PHASE]
     cth = 0.0
@@ -301,6 +352,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
                                    touch, ev_el, ev_kind, mirror, qrows, monitor, y)
     if not ok:
         return RUN_DEGENERATE, n_ev, ev_buf, i_d
+    slot = MF.phase_slot(fcache, ph)
     _rate_levels(rows, n_rows, M, y, lev)
     MO.observe_point(qrows, y, 0.0, peaks, peak_t)
     norm_m = F.matrix_norm(M, d)
@@ -320,13 +372,17 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
         h_cap = min(F.STEP_NORM / max(norm_m, 1e-300), t_end - t, t_brk - t)
         nt = MC.series_terms(M, N, y, T, norm_m, h_cap)
         h = min(F.step_length(T, d, nt, norm_m), h_cap)
-        out, s, k = F.earliest_exit(T, nt, rows, touch, n_rows, starting, h, root_tol, g,
-                                    lev, mirror)
+        if not starting and _rows_clear(T, nt, rows, n_rows, mirror, h, root_tol):
+            out, s, k = F.NO_EXIT, h, -1  # every row proven above zero on the step
+        else:
+            out, s, k = F.earliest_exit(T, nt, rows, touch, n_rows, starting, h, root_tol,
+                                        g, lev, mirror)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
             break
-        i_d = MO.sample_into(T, nt, t, s, dense_t, dense_buf, i_d, M, lam, ph, sysm, stuck,
-                             agc, ys)
+        if i_d < dense_t.shape[0] and dense_t[i_d] <= t + s:  # (a call costs: only if due)
+            i_d = MO.sample_into(T, nt, t, s, dense_t, dense_buf, i_d, M, lam, ph, sysm,
+                                 stuck, agc, ys)
         okw, zeros = MO.observe_step(M, T, nt, s, t, qrows, terms, agc, root_tol, peaks,
                                      peak_t, owork, not monitor)
         obs[MO.OBS_N_ZEROS] += zeros
@@ -334,7 +390,17 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
             status = RUN_ROOT_BUDGET
             break
         F.state_at(T, d, nt, s, y)
-        MO.step_energies(sysm, agc, T, nt, s, ph, y_old, y, obs, e_fric, conv, ubuf)
+        whole = at_sample and k < 0 and h == t_brk - t  # from sample to sample
+        at_sample = False
+        if whole and fmeta[slot, 1] == MF.SLOT_COUNTING:
+            MF.count_interval(fcache, slot, M, h_rec, sysm)
+        if whole and fmeta[slot, 1] == MF.SLOT_BUILT:
+            MF.interval_energies(fJ, fQ, slot, damped, agc, y_old, obs)
+            if n_s < n_act:
+                MF.friction_energies(G, f_kin, active, ph, y_old, y, e_fric)
+            obs[MO.OBS_N_FORMS] += 1
+        else:
+            MO.step_energies(sysm, agc, T, nt, s, ph, y_old, y, obs, e_fric, conv, ubuf)
         if k < 0 and h == t_end - t:
             t = t_end
             break
@@ -347,6 +413,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
             t_brk = (kp + 1) * h_rec if kp + 1 < acc.shape[0] else np.inf
             MO.observe_point(qrows, y, t, peaks, peak_t)
             starting = False
+            at_sample = True
             if t_brk == np.inf and MO.rest_for_good(sysm, cert, y, lam, stuck, n_s, qrows,
                                                     peaks, group, q_inf):
                 rested = True
@@ -395,6 +462,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
         if not ok:
             status = RUN_DEGENERATE
             break
+        slot = MF.phase_slot(fcache, ph)
         _rate_levels(rows, n_rows, M, y, lev)
         MO.observe_point(qrows, y, t, peaks, peak_t)  # the limit after the transition
         if n_all >= max_events:

@@ -48,7 +48,8 @@ OBS_RESTED = 4
 OBS_N_EVENTS = 5  # every transition, recorded or not
 OBS_N_ZEROS = 6  # extrema walked
 OBS_N_STEPS = 7  # steps of the flow
-N_OBS = 8
+OBS_N_FORMS = 8  # whole sample intervals whose energies came from their phase's forms
+N_OBS = 9
 
 
 @njit(cache=True, error_model="numpy")
