@@ -420,7 +420,8 @@ def test_rest_for_good_holds_when_the_run_goes_on():
     rest, _, _ = _run(b, (acc, dt))
     assert rest.rested and rest.t_rest >= 3.0 * w1
     t_on = rest.t_rest + 40.0
-    times = np.linspace(rest.t_rest - 5.0, t_on, 400) / w1
+    # the last sample a little inside t_on: times * w1 must not pass t_end by an ulp
+    times = np.linspace(rest.t_rest - 5.0, t_on - 1e-9, 400) / w1
     rest, _, _ = _run(b, (acc, dt), sample_times=times)
     on, _, _ = _run(b, (acc, dt), t_end=t_on, rest_certificate=False, sample_times=times)
     assert not on.rested and on.t_end == pytest.approx(t_on, rel=1e-15)

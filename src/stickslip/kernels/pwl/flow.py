@@ -205,39 +205,41 @@ def majorant(g, n, h):
 
 
 @njit(cache=True)
-def _fourth_bound(g, n, h):
-    """A bound on the fourth derivative of g over [0, h] (for zeros of order three)."""
-    acc = 0.0
-    hp = 1.0
-    for j in range(4, n):
-        acc += j * (j - 1) * (j - 2) * (j - 3) * abs(g[j]) * hp
-        hp *= h
-    return acc * (1.0 + 1e-12)
-
-
-@njit(cache=True)
 def departure(g, n, h, tol_g):
-    """How g leaves a zero at s = 0: (sign, s_clear).
+    """How g leaves a zero at s = 0: (sign, order).
 
-    ``sign`` is the sign of the first derivative of order 1..3 above its rounding
-    level (0 if none is: g vanishes to third order), ``s_clear`` a time up to which
-    that sign is proven (g has no zero in (0, s_clear]).
+    ``sign`` is the sign of the first derivative of order 1..3 whose term over the step
+    stands above the rounding level ``tol_g`` (``|g^(k)| h^k / k! > tol_g``), ``order``
+    that k; (0, 0) if none does (g vanishes to third order).  The terms below it are
+    rounding: over the whole step they add less than ``k tol_g``.
     """
     for k in range(1, 4):
         if k >= n:
             break  # the step's series has no such term: g is a polynomial of lower degree
-        dk = g[k]
-        fk = 1.0
-        for i in range(2, k + 1):
-            fk *= i
-        dk *= fk  # the k-th derivative at 0
-        if abs(dk) * h ** k > tol_g * fk:
-            _, _, b2, b3 = majorant(g, n, h)
-            bk1 = b2 if k == 1 else (b3 if k == 2 else _fourth_bound(g, n, h))
-            # |g(s) - g^(k) s^k / k!| <= bound s^(k+1)/(k+1)! (lower orders ~ 0)
-            s_clear = h if bk1 == 0.0 else min(h, 0.5 * (k + 1) * abs(dk) / bk1)
-            return (1.0 if dk > 0 else -1.0), s_clear
-    return 0.0, 0.0
+        # g[k] = g^(k)(0) / k!: its term over the step against the rounding level
+        if abs(g[k]) * h ** k > tol_g:
+            return (1.0 if g[k] > 0.0 else -1.0), k
+    return 0.0, 0
+
+
+@njit(cache=True)
+def decided_end(g, k, h, tol_g, root_tol):
+    """The end of a slide the law started where g's order-k term points back (``s_e``).
+
+    The law (|f_req| > eta) made the row's rate ``g[1]`` >= 0, but ``g[1..k-1]`` are
+    rounding (``|g_j| h^j <= tol_g``) and ``g[k] < 0``: the true slide ends within the
+    time the order-k term takes to outweigh them.  From
+    ``s_e = max_j (2k tol_g / (h^j |g_k|))^(1/(k-j))`` on, ``|g_k| s^(k-j)`` is at least
+    2k times each bound ``tol_g / h^j``, so ``g'(s) < 0`` there: the rate
+    ``|f_req| - eta`` is negative beyond rounding and the law, at the end, sticks.
+    Without such a k (g flat to third order) the law decides again after ``root_tol``.
+    """
+    s = root_tol
+    gk = abs(g[k]) if k > 0 else 0.0
+    if gk > 0.0:
+        for j in range(1, k):
+            s = max(s, (2.0 * k * tol_g / (h ** j * gk)) ** (1.0 / (k - j)))
+    return min(h, s)
 
 
 @njit(cache=True)
@@ -296,7 +298,7 @@ def first_exit(g, n, s0, h, b2, b3, touch_counts, root_tol, tol_g):
 
 
 @njit(cache=True)
-def row_exit(g, n, h, touch_counts, starting, root_tol, rate_level):
+def row_exit(g, n, h, touch_counts, starting, root_tol, rate_level, decided=False):
     """The first exit in [0, h] of one event row's step polynomial g: ``(outcome, s)``.
 
     A row at zero at a phase's start (``starting``) is decided by how it leaves zero
@@ -304,34 +306,46 @@ def row_exit(g, n, h, touch_counts, starting, root_tol, rate_level):
     ``g[1]`` is then zeroed in place; -1: never); elsewhere a row already below zero
     exits at once (rounding at a reset).  ``EXIT`` at exactly 0 is such an immediate
     exit; a row that vanishes to third order where a touch is no event is ``NO_EXIT``.
+    ``decided``: the law has started this row's phase leaving zero into ``g > 0`` (a
+    slide's ``v_rel`` after a reversal or a stick end), which no departure overturns.
     """
     scale, _, b2, b3 = majorant(g, n, h)
     tol_g = 64.0 * EPS * scale
-    s0 = 0.0
-    if g[0] <= tol_g:
-        if not starting and g[0] < -tol_g:
-            return EXIT, 0.0  # already past: rounding at a reset
-        if starting and n > 1 and abs(g[1]) <= rate_level:
-            g[1] = 0.0  # the rate is zero to its rounding: the next orders decide
-        sgn, s_clear = departure(g, n, h, tol_g)
-        if sgn < 0.0 or (sgn == 0.0 and touch_counts):
-            return EXIT, 0.0
-        if sgn == 0.0:
-            return NO_EXIT, h  # vanishes to third order and a touch is no event
-        s0 = s_clear
-        if s0 >= h:
-            return NO_EXIT, h
-    return first_exit(g, n, s0, h, b2, b3, touch_counts, root_tol, tol_g)
+    if g[0] > tol_g:
+        return first_exit(g, n, 0.0, h, b2, b3, touch_counts, root_tol, tol_g)
+    if not starting and g[0] < -tol_g:
+        return EXIT, 0.0  # already past: rounding at a reset
+    if starting and n > 1 and abs(g[1]) <= rate_level:
+        g[1] = 0.0  # the rate is zero to its rounding: the next orders decide
+    sgn, k = departure(g, n, h, tol_g)
+    if sgn > 0.0:
+        # g = s^k q(s) + rounding: its zeros in (0, h] are q's, and q(0) = g[k] stands
+        # clear of q's rounding, so a slow departure (g[k] s^k below tol_g for a while)
+        # is not taken for a touch of zero
+        q = g[k:]
+        scale_q, _, b2q, b3q = majorant(q, n - k, h)
+        tol_q = min(64.0 * EPS * scale_q, 0.5 * q[0])
+        return first_exit(q, n - k, 0.0, h, b2q, b3q, touch_counts, root_tol, tol_q)
+    if decided:
+        # the rate is rounding and a higher order turns g back: a slide of rounding
+        # length, ended where the law finds |f_req| < eta (never a touch at s = 0,
+        # where the law would decide the same slide again)
+        return EXIT, decided_end(g, k, h, tol_g, root_tol)
+    if sgn < 0.0 or touch_counts:
+        return EXIT, 0.0
+    return NO_EXIT, h  # vanishes to third order and a touch is no event
 
 
 @njit(cache=True)
-def earliest_exit(T, nt, rows, touch, n_rows, starting, h, root_tol, g, rate_level, mirror):
+def earliest_exit(T, nt, rows, touch, n_rows, starting, h, root_tol, g, rate_level, mirror,
+                  decided=-1):
     """(status, s, index) of the earliest exit of the event rows in [0, h] (index -1: none).
 
     Each row's polynomial over the step (series ``T`` of ``nt`` terms) is searched by
     :func:`row_exit` only up to the earliest exit found so far; ``rate_level[k]`` is row
     k's rate rounding level at a phase's start (-1: none), ``mirror[k] = c`` where row
-    k is ``c`` less row k - 1 (its polynomial mirrored, not formed; 0: formed).  Two
+    k is ``c`` less row k - 1 (its polynomial mirrored, not formed; 0: formed);
+    ``decided`` the row the law has just set leaving zero upwards (-1: none).  Two
     exits within 4 ``root_tol`` are one instant: the row first in order keeps it (the
     loop then decides the others at the new phase's start).
     """
@@ -345,7 +359,8 @@ def earliest_exit(T, nt, rows, touch, n_rows, starting, h, root_tol, g, rate_lev
                 g[j] = -g[j]
         else:
             row_coefficients(T, T.shape[1], nt, rows[k], g)
-        out, s = row_exit(g, nt, best, touch[k], starting, root_tol, rate_level[k])
+        out, s = row_exit(g, nt, best, touch[k], starting, root_tol, rate_level[k],
+                          k == decided)
         if out == ROOT_BUDGET or (out == EXIT and s == 0.0):
             return out, s, k
         if out == EXIT and (who < 0 or s < best - 4.0 * root_tol):

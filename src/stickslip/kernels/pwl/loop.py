@@ -283,6 +283,7 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
     i_s = 0
     status = RUN_OK
     starting = True
+    decided = -1  # the contact's slide-end row, while the law's new slide starts at zero
     n_rows = _assemble(par, ph, sg, f_int, M, rows, touch, ids, owner)
     na = act.shape[0]
     Mc = np.zeros((na, na))
@@ -314,7 +315,7 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
         nt = F.taylor_terms(Mc, na, yc, T, norm_m, h_cap)
         h = min(F.step_length(T, na, nt, norm_m), h_cap)
         out, s, k = F.earliest_exit(T, nt, rows_c, touch, n_rows, starting, h, root_tol, g,
-                                    no_level, no_mirror)
+                                    no_level, no_mirror, decided if starting else -1)
         if out == F.ROOT_BUDGET:
             status = RUN_ROOT_BUDGET
             break
@@ -360,6 +361,7 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
             for i in range(na):
                 rows_c[k, i] = -rows_c[k, i]
             n_mon += 1
+            decided = -1  # no new phase: the slide-end row is not at its start
             if n_mon >= max_events:
                 status = RUN_EVENT_BUDGET
                 break
@@ -368,9 +370,12 @@ def run_one_mass(par, x0, v0, z0, th_b0, th_a0, start_sliding, t_end, t_rec, roo
         if rec:
             _observe_point(par, M, y, t, obs)  # the limit before the transition
         # an event: the owner's rule sets its next phase
+        decided = -1
         if owner[k] == 0:
             ph[0], sg[0], code = friction_contact.contact_transition(par, ids[k], y, f_int,
                                                                      frow, edge)
+            if ph[0] == L.SLIDE:
+                decided = 0  # the contact's rows come first: its slide-end row is row 0
         else:
             ph[1], sg[1], code = hysteretic_spring.spring_transition(par, ids[k], y,
                                                                      ph[0] == L.SLIDE)
