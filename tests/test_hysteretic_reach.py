@@ -213,6 +213,17 @@ def test_the_yield_start_curve_does_not_move_with_alpha():
     assert np.all(c["residual"].values <= 1e-10)
 
 
+def test_a_hysteretic_system_gives_the_same_curve():
+    from stickslip import System
+
+    kw = dict(parameter="u_y", toward=2.5, parameter2="alpha", stop=0.2, step=0.05,
+              step2=0.05, max_step2=0.1, progress=False)
+    by_system = continue_boundary(System(10.0, 0.9, ETA, alpha=ALPHA, u_y=2.0), **kw)
+    by_keywords = continue_boundary(10.0, 0.9, ETA, alpha=ALPHA, u_y=2.0, **kw)
+    for k in ("u_y", "x", "v", "z"):
+        np.testing.assert_array_equal(by_system[k].values, by_keywords[k].values)
+
+
 @pytest.mark.parametrize("kw, start", [
     ({"parameter2": "Omega_A"}, "parameter2"),
     ({"parameter2": "u_y"}, "parameter2 must differ"),
