@@ -59,6 +59,13 @@ def test_a_linear_spring_counts_as_today(linear_counts, spring):
     assert linear_counts["n_attractors"].values.tolist() == [2, 1]  # stick + cycle; cycle
 
 
+def test_the_extended_models_keywords_count_as_attractors_groups():
+    ds = count_attractors(A, 0.8, ETA, ics=ICS, zeta=0.05)
+    at = attractors(A, 0.8, ETA, ics=ICS, zeta=0.05)
+    assert int(ds["n_attractors"][0]) == at.sizes["attractor"]
+    assert ds.attrs["zeta"] == 0.05
+
+
 def test_the_map_of_a_linear_spring_is_todays_map():
     kw = dict(ics=([0.0, 2.0], [0.0]), n_transient=100, n_record=32)
     today = attractor_count_map((1.5, 1.5), (0.6, 0.8), 1, 2, [ETA], **kw)

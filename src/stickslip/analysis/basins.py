@@ -252,7 +252,7 @@ def _count_with_model(a, Omega, eta, model, ics, starts, match_tol, threads, set
                                      "keywords")
             lin_starts = st[:, :2]
     plan = hysteretic_count_plan([systems[i] for i in np.flatnonzero(hyst)], ics, starts,
-                                 threads, dict(settle))
+                                 threads, dict(settle)) if hyst.any() else None
     rows = np.zeros((a_.size, 4), dtype=np.int64)
     attrs = {}
     lin = np.flatnonzero(~hyst)
