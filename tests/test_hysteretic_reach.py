@@ -291,9 +291,10 @@ def test_settle_each_keeps_the_order_and_raises_the_first_failure():
         settle_each(fail, range(6), threads=2)
 
 
-def test_classify_batch_refuses_fractional_threads():
-    with pytest.raises(ParameterError, match="threads"):
-        classify_batch(10.0, [0.5, 0.6], ETA, alpha=ALPHA, u_y=U_Y, threads=0.5)
+@pytest.mark.parametrize("threads", [0.5, "two", True])
+def test_classify_batch_refuses_threads_that_are_no_count(threads):
+    with pytest.raises(ParameterError, match="threads must be a whole number"):
+        classify_batch(10.0, [0.5, 0.6], ETA, alpha=ALPHA, u_y=U_Y, threads=threads)
 
 
 # -- the command line -------------------------------------------------------------------

@@ -507,7 +507,11 @@ def _worker_count(threads):
 
     if threads is None:
         return int(numba.get_num_threads())
-    if isinstance(threads, bool) or int(threads) != threads:
+    try:
+        whole = not isinstance(threads, bool) and int(threads) == threads
+    except (TypeError, ValueError):
+        whole = False
+    if not whole:
         raise ParameterError(f"threads must be a whole number >= 1 (or None), got {threads!r}")
     return max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS))
 
