@@ -542,6 +542,17 @@ def _project(mass, G, R, k, y):
 
 
 @njit(cache=True, error_model="numpy")
+def series_state(T, d, n, s, y):
+    """y = sum_{j<n} T[j] s^j: :func:`flow.state_at` (the same Horner sums, bit for bit)
+    with the components inner, d independent chains instead of d chains in turn."""
+    for i in range(d):
+        y[i] = T[n - 1, i]
+    for j in range(n - 2, -1, -1):
+        for i in range(d):
+            y[i] = y[i] * s + T[j, i]
+
+
+@njit(cache=True, error_model="numpy")
 def series_terms(M, N, y0, T, norm_m, h_cap):
     """:func:`flow.taylor_terms` of a phase matrix of :func:`assemble_phase`'s shape.
 

@@ -389,7 +389,7 @@ def run_multi_contact_kernel(sysm, frc, outm, cert, y, ctl, ev_buf, dense_t, den
         if not okw:
             status = RUN_ROOT_BUDGET
             break
-        F.state_at(T, d, nt, s, y)
+        MC.series_state(T, d, nt, s, y)
         whole = at_sample and k < 0 and h == t_brk - t  # from sample to sample
         at_sample = False
         if whole and fmeta[slot, 1] == MF.SLOT_COUNTING:

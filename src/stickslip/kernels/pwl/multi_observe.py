@@ -225,17 +225,17 @@ def _quantity_coefficients(terms, j, T, A, nt, N, agc, gq):
 
 @njit(cache=True, error_model="numpy")
 def _column_majorants(T, A, nt, s, N, cm):
-    """cm: sum_k |coefficient_k| s^k of q, v, F0 (columns 0..2N) and of q'' (after)."""
-    for c in range(2 * N + 1):
-        acc = 0.0
-        for k in range(nt - 1, -1, -1):
-            acc = acc * s + abs(T[k, c])
-        cm[c] = acc
-    for i in range(N):
-        acc = 0.0
-        for k in range(nt - 1, -1, -1):
-            acc = acc * s + abs(A[k, i])
-        cm[2 * N + 1 + i] = acc
+    """cm: sum_k |coefficient_k| s^k of q, v, F0 (columns 0..2N) and of q'' (after).
+
+    Horner with the columns inner: independent chains (the same sums, bit for bit).
+    """
+    for c in range(3 * N + 1):
+        cm[c] = 0.0
+    for k in range(nt - 1, -1, -1):
+        for c in range(2 * N + 1):
+            cm[c] = cm[c] * s + abs(T[k, c])
+        for i in range(N):
+            cm[2 * N + 1 + i] = cm[2 * N + 1 + i] * s + abs(A[k, i])
 
 
 @njit(cache=True, error_model="numpy")
