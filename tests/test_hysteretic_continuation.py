@@ -154,6 +154,25 @@ def test_a_reversal_and_a_yield_end_swap_order_when_the_support_stands_still(u_y
     np.testing.assert_allclose(phase, math.pi / 2, atol=1e-9)
 
 
+def test_the_alpha_branch_ends_where_its_reversal_turns_into_a_stick_start():
+    """From alpha = 0.1 the 1-cycle's reversal nears |f_req| = eta: the branch ends on
+    that boundary, located; the reference there reverses at |f_req| = eta, and just past
+    it sticks instead."""
+    ds = continue_orbit(A, OMEGA, ETA, parameter="alpha", stop=0.99, **SPRING)
+    assert ds.attrs["end_reason"].startswith("event-structure boundary (reversal)")
+    assert float(ds.margin_reversal[-1]) < 1e-9
+    y, al = _state(ds, -1), float(ds.alpha[-1])
+    kw = dict(x0=y[0], v0=y[1], z0=y[2], u_y=SPRING["u_y"])
+    ref = reference_run(A, OMEGA, ETA, T, alpha=al, **kw)
+    rev = [e for e in ref.events if e[1] == "reversal"]
+    assert len(rev) == 2
+    for t, _, x, _, z in rev:  # f_req = x_B'' + r with x_A = 0
+        f = -A * OMEGA**2 * math.sin(OMEGA * t) + al * x + (1 - al) * z
+        assert abs(abs(f) - ETA) <= 1e-8
+    past = reference_run(A, OMEGA, ETA, T, alpha=al + 1e-6, **kw)
+    assert past.kinds(drop_yield=True)[0] == "stick_start"
+
+
 def test_alpha_to_one_tends_to_the_linear_orbit():
     ds = continue_orbit(A, OMEGA, ETA, parameter="alpha", stop=1 - 1e-6, alpha=0.99, u_y=1.0)
     assert ds.attrs["end_reason"] == "stop reached"

@@ -73,8 +73,9 @@ MECH = (L.X, L.V, L.Z)
 _ACT = np.array([L.X, L.V, L.Z, L.PB, L.QB, L.ONE])
 _MODEL_KEYS = ("zeta", "alpha", "u_y", "z0")
 #: Event budget of a run, per forcing period: an orbit has a few events a period, and a
-#: run that spends this many (a cascade of events, as the engine records next to a
-#: slide end at |f_req| = eta) is refused instead of filling memory.
+#: run that spends this many (a cascade of events, such as the engine recorded next to
+#: a slide end at |f_req| = eta before its departures kept the law's slide) is refused
+#: instead of filling memory.
 EVENTS_PER_PERIOD = 1000
 #: Forcing periods a start without ``x0, v0`` settles over, and those it is recorded over.
 SETTLE_PERIODS = 400
