@@ -44,6 +44,8 @@ BUILDING_RUN = T + "test_building_api.py::test_a_small_run_agrees_with_the_slow_
 TRANSITIONS = T + "test_building_transitions.py"
 HYST = T + "test_hysteretic_classify.py::"
 HYST_FD = HYST + "test_jacobian_against_central_differences"
+HYBRID_REF = T + "test_hybrid_records_kernel.py::test_every_event_is_the_independent_solvers"
+HYBRID_ENGINE = T + "test_hybrid_records_kernel.py::test_every_event_peak_and_energy_is_the_engines"
 MULTI = [T + "test_multi_contact_engine.py::" + name for name in (
     "test_several_contacts_leave_at_one_instant",
     "test_the_phase_released_from_rest_is_the_references",
@@ -244,6 +246,37 @@ MUTATIONS = [
      "prm[W_RES + R_E_FRIC] += eta * (yb - ya)",
      [T + "test_records.py::test_energy_balance_closes"],
      "friction work signed (slides back and forth cancel)"),
+    # --- the hybrid isolator on the records kernel (a bilinear bearing) -----------------
+    ("RH01", "src/stickslip/records/_kernel.py",
+     "        return p[W_UY] - sig * (y - p[W_PL]), -sig * yp, -sig * ypp",
+     "        return p[W_UY] - sig * y, -sig * yp, -sig * ypp",
+     [HYBRID_REF],
+     "yield-start search: the plastic offset p left out of z = y - p"),
+    ("RH02", "src/stickslip/records/_kernel.py",
+     "    if uy - sig * (yb - pl) > 0.0:",
+     "    if uy - sig * (yb - pl) > -0.5:",
+     [HYBRID_REF],
+     "yield-start search: a crossing seen only past half a yield displacement"),
+    ("RH03", "src/stickslip/records/_kernel.py",
+     "        return Z_ROOT, s\n    yb",
+     "        return Z_NONE, s_b\n    yb",
+     [HYBRID_REF, HYBRID_ENGINE],
+     "yield start: a slide leaving the yield surface outward does not yield at once"),
+    ("RH04", "src/stickslip/records/_kernel.py",
+     "            if sp is not None and prm[W_YIELDING] != 0.0 and \\\n",
+     "            if sp is not None and prm[W_YIELDING] != 0.0 and post and \\\n",
+     [HYBRID_REF],
+     "yield end (a yielding slide's end) only after the record"),
+    ("RH05", "src/stickslip/records/_kernel.py",
+     "        prm[W_KS] = al",
+     "        prm[W_KS] = 1.0",
+     [HYBRID_REF],
+     "yielding phase with the elastic stiffness in its spring force"),
+    ("RH06", "src/stickslip/records/_kernel.py",
+     "        prm[W_INVKS] = 1.0 / al",
+     "        prm[W_INVKS] = 1.0",
+     [HYBRID_REF],
+     "yielding phase's particular solution divided by 1 instead of alpha"),
     # --- continuation (branches, bifurcations, boundary curves) ------------------------
     ("N01", "src/stickslip/continuation/branch.py",
      '"period_doubling": 1.0 + tr + det',
