@@ -221,3 +221,33 @@ def test_random_bearings_agree_with_the_engine(period, mu, ratio, zeta, alpha, u
     ker = hybrid_kernel_run(SHORT, period, mu, mu * ratio, zeta, alpha, u_y)
     eng = hybrid_isolator_run(SHORT, period, mu, mu * ratio, zeta, alpha, u_y)
     _assert_runs_agree(ker, eng, tol=1e-9)
+
+
+def test_after_the_record_the_run_ends_at_the_first_stick_even_yielding():
+    """The engine's end rule: a yielding slide that sticks after the record ends the run
+    there (its yield end is never reached): the last event is that stick start and the
+    plastic part stays on the yield surface, as the engine has them."""
+    args = (SHORT, 0.8, 0.02, 0.02, 0.1, 0.1, 0.003)
+    ker, eng = hybrid_kernel_run(*args), hybrid_isolator_run(*args)
+    _assert_runs_agree(ker, eng)
+    assert ker.events[-1, 4] == 0 and ker.events[-1, 0] > ker.tau_end
+    assert ker.events[-2, 4] == 3  # yielding since the last yield start
+    assert abs(ker.final[loop.FIN_Z]) == ker.u_y
+
+
+@pytest.mark.parametrize("zeta, k", [(1.3, 0.05), (0.5, 0.1), (2.0, 0.9), (0.1, 0.3)])
+def test_the_yielding_phases_basis_is_the_closed_form(zeta, k):
+    """``_basis`` (``damped_basis`` but for the long over-damped branch of k != 1) against
+    e^{-zeta t} (cosh, sinh / rt) or (cos, sin / w) of y'' + 2 zeta y' + k y = 0."""
+    q = k - zeta * zeta
+    rt = math.sqrt(abs(q))
+    for t in np.linspace(0.01, 6.0, 40):
+        c, ss, cm1 = K._basis(t, zeta, k, q, rt)
+        e = math.exp(-zeta * t)
+        if q < 0:
+            want_c, want_s = e * math.cosh(rt * t), e * math.sinh(rt * t) / rt
+        else:
+            want_c, want_s = e * math.cos(rt * t), e * math.sin(rt * t) / rt
+        assert c == pytest.approx(want_c, rel=1e-12, abs=1e-300)
+        assert ss == pytest.approx(want_s, rel=1e-12, abs=1e-300)
+        assert cm1 == pytest.approx(want_c - 1.0, rel=1e-9, abs=1e-15)

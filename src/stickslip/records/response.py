@@ -233,8 +233,10 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
         ``"bilinear"``: the hybrid isolator, a bilinear hysteretic bearing (a
         lead-rubber bearing: ``period`` is then its *elastic* period, ``alpha`` its
         post-yield stiffness ratio in [0, 1], ``u_y`` its yield displacement in m)
-        beside the slider, run by the engine that takes the system as data
-        (:mod:`stickslip.records.hybrid`; ``configuration="isolator"`` only).  The
+        beside the slider, run exactly by the records kernel with the bearing (alpha
+        >= 0.01; a history's samples and smaller alpha by the engine that takes the
+        system as data: :mod:`stickslip.records.hybrid`; ``configuration="isolator"``
+        only).  The
         dataset then also has ``hysteretic_energy`` (input = friction + damping +
         hysteretic + final), ``peak_spring_force``, ``residual_plastic_displacement``
         and ``n_yield_starts``; events gain the kinds ``yield_start``/``yield_end``.
