@@ -13,6 +13,9 @@ round), thread CPU time; medians and ratios of medians from this one run.
 * n = 1, 3, 10 storeys (uniform: 2e5 kg, storey stiffness so that the fixed-base
   period is 0.1 n s; 2 % modal damping), the base alone: the growth with n.
 
+"by forms": the steps that were whole sample intervals of a phase with its interval
+forms built (``kernels/pwl/multi_forms``: the energies as forms of the start state).
+
 The building's matrices are built here from their definition (coordinates relative to
 the ground, ``q = (u_b, x_0, ...)``, the fixed-base modal damping), made dimensionless
 with ``tau = omega_1 t``, masses over the total, forces over ``M_tot g``.
@@ -22,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 
 import numpy as np
@@ -143,24 +147,28 @@ def main():
         calls[f"n = {n}, uniform, base only"] = building_call(rec, building_system(
             *uniform(n), 0.02))
     runs = {name: f() for name, f in calls.items()}
+    load0 = os.getloadavg()[0]
     times = interleaved_times(calls, args.repeats)
+    load1 = os.getloadavg()[0]
     med = {k: statistics.median(v) for k, v in times.items()}
     iso = med["isolator (single block)"]
     lines = ["# The multi-contact engine: cost per run on El Centro", "",
              f"CPU: {cpu_name()}; one thread, thread CPU time, median of {args.repeats} "
-             "interleaved rounds after warm-up (this one run).", "",
+             "interleaved rounds after warm-up (this one run); load average (1 min) "
+             f"{load0:.1f} before, {load1:.1f} after.", "",
              "| case | median (ms) | / isolator | events | transitions | steps | "
-             "us per step | rested |",
-             "|---|---:|---:|---:|---:|---:|---:|---|"]
+             "by forms | us per step | rested |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---|"]
     for name, t in med.items():
         r = runs[name]
         if name.startswith("isolator"):
             n_ev = int(r.sizes.get("event", 0))
             lines.append(f"| {name} | {1e3 * t:.2f} | 1.00 | {n_ev} | - | {rec.npts} samples"
-                         f" | {1e6 * t / rec.npts:.2f} per sample | yes |")
+                         f" | - | {1e6 * t / rec.npts:.2f} per sample | yes |")
             continue
         lines.append(f"| {name} | {1e3 * t:.2f} | {t / iso:.2f} | {len(r.events)} | "
-                     f"{r.n_transitions} | {r.n_steps} | {1e6 * t / r.n_steps:.2f} | "
+                     f"{r.n_transitions} | {r.n_steps} | {r.n_form_steps} | "
+                     f"{1e6 * t / r.n_steps:.2f} | "
                      f"{'yes' if r.rested else 'no'} |")
     lines += ["", "Growth with n (base only, uniform storeys): "
               + ", ".join(f"n = {n}: {1e3 * med[f'n = {n}, uniform, base only']:.2f} ms"
