@@ -7,7 +7,7 @@ benchmarks/REPORT-hybrid.md``; needs the ``[records]`` extra for El Centro).  Wh
 
 * ``isolator (linear kernel)``: the linear isolator's records kernel (the baseline);
 * ``hybrid, records kernel``: ``spring="bilinear"``, alpha = 0.1, u_y = 0.02 m, routed
-  to the records kernel with the bearing (:func:`stickslip.records.hybrid_kernel_run`);
+  to the records kernel with the bearing (:func:`stickslip.records.hybrid.hybrid_kernel_run`);
 * ``hybrid, engine``: the same bearing through the engine that takes the system as
   data (:func:`stickslip.records.hybrid.hybrid_isolator_run` and the same dataset
   builder: the path every hybrid call took before the kernel);
