@@ -153,7 +153,7 @@ def _linear_kernel_run(rec, period, mu, zeta, alpha, u_y):
     ev = (np.zeros(cap), np.zeros(cap), np.zeros(cap, dtype=np.int64))
     res, prm = np.zeros(K.N_RES), np.zeros(K.N_P)
     status, n = K.run_record_spring(coef, h, H_POST, 2_000_000, 1.0, zeta, alpha, u_y, 1e-13,
-                                    True, *ev, res, prm)
+                                    True, np.zeros(0), np.zeros((0, 6)), *ev, res, prm)
     return status, [e[:n] for e in ev], res
 
 
@@ -251,3 +251,90 @@ def test_the_yielding_phases_basis_is_the_closed_form(zeta, k):
         assert c == pytest.approx(want_c, rel=1e-12, abs=1e-300)
         assert ss == pytest.approx(want_s, rel=1e-12, abs=1e-300)
         assert cm1 == pytest.approx(want_c - 1.0, rel=1e-9, abs=1e-15)
+
+
+# --- a history's samples from the records kernel ---------------------------------------
+
+def _engine_history(rec, period, mu, mu_s, zeta, alpha, u_y, dt):
+    """The dataset with a history the way isolator_response built it on the engine."""
+    from stickslip.records.response import _hybrid_dataset
+
+    eng = hybrid_isolator_run(rec, period, mu, mu_s, zeta, alpha, u_y)
+    t_last = max(eng.obs_rest_time, rec.npts * rec.dt)
+    times = dt * np.arange(int(math.floor(t_last / dt + 1e-9)) + 1)
+    run = hybrid_isolator_run(rec, period, mu, mu_s, zeta, alpha, u_y, sample_times=times)
+    return _hybrid_dataset(run, rec, period, mu, mu_s, zeta, times)
+
+
+HISTORY = ("displacement", "velocity", "total_acceleration", "sticking",
+           "ground_acceleration", "spring_force", "plastic_part")
+
+
+# the bearings of CASES (the over-damped one apart), a bearing resting 11.6 s after the
+# record (past the first run's samples: the rerun) and one resting 1 ms after it
+@pytest.mark.parametrize("case", [c + (0.005,) for c in CASES[:5] + CASES[6:]] + [
+    ("synthetic", 1.0, 0.01, 0.01, 0.0, 0.8, 0.01, 0.01),
+    ("synthetic", 2.0, 0.02, 0.02, 0.0, 0.5, 0.02, 0.01)],
+    ids=lambda c: "-".join(map(str, c)))
+def test_a_historys_samples_are_the_engines(case, tol=1e-12):
+    """Every sample of every history variable against the engine's (1e-12 of the
+    variable's largest value; the sticking flag exactly), from the records kernel."""
+    rec = _record(case[0])
+    ds = isolator_response(rec, case[1], case[2], mu_static=case[3], zeta=case[4],
+                           spring="bilinear", alpha=case[5], u_y=case[6], dt=case[7])
+    assert "records kernel" in ds.attrs["source"] and "engine" not in ds.attrs["source"]
+    ref = _engine_history(rec, *case[1:])
+    np.testing.assert_array_equal(ds.time.values, ref.time.values)
+    assert ds.time.values[-1] >= float(ds.rest_time) - case[7]
+    for name in HISTORY:
+        want = ref[name].values
+        scale = float(np.max(np.abs(want)))
+        if name == "sticking":
+            np.testing.assert_array_equal(ds[name].values, want)
+        else:
+            np.testing.assert_allclose(ds[name].values, want, rtol=0, atol=tol * scale,
+                                       err_msg=name)
+    if case[5] < 1.0:
+        z = ds.plastic_part.values
+        assert np.max(np.abs(z)) == pytest.approx(case[6], rel=1e-12)  # it yields
+
+
+def test_an_over_damped_historys_samples_are_the_engines():
+    """zeta = 1.3: the two runs' events agree to some 1e-12 of the largest |u| only (the
+    over-damped basis' cancellations), and so do their samples."""
+    test_a_historys_samples_are_the_engines(CASES[5] + (0.005,), tol=1e-11)
+
+
+def test_the_samples_do_not_steer_the_run_and_are_the_phases_closed_forms():
+    """The same events and results bit for bit with and without samples; at each sample
+    r = alpha u + (1 - alpha) z, |z| <= u_y, and a sticking sample's u is the last event's."""
+    args = (REC, 2.0, 0.05, 0.07, 0.05, 0.2, 0.01)
+    bare = hybrid_kernel_run(*args)
+    times = 0.01 * np.arange(int(bare.obs_rest_time / 0.01) + 1)
+    run = hybrid_kernel_run(*args, sample_times=times)
+    for a, b in ((run.events, bare.events), (run.obs, bare.obs), (run.final, bare.final)):
+        np.testing.assert_array_equal(a, b)
+    x, z, r, stick = run.dense[:, 0], run.dense[:, 2], run.dense[:, 3], run.dense[:, 5]
+    np.testing.assert_allclose(r, 0.2 * x + 0.8 * z, rtol=0, atol=1e-13)
+    assert np.all(np.abs(z) <= run.u_y * (1 + 1e-14))
+    ev_t, ev_x = run.events[:, 0], run.events[:, 1]
+    for i in np.flatnonzero(stick == 1.0):
+        last = np.searchsorted(ev_t, times[i] * run.omega, side="right") - 1
+        assert x[i] == (ev_x[last] if last >= 0 else 0.0)  # at rest at the start
+
+
+def test_the_linear_isolators_samples_on_the_spring_run_are_run_records_bit_for_bit():
+    """u_y = inf: run_record_spring's samples (y, y', A, stick) are run_record's."""
+    rec = _el_centro()
+    t = 0.01 * np.arange(rec.npts + 300)
+    lin = record_run(rec, 2.5, 0.05, zeta=0.05, sample_times=t)
+    om = 2 * math.pi / 2.5
+    h = om * rec.dt
+    acc = np.concatenate((rec.acceleration / (0.05 * G_STANDARD), [0.0]))
+    coef = forcing_coefficients(acc, h, 0.05, "isolator")[0]
+    cap = 4 * rec.npts + 10000
+    ev = (np.zeros(cap), np.zeros(cap), np.zeros(cap, dtype=np.int64))
+    smp = np.zeros((t.size, 6))
+    K.run_record_spring(coef, h, H_POST, 2_000_000, 1.0, 0.05, 0.3, math.inf, 1e-13, True,
+                        t * om, smp, *ev, np.zeros(K.N_RES), np.zeros(K.N_P))
+    np.testing.assert_array_equal(smp[:, :4], lin.samples)

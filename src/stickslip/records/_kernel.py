@@ -666,8 +666,20 @@ def _dense_samples(mode, prm, iv, s, s_b, sample_tau, samples, sp=None):
                                     prm[W_X1], prm[W_X2], prm[W_X3], prm[W_F0], prm[W_F1],
                                     prm[W_F2], prm[W_F3], sp)
             samples[js, 3] = 1.0
+        if sp is not None:
+            _spring_sample(prm, samples, js)
         js += 1
     iv[I_JS] = js
+
+
+@njit(cache=True, inline="always")
+def _spring_sample(prm, samples, js):
+    """The bearing's columns of sample ``js`` from its ``y`` (column 0): ``r = k y + c``
+    of the current phase (column 4) and the plastic part ``z`` (column 5: ``y - p``
+    elastic, ``rho u_y`` yielding)."""
+    y = samples[js, 0]
+    samples[js, 4] = prm[W_KS] * y + prm[W_CST]
+    samples[js, 5] = prm[W_RHO] * prm[W_UY] if prm[W_YIELDING] != 0.0 else y - prm[W_PL]
 
 
 @njit(cache=True, inline="always")
@@ -1042,6 +1054,8 @@ def _finish(prm, iv, res, sample_tau, samples, kk, n_int, sp=None):
         samples[js, 1] = 0.0 if sticking else yp
         samples[js, 2] = (lam - prm[W_F_POST]) - (lam + x_post) if sticking else math.nan
         samples[js, 3] = 1.0 if sticking else 0.0
+        if sp is not None:
+            _spring_sample(prm, samples, js)
     iv[I_JS] = sample_tau.shape[0]
     for i in range(N_RES):
         res[i] = prm[W_RES + i]  # the peaks, energies and rest time accumulated
@@ -1182,12 +1196,15 @@ def run_record(coef, xcoef, h, kappa, f_post, x_post, jump, h_post, n_post_max, 
 
 @njit(cache=True)
 def run_record_spring(coef, h, h_post, n_post_max, eta, zeta, alpha, u_y, root_tol,
-                      want_energy, ev_tau, ev_y, ev_kind, res, prm):
+                      want_energy, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm):
     """:func:`run_record` of the hybrid isolator: a bilinear bearing on the ground.
 
-    The isolator's configuration (``kappa = 1``, the support at rest after the record,
-    no dense output); ``0 < alpha <= 1`` the post-yield ratio, ``u_y > 0`` the yield
-    displacement (``inf``: the linear isolator, the same operations).  Besides ``res``
+    The isolator's configuration (``kappa = 1``, the support at rest after the record);
+    ``0 < alpha <= 1`` the post-yield ratio, ``u_y > 0`` the yield displacement
+    (``inf``: the linear isolator, the same operations).  ``samples`` is ``(m, 6)``:
+    run_record's ``y, y', A, stick`` at ``sample_tau``, then, with the bearing, its
+    force ``r`` and plastic part ``z`` (columns 4 and 5 untouched for ``u_y = inf``,
+    where ``r = y`` and ``z = 0``).  Besides ``res``
     (``R_*``), ``prm`` holds the bearing's outputs: ``prm[W_E_HYST]`` the plastic part's
     dissipation, ``prm[W_PEAK_R]`` the largest ``|r|``, ``prm[W_Z_FINAL]`` the final
     plastic part ``z``.  Event kinds include ``K_YIELD_START`` and ``K_YIELD_END``.
@@ -1198,9 +1215,8 @@ def run_record_spring(coef, h, h_post, n_post_max, eta, zeta, alpha, u_y, root_t
     """
     iv = _init_run(prm, h, 1.0, 0.0, 0.0, 0.0, h_post, eta, zeta, root_tol, want_energy)
     xcoef = np.zeros_like(coef)  # the ground is the frame: X = 0
-    samples = np.zeros((0, 4))
     if not math.isfinite(u_y):  # the linear spring: run_record's own operations
-        _run(coef, xcoef, n_post_max, np.zeros(0), samples, ev_tau, ev_y, ev_kind, res, prm,
+        _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm,
              iv)
     else:
         prm[W_ALPHA] = alpha
@@ -1212,7 +1228,7 @@ def run_record_spring(coef, h, h_post, n_post_max, eta, zeta, alpha, u_y, root_t
         prm[W_K3Y] = k3
         prm[W_K4Y] = k4
         # the bearing's code, compiled apart (sp: None is the linear spring's)
-        _run(coef, xcoef, n_post_max, np.zeros(0), samples, ev_tau, ev_y, ev_kind, res, prm,
+        _run(coef, xcoef, n_post_max, sample_tau, samples, ev_tau, ev_y, ev_kind, res, prm,
              iv, True)
     return iv[I_STATUS], iv[I_N_EV]
 

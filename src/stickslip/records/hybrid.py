@@ -77,14 +77,18 @@ def _check_spring(alpha, u_y):
     return alpha, u_y
 
 
-def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *, max_events=None,
-                      max_post_time=None, root_tol=1e-13):
-    """:func:`hybrid_isolator_run` (summary only) by the records kernel with the bearing.
+def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *,
+                      sample_times=None, max_events=None, max_post_time=None,
+                      root_tol=1e-13):
+    """:func:`hybrid_isolator_run` by the records kernel with the bearing.
 
     The same physics and end rule (after the record the run ends the first time the
     block sticks); the outcome in the engine's layout (:class:`HybridRun`: ``events``
     rows ``t, x, nan, nan, code`` -- the kernel keeps no velocity or z per event --,
-    ``final``, ``obs``), so that one dataset builder serves both.  ``max_post_time`` (s,
+    ``final``, ``obs``, and ``dense`` at ``sample_times`` (s): rows ``x, v, z, r, f,
+    sticking``, the friction force ``f = A + r + 2 zeta v`` from the kernel's total
+    acceleration ``A``; after the rest the mass sits still), so that one dataset
+    builder serves both.  ``max_post_time`` (s,
     default ``10^5`` elastic periods, as the engine's) bounds the time after the record
     (intervals of ``H_POST_TAU``), ``max_events`` the event buffer (default 4 per sample
     plus 10000, grown as needed).  ``alpha = 1`` is the linear spring (the
@@ -117,6 +121,9 @@ def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *, max_ev
     post = 1e5 * 2 * math.pi if max_post_time is None else float(max_post_time) * omega
     n_post = int(math.ceil(post / H_POST_TAU - 1e-9))
     cap = int(max_events) if max_events is not None else 4 * record.npts + 10000
+    st = np.zeros(0) if sample_times is None else \
+        np.ascontiguousarray(np.asarray(sample_times, dtype=np.float64) * omega)
+    smp = np.zeros((st.size, 6))
     res = np.zeros(K.N_RES)
     prm = np.zeros(K.N_P)
     while True:
@@ -124,7 +131,8 @@ def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *, max_ev
         ev_y = np.zeros(cap)
         ev_k = np.zeros(cap, dtype=np.int64)
         status, n_ev = K.run_record_spring(coef, h, H_POST_TAU, n_post, eta, zeta, alpha, uy,
-                                           root_tol, True, ev_t, ev_y, ev_k, res, prm)
+                                           root_tol, True, st, smp, ev_t, ev_y, ev_k, res,
+                                           prm)
         if status == K.ST_EVENT_BUDGET and max_events is None and cap < 10**8:
             cap *= 8  # the buffer was the limit, not the user's budget: grow it
             continue
@@ -150,10 +158,22 @@ def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *, max_ev
     if status == K.ST_POST_BUDGET:
         code = 0  # ran out of post-record time: not rested (obs), as the engine's t_end
     run = HybridRun(code, omega, x_s, eta, alpha, u_y / x_s, (acc.size - 1) * h, events,
-                    final, obs, np.zeros((0, loop.N_DENSE_COLS)))
-    run.source = ("the records kernel with the bearing: exact piecewise closed forms, "
-                  "event-driven; a history's samples: the engine")
+                    final, obs, _dense_rows(smp, zeta, alpha))
+    run.source = "the records kernel with the bearing: exact piecewise closed forms, " \
+        "event-driven"
     return run
+
+
+def _dense_rows(smp, zeta, alpha):
+    """The kernel's samples ``y, y', A, stick, r, z`` in the engine's dense layout."""
+    from stickslip.kernels.pwl import loop
+
+    dense = np.zeros((smp.shape[0], loop.N_DENSE_COLS))
+    r = smp[:, 0] if alpha == 1.0 else smp[:, 4]  # the linear spring: r = y, z = 0
+    dense[:, 0], dense[:, 1], dense[:, 3], dense[:, 5] = smp[:, 0], smp[:, 1], r, smp[:, 3]
+    dense[:, 2] = 0.0 if alpha == 1.0 else smp[:, 5]
+    dense[:, 4] = smp[:, 2] + r + 2.0 * zeta * smp[:, 1]  # A = f - r - 2 zeta v
+    return dense
 
 
 def hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y, *,

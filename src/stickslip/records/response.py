@@ -234,12 +234,13 @@ def isolator_response(record, period, mu, mu_static=None, zeta=0.0, configuratio
         lead-rubber bearing: ``period`` is then its *elastic* period, ``alpha`` its
         post-yield stiffness ratio in [0, 1], ``u_y`` its yield displacement in m)
         beside the slider, run exactly by the records kernel with the bearing (alpha
-        >= 0.01; a history's samples and smaller alpha by the engine that takes the
-        system as data: :mod:`stickslip.records.hybrid`; ``configuration="isolator"``
-        only).  The
-        dataset then also has ``hysteretic_energy`` (input = friction + damping +
-        hysteretic + final), ``peak_spring_force``, ``residual_plastic_displacement``
-        and ``n_yield_starts``; events gain the kinds ``yield_start``/``yield_end``.
+        >= 0.01, a history's samples included; smaller alpha by the engine that takes
+        the system as data: :mod:`stickslip.records.hybrid`;
+        ``configuration="isolator"`` only).  The dataset then also has
+        ``hysteretic_energy`` (input = friction + damping + hysteretic + final),
+        ``peak_spring_force``, ``residual_plastic_displacement`` and
+        ``n_yield_starts``, a history also ``spring_force`` and ``plastic_part``;
+        events gain the kinds ``yield_start``/``yield_end``.
     alpha, u_y : float
         The bearing's post-yield ratio and yield displacement (m), with
         ``spring="bilinear"`` only.
@@ -331,11 +332,13 @@ def _hybrid_response(record, period, mu, mu_static, zeta, configuration, dt, ene
                      max_events, max_post, alpha, u_y):
     """:func:`isolator_response` of the hybrid isolator (``spring="bilinear"``).
 
-    With ``alpha >= ALPHA_MIN_KERNEL`` the summary (peaks, energies, events, rest) is
-    the records kernel's (:func:`~stickslip.records.hybrid.hybrid_kernel_run`), and a
-    history (``dt``) the engine's samples up to that rest.  A smaller ``alpha``, or a
-    kernel run that ended on a budget, runs on the engine alone (which then gives its
-    own outcome, or its error).
+    With ``alpha >= ALPHA_MIN_KERNEL`` the records kernel runs it
+    (:func:`~stickslip.records.hybrid.hybrid_kernel_run`): the summary (peaks,
+    energies, events, rest) and a history's (``dt``) samples up to that rest, in the
+    same run (samples to one elastic period past the record; a run resting later is
+    rerun with its samples to the rest).  A smaller ``alpha``, or a kernel run that
+    ended on a budget, runs on the engine alone (which then gives its own outcome, or
+    its error).
     """
     from .hybrid import ALPHA_MIN_KERNEL, _check_spring, hybrid_isolator_run, hybrid_kernel_run
 
@@ -348,28 +351,37 @@ def _hybrid_response(record, period, mu, mu_static, zeta, configuration, dt, ene
     post = None if max_post is None else max_post * H_POST * period / (2 * math.pi)
     t_rec_end = record.npts * record.dt
     run = None
+    times = None
+
+    def upto(t_last):  # the history's sample times, 0 to t_last
+        return dt * np.arange(int(math.floor(t_last / dt + 1e-9)) + 1)
+
     if _check_spring(alpha, u_y)[0] >= ALPHA_MIN_KERNEL:
+        t_guess = None if dt is None else t_rec_end + period
         run = hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y,
+                                sample_times=None if dt is None else upto(t_guess),
                                 max_events=max_events, max_post_time=post)
         if run.status != 0 or not run.rested:
             run = None  # the engine decides (and words a failure)
-    times = None
-    if run is not None and dt is not None:  # the engine's samples up to the kernel's rest
-        times = dt * np.arange(int(math.floor(max(run.obs_rest_time, t_rec_end) / dt
-                                              + 1e-9)) + 1)
-        run.dense = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
+        elif dt is not None:
+            # the samples do not steer the run: those to the rest are kept, or, resting
+            # past the guess, the run is made again with its samples to the rest
+            times = upto(max(run.obs_rest_time, t_rec_end))
+            if times[-1] > t_guess:
+                run = hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y,
                                         sample_times=times, max_events=max_events,
-                                        max_post_time=post).dense
+                                        max_post_time=post)
+            run.dense = run.dense[:times.size]
     if run is None:
         if dt is not None:
-            times = dt * np.arange(int(math.floor(t_rec_end / dt + 1e-9)) + 1)
+            times = upto(t_rec_end)
         run = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
                                   sample_times=times, max_events=max_events,
                                   max_post_time=post)
         _raise_hybrid(run, record)
         t_rest = run.obs_rest_time
         if dt is not None and t_rest > t_rec_end:  # the history runs on to the rest
-            times = dt * np.arange(int(math.floor(t_rest / dt + 1e-9)) + 1)
+            times = upto(t_rest)
             run = hybrid_isolator_run(record, period, mu, mu_static, zeta, alpha, u_y,
                                       sample_times=times, max_events=max_events,
                                       max_post_time=post)
