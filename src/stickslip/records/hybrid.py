@@ -10,9 +10,9 @@ between samples and at rest after the record.  Relative to the ground, ``u = x -
 with ``omega = 2 pi / T`` the *elastic* isolation frequency and the plastic part ``z``
 (``docs/physics.md``).  Two exact runs: the records kernel with the bearing
 (:func:`hybrid_kernel_run`, ``records/_kernel.py``: closed-form phases, the fast path
-for ``alpha >= ALPHA_MIN_KERNEL``), and the engine that takes the system as data
-(:func:`hybrid_isolator_run`, ``docs/engine.md``: the record is one more forcing
-element, its samples breakpoints), which runs every ``alpha`` and the time history.
+for ``alpha >= ALPHA_MIN_KERNEL``, summary and time history), and the engine that takes
+the system as data (:func:`hybrid_isolator_run`, ``docs/engine.md``: the record is one
+more forcing element, its samples breakpoints), which runs every ``alpha``.
 Dimensionless as the rest of the records layer: ``tau = omega t``, lengths in
 ``x_s = mu_s g / omega^2``, accelerations in ``mu_s g``.
 """
