@@ -37,7 +37,8 @@ from stickslip.kernels.pwl import loop as pwl_loop
 from stickslip.kernels.pwl.elements import friction_contact, hysteretic_spring
 from stickslip.model.params import ParameterError
 from stickslip.solve.pwl_tangent import run_sections
-from stickslip.solve.trajectory import SimulationError, simulate
+from stickslip.solve.trajectory import SimulationError
+from stickslip.solve.trajectory import simulate_on_engine as simulate  # the Newton's solver
 
 from .orbit import (MARGIN_NAMES, PARAMETERS, Evaluation, Model, _plain,
                     stuck_to_support, support_velocity)

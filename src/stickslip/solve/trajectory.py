@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextvars
 import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -333,17 +334,22 @@ def _to_si(traj, phys, strobe_phase, as_xarray):
 
 
 def _simulate_hysteretic(system, req, as_xarray):
-    """One validated run of a hysteretic ``system`` through the engine; the Trajectory."""
-    from stickslip.kernels.pwl import loop
+    """One validated run of a hysteretic ``system``; the Trajectory.
 
+    ``0 < alpha < 1`` runs the extended model's closed-form driver with the spring
+    (:func:`_run_spring`); ``alpha = 0`` (no oscillator while yielding) the engine that
+    takes the system as data (``solve.pwl_run.run_pwl``).  Both give the same fields.
+    """
     from .pwl_run import run_pwl
 
-    run = run_pwl(system, req)
+    if system.alpha > 0.0 and not _ON_ENGINE.get():
+        run, n_evals = _run_spring(system, req)
+    else:
+        run, n_evals = run_pwl(system, req), 0
     _check_stored(run.events.size, 0, req.max_store)
     final = np.zeros(eng.N_FINAL)
     final[eng.FINAL_T], final[eng.FINAL_X] = run.final["t"], run.final["x"]
-    if run.status != loop.RUN_OK:
-        _raise_on_failure(run.status, system, req, final)
+    _raise_on_failure(run.status, system, req, final)
     events = run.events
     slide_ends = None
     if "slide_ends" in req.outs:
@@ -360,7 +366,7 @@ def _simulate_hysteretic(system, req, as_xarray):
     traj = Trajectory(
         a=system.a, Omega=system.Omega, eta=system.eta, t_end=req.t_end,
         transient=req.transient, events=events, stuck_forever=False, final_state=run.final,
-        status=RUN_STATUS[run.status], n_events=run.n_events, n_vrel_evals=0,
+        status=RUN_STATUS[run.status], n_events=run.n_events, n_vrel_evals=n_evals,
         slide_ends=slide_ends, attrs=dict(attrs))
     strobe = dense = None
     if "strobe" in req.outs:
@@ -385,6 +391,83 @@ def _simulate_hysteretic(system, req, as_xarray):
         strobe, dense = strobe_ds, dense_ds
     traj.strobe, traj.dense = strobe, dense
     return traj
+
+
+# set by simulate_on_engine: the yielding spring's runs stay on the engine
+_ON_ENGINE = contextvars.ContextVar("stickslip_spring_on_engine", default=False)
+
+
+def simulate_on_engine(*args, **kwargs):
+    """:func:`simulate` with a yielding spring run by the engine (``kernels/pwl``) at any
+    ``alpha``, as the analyses whose tangent maps come from the engine need it (the
+    continuation of the yielding spring: its event structures and checks come from the
+    same code as its Newton steps, also at grazes that rounding decides).
+
+    Raises
+    ------
+    ParameterError, EventBudgetExceeded, SimulationError
+        As :func:`simulate`.
+    """
+    token = _ON_ENGINE.set(True)
+    try:
+        return simulate(*args, **kwargs)
+    finally:
+        _ON_ENGINE.reset(token)
+
+
+def _run_spring(system, req):
+    """The yielding spring (``0 < alpha < 1``) on the extended model's closed-form driver
+    (``kernels.damped_engine.run_point_spring``): the engine's :class:`PwlRun` fields and
+    the signal evaluations spent."""
+    from stickslip.kernels import damped_engine as kern
+
+    from .pwl_run import HYSTERETIC_EVENT_DTYPE, PwlRun
+
+    w = req.window
+    store = "events" in req.outs or "slide_ends" in req.outs
+    final = np.zeros(kern.N_FINAL_SPRING)
+    st_buf = np.zeros((req.st_buf.shape[0], 3))
+    dense_buf = np.zeros((req.dense_t.size, 4))
+    status, n_ev, _, n_st, n_d, ev_buf, _ = kern.run_point_spring(
+        system.a, system.Omega, system.eta, system.zeta, system.a_A, system.omega_a,
+        system.phi_A, system.alpha, system.u_y, system.z0, req.x0, req.v0, req.phase0,
+        req.sig_start, w.k_end, w.th_end, w.k_rec, w.th_rec, req.root_tol, req.max_events,
+        req.max_store, np.empty((_store_guess(system, req) if store else 0, 5)), _NO_ROWS_3,
+        w.st_phase, st_buf, req.dense_t, dense_buf, final)
+    _check_stored(n_ev, 0, req.max_store)
+    if status == eng.RUN_STUCK_FOREVER:
+        status = eng.RUN_OK  # the engine's outcome (it does not tell endless sticking)
+    events = np.empty(n_ev, dtype=HYSTERETIC_EVENT_DTYPE)
+    for j, name in ((0, "t"), (1, "x"), (2, "v"), (4, "z")):
+        events[name] = ev_buf[:n_ev, j]
+    codes = ev_buf[:n_ev, 3].astype(np.int8)
+    events["code"] = codes
+    events["kind"] = np.asarray(PWL_EVENT_NAMES)[codes] if n_ev else []
+    rho = float(final[kern.FINAL_RHO])
+    fin = {"t": float(final[eng.FINAL_T]), "x": float(final[eng.FINAL_X]),
+           "v": float(final[eng.FINAL_V]), "z": float(final[kern.FINAL_Z]),
+           "phase": "stick" if final[eng.FINAL_PHASE] == eng.PHASE_STICK else "slide",
+           "sign": float(final[eng.FINAL_SIGN]),
+           "spring": "yielding" if rho != 0.0 else "elastic", "rho": rho}
+    return PwlRun(int(status), events, fin, int(final[eng.FINAL_EVENTS]), st_buf, int(n_st),
+                  _spring_dense(system, req, dense_buf[:n_d]), int(n_d)), \
+        int(final[eng.FINAL_EVALS])
+
+
+def _spring_dense(system, req, d):
+    """The engine's dense columns (x, v, z, r, f, sticking) from the driver's (x, v,
+    sticking, z): the spring force r and the friction force f (-eta sgn v_rel while
+    sliding; while sticking the force that holds the block, eq. (1) with x'' = x_B'')."""
+    t = req.dense_t[:d.shape[0]]
+    x, v, stick, z = d[:, 0], d[:, 1], d[:, 2] > 0, d[:, 3]
+    x_A = system.a_A * np.sin(system.omega_a * t + system.phi_A)
+    v_A = system.a_A * system.omega_a * np.cos(system.omega_a * t + system.phi_A)
+    theta = system.Omega * t + req.phase0
+    r = system.alpha * (x - x_A) + (1.0 - system.alpha) * z
+    f = -system.eta * np.sign(v - system.a * system.Omega * np.cos(theta))
+    f[stick] = (-system.a * system.Omega**2 * np.sin(theta[stick])
+                + 2.0 * system.zeta * (v[stick] - v_A[stick]) + r[stick])
+    return np.column_stack([x, v, z, r, f, stick.astype(np.float64)])
 
 
 def _simulate(system, req, run, as_xarray):
