@@ -338,3 +338,15 @@ def test_the_linear_isolators_samples_on_the_spring_run_are_run_records_bit_for_
     K.run_record_spring(coef, h, H_POST, 2_000_000, 1.0, 0.05, 0.3, math.inf, 1e-13, True,
                         t * om, smp, *ev, np.zeros(K.N_RES), np.zeros(K.N_P))
     np.testing.assert_array_equal(smp[:, :4], lin.samples)
+
+
+def test_a_hybrid_held_at_the_static_bound_sticks_as_the_engines():
+    """|f_req| = 1 on a plateau (the spring unstrained): stuck for the whole record, no
+    event, as the engine's run."""
+    from stickslip.records import Record
+
+    rec = Record.from_array(np.full(80, 0.1), 0.01, units="g", name="step")
+    for run in (hybrid_kernel_run, hybrid_isolator_run):
+        r = run(rec, 1.0, 0.05, 0.1, 0.0, 0.2, 0.01)
+        assert r.status == 0 and r.rested and r.events.shape[0] == 0, run.__name__
+        assert r.obs[loop.OBS_PEAK_X] == 0.0

@@ -36,13 +36,40 @@ def test_a_start_between_the_kinetic_and_the_static_bound_sticks():
         assert r.res[K.R_PEAK_Y] == 0.0 and r.res[K.R_Y_FINAL] == 0.0
 
 
-@pytest.mark.xfail(strict=True, reason="a ground acceleration held exactly at the static "
-                   "bound (|f_req| = 1 on a plateau) ends the run with ST_DEGENERATE "
-                   "instead of sticking on: the release search cannot leave a zero of "
-                   "1 - |f_req| whose derivatives all vanish")
 def test_a_start_held_exactly_at_the_static_bound_sticks():
-    r = _run(MU_S)
+    """|f_req| = 1 on a plateau (the static bound included): stuck for the whole record,
+    either sign, and after a plateau that falls back inside the bound."""
+    for level in (MU_S, -MU_S):
+        r = _run(level)
+        assert r.status == K.ST_REST and r.event_kind.size == 0, level
+        assert r.res[K.R_PEAK_Y] == 0.0 and r.res[K.R_Y_FINAL] == 0.0
+    rec = Record.from_array(np.r_[np.full(40, MU_S), np.full(40, 0.08)], 0.01, units="g",
+                            name="step")
+    r = record_run(rec, 1.0, MU, MU_S)
     assert r.status == K.ST_REST and r.event_kind.size == 0
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_plateau_at_the_static_bound_that_rises_releases_at_its_end(sign):
+    """A = 1 for samples 0..39, then a ramp to 1.3 over the next step: the release is at
+    the plateau's last sample instant, tau_r = 39 h, exactly; then the slide against A,
+    y'' + y = eta - A(s) with A = 1 + k s (k = 0.3 / h), from rest:
+    y = (eta - 1)(1 - cos s) - k (s - sin s), s = tau - tau_r (times -1 for A < 0)."""
+    levels = sign * np.r_[np.full(40, MU_S), np.full(40, 1.3 * MU_S)]
+    rec = Record.from_array(levels, 0.01, units="g", name="plateau")
+    om = 2 * math.pi  # period 1 s
+    h = om * rec.dt
+    t = np.array([0.3, 0.39, 0.392, 0.395, 0.399])
+    r = record_run(rec, 1.0, MU, MU_S, sample_times=t)
+    assert r.event_kind[0] == K.K_STICK_END
+    assert r.event_tau[0] == 39 * h  # exactly the plateau's end
+    assert r.event_y[0] == 0.0
+    k = 0.3 / h
+    s = om * t - 39 * h
+    want = np.where(s > 0, sign * ((ETA - 1) * (1 - np.cos(s)) - k * (s - np.sin(s))), 0.0)
+    np.testing.assert_allclose(r.samples[:, 0], want, rtol=0, atol=1e-13)
+    assert r.samples[:2, 3].tolist() == [1.0, 1.0] and r.samples[2:, 3].tolist() == [0.0] * 3
+    assert r.event_tau[1] > om * 0.4  # nothing else on the ramp
 
 
 def test_a_start_above_the_static_bound_slides_against_the_ground_and_sticks_at_pi():

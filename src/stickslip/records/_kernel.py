@@ -750,6 +750,8 @@ def _stick_search(prm, post, fn1, sp=None):
             sa = s
             for _t in range(64):
                 o, sr = _first_zero(1, prm, sa, s_hit, b2, b3, tolg, root_tol)
+                if o == Z_DEGENERATE:
+                    o = _held_at_bound(prm, sr, b)
                 if o == Z_TOUCH:
                     # a tangential touch of |f_req| = 1 does not end sticking
                     g, g1, g2 = _eval(1, prm, sr)
@@ -776,6 +778,28 @@ def _stick_search(prm, post, fn1, sp=None):
             out = Z_NONE
             s_hit = hk
     return out, s_hit, b_hit
+
+
+@njit(cache=True, inline="always")
+def _held_at_bound(prm, s, b):
+    """The release search's degenerate start, sticking: ``g = 1 - b f_req`` and ``g'``
+    vanish within rounding at ``s`` and ``g''(s) = 0``.
+
+    ``g`` is a cubic on the interval (``F`` is), so ``g(s + t) = g + g' t + g''' t^3 / 6``
+    with ``g''' = 6 b c3`` constant.  With ``g' >= 0`` and ``g''' >= 0`` it never
+    decreases: ``|f_req|`` stays at (or, by rounding, within ``tol_g`` of) the static
+    bound, which holds the block (the modified Coulomb law): no release on this side
+    (``Z_NONE``; a plateau ``|f_req| = 1`` included).  With ``g' <= 0`` and ``g''' <=
+    0``, not both 0, ``|f_req|`` exceeds 1 at once: the release is at ``s``
+    (``Z_ROOT``).  Mixed signs stay degenerate (rounding would decide the side).
+    """
+    _, g1, _ = _eval(1, prm, s)
+    g3 = b * prm[P_C3]
+    if g1 >= 0.0 and g3 >= 0.0:
+        return Z_NONE
+    if g1 <= 0.0 and g3 <= 0.0:
+        return Z_ROOT
+    return Z_DEGENERATE
 
 
 @njit(cache=True)
