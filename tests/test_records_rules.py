@@ -81,3 +81,26 @@ def test_a_start_above_the_static_bound_slides_against_the_ground_and_sticks_at_
         assert r.event_kind[0] == K.K_STICK_START
         assert r.event_tau[0] == pytest.approx(math.pi, abs=1e-9)
         assert r.event_y[0] == pytest.approx(-2 * (A - math.copysign(ETA, A)), abs=1e-9)
+
+
+@pytest.mark.parametrize("c1, c3", [(0.0, 0.0), (0.0, 1e-3), (0.0, -1e-3), (1e-17, 0.0),
+                                    (-1e-17, 0.0), (1e-17, 1e-3), (-1e-17, -1e-3),
+                                    (-1e-17, 1e-3), (1e-17, -1e-3)])
+def test_sticking_at_the_bound_releases_only_where_the_required_force_exceeds_it(c1, c3):
+    """The release search's degenerate start (g = 1 - b f_req = 0, g' at the rounding
+    level, g'' = 0) against the cubic g itself: no release when g never falls below
+    g(0) on the interval, a release at once when it falls from the start, else still
+    degenerate (rounding decides)."""
+    for b in (1.0, -1.0):
+        prm = np.zeros(K.N_P)
+        prm[K.P_SIG], prm[K.P_LAM] = b, b  # f_req(0) = b: on the bound
+        prm[K.P_C1], prm[K.P_C3] = b * c1, b * c3  # g = b c1 s + b^2 c3 s^3 in b's frame
+        s = np.geomspace(1e-12, 0.1, 2000)  # the cubic down to where its terms cross
+        g = b * (prm[K.P_C3] * s ** 3 + prm[K.P_C1] * s)  # 1 - b f_req, 1 - b lam = 0
+        out = K._held_at_bound(prm, 0.0, b)
+        if np.all(g >= 0.0):
+            assert out == K.Z_NONE, (b, c1, c3)
+        elif np.all(np.diff(np.r_[0.0, g]) < 0.0):
+            assert out == K.Z_ROOT, (b, c1, c3)
+        else:
+            assert out == K.Z_DEGENERATE, (b, c1, c3)
