@@ -44,6 +44,7 @@ BUILDING_RUN = T + "test_building_api.py::test_a_small_run_agrees_with_the_slow_
 TRANSITIONS = T + "test_building_transitions.py"
 HYST = T + "test_hysteretic_classify.py::"
 HYST_FD = HYST + "test_jacobian_against_central_differences"
+CLOSED = T + "test_hysteretic_closed_form.py::"
 HYBRID_REF = T + "test_hybrid_records_kernel.py::test_every_event_is_the_independent_solvers"
 HYBRID_ENGINE = T + "test_hybrid_records_kernel.py::test_every_event_peak_and_energy_is_the_engines"
 MULTI = [T + "test_multi_contact_engine.py::" + name for name in (
@@ -497,6 +498,37 @@ MUTATIONS = [
      "vals.reshape(shape + vals.shape[1:], order=\"F\")",
      [T + "test_reduce.py"],
      "reduced grid: points reshaped in Fortran order"),
+    # --- the yielding spring on the extended model's closed-form driver (simulate's fast path)
+    ("HF01", "src/stickslip/kernels/damped_spring.py",
+     "up = dp.signal_bundle(dm, 1.0, 0.0, (u_y - z) * inv, -1.0,",
+     "up = dp.signal_bundle(dm, 1.0, 0.0, (u_y - z) * inv, 1.0,",
+     [CLOSED + "test_events_match_the_engine"],
+     "yield-start search while sliding: the elongation's increment with the wrong sign"),
+    ("HF02", "src/stickslip/kernels/damped_spring.py",
+     "(z - ru * s2) / u_y, ru / u_y)",
+     "(z + ru * s2) / u_y, ru / u_y)",
+     [CLOSED + "test_events_match_the_engine"],
+     "yield-start closed form while stuck: the plastic part's offset with the wrong sign"),
+    ("HF03", "src/stickslip/kernels/damped_spring.py",
+     "return dp.signal_bundle(dm, 1.0, 1.0, rho * du0 * inv, rho,",
+     "return dp.signal_bundle(dm, 1.0, 1.0, rho * du0 * inv, -rho,",
+     [CLOSED + "test_events_match_the_engine"],
+     "yield-end search while sliding: rho u' with its rate's sign flipped"),
+    ("HF04", "src/stickslip/kernels/damped_spring.py",
+     "return 0.5 * math.pi - math.atan2(sg * s2, sg * c2)",
+     "return math.pi - math.atan2(sg * s2, sg * c2)",
+     [CLOSED + "test_events_match_the_engine"],
+     "yield-end closed form while stuck: a quarter turn late"),
+    ("HF05", "src/stickslip/kernels/damped_engine.py",
+     "    sk = math.sqrt(alpha)",
+     "    sk = 1.0",
+     [CLOSED + "test_events_match_the_engine"],
+     "a yielding slide with the elastic stiffness (no rescaled time sqrt(alpha) tau)"),
+    ("HF06", "src/stickslip/kernels/damped_engine.py",
+     "md.om_A, phase0, phi_A, alpha)",
+     "md.om_A, phase0, phi_A, 1.0)",
+     [CLOSED + "test_events_match_the_engine"],
+     "a yielding stuck phase's force needed to stick with the elastic stiffness"),
     # --- the engine that takes the system as data, the hysteretic spring, the hybrid isolator
     ("H01", "src/stickslip/kernels/pwl/elements/hysteretic_spring.py",
      "        M[L.Z, L.V] = 1.0",

@@ -96,9 +96,9 @@ At = namedtuple("At", ["k", "th", "sth", "cth", "ps", "sps", "cps", "x", "v"])
 #: phase of A), length, ``lam = x - x_B`` while sticking, and the sliding solution
 #: ``x = cst + y + x_p`` (``y0, y1`` the free part at the start); a hysteretic spring's
 #: ``ysl`` (a yielding slide: its solution in the rescaled time of :data:`Spring`),
-#: ``z0``, ``u0`` (plastic part and elongation at the start) and ``rho`` (0: elastic).
+#: ``z0`` (the plastic part at the start) and ``rho`` (0: elastic, +-1 yielding).
 Span = namedtuple("Span", ["phase", "k0", "th0", "tau0", "ps0", "s_len", "lam", "cst", "y0",
-                           "y1", "ysl", "z0", "u0", "rho"])
+                           "y1", "ysl", "z0", "rho"])
 
 
 @njit(cache=True)
@@ -483,9 +483,10 @@ def _state_in(md, sp, span, s, th):
     """(x, v) at local time ``s`` of a phase (``th``: the forcing phase there)."""
     if span.phase == PHASE_STICK:
         return md.a * math.sin(th) + span.lam, md.a_om * math.cos(th)
-    if span.ysl:  # a yielding slide runs in the time s' = sk s
-        x, v = slide_xv(s * sp.sk, sp.ms, span.ps0, span.cst, span.y0, span.y1)
-        return x, v * sp.sk
+    if sp is not None:
+        if span.ysl:  # a yielding slide runs in the time s' = sk s
+            x, v = slide_xv(s * sp.sk, sp.ms, span.ps0, span.cst, span.y0, span.y1)
+            return x, v * sp.sk
     return slide_xv(s, md, span.ps0, span.cst, span.y0, span.y1)
 
 
@@ -533,8 +534,9 @@ def _strobe(md, sp, span, is_last, slack, st_phase, st_k_first, st_buf, n_st, ja
         if s > span.s_len:
             s = span.s_len
         st_buf[n_st, 0], st_buf[n_st, 1] = _state_in(md, sp, span, s, st_phase)
-        if st_buf.shape[1] > 2:
-            st_buf[n_st, 2] = _z_in(md, sp, span, s, st_phase)
+        if sp is not None:
+            if st_buf.shape[1] > 2:
+                st_buf[n_st, 2] = _z_in(md, sp, span, s, st_phase)
         if jac_buf.shape[0] > 0:
             _flow(span.phase, s - s_anchor, J, md)
             s_anchor = s
@@ -555,8 +557,9 @@ def _dense(md, sp, span, is_last, slack, dense_t, dense_buf, i_dense):
         th = span.th0 + md.om * s
         dense_buf[i_dense, 0], dense_buf[i_dense, 1] = _state_in(md, sp, span, s, th)
         dense_buf[i_dense, 2] = 1.0 if span.phase == PHASE_STICK else 0.0
-        if dense_buf.shape[1] > 3:
-            dense_buf[i_dense, 3] = _z_in(md, sp, span, s, th)
+        if sp is not None:
+            if dense_buf.shape[1] > 3:
+                dense_buf[i_dense, 3] = _z_in(md, sp, span, s, th)
         i_dense += 1
     return i_dense
 
@@ -989,8 +992,7 @@ def run_point_ext(a, om, eta, zeta, a_A, om_A, phi_A, x0, v0, th_start, sig_star
         As ``engine.run_point`` (the buffers: the ones passed, or grown copies).
     """
     md = make_model(a, om, eta, zeta, a_A, om_A, th_start, phi_A, 1.0)
-    sp = make_spring(md, 1.0, math.inf, th_start, phi_A)
-    return _drive(md, sp, phi_A, x0, v0, 0.0, th_start, sig_start, k_end, th_end, k_rec,
+    return _drive(md, None, phi_A, x0, v0, 0.0, th_start, sig_start, k_end, th_end, k_rec,
                   th_rec, root_tol, max_events, max_store, ev_buf, se_buf, st_phase, st_buf,
                   dense_t, dense_buf, final_buf, jac_buf, cnt_buf)
 
@@ -1022,6 +1024,11 @@ def run_point_spring(a, om, eta, zeta, a_A, om_A, phi_A, alpha, u_y, z0, x0, v0,
     if not (0.0 < alpha <= 1.0 and u_y > 0.0 and abs(z0) <= u_y):
         final_buf[FINAL_T] = 0.0
         return RUN_BAD_INPUT, 0, 0, 0, 0, ev_buf, se_buf
+    if not sp.on:  # alpha = 1 or u_y = inf: the extended model's own loop
+        return _drive(md, None, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec,
+                      th_rec, root_tol, max_events, max_store, ev_buf, se_buf, st_phase,
+                      st_buf, dense_t, dense_buf, final_buf, np.empty((0, 2, 2)),
+                      np.empty((0, 3)))
     return _drive(md, sp, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec,
                   th_rec, root_tol, max_events, max_store, ev_buf, se_buf, st_phase, st_buf,
                   dense_t, dense_buf, final_buf, np.empty((0, 2, 2)), np.empty((0, 3)))
@@ -1031,19 +1038,28 @@ def run_point_spring(a, om, eta, zeta, a_A, om_A, phi_A, alpha, u_y, z0, x0, v0,
 def _drive(md, sp, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec, th_rec,
            root_tol, max_events, max_store, ev_buf, se_buf, st_phase, st_buf, dense_t,
            dense_buf, final_buf, jac_buf, cnt_buf):
-    """The event loop of :func:`run_point_ext` and :func:`run_point_spring` (``sp.on``:
-    the yielding spring's phases and events; off, the extended model's, unchanged)."""
+    """The event loop of :func:`run_point_ext` and :func:`run_point_spring`.
+
+    ``sp`` is a :data:`Spring` that is on (its phases and events) or None (the
+    extended model): numba prunes every ``sp is None`` branch when it compiles, so the
+    extended model's compiled loop is today's, with no spring code in it.
+    """
     om = md.om
     want_jac = jac_buf.shape[0] > 0
     want_samples = st_buf.shape[0] > 0 or dense_t.shape[0] > 0
     J = np.eye(2)  # tangent map since the last stroboscopic sample
     cnt = np.zeros(3)  # stick starts, reversals, time sticking since the last sample
     st_k_first = k_rec if st_phase >= th_rec else k_rec + 1
-    at, phase, sig, rho = _spring_start(md, sp, x0, v0, z0, th_start, phi_A, sig_start)
+    if sp is None:
+        at, phase, sig = _start(md, x0, v0, th_start, phi_A, sig_start, 0.0)
+        rho = 0.0
+    else:
+        at, phase, sig, rho = _spring_start(md, sp, x0, v0, z0, th_start, phi_A, sig_start)
     z = z0
     status = RUN_OK
-    if sp.on and want_jac:
-        status = RUN_BAD_INPUT  # tangent maps of the yielding spring: the engine's
+    if sp is not None:
+        if want_jac:
+            status = RUN_BAD_INPUT  # tangent maps of the yielding spring: the engine's
     # counters typed int64 from the start (a literal 0 would first compile the helpers
     # they are passed to for Literal[int](0), then again for int64)
     n_ev = n_se = n_st = i_dense = n_events = n_evals = np.int64(0)
@@ -1069,19 +1085,20 @@ def _drive(md, sp, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec,
             # -- where does this phase end? (closed form / search) --
             which = 0
             s_loc = 0.0
-            if not sp.on:
+            if sp is None:
                 s_len, out, ne, lam, cst, y0, y1, b, sin_e, cos_e, touch, pe = _phase_end(
                     md, phase, at, sig, s_max, root_tol)
-            elif phase == PHASE_STICK:
-                s_len, out, ne, lam, b, sin_e, cos_e, which = _spring_stick_end(
-                    md, sp, at, z, rho, s_max, root_tol)
-                cst = y0 = y1 = 0.0
-                touch = False
-                pe = dp.blank_point(s_len)
             else:
-                s_len, out, touch, ne, pe, cst, y0, y1, which, s_loc = _spring_slide_end(
-                    md, sp, at, sig, z, rho, s_max, root_tol)
-                lam = b = sin_e = cos_e = 0.0
+                if phase == PHASE_STICK:
+                    s_len, out, ne, lam, b, sin_e, cos_e, which = _spring_stick_end(
+                        md, sp, at, z, rho, s_max, root_tol)
+                    cst = y0 = y1 = 0.0
+                    touch = False
+                    pe = dp.blank_point(s_len)
+                else:
+                    s_len, out, touch, ne, pe, cst, y0, y1, which, s_loc = _spring_slide_end(
+                        md, sp, at, sig, z, rho, s_max, root_tol)
+                    lam = b = sin_e = cos_e = 0.0
             n_evals += ne
             if out == ST_DEGENERATE:
                 status = RUN_DEGENERATE
@@ -1090,8 +1107,7 @@ def _drive(md, sp, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec,
             # -- samples inside the phase; the last one owns the horizon --
             span = Span(phase, at.k, at.th, tau0, _psi(md, at.th, at.ps),
                         s_max if out == ST_HORIZON else s_len, lam, cst, y0, y1,
-                        sp.on and rho != 0.0 and phase == PHASE_SLIDE, z,
-                        at.x - md.a_A * at.sps, rho)
+                        rho != 0.0 and phase == PHASE_SLIDE, z, rho)
             s_anchor = 0.0
             if want_samples:
                 n_st, i_dense, s_anchor = _sample(md, sp, span, out == ST_HORIZON, st_phase,
@@ -1101,14 +1117,14 @@ def _drive(md, sp, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec,
                 if s_len == math.inf:
                     status = RUN_STUCK_FOREVER
                 x_f, v_f = _state_in(md, sp, span, s_max, at.th + om * s_max)
-                if sp.on:
+                if sp is not None:
                     z = _z_in(md, sp, span, s_max, at.th + om * s_max)
                 at = At(at.k, at.th, at.sth, at.cth, at.ps, at.sps, at.cps, x_f, v_f)
                 tau0 += s_max
                 done = True
                 break
             # -- the event at its end --
-            if sp.on:
+            if sp is not None:
                 at, phase, sig, code, z, rho = _spring_event_at_end(
                     md, sp, phase, at, sig, out, s_len, s_loc, lam, cst, y0, y1, b, sin_e,
                     cos_e, touch, pe, which, z, rho)
@@ -1148,9 +1164,10 @@ def _drive(md, sp, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec,
                 done = True
                 break
     _write_final(final_buf, tau0, at, phase, sig, n_events, n_evals, last, max_abs_se)
-    if final_buf.shape[0] >= N_FINAL_SPRING:
-        final_buf[FINAL_Z] = z
-        final_buf[FINAL_RHO] = rho
+    if sp is not None:
+        if final_buf.shape[0] >= N_FINAL_SPRING:
+            final_buf[FINAL_Z] = z
+            final_buf[FINAL_RHO] = rho
     return status, n_ev, n_se, n_st, i_dense, ev_buf, se_buf
 
 

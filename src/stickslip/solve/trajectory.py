@@ -336,13 +336,14 @@ def _to_si(traj, phys, strobe_phase, as_xarray):
 def _simulate_hysteretic(system, req, as_xarray):
     """One validated run of a hysteretic ``system``; the Trajectory.
 
-    ``0 < alpha < 1`` runs the extended model's closed-form driver with the spring
-    (:func:`_run_spring`); ``alpha = 0`` (no oscillator while yielding) the engine that
-    takes the system as data (``solve.pwl_run.run_pwl``).  Both give the same fields.
+    ``FAST_ALPHA_MIN <= alpha < 1`` runs the extended model's closed-form driver with
+    the spring (:func:`_run_spring`); a smaller ``alpha`` (``alpha = 0``: no oscillator
+    while yielding) the engine that takes the system as data (``solve.pwl_run.run_pwl``).
+    Both give the same fields.
     """
     from .pwl_run import run_pwl
 
-    if system.alpha > 0.0 and not _ON_ENGINE.get():
+    if system.alpha >= FAST_ALPHA_MIN and not _ON_ENGINE.get():
         run, n_evals = _run_spring(system, req)
     else:
         run, n_evals = run_pwl(system, req), 0
@@ -393,6 +394,10 @@ def _simulate_hysteretic(system, req, as_xarray):
     return traj
 
 
+#: The smallest post-yield stiffness ratio the closed-form driver takes: a yielding
+#: phase runs in the time sqrt(alpha) tau, where the forcing's rates are 1 / sqrt(alpha)
+#: times faster (30 here); below it, and at alpha = 0, the engine runs.
+FAST_ALPHA_MIN = 1e-3
 # set by simulate_on_engine: the yielding spring's runs stay on the engine
 _ON_ENGINE = contextvars.ContextVar("stickslip_spring_on_engine", default=False)
 
