@@ -215,9 +215,10 @@ def simulate(a, Omega=None, eta=None, t_end=None, *, zeta=0.0, a_A=0.0, Omega_A=
         A bilinear hysteretic spring (``docs/physics.md``): post-yield stiffness ratio
         in ``[0, 1]``, yield displacement ``> 0`` (in x_s) and the plastic part's
         initial state ``|z0| <= u_y``.  ``alpha < 1`` with a finite ``u_y`` runs the
-        engine that takes the system as data (``docs/engine.md``); its events add the
-        kinds ``"yield_start"``/``"yield_end"`` and a field ``z``, its samples ``z``
-        and the spring force ``r``.
+        extended model's closed-form driver with the spring (``alpha >= 1e-3``) or the
+        engine that takes the system as data (smaller ``alpha``; ``docs/engine.md``);
+        its events add the kinds ``"yield_start"``/``"yield_end"`` and a field ``z``,
+        its samples ``z`` and the spring force ``r``.
     zeta, a_A, Omega_A, phi_A : float
         Extended model of the paper's eq. (1) (see :mod:`stickslip.damped`):
         dashpot ratio ``zeta >= 0`` and spring support ``x_A = a_A sin(Omega_A tau +
