@@ -51,7 +51,7 @@ from .engine import (  # noqa: E402
     RUN_EVENT_BUDGET,
     RUN_OK,
     RUN_STUCK_FOREVER,
-    _grow,
+    grow_buffers,
 )
 from .phases import TWO_PI, stick_end_phase, wrap_phase  # noqa: E402
 
@@ -1068,15 +1068,10 @@ def _drive(md, sp, phi_A, x0, v0, z0, th_start, sig_start, k_end, th_end, k_rec,
     tau0 = 0.0
     done = status != RUN_OK
     while not done:
-        # the buffers grow out here only (engine.run_point): an array variable
+        # the buffers grow out here only (engine.grow_buffers: an array variable
         # reassigned inside the event loop, or passed to a call there, would be
-        # reference-counted on every event.  The inner loop leaves to grow a full
-        # buffer before the next event.
-        ev_buf = _grow(ev_buf, n_ev, max_store)
-        se_buf = _grow(se_buf, n_se, max_store)
-        # the row count at which to grow (-1: never; not requested, or at most)
-        ev_cap = ev_buf.shape[0] if 0 < ev_buf.shape[0] < max_store else -1
-        se_cap = se_buf.shape[0] if 0 < se_buf.shape[0] < max_store else -1
+        # reference-counted on every event)
+        ev_buf, se_buf, ev_cap, se_cap = grow_buffers(ev_buf, se_buf, n_ev, n_se, max_store)
         while True:
             if n_ev == ev_cap or n_se == se_cap:
                 break  # room for one more event first

@@ -138,6 +138,23 @@ def _grow(buf, n, max_store):
     return new
 
 
+@plain_types
+@njit(**INNER)
+def grow_buffers(ev_buf, se_buf, n_ev, n_se, max_store):
+    """Both event buffers with room for one more row, and the row counts to grow at.
+
+    Called by the drivers' outer loops only: an array variable reassigned inside an
+    event loop would be reference-counted (an atomic operation) on every event, so the
+    inner loop leaves to grow a full buffer before the next event.  A count of -1:
+    never grow (the buffer was not requested, or holds ``max_store`` rows).
+    """
+    ev_buf = _grow(ev_buf, n_ev, max_store)
+    se_buf = _grow(se_buf, n_se, max_store)
+    ev_cap = ev_buf.shape[0] if 0 < ev_buf.shape[0] < max_store else -1
+    se_cap = se_buf.shape[0] if 0 < se_buf.shape[0] < max_store else -1
+    return ev_buf, se_buf, ev_cap, se_cap
+
+
 #: One phase as the sampler sees it: its kind, its start (forcing period
 #: ``k0``, phase ``th0``, absolute time ``tau0``), its length ``s_len``, the
 #: state at its start, the sliding sign and, while sticking, ``lam = x - x_B``.
@@ -484,15 +501,8 @@ def run_point(a, om, eta, x0, v0, th_start, sig_start, win, root_tol, max_events
     t_final = 0.0
     done = False
     while not done:
-        # ev_buf and se_buf are reassigned out here only: an array variable
-        # reassigned inside the event loop would be reference-counted (an
-        # atomic operation) on every event.  The inner loop leaves to grow a
-        # full buffer before the next event, and at the end of the run.
-        ev_buf = _grow(ev_buf, n_ev, max_store)
-        se_buf = _grow(se_buf, n_se, max_store)
-        # the row count at which to grow (-1: never; not requested, or at most)
-        ev_cap = ev_buf.shape[0] if 0 < ev_buf.shape[0] < max_store else -1
-        se_cap = se_buf.shape[0] if 0 < se_buf.shape[0] < max_store else -1
+        # the buffers are reassigned out here only (grow_buffers), also at the end
+        ev_buf, se_buf, ev_cap, se_cap = grow_buffers(ev_buf, se_buf, n_ev, n_se, max_store)
         while True:
             if n_ev == ev_cap or n_se == se_cap:
                 break  # room for one more event first
