@@ -168,14 +168,8 @@ def _validated_curve(a, Omega, eta, model, parameter, toward, parameter2, stop, 
     ParameterError
         The first parameter or option outside its range (named in the message).
     """
-    if parameter2 not in PARAMETERS:
-        raise ParameterError(f"parameter2 must be one of {sorted(PARAMETERS)}, got "
-                             f"{parameter2!r}")
+    _check_curve_names(parameter, parameter2, kind, PARAMETERS, "")
     a, Omega, eta, model = unpack_system(a, Omega, eta, model)
-    if kind not in KINDS:
-        raise ParameterError(f"kind must be one of {list(KINDS)}, got {kind!r}")
-    if parameter2 == parameter:
-        raise ParameterError(f"parameter2 must differ from parameter ({parameter!r})")
     opts = {"step": 0.01, "max_step": 0.05, "min_step": 1e-7, "tol": tol, "max_steps": 2000}
     params, toward, period = _validated(a, Omega, eta, parameter, toward, x0, v0, period,
                                         model, opts)
@@ -190,6 +184,24 @@ def _validated_curve(a, Omega, eta, model, parameter, toward, parameter2, stop, 
     return params, toward, period, stop
 
 
+def _check_curve_names(parameter, parameter2, kind, table, of):
+    """Raise :class:`ParameterError` unless ``parameter2`` is in ``table`` (``of``
+    qualifies its list), differs from ``parameter``, and ``kind`` is a boundary kind.
+
+    Raises
+    ------
+    ParameterError
+        The first of them that is not allowed (named in the message).
+    """
+    if parameter2 not in table:
+        raise ParameterError(f"parameter2 must be one of {sorted(table)}{of}, got "
+                             f"{parameter2!r}")
+    if kind not in KINDS:
+        raise ParameterError(f"kind must be one of {list(KINDS)}, got {kind!r}")
+    if parameter2 == parameter:
+        raise ParameterError(f"parameter2 must differ from parameter ({parameter!r})")
+
+
 def _validated_hysteretic_curve(a, Omega, eta, model, parameter, toward, parameter2, stop,
                                 kind, x0, v0, period, step, step2, min_step2, max_step2,
                                 max_points, tol):
@@ -200,13 +212,8 @@ def _validated_hysteretic_curve(a, Omega, eta, model, parameter, toward, paramet
     ParameterError
         The first parameter or option outside its range (named in the message).
     """
-    if parameter2 not in HYSTERETIC_PARAMETERS:
-        raise ParameterError(f"parameter2 must be one of {sorted(HYSTERETIC_PARAMETERS)} with a "
-                             f"yielding spring, got {parameter2!r}")
-    if kind not in KINDS:
-        raise ParameterError(f"kind must be one of {list(KINDS)}, got {kind!r}")
-    if parameter2 == parameter:
-        raise ParameterError(f"parameter2 must differ from parameter ({parameter!r})")
+    _check_curve_names(parameter, parameter2, kind, HYSTERETIC_PARAMETERS,
+                       " with a yielding spring")
     try:
         params, toward = hysteretic_setup(a, Omega, eta, parameter, toward, model)
     except ParameterError as e:  # its check of the end value names toward here

@@ -40,7 +40,7 @@ from stickslip.solve.pwl_tangent import run_sections
 from stickslip.solve.trajectory import SimulationError
 from stickslip.solve.trajectory import simulate_on_engine as simulate  # the Newton's solver
 
-from .orbit import (MARGIN_NAMES, PARAMETERS, Evaluation, Model, _plain,
+from .orbit import (MARGIN_NAMES, PARAMETERS, Evaluation, Model, _plain, check_in_table,
                     stuck_to_support, support_velocity)
 
 __all__ = ["HYSTERETIC_PARAMETERS", "HYSTERETIC_MARGIN_NAMES", "HystereticModel",
@@ -96,24 +96,7 @@ def check_hysteretic_parameter(name, value, label=None):
         ``name`` is not a continuation parameter of the yielding spring, or ``value``
         lies outside its range.
     """
-    if name not in HYSTERETIC_PARAMETERS:
-        raise ParameterError(f"parameter must be one of {sorted(HYSTERETIC_PARAMETERS)} with a "
-                             f"yielding spring, got {name!r}")
-    lo, lo_in, hi, hi_in, meaning = HYSTERETIC_PARAMETERS[name]
-    label = label or name
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{label} ({meaning}) must be a finite number, got {_plain(value)}") \
-            from None
-    ok = (math.isfinite(v) and (v >= lo if lo_in else v > lo)
-          and (v <= hi if hi_in else v < hi))
-    if not ok:
-        left, right = ("[" if lo_in else "("), ("]" if hi_in else ")")
-        rng = (f"in {left}{lo:g}, {hi:g}{right}" if hi < math.inf else
-               (f">= {lo:g}" if lo_in else f"> {lo:g}"))
-        raise ParameterError(f"{label} ({meaning}) must be finite and {rng}, got {_plain(value)}")
-    return v
+    return check_in_table(name, value, label, HYSTERETIC_PARAMETERS, " with a yielding spring")
 
 
 def wants_hysteretic(a, parameter, model):

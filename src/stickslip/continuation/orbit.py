@@ -77,18 +77,37 @@ def check_parameter(name, value, label=None):
     ParameterError
         ``name`` is not a continuation parameter or ``value`` lies outside its range.
     """
-    if name not in PARAMETERS:
-        raise ParameterError(f"parameter must be one of {sorted(PARAMETERS)}, got {name!r}")
-    lo, lo_in, hi, meaning = PARAMETERS[name]
+    return check_in_table(name, value, label, PARAMETERS)
+
+
+def check_in_table(name, value, label, table, of=""):
+    """``value`` as a float if it lies in ``table[name]``'s range, else a ParameterError.
+
+    An entry is ``(lo, lo_in, hi, meaning)`` (``hi`` included) or ``(lo, lo_in, hi,
+    hi_in, meaning)``; ``of`` qualifies the list of names in the message (" with a
+    yielding spring").
+
+    Raises
+    ------
+    ParameterError
+        ``name`` is not in ``table``, or ``value`` is not a finite number in its range.
+    """
+    if name not in table:
+        raise ParameterError(f"parameter must be one of {sorted(table)}{of}, got {name!r}")
+    entry = table[name]
+    lo, lo_in, hi = entry[:3]
+    hi_in, meaning = (True, entry[3]) if len(entry) == 4 else entry[3:]
     label = label or name
     try:
         v = float(value)
     except (TypeError, ValueError):
         raise ParameterError(f"{label} ({meaning}) must be a finite number, got {_plain(value)}") \
             from None
-    ok = math.isfinite(v) and (v >= lo if lo_in else v > lo) and v <= hi
+    ok = (math.isfinite(v) and (v >= lo if lo_in else v > lo)
+          and (v <= hi if hi_in else v < hi))
     if not ok:
-        rng = (f"[{lo:g}, {hi:g}]" if hi < math.inf else
+        left, right = ("[" if lo_in else "("), ("]" if hi_in else ")")
+        rng = (f"in {left}{lo:g}, {hi:g}{right}" if hi < math.inf else
                (f">= {lo:g}" if lo_in else f"> {lo:g}"))
         raise ParameterError(f"{label} ({meaning}) must be finite and {rng}, got {_plain(value)}")
     return v
