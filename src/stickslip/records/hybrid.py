@@ -102,6 +102,7 @@ def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *,
     from stickslip.kernels.pwl import loop
 
     from . import _kernel as K
+    from .event_buffers import run_with_event_buffers
     from .io import G_STANDARD
 
     alpha, u_y = _check_spring(alpha, u_y)
@@ -120,23 +121,16 @@ def hybrid_kernel_run(record, period, mu, mu_static, zeta, alpha, u_y, *,
     uy = math.inf if alpha == 1.0 else u_y / x_s
     post = 1e5 * 2 * math.pi if max_post_time is None else float(max_post_time) * omega
     n_post = int(math.ceil(post / H_POST_TAU - 1e-9))
-    cap = int(max_events) if max_events is not None else 4 * record.npts + 10000
     st = np.zeros(0) if sample_times is None else \
         np.ascontiguousarray(np.asarray(sample_times, dtype=np.float64) * omega)
     smp = np.zeros((st.size, 6))
     res = np.zeros(K.N_RES)
     prm = np.zeros(K.N_P)
-    while True:
-        ev_t = np.zeros(cap)
-        ev_y = np.zeros(cap)
-        ev_k = np.zeros(cap, dtype=np.int64)
-        status, n_ev = K.run_record_spring(coef, h, H_POST_TAU, n_post, eta, zeta, alpha, uy,
-                                           root_tol, True, st, smp, ev_t, ev_y, ev_k, res,
-                                           prm)
-        if status == K.ST_EVENT_BUDGET and max_events is None and cap < 10**8:
-            cap *= 8  # the buffer was the limit, not the user's budget: grow it
-            continue
-        break
+    status, n_ev, ev_t, ev_y, ev_k = run_with_event_buffers(
+        lambda ev_t, ev_y, ev_k: K.run_record_spring(
+            coef, h, H_POST_TAU, n_post, eta, zeta, alpha, uy, root_tol, True, st, smp, ev_t,
+            ev_y, ev_k, res, prm),
+        max_events, record.npts, K.ST_EVENT_BUDGET)
     events = np.full((n_ev, loop.N_EV_COLS), np.nan)
     events[:, 0], events[:, 1], events[:, 4] = ev_t[:n_ev], ev_y[:n_ev], ev_k[:n_ev]
     final = np.zeros(loop.N_FIN)

@@ -24,6 +24,7 @@ import numpy as np
 
 from stickslip.model.params import ParameterError
 from .io import G_STANDARD, Record, RecordError, read_record
+from .event_buffers import run_with_event_buffers
 
 __all__ = ["isolator_response", "record_run", "RecordRun", "RecordSimulationError",
            "CONFIGURATIONS", "EVENT_NAMES"]
@@ -174,20 +175,13 @@ def record_run(record, period, mu, mu_static=None, zeta=0.0, configuration="isol
     else:
         st = np.ascontiguousarray(np.asarray(sample_times, dtype=np.float64) * omega)
     samples = np.zeros((st.size, 4))
-    cap = int(max_events) if max_events is not None else 4 * record.npts + 10000
     res = np.zeros(K.N_RES)
     prm = np.zeros(K.N_P)
-    while True:
-        ev_t = np.zeros(cap)
-        ev_y = np.zeros(cap)
-        ev_k = np.zeros(cap, dtype=np.int64)
-        status, n_ev = K.run_record(coef, xcoef, h, kappa, f_post, x_post, jump, H_POST,
-                                    int(max_post), eta, zeta, root_tol, bool(energy), st,
-                                    samples, ev_t, ev_y, ev_k, res, prm)
-        if status == K.ST_EVENT_BUDGET and max_events is None and cap < 10**8:
-            cap *= 8  # the buffer was the limit, not the user's budget: grow it
-            continue
-        break
+    status, n_ev, ev_t, ev_y, ev_k = run_with_event_buffers(
+        lambda ev_t, ev_y, ev_k: K.run_record(
+            coef, xcoef, h, kappa, f_post, x_post, jump, H_POST, int(max_post), eta, zeta,
+            root_tol, bool(energy), st, samples, ev_t, ev_y, ev_k, res, prm),
+        max_events, record.npts, K.ST_EVENT_BUDGET)
     return RecordRun(status=int(status), omega=omega, x_s=x_s, eta=eta,
                      tau_end=coef.shape[0] * h, event_tau=ev_t[:n_ev].copy(),
                      event_y=ev_y[:n_ev].copy(), event_kind=ev_k[:n_ev].copy(),
