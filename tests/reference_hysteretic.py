@@ -353,3 +353,15 @@ def reference_run(a, Omega, eta, t_end, *, zeta=0.0, alpha=1.0, u_y=math.inf, z0
 def _record(run, stamps, y):
     for t, kind in stamps:
         run.events.append((t, kind, float(y[IX]), float(y[IV]), float(y[IZ])))
+
+
+def assert_events_as_reference(events, ref, t_tol=1e-9, state_tol=1e-8):
+    """``events`` (kinds, ``t``, ``x``, ``z`` fields) are the reference's ``ref`` events:
+    the same kinds in order, times within ``t_tol``, ``x`` and ``z`` within ``state_tol``,
+    with at least one yield start and one yield end among them."""
+    assert [e[1] for e in ref] == list(events["kind"])
+    assert {"yield_start", "yield_end"} <= set(events["kind"])
+    for got, want in zip(events, ref):
+        assert abs(got["t"] - want[0]) <= t_tol, (got["kind"], got["t"], want[0])
+        assert abs(got["x"] - want[2]) <= state_tol, (got["kind"], got["x"], want[2])
+        assert abs(got["z"] - want[4]) <= state_tol, (got["kind"], got["z"], want[4])

@@ -16,7 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from reference_hysteretic import reference_run
+from reference_hysteretic import assert_events_as_reference, reference_run
 from stickslip import System, simulate
 from stickslip.kernels import damped_engine as kern
 from stickslip.kernels import damped_phases as dp
@@ -100,13 +100,7 @@ def test_events_match_the_independent_reference(case):
     a, Om, eta, kw = case
     t_end = 3 * 2 * math.pi / Om
     tr = simulate(System(a, Om, eta, **kw), t_end)
-    ref = reference_run(a, Om, eta, t_end, **kw).events
-    assert [e[1] for e in ref] == list(tr.events["kind"])
-    assert {"yield_start", "yield_end"} <= set(tr.events["kind"])
-    for got, want in zip(tr.events, ref):
-        assert got["t"] == pytest.approx(want[0], abs=1e-9)
-        assert got["x"] == pytest.approx(want[2], abs=1e-8)
-        assert got["z"] == pytest.approx(want[4], abs=1e-8)
+    assert_events_as_reference(tr.events, reference_run(a, Om, eta, t_end, **kw).events)
 
 
 def test_dense_and_strobe_samples_match_the_engine():

@@ -25,7 +25,7 @@ import math
 import numpy as np
 import pytest
 import reference_building as R
-from scipy.optimize import minimize
+from law_instants import bounded_minimum, random_instant
 
 from stickslip.model.params import ParameterError
 from stickslip.solve.multi_run import run_multi_contact
@@ -472,21 +472,14 @@ def test_the_law_at_rest_is_the_references_and_the_bounded_minimum():
 
     rng = np.random.default_rng(3)
     for trial in range(60):
-        k = int(rng.integers(1, 6))
-        A = rng.normal(size=(k, k))
-        W = A @ A.T + 0.1 * np.eye(k)
-        a_free = rng.normal(size=k) * 3
-        b = rng.uniform(0.2, 2.0, size=k)
+        k, W, a_free, b = random_instant(rng, 5)
         leaving = rng.random(k) < 0.3 if trial % 2 else np.zeros(k, bool)
         f, a, modes = np.zeros(k), np.zeros(k), np.zeros(k, dtype=np.int64)
         assert resolve_at_rest(W, a_free, b, leaving, k, f, a, modes) == LAW_OK
         f_r, a_r, modes_r = R.resolve_at_rest(W, a_free, b, np.nonzero(leaving)[0])
         assert list(modes) == list(modes_r)
         np.testing.assert_allclose(f, f_r, rtol=1e-12, atol=1e-12)
-        opt = minimize(lambda x: 0.5 * x @ W @ x + a_free @ x, np.zeros(k),
-                       jac=lambda x: W @ x + a_free, bounds=list(zip(-b, b)),
-                       method="L-BFGS-B", options={"ftol": 1e-15, "gtol": 1e-12})
-        np.testing.assert_allclose(f, opt.x, atol=1e-6)
+        np.testing.assert_allclose(f, bounded_minimum(W, a_free, b), atol=1e-6)
 
 
 def test_a_falling_row_with_a_rounding_curvature_has_no_false_exit():
@@ -513,11 +506,7 @@ def test_the_law_for_many_contacts_is_the_enumerations():
     rng = np.random.default_rng(7)
     n_departing = 0
     for trial in range(80):
-        k = int(rng.integers(1, 9))
-        A = rng.normal(size=(k, k))
-        W = A @ A.T + 0.1 * np.eye(k)
-        a_free = rng.normal(size=k) * 3
-        b = rng.uniform(0.2, 2.0, size=k)
+        k, W, a_free, b = random_instant(rng, 8)
         leaving = rng.random(k) < 0.3 if trial % 2 else np.zeros(k, bool)
         f, a, modes = np.zeros(k), np.zeros(k), np.zeros(k, dtype=np.int64)
         assert MC.resolve_at_rest(W, a_free, b, leaving, k, f, a, modes) == MC.LAW_OK

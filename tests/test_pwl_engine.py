@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import stickslip
-from reference_hysteretic import reference_run
+from reference_hysteretic import assert_events_as_reference, reference_run
 from stickslip import ParameterError, System, simulate
 from stickslip.kernels import engine as eng
 from stickslip.kernels.pwl import loop
@@ -81,12 +81,7 @@ def test_yielding_spring_matches_the_independent_reference(case):
     tr = simulate(t_end=t_end, **case)
     ref = reference_run(t_end=t_end, **case).events
     assert tr.events.size == len(ref) > 4
-    assert [e[1] for e in ref] == list(tr.events["kind"])
-    assert {"yield_start", "yield_end"} <= set(tr.events["kind"])
-    for got, want in zip(tr.events, ref):
-        assert got["t"] == pytest.approx(want[0], abs=1e-9)
-        assert got["x"] == pytest.approx(want[2], abs=1e-8)
-        assert got["z"] == pytest.approx(want[4], abs=1e-8)
+    assert_events_as_reference(tr.events, ref)
 
 
 def _invariants(tr, alpha, u_y, a, Om, eta):

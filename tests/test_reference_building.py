@@ -28,7 +28,7 @@ from reference_building import (
     two_mass_harmonic,
 )
 from scipy.integrate import solve_ivp
-from scipy.optimize import minimize
+from law_instants import bounded_minimum, random_instant
 
 MASSES = [2.0e5, 2.0e5, 1.5e5]
 STIFF = [4.0e8, 3.5e8, 3.0e8]
@@ -365,16 +365,9 @@ def test_friction_law_at_one_instant_is_the_bounded_minimum():
     """resolve_at_rest against scipy's bounded minimisation of 1/2 f W f + a f."""
     rng = np.random.default_rng(3)
     for _ in range(30):
-        k = int(rng.integers(1, 5))
-        A = rng.normal(size=(k, k))
-        W = A @ A.T + 0.1 * np.eye(k)
-        a_free = rng.normal(size=k) * 3
-        b = rng.uniform(0.2, 2.0, size=k)
+        k, W, a_free, b = random_instant(rng, 4)
         f, a, modes = resolve_at_rest(W, a_free, b)
-        opt = minimize(lambda x: 0.5 * x @ W @ x + a_free @ x, np.zeros(k),
-                       jac=lambda x: W @ x + a_free, bounds=list(zip(-b, b)), method="L-BFGS-B",
-                       options={"ftol": 1e-15, "gtol": 1e-12})
-        np.testing.assert_allclose(f, opt.x, atol=1e-6)
+        np.testing.assert_allclose(f, bounded_minimum(W, a_free, b), atol=1e-6)
         for e in range(k):
             if modes[e] == 0:
                 assert abs(f[e]) <= b[e] * (1 + 1e-12) and a[e] == 0.0
